@@ -1,0 +1,75 @@
+cmake_minimum_required(VERSION 3.20)
+project(agmap VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+option(AGMAP_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(AGMAP_TESTS "Build the tests" ON)
+
+add_compile_options(-Wall -Wextra)
+if(AGMAP_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(TinyGLTF REQUIRED)
+find_package(tinyobjloader REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(TBB REQUIRED)
+find_package(CGAL REQUIRED)
+find_package(draco REQUIRED)
+# Debian's OpenImageIO 2.4 CMake config names /usr/include/opencv4, which does not exist; pkg-config works.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
+
+# The CLI and the tests find the binaries and data through these.
+set(AGMAP_SHARED_DIR "${CMAKE_SOURCE_DIR}/../shared" CACHE PATH "The shared/ folder with data and paper")
+
+# One static library per pipeline stage; the link lines encode which stage may use which
+# (solver never sees io, io never sees the solver).
+function(agmap_stage name)
+  file(GLOB_RECURSE srcs CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/agmap/${name}/*.cpp)
+  if(srcs)
+    add_library(agmap_${name} STATIC ${srcs})
+    set(vis PUBLIC)
+  else()
+    add_library(agmap_${name} INTERFACE)
+    set(vis INTERFACE)
+  endif()
+  target_include_directories(agmap_${name} ${vis} ${CMAKE_SOURCE_DIR}/src)
+  target_link_libraries(agmap_${name} ${vis} ${ARGN})
+endfunction()
+
+configure_file(src/agmap/version.h.in ${CMAKE_BINARY_DIR}/generated/agmap/version.h @ONLY)
+agmap_stage(mesh Eigen3::Eigen TBB::tbb)
+target_include_directories(agmap_mesh PUBLIC ${CMAKE_BINARY_DIR}/generated)
+agmap_stage(io agmap_mesh tinygltf tinyobjloader::tinyobjloader nlohmann_json::nlohmann_json draco::draco)
+agmap_stage(geometry agmap_mesh CGAL::CGAL)
+agmap_stage(speed agmap_geometry)
+agmap_stage(solver agmap_speed agmap_mesh)
+agmap_stage(extract agmap_solver agmap_geometry)
+agmap_stage(bake agmap_mesh PkgConfig::OIIO CGAL::CGAL)
+agmap_stage(pipeline agmap_io agmap_extract agmap_bake nlohmann_json::nlohmann_json)
+
+add_executable(agmap tools/agmap/main.cpp)
+target_link_libraries(agmap PRIVATE agmap_pipeline CLI11::CLI11)
+set_target_properties(agmap PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+
+file(GLOB bench_srcs CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tools/bench/*.cpp)
+if(bench_srcs)
+  add_executable(bench ${bench_srcs})
+  target_link_libraries(bench PRIVATE agmap_pipeline CLI11::CLI11)
+  set_target_properties(bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+endif()
+
+if(AGMAP_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,98 @@
+// An input asset as agmap sees it: the document that must come back out unchanged, and one welded
+// surface per glTF mesh (all its triangle primitives together) or per OBJ file.
+#pragma once
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <nlohmann/json.hpp>
+
+#include "agmap/mesh/surface.h"
+
+namespace agmap {
+
+// What welding found, for `inspect` and reports.
+struct WeldStats {
+  int input_vertices = 0;      // vertices of this mesh's triangle primitives, as stored
+  int input_triangles = 0;     // triangles after strips and fans were unrolled
+  int welded_vertices = 0;
+  int degenerate_faces = 0;    // dropped: repeated index after welding, or zero area
+  int unreferenced_vertices = 0;
+  int components = 0;
+  int boundary_loops = 0;
+  int boundary_edges = 0;
+  int nonmanifold_edges = 0;   // edges with more than two faces
+  int nonmanifold_vertices = 0;
+  double weld_tolerance = 0;   // absolute, in the mesh's units
+};
+
+// A triangle primitive's place in the input-vertex numbering.
+struct PrimitiveRange {
+  int primitive = 0;           // index in mesh.primitives (glTF), 0 for OBJ
+  int first_input_vertex = 0;  // offset into MeshSurface::welded_of_input
+  int vertex_count = 0;        // the primitive's POSITION count
+};
+
+struct MeshSurface {
+  std::string name;
+  int mesh = 0;                     // glTF mesh index; 0 for OBJ
+  int first_input_vertex = 0;       // offset of this mesh in the asset's input-vertex numbering
+  Surface surface;                  // welded; positions in the mesh's own (local) coordinates
+  std::vector<int> welded_of_input; // input vertex of this mesh -> welded vertex (-1: none)
+  std::vector<PrimitiveRange> primitives;
+  std::vector<int> uv_sets;         // TEXCOORD_n sets present on every triangle primitive
+  WeldStats stats;
+};
+
+struct AssetDocument;  // the loaded glTF model or OBJ data, opaque outside io/
+
+struct Asset {
+  std::string path;
+  std::vector<MeshSurface> meshes;
+  int input_vertex_count = 0;       // sum over meshes: the numbering --source-vertex uses
+  std::shared_ptr<const AssetDocument> document;
+};
+
+struct LoadOptions {
+  double weld_tolerance = 1e-6;     // relative to the bounding-box diagonal of each mesh
+};
+
+// Throws agmap::Error naming the file and the problem on any broken or unsupported input.
+Asset load_asset(const std::string& path, const LoadOptions& options = {});
+
+// Results for one mesh, indexed by welded vertex; the writer maps them back to every primitive.
+struct VertexAttribute {
+  std::string name;                 // "_AG_DISTANCE", "_AG_REACHED", ...
+  int components = 1;               // 1 (SCALAR) or 3 (VEC3)
+  bool unsigned_byte = false;       // UNSIGNED_BYTE instead of FLOAT
+  std::vector<double> values;       // #welded x components, row-major; non-finite -> NaN in FLOAT
+};
+
+struct Polyline {
+  std::vector<Eigen::Vector3d> points;  // mesh-local coordinates
+  std::vector<double> values;           // _AG_DISTANCE per point
+  bool closed = false;
+};
+
+struct CurveSet {
+  std::string node_name;            // "AG_paths", "AG_isocontours", ...
+  std::vector<Polyline> curves;
+};
+
+struct MeshOutputs {
+  std::vector<VertexAttribute> attributes;
+  std::vector<CurveSet> curves;
+};
+
+struct WriteOptions {
+  nlohmann::json extras;            // merged into asset.extras.agmap of the output
+};
+
+// Writes `asset` with `outputs` (one per asset.meshes entry) to `path`: .glb or .gltf by
+// extension (a .gltf gets its buffers beside it). Atomic: a temporary file renamed into place;
+// on failure nothing is left at `path`.
+void write_asset(const Asset& asset, const std::vector<MeshOutputs>& outputs, const std::string& path,
+                 const WriteOptions& options = {});
+
+}  // namespace agmap

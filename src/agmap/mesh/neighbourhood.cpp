@@ -1,0 +1,139 @@
+#include "agmap/mesh/neighbourhood.h"
+
+#include <tbb/blocked_range.h>
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <queue>
+
+#include "agmap/error.h"
+
+namespace agmap {
+namespace {
+
+struct Scratch {
+  std::vector<double> dist;
+  std::vector<int> touched;
+  explicit Scratch(size_t n) : dist(n, std::numeric_limits<double>::infinity()) {}
+};
+
+struct Row {
+  std::vector<int> index;
+  std::vector<float> distance;
+};
+
+// Dijkstra from `source` until the n-th settled vertex (which defines s_i) and then out to the
+// radius that s_i implies, or to `fixed_radius` when that is given.
+void gather(const Surface& surface, const Adjacency& adj, int source, const NeighbourhoodOptions& opt,
+            double fixed_radius, Scratch& scratch, Row& row, double& spacing, double& radius) {
+  using Item = std::pair<double, int>;
+  std::priority_queue<Item, std::vector<Item>, std::greater<Item>> heap;
+  scratch.dist[source] = 0.0;
+  scratch.touched.push_back(source);
+  heap.emplace(0.0, source);
+  row.index.clear();
+  row.distance.clear();
+  const double pi = 3.14159265358979323846;
+  double limit = fixed_radius > 0 ? fixed_radius : std::numeric_limits<double>::infinity();
+  int settled = 0;
+  double last = 0.0;
+  bool have_spacing = false;
+  while (!heap.empty()) {
+    auto [d, v] = heap.top();
+    heap.pop();
+    if (d > scratch.dist[v]) continue;
+    if (d > limit) break;
+    if (v != source) {
+      row.index.push_back(v);
+      row.distance.push_back(static_cast<float>(d));
+      if (static_cast<int>(row.index.size()) >= opt.max_count) break;
+    }
+    ++settled;
+    last = d;
+    if (!have_spacing && settled >= opt.target_count) {
+      // eq. (4): pi s_i^2 / n_i is the area per vertex near p_i.
+      spacing = std::sqrt(pi * d * d / opt.target_count);
+      have_spacing = true;
+      if (fixed_radius <= 0) limit = opt.sigma * spacing;
+    }
+    for (const int* w = adj.begin(v); w != adj.end(v); ++w) {
+      const double nd = d + (surface.V.row(v) - surface.V.row(*w)).norm();
+      if (nd < scratch.dist[*w]) {
+        if (scratch.dist[*w] == std::numeric_limits<double>::infinity()) scratch.touched.push_back(*w);
+        scratch.dist[*w] = nd;
+        heap.emplace(nd, *w);
+      }
+    }
+  }
+  if (!have_spacing) {
+    // A component smaller than n_i vertices: its own extent is the spacing estimate.
+    spacing = settled > 1 ? std::sqrt(pi * last * last / settled) : 0.0;
+    if (fixed_radius <= 0) {
+      // Everything reachable was gathered already.
+      limit = opt.sigma * spacing;
+    }
+  }
+  radius = fixed_radius > 0 ? fixed_radius : (have_spacing ? limit : std::max(last, opt.sigma * spacing));
+  // With sigma * sqrt(pi / n_i) < 1 the radius falls inside the n_i vertices already gathered.
+  while (!row.distance.empty() && row.distance.back() > radius) {
+    row.distance.pop_back();
+    row.index.pop_back();
+  }
+  for (int t : scratch.touched) scratch.dist[t] = std::numeric_limits<double>::infinity();
+  scratch.touched.clear();
+}
+
+}  // namespace
+
+Neighbourhoods geodesic_neighbourhoods(const Surface& surface, const Adjacency& adjacency,
+                                       const NeighbourhoodOptions& options) {
+  if (options.target_count < 3) throw Error("neighbourhoods: --neighbors must be at least 3");
+  if (!(options.sigma > 0)) throw Error("neighbourhoods: --sigma must be positive");
+  const int nv = static_cast<int>(surface.V.rows());
+  std::vector<Row> rows(nv);
+  Neighbourhoods out;
+  out.radius.assign(nv, 0.0);
+  out.spacing.assign(nv, 0.0);
+  tbb::enumerable_thread_specific<Scratch> scratch([nv] { return Scratch(nv); });
+
+  auto pass = [&](bool fixed, double h) {
+    tbb::parallel_for(tbb::blocked_range<int>(0, nv, 256), [&](const tbb::blocked_range<int>& r) {
+      Scratch& s = scratch.local();
+      for (int v = r.begin(); v < r.end(); ++v) {
+        double spacing = 0, radius = 0;
+        gather(surface, adjacency, v, options, fixed ? h : 0.0, s, rows[v], spacing, radius);
+        if (!fixed) out.spacing[v] = spacing;
+        out.radius[v] = radius;
+      }
+    });
+  };
+  pass(false, 0.0);
+  double h_max = 0, h_min = std::numeric_limits<double>::infinity();
+  for (int v = 0; v < nv; ++v) {
+    if (adjacency.count(v) == 0) continue;
+    h_max = std::max(h_max, out.radius[v]);
+    h_min = std::min(h_min, out.radius[v]);
+  }
+  if (!std::isfinite(h_min)) h_min = 0;
+  if (!options.per_vertex && h_max > 0) {
+    pass(true, h_max);
+    h_min = h_max;
+  }
+  out.h_max = h_max;
+  out.h_min = h_min;
+
+  out.offsets.assign(nv + 1, 0);
+  for (int v = 0; v < nv; ++v) out.offsets[v + 1] = out.offsets[v] + static_cast<int>(rows[v].index.size());
+  out.index.resize(out.offsets[nv]);
+  out.distance.resize(out.offsets[nv]);
+  for (int v = 0; v < nv; ++v) {
+    std::copy(rows[v].index.begin(), rows[v].index.end(), out.index.begin() + out.offsets[v]);
+    std::copy(rows[v].distance.begin(), rows[v].distance.end(), out.distance.begin() + out.offsets[v]);
+  }
+  return out;
+}
+
+}  // namespace agmap

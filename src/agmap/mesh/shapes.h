@@ -1,0 +1,19 @@
+// Analytic test and benchmark surfaces with known geometry: planes, spheres, cylinders, tori.
+// Each returns a welded, consistently oriented (outward normals) Surface.
+#pragma once
+#include "agmap/mesh/surface.h"
+
+namespace agmap {
+
+// [0,width] x [0,height] in z = 0, nx by ny quads split along alternating diagonals.
+Surface grid_plane(int nx, int ny, double width = 1.0, double height = 1.0);
+// Subdivided icosahedron projected onto the sphere of `radius` centred at the origin.
+Surface icosphere(int subdivisions, double radius = 1.0);
+// Latitude-longitude sphere: `rings` bands, `segments` around; poles are single vertices.
+Surface uv_sphere(int rings, int segments, double radius = 1.0);
+// Open cylinder around the z axis, z in [0, length], its seam welded shut.
+Surface cylinder(int segments, int rows, double radius = 1.0, double length = 1.0);
+// Torus around the z axis: tube radius r, centre-line radius R.
+Surface torus(int major_segments, int minor_segments, double R = 1.0, double r = 0.25);
+
+}  // namespace agmap

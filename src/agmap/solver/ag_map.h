@@ -1,0 +1,65 @@
+// The anisotropic geodesic (AG) map: arrival times u(x) from a set of source vertices under a
+// speed f(x, a), by the ordered upwind method (paper Sections 3-4, Algorithm 1).
+//   ti: the triangulation-invariant solver: geodesic neighbourhoods of radius h (eq. 4), candidate
+//       sets of empty triangles on tangent planes, the near front within h * gamma, update eq. (5).
+//   ts: the same OUM on the mesh's own triangles (Sethian and Vladimirsky), the paper's baseline.
+#pragma once
+#include <memory>
+#include <vector>
+
+#include "agmap/mesh/neighbourhood.h"
+#include "agmap/mesh/surface.h"
+#include "agmap/speed/speed.h"
+
+namespace agmap {
+
+enum class SolverKind { ti, ts };
+
+struct SolverOptions {
+  SolverKind kind = SolverKind::ti;
+  NeighbourhoodOptions neighbourhood;  // ti only: n_i, sigma, per-vertex h_i
+};
+
+struct SolveStats {
+  double h_max = 0, h_min = 0;         // neighbourhood radii (eq. 4)
+  double gamma = 1;                    // anisotropy ratio f2 / f1 used for the near front
+  double mean_neighbours = 0;
+  int max_neighbours = 0;
+  double mean_near_front = 0;          // segments evaluated per update
+  int max_near_front = 0;
+  double preprocess_seconds = 0;       // neighbourhoods and other per-surface work
+  double solve_seconds = 0;            // the Dijkstra-shaped main loop
+  long long updates = 0;               // eq. (5) evaluations
+};
+
+struct AGMap {
+  std::vector<double> distance;        // #V arrival times; +inf where no source reaches
+  RowMatrixX3d direction;              // #V x 3 characteristic direction: the unit tangent a at x
+                                       // pointing back upwind (toward the source side); 0 at sources
+                                       // and unreached vertices
+  std::vector<int> source_label;       // #V index into `sources` of the source whose front reached
+                                       // the vertex (for the medial axis); -1 where unreached
+  SolveStats stats;
+};
+
+// Keeps the per-surface precomputation (neighbourhoods, adjacency) so several source sets can be
+// solved on one surface (ridges and valleys need a second map).
+class AGMapSolver {
+ public:
+  AGMapSolver(const Surface& surface, const SpeedField& speed, const SolverOptions& options = {});
+  ~AGMapSolver();
+  AGMapSolver(AGMapSolver&&) noexcept;
+  // sources: welded vertex ids (duplicates allowed); throws agmap::Error if empty or out of range.
+  AGMap solve(const std::vector<int>& sources) const;
+  const Neighbourhoods& neighbourhoods() const;  // empty for ts
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+// One-shot form.
+AGMap ag_map(const Surface& surface, const SpeedField& speed, const std::vector<int>& sources,
+             const SolverOptions& options = {});
+
+}  // namespace agmap

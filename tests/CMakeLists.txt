@@ -1,0 +1,39 @@
+# One Catch2 executable per test file: tests/<stage>/<name>.cpp -> test_<stage>_<name>, linked
+# against the library of its stage, so a stage's tests build without the stages after it.
+find_package(Catch2 2 REQUIRED)
+include(Catch)
+
+add_library(agmap_catch_main OBJECT catch_main.cpp)
+target_link_libraries(agmap_catch_main PUBLIC Catch2::Catch2)
+
+file(GLOB support_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/support/*.cpp)
+add_library(agmap_test_support STATIC ${support_srcs})
+target_include_directories(agmap_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(agmap_test_support PUBLIC agmap_mesh CGAL::CGAL Catch2::Catch2)
+target_compile_definitions(agmap_test_support PUBLIC
+  AGMAP_SHARED_DIR="${AGMAP_SHARED_DIR}"
+  AGMAP_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+  AGMAP_BINARY="$<TARGET_FILE:agmap>"
+  AGMAP_TEST_OUTPUT_DIR="${CMAKE_BINARY_DIR}/test-output")
+
+set(stage_libs io mesh geometry speed solver extract bake pipeline)
+file(GLOB_RECURSE test_srcs CONFIGURE_DEPENDS RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} */*.cpp)
+foreach(src ${test_srcs})
+  get_filename_component(stage ${src} DIRECTORY)
+  if(stage STREQUAL "support")
+    continue()
+  endif()
+  get_filename_component(name ${src} NAME_WE)
+  set(target test_${stage}_${name})
+  add_executable(${target} ${src} $<TARGET_OBJECTS:agmap_catch_main>)
+  if(stage IN_LIST stage_libs)
+    target_link_libraries(${target} PRIVATE agmap_${stage})
+  else()
+    # tests/tools: end-to-end tests of the binaries
+    target_link_libraries(${target} PRIVATE agmap_pipeline)
+    add_dependencies(${target} agmap)
+  endif()
+  target_link_libraries(${target} PRIVATE agmap_test_support Catch2::Catch2)
+  catch_discover_tests(${target} TEST_PREFIX "${stage}/${name}: "
+    PROPERTIES LABELS ${stage} WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
+endforeach()
