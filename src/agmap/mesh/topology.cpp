@@ -1,0 +1,170 @@
+// Edge counts come from sorting the 3F undirected face edges once; fans around vertices from a
+// union-find over the faces of each vertex.
+#include "agmap/mesh/topology.h"
+
+#include <algorithm>
+#include <cstdint>
+#include <numeric>
+#include <utility>
+
+namespace agmap {
+
+namespace {
+
+struct UnionFind {
+  std::vector<int> parent;
+  explicit UnionFind(int n) : parent(n) { std::iota(parent.begin(), parent.end(), 0); }
+  int find(int x) {
+    while (parent[x] != x) x = parent[x] = parent[parent[x]];
+    return x;
+  }
+  void unite(int a, int b) {
+    a = find(a), b = find(b);
+    if (a != b) parent[std::max(a, b)] = std::min(a, b);
+  }
+};
+
+struct FaceEdge {
+  int a, b;  // a < b
+  int face;
+  bool operator<(const FaceEdge& o) const { return a != o.a ? a < o.a : b != o.b ? b < o.b : face < o.face; }
+};
+
+std::vector<FaceEdge> sorted_edges(const RowMatrixX3i& F) {
+  std::vector<FaceEdge> e;
+  e.reserve(static_cast<size_t>(F.rows()) * 3);
+  for (int f = 0; f < F.rows(); ++f)
+    for (int k = 0; k < 3; ++k) {
+      int a = F(f, k), b = F(f, (k + 1) % 3);
+      if (a == b) continue;
+      if (a > b) std::swap(a, b);
+      e.push_back({a, b, f});
+    }
+  std::sort(e.begin(), e.end());
+  return e;
+}
+
+// Calls fn(first, last) for each run of equal undirected edges in sorted order.
+template <class Fn>
+void for_each_edge(const std::vector<FaceEdge>& e, Fn fn) {
+  for (size_t i = 0; i < e.size();) {
+    size_t j = i + 1;
+    while (j < e.size() && e[j].a == e[i].a && e[j].b == e[i].b) ++j;
+    fn(i, j);
+    i = j;
+  }
+}
+
+}  // namespace
+
+std::vector<int> face_components(const RowMatrixX3i& F, int vertex_count, int* count) {
+  const int nf = static_cast<int>(F.rows());
+  UnionFind uf(vertex_count);
+  for (int f = 0; f < nf; ++f) {
+    uf.unite(F(f, 0), F(f, 1));
+    uf.unite(F(f, 1), F(f, 2));
+  }
+  std::vector<int> id_of_root(vertex_count, -1), comp(nf);
+  int c = 0;
+  for (int f = 0; f < nf; ++f) {
+    const int r = uf.find(F(f, 0));
+    if (id_of_root[r] < 0) id_of_root[r] = c++;
+    comp[f] = id_of_root[r];
+  }
+  if (count) *count = c;
+  return comp;
+}
+
+std::vector<std::vector<int>> boundary_loops(const RowMatrixX3i& F, int vertex_count) {
+  const std::vector<FaceEdge> e = sorted_edges(F);
+  std::vector<std::pair<int, int>> bnd;
+  for_each_edge(e, [&](size_t i, size_t j) {
+    if (j - i == 1) bnd.emplace_back(e[i].a, e[i].b);
+  });
+  // Vertex -> incident boundary edges in compressed rows.
+  std::vector<int> offsets(vertex_count + 1, 0);
+  for (const auto& be : bnd) ++offsets[be.first + 1], ++offsets[be.second + 1];
+  for (int v = 0; v < vertex_count; ++v) offsets[v + 1] += offsets[v];
+  std::vector<int> incident(offsets.back()), fill(offsets.begin(), offsets.end() - 1);
+  for (int i = 0; i < static_cast<int>(bnd.size()); ++i) {
+    incident[fill[bnd[i].first]++] = i;
+    incident[fill[bnd[i].second]++] = i;
+  }
+  std::vector<char> used(bnd.size(), 0);
+  std::vector<int> cursor(offsets.begin(), offsets.end() - 1);
+  auto next_unused = [&](int v) {
+    while (cursor[v] < offsets[v + 1]) {
+      const int edge = incident[cursor[v]];
+      if (!used[edge]) return edge;
+      ++cursor[v];
+    }
+    return -1;
+  };
+  std::vector<std::vector<int>> loops;
+  for (int start = 0; start < static_cast<int>(bnd.size()); ++start) {
+    if (used[start]) continue;
+    std::vector<int> loop{bnd[start].first};
+    used[start] = 1;
+    int v = bnd[start].second;
+    while (v != loop.front()) {
+      loop.push_back(v);
+      const int edge = next_unused(v);
+      if (edge < 0) break;  // an open chain (possible only at non-manifold vertices)
+      used[edge] = 1;
+      v = bnd[edge].first == v ? bnd[edge].second : bnd[edge].first;
+    }
+    loops.push_back(std::move(loop));
+  }
+  return loops;
+}
+
+Topology surface_topology(const RowMatrixX3i& F, int vertex_count) {
+  Topology t;
+  const int nf = static_cast<int>(F.rows());
+  face_components(F, vertex_count, &t.components);
+
+  std::vector<char> referenced(vertex_count, 0);
+  for (int f = 0; f < nf; ++f)
+    for (int k = 0; k < 3; ++k) referenced[F(f, k)] = 1;
+  t.isolated_vertices = static_cast<int>(std::count(referenced.begin(), referenced.end(), 0));
+
+  const std::vector<FaceEdge> e = sorted_edges(F);
+  for_each_edge(e, [&](size_t i, size_t j) {
+    if (j - i == 1) ++t.boundary_edges;
+    if (j - i > 2) ++t.nonmanifold_edges;
+  });
+  t.boundary_loops = static_cast<int>(boundary_loops(F, vertex_count).size());
+
+  // Fans: faces around v are joined when they share an edge (v, w). More than one group means the
+  // surface is pinched at v (a bowtie).
+  std::vector<int> offsets(vertex_count + 1, 0);
+  for (int f = 0; f < nf; ++f)
+    for (int k = 0; k < 3; ++k) ++offsets[F(f, k) + 1];
+  for (int v = 0; v < vertex_count; ++v) offsets[v + 1] += offsets[v];
+  std::vector<int> faces_of(offsets.back()), fill(offsets.begin(), offsets.end() - 1);
+  for (int f = 0; f < nf; ++f)
+    for (int k = 0; k < 3; ++k) faces_of[fill[F(f, k)]++] = f;
+
+  std::vector<std::pair<int, int>> spokes;  // (other vertex w, slot of the face in v's row)
+  for (int v = 0; v < vertex_count; ++v) {
+    const int n = offsets[v + 1] - offsets[v];
+    if (n <= 1) continue;
+    spokes.clear();
+    for (int s = 0; s < n; ++s) {
+      const int f = faces_of[offsets[v] + s];
+      for (int k = 0; k < 3; ++k)
+        if (F(f, k) != v) spokes.emplace_back(F(f, k), s);
+    }
+    std::sort(spokes.begin(), spokes.end());
+    UnionFind uf(n);
+    for (size_t i = 1; i < spokes.size(); ++i)
+      if (spokes[i].first == spokes[i - 1].first) uf.unite(spokes[i].second, spokes[i - 1].second);
+    int groups = 0;
+    for (int s = 0; s < n; ++s)
+      if (uf.find(s) == s) ++groups;
+    if (groups > 1) ++t.nonmanifold_vertices;
+  }
+  return t;
+}
+
+}  // namespace agmap
