@@ -1,0 +1,9 @@
+#include "agmap/error.h"
+#include "agmap/io/document.h"
+
+namespace agmap {
+Asset load_gltf(const std::string& path, const LoadOptions&) { throw Error(path + ": glTF loading is not implemented yet"); }
+void write_asset(const Asset& asset, const std::vector<MeshOutputs>&, const std::string& path, const WriteOptions&) {
+  throw Error(path + ": writing is not implemented yet (input " + asset.path + ")");
+}
+}  // namespace agmap
