@@ -37,3 +37,8 @@ foreach(src ${test_srcs})
   catch_discover_tests(${target} TEST_PREFIX "${stage}/${name}: "
     PROPERTIES LABELS ${stage} WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
 endforeach()
+
+# The Blender addon in Debian's Blender, headless (scripts/install-deps installs it).
+add_test(NAME "blender/addon: install, compute, compare with --dump-values"
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/blender/run_addon_test.sh $<TARGET_FILE:agmap> ${AGMAP_SHARED_DIR}/data)
+set_tests_properties("blender/addon: install, compute, compare with --dump-values" PROPERTIES LABELS "blender;slow" TIMEOUT 600)
