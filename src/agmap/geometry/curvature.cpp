@@ -1,0 +1,370 @@
+// Curvature tensors by jet fitting. CGAL's Jet_fitting_3 headers are heavy, so they stay in this
+// one translation unit; the header exposes plain Eigen arrays only.
+#ifndef CGAL_EIGEN3_ENABLED
+#define CGAL_EIGEN3_ENABLED  // Monge_via_jet_fitting's default SVD is Eigen's; the mesh stage links Eigen
+#endif
+#include "agmap/geometry/curvature.h"
+
+#include <CGAL/Monge_via_jet_fitting.h>
+#include <CGAL/Simple_cartesian.h>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <deque>
+#include <unordered_set>
+
+#include "agmap/error.h"
+
+namespace agmap {
+namespace {
+
+using Kernel = CGAL::Simple_cartesian<double>;
+using Point = Kernel::Point_3;
+using Fitting = CGAL::Monge_via_jet_fitting<Kernel>;
+using Monge = Fitting::Monge_form;
+
+int coefficient_count(int degree) { return (degree + 1) * (degree + 2) / 2; }
+
+int samples_needed(int degree, double oversampling) {
+  const int n = coefficient_count(degree);
+  return std::max(n + 1, static_cast<int>(std::ceil(oversampling * n)));
+}
+
+Eigen::Vector3d to_eigen(const Kernel::Vector_3& v) { return {v.x(), v.y(), v.z()}; }
+
+// The samples of vertex v: v first (CGAL puts the fitting origin at the first point), then its
+// neighbourhood row, then adjacency rings around v until `wanted` samples or the component ends.
+std::vector<int> gather_samples(const Adjacency& adj, const Neighbourhoods& nb, int v, int wanted) {
+  std::vector<int> ids;
+  ids.push_back(v);
+  if (nb.offsets.size() > static_cast<size_t>(v + 1)) ids.insert(ids.end(), nb.begin(v), nb.end(v));
+  if (static_cast<int>(ids.size()) >= wanted) return ids;
+  std::unordered_set<int> seen(ids.begin(), ids.end());
+  std::vector<int> ring = {v}, next;
+  // Rings outward from v, each holding only vertices new to the set, so the loop ends when the
+  // component is exhausted.
+  while (static_cast<int>(ids.size()) < wanted && !ring.empty()) {
+    next.clear();
+    for (int u : ring)
+      for (const int* w = adj.begin(u); w != adj.end(u); ++w)
+        if (seen.insert(*w).second) {
+          ids.push_back(*w);
+          next.push_back(*w);
+        }
+    ring.swap(next);
+  }
+  return ids;
+}
+
+struct Fit {
+  Eigen::Vector3d normal = Eigen::Vector3d::Zero();  // CGAL's jet normal n_c (not yet oriented)
+  Eigen::Vector3d d_max = Eigen::Vector3d::Zero(), d_min = Eigen::Vector3d::Zero();
+  double k1 = 0, k2 = 0;          // CGAL's k_max, k_min for the height along n_c
+  double b[4] = {0, 0, 0, 0};     // CGAL's b0..b3 in (d_max, d_min)
+  int degree = 0;
+};
+
+bool finite(const Fit& f) {
+  bool ok = f.normal.allFinite() && f.d_max.allFinite() && f.d_min.allFinite() && std::isfinite(f.k1) &&
+            std::isfinite(f.k2);
+  for (double x : f.b) ok = ok && std::isfinite(x);
+  return ok && f.normal.norm() > 0.5;
+}
+
+// The highest-degree jet the samples support, down to a plane; degree 0 when even that fails.
+Fit fit_jet(const std::vector<Point>& pts, const CurvatureOptions& opt) {
+  const int n = static_cast<int>(pts.size());
+  for (int d = opt.jet_degree; d >= 2; --d) {
+    if (n < samples_needed(d, opt.oversampling)) continue;
+    Fitting fitting;
+    const int monge_degree = std::min(d, 3);
+    Monge m = fitting(pts.begin(), pts.end(), d, monge_degree);
+    if (!(fitting.condition_number() <= opt.max_condition)) continue;  // also rejects NaN
+    Fit f;
+    f.degree = d;
+    f.normal = to_eigen(m.normal_direction());
+    f.d_max = to_eigen(m.maximal_principal_direction());
+    f.d_min = to_eigen(m.minimal_principal_direction());
+    f.k1 = m.principal_curvatures(0);
+    f.k2 = m.principal_curvatures(1);
+    if (monge_degree >= 3)
+      for (int i = 0; i < 4; ++i) f.b[i] = m.third_order_coefficients(i);
+    if (finite(f)) return f;
+  }
+  if (n >= 3) {
+    // A plane: the smallest principal axis of the samples (the fitting's PCA normal).
+    Fitting fitting;
+    Monge m = fitting(pts.begin(), pts.end(), 1, 1);
+    Fit f;
+    f.degree = 1;
+    f.normal = to_eigen(m.normal_direction());
+    if (f.normal.allFinite() && f.normal.norm() > 0.5) {
+      f.normal.normalize();
+      return f;
+    }
+  }
+  return Fit{};
+}
+
+// Any unit vector orthogonal to the unit vector n.
+Eigen::Vector3d orthogonal(const Eigen::Vector3d& n) {
+  const Eigen::Vector3d axis = std::abs(n.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
+  return (axis - axis.dot(n) * n).normalized();
+}
+
+// Component-wise consistent orientation of the jet normals. Returns +1/-1 per vertex: the factor
+// that turns the jet normal into the oriented one. `reference` is the area-weighted face normal
+// of each vertex; `consistent[c]` says whether component c's faces agree on their orientation
+// (each interior edge traversed once each way), in which case the faces decide wherever the jet
+// normal is clearly on one side of the reference; elsewhere orientation spreads breadth-first
+// from decided neighbours. A component with inconsistent faces is oriented by propagation from
+// its first vertex and then, as a whole, to agree with the majority of its face normals.
+std::vector<int> orient(const Adjacency& adj, const std::vector<Eigen::Vector3d>& jet,
+                        const std::vector<Eigen::Vector3d>& reference, const std::vector<int>& component,
+                        const std::vector<char>& consistent) {
+  const int nv = static_cast<int>(jet.size());
+  std::vector<int> sign(nv, 0);
+  std::deque<int> queue;
+  for (int v = 0; v < nv; ++v) {
+    if (component[v] < 0 || !consistent[component[v]]) continue;
+    const double r = reference[v].norm();
+    if (r == 0) continue;
+    const double c = jet[v].dot(reference[v]) / r;
+    if (std::abs(c) >= 0.2) {
+      sign[v] = c > 0 ? 1 : -1;
+      queue.push_back(v);
+    }
+  }
+  auto spread = [&] {
+    while (!queue.empty()) {
+      const int u = queue.front();
+      queue.pop_front();
+      const Eigen::Vector3d nu = sign[u] * jet[u];
+      for (const int* w = adj.begin(u); w != adj.end(u); ++w) {
+        if (sign[*w] != 0) continue;
+        sign[*w] = jet[*w].dot(nu) >= 0 ? 1 : -1;
+        queue.push_back(*w);
+      }
+    }
+  };
+  spread();
+  // Components left undecided: inconsistent faces, or every reference degenerate.
+  for (int v = 0; v < nv; ++v) {
+    if (sign[v] != 0 || component[v] < 0) continue;
+    sign[v] = 1;
+    std::deque<int> walk = {v};
+    std::vector<int> reached = {v};
+    while (!walk.empty()) {
+      const int u = walk.front();
+      walk.pop_front();
+      const Eigen::Vector3d nu = sign[u] * jet[u];
+      for (const int* w = adj.begin(u); w != adj.end(u); ++w) {
+        if (sign[*w] != 0) continue;
+        sign[*w] = jet[*w].dot(nu) >= 0 ? 1 : -1;
+        walk.push_back(*w);
+        reached.push_back(*w);
+      }
+    }
+    double vote = 0;
+    for (int u : reached) vote += sign[u] * jet[u].dot(reference[u]);
+    if (vote < 0)
+      for (int u : reached) sign[u] = -sign[u];
+  }
+  for (int v = 0; v < nv; ++v)
+    if (sign[v] == 0) sign[v] = 1;
+  return sign;
+}
+
+// Vertex components over the adjacency (-1 for a vertex no face uses) and, per component,
+// whether its faces are consistently oriented.
+void components(const Surface& s, const Adjacency& adj, std::vector<int>& component, std::vector<char>& consistent) {
+  const int nv = static_cast<int>(s.V.rows());
+  component.assign(nv, -1);
+  int count = 0;
+  std::vector<int> stack;
+  for (int v = 0; v < nv; ++v) {
+    if (component[v] >= 0 || adj.count(v) == 0) continue;
+    component[v] = count;
+    stack.push_back(v);
+    while (!stack.empty()) {
+      const int u = stack.back();
+      stack.pop_back();
+      for (const int* w = adj.begin(u); w != adj.end(u); ++w)
+        if (component[*w] < 0) {
+          component[*w] = count;
+          stack.push_back(*w);
+        }
+    }
+    ++count;
+  }
+  consistent.assign(count, 1);
+  // A directed edge (a, b) used by two faces means two neighbouring faces disagree.
+  std::vector<std::pair<int, int>> directed;
+  directed.reserve(s.F.rows() * 3);
+  for (int f = 0; f < s.F.rows(); ++f)
+    for (int k = 0; k < 3; ++k) {
+      const int a = s.F(f, k), b = s.F(f, (k + 1) % 3);
+      if (a != b) directed.emplace_back(a, b);
+    }
+  std::sort(directed.begin(), directed.end());
+  for (size_t i = 1; i < directed.size(); ++i)
+    if (directed[i] == directed[i - 1]) consistent[component[directed[i].first]] = 0;
+}
+
+}  // namespace
+
+double cubic_form_max(double a, double b, double c, double d) {
+  // |g| has period pi (g(t + pi) = -g(t)): sample half a turn, then refine the best sample by
+  // golden-section search inside its two neighbouring intervals, where |g| is unimodal.
+  auto g = [&](double t) {
+    const double x = std::cos(t), y = std::sin(t);
+    return std::abs(a * x * x * x + 3 * b * x * x * y + 3 * c * x * y * y + d * y * y * y);
+  };
+  const double pi = 3.14159265358979323846;
+  const int samples = 96;
+  double best = -1, best_t = 0;
+  for (int i = 0; i < samples; ++i) {
+    const double t = pi * i / samples;
+    const double v = g(t);
+    if (v > best) best = v, best_t = t;
+  }
+  double lo = best_t - pi / samples, hi = best_t + pi / samples;
+  const double phi = (std::sqrt(5.0) - 1) / 2;
+  double x1 = hi - phi * (hi - lo), x2 = lo + phi * (hi - lo), g1 = g(x1), g2 = g(x2);
+  for (int it = 0; it < 60; ++it) {
+    if (g1 < g2) {
+      lo = x1, x1 = x2, g1 = g2;
+      x2 = lo + phi * (hi - lo), g2 = g(x2);
+    } else {
+      hi = x2, x2 = x1, g2 = g1;
+      x1 = hi - phi * (hi - lo), g1 = g(x1);
+    }
+  }
+  return std::max({best, g1, g2});
+}
+
+Curvature curvature(const Surface& surface, const Adjacency& adjacency, const Neighbourhoods& neighbourhoods,
+                    const CurvatureOptions& options) {
+  if (options.jet_degree < 2 || options.jet_degree > 4)
+    throw Error("curvature: the jet degree must be 2, 3 or 4 (3 or more for curvature derivatives)");
+  if (!(options.oversampling >= 1)) throw Error("curvature: oversampling must be at least 1");
+  const int nv = static_cast<int>(surface.V.rows());
+  if (static_cast<int>(adjacency.offsets.size()) != nv + 1)
+    throw Error("curvature: the adjacency does not belong to this surface");
+  if (!neighbourhoods.offsets.empty() && static_cast<int>(neighbourhoods.offsets.size()) != nv + 1)
+    throw Error("curvature: the neighbourhoods do not belong to this surface");
+
+  // Area-weighted face normals per vertex: the reference orientation (faces are counter-clockwise
+  // seen from outside) and the normal of last resort.
+  std::vector<Eigen::Vector3d> reference(nv, Eigen::Vector3d::Zero());
+  for (int f = 0; f < surface.F.rows(); ++f) {
+    const Eigen::Vector3d p0 = surface.V.row(surface.F(f, 0)), p1 = surface.V.row(surface.F(f, 1)),
+                          p2 = surface.V.row(surface.F(f, 2));
+    const Eigen::Vector3d n = (p1 - p0).cross(p2 - p0);
+    if (!n.allFinite()) continue;
+    for (int k = 0; k < 3; ++k) reference[surface.F(f, k)] += n;
+  }
+
+  const int wanted = samples_needed(options.jet_degree, options.oversampling);
+  std::vector<Fit> fits(nv);
+  std::vector<int> samples(nv, 0);
+  tbb::parallel_for(tbb::blocked_range<int>(0, nv, 64), [&](const tbb::blocked_range<int>& r) {
+    std::vector<Point> pts;
+    for (int v = r.begin(); v < r.end(); ++v) {
+      if (adjacency.count(v) == 0) continue;  // no face: nothing to fit
+      const std::vector<int> ids = gather_samples(adjacency, neighbourhoods, v, wanted);
+      pts.clear();
+      for (int id : ids) pts.emplace_back(surface.V(id, 0), surface.V(id, 1), surface.V(id, 2));
+      samples[v] = static_cast<int>(pts.size());
+      fits[v] = fit_jet(pts, options);
+    }
+  });
+
+  // Vertices without a usable fit take their face normal, or +z when they have no faces.
+  std::vector<Eigen::Vector3d> jet(nv);
+  for (int v = 0; v < nv; ++v) {
+    if (fits[v].degree > 0) {
+      jet[v] = fits[v].normal.normalized();
+    } else {
+      const double r = reference[v].norm();
+      jet[v] = r > 0 ? Eigen::Vector3d(reference[v] / r) : Eigen::Vector3d::UnitZ();
+    }
+  }
+  std::vector<int> component;
+  std::vector<char> consistent;
+  components(surface, adjacency, component, consistent);
+  const std::vector<int> sign = orient(adjacency, jet, reference, component, consistent);
+
+  Curvature out;
+  out.normal.resize(nv, 3);
+  out.e1.resize(nv, 3);
+  out.e2.resize(nv, 3);
+  out.k_min.setZero(nv);
+  out.k_max.setZero(nv);
+  out.N.setZero(nv, 3);
+  out.C.setZero(nv, 4);
+  out.degree.assign(nv, 0);
+  out.samples = samples;
+  for (int v = 0; v < nv; ++v) {
+    const Fit& f = fits[v];
+    const Eigen::Vector3d n = sign[v] * jet[v];
+    out.normal.row(v) = n;
+    out.degree[v] = f.degree;
+    if (f.degree > 0 && sign[v] < 0) ++out.flipped_normals;
+    if (f.degree < 2) {
+      const Eigen::Vector3d e1 = orthogonal(n);
+      out.e1.row(v) = e1;
+      out.e2.row(v) = n.cross(e1);
+      continue;
+    }
+    // CGAL's Monge form is the height g along n_c over (X, Y) in (d_max, d_min):
+    // g = (k1 X^2 + k2 Y^2) / 2 + (b0 X^3 + 3 b1 X^2 Y + 3 b2 X Y^2 + b3 Y^3) / 6.
+    // Our curvature is minus the Hessian of the height along n = s n_c (see the header), so in
+    // (X, Y) it is -s diag(k1, k2) and the cubic is -s b.
+    const double s = sign[v];
+    const double kx = -s * f.k1, ky = -s * f.k2;  // curvatures along d_max and d_min
+    const bool min_along_x = kx <= ky;
+    const Eigen::Vector3d e1 = (min_along_x ? f.d_max : f.d_min).normalized();
+    const Eigen::Vector3d e2 = n.cross(e1).normalized();
+    out.e1.row(v) = e1;
+    out.e2.row(v) = e2;
+    out.k_min[v] = std::min(kx, ky);
+    out.k_max[v] = std::max(kx, ky);
+    out.N(v, 0) = out.k_min[v];
+    out.N(v, 1) = 0;  // (e1, e2) are the principal directions
+    out.N(v, 2) = out.k_max[v];
+    // R(p, i) = coordinate p (along d_max, d_min) of e_i; then C'_ijk = sum R_pi R_qj R_rk C_pqr
+    // with C_pqr the fully symmetric tensor of the cubic (C_000 = b0, C_001 = b1, C_011 = b2, C_111 = b3).
+    if (f.degree >= 3) {
+      double T[2][2][2];
+      for (int p = 0; p < 2; ++p)
+        for (int q = 0; q < 2; ++q)
+          for (int r = 0; r < 2; ++r) T[p][q][r] = -s * f.b[p + q + r];
+      const Eigen::Vector3d dmax = f.d_max.normalized(), dmin = f.d_min.normalized();
+      const double R[2][2] = {{e1.dot(dmax), e2.dot(dmax)}, {e1.dot(dmin), e2.dot(dmin)}};
+      auto entry = [&](int i, int j, int k) {
+        double sum = 0;
+        for (int p = 0; p < 2; ++p)
+          for (int q = 0; q < 2; ++q)
+            for (int r = 0; r < 2; ++r) sum += R[p][i] * R[q][j] * R[r][k] * T[p][q][r];
+        return sum;
+      };
+      out.C(v, 0) = entry(0, 0, 0);
+      out.C(v, 1) = entry(0, 0, 1);
+      out.C(v, 2) = entry(0, 1, 1);
+      out.C(v, 3) = entry(1, 1, 1);
+    }
+  }
+  return out;
+}
+
+Curvature curvature(const Surface& surface, const CurvatureOptions& options) {
+  const Adjacency adjacency = vertex_adjacency(surface);
+  const Neighbourhoods neighbourhoods = geodesic_neighbourhoods(surface, adjacency, options.neighbourhood);
+  return curvature(surface, adjacency, neighbourhoods, options);
+}
+
+}  // namespace agmap

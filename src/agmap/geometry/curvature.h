@@ -1,0 +1,64 @@
+// Per-vertex curvature of a welded surface (paper Section 5): the normal, the principal curvatures
+// and directions, the second fundamental tensor N (eq. 6) and its derivative tensor C (eq. 8),
+// estimated by fitting a polynomial jet (CGAL Monge_via_jet_fitting) to each vertex's neighbourhood.
+#pragma once
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "agmap/mesh/adjacency.h"
+#include "agmap/mesh/neighbourhood.h"
+#include "agmap/mesh/surface.h"
+
+namespace agmap {
+
+struct CurvatureOptions {
+  // Degree of the fitted jet. The Monge form read from it is of degree min(jet_degree, 3): its
+  // third-order coefficients are C. A degree-4 jet estimates those third derivatives one order
+  // more accurately than a degree-3 one (Cazals and Pouget), at 15 unknowns instead of 10.
+  int jet_degree = 4;
+  // A fit of degree d needs (d+1)(d+2)/2 points; ask for this many times more so that the least
+  // squares problem is overdetermined and noise averages out. Sparse rows are grown by rings
+  // and, if the component is too small, the degree is lowered (4 -> 3 -> 2 -> plane).
+  double oversampling = 1.5;
+  // Fits whose (preconditioned) Vandermonde condition number is larger are treated as failed
+  // and retried one degree lower: nearly collinear samples give meaningless jets.
+  double max_condition = 1e8;
+  // Used only by the one-shot form, which gathers its own neighbourhoods.
+  NeighbourhoodOptions neighbourhood = {};
+};
+
+// Sign convention: k > 0 where the surface bends away from its normal, so a sphere with outward
+// normals has k_min = k_max = 1/R. N and C are the second and third derivatives of the height
+// over the tangent plane measured along -normal, in the frame (e1, e2):
+//   normal curvature  k(a) = a^T N a = N11 x^2 + 2 N12 x y + N22 y^2,
+//   C(a, a, a)        = a x^3 + 3 b x^2 y + 3 c x y^2 + d y^3      for a = x e1 + y e2,
+// so that (eq. 8) a = D_e1 k_min, b = D_e2 k_min, c = D_e1 k_max, d = D_e2 k_max.
+struct Curvature {
+  RowMatrixX3d normal;  // #V x 3 unit normals, consistently oriented per component
+  RowMatrixX3d e1;      // #V x 3 unit direction of k_min (sign arbitrary)
+  RowMatrixX3d e2;      // #V x 3 normal x e1: the direction of k_max
+  Eigen::VectorXd k_min, k_max;                                // #V, k_min <= k_max
+  Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor> N;  // #V x 3: N11 N12 N22 in (e1, e2)
+  Eigen::Matrix<double, Eigen::Dynamic, 4, Eigen::RowMajor> C;  // #V x 4: a b c d in (e1, e2)
+  // Per vertex: the jet degree actually fitted (4, 3, 2: curvature only, C = 0; 1: a plane, N = C
+  // = 0; 0: no fit at all, a vertex no face uses, normal from its faces or +z) and the samples used.
+  std::vector<int> degree;
+  std::vector<int> samples;
+  int flipped_normals = 0;  // jet normals turned round to agree with the component's orientation
+};
+
+// surface: #V x 3 positions, #F x 3 triangles; adjacency and neighbourhoods of that surface (the
+// fitting samples of vertex v are v and its neighbourhood row, grown by adjacency rings when the
+// row is too small). Every output is finite. Vertices are fitted in parallel; the result does not
+// depend on the number of threads.
+Curvature curvature(const Surface& surface, const Adjacency& adjacency, const Neighbourhoods& neighbourhoods,
+                    const CurvatureOptions& options = {});
+// One-shot form: builds the adjacency and the geodesic neighbourhoods of options.neighbourhood.
+Curvature curvature(const Surface& surface, const CurvatureOptions& options = {});
+
+// max over unit a of |C(a, a, a)| for C = (a, b, c, d) as above: the largest curvature variation
+// in any direction, the bound of eq. (9) at one vertex.
+double cubic_form_max(double a, double b, double c, double d);
+
+}  // namespace agmap
