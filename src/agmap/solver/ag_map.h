@@ -18,6 +18,9 @@ enum class SolverKind { ti, ts };
 struct SolverOptions {
   SolverKind kind = SolverKind::ti;
   NeighbourhoodOptions neighbourhood;  // ti only: n_i, sigma, per-vertex h_i
+  // The near-front radius is h * gamma (Section 4.2); gamma = speed.anisotropy() unless this is
+  // positive, when it replaces it (an experiment knob: a gamma below f2/f1 is not upwind-safe).
+  double gamma_override = 0;
 };
 
 struct SolveStats {
@@ -25,11 +28,18 @@ struct SolveStats {
   double gamma = 1;                    // anisotropy ratio f2 / f1 used for the near front
   double mean_neighbours = 0;
   int max_neighbours = 0;
-  double mean_near_front = 0;          // segments evaluated per update
-  int max_near_front = 0;
+  double mean_near_front = 0;          // segments evaluated per update: eq. (5) evaluations a
+                                       // reached vertex received before acceptance (its |NF(x)|
+                                       // accumulated over the march), mean over vertices
+  int max_near_front = 0;              // the same, maximum over vertices
   double preprocess_seconds = 0;       // neighbourhoods and other per-surface work
   double solve_seconds = 0;            // the Dijkstra-shaped main loop
   long long updates = 0;               // eq. (5) evaluations
+  double mean_update_region = 0;       // non-accepted vertices re-evaluated per acceptance
+  double mean_candidates = 0;          // ti: vertices per candidate set C_jk
+  long front_segments = 0;             // ti: AF segments created; ts: AF edges used
+  long long fallback_accepts = 0;      // ti: vertices accepted with a tentative time that no
+                                       // live candidate set held (pockets where fronts met)
 };
 
 struct AGMap {
@@ -43,7 +53,12 @@ struct AGMap {
 };
 
 // Keeps the per-surface precomputation (neighbourhoods, adjacency) so several source sets can be
-// solved on one surface (ridges and valleys need a second map).
+// solved on one surface (ridges and valleys need a second map). It keeps references to `surface`
+// and `speed`, which must outlive it. The constructor throws agmap::Error when the speed field's
+// arrays do not have #V rows, its bounds are not 0 < f_min <= f_max < inf, or F indexes outside V.
+// ti: NF(x) holds the segments created by accepting a vertex x* with x within gamma * h_{x*} of
+// x* (h_{x*} its neighbourhood radius, the global h with per_vertex = false).
+// ts: h is the longest mesh edge.
 class AGMapSolver {
  public:
   AGMapSolver(const Surface& surface, const SpeedField& speed, const SolverOptions& options = {});

@@ -1,0 +1,125 @@
+// State shared by the TI and TS marches: arrival times, labels, directions, the lazy heap and
+// the one place where eq. (5) results are applied. Internal to solver/.
+#pragma once
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <utility>
+#include <vector>
+
+#include "agmap/mesh/surface.h"
+#include "agmap/solver/ag_map.h"
+#include "agmap/solver/segment_update.h"
+#include "agmap/speed/speed.h"
+
+namespace agmap::detail {
+
+enum : unsigned char { kFar = 0, kConsidered = 1, kAccepted = 2 };
+
+struct March {
+  const double* V;   // #V x 3 row-major positions
+  const double* e1;  // tangent frames of the speed field, row-major
+  const double* e2;
+  const SpeedField* field;
+  int n = 0;
+  std::vector<double> u;              // tentative, then final arrival times
+  std::vector<unsigned char> state;   // kFar / kConsidered / kAccepted
+  std::vector<int> label;             // source index or -1
+  std::vector<double> dir;            // 3 per vertex, world upwind direction
+  std::vector<int> nf_count;          // segments evaluated for each vertex: its |NF(x)| over time
+  std::vector<std::pair<double, int>> heap;  // min-heap by time; stale entries skipped on pop
+  long long updates = 0;
+
+  March(const Surface& s, const SpeedField& f)
+      : V(s.V.data()), e1(f.e1.data()), e2(f.e2.data()), field(&f), n(int(s.V.rows())),
+        u(n, std::numeric_limits<double>::infinity()), state(n, kFar), label(n, -1), dir(3 * size_t(n), 0.0),
+        nf_count(n, 0) {
+    heap.reserve(size_t(n) * 4);
+  }
+
+  // (p - x) in x's tangent frame (eq. 5's projection onto the tangent plane at x).
+  void project(int x, int p, double out[2]) const {
+    const double d0 = V[3 * p] - V[3 * x], d1 = V[3 * p + 1] - V[3 * x + 1], d2 = V[3 * p + 2] - V[3 * x + 2];
+    out[0] = d0 * e1[3 * x] + d1 * e1[3 * x + 1] + d2 * e1[3 * x + 2];
+    out[1] = d0 * e2[3 * x] + d1 * e2[3 * x + 1] + d2 * e2[3 * x + 2];
+  }
+
+  double dist2(int a, int b) const {
+    const double d0 = V[3 * a] - V[3 * b], d1 = V[3 * a + 1] - V[3 * b + 1], d2 = V[3 * a + 2] - V[3 * b + 2];
+    return d0 * d0 + d1 * d1 + d2 * d2;
+  }
+
+  // eq. (5) through the accepted segment (j, k) (j == k: a point update); keeps the result if it
+  // lowers u[x]. Returns whether it did.
+  bool improve(int x, int j, int k) {
+    double A[2], B[2];
+    project(x, j, A);
+    project(x, k, B);
+    const SegmentUpdate r = segment_update(*field, x, A, B, u[j], u[k]);
+    ++updates;
+    ++nf_count[x];
+    if (!(r.value < u[x])) return false;
+    u[x] = r.value;
+    label[x] = r.t >= 0.5 ? label[j] : label[k];
+    for (int c = 0; c < 3; ++c) dir[3 * size_t(x) + c] = r.a1 * e1[3 * x + c] + r.a2 * e2[3 * x + c];
+    return true;
+  }
+
+  void push(int v) {
+    heap.emplace_back(u[v], v);
+    std::push_heap(heap.begin(), heap.end(), std::greater<>());
+  }
+
+  // The next Considered vertex by time, or -1; entries made stale by a later decrease, a return
+  // to Far or acceptance are dropped here (lazy deletion).
+  int pop() {
+    while (!heap.empty()) {
+      std::pop_heap(heap.begin(), heap.end(), std::greater<>());
+      const auto [t, v] = heap.back();
+      heap.pop_back();
+      if (state[v] == kConsidered && t == u[v]) return v;
+    }
+    return -1;
+  }
+
+  // Sources: u = 0, label = their index in `sources` (first occurrence), accepted.
+  std::vector<int> seed(const std::vector<int>& sources) {
+    std::vector<int> unique;
+    for (size_t i = 0; i < sources.size(); ++i) {
+      const int s = sources[i];
+      if (state[s] == kAccepted) continue;
+      state[s] = kAccepted;
+      u[s] = 0;
+      label[s] = int(i);
+      unique.push_back(s);
+    }
+    return unique;
+  }
+
+  void finish(AGMap& out) {
+    out.distance = std::move(u);
+    out.source_label = std::move(label);
+    out.direction.resize(n, 3);
+    for (int v = 0; v < n; ++v)
+      for (int c = 0; c < 3; ++c) out.direction(v, c) = dir[3 * size_t(v) + c];
+    long long total = 0;
+    int count = 0, mx = 0;
+    for (int v = 0; v < n; ++v)
+      if (std::isfinite(out.distance[v]) && nf_count[v] > 0) {
+        total += nf_count[v];
+        mx = std::max(mx, nf_count[v]);
+        ++count;
+      }
+    out.stats.mean_near_front = count ? double(total) / count : 0.0;
+    out.stats.max_near_front = mx;
+    out.stats.updates = updates;
+  }
+};
+
+// The two marches (ti.cpp, ts.cpp). sources are validated by the caller.
+void march_ti(const Surface& surface, const SpeedField& field, const Neighbourhoods& nb,
+              const std::vector<int>& sources, double gamma, AGMap& out);
+void march_ts(const Surface& surface, const SpeedField& field, const Adjacency& adjacency, double h,
+              const std::vector<int>& sources, double gamma, AGMap& out);
+
+}  // namespace agmap::detail

@@ -1,0 +1,330 @@
+// The triangulation-invariant march (paper Section 4.2, Algorithm 1): geodesic neighbourhoods
+// instead of mesh edges, candidate sets C_jk of empty triangles on each candidate's tangent plane,
+// Considered as their union, and the accepted front AF updated by splitting the segment nearest
+// to each newly accepted vertex.
+#include <cmath>
+#include <limits>
+#include <vector>
+
+#include "agmap/solver/march.h"
+
+namespace agmap::detail {
+namespace {
+
+// One segment x_a x_b of AF, one-sided: its candidates lie on the side `outward` points to (the
+// accepted region is on the other). a == b is a point (a source or an isolated acceptance): its
+// candidates are all around it.
+struct Segment {
+  int a, b;
+  double outward[3];
+  int cand_begin, cand_end;  // its C_ab in `entries`
+  bool live;
+};
+
+// Membership of vertex in the candidate set of seg; `next` links the entries of one vertex.
+struct Entry {
+  int vertex, seg, next;
+};
+
+struct TiMarch : March {
+  const Neighbourhoods& nb;
+  double gamma;
+  std::vector<Segment> segments;
+  std::vector<Entry> entries;
+  std::vector<int> head;        // first entry of each vertex, -1: none
+  std::vector<int> cand_count;  // live candidate sets holding the vertex: Considered iff > 0
+  std::vector<int> stamp;       // scratch marks, compared with `epoch`
+  int epoch = 0;
+  // scratch, reused so the inner loop allocates nothing once warm
+  std::vector<int> region, gathered, new_cands;
+  std::vector<std::pair<double, int>> outer;
+  std::vector<double> proj;     // 2-D projections of `outer` on the current candidate's plane
+  std::vector<int> touched;     // vertices with a finite u that are not yet accepted (fallback)
+  long long fallback = 0, candidate_total = 0, region_total = 0, accepted = 0;
+
+  TiMarch(const Surface& s, const SpeedField& f, const Neighbourhoods& n, double g)
+      : March(s, f), nb(n), gamma(g), head(this->n, -1), cand_count(this->n, 0), stamp(this->n, 0) {
+    segments.reserve(size_t(this->n) * 2 + 16);
+    entries.reserve(size_t(this->n) * 8 + 16);
+  }
+
+  int next_epoch() {
+    if (++epoch == std::numeric_limits<int>::max()) {
+      std::fill(stamp.begin(), stamp.end(), 0);
+      epoch = 1;
+    }
+    return epoch;
+  }
+
+  void note_finite(int v, double before) {
+    if (!std::isfinite(before)) touched.push_back(v);
+  }
+
+  // Remove a segment from AF: its candidates leave Considered unless another live set holds them.
+  void kill(int sid) {
+    Segment& s = segments[sid];
+    s.live = false;
+    for (int e = s.cand_begin; e < s.cand_end; ++e) {
+      const int v = entries[e].vertex;
+      if (--cand_count[v] == 0 && state[v] == kConsidered) state[v] = kFar;
+    }
+  }
+
+  // Add x_a x_b to AF and build C_ab (Section 4.2, "Proximity-based construction of
+  // Considered"): the non-accepted vertices x among the neighbours of x_a and x_b, on the
+  // segment's outer side, for which the triangle x x_a x_b projected to x's tangent plane
+  // contains none of those neighbours. New members are appended to new_cands.
+  void add_segment(int a, int b, const double* outward) {
+    const int sid = int(segments.size());
+    Segment s{a, b, {0, 0, 0}, int(entries.size()), int(entries.size()), true};
+    if (outward)
+      for (int c = 0; c < 3; ++c) s.outward[c] = outward[c];
+    auto join = [&](int v) {
+      entries.push_back({v, sid, head[v]});
+      head[v] = int(entries.size()) - 1;
+      ++cand_count[v];
+      new_cands.push_back(v);
+    };
+    if (a == b) {
+      for (const int* p = nb.begin(a); p != nb.end(a); ++p)
+        if (state[*p] != kAccepted) join(*p);
+    } else {
+      // The union of both rows; vertices are ordered by their distance beyond the segment's
+      // line, because only a vertex nearer the segment than x can lie inside x x_a x_b.
+      const int ep = next_epoch();
+      stamp[a] = stamp[b] = ep;
+      outer.clear();
+      const double mid[3] = {0.5 * (V[3 * a] + V[3 * b]), 0.5 * (V[3 * a + 1] + V[3 * b + 1]),
+                             0.5 * (V[3 * a + 2] + V[3 * b + 2])};
+      const double eps = 1e-9 * std::sqrt(dist2(a, b));
+      for (int end : {a, b})
+        for (const int* p = nb.begin(end); p != nb.end(end); ++p) {
+          if (stamp[*p] == ep) continue;
+          stamp[*p] = ep;
+          const double w = (V[3 * *p] - mid[0]) * outward[0] + (V[3 * *p + 1] - mid[1]) * outward[1] +
+                           (V[3 * *p + 2] - mid[2]) * outward[2];
+          if (w > eps) outer.emplace_back(w, *p);
+        }
+      std::sort(outer.begin(), outer.end());
+      for (size_t i = 0; i < outer.size(); ++i) {
+        const int x = outer[i].second;
+        if (state[x] == kAccepted) continue;
+        double A[2], B[2];
+        project(x, a, A);
+        project(x, b, B);
+        // x at the origin; orientation of (0, A, B) and a tolerance relative to its size
+        const double area = A[0] * B[1] - A[1] * B[0];
+        const double tol = 1e-12 * (A[0] * A[0] + A[1] * A[1] + B[0] * B[0] + B[1] * B[1]);
+        if (std::abs(area) <= tol) continue;  // x on the segment's line: no triangle
+        const double sg = area > 0 ? 1.0 : -1.0;
+        bool empty = true;
+        for (size_t k = 0; k < i && empty; ++k) {
+          double q[2];
+          project(x, outer[k].second, q);
+          // strictly inside (0, A, B): left of all three edges in the triangle's orientation
+          const double c0 = sg * (A[0] * q[1] - A[1] * q[0]);
+          if (c0 <= tol) continue;
+          const double c1 = sg * ((B[0] - A[0]) * (q[1] - A[1]) - (B[1] - A[1]) * (q[0] - A[0]));
+          if (c1 <= tol) continue;
+          const double c2 = sg * (q[0] * B[1] - q[1] * B[0]);
+          if (c2 <= tol) continue;
+          empty = false;
+        }
+        if (empty) join(x);
+      }
+    }
+    s.cand_end = int(entries.size());
+    candidate_total += s.cand_end - s.cand_begin;
+    segments.push_back(s);
+  }
+
+  // Unit vector in the tangent plane (normal n_a + n_b) perpendicular to a -> b, on the side
+  // away from `away` (or either side when away < 0). Falls back to `fallback` when degenerate.
+  void perpendicular(int a, int b, int away, const double* fallback, double out[3]) const {
+    const double* N = field->normal.data();
+    const double n[3] = {N[3 * a] + N[3 * b], N[3 * a + 1] + N[3 * b + 1], N[3 * a + 2] + N[3 * b + 2]};
+    const double d[3] = {V[3 * b] - V[3 * a], V[3 * b + 1] - V[3 * a + 1], V[3 * b + 2] - V[3 * a + 2]};
+    double p[3] = {n[1] * d[2] - n[2] * d[1], n[2] * d[0] - n[0] * d[2], n[0] * d[1] - n[1] * d[0]};
+    const double len = std::sqrt(p[0] * p[0] + p[1] * p[1] + p[2] * p[2]);
+    if (!(len > 0)) {
+      for (int c = 0; c < 3; ++c) out[c] = fallback ? fallback[c] : 0.0;
+      return;
+    }
+    double side = 0;
+    if (away >= 0)
+      for (int c = 0; c < 3; ++c) side += p[c] * (V[3 * away + c] - V[3 * a + c]);
+    const double s = (side > 0 ? -1.0 : 1.0) / len;
+    for (int c = 0; c < 3; ++c) out[c] = p[c] * s;
+  }
+
+  // Non-accepted vertices within gamma * h_x of x (the NF radius): x's row, and for gamma > 1 a
+  // breadth-first walk over rows bounded by the euclidean radius.
+  void collect_region(int x) {
+    region.clear();
+    const int ep = next_epoch();
+    stamp[x] = ep;
+    for (const int* p = nb.begin(x); p != nb.end(x); ++p) {
+      stamp[*p] = ep;
+      if (state[*p] != kAccepted) region.push_back(*p);
+    }
+    if (gamma > 1 + 1e-12) {
+      const double r = gamma * nb.radius[x], r2 = r * r;
+      gathered.assign(nb.begin(x), nb.end(x));
+      for (size_t i = 0; i < gathered.size(); ++i) {
+        const int q = gathered[i];
+        for (const int* p = nb.begin(q); p != nb.end(q); ++p) {
+          if (stamp[*p] == ep) continue;
+          stamp[*p] = ep;
+          if (dist2(*p, x) > r2) continue;
+          gathered.push_back(*p);
+          if (state[*p] != kAccepted) region.push_back(*p);
+        }
+      }
+    }
+  }
+
+  // Accept x (Algorithm 1, steps 7-9): split the nearest live AF segment whose candidate set
+  // holds x into x x_j and x x_k, drop C_jk, add C_xj and C_xk, and re-evaluate eq. (5) with the
+  // new segments on the vertices they can reach.
+  void accept(int x) {
+    state[x] = kAccepted;
+    ++accepted;
+    int best = -1;
+    double best_d = std::numeric_limits<double>::infinity();
+    for (int e = head[x]; e != -1; e = entries[e].next) {
+      const Segment& s = segments[entries[e].seg];
+      if (!s.live) continue;
+      // euclidean distance from x to the segment
+      double d[3], p[3], dd = 0, dp = 0;
+      for (int c = 0; c < 3; ++c) {
+        d[c] = V[3 * s.b + c] - V[3 * s.a + c];
+        p[c] = V[3 * x + c] - V[3 * s.a + c];
+        dd += d[c] * d[c];
+        dp += d[c] * p[c];
+      }
+      const double t = dd > 0 ? std::clamp(dp / dd, 0.0, 1.0) : 0.0;
+      double dist = 0;
+      for (int c = 0; c < 3; ++c) dist += (p[c] - t * d[c]) * (p[c] - t * d[c]);
+      if (dist < best_d) {
+        best_d = dist;
+        best = entries[e].seg;
+      }
+    }
+    int pairs[2][2];
+    double outs[2][3];
+    int npairs = 0;
+    bool point = false;
+    if (best >= 0) {
+      const int j = segments[best].a, k = segments[best].b;
+      double old_out[3] = {segments[best].outward[0], segments[best].outward[1], segments[best].outward[2]};
+      kill(best);
+      if (j == k) {
+        // A point front becomes a two-sided segment: one candidate set on each side.
+        perpendicular(x, j, -1, nullptr, outs[0]);
+        for (int c = 0; c < 3; ++c) outs[1][c] = -outs[0][c];
+        pairs[0][0] = pairs[1][0] = x;
+        pairs[0][1] = pairs[1][1] = j;
+        npairs = 2;
+      } else {
+        perpendicular(x, j, k, old_out, outs[0]);
+        perpendicular(x, k, j, old_out, outs[1]);
+        pairs[0][0] = x, pairs[0][1] = j;
+        pairs[1][0] = x, pairs[1][1] = k;
+        npairs = 2;
+      }
+    } else {
+      point = true;  // a fallback acceptance or an isolated front: a degenerate segment
+    }
+
+    // eq. (5) with the new segments (or the point x) on the region around x. The two halves of a
+    // two-sided segment are one segment for eq. (5).
+    const bool same = npairs == 2 && pairs[0][1] == pairs[1][1];
+    collect_region(x);
+    region_total += long(region.size());
+    const int ep = epoch;  // region members are stamped with it
+    auto evaluate = [&](int v) {
+      const double before = u[v];
+      bool better = false;
+      if (point) {
+        better = improve(v, x, x);
+      } else {
+        better = improve(v, pairs[0][0], pairs[0][1]);
+        if (!same) better = improve(v, pairs[1][0], pairs[1][1]) || better;
+      }
+      if (better) {
+        note_finite(v, before);
+        if (state[v] == kConsidered) push(v);
+      }
+    };
+    for (int v : region) evaluate(v);
+
+    new_cands.clear();
+    if (point) {
+      add_segment(x, x, nullptr);
+    } else {
+      for (int i = 0; i < npairs; ++i) add_segment(pairs[i][0], pairs[i][1], outs[i]);
+    }
+    for (int v : new_cands) {
+      if (stamp[v] != ep) {  // a neighbour of x_j or x_k beyond x's region: evaluate it too
+        stamp[v] = ep;
+        evaluate(v);
+      }
+      if (state[v] == kFar && cand_count[v] > 0) {
+        state[v] = kConsidered;
+        if (std::isfinite(u[v])) push(v);
+      }
+    }
+  }
+
+  void run(const std::vector<int>& sources) {
+    const std::vector<int> unique = seed(sources);
+    for (int s : unique) {
+      // Each source is a point front; its neighbours get the point update and become candidates.
+      collect_region(s);
+      for (int v : region) {
+        const double before = u[v];
+        if (improve(v, s, s)) note_finite(v, before);
+      }
+      new_cands.clear();
+      add_segment(s, s, nullptr);
+      for (int v : new_cands)
+        if (state[v] == kFar && cand_count[v] > 0) state[v] = kConsidered;
+    }
+    for (int v = 0; v < n; ++v)
+      if (state[v] == kConsidered && std::isfinite(u[v])) push(v);
+    for (;;) {
+      for (int v = pop(); v >= 0; v = pop()) accept(v);
+      // Safety net: a vertex with a tentative time that no live candidate set holds (a pocket
+      // left where fronts met) is made Considered so that it is accepted rather than lost.
+      size_t keep = 0;
+      int added = 0;
+      for (int v : touched) {
+        if (state[v] == kAccepted) continue;
+        touched[keep++] = v;
+        if (state[v] == kFar) {
+          state[v] = kConsidered;
+          push(v);
+          ++added;
+        }
+      }
+      touched.resize(keep);
+      if (added == 0) break;
+      fallback += added;
+    }
+  }
+};
+
+}  // namespace
+
+void march_ti(const Surface& surface, const SpeedField& field, const Neighbourhoods& nb,
+              const std::vector<int>& sources, double gamma, AGMap& out) {
+  TiMarch m(surface, field, nb, gamma);
+  m.run(sources);
+  out.stats.fallback_accepts = m.fallback;
+  out.stats.mean_candidates = m.segments.empty() ? 0.0 : double(m.candidate_total) / double(m.segments.size());
+  out.stats.mean_update_region = m.accepted ? double(m.region_total) / double(m.accepted) : 0.0;
+  out.stats.front_segments = long(m.segments.size());
+  m.finish(out);
+}
+
+}  // namespace agmap::detail

@@ -1,0 +1,92 @@
+// The triangulation-specific march: Sethian and Vladimirsky's ordered upwind method on the mesh's
+// own edges, the paper's baseline (Section 6.1). AF is the set of mesh edges between accepted
+// vertices, Considered the non-accepted mesh neighbours of accepted vertices, and NF(x) the new
+// AF edges within h * gamma of x, h the longest mesh edge.
+#include <cmath>
+#include <vector>
+
+#include "agmap/solver/march.h"
+
+namespace agmap::detail {
+namespace {
+
+struct TsMarch : March {
+  const Adjacency& adj;
+  double radius2;
+  std::vector<int> stamp, region, gathered;
+  int epoch = 0;
+  long long region_total = 0, accepted = 0, segment_total = 0;
+
+  TsMarch(const Surface& s, const SpeedField& f, const Adjacency& a, double radius)
+      : March(s, f), adj(a), radius2(radius * radius), stamp(this->n, 0) {}
+
+  // Non-accepted vertices within the NF radius of x, by a walk over mesh edges.
+  void collect_region(int x) {
+    region.clear();
+    gathered.assign(1, x);
+    if (++epoch == std::numeric_limits<int>::max()) {
+      std::fill(stamp.begin(), stamp.end(), 0);
+      epoch = 1;
+    }
+    stamp[x] = epoch;
+    for (size_t i = 0; i < gathered.size(); ++i) {
+      const int q = gathered[i];
+      for (const int* p = adj.begin(q); p != adj.end(q); ++p) {
+        if (stamp[*p] == epoch) continue;
+        stamp[*p] = epoch;
+        if (dist2(*p, x) > radius2) continue;
+        gathered.push_back(*p);
+        if (state[*p] != kAccepted) region.push_back(*p);
+      }
+    }
+  }
+
+  void accept(int x, bool is_source) {
+    if (!is_source) state[x] = kAccepted;
+    ++accepted;
+    collect_region(x);
+    region_total += long(region.size());
+    // The new AF segments: mesh edges from x to accepted neighbours; none (a source with no
+    // accepted neighbour) makes x a point front.
+    int first = -1;
+    for (const int* p = adj.begin(x); p != adj.end(x); ++p)
+      if (state[*p] == kAccepted) {
+        first = *p;
+        ++segment_total;
+      }
+    for (int v : region) {
+      bool better = false;
+      if (first < 0) {
+        better = improve(v, x, x);
+      } else {
+        for (const int* p = adj.begin(x); p != adj.end(x); ++p)
+          if (state[*p] == kAccepted) better = improve(v, x, *p) || better;
+      }
+      if (better && state[v] == kConsidered) push(v);
+    }
+    for (const int* p = adj.begin(x); p != adj.end(x); ++p)
+      if (state[*p] == kFar) {
+        state[*p] = kConsidered;
+        if (std::isfinite(u[*p])) push(*p);
+      }
+  }
+
+  void run(const std::vector<int>& sources) {
+    const std::vector<int> unique = seed(sources);
+    for (int s : unique) accept(s, true);
+    for (int v = pop(); v >= 0; v = pop()) accept(v, false);
+  }
+};
+
+}  // namespace
+
+void march_ts(const Surface& surface, const SpeedField& field, const Adjacency& adjacency, double h,
+              const std::vector<int>& sources, double gamma, AGMap& out) {
+  TsMarch m(surface, field, adjacency, h * gamma);
+  m.run(sources);
+  out.stats.mean_update_region = m.accepted ? double(m.region_total) / double(m.accepted) : 0.0;
+  out.stats.front_segments = long(m.segment_total);
+  m.finish(out);
+}
+
+}  // namespace agmap::detail
