@@ -1,0 +1,50 @@
+// The geodesic medial axis of a source set (paper Section 6.3, "Offset curves and medial axes"):
+// a Hamilton-Jacobi skeleton, the place where the nearest source changes abruptly. Neighbouring
+// sources along the source set are not a change (every edge near a boundary has two labels on a
+// fine mesh); a change is abrupt when the two sources are far apart along the set compared with
+// the distance u (source_separation), or when the characteristic directions disagree (direction_angle).
+//
+// An edge whose ends jump gets one point: where the two fronts meet, extrapolating each end's u
+// along its own direction W. A triangle with two jump edges joins their points; with one or three
+// it joins them at its centre (a branch end or a junction). The pieces are then pruned: a spur (a
+// branch from a junction to a free end) shorter than max(prune_length, prune_radius_ratio * u at
+// the junction) is removed, repeatedly, and any remaining piece shorter than prune_length too.
+#pragma once
+#include <vector>
+
+#include "agmap/extract/curve.h"
+#include "agmap/mesh/surface.h"
+
+namespace agmap {
+
+enum class MedialCriterion {
+  // The sources of the two labels are more than separation_ratio * max(u_i, u_j) apart along the
+  // source set (shortest path over mesh edges between source vertices; sources the set does not
+  // connect are infinitely apart). On the mid-line of a strip the ratio is >= 2, on the bisector
+  // of a corner it is 2, between neighbours near the set it is about 1.
+  source_separation,
+  // The characteristic directions at the two ends differ by more than min_angle_degrees (180 on
+  // the mid-line of a strip, 90 on the bisector of a right-angle corner, about 0 elsewhere).
+  direction_angle,
+};
+
+struct MedialAxisOptions {
+  MedialCriterion criterion = MedialCriterion::source_separation;
+  double separation_ratio = 1.5;
+  double min_angle_degrees = 60;
+  // Spurs and pieces shorter than this are noise. < 0: three mean edge lengths.
+  double prune_length = -1;
+  // Spurs shorter than this times u at their junction are noise too (0 turns it off).
+  double prune_radius_ratio = 0.5;
+};
+
+// surface: #V x 3, #F x 3. u: #V distances from the source set (+inf unreached); direction: #V x 3
+// unit upwind tangents; label: #V indices into `sources` (-1 unreached), as the solver returns
+// them; sources: the source vertex ids the map was solved from. Returns the axis as curves of kind
+// medial_axis, one per branch between junctions and ends, with interpolated u per point.
+// Throws agmap::Error when the arrays do not match the surface or a label is out of range.
+std::vector<Curve> medial_axis(const Surface& surface, const std::vector<double>& u, const RowMatrixX3d& direction,
+                               const std::vector<int>& label, const std::vector<int>& sources,
+                               const MedialAxisOptions& options = {});
+
+}  // namespace agmap
