@@ -1,39 +1,209 @@
+// The triangulation-invariant solver against closed-form maps.
 #include <catch2/catch.hpp>
 #include <cmath>
-#include <cstdio>
+#include <limits>
 
+#include "agmap/error.h"
 #include "agmap/mesh/shapes.h"
 #include "agmap/solver/ag_map.h"
 #include "agmap/speed/basic.h"
 
 using namespace agmap;
 
-TEST_CASE("ag_map ti: probe") {
+namespace {
+
+double dist(const Surface& s, int a, int b) { return (s.V.row(a) - s.V.row(b)).norm(); }
+
+// Two copies of a surface side by side, not connected.
+Surface two_components(const Surface& s, double offset) {
+  Surface out;
+  const int nv = int(s.V.rows()), nf = int(s.F.rows());
+  out.V.resize(2 * nv, 3);
+  out.F.resize(2 * nf, 3);
+  out.V.topRows(nv) = s.V;
+  out.V.bottomRows(nv) = s.V;
+  out.V.bottomRows(nv).col(0).array() += offset;
+  out.F.topRows(nf) = s.F;
+  out.F.bottomRows(nf) = s.F.array() + nv;
+  return out;
+}
+
+}  // namespace
+
+// Tolerances on the 61 x 61 grid (spacing 1/60): the OUM is first order, and its largest error
+// comes from linear interpolation of the cone u = |x - s| along front segments of length L at
+// distance r from the source, about L^2 / (8 r): a fraction of one spacing summed over the march.
+// We allow half a spacing in the maximum and 0.5% in the mean relative error; the known
+// first-order behaviour (TS about 0.3% here) would fail a bound ten times tighter.
+TEST_CASE("ag_map ti: euclidean on a flat grid is the straight-line distance") {
   Surface s = grid_plane(60, 60);
   SpeedField f = euclidean_speed(s);
   const int src = 30 * 61 + 30;
   AGMap m = ag_map(s, f, {src});
-  double mx = 0, mean = 0;
-  int cnt = 0;
+  double max_err = 0, mean_rel = 0;
   for (int v = 0; v < s.V.rows(); ++v) {
-    const double exact = (s.V.row(v) - s.V.row(src)).norm();
-    const double e = std::abs(m.distance[v] - exact);
-    mx = std::max(mx, e);
-    if (exact > 0) { mean += e / exact; ++cnt; }
+    const double exact = dist(s, v, src);
+    max_err = std::max(max_err, std::abs(m.distance[v] - exact));
+    if (v != src) mean_rel += std::abs(m.distance[v] - exact) / exact;
   }
-  std::printf("max err %g mean rel %g nb %g nf %g fallback %lld updates %lld region %g cand %g\n", mx, mean / cnt,
-              m.stats.mean_neighbours, m.stats.mean_near_front, m.stats.fallback_accepts, m.stats.updates,
-              m.stats.mean_update_region, m.stats.mean_candidates);
-  SolverOptions ts;
-  ts.kind = SolverKind::ts;
-  AGMap t = ag_map(s, f, {src}, ts);
-  mx = 0; mean = 0;
+  mean_rel /= double(s.V.rows() - 1);
+  CHECK(m.distance[src] == 0);
+  CHECK(max_err < 0.5 / 60);
+  CHECK(mean_rel < 0.005);
+  // The candidate sets close the front on a plane: no vertex needed the fallback.
+  CHECK(m.stats.fallback_accepts == 0);
+  CHECK(m.stats.mean_neighbours > 20);
+  CHECK(m.stats.gamma == 1);
+  CHECK(m.stats.updates > 0);
+}
+
+TEST_CASE("ag_map ti: the paper's global h gives the straight-line distance too") {
+  Surface s = grid_plane(40, 40);
+  SpeedField f = euclidean_speed(s);
+  SolverOptions opt;
+  opt.neighbourhood.per_vertex = false;
+  AGMap m = ag_map(s, f, {0}, opt);
+  for (int v = 0; v < s.V.rows(); ++v) REQUIRE(std::abs(m.distance[v] - dist(s, v, 0)) < 0.5 / 40);
+  CHECK(m.stats.h_min == m.stats.h_max);
+}
+
+TEST_CASE("ag_map ti: l1 on a grid is |dx| + |dy|") {
+  // The grid's vertices lie on the axes of the l1 frame (e1 = x, e2 = y), where the l1 map is
+  // exactly representable by axis-aligned segments; a few percent of a spacing remain from
+  // diagonal segments. Mean relative error under 1% is the accuracy target.
+  Surface s = grid_plane(50, 50);
+  SpeedField f = l1_speed(s, 0);
+  const int src = 20 * 51 + 30;
+  AGMap m = ag_map(s, f, {src});
+  CHECK(m.stats.gamma == Approx(std::sqrt(2.0)));
+  double max_err = 0, mean_rel = 0;
   for (int v = 0; v < s.V.rows(); ++v) {
-    const double exact = (s.V.row(v) - s.V.row(src)).norm();
-    const double e = std::abs(t.distance[v] - exact);
-    mx = std::max(mx, e);
-    if (exact > 0) mean += e / exact;
+    const double exact = std::abs(s.V(v, 0) - s.V(src, 0)) + std::abs(s.V(v, 1) - s.V(src, 1));
+    max_err = std::max(max_err, std::abs(m.distance[v] - exact));
+    if (v != src) mean_rel += std::abs(m.distance[v] - exact) / exact;
   }
-  std::printf("TS max err %g mean rel %g\n", mx, mean / cnt);
-  CHECK(mx < 1);
+  mean_rel /= double(s.V.rows() - 1);
+  CHECK(max_err < 0.5 / 50);
+  CHECK(mean_rel < 0.01);
+}
+
+TEST_CASE("ag_map ti: a point on a sphere against the great-circle distance") {
+  // Icosphere of 2562 vertices (edge about 0.06 on the unit sphere). The largest error is at the
+  // antipode, where all fronts meet after a path of length pi: 1% of that (0.031) in the maximum
+  // and 0.5% mean relative. The paper's orthogonal projection shortens chords spanning d by
+  // about d^2 / (6 R^2) per update and measurably fails these bounds (about 3x the error).
+  Surface s = icosphere(4);
+  SpeedField f = euclidean_speed(s);
+  const int src = 0;
+  AGMap m = ag_map(s, f, {src});
+  const Eigen::Vector3d p = s.V.row(src).normalized();
+  double max_err = 0, mean_rel = 0;
+  for (int v = 0; v < s.V.rows(); ++v) {
+    const double exact = std::acos(std::clamp(p.dot(s.V.row(v).normalized()), -1.0, 1.0));
+    REQUIRE(std::isfinite(m.distance[v]));
+    max_err = std::max(max_err, std::abs(m.distance[v] - exact));
+    if (v != src) mean_rel += std::abs(m.distance[v] - exact) / exact;
+  }
+  mean_rel /= double(s.V.rows() - 1);
+  CHECK(max_err < 0.031);
+  CHECK(mean_rel < 0.005);
+  SolverOptions paper;
+  paper.projection = TangentProjection::orthogonal;
+  AGMap mo = ag_map(s, f, {src}, paper);
+  double mean_rel_o = 0;
+  for (int v = 1; v < s.V.rows(); ++v) {
+    const double exact = std::acos(std::clamp(p.dot(s.V.row(v).normalized()), -1.0, 1.0));
+    mean_rel_o += std::abs(mo.distance[v] - exact) / exact;
+  }
+  CHECK(mean_rel_o / double(s.V.rows() - 1) > 2 * mean_rel);
+}
+
+TEST_CASE("ag_map ti: two sources give the min of the two maps and split labels on the bisector") {
+  Surface s = grid_plane(40, 40);
+  SpeedField f = euclidean_speed(s);
+  const int a = 20 * 41 + 8, b = 20 * 41 + 32;  // on y = 0.5, at x = 0.2 and 0.8
+  AGMapSolver solver(s, f);
+  AGMap both = solver.solve({a, b});
+  AGMap ma = solver.solve({a});
+  AGMap mb = solver.solve({b});
+  for (int v = 0; v < s.V.rows(); ++v) {
+    // Each map is first order; the min of two such maps matches the joint march up to their error.
+    REQUIRE(both.distance[v] == Approx(std::min(ma.distance[v], mb.distance[v])).margin(0.5 / 40));
+    const double x = s.V(v, 0);
+    // The bisector is x = 0.5; one spacing either side of it may go either way.
+    if (x < 0.5 - 1.0 / 40) REQUIRE(both.source_label[v] == 0);
+    if (x > 0.5 + 1.0 / 40) REQUIRE(both.source_label[v] == 1);
+  }
+  CHECK(both.source_label[a] == 0);
+  CHECK(both.source_label[b] == 1);
+}
+
+TEST_CASE("ag_map ti: an unreachable component stays at infinity with label -1") {
+  Surface s = two_components(grid_plane(10, 10), 3.0);
+  SpeedField f = euclidean_speed(s);
+  AGMap m = ag_map(s, f, {5});
+  const int nv = int(s.V.rows()) / 2;
+  for (int v = 0; v < nv; ++v) REQUIRE(std::isfinite(m.distance[v]));
+  for (int v = nv; v < 2 * nv; ++v) {
+    REQUIRE(m.distance[v] == std::numeric_limits<double>::infinity());
+    REQUIRE(m.source_label[v] == -1);
+    REQUIRE(m.direction.row(v).norm() == 0);
+  }
+  // A source in each component reaches both.
+  AGMap both = ag_map(s, f, {5, nv + 5});
+  for (int v = 0; v < 2 * nv; ++v) REQUIRE(std::isfinite(both.distance[v]));
+}
+
+TEST_CASE("ag_map ti: characteristic directions point toward the source on a plane") {
+  Surface s = grid_plane(40, 40);
+  SpeedField f = euclidean_speed(s);
+  const int src = 20 * 41 + 20;
+  AGMap m = ag_map(s, f, {src});
+  CHECK(m.direction.row(src).norm() == 0);
+  for (int v = 0; v < s.V.rows(); ++v) {
+    const double r = dist(s, v, src);
+    if (r < 3.0 / 40) continue;  // next to the source the front is a handful of segments
+    const Eigen::Vector3d toward = (s.V.row(src) - s.V.row(v)).normalized();
+    const Eigen::Vector3d d = m.direction.row(v);
+    REQUIRE(d.norm() == Approx(1.0));
+    // The direction comes from a front segment whose ends are within a spacing or two: the angle
+    // to the true direction is at most about atan(spacing / r) ~ 0.34 rad at r = 3 spacings.
+    REQUIRE(d.dot(toward) > std::cos(0.35));
+  }
+}
+
+TEST_CASE("ag_map ti: a general speed through the bounded 1-D minimiser") {
+  // The curvature metric with a constant isotropic tensor N = k I has |k_a| = k in every
+  // direction, so f = exp(-B k) is constant and u is the euclidean map divided by it; this runs
+  // the coarse scan and golden section of eq. (5) rather than the euclidean closed form.
+  Surface s = grid_plane(30, 30);
+  SpeedField e = euclidean_speed(s);
+  SpeedField f = e;
+  f.metric = Metric::curvature;
+  f.N.resize(s.V.rows(), 3);
+  f.N.col(0).setConstant(2.0);
+  f.N.col(1).setZero();
+  f.N.col(2).setConstant(2.0);
+  f.B_absolute = 0.5;
+  f.f_min = f.f_max = std::exp(-1.0);
+  AGMap me = ag_map(s, e, {0});
+  AGMap mf = ag_map(s, f, {0});
+  for (int v = 0; v < s.V.rows(); ++v) REQUIRE(mf.distance[v] == Approx(me.distance[v] * std::exp(1.0)).epsilon(1e-6));
+}
+
+TEST_CASE("ag_map ti: bad input throws agmap::Error") {
+  Surface s = grid_plane(4, 4);
+  SpeedField f = euclidean_speed(s);
+  REQUIRE_THROWS_AS(ag_map(s, f, {}), Error);
+  REQUIRE_THROWS_AS(ag_map(s, f, {-1}), Error);
+  REQUIRE_THROWS_AS(ag_map(s, f, {int(s.V.rows())}), Error);
+  SpeedField short_field = f;
+  short_field.normal.conservativeResize(3, 3);
+  REQUIRE_THROWS_AS(ag_map(s, short_field, {0}), Error);
+  SpeedField bad_bounds = f;
+  bad_bounds.f_min = 0;
+  REQUIRE_THROWS_AS(ag_map(s, bad_bounds, {0}), Error);
+  // Duplicate sources are allowed; the label is the first occurrence.
+  AGMap m = ag_map(s, f, {3, 3});
+  CHECK(m.source_label[3] == 0);
 }

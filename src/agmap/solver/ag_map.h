@@ -15,12 +15,18 @@ namespace agmap {
 
 enum class SolverKind { ti, ts };
 
+// How eq. (5) maps a front vertex x_j to x's tangent plane: the paper's orthogonal projection,
+// or the projected direction at the chord length |x_j - x| (the default: identical on a plane,
+// and on curved surfaces it does not shorten the segments several spacings away that TI uses).
+enum class TangentProjection { length_preserving, orthogonal };
+
 struct SolverOptions {
   SolverKind kind = SolverKind::ti;
   NeighbourhoodOptions neighbourhood;  // ti only: n_i, sigma, per-vertex h_i
   // The near-front radius is h * gamma (Section 4.2); gamma = speed.anisotropy() unless this is
   // positive, when it replaces it (an experiment knob: a gamma below f2/f1 is not upwind-safe).
   double gamma_override = 0;
+  TangentProjection projection = TangentProjection::length_preserving;
 };
 
 struct SolveStats {

@@ -22,6 +22,7 @@ struct March {
   const double* e2;
   const SpeedField* field;
   int n = 0;
+  bool keep_length = true;  // TangentProjection::length_preserving
   std::vector<double> u;              // tentative, then final arrival times
   std::vector<unsigned char> state;   // kFar / kConsidered / kAccepted
   std::vector<int> label;             // source index or -1
@@ -30,18 +31,30 @@ struct March {
   std::vector<std::pair<double, int>> heap;  // min-heap by time; stale entries skipped on pop
   long long updates = 0;
 
-  March(const Surface& s, const SpeedField& f)
-      : V(s.V.data()), e1(f.e1.data()), e2(f.e2.data()), field(&f), n(int(s.V.rows())),
+  March(const Surface& s, const SpeedField& f, bool keep)
+      : V(s.V.data()), e1(f.e1.data()), e2(f.e2.data()), field(&f), n(int(s.V.rows())), keep_length(keep),
         u(n, std::numeric_limits<double>::infinity()), state(n, kFar), label(n, -1), dir(3 * size_t(n), 0.0),
         nf_count(n, 0) {
     heap.reserve(size_t(n) * 4);
   }
 
-  // (p - x) in x's tangent frame (eq. 5's projection onto the tangent plane at x).
+  // (p - x) in x's tangent frame (eq. 5's projection onto the tangent plane at x). With
+  // keep_length the projected vector is rescaled to the chord length |p - x|: the orthogonal
+  // projection shortens a chord spanning geodesic distance d on curvature radius R by about
+  // d^2 / (6 R^2), four times the chord's own shortfall, and TI's segments reach h (several
+  // spacings) away, so on curved surfaces that bias accumulates along the march.
   void project(int x, int p, double out[2]) const {
     const double d0 = V[3 * p] - V[3 * x], d1 = V[3 * p + 1] - V[3 * x + 1], d2 = V[3 * p + 2] - V[3 * x + 2];
     out[0] = d0 * e1[3 * x] + d1 * e1[3 * x + 1] + d2 * e1[3 * x + 2];
     out[1] = d0 * e2[3 * x] + d1 * e2[3 * x + 1] + d2 * e2[3 * x + 2];
+    if (keep_length) {
+      const double len3 = d0 * d0 + d1 * d1 + d2 * d2, len2 = out[0] * out[0] + out[1] * out[1];
+      if (len2 > 0) {
+        const double s = std::sqrt(len3 / len2);
+        out[0] *= s;
+        out[1] *= s;
+      }
+    }
   }
 
   double dist2(int a, int b) const {
@@ -118,8 +131,8 @@ struct March {
 
 // The two marches (ti.cpp, ts.cpp). sources are validated by the caller.
 void march_ti(const Surface& surface, const SpeedField& field, const Neighbourhoods& nb,
-              const std::vector<int>& sources, double gamma, AGMap& out);
+              const std::vector<int>& sources, double gamma, bool keep_length, AGMap& out);
 void march_ts(const Surface& surface, const SpeedField& field, const Adjacency& adjacency, double h,
-              const std::vector<int>& sources, double gamma, AGMap& out);
+              const std::vector<int>& sources, double gamma, bool keep_length, AGMap& out);
 
 }  // namespace agmap::detail

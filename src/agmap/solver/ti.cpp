@@ -42,8 +42,8 @@ struct TiMarch : March {
   std::vector<int> touched;     // vertices with a finite u that are not yet accepted (fallback)
   long long fallback = 0, candidate_total = 0, region_total = 0, accepted = 0;
 
-  TiMarch(const Surface& s, const SpeedField& f, const Neighbourhoods& n, double g)
-      : March(s, f), nb(n), gamma(g), head(this->n, -1), cand_count(this->n, 0), stamp(this->n, 0) {
+  TiMarch(const Surface& s, const SpeedField& f, const Neighbourhoods& n, double g, bool keep)
+      : March(s, f, keep), nb(n), gamma(g), head(this->n, -1), cand_count(this->n, 0), stamp(this->n, 0) {
     segments.reserve(size_t(this->n) * 2 + 16);
     entries.reserve(size_t(this->n) * 8 + 16);
   }
@@ -317,8 +317,8 @@ struct TiMarch : March {
 }  // namespace
 
 void march_ti(const Surface& surface, const SpeedField& field, const Neighbourhoods& nb,
-              const std::vector<int>& sources, double gamma, AGMap& out) {
-  TiMarch m(surface, field, nb, gamma);
+              const std::vector<int>& sources, double gamma, bool keep_length, AGMap& out) {
+  TiMarch m(surface, field, nb, gamma, keep_length);
   m.run(sources);
   out.stats.fallback_accepts = m.fallback;
   out.stats.mean_candidates = m.segments.empty() ? 0.0 : double(m.candidate_total) / double(m.segments.size());
