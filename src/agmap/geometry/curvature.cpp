@@ -278,8 +278,26 @@ Curvature curvature(const Surface& surface, const Adjacency& adjacency, const Ne
       const std::vector<int> ids = gather_samples(adjacency, neighbourhoods, v, wanted);
       pts.clear();
       for (int id : ids) pts.emplace_back(surface.V(id, 0), surface.V(id, 1), surface.V(id, 2));
-      samples[v] = static_cast<int>(pts.size());
       fits[v] = fit_jet(pts, options);
+      // A jet is a height function over the tangent plane: once the samples reach a sizeable
+      // fraction of the radius of curvature (coarse tubes, thin parts) the truncated Taylor
+      // series is a poor model and the third-order terms suffer first. Then refit on the nearest
+      // samples only, the fewest the degree allows with margin.
+      int used = static_cast<int>(pts.size());
+      const Fit& f = fits[v];
+      if (f.degree >= 2 && used > wanted) {
+        double reach = 0;
+        for (const Point& q : pts) reach = std::max(reach, std::sqrt(CGAL::squared_distance(q, pts[0])));
+        if (reach * std::max(std::abs(f.k1), std::abs(f.k2)) > options.max_reach) {
+          const std::vector<Point> nearest(pts.begin(), pts.begin() + wanted);  // rows are nearest first
+          const Fit near = fit_jet(nearest, options);
+          if (near.degree >= f.degree) {
+            fits[v] = near;
+            used = wanted;
+          }
+        }
+      }
+      samples[v] = used;
     }
   });
 

@@ -24,6 +24,9 @@ struct CurvatureOptions {
   // Fits whose (preconditioned) Vandermonde condition number is larger are treated as failed
   // and retried one degree lower: nearly collinear samples give meaningless jets.
   double max_condition = 1e8;
+  // When the samples reach further than max_reach / |k| (k the fitted curvature of largest
+  // magnitude), the jet is refitted on the nearest samples only (the fewest oversampling allows).
+  double max_reach = 0.5;
   // Used only by the one-shot form, which gathers its own neighbourhoods.
   NeighbourhoodOptions neighbourhood = {};
 };

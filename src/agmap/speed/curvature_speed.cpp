@@ -1,0 +1,205 @@
+// f1 and f2 speed fields with a dimensionless, robustly bounded B (see curvature_speed.h).
+#include "agmap/speed/curvature_speed.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "agmap/error.h"
+
+namespace agmap {
+namespace {
+
+// Nearest-rank percentile (p in (0, 100]) of `values`, which it reorders; 0 when empty.
+double percentile(std::vector<double>& values, double p) {
+  if (values.empty()) return 0;
+  const size_t n = values.size();
+  size_t rank = static_cast<size_t>(std::ceil(p / 100.0 * static_cast<double>(n)));
+  rank = std::min(std::max<size_t>(rank, 1), n) - 1;
+  std::nth_element(values.begin(), values.begin() + rank, values.end());
+  return values[rank];
+}
+
+Percentiles percentiles(std::vector<double> values) {
+  Percentiles p;
+  p.p50 = percentile(values, 50);
+  p.p90 = percentile(values, 90);
+  p.p95 = percentile(values, 95);
+  p.p99 = percentile(values, 99);
+  p.max = values.empty() ? 0 : *std::max_element(values.begin(), values.end());
+  return p;
+}
+
+void check(const Surface& surface, const Curvature& k, const CurvatureSpeedOptions& opt) {
+  const int nv = static_cast<int>(surface.V.rows());
+  if (k.normal.rows() != nv || k.N.rows() != nv || k.C.rows() != nv || static_cast<int>(k.degree.size()) != nv)
+    throw Error("curvature speed: the curvature does not belong to this surface (" + std::to_string(k.normal.rows()) +
+                " rows for " + std::to_string(nv) + " vertices)");
+  if (opt.B && opt.anisotropy) throw Error("curvature speed: give --B or --anisotropy, not both");
+  if (opt.B && !(*opt.B >= 0 && std::isfinite(*opt.B)))
+    throw Error("curvature speed: --B must be a finite number >= 0, got " + std::to_string(*opt.B));
+  if (opt.anisotropy && !(*opt.anisotropy >= 1 && std::isfinite(*opt.anisotropy)))
+    throw Error("curvature speed: --anisotropy must be a finite number >= 1, got " + std::to_string(*opt.anisotropy));
+  if (!(opt.default_anisotropy >= 1)) throw Error("curvature speed: the default anisotropy must be >= 1");
+  if (!(opt.percentile > 0 && opt.percentile <= 100))
+    throw Error("curvature speed: the clamp percentile must be in (0, 100]");
+}
+
+// The shared B selection from K (the clamp: max_a of |k(a)| or |C(a,a,a)| over all vertices
+// after clamping), `flattest` (m: the smallest min_a of the same) and `power`, 1 for f1 and 2
+// for f2 (B_absolute has units length^power).
+void choose_B(const CurvatureSpeedOptions& opt, double L, int power, double K, double flattest, SpeedField& field,
+              CurvatureSpeedStats& st) {
+  const double unit = std::pow(L, power);
+  double B_abs = 0;
+  if (opt.B) {
+    st.mode = "B";
+    B_abs = *opt.B * unit;
+  } else {
+    const double gamma = opt.anisotropy ? *opt.anisotropy : opt.default_anisotropy;
+    st.mode = opt.anisotropy ? "anisotropy" : "default";
+    st.requested_gamma = gamma;
+    // exp(B_abs K) = gamma: the speed ratio of a flat direction to one of curvature K; it is
+    // f_max / f_min when m = 0 (see the header for why not ln(gamma) / (K - m)).
+    if (K > 0) B_abs = std::log(gamma) / K;
+  }
+  field.B_absolute = B_abs;
+  field.f_min = std::exp(-B_abs * K);
+  field.f_max = std::exp(-B_abs * flattest);
+  const double gamma = field.f_max / field.f_min;
+  if (!(field.f_min > 0) || !(gamma <= opt.max_anisotropy))
+    throw Error("curvature speed: B = " + std::to_string(unit > 0 ? B_abs / unit : B_abs) +
+                " gives an anisotropy ratio above " + std::to_string(opt.max_anisotropy) +
+                "; lower --B or use --anisotropy");
+  st.B_absolute = B_abs;
+  st.B = unit > 0 ? B_abs / unit : 0;
+  st.length_scale = L;
+  st.gamma = gamma;
+  st.bound = K;
+  st.percentile = opt.percentile;
+}
+
+// Percentiles of |k_min|, |k_max| and |C|_max over fitted vertices, and the per-vertex |C|_max.
+void distribution(const Curvature& k, CurvatureSpeedStats& st, std::vector<double>& cmax) {
+  const int nv = static_cast<int>(k.degree.size());
+  std::vector<double> kmin, kmax, cm;
+  cmax.assign(nv, 0);
+  for (int v = 0; v < nv; ++v) {
+    cmax[v] = cubic_form_max(k.C(v, 0), k.C(v, 1), k.C(v, 2), k.C(v, 3));
+    if (k.degree[v] < 1) continue;
+    kmin.push_back(std::abs(k.k_min[v]));
+    kmax.push_back(std::abs(k.k_max[v]));
+    cm.push_back(cmax[v]);
+  }
+  st.k_min = percentiles(kmin);
+  st.k_max = percentiles(kmax);
+  st.C = percentiles(cm);
+}
+
+SpeedField base_field(const Curvature& k, Metric metric) {
+  SpeedField field;
+  field.metric = metric;
+  field.normal = k.normal;
+  field.e1 = k.e1;
+  field.e2 = k.e2;
+  const int nv = static_cast<int>(k.normal.rows());
+  field.N.setZero(nv, 3);
+  field.C.setZero(nv, 4);
+  return field;
+}
+
+}  // namespace
+
+double length_scale(const Surface& surface) {
+  Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+  bool any = false;
+  for (int f = 0; f < surface.F.rows(); ++f)
+    for (int j = 0; j < 3; ++j) {
+      const int v = surface.F(f, j);
+      if (v < 0 || v >= surface.V.rows()) throw Error("length_scale: face index out of range");
+      lo = lo.cwiseMin(surface.V.row(v).transpose());
+      hi = hi.cwiseMax(surface.V.row(v).transpose());
+      any = true;
+    }
+  return any ? (hi - lo).norm() : 0.0;
+}
+
+SpeedField curvature_speed(const Surface& surface, const Curvature& k, const CurvatureSpeedOptions& options,
+                           CurvatureSpeedStats* stats) {
+  check(surface, k, options);
+  const int nv = static_cast<int>(surface.V.rows());
+  CurvatureSpeedStats st;
+  st.metric = Metric::curvature;
+  std::vector<double> cmax;
+  distribution(k, st, cmax);
+  std::vector<double> norm;  // |k|_max = max_a |a^T N a| per fitted vertex
+  for (int v = 0; v < nv; ++v)
+    if (k.degree[v] >= 1) norm.push_back(std::max(std::abs(k.k_min[v]), std::abs(k.k_max[v])));
+  const double K = percentile(norm, options.percentile);
+
+  SpeedField field = base_field(k, Metric::curvature);
+  double flattest = std::numeric_limits<double>::infinity();
+  for (int v = 0; v < nv; ++v) {
+    // Clamp the eigenvalues to [-K, K] in the principal frame (e1, e2): directions stay, and
+    // max_a |k(a)| <= K at every vertex.
+    const double lo = std::clamp(k.k_min[v], -K, K), hi = std::clamp(k.k_max[v], -K, K);
+    if (lo != k.k_min[v] || hi != k.k_max[v]) ++st.clamped_vertices;
+    // The tensor in (e1, e2) rotated so that k_min lies along the first axis: as Curvature gives
+    // e1 = the k_min direction, N is diagonal; a non-diagonal N (N12 != 0) is kept exactly by
+    // clamping its eigen-decomposition instead.
+    if (k.N(v, 1) == 0) {
+      field.N(v, 0) = lo;
+      field.N(v, 1) = 0;
+      field.N(v, 2) = hi;
+    } else {
+      const double p = 0.5 * (k.N(v, 0) + k.N(v, 2)), q = 0.5 * (k.N(v, 0) - k.N(v, 2));
+      const double r = std::hypot(q, k.N(v, 1));
+      const double l1 = std::clamp(p - r, -K, K), l2 = std::clamp(p + r, -K, K);
+      // N = l1 u u^T + l2 w w^T with w the eigenvector of p + r.
+      const double t = 0.5 * std::atan2(k.N(v, 1), q);  // angle of the eigenvector of p + r
+      const double c = std::cos(t), s = std::sin(t);
+      field.N(v, 0) = l2 * c * c + l1 * s * s;
+      field.N(v, 1) = (l2 - l1) * c * s;
+      field.N(v, 2) = l2 * s * s + l1 * c * c;
+    }
+    // min_a |k(a)|: 0 where the clamped eigenvalues differ in sign (an asymptotic direction).
+    flattest = std::min(flattest, lo * hi <= 0 ? 0.0 : std::min(std::abs(lo), std::abs(hi)));
+  }
+  if (!std::isfinite(flattest)) flattest = 0;
+  choose_B(options, length_scale(surface), 1, K, flattest, field, st);
+  if (stats) *stats = st;
+  return field;
+}
+
+SpeedField curvature_variation_speed(const Surface& surface, const Curvature& k, const CurvatureSpeedOptions& options,
+                                     CurvatureSpeedStats* stats) {
+  check(surface, k, options);
+  const int nv = static_cast<int>(surface.V.rows());
+  CurvatureSpeedStats st;
+  st.metric = Metric::curvature_variation;
+  std::vector<double> cmax;
+  distribution(k, st, cmax);
+  std::vector<double> fitted;
+  for (int v = 0; v < nv; ++v)
+    if (k.degree[v] >= 1) fitted.push_back(cmax[v]);
+  const double K = percentile(fitted, options.percentile);
+
+  SpeedField field = base_field(k, Metric::curvature_variation);
+  double clamped_max = 0;
+  for (int v = 0; v < nv; ++v) {
+    // Scaling keeps the directions of steepest variation; the cubic's maximum becomes K.
+    const double scale = cmax[v] > K ? K / cmax[v] : 1.0;
+    if (scale < 1) ++st.clamped_vertices;
+    for (int j = 0; j < 4; ++j) field.C(v, j) = scale * k.C(v, j);
+    clamped_max = std::max(clamped_max, scale * cmax[v]);
+  }
+  // A cubic form is odd, C(-a) = -C(a), so it vanishes in some direction at every vertex: m = 0.
+  // The clamp bound is the largest clamped |C|, which equals K unless every vertex is below it.
+  choose_B(options, length_scale(surface), 2, std::min(K, clamped_max), 0.0, field, st);
+  if (stats) *stats = st;
+  return field;
+}
+
+}  // namespace agmap

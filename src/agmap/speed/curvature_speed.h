@@ -1,0 +1,84 @@
+// The curvature speeds of paper Section 5 as SpeedFields for the solver: f1 (eq. 7) penalises
+// normal curvature, f2 (eq. 9) curvature variation, each with a B that means the same on a 1 cm
+// and a 1 m asset.
+//
+// B. Curvature has units 1/length and its derivative 1/length^2, so the paper's raw B (tuned by
+// hand per model, 0.0035 to 2.5) has units length resp. length^2. Here B is dimensionless,
+// relative to the mesh's length scale L = the diagonal of the bounding box of the vertices that
+// faces use:
+//   f1: B_absolute = B * L    so B_absolute * |k|           = B * (L |k|)       is dimensionless;
+//   f2: B_absolute = B * L^2  so B_absolute * |C(a, a, a)|  = B * (L^2 |C|)     is dimensionless.
+// SpeedField::B_absolute is the B of eqs. (7) and (9) in the mesh's own units.
+//
+// Robust bound. Jet fits at noisy or sharp vertices give curvatures far above the rest; one such
+// vertex would set f_min (eq. 3) and so gamma = f_max / f_min, the solver's near-front radius
+// h * gamma. So the per-vertex tensor used in the speed is clamped at K, the given percentile
+// (95th by default) of the per-vertex magnitudes |k|_max = max(|k_min|, |k_max|) for f1 and
+// |C|_max = max over unit a of |C(a, a, a)| for f2: N's eigenvalues are clamped to [-K, K], C is
+// scaled down to |C|_max <= K. Then f_min = exp(-B_absolute K) really bounds the speed, and
+// f_max = exp(-B_absolute m) with m the smallest min_a |k(a)| over all vertices (0 as soon as one
+// vertex is hyperbolic or flat; always 0 for f2, a cubic form vanishing in some direction).
+//
+// Anisotropy. Given gamma, B_absolute = ln(gamma) / K: a flat direction is gamma times faster
+// than one of curvature K. Then f_max / f_min = exp(B_absolute (K - m)) is exactly gamma whenever
+// m = 0, which holds as soon as one vertex has a flat or asymptotic direction (any hyperbolic,
+// parabolic or planar vertex: virtually every real asset, and always for f2). On a strictly convex
+// shape (m > 0) it is less than gamma, and the stats report the gamma achieved. Dividing by K - m
+// instead would reach gamma there too, but on a near-umbilic shape (a sphere, K - m = fitting
+// noise) B would explode and the speed underflow.
+// Default (neither B nor gamma): gamma = 4. The speed then varies 4 to 1 between flat directions
+// and the 95th-percentile curvature, a travel-time ratio big enough that paths visibly leave
+// curved regions (exp(-1.4) per unit of curvature-weighted length) while the near-front radius
+// h * gamma stays 4 neighbourhood radii, which keeps the solve's cost within a small factor of
+// the isotropic one. Much larger gammas make the near front, and the solve, grow in proportion.
+#pragma once
+#include <optional>
+
+#include "agmap/geometry/curvature.h"
+#include "agmap/mesh/surface.h"
+#include "agmap/speed/speed.h"
+
+namespace agmap {
+
+struct CurvatureSpeedOptions {
+  std::optional<double> B;           // dimensionless B (see above); exclusive with anisotropy
+  std::optional<double> anisotropy;  // target gamma = f_max / f_min >= 1; exclusive with B
+  double default_anisotropy = 4.0;   // used when neither is given
+  double percentile = 95.0;          // of the per-vertex magnitudes: the clamp K, in (0, 100]
+  double max_anisotropy = 1e6;       // a B giving more than this is rejected (h * gamma would span the mesh)
+};
+
+struct Percentiles {
+  double p50 = 0, p90 = 0, p95 = 0, p99 = 0, max = 0;
+};
+
+// What the report records (issue 4): the B actually used, in both forms, and the curvature
+// distribution it was chosen from. Percentiles are over the vertices with a jet fit (degree >= 1).
+struct CurvatureSpeedStats {
+  Metric metric = Metric::curvature;
+  const char* mode = "default";  // "B", "anisotropy" or "default"
+  double B = 0;                  // dimensionless
+  double B_absolute = 0;         // in the mesh's units: length (f1) or length^2 (f2)
+  double length_scale = 0;       // L, the bounding-box diagonal
+  double gamma = 1;              // f_max / f_min of the field returned
+  double requested_gamma = 0;    // the gamma asked for (anisotropy and default modes), else 0
+  double bound = 0;              // K: the clamp, |k| (f1) or |C| (f2) at `percentile`
+  double percentile = 95;
+  int clamped_vertices = 0;      // vertices whose tensor the clamp reduced
+  Percentiles k_min, k_max, C;   // of |k_min|, |k_max| and |C|_max
+};
+
+// L: the diagonal of the axis-aligned bounding box of the vertices referenced by F (0 when none).
+double length_scale(const Surface& surface);
+
+// f1 (eq. 7) from the curvature of `surface`: a #V-row SpeedField with metric curvature, the
+// curvature's normals and frames, N clamped as above, C zero, B_absolute, f_min and f_max.
+// Throws agmap::Error when both B and anisotropy are given, or on a negative B or gamma < 1.
+SpeedField curvature_speed(const Surface& surface, const Curvature& curvature, const CurvatureSpeedOptions& options = {},
+                           CurvatureSpeedStats* stats = nullptr);
+
+// f2 (eq. 9): as curvature_speed with metric curvature_variation, C clamped, N zero.
+SpeedField curvature_variation_speed(const Surface& surface, const Curvature& curvature,
+                                     const CurvatureSpeedOptions& options = {}, CurvatureSpeedStats* stats = nullptr);
+
+}  // namespace agmap
