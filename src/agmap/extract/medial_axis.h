@@ -18,18 +18,21 @@
 namespace agmap {
 
 enum class MedialCriterion {
+  // The characteristic directions at the two ends differ by more than min_angle_degrees (180 on
+  // the mid-line of a strip, 90 on the bisector of a right-angle corner, about 0 elsewhere). The
+  // default: it needs no labels to be exact, and the TI solver's labels are noisy within a few
+  // samples of the source set (a vertex may take the label of a source two or three edges along),
+  // which source_separation reads as jumps where u is small.
+  direction_angle,
   // The sources of the two labels are more than separation_ratio * max(u_i, u_j) apart along the
   // source set (shortest path over mesh edges between source vertices; sources the set does not
   // connect are infinitely apart). On the mid-line of a strip the ratio is >= 2, on the bisector
-  // of a corner it is 2, between neighbours near the set it is about 1.
+  // of a corner it is 2, between neighbours near the set it is about 1. Exact labels only.
   source_separation,
-  // The characteristic directions at the two ends differ by more than min_angle_degrees (180 on
-  // the mid-line of a strip, 90 on the bisector of a right-angle corner, about 0 elsewhere).
-  direction_angle,
 };
 
 struct MedialAxisOptions {
-  MedialCriterion criterion = MedialCriterion::source_separation;
+  MedialCriterion criterion = MedialCriterion::direction_angle;
   double separation_ratio = 1.5;
   double min_angle_degrees = 60;
   // Spurs and pieces shorter than this are noise. < 0: three mean edge lengths.
