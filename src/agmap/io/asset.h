@@ -1,6 +1,7 @@
 // An input asset as agmap sees it: the document that must come back out unchanged, and one welded
 // surface per glTF mesh (all its triangle primitives together) or per OBJ file.
 #pragma once
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -87,11 +88,25 @@ struct MeshOutputs {
 
 struct WriteOptions {
   nlohmann::json extras;            // merged into asset.extras.agmap of the output
+  // What FLOAT attributes (and curve _AG_DISTANCE) store where a value is not finite or a vertex
+  // has no welded vertex. NaN is what the attribute means, but glTF-Validator reports every NaN
+  // or infinity in an accessor as an error (ACCESSOR_INVALID_FLOAT); a finite sentinel such as -1
+  // gives a validator-clean file. UNSIGNED_BYTE attributes store 0 there.
+  double non_finite_value = std::numeric_limits<double>::quiet_NaN();
 };
 
-// Writes `asset` with `outputs` (one per asset.meshes entry) to `path`: .glb or .gltf by
-// extension (a .gltf gets its buffers beside it). Atomic: a temporary file renamed into place;
-// on failure nothing is left at `path`.
+// Writes `asset` with `outputs` (one per asset.meshes entry, or none) to `path`: .glb or .gltf by
+// extension (a .gltf gets its one buffer beside it as <name>.bin; images that were files are
+// embedded as buffer views, so the output stands alone). Everything of the input is kept; all its
+// buffers are merged into one, the bytes of every buffer view unchanged. Each attribute becomes a
+// new accessor on every triangle primitive of its mesh (values mapped from welded vertex back to
+// each input vertex); each CurveSet a child node `node_name` of every node that instances the mesh,
+// holding a new mesh of LINE_STRIP primitives (one LINES primitive when there are more than 32
+// polylines) with POSITION and _AG_DISTANCE. OBJ input is written as a new glTF (one node, one
+// primitive; positions, and normals and UVs when every face has them).
+// KHR_draco_mesh_compression input is written decoded: plain accessors, the extension dropped.
+// Atomic: temporary files in the output folder renamed into place; on failure nothing is left.
+// Refuses to overwrite any file the input was read from.
 void write_asset(const Asset& asset, const std::vector<MeshOutputs>& outputs, const std::string& path,
                  const WriteOptions& options = {});
 

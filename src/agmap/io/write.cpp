@@ -1,0 +1,572 @@
+// write_asset: the input's glTF JSON as it was, every buffer merged into one (the bytes of every
+// buffer view copied verbatim, only their offsets move), external images embedded as buffer views,
+// Draco primitives stored decoded, and the new attributes, curve meshes and extras appended. OBJ
+// input is written as a new glTF. The file appears at its path only once complete (temporary file
+// in the same folder, then rename).
+//
+// KHR_draco_mesh_compression: the output carries the decoded indices and attributes as plain
+// accessors and the extension is dropped from those primitives (and from extensionsUsed and
+// extensionsRequired when no primitive uses it any more); the compressed buffer view stays, unused.
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <random>
+#include <set>
+
+#include "agmap/error.h"
+#include "agmap/io/accessor.h"
+#include "agmap/io/document.h"
+
+namespace agmap {
+
+namespace fs = std::filesystem;
+using ojson = nlohmann::ordered_json;
+
+namespace {
+
+constexpr int kArrayBuffer = 34962, kElementArrayBuffer = 34963;
+// More polylines than this in one CurveSet go into a single LINES primitive instead of one
+// LINE_STRIP primitive each.
+constexpr size_t kMaxLineStrips = 32;
+
+struct Bin {
+  std::vector<unsigned char> bytes;
+  size_t append(const void* data, size_t n, size_t align = 4) {
+    while (bytes.size() % align) bytes.push_back(0);
+    const size_t at = bytes.size();
+    const auto* p = static_cast<const unsigned char*>(data);
+    bytes.insert(bytes.end(), p, p + n);
+    return at;
+  }
+};
+
+struct Out {
+  ojson json;
+  Bin bin;
+  int add_view(const void* data, size_t n, int target = 0, size_t stride = 0) {
+    ojson v = ojson::object();
+    v["buffer"] = 0;
+    v["byteOffset"] = bin.append(data, n, 4);
+    v["byteLength"] = n;
+    if (stride) v["byteStride"] = stride;
+    if (target) v["target"] = target;
+    if (!json.contains("bufferViews")) json["bufferViews"] = ojson::array();
+    json["bufferViews"].push_back(v);
+    return static_cast<int>(json["bufferViews"].size()) - 1;
+  }
+  int add_accessor(ojson a) {
+    if (!json.contains("accessors")) json["accessors"] = ojson::array();
+    json["accessors"].push_back(std::move(a));
+    return static_cast<int>(json["accessors"].size()) - 1;
+  }
+  // FLOAT vertex data, count x nc; min/max when asked (glTF requires them on POSITION).
+  int add_float_accessor(const std::vector<float>& v, int nc, bool min_max, int target = kArrayBuffer) {
+    static const char* types[] = {"", "SCALAR", "VEC2", "VEC3", "VEC4"};
+    const size_t count = v.size() / nc;
+    ojson a = ojson::object();
+    a["bufferView"] = add_view(v.data(), v.size() * sizeof(float), target);
+    a["componentType"] = TINYGLTF_COMPONENT_TYPE_FLOAT;
+    a["count"] = count;
+    a["type"] = types[nc];
+    if (min_max && count > 0) {
+      ojson mn = ojson::array(), mx = ojson::array();
+      for (int k = 0; k < nc; ++k) {
+        float lo = std::numeric_limits<float>::infinity(), hi = -lo;
+        for (size_t i = 0; i < count; ++i) lo = std::min(lo, v[i * nc + k]), hi = std::max(hi, v[i * nc + k]);
+        mn.push_back(static_cast<double>(lo));
+        mx.push_back(static_cast<double>(hi));
+      }
+      a["min"] = mn;
+      a["max"] = mx;
+    }
+    return add_accessor(std::move(a));
+  }
+  // Vertex attribute of unsigned bytes; each element padded to 4 bytes as glTF requires.
+  int add_ubyte_accessor(const std::vector<uint8_t>& v, int nc) {
+    static const char* types[] = {"", "SCALAR", "VEC2", "VEC3", "VEC4"};
+    const size_t count = v.size() / nc, stride = (nc + 3) / 4 * 4;
+    std::vector<uint8_t> padded(count * stride, 0);
+    for (size_t i = 0; i < count; ++i) std::memcpy(&padded[i * stride], &v[i * nc], nc);
+    ojson a = ojson::object();
+    a["bufferView"] = add_view(padded.data(), padded.size(), kArrayBuffer, stride == static_cast<size_t>(nc) ? 0 : stride);
+    a["componentType"] = TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE;
+    a["count"] = count;
+    a["type"] = types[nc];
+    return add_accessor(std::move(a));
+  }
+  int add_index_accessor(const std::vector<uint32_t>& idx, uint32_t max_index) {
+    ojson a = ojson::object();
+    if (max_index < 65535) {
+      std::vector<uint16_t> s(idx.begin(), idx.end());
+      a["bufferView"] = add_view(s.data(), s.size() * 2, kElementArrayBuffer);
+      a["componentType"] = TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT;
+    } else {
+      a["bufferView"] = add_view(idx.data(), idx.size() * 4, kElementArrayBuffer);
+      a["componentType"] = TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT;
+    }
+    a["count"] = idx.size();
+    a["type"] = "SCALAR";
+    return add_accessor(std::move(a));
+  }
+};
+
+std::string lower_ext(const std::string& path) {
+  std::string e = fs::path(path).extension().string();
+  for (char& c : e) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return e;
+}
+
+std::string url_decode(const std::string& s) {
+  std::string out;
+  for (size_t i = 0; i < s.size(); ++i) {
+    if (s[i] == '%' && i + 2 < s.size() && std::isxdigit(static_cast<unsigned char>(s[i + 1])) &&
+        std::isxdigit(static_cast<unsigned char>(s[i + 2]))) {
+      out += static_cast<char>(std::stoi(s.substr(i + 1, 2), nullptr, 16));
+      i += 2;
+    } else {
+      out += s[i];
+    }
+  }
+  return out;
+}
+
+std::string image_mime(const std::vector<unsigned char>& b, const std::string& uri) {
+  auto starts = [&](const char* m, size_t n, size_t at = 0) { return b.size() >= at + n && std::memcmp(&b[at], m, n) == 0; };
+  if (starts("\x89PNG", 4)) return "image/png";
+  if (starts("\xFF\xD8\xFF", 3)) return "image/jpeg";
+  if (starts("RIFF", 4) && starts("WEBP", 4, 8)) return "image/webp";
+  if (starts("\xABKTX 20\xBB", 8)) return "image/ktx2";
+  const std::string e = lower_ext(uri);
+  if (e == ".png") return "image/png";
+  if (e == ".jpg" || e == ".jpeg") return "image/jpeg";
+  if (e == ".webp") return "image/webp";
+  if (e == ".ktx2") return "image/ktx2";
+  return "application/octet-stream";
+}
+
+// data:[<mime>][;base64],<data>
+bool decode_data_uri(const std::string& uri, std::vector<unsigned char>& out, std::string& mime) {
+  const size_t comma = uri.find(',');
+  if (comma == std::string::npos) return false;
+  const std::string head = uri.substr(5, comma - 5);
+  const size_t semi = head.find(';');
+  mime = head.substr(0, semi);
+  if (head.size() < 7 || head.compare(head.size() - 7, 7, ";base64") != 0) return false;
+  static const std::string chars = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  out.clear();
+  uint32_t acc = 0;
+  int bits = 0;
+  for (size_t i = comma + 1; i < uri.size(); ++i) {
+    const char c = uri[i];
+    if (c == '=') break;
+    const size_t v = chars.find(c);
+    if (v == std::string::npos) return false;
+    acc = (acc << 6) | static_cast<uint32_t>(v);
+    bits += 6;
+    if (bits >= 8) {
+      bits -= 8;
+      out.push_back(static_cast<unsigned char>((acc >> bits) & 0xFF));
+    }
+  }
+  return true;
+}
+
+bool read_file(const fs::path& p, std::vector<unsigned char>& out) {
+  std::ifstream in(p, std::ios::binary);
+  if (!in) return false;
+  out.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  return !in.bad();
+}
+
+// One value per input vertex of a primitive from per-welded-vertex results.
+void attribute_values(const VertexAttribute& attr, const MeshSurface& m, const PrimitiveRange& pr, float missing,
+                      std::vector<float>* f, std::vector<uint8_t>* u) {
+  const int nc = attr.components;
+  for (int k = 0; k < pr.vertex_count; ++k) {
+    const int w = m.welded_of_input[pr.first_input_vertex + k];
+    for (int j = 0; j < nc; ++j) {
+      const double v = w >= 0 ? attr.values[static_cast<size_t>(w) * nc + j] : std::numeric_limits<double>::quiet_NaN();
+      if (f) f->push_back(std::isfinite(v) ? static_cast<float>(v) : missing);
+      if (u) u->push_back(std::isfinite(v) ? static_cast<uint8_t>(std::lround(std::clamp(v, 0.0, 255.0))) : 0);
+    }
+  }
+}
+
+void check_outputs(const Asset& asset, const std::vector<MeshOutputs>& outputs, const std::string& path) {
+  if (!outputs.empty() && outputs.size() != asset.meshes.size())
+    throw Error(path + ": " + std::to_string(outputs.size()) + " mesh outputs for " + std::to_string(asset.meshes.size()) +
+                " meshes");
+  for (size_t i = 0; i < outputs.size(); ++i) {
+    const size_t welded = static_cast<size_t>(asset.meshes[i].surface.V.rows());
+    for (const VertexAttribute& a : outputs[i].attributes) {
+      if (a.name.empty() || a.name[0] != '_')
+        throw Error(path + ": attribute '" + a.name + "' must start with '_' (application-specific glTF attribute)");
+      if (a.components < 1 || a.components > 4) throw Error(path + ": attribute " + a.name + " must have 1 to 4 components");
+      if (a.values.size() != welded * a.components)
+        throw Error(path + ": attribute " + a.name + " has " + std::to_string(a.values.size()) + " values for " +
+                    std::to_string(welded) + " welded vertices x " + std::to_string(a.components));
+    }
+    for (const CurveSet& cs : outputs[i].curves) {
+      if (cs.node_name.empty()) throw Error(path + ": a curve set needs a node name");
+      for (const Polyline& pl : cs.curves)
+        if (!pl.values.empty() && pl.values.size() != pl.points.size())
+          throw Error(path + ": a polyline of " + cs.node_name + " has " + std::to_string(pl.values.size()) +
+                      " values for " + std::to_string(pl.points.size()) + " points");
+    }
+  }
+}
+
+// A new mesh of line primitives for one curve set; returns its index, or -1 if it has no curve.
+int add_curve_mesh(Out& out, const CurveSet& cs, float missing) {
+  std::vector<const Polyline*> lines;
+  bool with_values = true;
+  for (const Polyline& pl : cs.curves)
+    if (pl.points.size() >= 2) {
+      lines.push_back(&pl);
+      with_values = with_values && pl.values.size() == pl.points.size();
+    }
+  if (lines.empty()) return -1;
+  ojson prims = ojson::array();
+  auto push_point = [&](const Polyline& pl, size_t i, std::vector<float>& p, std::vector<float>& d) {
+    for (int k = 0; k < 3; ++k) p.push_back(static_cast<float>(pl.points[i][k]));
+    if (with_values) d.push_back(std::isfinite(pl.values[i]) ? static_cast<float>(pl.values[i]) : missing);
+  };
+  if (lines.size() <= kMaxLineStrips) {
+    for (const Polyline* pl : lines) {
+      std::vector<float> p, d;
+      for (size_t i = 0; i < pl->points.size(); ++i) push_point(*pl, i, p, d);
+      if (pl->closed) push_point(*pl, 0, p, d);
+      ojson prim = ojson::object();
+      prim["attributes"]["POSITION"] = out.add_float_accessor(p, 3, true);
+      if (with_values) prim["attributes"]["_AG_DISTANCE"] = out.add_float_accessor(d, 1, false);
+      prim["mode"] = TINYGLTF_MODE_LINE_STRIP;
+      prims.push_back(prim);
+    }
+  } else {
+    std::vector<float> p, d;
+    std::vector<uint32_t> idx;
+    for (const Polyline* pl : lines) {
+      const uint32_t base = static_cast<uint32_t>(p.size() / 3), n = static_cast<uint32_t>(pl->points.size());
+      for (size_t i = 0; i < n; ++i) push_point(*pl, i, p, d);
+      for (uint32_t i = 0; i + 1 < n; ++i) idx.push_back(base + i), idx.push_back(base + i + 1);
+      if (pl->closed && n > 2) idx.push_back(base + n - 1), idx.push_back(base);
+    }
+    ojson prim = ojson::object();
+    prim["attributes"]["POSITION"] = out.add_float_accessor(p, 3, true);
+    if (with_values) prim["attributes"]["_AG_DISTANCE"] = out.add_float_accessor(d, 1, false);
+    prim["indices"] = out.add_index_accessor(idx, static_cast<uint32_t>(p.size() / 3));
+    prim["mode"] = TINYGLTF_MODE_LINE;
+    prims.push_back(prim);
+  }
+  ojson mesh = ojson::object();
+  mesh["name"] = cs.node_name;
+  mesh["primitives"] = prims;
+  if (!out.json.contains("meshes")) out.json["meshes"] = ojson::array();
+  out.json["meshes"].push_back(mesh);
+  return static_cast<int>(out.json["meshes"].size()) - 1;
+}
+
+// A child node named after the curve set under every node that instances `mesh`.
+void attach_curves(Out& out, int mesh, int curve_mesh, const std::string& name) {
+  if (!out.json.contains("nodes")) return;
+  const size_t n = out.json["nodes"].size();
+  for (size_t i = 0; i < n; ++i) {
+    ojson& node = out.json["nodes"][i];
+    if (!node.contains("mesh") || !node["mesh"].is_number_integer() || node["mesh"].get<int>() != mesh) continue;
+    ojson child = ojson::object();
+    child["name"] = name;
+    child["mesh"] = curve_mesh;
+    out.json["nodes"].push_back(child);
+    ojson& parent = out.json["nodes"][i];
+    if (!parent.contains("children")) parent["children"] = ojson::array();
+    parent["children"].push_back(out.json["nodes"].size() - 1);
+  }
+}
+
+void put_extras(ojson& json, const WriteOptions& options) {
+  if (options.extras.is_null()) return;
+  const ojson extras = ojson::parse(options.extras.dump());
+  ojson& asset = json["asset"];
+  if (!asset.contains("extras") || asset["extras"].is_object()) {
+    asset["extras"]["agmap"] = extras;
+  } else if (!json.contains("extras") || json["extras"].is_object()) {
+    json["extras"]["agmap"] = extras;
+  }
+}
+
+// The input's glTF with every buffer merged into out.bin and its images embedded.
+void copy_gltf(const AssetDocument& doc, Out& out, bool glb) {
+  out.json = doc.json;
+  ojson& j = out.json;
+  std::vector<size_t> base(doc.buffers.size());
+  for (size_t b = 0; b < doc.buffers.size(); ++b) base[b] = out.bin.append(doc.buffers[b].data(), doc.buffers[b].size(), 16);
+  ojson merged = ojson::object();
+  if (j.contains("buffers") && j["buffers"].size() == 1 && j["buffers"][0].is_object())
+    for (auto it = j["buffers"][0].begin(); it != j["buffers"][0].end(); ++it)
+      if (it.key() != "uri" && it.key() != "byteLength") merged[it.key()] = it.value();
+  j["buffers"] = ojson::array({merged});
+  if (j.contains("bufferViews"))
+    for (ojson& v : j["bufferViews"]) {
+      const int b = v.value("buffer", 0);
+      v["buffer"] = 0;
+      v["byteOffset"] = v.value("byteOffset", size_t(0)) + base.at(static_cast<size_t>(b));
+    }
+
+  // Images that were files beside the input travel inside the output.
+  if (j.contains("images"))
+    for (ojson& img : j["images"]) {
+      if (!img.contains("uri") || !img["uri"].is_string()) continue;
+      const std::string uri = img["uri"].get<std::string>();
+      std::vector<unsigned char> data;
+      std::string mime;
+      if (uri.rfind("data:", 0) == 0) {
+        // A data: URI stays as it is in a .gltf; a .glb stores the bytes in its BIN chunk.
+        if (!glb || !decode_data_uri(uri, data, mime)) continue;
+      } else if (!read_file(fs::path(doc.base_dir) / url_decode(uri), data)) {
+        continue;  // missing in the input too: the URI is kept as it was
+      }
+      if (img.contains("mimeType") && img["mimeType"].is_string()) mime = img["mimeType"].get<std::string>();
+      if (mime.empty()) mime = image_mime(data, uri);
+      img.erase("uri");
+      img["bufferView"] = out.add_view(data.data(), data.size());
+      img["mimeType"] = mime;
+    }
+
+  // Draco primitives: decoded accessors become plain ones.
+  for (const auto& [ai, bytes] : doc.decoded_accessors) {
+    ojson& acc = j["accessors"][ai];
+    const tinygltf::Accessor& a = doc.model.accessors[ai];
+    const size_t elem = static_cast<size_t>(component_count(a.type)) * component_size(a.componentType);
+    bool is_index = false;
+    for (const auto& [mi, pi] : doc.draco_primitives)
+      if (doc.model.meshes[mi].primitives[pi].indices == ai) is_index = true;
+    if (is_index || elem % 4 == 0) {
+      acc["bufferView"] = out.add_view(bytes.data(), bytes.size(), is_index ? kElementArrayBuffer : kArrayBuffer);
+    } else {
+      const size_t stride = (elem + 3) / 4 * 4;
+      std::vector<unsigned char> padded(a.count * stride, 0);
+      for (size_t i = 0; i < a.count; ++i) std::memcpy(&padded[i * stride], &bytes[i * elem], elem);
+      acc["bufferView"] = out.add_view(padded.data(), padded.size(), kArrayBuffer, stride);
+    }
+    acc.erase("byteOffset");
+  }
+  for (const auto& [mi, pi] : doc.draco_primitives) {
+    ojson& prim = j["meshes"][mi]["primitives"][pi];
+    prim["extensions"].erase("KHR_draco_mesh_compression");
+    if (prim["extensions"].empty()) prim.erase("extensions");
+  }
+  if (!doc.draco_primitives.empty()) {
+    bool still_used = false;
+    for (const ojson& mesh : j["meshes"])
+      if (mesh.contains("primitives"))
+        for (const ojson& prim : mesh["primitives"])
+          if (prim.contains("extensions") && prim["extensions"].contains("KHR_draco_mesh_compression")) still_used = true;
+    if (!still_used)
+      for (const char* key : {"extensionsUsed", "extensionsRequired"}) {
+        if (!j.contains(key)) continue;
+        ojson kept = ojson::array();
+        for (const ojson& e : j[key])
+          if (e != "KHR_draco_mesh_compression") kept.push_back(e);
+        if (kept.empty())
+          j.erase(key);
+        else
+          j[key] = kept;
+      }
+  }
+}
+
+// The OBJ as a new glTF: one vertex per distinct (v, vt, vn) corner, one primitive, one node.
+// Returns, for each output vertex, its input vertex (the OBJ `v`).
+std::vector<int> build_obj_gltf(const AssetDocument& doc, Out& out) {
+  const ObjData& obj = doc.obj;
+  bool uv = true, nrm = true;
+  for (const auto& c : obj.corners) uv = uv && c[1] >= 0, nrm = nrm && c[2] >= 0;
+  std::map<std::array<int, 3>, uint32_t> vertex_of;
+  std::vector<int> input_of;
+  std::vector<uint32_t> idx;
+  std::vector<float> p, n, t;
+  for (const auto& c0 : obj.corners) {
+    const std::array<int, 3> c{c0[0], uv ? c0[1] : -1, nrm ? c0[2] : -1};
+    auto it = vertex_of.emplace(c, static_cast<uint32_t>(input_of.size()));
+    if (it.second) {
+      input_of.push_back(c[0]);
+      for (int k = 0; k < 3; ++k) p.push_back(static_cast<float>(obj.positions(c[0], k)));
+      if (nrm)
+        for (int k = 0; k < 3; ++k) n.push_back(static_cast<float>(obj.normals[3 * c[2] + k]));
+      if (uv) {
+        t.push_back(static_cast<float>(obj.texcoords[2 * c[1]]));
+        t.push_back(static_cast<float>(1.0 - obj.texcoords[2 * c[1] + 1]));  // OBJ's v points up, glTF's down
+      }
+    }
+    idx.push_back(it.first->second);
+  }
+  ojson& j = out.json;
+  j = ojson::object();
+  j["asset"] = {{"version", "2.0"}, {"generator", "agmap"}};
+  j["scene"] = 0;
+  j["scenes"] = ojson::array({{{"nodes", ojson::array({0})}}});
+  const std::string name = fs::path(doc.path).stem().string();
+  j["nodes"] = ojson::array({{{"name", name}, {"mesh", 0}}});
+  ojson prim = ojson::object();
+  prim["attributes"]["POSITION"] = out.add_float_accessor(p, 3, true);
+  if (nrm) prim["attributes"]["NORMAL"] = out.add_float_accessor(n, 3, false);
+  if (uv) prim["attributes"]["TEXCOORD_0"] = out.add_float_accessor(t, 2, false);
+  prim["indices"] = out.add_index_accessor(idx, static_cast<uint32_t>(input_of.size()));
+  prim["mode"] = TINYGLTF_MODE_TRIANGLES;
+  j["meshes"] = ojson::array({{{"name", name}, {"primitives", ojson::array({prim})}}});
+  return input_of;
+}
+
+std::string serialize_glb(const ojson& json, const std::vector<unsigned char>& bin) {
+  std::string js = json.dump();
+  while (js.size() % 4) js += ' ';
+  const size_t bin_len = (bin.size() + 3) / 4 * 4;
+  const uint32_t total = static_cast<uint32_t>(12 + 8 + js.size() + (bin.empty() ? 0 : 8 + bin_len));
+  std::string out;
+  auto put = [&](uint32_t v) { out.append(reinterpret_cast<const char*>(&v), 4); };
+  out += "glTF";
+  put(2);
+  put(total);
+  put(static_cast<uint32_t>(js.size()));
+  put(0x4E4F534Au);
+  out += js;
+  if (!bin.empty()) {
+    put(static_cast<uint32_t>(bin_len));
+    put(0x004E4942u);
+    out.append(reinterpret_cast<const char*>(bin.data()), bin.size());
+    out.append(bin_len - bin.size(), '\0');
+  }
+  return out;
+}
+
+// Writes `data` to a temporary file beside `target`; returns its path.
+fs::path write_temp(const fs::path& target, const std::string& data, const std::string& report_path) {
+  std::random_device rd;
+  const fs::path tmp = target.parent_path() / ("." + target.filename().string() + ".tmp" + std::to_string(rd()));
+  {
+    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
+    if (!f) throw Error(report_path + ": cannot create a file in " + target.parent_path().string());
+    f.write(data.data(), static_cast<std::streamsize>(data.size()));
+    f.flush();
+    if (!f) {
+      f.close();
+      std::error_code ec;
+      fs::remove(tmp, ec);
+      throw Error(report_path + ": write failed (disk full?)");
+    }
+  }
+  return tmp;
+}
+
+bool same_file(const fs::path& a, const fs::path& b) {
+  std::error_code ec1, ec2;
+  return fs::weakly_canonical(a, ec1) == fs::weakly_canonical(b, ec2) && !ec1 && !ec2;
+}
+
+}  // namespace
+
+void write_asset(const Asset& asset, const std::vector<MeshOutputs>& outputs, const std::string& path,
+                 const WriteOptions& options) {
+  if (!asset.document) throw Error(path + ": the asset has no loaded document");
+  const AssetDocument& doc = *asset.document;
+  const std::string ext = lower_ext(path);
+  if (ext != ".glb" && ext != ".gltf") throw Error(path + ": the output must end in .glb or .gltf");
+  fs::path target = fs::absolute(path);
+  std::error_code ec;
+  if (!fs::is_directory(target.parent_path(), ec)) throw Error(path + ": folder " + target.parent_path().string() + " does not exist");
+  if (fs::is_directory(target, ec)) throw Error(path + ": is a directory");
+  check_outputs(asset, outputs, path);
+  const fs::path bin_path = target.parent_path() / (target.stem().string() + ".bin");
+
+  // Never overwrite what the input is read from.
+  std::vector<fs::path> inputs{doc.path};
+  if (doc.kind == AssetDocument::Kind::gltf) {
+    for (const char* key : {"buffers", "images"})
+      if (doc.json.contains(key))
+        for (const ojson& o : doc.json[key])
+          if (o.contains("uri") && o["uri"].is_string() && o["uri"].get<std::string>().rfind("data:", 0) != 0)
+            inputs.push_back(fs::path(doc.base_dir) / url_decode(o["uri"].get<std::string>()));
+  }
+  for (const fs::path& in : inputs) {
+    if (same_file(in, target)) throw Error(path + ": would overwrite the input " + in.string());
+    if (ext == ".gltf" && same_file(in, bin_path))
+      throw Error(path + ": its buffer " + bin_path.string() + " would overwrite the input " + in.string());
+  }
+
+  Out out;
+  std::vector<int> obj_input_of;
+  if (doc.kind == AssetDocument::Kind::gltf)
+    copy_gltf(doc, out, ext == ".glb");
+  else
+    obj_input_of = build_obj_gltf(doc, out);
+
+  const float missing = static_cast<float>(options.non_finite_value);
+  for (size_t i = 0; i < outputs.size(); ++i) {
+    const MeshSurface& m = asset.meshes[i];
+    for (const VertexAttribute& attr : outputs[i].attributes) {
+      for (const PrimitiveRange& pr : m.primitives) {
+        std::vector<float> f;
+        std::vector<uint8_t> u;
+        if (doc.kind == AssetDocument::Kind::gltf) {
+          attribute_values(attr, m, pr, missing, attr.unsigned_byte ? nullptr : &f, attr.unsigned_byte ? &u : nullptr);
+        } else {
+          // OBJ: the output vertices are the distinct corners; each maps back to its `v`.
+          for (int v : obj_input_of) {
+            PrimitiveRange one{0, v, 1};
+            attribute_values(attr, m, one, missing, attr.unsigned_byte ? nullptr : &f, attr.unsigned_byte ? &u : nullptr);
+          }
+        }
+        const int acc = attr.unsigned_byte ? out.add_ubyte_accessor(u, attr.components)
+                                           : out.add_float_accessor(f, attr.components, false);
+        out.json["meshes"][m.mesh]["primitives"][pr.primitive]["attributes"][attr.name] = acc;
+      }
+    }
+    for (const CurveSet& cs : outputs[i].curves) {
+      const int cm = add_curve_mesh(out, cs, missing);
+      if (cm >= 0) attach_curves(out, m.mesh, cm, cs.node_name);
+    }
+  }
+  put_extras(out.json, options);
+
+  while (out.bin.bytes.size() % 4) out.bin.bytes.push_back(0);
+  ojson& buffer = out.json["buffers"];
+  if (!buffer.is_array() || buffer.empty()) buffer = ojson::array({ojson::object()});
+  buffer[0]["byteLength"] = out.bin.bytes.size();
+
+  if (ext == ".glb") {
+    buffer[0].erase("uri");
+    const fs::path tmp = write_temp(target, serialize_glb(out.json, out.bin.bytes), path);
+    fs::rename(tmp, target, ec);
+    if (ec) {
+      fs::remove(tmp, ec);
+      throw Error(path + ": cannot move the finished file into place");
+    }
+    return;
+  }
+  // .gltf: the buffer beside it as <name>.bin. The .bin goes into place first so that a .gltf
+  // that exists is always complete; on failure neither is left.
+  buffer[0]["uri"] = bin_path.filename().string();
+  const std::string bin(out.bin.bytes.begin(), out.bin.bytes.end());
+  const fs::path tmp_bin = write_temp(bin_path, bin, path);
+  fs::path tmp_json;
+  try {
+    tmp_json = write_temp(target, out.json.dump(2) + "\n", path);
+  } catch (...) {
+    fs::remove(tmp_bin, ec);
+    throw;
+  }
+  fs::rename(tmp_bin, bin_path, ec);
+  if (!ec) fs::rename(tmp_json, target, ec);
+  if (ec) {
+    std::error_code ignore;
+    fs::remove(tmp_bin, ignore);
+    fs::remove(tmp_json, ignore);
+    fs::remove(bin_path, ignore);
+    throw Error(path + ": cannot move the finished files into place");
+  }
+}
+
+}  // namespace agmap
