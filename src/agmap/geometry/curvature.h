@@ -48,7 +48,9 @@ struct Curvature {
   // = 0; 0: no fit at all, a vertex no face uses, normal from its faces or +z) and the samples used.
   std::vector<int> degree;
   std::vector<int> samples;
-  int flipped_normals = 0;  // jet normals turned round to agree with the component's orientation
+  // Jet normals turned round to agree with the component's orientation. CGAL's jet normal has an
+  // arbitrary sign (that of its PCA), so about half is usual; the count is for debugging.
+  int flipped_normals = 0;
 };
 
 // surface: #V x 3 positions, #F x 3 triangles; adjacency and neighbourhoods of that surface (the
