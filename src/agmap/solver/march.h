@@ -23,19 +23,22 @@ struct March {
   const SpeedField* field;
   int n = 0;
   bool keep_length = true;  // TangentProjection::length_preserving
-  std::vector<double> u;              // tentative, then final arrival times
+  std::vector<double>& u;             // tentative, then final arrival times (the output's)
   std::vector<unsigned char> state;   // kFar / kConsidered / kAccepted
-  std::vector<int> label;             // source index or -1
-  std::vector<double> dir;            // 3 per vertex, world upwind direction
+  std::vector<int>& label;            // source index or -1 (the output's)
+  double* dir;                        // 3 per vertex, world upwind direction (the output's)
   std::vector<int> nf_count;          // segments evaluated for each vertex: its |NF(x)| over time
   std::vector<std::pair<double, int>> heap;  // min-heap by time; stale entries skipped on pop
   long long updates = 0;
 
-  March(const Surface& s, const SpeedField& f, bool keep)
+  // Writes into out.distance, out.source_label and out.direction, sized here.
+  March(const Surface& s, const SpeedField& f, bool keep, AGMap& out)
       : V(s.V.data()), e1(f.e1.data()), e2(f.e2.data()), field(&f), n(int(s.V.rows())), keep_length(keep),
-        u(n, std::numeric_limits<double>::infinity()), state(n, kFar), label(n, -1), dir(3 * size_t(n), 0.0),
-        nf_count(n, 0) {
-    heap.reserve(size_t(n) * 4);
+        u(out.distance), state(n, kFar), label(out.source_label), dir(nullptr), nf_count(n, 0) {
+    u.assign(n, std::numeric_limits<double>::infinity());
+    label.assign(n, -1);
+    out.direction.setZero(n, 3);
+    dir = out.direction.data();
   }
 
   // (p - x) in x's tangent frame (eq. 5's projection onto the tangent plane at x). With
@@ -43,6 +46,13 @@ struct March {
   // projection shortens a chord spanning geodesic distance d on curvature radius R by about
   // d^2 / (6 R^2), four times the chord's own shortfall, and TI's segments reach h (several
   // spacings) away, so on curved surfaces that bias accumulates along the march.
+  // The plain orthogonal projection of (p - x) onto x's tangent plane, in x's frame.
+  void project_plane(int x, int p, double out[2]) const {
+    const double d0 = V[3 * p] - V[3 * x], d1 = V[3 * p + 1] - V[3 * x + 1], d2 = V[3 * p + 2] - V[3 * x + 2];
+    out[0] = d0 * e1[3 * x] + d1 * e1[3 * x + 1] + d2 * e1[3 * x + 2];
+    out[1] = d0 * e2[3 * x] + d1 * e2[3 * x + 1] + d2 * e2[3 * x + 2];
+  }
+
   void project(int x, int p, double out[2]) const {
     const double d0 = V[3 * p] - V[3 * x], d1 = V[3 * p + 1] - V[3 * x + 1], d2 = V[3 * p + 2] - V[3 * x + 2];
     out[0] = d0 * e1[3 * x] + d1 * e1[3 * x + 1] + d2 * e1[3 * x + 2];
@@ -110,11 +120,6 @@ struct March {
   }
 
   void finish(AGMap& out) {
-    out.distance = std::move(u);
-    out.source_label = std::move(label);
-    out.direction.resize(n, 3);
-    for (int v = 0; v < n; ++v)
-      for (int c = 0; c < 3; ++c) out.direction(v, c) = dir[3 * size_t(v) + c];
     long long total = 0;
     int count = 0, mx = 0;
     for (int v = 0; v < n; ++v)

@@ -1,6 +1,7 @@
 // The ordered upwind update of eq. (5), shared by the TI and TS solvers: the arrival time at x
 // through one front segment x_j x_k projected to x's tangent plane.
 #pragma once
+#include <algorithm>
 #include <cmath>
 
 #include "agmap/speed/speed.h"
@@ -47,26 +48,30 @@ inline SegmentUpdate segment_update(const SpeedField& field, int x, const double
     evaluate_at(field, x, A, B, uj, uk, uj < uk ? 1.0 : 0.0, best);
     return best;
   }
+  if (field.metric == Metric::euclidean) {
+    // g(t) = sqrt(q^2 + (t - t0)^2 |d|^2) + uk + t delta with t0 the foot of the perpendicular
+    // from x; g'(t) = 0 gives (t - t0) |d| = -delta q / sqrt(|d|^2 - delta^2) when |delta| < |d|.
+    // g is convex, so the stationary point clamped to [0, 1] is the minimiser; when
+    // |delta| >= |d| g is monotone with the sign of delta.
+    const double delta = uj - uk;
+    double t;
+    if (delta * delta < dd) {
+      const double t0 = -(B[0] * d1 + B[1] * d2) / dd;
+      const double q1 = B[0] + t0 * d1, q2 = B[1] + t0 * d2;
+      const double q = std::sqrt(q1 * q1 + q2 * q2);
+      t = std::clamp(t0 - delta * q / (std::sqrt(dd) * std::sqrt(dd - delta * delta)), 0.0, 1.0);
+    } else {
+      t = delta > 0 ? 0.0 : 1.0;
+    }
+    evaluate_at(field, x, A, B, uj, uk, t, best);
+    return best;
+  }
   evaluate_at(field, x, A, B, uj, uk, 0.0, best);
   evaluate_at(field, x, A, B, uj, uk, 1.0, trial);
   if (trial.value < best.value) best = trial;
   switch (field.metric) {
-    case Metric::euclidean: {
-      // g(t) = sqrt(q^2 + (t - t0)^2 |d|^2) + uk + t delta with t0 the foot of the perpendicular
-      // from x; g'(t) = 0 gives (t - t0) |d| = -delta q / sqrt(|d|^2 - delta^2) when |delta| < |d|.
-      const double delta = uj - uk;
-      if (delta * delta < dd) {
-        const double t0 = -(B[0] * d1 + B[1] * d2) / dd;
-        const double q1 = B[0] + t0 * d1, q2 = B[1] + t0 * d2;
-        const double q = std::sqrt(q1 * q1 + q2 * q2);
-        const double t = t0 - delta * q / (std::sqrt(dd) * std::sqrt(dd - delta * delta));
-        if (t > 0 && t < 1) {
-          evaluate_at(field, x, A, B, uj, uk, t, trial);
-          if (trial.value < best.value) best = trial;
-        }
-      }
-      return best;
-    }
+    case Metric::euclidean:
+      return best;  // handled above
     case Metric::l1: {
       const double kinks[2] = {d1 != 0 ? -B[0] / d1 : -1.0, d2 != 0 ? -B[1] / d2 : -1.0};
       for (double t : kinks)

@@ -32,20 +32,19 @@ struct TiMarch : March {
   std::vector<Segment> segments;
   std::vector<Entry> entries;
   std::vector<int> head;        // first entry of each vertex, -1: none
+  long live_segments = 0, created_segments = 0;
   std::vector<int> cand_count;  // live candidate sets holding the vertex: Considered iff > 0
   std::vector<int> stamp;       // scratch marks, compared with `epoch`
   int epoch = 0;
   // scratch, reused so the inner loop allocates nothing once warm
   std::vector<int> region, gathered, new_cands;
   std::vector<std::pair<double, int>> outer;
-  std::vector<double> proj;     // 2-D projections of `outer` on the current candidate's plane
+  std::vector<double> xyz;      // positions of `outer`, contiguous
   std::vector<int> touched;     // vertices with a finite u that are not yet accepted (fallback)
   long long fallback = 0, candidate_total = 0, region_total = 0, accepted = 0;
 
-  TiMarch(const Surface& s, const SpeedField& f, const Neighbourhoods& n, double g, bool keep)
-      : March(s, f, keep), nb(n), gamma(g), head(this->n, -1), cand_count(this->n, 0), stamp(this->n, 0) {
-    segments.reserve(size_t(this->n) * 2 + 16);
-    entries.reserve(size_t(this->n) * 8 + 16);
+  TiMarch(const Surface& s, const SpeedField& f, const Neighbourhoods& n, double g, bool keep, AGMap& out)
+      : March(s, f, keep, out), nb(n), gamma(g), head(this->n, -1), cand_count(this->n, 0), stamp(this->n, 0) {
   }
 
   int next_epoch() {
@@ -64,6 +63,7 @@ struct TiMarch : March {
   void kill(int sid) {
     Segment& s = segments[sid];
     s.live = false;
+    --live_segments;
     for (int e = s.cand_begin; e < s.cand_end; ++e) {
       const int v = entries[e].vertex;
       if (--cand_count[v] == 0 && state[v] == kConsidered) state[v] = kFar;
@@ -106,29 +106,38 @@ struct TiMarch : March {
           if (w > eps) outer.emplace_back(w, *p);
         }
       std::sort(outer.begin(), outer.end());
+      // Coordinates in one contiguous block: the triangle test below reads them O(k^2) times.
+      xyz.resize(3 * outer.size());
+      for (size_t i = 0; i < outer.size(); ++i)
+        for (int c = 0; c < 3; ++c) xyz[3 * i + c] = V[3 * outer[i].second + c];
       for (size_t i = 0; i < outer.size(); ++i) {
         const int x = outer[i].second;
         if (state[x] == kAccepted) continue;
         double A[2], B[2];
-        project(x, a, A);
-        project(x, b, B);
+        project_plane(x, a, A);
+        project_plane(x, b, B);
         // x at the origin; orientation of (0, A, B) and a tolerance relative to its size
         const double area = A[0] * B[1] - A[1] * B[0];
         const double tol = 1e-12 * (A[0] * A[0] + A[1] * A[1] + B[0] * B[0] + B[1] * B[1]);
         if (std::abs(area) <= tol) continue;  // x on the segment's line: no triangle
         const double sg = area > 0 ? 1.0 : -1.0;
+        const double* px = &xyz[3 * i];
+        const double f1[3] = {e1[3 * x], e1[3 * x + 1], e1[3 * x + 2]};
+        const double f2[3] = {e2[3 * x], e2[3 * x + 1], e2[3 * x + 2]};
+        // Only a vertex nearer the segment than x (earlier in `outer`) can lie in x x_a x_b;
+        // the test is orthogonal projection (containment does not depend on lengths).
         bool empty = true;
-        for (size_t k = 0; k < i && empty; ++k) {
-          double q[2];
-          project(x, outer[k].second, q);
+        for (size_t k = 0; k < i; ++k) {
+          const double* pq = &xyz[3 * k];
+          const double r0 = pq[0] - px[0], r1 = pq[1] - px[1], r2 = pq[2] - px[2];
+          const double q0 = r0 * f1[0] + r1 * f1[1] + r2 * f1[2];
+          const double q1 = r0 * f2[0] + r1 * f2[1] + r2 * f2[2];
           // strictly inside (0, A, B): left of all three edges in the triangle's orientation
-          const double c0 = sg * (A[0] * q[1] - A[1] * q[0]);
-          if (c0 <= tol) continue;
-          const double c1 = sg * ((B[0] - A[0]) * (q[1] - A[1]) - (B[1] - A[1]) * (q[0] - A[0]));
-          if (c1 <= tol) continue;
-          const double c2 = sg * (q[0] * B[1] - q[1] * B[0]);
-          if (c2 <= tol) continue;
+          if (sg * (A[0] * q1 - A[1] * q0) <= tol) continue;
+          if (sg * (q0 * B[1] - q1 * B[0]) <= tol) continue;
+          if (sg * ((B[0] - A[0]) * (q1 - A[1]) - (B[1] - A[1]) * (q0 - A[0])) <= tol) continue;
           empty = false;
+          break;
         }
         if (empty) join(x);
       }
@@ -136,6 +145,35 @@ struct TiMarch : March {
     s.cand_end = int(entries.size());
     candidate_total += s.cand_end - s.cand_begin;
     segments.push_back(s);
+    ++live_segments;
+    ++created_segments;
+  }
+
+  // Dead segments and the entries of accepted vertices are garbage; once they outnumber the
+  // live ones, copy the live front into fresh arrays so that memory follows the front's size,
+  // not the surface's (amortised O(1) per segment).
+  void compact() {
+    for (const Entry& e : entries) head[e.vertex] = -1;
+    std::vector<Segment> live;
+    std::vector<Entry> kept;
+    live.reserve(size_t(live_segments) * 2 + 64);
+    kept.reserve(entries.size() / 2 + 64);
+    for (const Segment& old : segments) {
+      if (!old.live) continue;
+      Segment s = old;
+      const int sid = int(live.size());
+      s.cand_begin = int(kept.size());
+      for (int e = old.cand_begin; e < old.cand_end; ++e) {
+        const int v = entries[e].vertex;
+        if (state[v] == kAccepted) continue;
+        kept.push_back({v, sid, head[v]});
+        head[v] = int(kept.size()) - 1;
+      }
+      s.cand_end = int(kept.size());
+      live.push_back(s);
+    }
+    segments.swap(live);
+    entries.swap(kept);
   }
 
   // Unit vector in the tangent plane (normal n_a + n_b) perpendicular to a -> b, on the side
@@ -187,6 +225,7 @@ struct TiMarch : March {
   // holds x into x x_j and x x_k, drop C_jk, add C_xj and C_xk, and re-evaluate eq. (5) with the
   // new segments on the vertices they can reach.
   void accept(int x) {
+    if (segments.size() > 4096 && long(segments.size()) > 4 * live_segments) compact();
     state[x] = kAccepted;
     ++accepted;
     int best = -1;
@@ -318,12 +357,12 @@ struct TiMarch : March {
 
 void march_ti(const Surface& surface, const SpeedField& field, const Neighbourhoods& nb,
               const std::vector<int>& sources, double gamma, bool keep_length, AGMap& out) {
-  TiMarch m(surface, field, nb, gamma, keep_length);
+  TiMarch m(surface, field, nb, gamma, keep_length, out);
   m.run(sources);
   out.stats.fallback_accepts = m.fallback;
-  out.stats.mean_candidates = m.segments.empty() ? 0.0 : double(m.candidate_total) / double(m.segments.size());
+  out.stats.mean_candidates = m.created_segments ? double(m.candidate_total) / double(m.created_segments) : 0.0;
   out.stats.mean_update_region = m.accepted ? double(m.region_total) / double(m.accepted) : 0.0;
-  out.stats.front_segments = long(m.segments.size());
+  out.stats.front_segments = m.created_segments;
   m.finish(out);
 }
 
