@@ -1,0 +1,142 @@
+// inspect_json / inspect_text: the report behind `agmap inspect`.
+#include "agmap/io/inspect.h"
+
+#include <sstream>
+
+#include "agmap/io/document.h"
+
+namespace agmap {
+
+namespace {
+
+const char* mode_name(int mode) {
+  switch (mode) {
+    case 0: return "POINTS";
+    case 1: return "LINES";
+    case 2: return "LINE_LOOP";
+    case 3: return "LINE_STRIP";
+    case 4: return "TRIANGLES";
+    case 5: return "TRIANGLE_STRIP";
+    case 6: return "TRIANGLE_FAN";
+  }
+  return "UNKNOWN";
+}
+
+}  // namespace
+
+nlohmann::json inspect_json(const Asset& asset) {
+  using nlohmann::json;
+  json j;
+  j["file"] = asset.path;
+  j["input_vertices"] = asset.input_vertex_count;
+  const AssetDocument* doc = asset.document.get();
+  const bool gltf = doc && doc->kind == AssetDocument::Kind::gltf;
+  if (!doc) {
+    j["format"] = "unknown";
+  } else if (!gltf) {
+    j["format"] = "obj";
+  } else {
+    const std::string ext = asset.path.size() >= 4 ? asset.path.substr(asset.path.size() - 4) : "";
+    j["format"] = (ext == ".glb" || ext == ".GLB") ? "glb" : "gltf";
+    const auto& m = doc->model;
+    j["counts"] = {{"nodes", m.nodes.size()},         {"meshes", m.meshes.size()},     {"materials", m.materials.size()},
+                   {"textures", m.textures.size()},   {"images", m.images.size()},     {"animations", m.animations.size()},
+                   {"skins", m.skins.size()},         {"cameras", m.cameras.size()}};
+    j["extensions_used"] = m.extensionsUsed;
+    j["extensions_required"] = m.extensionsRequired;
+  }
+  json meshes = json::array();
+  for (const MeshSurface& s : asset.meshes) {
+    json mj;
+    mj["mesh"] = s.mesh;
+    mj["name"] = s.name;
+    mj["input_vertices"] = s.stats.input_vertices;
+    mj["input_triangles"] = s.stats.input_triangles;
+    mj["welded_vertices"] = s.stats.welded_vertices;
+    mj["welded_faces"] = s.surface.F.rows();
+    mj["degenerate_faces"] = s.stats.degenerate_faces;
+    mj["unreferenced_vertices"] = s.stats.unreferenced_vertices;
+    mj["components"] = s.stats.components;
+    mj["boundary_loops"] = s.stats.boundary_loops;
+    mj["boundary_edges"] = s.stats.boundary_edges;
+    mj["nonmanifold_edges"] = s.stats.nonmanifold_edges;
+    mj["nonmanifold_vertices"] = s.stats.nonmanifold_vertices;
+    mj["uv_sets"] = s.uv_sets;
+    mj["weld_tolerance"] = s.stats.weld_tolerance;
+    json prims = json::array();
+    for (const PrimitiveRange& pr : s.primitives) {
+      json pj;
+      pj["primitive"] = pr.primitive;
+      pj["vertices"] = pr.vertex_count;
+      if (gltf) {
+        const tinygltf::Primitive& p = doc->model.meshes[s.mesh].primitives[pr.primitive];
+        pj["mode"] = mode_name(p.mode < 0 ? 4 : p.mode);
+        pj["indexed"] = p.indices >= 0;
+        json attrs = json::array();
+        for (const auto& kv : p.attributes) attrs.push_back(kv.first);
+        pj["attributes"] = attrs;
+      } else {
+        pj["mode"] = "TRIANGLES";
+        pj["indexed"] = true;
+        json attrs = json::array({"POSITION"});
+        if (!s.uv_sets.empty()) attrs.push_back("TEXCOORD_0");
+        pj["attributes"] = attrs;
+      }
+      prims.push_back(pj);
+    }
+    mj["primitives"] = prims;
+    meshes.push_back(mj);
+  }
+  j["meshes"] = meshes;
+  json other = json::array();
+  if (gltf)
+    for (size_t mi = 0; mi < doc->model.meshes.size(); ++mi)
+      for (size_t pi = 0; pi < doc->model.meshes[mi].primitives.size(); ++pi) {
+        const int mode = doc->model.meshes[mi].primitives[pi].mode;
+        if (mode >= 0 && mode < 4) other.push_back({{"mesh", mi}, {"primitive", pi}, {"mode", mode_name(mode)}});
+      }
+  j["other_primitives"] = other;
+  return j;
+}
+
+std::string inspect_text(const Asset& asset) {
+  const nlohmann::json j = inspect_json(asset);
+  std::ostringstream o;
+  o << j["file"].get<std::string>() << " (" << j["format"].get<std::string>() << ")\n";
+  if (j.contains("counts")) {
+    const auto& c = j["counts"];
+    o << "  " << c["nodes"] << " nodes, " << c["meshes"] << " meshes, " << c["materials"] << " materials, "
+      << c["textures"] << " textures, " << c["images"] << " images, " << c["animations"] << " animations, "
+      << c["skins"] << " skins\n";
+    if (!j["extensions_used"].empty()) {
+      o << "  extensions:";
+      for (const auto& e : j["extensions_used"]) o << " " << e.get<std::string>();
+      o << "\n";
+    }
+  }
+  o << "  " << j["input_vertices"] << " input vertices\n";
+  for (const auto& m : j["meshes"]) {
+    o << "  mesh " << m["mesh"];
+    if (!m["name"].get<std::string>().empty()) o << " '" << m["name"].get<std::string>() << "'";
+    o << ": " << m["primitives"].size() << " triangle primitive(s), " << m["input_vertices"] << " vertices, "
+      << m["input_triangles"] << " triangles\n";
+    o << "    welded: " << m["welded_vertices"] << " vertices, " << m["welded_faces"] << " faces ("
+      << m["degenerate_faces"] << " degenerate dropped, " << m["unreferenced_vertices"] << " unreferenced vertices)\n";
+    o << "    " << m["components"] << " component(s), " << m["boundary_loops"] << " boundary loop(s) ("
+      << m["boundary_edges"] << " edges), " << m["nonmanifold_edges"] << " non-manifold edge(s), "
+      << m["nonmanifold_vertices"] << " non-manifold vertex(es)\n";
+    o << "    UV sets:";
+    if (m["uv_sets"].empty()) o << " none";
+    for (const auto& u : m["uv_sets"]) o << " TEXCOORD_" << u.get<int>();
+    o << "\n";
+    for (const auto& p : m["primitives"])
+      o << "    primitive " << p["primitive"] << ": " << p["mode"].get<std::string>() << ", " << p["vertices"]
+        << " vertices" << (p["indexed"].get<bool>() ? ", indexed" : ", non-indexed") << "\n";
+  }
+  for (const auto& p : j["other_primitives"])
+    o << "  mesh " << p["mesh"] << " primitive " << p["primitive"] << ": " << p["mode"].get<std::string>()
+      << " (carried through)\n";
+  return o.str();
+}
+
+}  // namespace agmap

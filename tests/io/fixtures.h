@@ -1,0 +1,136 @@
+// Builds glTF files by hand for the io tests: any accessor layout (strided, sparse, quantized),
+// any mode, as .gltf + .bin, .gltf with a data: URI, or .glb.
+#pragma once
+#include <cstdint>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+namespace agmap::test {
+
+class GltfBuilder {
+ public:
+  using ojson = nlohmann::ordered_json;
+  ojson json;
+  std::vector<unsigned char> bin;
+
+  GltfBuilder() {
+    json["asset"] = {{"version", "2.0"}, {"generator", "agmap tests"}};
+  }
+
+  template <class T>
+  int view(const std::vector<T>& data, int stride = 0, int target = 0) {
+    return view_bytes(data.data(), data.size() * sizeof(T), stride, target);
+  }
+  int view_bytes(const void* data, size_t n, int stride = 0, int target = 0) {
+    while (bin.size() % 4) bin.push_back(0);
+    ojson v = {{"buffer", 0}, {"byteOffset", bin.size()}, {"byteLength", n}};
+    if (stride) v["byteStride"] = stride;
+    if (target) v["target"] = target;
+    const auto* p = static_cast<const unsigned char*>(data);
+    bin.insert(bin.end(), p, p + n);
+    json["bufferViews"].push_back(v);
+    return static_cast<int>(json["bufferViews"].size()) - 1;
+  }
+  int accessor(int view, int component_type, size_t count, const std::string& type, size_t offset = 0,
+               bool normalized = false) {
+    ojson a = {{"componentType", component_type}, {"count", count}, {"type", type}};
+    if (view >= 0) a["bufferView"] = view;
+    if (offset) a["byteOffset"] = offset;
+    if (normalized) a["normalized"] = true;
+    json["accessors"].push_back(a);
+    return static_cast<int>(json["accessors"].size()) - 1;
+  }
+  // min/max as glTF requires on POSITION (raw component values).
+  void min_max(int accessor, const std::vector<double>& mn, const std::vector<double>& mx) {
+    json["accessors"][accessor]["min"] = mn;
+    json["accessors"][accessor]["max"] = mx;
+  }
+  int float_positions(const std::vector<float>& p) {
+    const int a = accessor(view(p, 0, 34962), 5126, p.size() / 3, "VEC3");
+    std::vector<double> mn(3, std::numeric_limits<double>::infinity()), mx(3, -std::numeric_limits<double>::infinity());
+    for (size_t i = 0; i < p.size(); ++i) mn[i % 3] = std::min(mn[i % 3], double(p[i])), mx[i % 3] = std::max(mx[i % 3], double(p[i]));
+    min_max(a, mn, mx);
+    return a;
+  }
+  int mesh(const std::string& name) {
+    json["meshes"].push_back({{"name", name}, {"primitives", ojson::array()}});
+    return static_cast<int>(json["meshes"].size()) - 1;
+  }
+  ojson& primitive(int mesh, int position_accessor, int indices = -1, int mode = 4) {
+    ojson p = {{"attributes", {{"POSITION", position_accessor}}}};
+    if (indices >= 0) p["indices"] = indices;
+    if (mode != 4) p["mode"] = mode;
+    json["meshes"][mesh]["primitives"].push_back(p);
+    return json["meshes"][mesh]["primitives"].back();
+  }
+  int node(int mesh, const std::string& name) {
+    json["nodes"].push_back({{"name", name}, {"mesh", mesh}});
+    const int n = static_cast<int>(json["nodes"].size()) - 1;
+    if (!json.contains("scenes")) json["scenes"] = ojson::array({{{"nodes", ojson::array()}}}), json["scene"] = 0;
+    json["scenes"][0]["nodes"].push_back(n);
+    return n;
+  }
+
+  std::string write_gltf(const std::string& dir, const std::string& name) const {
+    ojson j = json;
+    j["buffers"] = ojson::array({{{"byteLength", bin.size()}, {"uri", name + ".bin"}}});
+    std::ofstream(std::filesystem::path(dir) / (name + ".bin"), std::ios::binary)
+        .write(reinterpret_cast<const char*>(bin.data()), static_cast<std::streamsize>(bin.size()));
+    return write_text(dir, name + ".gltf", j.dump(2));
+  }
+  std::string write_embedded(const std::string& dir, const std::string& name) const {
+    ojson j = json;
+    j["buffers"] = ojson::array({{{"byteLength", bin.size()}, {"uri", "data:application/octet-stream;base64," + base64(bin)}}});
+    return write_text(dir, name + ".gltf", j.dump(2));
+  }
+  std::string write_glb(const std::string& dir, const std::string& name) const {
+    ojson j = json;
+    std::vector<unsigned char> b = bin;
+    while (b.size() % 4) b.push_back(0);
+    j["buffers"] = ojson::array({{{"byteLength", bin.size()}}});
+    std::string js = j.dump();
+    while (js.size() % 4) js += ' ';
+    std::string out = "glTF";
+    auto put = [&](uint32_t v) { out.append(reinterpret_cast<const char*>(&v), 4); };
+    put(2);
+    put(static_cast<uint32_t>(12 + 8 + js.size() + 8 + b.size()));
+    put(static_cast<uint32_t>(js.size()));
+    put(0x4E4F534Au);
+    out += js;
+    put(static_cast<uint32_t>(b.size()));
+    put(0x004E4942u);
+    out.append(reinterpret_cast<const char*>(b.data()), b.size());
+    return write_text(dir, name + ".glb", out);
+  }
+
+  static std::string write_text(const std::string& dir, const std::string& name, const std::string& text) {
+    const std::string p = (std::filesystem::path(dir) / name).string();
+    std::ofstream(p, std::ios::binary) << text;
+    return p;
+  }
+  static std::string base64(const std::vector<unsigned char>& b) {
+    static const char* c = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+    std::string s;
+    size_t i = 0;
+    for (; i + 2 < b.size(); i += 3) {
+      const uint32_t v = b[i] << 16 | b[i + 1] << 8 | b[i + 2];
+      s += c[v >> 18], s += c[(v >> 12) & 63], s += c[(v >> 6) & 63], s += c[v & 63];
+    }
+    if (i + 1 == b.size()) {
+      const uint32_t v = b[i] << 16;
+      s += c[v >> 18], s += c[(v >> 12) & 63], s += "==";
+    } else if (i + 2 == b.size()) {
+      const uint32_t v = b[i] << 16 | b[i + 1] << 8;
+      s += c[v >> 18], s += c[(v >> 12) & 63], s += c[(v >> 6) & 63], s += '=';
+    }
+    return s;
+  }
+};
+
+}  // namespace agmap::test
