@@ -1,0 +1,85 @@
+// Validation on the paper's Section 6.1 surfaces: the l1 metric on random points of the unit
+// square and of the bent cylinder, whose exact maps are closed forms. Small point sets (3000) keep
+// this to seconds; tools/bench runs the 22K-point tables.
+#include <catch2/catch.hpp>
+#include <cmath>
+
+#include "agmap/geometry/sampled_surfaces.h"
+#include "agmap/solver/ag_map.h"
+#include "agmap/speed/basic.h"
+
+using namespace agmap;
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+// Mean of |u - exact| / exact over vertices with exact > 0; every vertex must be reached.
+double mean_relative_error(const std::vector<double>& u, const std::vector<double>& exact) {
+  double sum = 0;
+  long n = 0;
+  for (size_t i = 0; i < u.size(); ++i) {
+    REQUIRE(std::isfinite(u[i]));
+    if (exact[i] > 0) sum += std::abs(u[i] - exact[i]) / exact[i], ++n;
+  }
+  return sum / n;
+}
+
+int nearest(const Surface& s, double x, double y, double z) {
+  int best = 0;
+  for (int v = 1; v < s.V.rows(); ++v)
+    if ((s.V.row(v) - Eigen::RowVector3d(x, y, z)).squaredNorm() <
+        (s.V.row(best) - Eigen::RowVector3d(x, y, z)).squaredNorm())
+      best = v;
+  return best;
+}
+
+Surface random_plane() {
+  SquareSampleOptions o;
+  o.count = 3000;
+  return delaunay_plane(sample_unit_square(o));
+}
+
+SolverOptions with_kind(SolverKind kind) {
+  SolverOptions o;
+  o.kind = kind;
+  return o;
+}
+
+}  // namespace
+
+TEST_CASE("validation: l1 on a random plane is |dx| + |dy|, TI within 0.5% and no worse than TS") {
+  const Surface plane = random_plane();
+  const int source = nearest(plane, 0.5, 0.5, 0);
+  std::vector<double> exact(plane.V.rows());
+  for (int v = 0; v < plane.V.rows(); ++v)
+    exact[v] = std::abs(plane.V(v, 0) - plane.V(source, 0)) + std::abs(plane.V(v, 1) - plane.V(source, 1));
+  const SpeedField speed = l1_speed(plane, 0);
+  const double ti = mean_relative_error(ag_map(plane, speed, {source}, with_kind(SolverKind::ti)).distance, exact);
+  const double ts = mean_relative_error(ag_map(plane, speed, {source}, with_kind(SolverKind::ts)).distance, exact);
+  INFO("TI MRE " << ti << ", TS MRE " << ts);
+  REQUIRE(ti < 0.005);
+  REQUIRE(ti <= ts);
+}
+
+TEST_CASE("validation: l1 on the bent cylinder is |dz| + R |dtheta|, TI within 2%") {
+  const BentCylinder cyl = bent_cylinder(random_plane());
+  const Surface& s = cyl.surface;
+  const int source = nearest(s, cyl.radius, 0, 0.5);  // theta = 0, mid-height
+  const double theta0 = std::atan2(s.V(source, 1), s.V(source, 0));
+  std::vector<double> exact(s.V.rows());
+  for (int v = 0; v < s.V.rows(); ++v) {
+    double dtheta = std::abs(std::atan2(s.V(v, 1), s.V(v, 0)) - theta0);
+    dtheta = std::min(dtheta, 2 * kPi - dtheta);  // around either way: the seam is stitched
+    exact[v] = std::abs(s.V(v, 2) - s.V(source, 2)) + cyl.radius * dtheta;
+  }
+  const SpeedField speed = l1_speed(s, 2);  // e1 = the axis, e2 = the circumference
+  const AGMap map = ag_map(s, speed, {source}, with_kind(SolverKind::ti));
+  const double ti = mean_relative_error(map.distance, exact);
+  INFO("TI MRE " << ti);
+  REQUIRE(ti < 0.02);
+  // The farthest vertex, half-way round at the far rim (about 0.5 + pi R = 1), arrives in time:
+  // the front went both ways round the stitched seam.
+  REQUIRE(*std::max_element(map.distance.begin(), map.distance.end()) ==
+          Approx(*std::max_element(exact.begin(), exact.end())).epsilon(0.03));
+}

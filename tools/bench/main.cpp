@@ -1,0 +1,491 @@
+// bench: the accuracy and speed tables of tools/bench/README.md. Three subcommands:
+//   accuracy  the paper's Section 6.1 on N random points (Figs. 7-8, Table 1): l1 on the plane and
+//             the bent cylinder over a sigma sweep, TI against TS; Delaunay vs skinny invariance
+//   meshes    the euclidean map on every mesh of ../shared/data against exact polyhedral geodesics
+//             (CGAL), with CGAL's heat method beside it
+//   timing    vertices, neighbours, h, gamma, preprocessing and solve time (medians), peak memory
+//             and the ratio of the solve to a plain Dijkstra over the same edges, on the shared
+//             meshes and generated meshes of 10K to 1M vertices
+// Every table is markdown on stdout. Timings are medians of --repeat runs in this process.
+#include <CLI/CLI.hpp>
+#include <malloc.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <functional>
+#include <limits>
+#include <queue>
+#include <string>
+#include <vector>
+
+#include "agmap/error.h"
+#include "agmap/geometry/reference_geodesic.h"
+#include "agmap/geometry/sampled_surfaces.h"
+#include "agmap/io/asset.h"
+#include "agmap/mesh/adjacency.h"
+#include "agmap/mesh/shapes.h"
+#include "agmap/solver/ag_map.h"
+#include "agmap/speed/basic.h"
+
+using namespace agmap;
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+// Mean and max of |u - exact| / exact over vertices where both are finite and exact > 0 (the
+// paper's mean relative error, MRE); count says how many vertices entered.
+struct RelativeError {
+  double mean = 0, max = 0;
+  long count = 0;
+  long unreached = 0;  // exact finite but u infinite: a solver failure, reported not hidden
+};
+
+RelativeError relative_error(const std::vector<double>& u, const std::vector<double>& exact) {
+  RelativeError e;
+  double sum = 0;
+  for (size_t i = 0; i < u.size(); ++i) {
+    if (!std::isfinite(exact[i]) || !(exact[i] > 0)) continue;
+    if (!std::isfinite(u[i])) {
+      ++e.unreached;
+      continue;
+    }
+    const double r = std::abs(u[i] - exact[i]) / exact[i];
+    sum += r;
+    e.max = std::max(e.max, r);
+    ++e.count;
+  }
+  e.mean = e.count ? sum / e.count : std::numeric_limits<double>::quiet_NaN();
+  return e;
+}
+
+// The vertex nearest a point, for sources placed by position.
+int nearest_vertex(const Surface& s, const Eigen::RowVector3d& p) {
+  int best = 0;
+  double bd = std::numeric_limits<double>::infinity();
+  for (int v = 0; v < s.V.rows(); ++v) {
+    const double d = (s.V.row(v) - p).squaredNorm();
+    if (d < bd) bd = d, best = v;
+  }
+  return best;
+}
+
+// The first vertex some face references (welded meshes may keep unreferenced ones).
+int first_referenced_vertex(const Surface& s) {
+  int best = std::numeric_limits<int>::max();
+  for (int f = 0; f < s.F.rows(); ++f)
+    for (int c = 0; c < 3; ++c) best = std::min(best, s.F(f, c));
+  return best;
+}
+
+// ---- memory: VmRSS / VmHWM of this process ---------------------------------------------------
+
+long status_kib(const char* field) {
+  std::ifstream in("/proc/self/status");
+  std::string line;
+  const std::string key = std::string(field) + ":";
+  while (std::getline(in, line))
+    if (line.compare(0, key.size(), key) == 0) return std::stol(line.substr(key.size()));
+  return -1;
+}
+
+// Resets VmHWM to the current RSS (Linux >= 4.0), after giving freed heap back to the system, so
+// the next peak measures only what comes after. Returns false where the kernel refuses.
+bool reset_peak() {
+  malloc_trim(0);
+  std::ofstream out("/proc/self/clear_refs");
+  out << "5";
+  out.flush();
+  return static_cast<bool>(out);
+}
+
+// ---- the Dijkstra baseline -------------------------------------------------------------------
+
+struct EdgeGraph {
+  Adjacency adjacency;
+  std::vector<double> length;  // parallel to adjacency.neighbors
+};
+
+EdgeGraph edge_graph(const Surface& s) {
+  EdgeGraph g;
+  g.adjacency = vertex_adjacency(s);
+  g.length.resize(g.adjacency.neighbors.size());
+  for (int v = 0; v < s.V.rows(); ++v)
+    for (int k = g.adjacency.offsets[v]; k < g.adjacency.offsets[v + 1]; ++k)
+      g.length[k] = (s.V.row(v) - s.V.row(g.adjacency.neighbors[k])).norm();
+  return g;
+}
+
+// Plain Dijkstra over mesh edges with a binary heap and lazy deletion: the cheapest possible
+// "geodesic" on the same vertices, the yardstick for the solver's cost.
+std::vector<double> dijkstra(const EdgeGraph& g, const std::vector<int>& sources) {
+  const int n = static_cast<int>(g.adjacency.offsets.size()) - 1;
+  std::vector<double> d(n, std::numeric_limits<double>::infinity());
+  using Item = std::pair<double, int>;
+  std::priority_queue<Item, std::vector<Item>, std::greater<Item>> heap;
+  for (int s : sources) d[s] = 0, heap.emplace(0.0, s);
+  while (!heap.empty()) {
+    auto [dv, v] = heap.top();
+    heap.pop();
+    if (dv > d[v]) continue;
+    for (int k = g.adjacency.offsets[v]; k < g.adjacency.offsets[v + 1]; ++k) {
+      const int w = g.adjacency.neighbors[k];
+      const double dw = dv + g.length[k];
+      if (dw < d[w]) d[w] = dw, heap.emplace(dw, w);
+    }
+  }
+  return d;
+}
+
+// ---- accuracy: Section 6.1 ----------------------------------------------------------------------
+
+struct AccuracyArgs {
+  int points = 22000;
+  std::vector<double> sigmas = {1, 2, 3, 4, 5, 6, 8};
+  unsigned long seed = 1;
+};
+
+SolverOptions ti_options(double sigma) {
+  SolverOptions o;
+  o.kind = SolverKind::ti;
+  o.neighbourhood.sigma = sigma;
+  return o;
+}
+
+SolverOptions ts_options() {
+  SolverOptions o;
+  o.kind = SolverKind::ts;
+  return o;
+}
+
+struct Run {
+  AGMap map;
+  double seconds = 0;  // construction and solve, wall clock
+};
+
+Run run_solver(const Surface& s, const SpeedField& f, int source, const SolverOptions& o) {
+  const auto t0 = Clock::now();
+  Run r;
+  r.map = ag_map(s, f, {source}, o);
+  r.seconds = seconds_since(t0);
+  return r;
+}
+
+void accuracy(const AccuracyArgs& a) {
+  SquareSampleOptions so;
+  so.count = a.points;
+  so.seed = a.seed;
+  const RowMatrixX2d points = sample_unit_square(so);
+  const Surface plane = delaunay_plane(points);
+  const SkinnyResult skinny = skinny_retriangulation(plane);
+  const BentCylinder cyl = bent_cylinder(plane);
+  const int source = nearest_vertex(plane, Eigen::RowVector3d(0.5, 0.5, 0));
+  const int cyl_source = cyl.of_plane[source];
+
+  // Exact l1 maps: |dx| + |dy| on the plane; |dz| + R * (angle difference) on the cylinder, the
+  // (axis, circumference) frame of l1_speed(axis z).
+  std::vector<double> exact_plane(plane.V.rows()), exact_cyl(cyl.surface.V.rows());
+  for (int v = 0; v < plane.V.rows(); ++v)
+    exact_plane[v] = std::abs(plane.V(v, 0) - plane.V(source, 0)) +
+                     std::abs(plane.V(v, 1) - plane.V(source, 1));
+  for (int v = 0; v < cyl.surface.V.rows(); ++v) {
+    const Eigen::RowVector3d p = cyl.surface.V.row(v), q = cyl.surface.V.row(cyl_source);
+    double dtheta = std::abs(std::atan2(p.y(), p.x()) - std::atan2(q.y(), q.x()));
+    dtheta = std::min(dtheta, 2 * kPi - dtheta);
+    exact_cyl[v] = std::abs(p.z() - q.z()) + cyl.radius * dtheta;
+  }
+  const SpeedField plane_speed = l1_speed(plane, 0);
+  const SpeedField skinny_speed = l1_speed(skinny.surface, 0);
+  const SpeedField cyl_speed = l1_speed(cyl.surface, 2);
+
+  std::printf("## Accuracy: l1 on %d random points (seed %lu), source vertex %d near (0.5, 0.5)\n\n",
+              a.points, a.seed, source);
+  std::printf("Plane: %ld vertices, %ld triangles; cylinder: %ld vertices (seam stitched), radius "
+              "1/(2 pi). Skinny: %d of the Delaunay edges flipped.\n\n",
+              static_cast<long>(plane.V.rows()), static_cast<long>(plane.F.rows()),
+              static_cast<long>(cyl.surface.V.rows()), skinny.flips);
+
+  const Run ts_plane = run_solver(plane, plane_speed, source, ts_options());
+  const Run ts_cyl = run_solver(cyl.surface, cyl_speed, cyl_source, ts_options());
+  const RelativeError ts_pe = relative_error(ts_plane.map.distance, exact_plane);
+  const RelativeError ts_ce = relative_error(ts_cyl.map.distance, exact_cyl);
+
+  // The euclidean map on the plane is the cone |x - x_s|, which no triangulation represents
+  // exactly, so it shows triangulation dependence that the piecewise-linear l1 map hides.
+  std::vector<double> exact_euclid(plane.V.rows());
+  for (int v = 0; v < plane.V.rows(); ++v) exact_euclid[v] = (plane.V.row(v) - plane.V.row(source)).norm();
+  const SpeedField plane_euclid = euclidean_speed(plane);
+  const SpeedField skinny_euclid = euclidean_speed(skinny.surface);
+  const RelativeError ts_ee = relative_error(run_solver(plane, plane_euclid, source, ts_options()).map.distance,
+                                             exact_euclid);
+
+  std::printf("### Sigma sweep (Fig. 7c, 7e): mean relative error (MRE); TS does not depend on sigma\n\n");
+  std::printf("| solver | sigma | mean neighbours | h_max | l1 plane MRE | l1 plane max | l1 cylinder MRE | euclidean plane MRE | l1 plane s | l1 cylinder s |\n");
+  std::printf("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+  std::printf("| TS | - | %.1f | - | %.3f%% | %.2f%% | %.3f%% | %.3f%% | %.3f | %.3f |\n",
+              ts_plane.map.stats.mean_neighbours, 100 * ts_pe.mean, 100 * ts_pe.max, 100 * ts_ce.mean,
+              100 * ts_ee.mean, ts_plane.seconds, ts_cyl.seconds);
+  for (double sigma : a.sigmas) {
+    const Run tp = run_solver(plane, plane_speed, source, ti_options(sigma));
+    const Run tc = run_solver(cyl.surface, cyl_speed, cyl_source, ti_options(sigma));
+    const Run te = run_solver(plane, plane_euclid, source, ti_options(sigma));
+    const RelativeError pe = relative_error(tp.map.distance, exact_plane);
+    const RelativeError ce = relative_error(tc.map.distance, exact_cyl);
+    const RelativeError ee = relative_error(te.map.distance, exact_euclid);
+    std::printf("| TI | %.1f | %.1f | %.4f | %.3f%% | %.2f%% | %.3f%% | %.3f%% | %.3f | %.3f |\n", sigma,
+                tp.map.stats.mean_neighbours, tp.map.stats.h_max, 100 * pe.mean, 100 * pe.max,
+                100 * ce.mean, 100 * ee.mean, tp.seconds, tc.seconds);
+    std::fflush(stdout);
+  }
+  std::printf("\nUnreached vertices (should be 0): TS plane %ld, TS cylinder %ld.\n\n", ts_pe.unreached,
+              ts_ce.unreached);
+
+  std::printf("### Table 1 analogue: seconds (construction + solve, one run), l1, TI at sigma = 4\n\n");
+  const Run ti_plane4 = run_solver(plane, plane_speed, source, ti_options(4));
+  const Run ti_cyl4 = run_solver(cyl.surface, cyl_speed, cyl_source, ti_options(4));
+  std::printf("| model | TS s | TI s | TI / TS |\n|---|---:|---:|---:|\n");
+  std::printf("| plane | %.3f | %.3f | %.2f |\n", ts_plane.seconds, ti_plane4.seconds,
+              ti_plane4.seconds / ts_plane.seconds);
+  std::printf("| cylinder | %.3f | %.3f | %.2f |\n\n", ts_cyl.seconds, ti_cyl4.seconds,
+              ti_cyl4.seconds / ts_cyl.seconds);
+
+  // Invariance: the same points, two triangulations. The change is measured relative to the
+  // exact value so that both solvers are judged on one scale.
+  std::printf("### Triangulation invariance: Delaunay vs skinny on the same points (plane)\n\n");
+  std::printf("Change: |u_Delaunay - u_skinny| / exact per vertex.\n\n");
+  std::printf("| metric | solver | MRE Delaunay | MRE skinny | mean change | max change |\n|---|---|---:|---:|---:|---:|\n");
+  for (int metric = 0; metric < 2; ++metric) {
+    const SpeedField& fd = metric == 0 ? plane_speed : plane_euclid;
+    const SpeedField& fs = metric == 0 ? skinny_speed : skinny_euclid;
+    const std::vector<double>& exact = metric == 0 ? exact_plane : exact_euclid;
+    for (int k = 0; k < 2; ++k) {
+      const SolverOptions o = k == 0 ? ti_options(4) : ts_options();
+      const Run d = run_solver(plane, fd, source, o);
+      const Run s = run_solver(skinny.surface, fs, source, o);
+      double sum = 0, mx = 0;
+      long n = 0;
+      for (size_t v = 0; v < exact.size(); ++v) {
+        if (!(exact[v] > 0)) continue;
+        const double c = std::abs(d.map.distance[v] - s.map.distance[v]) / exact[v];
+        if (!std::isfinite(c)) continue;
+        sum += c, mx = std::max(mx, c), ++n;
+      }
+      std::printf("| %s | %s | %.3f%% | %.3f%% | %.3f%% | %.2f%% |\n", metric == 0 ? "l1" : "euclidean",
+                  k == 0 ? "TI (sigma 4)" : "TS", 100 * relative_error(d.map.distance, exact).mean,
+                  100 * relative_error(s.map.distance, exact).mean, 100 * sum / n, 100 * mx);
+    }
+  }
+  std::printf("\n");
+}
+
+// ---- meshes: euclidean vs exact and heat ------------------------------------------------------
+
+// The shared assets the tables cover, relative to the data folder.
+const std::vector<std::string> kSharedAssets = {
+    "meshes/spot/spot.obj",         "meshes/fandisk.obj",
+    "meshes/stanford-bunny.obj",    "meshes/woody.obj",
+    "gltf/Duck/glTF-Binary/Duck.glb", "gltf/Fox/glTF-Binary/Fox.glb",
+    "gltf/CesiumMilkTruck/glTF/CesiumMilkTruck.gltf", "gltf/Box/glTF-Binary/Box.glb"};
+
+struct NamedSurface {
+  std::string name;
+  Surface surface;
+};
+
+// Every mesh of every shared asset that loads; a failure is printed, not fatal.
+std::vector<NamedSurface> shared_surfaces(const std::string& data, int max_vertices) {
+  std::vector<NamedSurface> out;
+  for (const std::string& rel : kSharedAssets) {
+    try {
+      const Asset asset = load_asset(data + "/" + rel);
+      for (const MeshSurface& m : asset.meshes) {
+        if (m.surface.F.rows() == 0 || m.surface.V.rows() > max_vertices) continue;
+        const std::string name = rel.substr(rel.find_last_of('/') + 1) +
+                                 (asset.meshes.size() > 1 ? "#" + std::to_string(m.mesh) : "");
+        out.push_back({name, m.surface});
+      }
+    } catch (const std::exception& e) {
+      std::printf("(skipped %s: %s)\n\n", rel.c_str(), e.what());
+    }
+  }
+  return out;
+}
+
+void meshes(const std::string& data, int max_vertices) {
+  std::printf("## Euclidean map vs exact polyhedral geodesics (CGAL Surface_mesh_shortest_path)\n\n");
+  std::printf("Source: the first referenced vertex. MRE over the vertices the exact distance reaches.\n\n");
+  const std::vector<NamedSurface> list = shared_surfaces(data, max_vertices);
+  std::printf("| mesh | vertices | TI MRE | TI max | TS MRE | heat (iDT) MRE | heat max | TI s | TS s | heat s | exact s |\n");
+  std::printf("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+  for (const NamedSurface& m : list) {
+    try {
+      const int source = first_referenced_vertex(m.surface);
+      auto t0 = Clock::now();
+      const std::vector<double> exact = exact_geodesic_distance(m.surface, {source});
+      const double t_exact = seconds_since(t0);
+      t0 = Clock::now();
+      const std::vector<double> heat = heat_method_distance(m.surface, {source});
+      const double t_heat = seconds_since(t0);
+      const SpeedField speed = euclidean_speed(m.surface);
+      const Run ti = run_solver(m.surface, speed, source, ti_options(4));
+      const Run ts = run_solver(m.surface, speed, source, ts_options());
+      const RelativeError ti_e = relative_error(ti.map.distance, exact);
+      const RelativeError ts_e = relative_error(ts.map.distance, exact);
+      const RelativeError heat_e = relative_error(heat, exact);
+      std::printf("| %s | %ld | %.3f%% | %.1f%% | %.3f%% | %.3f%% | %.1f%% | %.3f | %.3f | %.3f | %.2f |\n",
+                  m.name.c_str(), static_cast<long>(m.surface.V.rows()), 100 * ti_e.mean, 100 * ti_e.max,
+                  100 * ts_e.mean, 100 * heat_e.mean, 100 * heat_e.max, ti.seconds, ts.seconds, t_heat,
+                  t_exact);
+      if (ti_e.unreached || ts_e.unreached)
+        std::printf("| (%s: TI left %ld, TS %ld reachable vertices unreached) |||||||||||\n",
+                    m.name.c_str(), ti_e.unreached, ts_e.unreached);
+    } catch (const std::exception& e) {
+      std::printf("| %s | %ld | failed: %s |||||||||\n", m.name.c_str(),
+                  static_cast<long>(m.surface.V.rows()), e.what());
+    }
+    std::fflush(stdout);
+  }
+  std::printf("\n");
+}
+
+// ---- timing -----------------------------------------------------------------------------------
+
+struct TimingArgs {
+  int repeat = 5;
+  int max_vertices = 200000;
+  bool global_h = false;  // also a row with the paper's single global h for each mesh
+};
+
+void timing_row(const std::string& name, const Surface& s, const TimingArgs& a, bool per_vertex) {
+  const int source = first_referenced_vertex(s);
+  const SpeedField speed = euclidean_speed(s);
+  SolverOptions o = ti_options(4);
+  o.neighbourhood.per_vertex = per_vertex;
+  // Big meshes get fewer repetitions: a 1M-vertex row must finish in minutes on 2 cores.
+  const int reps = s.V.rows() > 300000 ? std::min(a.repeat, 2) : a.repeat;
+
+  const bool reset = reset_peak();
+  const long rss0 = status_kib("VmRSS");
+  std::vector<double> pre, solve, dij;
+  AGMap map;
+  for (int r = 0; r < reps; ++r) {
+    auto t0 = Clock::now();
+    AGMapSolver solver(s, speed, o);
+    pre.push_back(seconds_since(t0));
+    t0 = Clock::now();
+    map = solver.solve({source});
+    solve.push_back(seconds_since(t0));
+  }
+  const long hwm = status_kib("VmHWM");
+  const EdgeGraph g = edge_graph(s);
+  for (int r = 0; r < reps; ++r) {
+    auto t0 = Clock::now();
+    const std::vector<double> d = dijkstra(g, {source});
+    dij.push_back(seconds_since(t0));
+    if (!std::isfinite(d[source])) throw Error("bench: Dijkstra lost its source");
+  }
+  const double n = static_cast<double>(s.V.rows());
+  const double peak_bytes = 1024.0 * static_cast<double>(hwm - rss0);
+  std::printf("| %s%s | %ld | %.1f | %d | %.4g / %.4g | %.3g | %.3f | %.3f | %.3f | %.1f | %.4f | %.1f | %.0f%s |\n",
+              name.c_str(), per_vertex ? "" : " (global h)", static_cast<long>(s.V.rows()),
+              map.stats.mean_neighbours, map.stats.max_neighbours, map.stats.h_min, map.stats.h_max,
+              map.stats.gamma, median(pre), median(solve), 1e9 * median(solve) / (n * std::log2(n)),
+              map.stats.mean_near_front, median(dij), median(solve) / median(dij),
+              peak_bytes / n, reset ? "" : "*");
+  std::fflush(stdout);
+}
+
+void timing(const std::string& data, const TimingArgs& a) {
+  std::printf("## Timing: euclidean TI (sigma 4, n_i 64, per-vertex h_i), single source, medians of %d runs\n\n",
+              a.repeat);
+  std::printf("pre: neighbourhoods and set-up (AGMapSolver construction); solve: AGMapSolver::solve; "
+              "ns/(V log2 V): solve time normalised by M log M; NF: mean near-front evaluations per "
+              "vertex; Dijkstra: a binary-heap Dijkstra over the same mesh's edges in the same run; "
+              "bytes/vertex: peak RSS growth (VmHWM after the runs minus VmRSS before) per vertex.\n\n");
+  std::printf("| mesh | V | mean nbrs | max nbrs | h_min / h_max | gamma | pre s | solve s | ns/(V log2 V) | NF | Dijkstra s | solve/Dijkstra | bytes/vertex |\n");
+  std::printf("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+  std::vector<NamedSurface> list = shared_surfaces(data, a.max_vertices);
+  {
+    SquareSampleOptions so;
+    so.count = 22000;
+    list.push_back({"random plane 22K", delaunay_plane(sample_unit_square(so))});
+  }
+  // Generated: grids and icospheres from about 10K to 1M vertices.
+  const std::vector<std::pair<std::string, std::function<Surface()>>> generated = {
+      {"grid 100x100", [] { return grid_plane(100, 100); }},
+      {"icosphere 5", [] { return icosphere(5); }},
+      {"grid 200x200", [] { return grid_plane(200, 200); }},
+      {"icosphere 6", [] { return icosphere(6); }},
+      {"grid 316x316", [] { return grid_plane(316, 316); }},
+      {"icosphere 7", [] { return icosphere(7); }},
+      {"grid 707x707", [] { return grid_plane(707, 707); }},
+      {"icosphere 8", [] { return icosphere(8); }},
+      {"grid 1000x1000", [] { return grid_plane(1000, 1000); }}};
+  for (const auto& [name, make] : generated) {
+    Surface s = make();
+    if (s.V.rows() <= a.max_vertices) list.push_back({name, std::move(s)});
+  }
+  for (const NamedSurface& m : list) {
+    try {
+      timing_row(m.name, m.surface, a, true);
+      if (a.global_h) timing_row(m.name, m.surface, a, false);
+    } catch (const std::exception& e) {
+      std::printf("| %s | %ld | failed: %s |||||||||||\n", m.name.c_str(),
+                  static_cast<long>(m.surface.V.rows()), e.what());
+    }
+  }
+  std::printf("\n(* VmHWM could not be reset: the peak is of the whole run so far.)\n\n");
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"agmap bench: accuracy and timing tables for tools/bench/README.md"};
+  app.require_subcommand(1);
+  // Default: ../shared/data beside the repository, as CMake's AGMAP_SHARED_DIR defaults; CMake
+  // compiles this file by its absolute path, so __FILE__ locates the repository.
+  std::string data = std::string(__FILE__).substr(0, std::string(__FILE__).rfind("/tools/bench/")) +
+                     "/../shared/data";
+  app.add_option("--data", data, "the shared data folder")->check(CLI::ExistingDirectory);
+
+  AccuracyArgs acc;
+  CLI::App* acc_cmd = app.add_subcommand("accuracy", "Section 6.1: l1 plane and cylinder, sigma sweep, invariance");
+  acc_cmd->add_option("--points", acc.points, "random points in the unit square")->check(CLI::Range(100, 5000000));
+  acc_cmd->add_option("--sigma", acc.sigmas, "sigma values of the sweep (eq. 4)");
+  acc_cmd->add_option("--seed", acc.seed, "point-set seed");
+
+  int mesh_max = 100000;
+  CLI::App* mesh_cmd = app.add_subcommand("meshes", "euclidean TI/TS vs exact geodesics and the heat method");
+  mesh_cmd->add_option("--max-vertices", mesh_max, "skip larger meshes");
+
+  TimingArgs tim;
+  CLI::App* tim_cmd = app.add_subcommand("timing", "preprocessing, solve, Dijkstra ratio, memory");
+  tim_cmd->add_option("--repeat", tim.repeat, "runs per mesh; the median is reported")->check(CLI::Range(1, 100));
+  tim_cmd->add_option("--max-vertices", tim.max_vertices, "skip larger meshes (the 1M rows are slow)");
+  tim_cmd->add_flag("--global-h", tim.global_h, "also time the paper's single global h");
+
+  CLI11_PARSE(app, argc, argv);
+  try {
+    if (*acc_cmd) accuracy(acc);
+    if (*mesh_cmd) meshes(data, mesh_max);
+    if (*tim_cmd) timing(data, tim);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "bench: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}
