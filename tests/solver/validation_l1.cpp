@@ -79,7 +79,9 @@ TEST_CASE("validation: l1 on the bent cylinder is |dz| + R |dtheta|, TI within 2
   INFO("TI MRE " << ti);
   REQUIRE(ti < 0.02);
   // The farthest vertex, half-way round at the far rim (about 0.5 + pi R = 1), arrives in time:
-  // the front went both ways round the stitched seam.
+  // the front went both ways round the stitched seam. 5%: at 3000 points h is about 0.9 R, and
+  // projecting onto tangent planes shortens arcs (R sin theta for R theta); the bench's 22K rows
+  // show it shrinking with h.
   REQUIRE(*std::max_element(map.distance.begin(), map.distance.end()) ==
-          Approx(*std::max_element(exact.begin(), exact.end())).epsilon(0.03));
+          Approx(*std::max_element(exact.begin(), exact.end())).epsilon(0.05));
 }
