@@ -234,11 +234,12 @@ void accuracy(const AccuracyArgs& a) {
                                              exact_euclid);
 
   std::printf("### Sigma sweep (Fig. 7c, 7e): mean relative error (MRE); TS does not depend on sigma\n\n");
-  std::printf("| solver | sigma | mean neighbours | h_max | l1 plane MRE | l1 plane max | l1 cylinder MRE | euclidean plane MRE | l1 plane s | l1 cylinder s |\n");
-  std::printf("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
-  std::printf("| TS | - | %.1f | - | %.3f%% | %.2f%% | %.3f%% | %.3f%% | %.3f | %.3f |\n",
+  std::printf("| solver | sigma | mean neighbours | h_max | l1 plane MRE | l1 plane max | l1 cylinder MRE | euclidean plane MRE | unreached | l1 plane s | l1 cylinder s |\n");
+  std::printf("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+  std::printf("| TS | - | %.1f | - | %.3f%% | %.2f%% | %.3f%% | %.3f%% | %ld | %.3f | %.3f |\n",
               ts_plane.map.stats.mean_neighbours, 100 * ts_pe.mean, 100 * ts_pe.max, 100 * ts_ce.mean,
-              100 * ts_ee.mean, ts_plane.seconds, ts_cyl.seconds);
+              100 * ts_ee.mean, ts_pe.unreached + ts_ce.unreached + ts_ee.unreached, ts_plane.seconds,
+              ts_cyl.seconds);
   for (double sigma : a.sigmas) {
     const Run tp = run_solver(plane, plane_speed, source, ti_options(sigma));
     const Run tc = run_solver(cyl.surface, cyl_speed, cyl_source, ti_options(sigma));
@@ -246,13 +247,14 @@ void accuracy(const AccuracyArgs& a) {
     const RelativeError pe = relative_error(tp.map.distance, exact_plane);
     const RelativeError ce = relative_error(tc.map.distance, exact_cyl);
     const RelativeError ee = relative_error(te.map.distance, exact_euclid);
-    std::printf("| TI | %.1f | %.1f | %.4f | %.3f%% | %.2f%% | %.3f%% | %.3f%% | %.3f | %.3f |\n", sigma,
+    std::printf("| TI | %.1f | %.1f | %.4f | %.3f%% | %.2f%% | %.3f%% | %.3f%% | %ld | %.3f | %.3f |\n", sigma,
                 tp.map.stats.mean_neighbours, tp.map.stats.h_max, 100 * pe.mean, 100 * pe.max,
-                100 * ce.mean, 100 * ee.mean, tp.seconds, tc.seconds);
+                100 * ce.mean, 100 * ee.mean, pe.unreached + ce.unreached + ee.unreached, tp.seconds,
+                tc.seconds);
     std::fflush(stdout);
   }
-  std::printf("\nUnreached vertices (should be 0): TS plane %ld, TS cylinder %ld.\n\n", ts_pe.unreached,
-              ts_ce.unreached);
+  std::printf("\nunreached: vertices the exact map reaches but the solver left at +inf, summed over the "
+              "three maps of the row (should be 0; MRE is over the reached ones).\n\n");
 
   std::printf("### Table 1 analogue: seconds (construction + solve, one run), l1, TI at sigma = 4\n\n");
   const Run ti_plane4 = run_solver(plane, plane_speed, source, ti_options(4));
