@@ -1,0 +1,261 @@
+#include "agmap/pipeline/bake.h"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <map>
+#include <optional>
+
+#include "agmap/error.h"
+#include "agmap/io/asset.h"
+#include "agmap/pipeline/curves.h"
+#include "agmap/pipeline/fingerprint.h"
+#include "agmap/pipeline/options.h"
+#include "agmap/pipeline/outputs.h"
+#include "agmap/pipeline/sources.h"
+#include "agmap/solver/ag_map.h"
+#include "agmap/geometry/curvature.h"
+#include "agmap/speed/basic.h"
+#include "agmap/speed/curvature_speed.h"
+#include "agmap/version.h"
+
+namespace agmap {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+void check_settings(const BakeSettings& s) {
+  if (s.input.empty()) throw Error("bake: no input file given");
+  if (s.output.empty()) throw Error(s.input + ": no output file given (-o OUTPUT)");
+  const std::string ext = std::filesystem::path(s.output).extension().string();
+  if (ext != ".glb" && ext != ".gltf")
+    throw Error(s.output + ": the output must end in .glb or .gltf");
+  if (std::filesystem::exists(s.input) && std::filesystem::exists(s.output) &&
+      std::filesystem::equivalent(s.input, s.output))
+    throw Error(s.output + ": the output would overwrite the input");
+  if (!(s.sigma > 0)) throw Error(s.input + ": --sigma must be positive");
+  if (s.neighbors < 3) throw Error(s.input + ": --neighbors must be at least 3");
+}
+
+nlohmann::json percentiles_json(const Percentiles& p) {
+  return {{"p50", p.p50}, {"p90", p.p90}, {"p95", p.p95}, {"p99", p.p99}, {"max", p.max}};
+}
+
+// The speed of eqs. (7) and (9) or an analytic one; `curvature` is filled when it was estimated.
+SpeedField make_speed(const BakeSettings& s, const Surface& surface, const Curvature* curv, nlohmann::json& report) {
+  report["metric"] = metric_name(s.metric);
+  switch (s.metric) {
+    case Metric::euclidean:
+      return euclidean_speed(surface);
+    case Metric::l1:
+      report["frame_axis"] = std::string(1, "xyz"[s.frame_axis]);
+      return l1_speed(surface, s.frame_axis);
+    case Metric::curvature:
+    case Metric::curvature_variation: {
+      CurvatureSpeedOptions options;
+      options.B = s.B;
+      options.anisotropy = s.anisotropy;
+      CurvatureSpeedStats stats;
+      SpeedField field;
+      try {
+        field = s.metric == Metric::curvature ? curvature_speed(surface, *curv, options, &stats)
+                                              : curvature_variation_speed(surface, *curv, options, &stats);
+      } catch (const Error& e) {
+        throw Error(s.input + ": " + e.what());
+      }
+      report["B_mode"] = stats.mode;
+      report["B"] = stats.B;
+      report["B_absolute"] = stats.B_absolute;
+      report["length_scale"] = stats.length_scale;
+      report["gamma"] = stats.gamma;
+      if (stats.requested_gamma > 0) report["requested_gamma"] = stats.requested_gamma;
+      report["curvature_bound"] = stats.bound;
+      report["bound_percentile"] = stats.percentile;
+      report["clamped_vertices"] = stats.clamped_vertices;
+      report["abs_k_min"] = percentiles_json(stats.k_min);
+      report["abs_k_max"] = percentiles_json(stats.k_max);
+      report["abs_C"] = percentiles_json(stats.C);
+      return field;
+    }
+  }
+  throw Error(s.input + ": unknown metric");
+}
+
+bool needs_curvature(const BakeSettings& s) {
+  return s.metric == Metric::curvature || s.metric == Metric::curvature_variation || s.write_curvature || s.ridges ||
+         s.valleys;
+}
+
+// The settings recorded in the output's extras: no paths of the machine that baked it, so that the
+// same input and settings give the same bytes wherever they are baked.
+nlohmann::json portable_settings(const BakeSettings& settings) {
+  nlohmann::json s = settings_to_json(settings);
+  s.erase("output");
+  s["input"] = std::filesystem::path(settings.input).filename().string();
+  for (const OptionSpec& spec : bake_options())
+    if (spec.kind == OptionKind::path) s.erase(spec.name);
+  return s;
+}
+
+}  // namespace
+
+BakeResult bake(const BakeSettings& settings, const ProgressCallback& progress) {
+  auto say = [&](const std::string& stage, double f) {
+    if (progress) progress(stage, f);
+  };
+  check_settings(settings);
+  const auto t_total = Clock::now();
+  BakeResult result;
+  nlohmann::json& report = result.report;
+  report["agmap_version"] = AGMAP_VERSION;
+  report["settings"] = settings_to_json(settings);
+  nlohmann::json& timing = report["seconds"];
+
+  say("load", 0.0);
+  auto t = Clock::now();
+  LoadOptions load_options;
+  load_options.weld_tolerance = settings.weld_tolerance;
+  const Asset asset = load_asset(settings.input, load_options);
+  timing["load"] = seconds_since(t);
+
+  const SourceSets sources = resolve_sources(asset, settings);
+
+  SolverOptions solver_options;
+  solver_options.kind = settings.solver;
+  solver_options.neighbourhood.sigma = settings.sigma;
+  solver_options.neighbourhood.target_count = settings.neighbors;
+  solver_options.neighbourhood.per_vertex = !settings.global_h;
+
+  // --path-from vertices, by mesh.
+  std::vector<std::vector<int>> path_queries(asset.meshes.size());
+  for (long long i : settings.path_from) {
+    const WeldedVertex w = welded_vertex(asset, i);
+    if (w.mesh < 0 || w.vertex < 0)
+      throw Error(settings.input + ": --path-from " + std::to_string(i) + " is not a vertex on a triangle (the asset has " +
+                  std::to_string(asset.input_vertex_count) + " vertices)");
+    if (sources.per_mesh[w.mesh].empty())
+      throw Error(settings.input + ": --path-from " + std::to_string(i) + ": no source lies on its mesh " +
+                  asset.meshes[w.mesh].name);
+    path_queries[w.mesh].push_back(w.vertex);
+  }
+
+  std::vector<MeshOutputs> outputs(asset.meshes.size());
+  nlohmann::json curves_doc = {{"curves", nlohmann::json::array()}};
+  double extract_seconds = 0;
+  std::vector<std::vector<double>> distances(asset.meshes.size());
+  report["meshes"] = nlohmann::json::array();
+  double speed_seconds = 0, preprocess_seconds = 0, solve_seconds = 0;
+  for (size_t m = 0; m < asset.meshes.size(); ++m) {
+    const MeshSurface& mesh = asset.meshes[m];
+    const Surface& surface = mesh.surface;
+    nlohmann::json mj;
+    mj["name"] = mesh.name;
+    mj["mesh"] = mesh.mesh;
+    mj["vertices"] = mesh.stats.input_vertices;
+    mj["welded_vertices"] = mesh.stats.welded_vertices;
+    mj["triangles"] = surface.F.rows();
+    mj["sources"] = sources.per_mesh[m].size();
+    std::vector<double>& u = distances[m];
+    u.assign(surface.V.rows(), std::numeric_limits<double>::infinity());
+    if (!sources.per_mesh[m].empty()) {
+      say("speed", 0.1 + 0.7 * m / asset.meshes.size());
+      t = Clock::now();
+      nlohmann::json speed_report;
+      std::optional<Curvature> curv;
+      if (needs_curvature(settings)) {
+        CurvatureOptions copt;
+        copt.neighbourhood = solver_options.neighbourhood;
+        curv = curvature(surface, copt);
+        speed_report["flipped_normals"] = curv->flipped_normals;
+      }
+      const SpeedField speed = make_speed(settings, surface, curv ? &*curv : nullptr, speed_report);
+      speed_seconds += seconds_since(t);
+      if (settings.write_curvature) {
+        VertexAttribute kmin{"_AG_KMIN", 1, false, {}}, kmax{"_AG_KMAX", 1, false, {}}, kdir{"_AG_KDIR_MAX", 3, false, {}};
+        kmin.values.assign(curv->k_min.data(), curv->k_min.data() + curv->k_min.size());
+        kmax.values.assign(curv->k_max.data(), curv->k_max.data() + curv->k_max.size());
+        kdir.values.assign(curv->e2.data(), curv->e2.data() + curv->e2.size());
+        for (auto* a : {&kmin, &kmax, &kdir}) outputs[m].attributes.push_back(std::move(*a));
+      }
+      say("solve", 0.2 + 0.7 * m / asset.meshes.size());
+      const AGMap map = ag_map(surface, speed, sources.per_mesh[m], solver_options);
+      u = map.distance;
+      preprocess_seconds += map.stats.preprocess_seconds;
+      solve_seconds += map.stats.solve_seconds;
+      mj["speed"] = speed_report;
+      mj["gamma"] = map.stats.gamma;
+      mj["h"] = map.stats.h_max;
+      mj["h_min"] = map.stats.h_min;
+      mj["mean_neighbours"] = map.stats.mean_neighbours;
+      mj["max_neighbours"] = map.stats.max_neighbours;
+      mj["mean_near_front"] = map.stats.mean_near_front;
+      mj["max_near_front"] = map.stats.max_near_front;
+      mj["updates"] = map.stats.updates;
+      if (wants_curves(settings)) {
+        say("curves", 0.3 + 0.6 * m / asset.meshes.size());
+        const auto t_curves = Clock::now();
+        nlohmann::json curve_report;
+        const std::vector<Curve> curves = bake_curves(settings, surface, map, sources.per_mesh[m], path_queries[m],
+                                                      curv ? &*curv : nullptr, solver_options, curve_report);
+        mj["curves"] = curve_report;
+        std::map<std::string, CurveSet> sets;
+        for (const Curve& c : curves) {
+          CurveSet& set = sets[curve_node_name(c.kind)];
+          set.node_name = curve_node_name(c.kind);
+          set.curves.push_back({c.points, c.values, c.closed});
+          curves_doc["curves"].push_back(curve_json(c, static_cast<int>(m), mesh.name));
+        }
+        for (auto& [name, set] : sets) outputs[m].curves.push_back(std::move(set));
+        extract_seconds += seconds_since(t_curves);
+      }
+      if (settings.direction_attribute) {
+        VertexAttribute dir{"_AG_DIRECTION", 3, false, {}};
+        dir.values.assign(map.direction.data(), map.direction.data() + map.direction.size());
+        outputs[m].attributes.push_back(std::move(dir));
+      }
+    }
+    int reached = 0;
+    VertexAttribute dist{"_AG_DISTANCE", 1, false, u};
+    VertexAttribute reach{"_AG_REACHED", 1, true, std::vector<double>(u.size(), 0.0)};
+    double umax = 0;
+    for (size_t v = 0; v < u.size(); ++v)
+      if (std::isfinite(u[v])) {
+        reach.values[v] = 1;
+        ++reached;
+        umax = std::max(umax, u[v]);
+      }
+    mj["reached_vertices"] = reached;
+    mj["max_distance"] = umax;
+    outputs[m].attributes.insert(outputs[m].attributes.begin(), {std::move(dist), std::move(reach)});
+    report["meshes"].push_back(mj);
+  }
+  timing["speed"] = speed_seconds;
+  timing["preprocess"] = preprocess_seconds;
+  timing["solve"] = solve_seconds;
+  timing["extract"] = extract_seconds;
+
+  say("write", 0.9);
+  t = Clock::now();
+  OutputFiles files;  // removes what it wrote unless committed
+  if (!settings.dump_values.empty())
+    files.write_text(settings.dump_values, dump_values_text(asset, distances));
+  if (!settings.curves_json.empty()) files.write_text(settings.curves_json, curves_doc.dump(1) + "\n");
+  WriteOptions write_options;
+  write_options.non_finite_value = settings.unreached_value;
+  write_options.extras["version"] = AGMAP_VERSION;
+  write_options.extras["fingerprint"] = bake_fingerprint(settings);
+  write_options.extras["settings"] = portable_settings(settings);
+  files.write_with(settings.output, [&](const std::string& path) { write_asset(asset, outputs, path, write_options); });
+  timing["write"] = seconds_since(t);
+  timing["total"] = seconds_since(t_total);
+  if (!settings.report.empty()) files.write_text(settings.report, report.dump(2) + "\n");
+  result.written = files.commit();
+  say("done", 1.0);
+  return result;
+}
+
+}  // namespace agmap

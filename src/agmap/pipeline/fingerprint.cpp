@@ -1,0 +1,139 @@
+#include "agmap/pipeline/fingerprint.h"
+
+#include <cstdint>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <set>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "agmap/error.h"
+#include "agmap/pipeline/options.h"
+#include "agmap/version.h"
+
+namespace agmap {
+namespace {
+
+namespace fs = std::filesystem;
+
+// Two independent 64-bit FNV-1a streams: a change detector, not a cryptographic hash.
+struct Hasher {
+  uint64_t a = 0xcbf29ce484222325ull, b = 0x84222325cbf29ce4ull;
+  void add(const void* data, size_t n) {
+    const auto* p = static_cast<const unsigned char*>(data);
+    for (size_t i = 0; i < n; ++i) {
+      a = (a ^ p[i]) * 0x100000001b3ull;
+      b = (b ^ p[i] ^ 0x5a) * 0x100000001b3ull;
+    }
+  }
+  void add(const std::string& s) {
+    const uint64_t n = s.size();
+    add(&n, sizeof n);
+    add(s.data(), s.size());
+  }
+  std::string hex() const {
+    char buf[33];
+    std::snprintf(buf, sizeof buf, "%016llx%016llx", static_cast<unsigned long long>(a),
+                  static_cast<unsigned long long>(b));
+    return buf;
+  }
+};
+
+std::string read_file(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  if (!in) throw Error(p.string() + ": cannot be read");
+  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
+// The external files a .gltf names (buffers and images that are not data: URIs), percent-decoded
+// as glTF URIs are.
+std::vector<fs::path> referenced_files(const fs::path& gltf, const std::string& text) {
+  std::vector<fs::path> out;
+  nlohmann::json doc = nlohmann::json::parse(text, nullptr, false);
+  if (doc.is_discarded() || !doc.is_object()) return out;
+  auto collect = [&](const char* key) {
+    if (!doc.contains(key) || !doc[key].is_array()) return;
+    for (const auto& item : doc[key]) {
+      if (!item.is_object() || !item.contains("uri") || !item["uri"].is_string()) continue;
+      std::string uri = item["uri"].get<std::string>();
+      if (uri.rfind("data:", 0) == 0) continue;
+      std::string decoded;
+      for (size_t i = 0; i < uri.size(); ++i) {
+        if (uri[i] == '%' && i + 2 < uri.size()) {
+          decoded += static_cast<char>(std::stoi(uri.substr(i + 1, 2), nullptr, 16));
+          i += 2;
+        } else {
+          decoded += uri[i];
+        }
+      }
+      out.push_back(gltf.parent_path() / decoded);
+    }
+  };
+  collect("buffers");
+  collect("images");
+  return out;
+}
+
+nlohmann::json gltf_json(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return nullptr;
+  char magic[4] = {};
+  in.read(magic, 4);
+  if (in && std::memcmp(magic, "glTF", 4) == 0) {
+    uint32_t header[2], chunk[2];
+    in.read(reinterpret_cast<char*>(header), sizeof header);
+    in.read(reinterpret_cast<char*>(chunk), sizeof chunk);
+    if (!in || chunk[1] != 0x4E4F534Au || chunk[0] > (1u << 30)) return nullptr;
+    std::string text(chunk[0], '\0');
+    in.read(text.data(), chunk[0]);
+    if (!in) return nullptr;
+    return nlohmann::json::parse(text, nullptr, false);
+  }
+  in.clear();
+  in.seekg(0);
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  return nlohmann::json::parse(text, nullptr, false);
+}
+
+}  // namespace
+
+std::string bake_fingerprint(const BakeSettings& settings) {
+  Hasher h;
+  h.add(std::string(AGMAP_VERSION));
+  nlohmann::json s = settings_to_json(settings);
+  s.erase("report");  // where the report goes does not change the output
+  h.add(s.dump());
+  const fs::path input(settings.input);
+  const std::string text = read_file(input);
+  h.add(text);
+  if (input.extension() == ".gltf")
+    for (const fs::path& p : referenced_files(input, text)) {
+      h.add(p.filename().string());
+      std::error_code ec;
+      if (fs::is_regular_file(p, ec)) h.add(read_file(p));
+    }
+  return h.hex();
+}
+
+std::string stored_fingerprint(const std::string& gltf_path) {
+  std::error_code ec;
+  if (!fs::is_regular_file(gltf_path, ec)) return "";
+  const nlohmann::json doc = gltf_json(gltf_path);
+  if (!doc.is_object()) return "";
+  for (const nlohmann::json* holder : {&doc, doc.contains("asset") ? &doc["asset"] : nullptr}) {
+    if (holder == nullptr || !holder->is_object()) continue;
+    const auto extras = holder->find("extras");
+    if (extras == holder->end() || !extras->is_object()) continue;
+    const auto agmap = extras->find("agmap");
+    if (agmap == extras->end() || !agmap->is_object()) continue;
+    const auto fp = agmap->find("fingerprint");
+    if (fp != agmap->end() && fp->is_string()) return fp->get<std::string>();
+  }
+  return "";
+}
+
+}  // namespace agmap

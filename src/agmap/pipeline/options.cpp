@@ -1,0 +1,387 @@
+#include "agmap/pipeline/options.h"
+
+#include <cmath>
+#include <filesystem>
+#include <functional>
+#include <sstream>
+
+#include "agmap/error.h"
+
+namespace agmap {
+namespace {
+
+using json = nlohmann::json;
+using Setter = std::function<void(BakeSettings&, const json&)>;
+using Getter = std::function<json(const BakeSettings&)>;
+
+struct Entry {
+  OptionSpec spec;
+  Setter set;
+  Getter get;  // the value as apply_option takes it; null where unset
+};
+
+json points_json(const std::vector<Eigen::Vector3d>& points) {
+  json out = json::array();
+  for (const auto& p : points) out.push_back({p.x(), p.y(), p.z()});
+  return out;
+}
+
+std::vector<long long> to_integers(const json& v) {
+  std::vector<long long> out;
+  for (const auto& e : v) out.push_back(e.get<long long>());
+  return out;
+}
+std::vector<double> to_numbers(const json& v) {
+  std::vector<double> out;
+  for (const auto& e : v) out.push_back(e.get<double>());
+  return out;
+}
+
+const std::vector<Entry>& table() {
+  using K = OptionKind;
+  static const std::vector<Entry> entries = {
+      // Sources
+      {{"source-vertex", K::integer_list, "Source vertex in the input's numbering (OBJ: file order; glTF: meshes, then triangle primitives, as stored), 0-based; repeatable", {}, 0},
+       [](BakeSettings& s, const json& v) { auto a = to_integers(v); s.source_vertex.insert(s.source_vertex.end(), a.begin(), a.end()); },
+       [](const BakeSettings& s) { return json(s.source_vertex); }},
+      {{"source-point", K::point_list, "Source at the vertex nearest to X,Y,Z (mesh-local coordinates); repeatable", {}},
+       [](BakeSettings& s, const json& v) { for (const auto& p : v) s.source_point.emplace_back(p[0].get<double>(), p[1].get<double>(), p[2].get<double>()); },
+       [](const BakeSettings& s) { return points_json(s.source_point); }},
+      {{"source-boundary", K::flag, "Every boundary vertex is a source", {}},
+       [](BakeSettings& s, const json& v) { s.source_boundary = v.get<bool>(); },
+       [](const BakeSettings& s) { return json(s.source_boundary); }},
+      {{"source-attribute", K::text, "The vertices where this vertex attribute (e.g. _SOURCE) is above 0.5 are sources", {}},
+       [](BakeSettings& s, const json& v) { s.source_attribute = v.get<std::string>(); },
+       [](const BakeSettings& s) { return json(s.source_attribute); }},
+      // Speed and solver
+      {{"metric", K::choice, "Speed function", {"euclidean", "l1", "curvature", "curvature-variation"}},
+       [](BakeSettings& s, const json& v) { s.metric = parse_metric(v.get<std::string>()); },
+       [](const BakeSettings& s) { return json(metric_name(s.metric)); }},
+      {{"frame-axis", K::choice, "l1 metric: the world axis whose tangent projection is e1", {"x", "y", "z"}},
+       [](BakeSettings& s, const json& v) { s.frame_axis = v.get<std::string>()[0] - 'x'; },
+       [](const BakeSettings& s) { return json(std::string(1, char('x' + s.frame_axis))); }},
+      {{"B", K::number, "Dimensionless B of the curvature speeds (eqs. 7, 9), relative to the bounding-box diagonal", {}, 0, 1e6},
+       [](BakeSettings& s, const json& v) { s.B = v.get<double>(); },
+       [](const BakeSettings& s) { return s.B ? json(*s.B) : json(); }},
+      {{"anisotropy", K::number, "Choose B so that the speed's anisotropy ratio gamma reaches this", {}, 1, 1000},
+       [](BakeSettings& s, const json& v) { s.anisotropy = v.get<double>(); },
+       [](const BakeSettings& s) { return s.anisotropy ? json(*s.anisotropy) : json(); }},
+      {{"solver", K::choice, "ti: triangulation-invariant (the paper's); ts: on the mesh's own triangles", {"ti", "ts"}},
+       [](BakeSettings& s, const json& v) { s.solver = v.get<std::string>() == "ts" ? SolverKind::ts : SolverKind::ti; },
+       [](const BakeSettings& s) { return json(s.solver == SolverKind::ts ? "ts" : "ti"); }},
+      {{"sigma", K::number, "sigma of eq. (4): the neighbourhood radius in local sample spacings", {}, 1e-3, 100},
+       [](BakeSettings& s, const json& v) { s.sigma = v.get<double>(); },
+       [](const BakeSettings& s) { return json(s.sigma); }},
+      {{"neighbors", K::integer, "n_i of eq. (4): the vertices that define the local sample spacing", {}, 3, 100000},
+       [](BakeSettings& s, const json& v) { s.neighbors = v.get<int>(); },
+       [](const BakeSettings& s) { return json(s.neighbors); }},
+      {{"global-h", K::flag, "Use the paper's single h = max_i h_i instead of a per-vertex h_i", {}},
+       [](BakeSettings& s, const json& v) { s.global_h = v.get<bool>(); },
+       [](const BakeSettings& s) { return json(s.global_h); }},
+      {{"weld-tolerance", K::number, "Weld tolerance relative to each mesh's bounding-box diagonal", {}, 0, 0.1},
+       [](BakeSettings& s, const json& v) { s.weld_tolerance = v.get<double>(); },
+       [](const BakeSettings& s) { return json(s.weld_tolerance); }},
+      // Side outputs
+      {{"dump-values", K::path, "Write one value per input vertex (%.9g, inf where no source reaches)", {}},
+       [](BakeSettings& s, const json& v) { s.dump_values = v.get<std::string>(); },
+       [](const BakeSettings& s) { return json(s.dump_values); }},
+      {{"report", K::path, "Write a JSON report: settings, counts, h, gamma, timings", {}},
+       [](BakeSettings& s, const json& v) { s.report = v.get<std::string>(); },
+       [](const BakeSettings& s) { return json(s.report); }},
+      {{"write-curvature", K::flag, "Add _AG_KMIN, _AG_KMAX (FLOAT) and _AG_KDIR_MAX (VEC3): the principal curvatures and the direction of k_max", {}},
+       [](BakeSettings& s, const json& v) { s.write_curvature = v.get<bool>(); },
+       [](const BakeSettings& s) { return json(s.write_curvature); }},
+      {{"unreached-value", K::number, "What FLOAT outputs store where no source reaches (default NaN; glTF-Validator reports NaN as an error, -1 avoids that)", {}},
+       [](BakeSettings& s, const json& v) { s.unreached_value = v.get<double>(); },
+       [](const BakeSettings& s) { return std::isfinite(s.unreached_value) ? json(s.unreached_value) : json(); }},
+      // Curves
+      {{"curves-json", K::path, "Write every curve as JSON polylines (points, values, kind, level or source)", {}},
+       [](BakeSettings& s, const json& v) { s.curves_json = v.get<std::string>(); },
+       [](const BakeSettings& s) { return json(s.curves_json); }},
+      {{"isocontours", K::integer, "N isocontours at evenly spaced levels inside the reached range", {}, 0, 100000},
+       [](BakeSettings& s, const json& v) { s.isocontours = v.get<int>(); },
+       [](const BakeSettings& s) { return json(s.isocontours); }},
+      {{"levels", K::number_list, "Isocontours at these levels (comma-separated)", {}},
+       [](BakeSettings& s, const json& v) { s.levels = to_numbers(v); },
+       [](const BakeSettings& s) { return json(s.levels); }},
+      {{"path-from", K::integer_list, "Trace an AG path back to a source from this input vertex; repeatable", {}, 0},
+       [](BakeSettings& s, const json& v) { auto a = to_integers(v); s.path_from.insert(s.path_from.end(), a.begin(), a.end()); },
+       [](const BakeSettings& s) { return json(s.path_from); }},
+      {{"paths", K::integer, "Trace AG paths from N query vertices spread over the surface", {}, 0, 100000},
+       [](BakeSettings& s, const json& v) { s.paths = v.get<int>(); },
+       [](const BakeSettings& s) { return json(s.paths); }},
+      {{"offsets", K::integer, "N offset curves from the source set at max(u) k / (N + 1)", {}, 0, 100000},
+       [](BakeSettings& s, const json& v) { s.offsets = v.get<int>(); },
+       [](const BakeSettings& s) { return json(s.offsets); }},
+      {{"offset-distances", K::number_list, "Offset curves at these distances (comma-separated)", {}, 0},
+       [](BakeSettings& s, const json& v) { s.offset_distances = to_numbers(v); },
+       [](const BakeSettings& s) { return json(s.offset_distances); }},
+      {{"medial-axis", K::flag, "The geodesic medial axis of the source set (e.g. with --source-boundary)", {}},
+       [](BakeSettings& s, const json& v) { s.medial_axis = v.get<bool>(); },
+       [](const BakeSettings& s) { return json(s.medial_axis); }},
+      {{"medial-axis-prune", K::number, "Prune medial-axis branches shorter than this fraction of the bounding-box diagonal (default: 3 mean edge lengths, or half the distance at the junction)", {}, 0, 1},
+       [](BakeSettings& s, const json& v) { s.medial_axis_prune = v.get<double>(); },
+       [](const BakeSettings& s) { return s.medial_axis_prune ? json(*s.medial_axis_prune) : json(); }},
+      {{"ridges", K::flag, "Ridge curves (paper Algorithm 2: seeds found automatically, an f2 map, curves traced back)", {}},
+       [](BakeSettings& s, const json& v) { s.ridges = v.get<bool>(); },
+       [](const BakeSettings& s) { return json(s.ridges); }},
+      {{"valleys", K::flag, "Valley curves, as --ridges", {}},
+       [](BakeSettings& s, const json& v) { s.valleys = v.get<bool>(); },
+       [](const BakeSettings& s) { return json(s.valleys); }},
+      {{"direction-attribute", K::flag, "Add _AG_DIRECTION (VEC3): the characteristic direction at each vertex", {}},
+       [](BakeSettings& s, const json& v) { s.direction_attribute = v.get<bool>(); },
+       [](const BakeSettings& s) { return json(s.direction_attribute); }},
+  };
+  return entries;
+}
+
+std::string kind_name(OptionKind k) {
+  switch (k) {
+    case OptionKind::flag: return "true or false";
+    case OptionKind::integer: return "an integer";
+    case OptionKind::number: return "a number";
+    case OptionKind::text: return "a string";
+    case OptionKind::path: return "a path";
+    case OptionKind::choice: return "a string";
+    case OptionKind::integer_list: return "an integer or an array of integers";
+    case OptionKind::number_list: return "an array of numbers";
+    case OptionKind::point_list: return "an array of [x, y, z] points";
+  }
+  return "a value";
+}
+
+std::string number_text(double x) {
+  std::ostringstream ss;
+  ss << x;
+  return ss.str();
+}
+
+void check_range(const OptionSpec& spec, double x) {
+  if (!std::isfinite(x)) throw Error(std::string(spec.name) + ": must be a finite number");
+  if (x < spec.min || x > spec.max) {
+    std::string range = spec.max >= 1e300 ? "at least " + number_text(spec.min)
+                                          : "between " + number_text(spec.min) + " and " + number_text(spec.max);
+    throw Error(std::string(spec.name) + ": " + number_text(x) + " is out of range (must be " + range + ")");
+  }
+}
+
+// Checks `value` against the spec and returns it in the one shape the setter reads.
+json normalise(const OptionSpec& spec, const json& value, const std::string& base_dir) {
+  const std::string name = spec.name;
+  auto wrong = [&]() { return Error(name + ": must be " + kind_name(spec.kind) + ", got " + value.dump()); };
+  switch (spec.kind) {
+    case OptionKind::flag:
+      if (!value.is_boolean()) throw wrong();
+      return value;
+    case OptionKind::integer:
+      if (!value.is_number_integer()) throw wrong();
+      check_range(spec, value.get<double>());
+      return value;
+    case OptionKind::number:
+      if (!value.is_number()) throw wrong();
+      check_range(spec, value.get<double>());
+      return value;
+    case OptionKind::text:
+      if (!value.is_string() || value.get<std::string>().empty()) throw wrong();
+      return value;
+    case OptionKind::path: {
+      if (!value.is_string() || value.get<std::string>().empty()) throw wrong();
+      std::filesystem::path p(value.get<std::string>());
+      if (!base_dir.empty() && p.is_relative()) p = std::filesystem::path(base_dir) / p;
+      return p.lexically_normal().string();
+    }
+    case OptionKind::choice: {
+      if (!value.is_string()) throw wrong();
+      for (const auto& c : spec.choices)
+        if (c == value.get<std::string>()) return value;
+      std::string list;
+      for (const auto& c : spec.choices) list += (list.empty() ? "" : ", ") + c;
+      throw Error(name + ": '" + value.get<std::string>() + "' is not one of " + list);
+    }
+    case OptionKind::integer_list: {
+      json arr = value.is_array() ? value : json::array({value});
+      for (const auto& e : arr) {
+        if (!e.is_number_integer()) throw wrong();
+        check_range(spec, e.get<double>());
+      }
+      return arr;
+    }
+    case OptionKind::number_list: {
+      json arr = value.is_array() ? value : json::array({value});
+      for (const auto& e : arr) {
+        if (!e.is_number()) throw wrong();
+        check_range(spec, e.get<double>());
+      }
+      return arr;
+    }
+    case OptionKind::point_list: {
+      json arr = value.is_array() && (value.empty() || value[0].is_array()) ? value : json::array({value});
+      for (const auto& p : arr) {
+        if (!p.is_array() || p.size() != 3) throw wrong();
+        for (const auto& c : p)
+          if (!c.is_number() || !std::isfinite(c.get<double>())) throw wrong();
+      }
+      return arr;
+    }
+  }
+  throw wrong();
+}
+
+json parse_scalar_text(const OptionSpec& spec, const std::string& text) {
+  const std::string name = spec.name;
+  auto bad = [&]() { return Error(name + ": '" + text + "' is not " + kind_name(spec.kind)); };
+  switch (spec.kind) {
+    case OptionKind::integer:
+    case OptionKind::integer_list: {
+      size_t used = 0;
+      long long x = 0;
+      try {
+        x = std::stoll(text, &used);
+      } catch (const std::exception&) {
+        throw bad();
+      }
+      if (used != text.size()) throw bad();
+      return x;
+    }
+    case OptionKind::number:
+    case OptionKind::number_list: {
+      size_t used = 0;
+      double x = 0;
+      try {
+        x = std::stod(text, &used);
+      } catch (const std::exception&) {
+        throw bad();
+      }
+      if (used != text.size()) throw bad();
+      return x;
+    }
+    case OptionKind::point_list: {
+      std::stringstream ss(text);
+      double x, y, z;
+      char c1 = 0, c2 = 0;
+      if (!(ss >> x >> c1 >> y >> c2 >> z) || c1 != ',' || c2 != ',' || !(ss >> std::ws).eof())
+        throw Error(name + ": expected X,Y,Z, got '" + text + "'");
+      return json::array({x, y, z});
+    }
+    default:
+      return text;
+  }
+}
+
+}  // namespace
+
+const std::vector<OptionSpec>& bake_options() {
+  static const std::vector<OptionSpec> specs = [] {
+    std::vector<OptionSpec> out;
+    for (const auto& e : table()) out.push_back(e.spec);
+    return out;
+  }();
+  return specs;
+}
+
+const OptionSpec* find_bake_option(const std::string& name) {
+  for (const auto& spec : bake_options())
+    if (name == spec.name) return &spec;
+  return nullptr;
+}
+
+void apply_option(BakeSettings& settings, const OptionSpec& spec, const json& value, const std::string& base_dir) {
+  for (const auto& e : table()) {
+    if (std::string(e.spec.name) != spec.name) continue;
+    const json v = normalise(e.spec, value, base_dir);
+    try {
+      e.set(settings, v);
+    } catch (const json::exception&) {
+      throw Error(std::string(spec.name) + ": must be " + kind_name(spec.kind) + ", got " + value.dump());
+    }
+    return;
+  }
+  throw Error(std::string(spec.name) + ": unknown option");
+}
+
+json option_value_from_text(const OptionSpec& spec, const std::vector<std::string>& occurrences) {
+  switch (spec.kind) {
+    case OptionKind::flag:
+      return !occurrences.empty();
+    case OptionKind::integer_list:
+    case OptionKind::point_list: {
+      json arr = json::array();
+      for (const auto& t : occurrences) arr.push_back(parse_scalar_text(spec, t));
+      return arr;
+    }
+    case OptionKind::number_list: {
+      json arr = json::array();
+      for (const auto& t : occurrences) {
+        std::stringstream ss(t);
+        std::string item;
+        while (std::getline(ss, item, ',')) arr.push_back(parse_scalar_text(spec, item));
+      }
+      return arr;
+    }
+    default:
+      return parse_scalar_text(spec, occurrences.back());
+  }
+}
+
+json settings_to_json(const BakeSettings& settings) {
+  json out = json::object();
+  out["input"] = settings.input;
+  out["output"] = settings.output;
+  for (const auto& e : table()) {
+    json v = e.get(settings);
+    if (v.is_null() || (v.is_string() && v.get<std::string>().empty())) continue;  // unset
+    out[e.spec.name] = v;
+  }
+  return out;
+}
+
+json manifest_schema() {
+  json props = json::object();
+  for (const auto& spec : bake_options()) {
+    json p;
+    p["description"] = spec.help;
+    auto bounded = [&](json t) {
+      if (spec.min > -1e300) t["minimum"] = spec.min;
+      if (spec.max < 1e300) t["maximum"] = spec.max;
+      return t;
+    };
+    switch (spec.kind) {
+      case OptionKind::flag: p["type"] = "boolean"; break;
+      case OptionKind::integer: p.update(bounded({{"type", "integer"}})); break;
+      case OptionKind::number: p.update(bounded({{"type", "number"}})); break;
+      case OptionKind::text:
+      case OptionKind::path: p["type"] = "string"; p["minLength"] = 1; break;
+      case OptionKind::choice: p["enum"] = spec.choices; break;
+      case OptionKind::integer_list:
+        p["oneOf"] = json::array({bounded({{"type", "integer"}}),
+                                  {{"type", "array"}, {"items", bounded({{"type", "integer"}})}}});
+        break;
+      case OptionKind::number_list:
+        p["type"] = "array";
+        p["items"] = bounded({{"type", "number"}});
+        break;
+      case OptionKind::point_list: {
+        json point = {{"type", "array"}, {"items", {{"type", "number"}}}, {"minItems", 3}, {"maxItems", 3}};
+        p["oneOf"] = json::array({point, {{"type", "array"}, {"items", point}}});
+        break;
+      }
+    }
+    props[spec.name] = p;
+  }
+  json job_props = props;
+  job_props["input"] = {{"type", "string"}, {"minLength", 1}, {"description", "Input asset, relative to the manifest's folder"}};
+  job_props["output"] = {{"type", "string"}, {"minLength", 1}, {"description", "Output .glb or .gltf, relative to the manifest's folder"}};
+  json schema;
+  schema["$schema"] = "https://json-schema.org/draft/2020-12/schema";
+  schema["title"] = "agmap batch manifest";
+  schema["type"] = "object";
+  schema["additionalProperties"] = false;
+  schema["required"] = {"jobs"};
+  schema["properties"]["defaults"] = {{"type", "object"}, {"additionalProperties", false}, {"properties", props}};
+  schema["properties"]["jobs"] = {{"type", "array"},
+                                  {"items", {{"type", "object"}, {"additionalProperties", false},
+                                             {"required", {"input", "output"}}, {"properties", job_props}}}};
+  return schema;
+}
+
+}  // namespace agmap

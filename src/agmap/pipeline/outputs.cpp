@@ -1,0 +1,76 @@
+#include "agmap/pipeline/outputs.h"
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <system_error>
+
+#include "agmap/error.h"
+
+namespace agmap {
+
+namespace fs = std::filesystem;
+
+OutputFiles::~OutputFiles() {
+  if (committed_) return;
+  for (const auto& p : written_) {
+    std::error_code ec;
+    fs::remove(p, ec);
+  }
+}
+
+void OutputFiles::write_text(const std::string& path, const std::string& text) {
+  const fs::path target(path);
+  if (target.has_parent_path() && !fs::is_directory(target.parent_path()))
+    throw Error(path + ": the folder does not exist");
+  const fs::path tmp = target.string() + ".agmap-tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) throw Error(path + ": cannot be written");
+    out << text;
+    out.close();
+    if (!out) {
+      std::error_code ec;
+      fs::remove(tmp, ec);
+      throw Error(path + ": writing failed (disk full?)");
+    }
+  }
+  std::error_code ec;
+  fs::rename(tmp, target, ec);
+  if (ec) {
+    fs::remove(tmp, ec);
+    throw Error(path + ": cannot be written: " + ec.message());
+  }
+  written_.push_back(path);
+}
+
+void OutputFiles::write_with(const std::string& path, const std::function<void(const std::string&)>& writer) {
+  writer(path);
+  written_.push_back(path);
+}
+
+std::vector<std::string> OutputFiles::commit() {
+  committed_ = true;
+  return written_;
+}
+
+std::string dump_values_text(const Asset& asset, const std::vector<std::vector<double>>& welded_values) {
+  std::string out;
+  out.reserve(static_cast<size_t>(asset.input_vertex_count) * 12);
+  char buf[64];
+  for (size_t m = 0; m < asset.meshes.size(); ++m) {
+    for (int w : asset.meshes[m].welded_of_input) {
+      const double u = w >= 0 ? welded_values[m][w] : std::numeric_limits<double>::infinity();
+      if (std::isfinite(u))
+        std::snprintf(buf, sizeof buf, "%.9g\n", u);
+      else
+        std::snprintf(buf, sizeof buf, "inf\n");
+      out += buf;
+    }
+  }
+  return out;
+}
+
+}  // namespace agmap

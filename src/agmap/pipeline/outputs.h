@@ -1,0 +1,34 @@
+// The side files of a bake (value dumps, reports, curve JSON, textures) and the rule that a
+// failed bake leaves none of them behind.
+#pragma once
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "agmap/io/asset.h"
+
+namespace agmap {
+
+// Collects the files one bake writes. Each is written atomically (a temporary file beside it,
+// then a rename); if the bake fails before commit(), the destructor removes them all.
+class OutputFiles {
+ public:
+  OutputFiles() = default;
+  OutputFiles(const OutputFiles&) = delete;
+  OutputFiles& operator=(const OutputFiles&) = delete;
+  ~OutputFiles();
+  void write_text(const std::string& path, const std::string& text);
+  // For writers that are atomic themselves (write_asset, texture writers): call and record.
+  void write_with(const std::string& path, const std::function<void(const std::string&)>& writer);
+  std::vector<std::string> commit();
+
+ private:
+  std::vector<std::string> written_;
+  bool committed_ = false;
+};
+
+// `--dump-values`: one line per input vertex in the input numbering, %.9g, `inf` where no source
+// reaches (and for vertices on no triangle).
+std::string dump_values_text(const Asset& asset, const std::vector<std::vector<double>>& welded_values);
+
+}  // namespace agmap

@@ -1,0 +1,74 @@
+// Everything one bake needs, as a plain struct: the CLI fills it from flags, a batch manifest
+// from JSON (the field names are the `bake` flags without their dashes).
+#pragma once
+#include <functional>
+#include <limits>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "agmap/solver/ag_map.h"
+#include "agmap/speed/speed.h"
+
+namespace agmap {
+
+struct BakeSettings {
+  std::string input;
+  std::string output;                     // .glb or .gltf
+
+  // Sources (at least one kind must be given).
+  std::vector<long long> source_vertex;   // input-vertex numbering (OBJ: file order; glTF: meshes,
+                                          // then triangle primitives, then POSITION order)
+  std::vector<Eigen::Vector3d> source_point;  // nearest vertex, in mesh-local coordinates
+  bool source_boundary = false;           // every boundary vertex
+  std::string source_attribute;           // vertices whose attribute value is above 0.5
+
+  // Speed and solver.
+  Metric metric = Metric::curvature;
+  int frame_axis = 0;                     // l1: the world axis whose projection is e1
+  std::optional<double> B;                // dimensionless, see speed/curvature_speed.h
+  std::optional<double> anisotropy;       // choose B so that gamma reaches this
+  SolverKind solver = SolverKind::ti;
+  double sigma = 4.0;                     // eq. (4)
+  int neighbors = 64;                     // n_i of eq. (4)
+  bool global_h = false;                  // the paper's single h instead of per-vertex h_i
+
+  // Outputs beside the glTF.
+  std::string dump_values;                // one value per input vertex, %.9g, inf where unreached
+  std::string report;                     // JSON report
+  std::string curves_json;
+  bool write_curvature = false;           // _AG_KMIN, _AG_KMAX, _AG_KDIR_MAX
+  bool direction_attribute = false;       // _AG_DIRECTION
+
+  // Curves.
+  int isocontours = 0;
+  std::vector<double> levels;
+  std::vector<long long> path_from;
+  int paths = 0;
+  int offsets = 0;
+  std::vector<double> offset_distances;
+  bool medial_axis = false;
+  std::optional<double> medial_axis_prune;  // branch length, relative to the bounding-box diagonal
+  bool ridges = false;
+  bool valleys = false;
+
+  // Textures.
+  std::string texture;
+  std::string preview;
+  int texture_size = 2048;
+  int uv_set = 0;
+  int padding = 8;
+  bool embed_texture = false;
+
+  double weld_tolerance = 1e-6;           // relative to each mesh's bounding-box diagonal
+  // What FLOAT outputs store for unreached vertices: NaN (what it means; glTF-Validator reports
+  // each NaN as ACCESSOR_INVALID_FLOAT), or a finite value such as -1 for strict pipelines.
+  double unreached_value = std::numeric_limits<double>::quiet_NaN();
+};
+
+// Progress of a long bake: a stage name and a fraction in [0, 1] of the whole bake.
+using ProgressCallback = std::function<void(const std::string& stage, double fraction)>;
+
+}  // namespace agmap

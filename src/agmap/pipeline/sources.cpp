@@ -1,0 +1,96 @@
+#include "agmap/pipeline/sources.h"
+
+#include <algorithm>
+#include <limits>
+#include <string>
+
+#include "agmap/error.h"
+#include "agmap/extract/sources.h"
+#include "agmap/io/attribute.h"
+
+namespace agmap {
+
+WeldedVertex welded_vertex(const Asset& asset, long long input_vertex) {
+  WeldedVertex w;
+  for (size_t m = 0; m < asset.meshes.size(); ++m) {
+    const MeshSurface& mesh = asset.meshes[m];
+    const long long local = input_vertex - mesh.first_input_vertex;
+    if (local >= 0 && local < static_cast<long long>(mesh.welded_of_input.size())) {
+      w.mesh = static_cast<int>(m);
+      w.vertex = mesh.welded_of_input[local];
+      return w;
+    }
+  }
+  return w;
+}
+
+SourceSets resolve_sources(const Asset& asset, const BakeSettings& settings) {
+  SourceSets sets;
+  sets.per_mesh.resize(asset.meshes.size());
+  const std::string& file = settings.input;
+  for (long long i : settings.source_vertex) {
+    if (i < 0 || i >= asset.input_vertex_count)
+      throw Error(file + ": --source-vertex " + std::to_string(i) + " is out of range (the asset has " +
+                  std::to_string(asset.input_vertex_count) + " vertices, numbered from 0)");
+    const WeldedVertex w = welded_vertex(asset, i);
+    if (w.mesh < 0 || w.vertex < 0)
+      throw Error(file + ": --source-vertex " + std::to_string(i) + " belongs to no triangle");
+    sets.per_mesh[w.mesh].push_back(w.vertex);
+  }
+  for (const Eigen::Vector3d& p : settings.source_point) {
+    double best = std::numeric_limits<double>::infinity();
+    int best_mesh = -1, best_vertex = -1;
+    for (size_t m = 0; m < asset.meshes.size(); ++m) {
+      const Surface& s = asset.meshes[m].surface;
+      std::vector<char> used(s.V.rows(), 0);
+      for (int f = 0; f < s.F.rows(); ++f)
+        for (int c = 0; c < 3; ++c) used[s.F(f, c)] = 1;
+      for (int v = 0; v < s.V.rows(); ++v) {
+        if (!used[v]) continue;
+        const double d = (s.V.row(v).transpose() - p).squaredNorm();
+        if (d < best) {
+          best = d;
+          best_mesh = static_cast<int>(m);
+          best_vertex = v;
+        }
+      }
+    }
+    if (best_mesh < 0) throw Error(file + ": --source-point: the asset has no vertex on a triangle");
+    sets.per_mesh[best_mesh].push_back(best_vertex);
+  }
+  if (settings.source_boundary) {
+    bool boundary = false;
+    for (size_t m = 0; m < asset.meshes.size(); ++m) {
+      const std::vector<int> b = boundary_vertices(asset.meshes[m].surface);
+      sets.per_mesh[m].insert(sets.per_mesh[m].end(), b.begin(), b.end());
+      boundary = boundary || !b.empty();
+    }
+    if (!boundary) throw Error(file + ": --source-boundary: the surface is closed (it has no boundary vertices)");
+  }
+  if (!settings.source_attribute.empty()) {
+    const auto values = vertex_attribute(asset, settings.source_attribute);
+    bool marked = false;
+    for (size_t m = 0; m < asset.meshes.size(); ++m)
+      for (size_t i = 0; i < values[m].size(); ++i) {
+        const int w = asset.meshes[m].welded_of_input[i];
+        if (values[m][i] > 0.5 && w >= 0) {
+          sets.per_mesh[m].push_back(w);
+          marked = true;
+        }
+      }
+    if (!marked)
+      throw Error(file + ": --source-attribute " + settings.source_attribute + ": no vertex has a value above 0.5");
+  }
+  bool any = false;
+  for (auto& list : sets.per_mesh) {
+    std::sort(list.begin(), list.end());
+    list.erase(std::unique(list.begin(), list.end()), list.end());
+    any = any || !list.empty();
+  }
+  if (!any)
+    throw Error(file + ": no source vertex: give --source-vertex, --source-point, --source-boundary or "
+                       "--source-attribute");
+  return sets;
+}
+
+}  // namespace agmap
