@@ -93,24 +93,52 @@ Neighbourhoods geodesic_neighbourhoods(const Surface& surface, const Adjacency& 
   if (options.target_count < 3) throw Error("neighbourhoods: --neighbors must be at least 3");
   if (!(options.sigma > 0)) throw Error("neighbourhoods: --sigma must be positive");
   const int nv = static_cast<int>(surface.V.rows());
-  std::vector<Row> rows(nv);
   Neighbourhoods out;
   out.radius.assign(nv, 0.0);
   out.spacing.assign(nv, 0.0);
   tbb::enumerable_thread_specific<Scratch> scratch([nv] { return Scratch(nv); });
 
-  auto pass = [&](bool fixed, double h) {
-    tbb::parallel_for(tbb::blocked_range<int>(0, nv, 256), [&](const tbb::blocked_range<int>& r) {
-      Scratch& s = scratch.local();
-      for (int v = r.begin(); v < r.end(); ++v) {
-        double spacing = 0, radius = 0;
-        gather(surface, adjacency, v, options, fixed ? h : 0.0, s, rows[v], spacing, radius);
-        if (!fixed) out.spacing[v] = spacing;
-        out.radius[v] = radius;
+  // Rows are gathered in parallel a batch at a time and appended in vertex order, so the only
+  // per-vertex storage is the final flat arrays (plus one batch of rows), not a vector pair per
+  // vertex: that held peak memory at about twice the result.
+  const int batch = 8192;
+  std::vector<Row> rows(std::min(nv, batch));
+  auto pass = [&](bool fixed, double h, bool store) {
+    if (store) {
+      out.offsets.assign(nv + 1, 0);
+      out.index.clear();
+      out.distance.clear();
+    }
+    for (int b0 = 0; b0 < nv; b0 += batch) {
+      const int b1 = std::min(nv, b0 + batch);
+      tbb::parallel_for(tbb::blocked_range<int>(b0, b1, 256), [&](const tbb::blocked_range<int>& r) {
+        Scratch& s = scratch.local();
+        for (int v = r.begin(); v < r.end(); ++v) {
+          double spacing = 0, radius = 0;
+          gather(surface, adjacency, v, options, fixed ? h : 0.0, s, rows[v - b0], spacing, radius);
+          if (!fixed) out.spacing[v] = spacing;
+          out.radius[v] = radius;
+        }
+      });
+      if (!store) continue;
+      if (b0 == 0 && b1 < nv) {
+        // Reserve from the first batch's mean row length with 15% slack, so the arrays do not
+        // double past what they need.
+        size_t first = 0;
+        for (int v = b0; v < b1; ++v) first += rows[v - b0].index.size();
+        const size_t estimate = static_cast<size_t>(1.15 * double(first) / double(b1 - b0) * double(nv)) + 64;
+        out.index.reserve(estimate);
+        if (options.keep_distance) out.distance.reserve(estimate);
       }
-    });
+      for (int v = b0; v < b1; ++v) {
+        const Row& row = rows[v - b0];
+        out.index.insert(out.index.end(), row.index.begin(), row.index.end());
+        if (options.keep_distance) out.distance.insert(out.distance.end(), row.distance.begin(), row.distance.end());
+        out.offsets[v + 1] = static_cast<int>(out.index.size());
+      }
+    }
   };
-  pass(false, 0.0);
+  pass(false, 0.0, options.per_vertex);
   double h_max = 0, h_min = std::numeric_limits<double>::infinity();
   for (int v = 0; v < nv; ++v) {
     if (adjacency.count(v) == 0) continue;
@@ -118,21 +146,16 @@ Neighbourhoods geodesic_neighbourhoods(const Surface& surface, const Adjacency& 
     h_min = std::min(h_min, out.radius[v]);
   }
   if (!std::isfinite(h_min)) h_min = 0;
-  if (!options.per_vertex && h_max > 0) {
-    pass(true, h_max);
+  if (!options.per_vertex) {
+    if (h_max > 0) {
+      pass(true, h_max, true);
+    } else {
+      out.offsets.assign(nv + 1, 0);  // no edges anywhere: every row is empty
+    }
     h_min = h_max;
   }
   out.h_max = h_max;
   out.h_min = h_min;
-
-  out.offsets.assign(nv + 1, 0);
-  for (int v = 0; v < nv; ++v) out.offsets[v + 1] = out.offsets[v] + static_cast<int>(rows[v].index.size());
-  out.index.resize(out.offsets[nv]);
-  out.distance.resize(out.offsets[nv]);
-  for (int v = 0; v < nv; ++v) {
-    std::copy(rows[v].index.begin(), rows[v].index.end(), out.index.begin() + out.offsets[v]);
-    std::copy(rows[v].distance.begin(), rows[v].distance.end(), out.distance.begin() + out.offsets[v]);
-  }
   return out;
 }
 

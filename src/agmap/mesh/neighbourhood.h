@@ -13,12 +13,15 @@ struct NeighbourhoodOptions {
   double sigma = 4.0;       // sigma of eq. (4)
   bool per_vertex = true;   // h_i per vertex; false: the paper's single h = max_i h_i
   int max_count = 4096;     // a cap on neighbours per vertex so one bad region cannot exhaust memory
+  bool keep_distance = true;  // false: leave Neighbourhoods::distance empty (the solver does not
+                              // read it; it is 4 bytes per neighbour, a third of the rows' memory)
 };
 
 struct Neighbourhoods {
   std::vector<int> offsets;       // #V+1 compressed rows
   std::vector<int> index;         // neighbour ids, nearest first, the vertex itself excluded
-  std::vector<float> distance;    // Dijkstra edge-path distance to each neighbour
+  std::vector<float> distance;    // Dijkstra edge-path distance to each neighbour (empty when
+                                  // NeighbourhoodOptions::keep_distance is false)
   std::vector<double> radius;     // h_i, the radius each row was gathered to
   std::vector<double> spacing;    // s_i * sqrt(pi / n_i): the local sample spacing estimate
   double h_max = 0.0;             // eq. (4): max_i h_i

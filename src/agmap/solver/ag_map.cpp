@@ -60,7 +60,9 @@ AGMapSolver::AGMapSolver(const Surface& surface, const SpeedField& speed, const 
   m.gamma = options.gamma_override > 0 ? options.gamma_override : speed.anisotropy();
   m.adjacency = vertex_adjacency(surface);
   if (options.kind == SolverKind::ti) {
-    m.neighbourhoods = geodesic_neighbourhoods(surface, m.adjacency, options.neighbourhood);
+    NeighbourhoodOptions nopt = options.neighbourhood;
+    nopt.keep_distance = false;  // the march never reads it; it would be a third of the rows
+    m.neighbourhoods = geodesic_neighbourhoods(surface, m.adjacency, nopt);
   } else {
     for (int v = 0; v < nv; ++v)
       for (const int* w = m.adjacency.begin(v); w != m.adjacency.end(v); ++w)

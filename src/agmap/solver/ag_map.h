@@ -72,7 +72,7 @@ class AGMapSolver {
   AGMapSolver(AGMapSolver&&) noexcept;
   // sources: welded vertex ids (duplicates allowed); throws agmap::Error if empty or out of range.
   AGMap solve(const std::vector<int>& sources) const;
-  const Neighbourhoods& neighbourhoods() const;  // empty for ts
+  const Neighbourhoods& neighbourhoods() const;  // empty for ts; its `distance` is left empty
 
  private:
   struct Impl;

@@ -33,6 +33,7 @@ struct TiMarch : March {
   std::vector<Entry> entries;
   std::vector<int> head;        // first entry of each vertex, -1: none
   long live_segments = 0, created_segments = 0;
+  size_t compact_at = 8192;  // compact() when entries grow past this
   std::vector<int> cand_count;  // live candidate sets holding the vertex: Considered iff > 0
   std::vector<int> stamp;       // scratch marks, compared with `epoch`
   int epoch = 0;
@@ -144,9 +145,12 @@ struct TiMarch : March {
     }
     s.cand_end = int(entries.size());
     candidate_total += s.cand_end - s.cand_begin;
+    ++created_segments;
+    // Only accepting one of its candidates splits a segment; with none it has done all it can
+    // (its eq. (5) updates were applied when it was created) and leaves AF at once.
+    if (s.cand_end == s.cand_begin) return;
     segments.push_back(s);
     ++live_segments;
-    ++created_segments;
   }
 
   // Dead segments and the entries of accepted vertices are garbage; once they outnumber the
@@ -160,6 +164,12 @@ struct TiMarch : March {
     kept.reserve(entries.size() / 2 + 64);
     for (const Segment& old : segments) {
       if (!old.live) continue;
+      bool open = false;  // a non-accepted candidate remains, so it can still be split
+      for (int e = old.cand_begin; e < old.cand_end && !open; ++e) open = state[entries[e].vertex] != kAccepted;
+      if (!open) {
+        --live_segments;
+        continue;
+      }
       Segment s = old;
       const int sid = int(live.size());
       s.cand_begin = int(kept.size());
@@ -225,7 +235,11 @@ struct TiMarch : March {
   // holds x into x x_j and x x_k, drop C_jk, add C_xj and C_xk, and re-evaluate eq. (5) with the
   // new segments on the vertices they can reach.
   void accept(int x) {
-    if (segments.size() > 4096 && long(segments.size()) > 4 * live_segments) compact();
+    if (entries.size() > compact_at) {
+      compact();
+      // Doubling the threshold over what survived keeps compaction amortised O(1) per entry.
+      compact_at = std::max<size_t>(8192, 2 * entries.size());
+    }
     state[x] = kAccepted;
     ++accepted;
     int best = -1;
