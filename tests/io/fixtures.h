@@ -93,19 +93,21 @@ class GltfBuilder {
     ojson j = json;
     std::vector<unsigned char> b = bin;
     while (b.size() % 4) b.push_back(0);
-    j["buffers"] = ojson::array({{{"byteLength", bin.size()}}});
+    if (!bin.empty()) j["buffers"] = ojson::array({{{"byteLength", bin.size()}}});
     std::string js = j.dump();
     while (js.size() % 4) js += ' ';
     std::string out = "glTF";
     auto put = [&](uint32_t v) { out.append(reinterpret_cast<const char*>(&v), 4); };
     put(2);
-    put(static_cast<uint32_t>(12 + 8 + js.size() + 8 + b.size()));
+    put(static_cast<uint32_t>(12 + 8 + js.size() + (b.empty() ? 0 : 8 + b.size())));
     put(static_cast<uint32_t>(js.size()));
     put(0x4E4F534Au);
     out += js;
-    put(static_cast<uint32_t>(b.size()));
-    put(0x004E4942u);
-    out.append(reinterpret_cast<const char*>(b.data()), b.size());
+    if (!b.empty()) {
+      put(static_cast<uint32_t>(b.size()));
+      put(0x004E4942u);
+      out.append(reinterpret_cast<const char*>(b.data()), b.size());
+    }
     return write_text(dir, name + ".glb", out);
   }
 

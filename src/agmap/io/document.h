@@ -41,6 +41,21 @@ struct AssetDocument {
   ObjData obj;
 };
 
+// %XX escapes of a relative URI, as glTF allows them in file names.
+inline std::string url_decode(const std::string& s) {
+  auto hex = [](char c) { return c >= '0' && c <= '9' ? c - '0' : c >= 'a' && c <= 'f' ? c - 'a' + 10 : c >= 'A' && c <= 'F' ? c - 'A' + 10 : -1; };
+  std::string out;
+  for (size_t i = 0; i < s.size(); ++i) {
+    if (s[i] == '%' && i + 2 < s.size() && hex(s[i + 1]) >= 0 && hex(s[i + 2]) >= 0) {
+      out += static_cast<char>(hex(s[i + 1]) * 16 + hex(s[i + 2]));
+      i += 2;
+    } else {
+      out += s[i];
+    }
+  }
+  return out;
+}
+
 // Shared by the loaders: weld one mesh's input vertices and fill its stats and topology.
 MeshSurface make_mesh_surface(const std::string& name, int mesh, const RowMatrixX3d& positions,
                               const RowMatrixX3i& triangles, std::vector<PrimitiveRange> primitives,

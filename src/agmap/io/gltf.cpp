@@ -118,12 +118,27 @@ Asset load_gltf(const std::string& path, const LoadOptions& options) {
   try {
     doc->json = nlohmann::ordered_json::parse(json_text);
   } catch (const nlohmann::json::exception& e) {
-    throw fail(std::string("bad JSON: ") + one_line(e.what()));
+    std::string what = one_line(e.what());
+    if (what.rfind("[json.exception.", 0) == 0 && what.find("] ") != std::string::npos) what = what.substr(what.find("] ") + 2);
+    throw fail("bad JSON: " + what);
   }
   if (!doc->json.is_object()) throw fail("bad JSON: the top level is not an object");
   if (!doc->json.contains("asset") || !doc->json["asset"].is_object()) throw fail("not glTF: no 'asset' object");
   const auto& ver = doc->json["asset"].value("version", std::string());
   if (ver.rfind("2.", 0) != 0) throw fail("glTF version '" + ver + "' is not supported (only 2.x)");
+
+  // External buffers are looked for here so that a missing one is named plainly.
+  if (doc->json.contains("buffers") && doc->json["buffers"].is_array()) {
+    for (size_t b = 0; b < doc->json["buffers"].size(); ++b) {
+      const auto& buf = doc->json["buffers"][b];
+      if (!buf.is_object() || !buf.contains("uri") || !buf["uri"].is_string()) continue;
+      const std::string uri = buf["uri"].get<std::string>();
+      if (uri.rfind("data:", 0) == 0) continue;
+      std::error_code ec;
+      const fs::path file = fs::path(doc->base_dir) / url_decode(uri);
+      if (!fs::is_regular_file(file, ec)) throw fail("buffer " + std::to_string(b) + ": file '" + uri + "' not found");
+    }
+  }
 
   // tinygltf 2.7 refuses an indices accessor without a bufferView, which is what a Draco
   // primitive has: it gets a copy without those indices, and they are put back afterwards.

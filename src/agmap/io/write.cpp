@@ -119,20 +119,6 @@ std::string lower_ext(const std::string& path) {
   return e;
 }
 
-std::string url_decode(const std::string& s) {
-  std::string out;
-  for (size_t i = 0; i < s.size(); ++i) {
-    if (s[i] == '%' && i + 2 < s.size() && std::isxdigit(static_cast<unsigned char>(s[i + 1])) &&
-        std::isxdigit(static_cast<unsigned char>(s[i + 2]))) {
-      out += static_cast<char>(std::stoi(s.substr(i + 1, 2), nullptr, 16));
-      i += 2;
-    } else {
-      out += s[i];
-    }
-  }
-  return out;
-}
-
 std::string image_mime(const std::vector<unsigned char>& b, const std::string& uri) {
   auto starts = [&](const char* m, size_t n, size_t at = 0) { return b.size() >= at + n && std::memcmp(&b[at], m, n) == 0; };
   if (starts("\x89PNG", 4)) return "image/png";
