@@ -25,8 +25,13 @@ struct Row {
   std::vector<float> distance;
 };
 
-// Dijkstra from `source` until the n-th settled vertex (which defines s_i) and then out to the
-// radius that s_i implies, or to `fixed_radius` when that is given.
+// A best-first search from `source` until the n-th settled vertex (which defines s_i) and then
+// out to the radius that s_i implies, or to `fixed_radius` when that is given. The key is the
+// straight-line distance to `source` (default) or the edge-path distance (opt.edge_paths, plain
+// Dijkstra). With the straight-line key a vertex joins the row only if the mesh connects it to
+// the source inside the ball, so other sheets that pass close by stay out, and the rows do not
+// depend on how the points are triangulated; edge paths zigzag across skinny triangles and
+// overestimate distances there, which moves s_i, h_i and the rows with the triangulation.
 void gather(const Surface& surface, const Adjacency& adj, int source, const NeighbourhoodOptions& opt,
             double fixed_radius, Scratch& scratch, Row& row, double& spacing, double& radius) {
   using Item = std::pair<double, int>;
@@ -52,15 +57,16 @@ void gather(const Surface& surface, const Adjacency& adj, int source, const Neig
       if (static_cast<int>(row.index.size()) >= opt.max_count) break;
     }
     ++settled;
-    last = d;
+    last = std::max(last, d);  // best-first by straight-line distance need not be monotone
     if (!have_spacing && settled >= opt.target_count) {
       // eq. (4): pi s_i^2 / n_i is the area per vertex near p_i.
-      spacing = std::sqrt(pi * d * d / opt.target_count);
+      spacing = std::sqrt(pi * last * last / opt.target_count);
       have_spacing = true;
       if (fixed_radius <= 0) limit = opt.sigma * spacing;
     }
     for (const int* w = adj.begin(v); w != adj.end(v); ++w) {
-      const double nd = d + (surface.V.row(v) - surface.V.row(*w)).norm();
+      const double nd = opt.edge_paths ? d + (surface.V.row(v) - surface.V.row(*w)).norm()
+                                       : (surface.V.row(source) - surface.V.row(*w)).norm();
       if (nd < scratch.dist[*w]) {
         if (scratch.dist[*w] == std::numeric_limits<double>::infinity()) scratch.touched.push_back(*w);
         scratch.dist[*w] = nd;
@@ -77,6 +83,13 @@ void gather(const Surface& surface, const Adjacency& adj, int source, const Neig
     }
   }
   radius = fixed_radius > 0 ? fixed_radius : (have_spacing ? limit : std::max(last, opt.sigma * spacing));
+  if (!opt.edge_paths && !std::is_sorted(row.distance.begin(), row.distance.end())) {
+    // A vertex reached round a hole or fold arrives after farther ones: restore nearest first.
+    std::vector<std::pair<float, int>> order(row.index.size());
+    for (size_t k = 0; k < order.size(); ++k) order[k] = {row.distance[k], row.index[k]};
+    std::sort(order.begin(), order.end());
+    for (size_t k = 0; k < order.size(); ++k) row.distance[k] = order[k].first, row.index[k] = order[k].second;
+  }
   // With sigma * sqrt(pi / n_i) < 1 the radius falls inside the n_i vertices already gathered.
   while (!row.distance.empty() && row.distance.back() > radius) {
     row.distance.pop_back();
