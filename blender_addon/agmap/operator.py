@@ -255,16 +255,18 @@ class AGMAP_OT_compute(bpy.types.Operator):
             return self.execute(context)
         try:
             job = prepare(self, context)
-            job.process = subprocess.Popen(job.command, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+            job.process = subprocess.Popen(job.command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
         except JobError as e:
             return self._fail(context, str(e))
         except OSError as e:
             return self._fail(context, "cannot run agmap: %s" % e)
 
-        def pump(stream, sink):
+        # agmap prints progress lines on stdout and its one-line error on stderr.
+        def pump(stream, tag, sink):
             for line in stream:
-                sink.put(line)
-        threading.Thread(target=pump, args=(job.process.stderr, job.lines), daemon=True).start()
+                sink.put((tag, line))
+        threading.Thread(target=pump, args=(job.process.stdout, "out", job.lines), daemon=True).start()
+        threading.Thread(target=pump, args=(job.process.stderr, "err", job.lines), daemon=True).start()
         self._job = job
         self._stderr = []
         wm = context.window_manager
@@ -292,8 +294,10 @@ class AGMAP_OT_compute(bpy.types.Operator):
         if event.type != "TIMER":
             return {"PASS_THROUGH"}
         while not job.lines.empty():
-            line = job.lines.get_nowait()
-            self._stderr.append(line)
+            tag, line = job.lines.get_nowait()
+            if tag == "err":
+                self._stderr.append(line)
+                continue
             p = exchange.parse_progress(line)
             if p is not None:
                 job.progress = p[0]
@@ -303,6 +307,8 @@ class AGMAP_OT_compute(bpy.types.Operator):
             return {"PASS_THROUGH"}
         job.process.wait()
         while not job.lines.empty():
-            self._stderr.append(job.lines.get_nowait())
+            tag, line = job.lines.get_nowait()
+            if tag == "err":
+                self._stderr.append(line)
         self._stop(context)
         return self._done(context, job, job.process.returncode, self._stderr)

@@ -17,71 +17,9 @@
 
 using namespace agmap;
 using agmap::test::GltfBuilder;
+using agmap::test::many_kinds;
 
 namespace {
-
-// mesh 0 "sheet": TRIANGLES (UNSIGNED_SHORT indices), TRIANGLE_STRIP (non-indexed), TRIANGLE_FAN
-//   (UNSIGNED_BYTE indices) sharing edges, and a LINES primitive; 12 input vertices, welded 7.
-// mesh 1 "interleaved": POSITION and NORMAL in one buffer view, byteStride 24.
-// mesh 2 "quantized": normalized SHORT positions and plain UNSIGNED_BYTE positions
-//   (KHR_mesh_quantization), two primitives.
-// mesh 3 "sparse": a sparse POSITION accessor on zeros, and one on a buffer view.
-// Nodes: mesh 0 twice, then meshes 1, 2, 3.
-GltfBuilder many_kinds() {
-  GltfBuilder b;
-  const int sheet = b.mesh("sheet");
-  {
-    const int p0 = b.float_positions({0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0});
-    const int i0 = b.accessor(b.view(std::vector<uint16_t>{0, 1, 2, 0, 2, 3}, 0, 34963), 5123, 6, "SCALAR");
-    b.primitive(sheet, p0, i0);
-    const int p1 = b.float_positions({1, 0, 0, 2, 0, 0, 1, 1, 0, 2, 1, 0});
-    b.primitive(sheet, p1, -1, 5);
-    const int p2 = b.float_positions({1, 1.5f, 0, 0, 1, 0, 1, 1, 0, 2, 1, 0});
-    const int i2 = b.accessor(b.view(std::vector<uint8_t>{0, 1, 2, 3}, 0, 34963), 5121, 4, "SCALAR");
-    b.primitive(sheet, p2, i2, 6);
-    const int p3 = b.float_positions({0, 0, 1, 1, 1, 1});
-    b.primitive(sheet, p3, -1, 1);
-  }
-  const int inter = b.mesh("interleaved");
-  {
-    std::vector<float> data = {0, 0, 0, 0, 0, 1, 3, 0, 0, 0, 0, 1, 0, 3, 0, 0, 0, 1};
-    const int v = b.view(data, 24, 34962);
-    const int p = b.accessor(v, 5126, 3, "VEC3", 0);
-    b.min_max(p, {0, 0, 0}, {3, 3, 0});
-    const int n = b.accessor(v, 5126, 3, "VEC3", 12);
-    b.primitive(inter, p)["attributes"]["NORMAL"] = n;
-  }
-  const int quant = b.mesh("quantized");
-  {
-    std::vector<int16_t> s = {0, 0, 0, 0, 32767, 0, 0, 0, 0, 32767, 0, 0};  // 3 x VEC3, stride 8
-    const int ps = b.accessor(b.view(s, 8, 34962), 5122, 3, "VEC3", 0, true);
-    b.min_max(ps, {0, 0, 0}, {32767, 32767, 0});
-    b.primitive(quant, ps);
-    std::vector<uint8_t> u = {0, 0, 0, 0, 2, 0, 0, 0, 0, 2, 0, 0};  // 3 x VEC3, stride 4
-    const int pu = b.accessor(b.view(u, 4, 34962), 5121, 3, "VEC3");
-    b.min_max(pu, {0, 0, 0}, {2, 2, 0});
-    b.primitive(quant, pu);
-    b.json["extensionsUsed"] = {"KHR_mesh_quantization"};
-    b.json["extensionsRequired"] = {"KHR_mesh_quantization"};
-  }
-  const int sparse = b.mesh("sparse");
-  {
-    const int si = b.view(std::vector<uint16_t>{1, 2});
-    const int sv = b.view(std::vector<float>{5, 0, 0, 0, 5, 0});
-    const int p = b.accessor(-1, 5126, 3, "VEC3");
-    b.json["accessors"][p]["sparse"] = {{"count", 2},
-                                        {"indices", {{"bufferView", si}, {"componentType", 5123}}},
-                                        {"values", {{"bufferView", sv}}}};
-    b.min_max(p, {0, 0, 0}, {5, 5, 0});
-    b.primitive(sparse, p);
-  }
-  b.node(sheet, "sheet A");
-  b.node(sheet, "sheet B");
-  b.node(inter, "interleaved");
-  b.node(quant, "quantized");
-  b.node(sparse, "sparse");
-  return b;
-}
 
 void check_many_kinds(const Asset& a) {
   REQUIRE(a.meshes.size() == 4);

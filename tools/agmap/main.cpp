@@ -119,7 +119,7 @@ int main(int argc, char** argv) {
     }
     if (*batch) {
       const auto jobs = agmap::read_manifest(manifest);
-      batch_options.terminal = isatty(STDERR_FILENO) != 0;
+      batch_options.terminal = isatty(STDOUT_FILENO) != 0;
       const agmap::BatchOutcome outcome = agmap::run_batch(jobs, batch_options);
       if (!batch_report.empty()) {
         agmap::OutputFiles files;
@@ -129,7 +129,7 @@ int main(int argc, char** argv) {
       return outcome.all_succeeded() ? 0 : 1;
     }
     if (*bake) {
-      agmap::ProgressPrinter printer(std::cerr, isatty(STDERR_FILENO) != 0, bake_command.quiet);
+      agmap::ProgressPrinter printer(std::cout, isatty(STDOUT_FILENO) != 0, bake_command.quiet);
       agmap::bake(bake_command.settings, printer.callback());
       printer.finish();
       return 0;

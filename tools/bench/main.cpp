@@ -369,6 +369,7 @@ void meshes(const std::string& data, int max_vertices) {
 struct TimingArgs {
   int repeat = 5;
   int max_vertices = 200000;
+  int min_vertices = 0;   // skip smaller meshes (to run only the big rows)
   bool global_h = false;  // also a row with the paper's single global h for each mesh
 };
 
@@ -442,6 +443,7 @@ void timing(const std::string& data, const TimingArgs& a) {
     if (s.V.rows() <= a.max_vertices) list.push_back({name, std::move(s)});
   }
   for (const NamedSurface& m : list) {
+    if (m.surface.V.rows() < a.min_vertices) continue;
     try {
       timing_row(m.name, m.surface, a, true);
       if (a.global_h) timing_row(m.name, m.surface, a, false);
@@ -478,6 +480,7 @@ int main(int argc, char** argv) {
   CLI::App* tim_cmd = app.add_subcommand("timing", "preprocessing, solve, Dijkstra ratio, memory");
   tim_cmd->add_option("--repeat", tim.repeat, "runs per mesh; the median is reported")->check(CLI::Range(1, 100));
   tim_cmd->add_option("--max-vertices", tim.max_vertices, "skip larger meshes (the 1M rows are slow)");
+  tim_cmd->add_option("--min-vertices", tim.min_vertices, "skip smaller meshes");
   tim_cmd->add_flag("--global-h", tim.global_h, "also time the paper's single global h");
 
   CLI11_PARSE(app, argc, argv);

@@ -67,7 +67,7 @@ class BatchProgress {
     } else if (!options_.quiet) {
       clear();
       if (!options_.terminal || status != "baked")
-        std::cerr << "agmap: [" << done_ << "/" << total_ << "] " << status << " " << name << "\n";
+        std::cout << "agmap: [" << done_ << "/" << total_ << "] " << status << " " << name << "\n";
     }
     if (!options_.quiet) draw();
   }
@@ -85,8 +85,8 @@ class BatchProgress {
   };
   void clear() {
     if (!options_.terminal) return;
-    for (int i = 0; i < drawn_; ++i) std::cerr << "\033[1A\033[2K";
-    std::cerr << "\r" << std::flush;
+    for (int i = 0; i < drawn_; ++i) std::cout << "\033[1A\033[2K";
+    std::cout << "\r" << std::flush;
     drawn_ = 0;
   }
   static std::string bar(double f) {
@@ -99,7 +99,7 @@ class BatchProgress {
     double progress = done_;
     for (const auto& r : running_)
       if (r.active) {
-        std::cerr << bar(r.fraction) << " " << r.stage << " " << r.name << "\n";
+        std::cout << bar(r.fraction) << " " << r.stage << " " << r.name << "\n";
         ++drawn_;
         progress += r.fraction;
       }
@@ -107,7 +107,7 @@ class BatchProgress {
     const double elapsed = std::chrono::duration<double>(Clock::now() - start_).count();
     char eta[48] = "";
     if (f > 0.02 && f < 1) std::snprintf(eta, sizeof eta, ", about %.0f s left", elapsed * (1 - f) / f);
-    std::cerr << bar(f) << " " << done_ << "/" << total_ << " jobs" << eta << "\n" << std::flush;
+    std::cout << bar(f) << " " << done_ << "/" << total_ << " jobs" << eta << "\n" << std::flush;
     ++drawn_;
   }
   size_t total_;

@@ -26,7 +26,7 @@ struct BatchOptions {
   int jobs = 0;            // parallel jobs; 0: the number of cores
   bool force = false;      // rebake even when the output's fingerprint matches
   bool quiet = false;
-  bool terminal = false;   // draw bars (stderr is a terminal) instead of plain lines
+  bool terminal = false;   // draw bars (stdout is a terminal) instead of plain lines
 };
 
 struct JobOutcome {
@@ -45,7 +45,8 @@ struct BatchOutcome {
   nlohmann::json report() const;
 };
 
-// Runs every job; a failing job never stops the others. Progress goes to stderr.
+// Runs every job; a failing job never stops the others. Progress goes to stdout, each failed
+// job's error to stderr as one line.
 BatchOutcome run_batch(const std::vector<BatchJob>& jobs, const BatchOptions& options);
 
 }  // namespace agmap

@@ -1,5 +1,6 @@
-// Progress of a bake on stderr: a redrawn bar on a terminal, plain lines ("agmap: [ 42%] solve")
-// when stderr is a file or a pipe (the Blender addon parses those), nothing when quiet.
+// Progress of a bake on stdout: a redrawn bar on a terminal, plain lines ("agmap: [ 42%] solve")
+// when stdout is a file or a pipe (the Blender addon parses those), nothing when quiet. Errors go
+// to stderr alone, as one line.
 #pragma once
 #include <chrono>
 #include <ostream>
