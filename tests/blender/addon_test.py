@@ -60,6 +60,10 @@ def same_values(obj, reference):
 
 
 def select_only(obj, indices):
+    """Leaves obj in Edit Mode with exactly `indices` selected, as an artist would."""
+    bpy.ops.object.mode_set(mode="EDIT")
+    bpy.ops.mesh.select_mode(type="VERT")
+    bpy.ops.mesh.select_all(action="DESELECT")
     bpy.ops.object.mode_set(mode="OBJECT")
     for v in obj.data.vertices:
         v.select = v.index in indices
@@ -71,6 +75,9 @@ bpy.ops.mesh.primitive_uv_sphere_add(segments=32, ring_count=16, radius=1.0)
 sphere = bpy.context.active_object
 sphere.name = "Sphere"
 select_only(sphere, {0, 100})
+bpy.ops.object.mode_set(mode="OBJECT")
+check(sorted(v.index for v in sphere.data.vertices if v.select) == [0, 100], "exactly vertices 0 and 100 are selected")
+bpy.ops.object.mode_set(mode="EDIT")
 result = bpy.ops.agmap.compute(metric="euclidean", sources="SELECTED", isocontours=6)
 check(result == {"FINISHED"}, "compute on the sphere finished: %s" % result)
 bpy.ops.object.mode_set(mode="OBJECT")
