@@ -91,7 +91,8 @@ TEST_CASE("ag_map ti: a point on a sphere against the great-circle distance") {
   // Icosphere of 2562 vertices (edge about 0.06 on the unit sphere). The largest error is at the
   // antipode, where all fronts meet after a path of length pi: 1% of that (0.031) in the maximum
   // and 0.5% mean relative. The paper's orthogonal projection shortens chords spanning d by
-  // about d^2 / (6 R^2) per update and measurably fails these bounds (about 3x the error).
+  // about d^2 / (6 R^2) per update and measurably fails these bounds (several times the error);
+  // the default arc-length projection is exact for great circles.
   Surface s = icosphere(4);
   SpeedField f = euclidean_speed(s);
   const int src = 0;

@@ -86,11 +86,10 @@ AGMap AGMapSolver::solve(const std::vector<int>& sources) const {
                   std::to_string(nv) + " vertices)");
   const auto t0 = std::chrono::steady_clock::now();
   AGMap out;
-  const bool keep = m.options.projection == TangentProjection::length_preserving;
   if (m.options.kind == SolverKind::ti)
-    detail::march_ti(*m.surface, *m.speed, m.neighbourhoods, sources, m.gamma, keep, out);
+    detail::march_ti(*m.surface, *m.speed, m.neighbourhoods, sources, m.gamma, m.options.projection, out);
   else
-    detail::march_ts(*m.surface, *m.speed, m.adjacency, m.h_edge, sources, m.gamma, keep, out);
+    detail::march_ts(*m.surface, *m.speed, m.adjacency, m.h_edge, sources, m.gamma, m.options.projection, out);
   SolveStats& st = out.stats;
   st.solve_seconds = seconds_since(t0);
   st.preprocess_seconds = m.preprocess_seconds;

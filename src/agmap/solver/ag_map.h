@@ -15,10 +15,14 @@ namespace agmap {
 
 enum class SolverKind { ti, ts };
 
-// How eq. (5) maps a front vertex x_j to x's tangent plane: the paper's orthogonal projection,
-// or the projected direction at the chord length |x_j - x| (the default: identical on a plane,
-// and on curved surfaces it does not shorten the segments several spacings away that TI uses).
-enum class TangentProjection { length_preserving, orthogonal };
+// How eq. (5) maps a front vertex x_j to x's tangent plane. All keep the projected direction.
+//   orthogonal: the paper's plain projection; it shortens a chord spanning geodesic distance d at
+//     curvature radius R by about d^2 / (6 R^2), and TI's segments reach h, several spacings.
+//   chord_length: the projected direction at the chord length |x_j - x|.
+//   arc_length (default): the chord lengthened to the circular arc between the two vertices'
+//     normals, (theta / 2) / sin(theta / 2) for the angle theta between them: exact on spheres
+//     and on a plane, where all three agree.
+enum class TangentProjection { arc_length, chord_length, orthogonal, length_preserving = chord_length };
 
 struct SolverOptions {
   SolverKind kind = SolverKind::ti;
@@ -26,7 +30,7 @@ struct SolverOptions {
   // The near-front radius is h * gamma (Section 4.2); gamma = speed.anisotropy() unless this is
   // positive, when it replaces it (an experiment knob: a gamma below f2/f1 is not upwind-safe).
   double gamma_override = 0;
-  TangentProjection projection = TangentProjection::length_preserving;
+  TangentProjection projection = TangentProjection::arc_length;
 };
 
 struct SolveStats {

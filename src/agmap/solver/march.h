@@ -22,7 +22,8 @@ struct March {
   const double* e2;
   const SpeedField* field;
   int n = 0;
-  bool keep_length = true;  // TangentProjection::length_preserving
+  bool keep_length = true;  // chord_length or arc_length: rescale the projection
+  bool arc_length = true;   // arc_length: and lengthen the chord by arc_factor
   std::vector<double>& u;             // tentative, then final arrival times (the output's)
   std::vector<unsigned char> state;   // kFar / kConsidered / kAccepted
   std::vector<int>& label;            // source index or -1 (the output's)
@@ -32,8 +33,10 @@ struct March {
   long long updates = 0;
 
   // Writes into out.distance, out.source_label and out.direction, sized here.
-  March(const Surface& s, const SpeedField& f, bool keep, AGMap& out)
-      : V(s.V.data()), e1(f.e1.data()), e2(f.e2.data()), field(&f), n(int(s.V.rows())), keep_length(keep),
+  March(const Surface& s, const SpeedField& f, TangentProjection projection, AGMap& out)
+      : V(s.V.data()), e1(f.e1.data()), e2(f.e2.data()), field(&f), n(int(s.V.rows())),
+        keep_length(projection != TangentProjection::orthogonal),
+        arc_length(projection == TangentProjection::arc_length),
         u(out.distance), state(n, kFar), label(out.source_label), dir(nullptr), nf_count(n, 0) {
     u.assign(n, std::numeric_limits<double>::infinity());
     label.assign(n, -1);
@@ -60,11 +63,25 @@ struct March {
     if (keep_length) {
       const double len3 = d0 * d0 + d1 * d1 + d2 * d2, len2 = out[0] * out[0] + out[1] * out[1];
       if (len2 > 0) {
-        const double s = std::sqrt(len3 / len2);
+        double s = std::sqrt(len3 / len2);
+        if (arc_length) s *= arc_factor(x, p);
         out[0] *= s;
         out[1] *= s;
       }
     }
+  }
+
+  // Arc over chord for a circular arc whose ends have the normals of x and p: with theta the
+  // angle between them, (theta / 2) / sin(theta / 2) = asin(r) / r for r = sin(theta / 2). Exact
+  // for great circles, 1 on a plane, and it does not depend on the triangulation.
+  double arc_factor(int x, int p) const {
+    const double* N = field->normal.data();
+    const double c = N[3 * x] * N[3 * p] + N[3 * x + 1] * N[3 * p + 1] + N[3 * x + 2] * N[3 * p + 2];
+    const double r2 = std::max(0.0, 0.5 * (1 - c));
+    if (r2 < 0.0625)  // r < 1/4: the series to r^6 is within 1e-6 of asin(r) / r
+      return 1 + r2 * (1.0 / 6 + r2 * (3.0 / 40 + r2 * (5.0 / 112)));
+    const double r = std::sqrt(std::min(1.0, r2));
+    return std::asin(r) / r;
   }
 
   double dist2(int a, int b) const {
@@ -136,8 +153,8 @@ struct March {
 
 // The two marches (ti.cpp, ts.cpp). sources are validated by the caller.
 void march_ti(const Surface& surface, const SpeedField& field, const Neighbourhoods& nb,
-              const std::vector<int>& sources, double gamma, bool keep_length, AGMap& out);
+              const std::vector<int>& sources, double gamma, TangentProjection projection, AGMap& out);
 void march_ts(const Surface& surface, const SpeedField& field, const Adjacency& adjacency, double h,
-              const std::vector<int>& sources, double gamma, bool keep_length, AGMap& out);
+              const std::vector<int>& sources, double gamma, TangentProjection projection, AGMap& out);
 
 }  // namespace agmap::detail

@@ -44,8 +44,8 @@ struct TiMarch : March {
   std::vector<int> touched;     // vertices with a finite u that are not yet accepted (fallback)
   long long fallback = 0, candidate_total = 0, region_total = 0, accepted = 0;
 
-  TiMarch(const Surface& s, const SpeedField& f, const Neighbourhoods& n, double g, bool keep, AGMap& out)
-      : March(s, f, keep, out), nb(n), gamma(g), head(this->n, -1), cand_count(this->n, 0), stamp(this->n, 0) {
+  TiMarch(const Surface& s, const SpeedField& f, const Neighbourhoods& n, double g, TangentProjection projection, AGMap& out)
+      : March(s, f, projection, out), nb(n), gamma(g), head(this->n, -1), cand_count(this->n, 0), stamp(this->n, 0) {
   }
 
   int next_epoch() {
@@ -370,8 +370,8 @@ struct TiMarch : March {
 }  // namespace
 
 void march_ti(const Surface& surface, const SpeedField& field, const Neighbourhoods& nb,
-              const std::vector<int>& sources, double gamma, bool keep_length, AGMap& out) {
-  TiMarch m(surface, field, nb, gamma, keep_length, out);
+              const std::vector<int>& sources, double gamma, TangentProjection projection, AGMap& out) {
+  TiMarch m(surface, field, nb, gamma, projection, out);
   m.run(sources);
   out.stats.fallback_accepts = m.fallback;
   out.stats.mean_candidates = m.created_segments ? double(m.candidate_total) / double(m.created_segments) : 0.0;

@@ -17,8 +17,8 @@ struct TsMarch : March {
   int epoch = 0;
   long long region_total = 0, accepted = 0, segment_total = 0;
 
-  TsMarch(const Surface& s, const SpeedField& f, const Adjacency& a, double radius, bool keep, AGMap& out)
-      : March(s, f, keep, out), adj(a), radius2(radius * radius), stamp(this->n, 0) {}
+  TsMarch(const Surface& s, const SpeedField& f, const Adjacency& a, double radius, TangentProjection projection, AGMap& out)
+      : March(s, f, projection, out), adj(a), radius2(radius * radius), stamp(this->n, 0) {}
 
   // Non-accepted vertices within the NF radius of x, by a walk over mesh edges.
   void collect_region(int x) {
@@ -81,8 +81,8 @@ struct TsMarch : March {
 }  // namespace
 
 void march_ts(const Surface& surface, const SpeedField& field, const Adjacency& adjacency, double h,
-              const std::vector<int>& sources, double gamma, bool keep_length, AGMap& out) {
-  TsMarch m(surface, field, adjacency, h * gamma, keep_length, out);
+              const std::vector<int>& sources, double gamma, TangentProjection projection, AGMap& out) {
+  TsMarch m(surface, field, adjacency, h * gamma, projection, out);
   m.run(sources);
   out.stats.mean_update_region = m.accepted ? double(m.region_total) / double(m.accepted) : 0.0;
   out.stats.front_segments = long(m.segment_total);
