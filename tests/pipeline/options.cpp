@@ -5,6 +5,8 @@
 #include <set>
 
 #include "agmap/error.h"
+#include "support/paths.h"
+#include "support/run.h"
 
 using namespace agmap;
 using json = nlohmann::json;
@@ -87,4 +89,10 @@ TEST_CASE("manifest_schema: names every option and requires jobs") {
     CHECK(schema["properties"]["defaults"]["properties"].contains(spec.name));
     CHECK(schema["properties"]["jobs"]["items"]["properties"].contains(spec.name));
   }
+}
+
+TEST_CASE("manifest_schema: docs/batch-manifest.schema.json is the table's schema") {
+  // Regenerate with: build/agmap manifest-schema > docs/batch-manifest.schema.json
+  const json in_repo = json::parse(agmap::test::read_text(agmap::test::source_dir("docs/batch-manifest.schema.json")));
+  CHECK(in_repo == manifest_schema());
 }

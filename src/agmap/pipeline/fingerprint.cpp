@@ -44,6 +44,9 @@ struct Hasher {
 };
 
 std::string read_file(const fs::path& p) {
+  std::error_code ec;
+  if (!fs::exists(p, ec)) throw Error(p.string() + ": no such file");
+  if (!fs::is_regular_file(p, ec)) throw Error(p.string() + ": not a file");
   std::ifstream in(p, std::ios::binary);
   if (!in) throw Error(p.string() + ": cannot be read");
   return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
