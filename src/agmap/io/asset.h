@@ -40,7 +40,7 @@ struct MeshSurface {
   int mesh = 0;                     // glTF mesh index; 0 for OBJ
   int first_input_vertex = 0;       // offset of this mesh in the asset's input-vertex numbering
   Surface surface;                  // welded; positions in the mesh's own (local) coordinates
-  std::vector<int> welded_of_input; // input vertex of this mesh -> welded vertex (-1: none)
+  std::vector<int> welded_of_input; // input vertex of this mesh -> welded vertex (-1: no kept face uses it)
   std::vector<PrimitiveRange> primitives;
   std::vector<int> uv_sets;         // TEXCOORD_n sets present on every triangle primitive
   WeldStats stats;
@@ -51,7 +51,11 @@ struct AssetDocument;  // the loaded glTF model or OBJ data, opaque outside io/
 struct Asset {
   std::string path;
   std::vector<MeshSurface> meshes;
-  int input_vertex_count = 0;       // sum over meshes: the numbering --source-vertex uses
+  // Sum over meshes: the numbering --source-vertex uses. glTF: every mesh in order (meshes with
+  // no triangle primitive are skipped), then each of its TRIANGLES / TRIANGLE_STRIP / TRIANGLE_FAN
+  // primitives in order, its POSITION accessor's vertices as stored; points and lines take no
+  // numbers. OBJ: the file's `v` lines in order, 0-based.
+  int input_vertex_count = 0;
   std::shared_ptr<const AssetDocument> document;
 };
 
