@@ -2,9 +2,12 @@
 // or TS march (ti.cpp, ts.cpp).
 #include "agmap/solver/ag_map.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <string>
+#include <utility>
 
 #include "agmap/error.h"
 #include "agmap/mesh/adjacency.h"
@@ -37,9 +40,9 @@ void check_rows(const char* what, long rows, long nv) {
 
 }  // namespace
 
-AGMapSolver::AGMapSolver(const Surface& surface, const SpeedField& speed, const SolverOptions& options)
-    : impl_(std::make_unique<Impl>()) {
-  const auto t0 = std::chrono::steady_clock::now();
+namespace {
+
+void check_speed(const Surface& surface, const SpeedField& speed) {
   const long nv = long(surface.V.rows());
   for (int f = 0; f < surface.F.rows(); ++f)
     for (int c = 0; c < 3; ++c)
@@ -53,6 +56,71 @@ AGMapSolver::AGMapSolver(const Surface& surface, const SpeedField& speed, const 
   if (!(speed.f_min > 0) || !(speed.f_max >= speed.f_min) || !std::isfinite(speed.f_max))
     throw Error("solver: speed bounds must satisfy 0 < f_min <= f_max < inf (eq. 3), got f_min = " +
                 std::to_string(speed.f_min) + ", f_max = " + std::to_string(speed.f_max));
+}
+
+// The contract of ag_map.h's second constructor.
+void check_neighbourhoods(const Surface& surface, Neighbourhoods& nb) {
+  const long nv = long(surface.V.rows());
+  if (long(nb.offsets.size()) != nv + 1)
+    throw Error("solver: neighbourhoods have " + std::to_string(long(nb.offsets.size()) - 1) +
+                " rows, the surface " + std::to_string(nv) + " vertices");
+  if (nb.offsets[0] != 0 || size_t(nb.offsets[nv]) != nb.index.size())
+    throw Error("solver: neighbourhood offsets do not span the index array");
+  for (long v = 0; v < nv; ++v) {
+    if (nb.offsets[v + 1] < nb.offsets[v])
+      throw Error("solver: neighbourhood offsets decrease at row " + std::to_string(v));
+    for (int k = nb.offsets[v]; k < nb.offsets[v + 1]; ++k)
+      if (nb.index[k] < 0 || nb.index[k] >= nv || nb.index[k] == v)
+        throw Error("solver: neighbourhood row " + std::to_string(v) + " holds " + std::to_string(nb.index[k]) +
+                    " (out of range or the vertex itself)");
+  }
+  if (nb.radius.empty()) {
+    nb.radius.assign(nv, 0.0);
+    for (long v = 0; v < nv; ++v)
+      for (int k = nb.offsets[v]; k < nb.offsets[v + 1]; ++k)
+        nb.radius[v] = std::max(nb.radius[v], (surface.V.row(v) - surface.V.row(nb.index[k])).norm());
+  }
+  if (long(nb.radius.size()) != nv)
+    throw Error("solver: neighbourhood radius has " + std::to_string(nb.radius.size()) + " entries, the surface " +
+                std::to_string(nv) + " vertices");
+  double h_max = 0, h_min = std::numeric_limits<double>::infinity();
+  for (long v = 0; v < nv; ++v) {
+    if (!(nb.radius[v] >= 0) || !std::isfinite(nb.radius[v]))
+      throw Error("solver: neighbourhood radius of vertex " + std::to_string(v) + " is not a finite non-negative number");
+    if (nb.count(int(v)) == 0) continue;
+    h_max = std::max(h_max, nb.radius[v]);
+    h_min = std::min(h_min, nb.radius[v]);
+  }
+  nb.h_max = h_max;
+  nb.h_min = std::isfinite(h_min) ? h_min : 0.0;
+}
+
+}  // namespace
+
+AGMapSolver::AGMapSolver(const Surface& surface, const SpeedField& speed, Neighbourhoods neighbourhoods,
+                         const SolverOptions& options)
+    : impl_(std::make_unique<Impl>()) {
+  const auto t0 = std::chrono::steady_clock::now();
+  if (options.kind != SolverKind::ti)
+    throw Error("solver: precomputed neighbourhoods are for the TI solver; TS needs the mesh's triangles");
+  check_speed(surface, speed);
+  check_neighbourhoods(surface, neighbourhoods);
+  Impl& m = *impl_;
+  m.surface = &surface;
+  m.speed = &speed;
+  m.options = options;
+  m.gamma = options.gamma_override > 0 ? options.gamma_override : speed.anisotropy();
+  m.neighbourhoods = std::move(neighbourhoods);
+  m.preprocess_seconds = seconds_since(t0);
+}
+
+AGMapSolver::AGMapSolver(const Surface& surface, const SpeedField& speed, const SolverOptions& options)
+    : impl_(std::make_unique<Impl>()) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const long nv = long(surface.V.rows());
+  check_speed(surface, speed);
+  if (options.kind == SolverKind::ts && surface.F.rows() == 0 && nv > 0)
+    throw Error("solver: the TS solver needs triangles; the surface has none (use ti for point clouds)");
   Impl& m = *impl_;
   m.surface = &surface;
   m.speed = &speed;
@@ -115,6 +183,15 @@ AGMap AGMapSolver::solve(const std::vector<int>& sources) const {
 AGMap ag_map(const Surface& surface, const SpeedField& speed, const std::vector<int>& sources,
              const SolverOptions& options) {
   return AGMapSolver(surface, speed, options).solve(sources);
+}
+
+}  // namespace agmap
+
+namespace agmap {
+
+AGMap ag_map(const Surface& surface, const SpeedField& speed, Neighbourhoods neighbourhoods,
+             const std::vector<int>& sources, const SolverOptions& options) {
+  return AGMapSolver(surface, speed, std::move(neighbourhoods), options).solve(sources);
 }
 
 }  // namespace agmap

@@ -45,6 +45,8 @@ struct SolveStats {
   double preprocess_seconds = 0;       // neighbourhoods and other per-surface work
   double solve_seconds = 0;            // the Dijkstra-shaped main loop
   long long updates = 0;               // eq. (5) evaluations
+  long long pruned_updates = 0;        // of those, settled by the f2 lower bound (segment_update.h)
+                                       // without the full minimiser: they could not lower u
   double mean_update_region = 0;       // non-accepted vertices re-evaluated per acceptance
   double mean_candidates = 0;          // ti: vertices per candidate set C_jk
   long front_segments = 0;             // ti: AF segments created; ts: AF edges used
@@ -69,9 +71,27 @@ struct AGMap {
 // ti: NF(x) holds the segments created by accepting a vertex x* with x within gamma * h_{x*} of
 // x* (h_{x*} its neighbourhood radius, the global h with per_vertex = false).
 // ts: h is the longest mesh edge.
+//
+// Precomputed neighbourhoods (the second constructor; ti only). For point clouds (surface.F
+// empty) and so that one neighbourhood computation serves curvature fitting and solving. The
+// contract on `neighbourhoods`, checked (agmap::Error otherwise) except where said:
+//   offsets: #V+1, offsets[0] = 0, non-decreasing, offsets[#V] = index.size();
+//   index: each row's neighbour ids in [0, #V), the vertex itself excluded, nearest first (not
+//     checked: the march only relies on rows being the vertices within radius[v]);
+//   radius: #V, radius[v] >= 0 the radius row v was gathered to (it sets the near-front radius
+//     gamma * radius[v]). Left empty, it is filled with each row's largest straight-line
+//     distance; h_max / h_min are recomputed from it over non-empty rows;
+//   distance and spacing: not read.
+// Neighbourhoods should be symmetric-ish balls (all vertices within a radius); asymmetric k-NN
+// rows work but may leave pockets the fallback accepts (SolveStats::fallback_accepts).
+// The TI march reads no faces: with F empty the normals and tangent frames come from the speed
+// field alone (it must have #V rows). options.neighbourhood is ignored. kind == ts with this
+// constructor, or ts with F empty, throws agmap::Error (TS needs triangles).
 class AGMapSolver {
  public:
   AGMapSolver(const Surface& surface, const SpeedField& speed, const SolverOptions& options = {});
+  AGMapSolver(const Surface& surface, const SpeedField& speed, Neighbourhoods neighbourhoods,
+              const SolverOptions& options = {});
   ~AGMapSolver();
   AGMapSolver(AGMapSolver&&) noexcept;
   // sources: welded vertex ids (duplicates allowed); throws agmap::Error if empty or out of range.
@@ -86,5 +106,8 @@ class AGMapSolver {
 // One-shot form.
 AGMap ag_map(const Surface& surface, const SpeedField& speed, const std::vector<int>& sources,
              const SolverOptions& options = {});
+// One-shot form with precomputed neighbourhoods (see the second AGMapSolver constructor).
+AGMap ag_map(const Surface& surface, const SpeedField& speed, Neighbourhoods neighbourhoods,
+             const std::vector<int>& sources, const SolverOptions& options = {});
 
 }  // namespace agmap
