@@ -11,6 +11,8 @@
 #include <tbb/parallel_for.h>
 
 #include <Eigen/Geometry>
+#include <Eigen/QR>
+#include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
 #include <deque>
@@ -21,9 +23,73 @@
 namespace agmap {
 namespace {
 
+// The linear algebra of Monge_via_jet_fitting (its SvdTraits parameter). CGAL's Eigen_svd runs a
+// JacobiSVD with thin U and V on the n x 15 Vandermonde matrix: two thirds of the fit's time.
+// The same least-squares solution comes from a Householder QR M = Q R and back substitution
+// R x = Q^T z. The condition number returned is the Frobenius one, |R|_F |R^-1|_F = |M|_F |M^+|_F
+// (R has M's singular values), which lies between the 2-norm condition number and 15 times it
+// (sqrt(cols) for each factor): an explicit triangular inverse instead of a singular value
+// decomposition, and for a cut like max_condition = 1e8, which only has to tell nearly collinear
+// samples (1e12 and up) from ordinary ones (1e2 to 1e4), the factor is immaterial. A numerically
+// singular R (back substitution would divide by ~0) takes Eigen_svd's own path, whose
+// minimum-norm solution stays finite; that fit then fails on its condition number.
+class Qr_svd_traits {
+  using Small = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 15, 15>;
+
+ public:
+  using FT = double;
+  class Vector {
+   public:
+    explicit Vector(std::size_t n) : v_(Eigen::VectorXd::Zero(static_cast<Eigen::Index>(n))) {}
+    void set(std::size_t i, FT x) { v_[static_cast<Eigen::Index>(i)] = x; }
+    FT operator()(std::size_t i) const { return v_[static_cast<Eigen::Index>(i)]; }
+    FT* vector() { return v_.data(); }
+    Eigen::VectorXd& eigen() { return v_; }
+
+   private:
+    Eigen::VectorXd v_;
+  };
+  class Matrix {
+   public:
+    Matrix(std::size_t rows, std::size_t cols)
+        : m_(static_cast<Eigen::Index>(rows), static_cast<Eigen::Index>(cols)) {}
+    void set(std::size_t i, std::size_t j, FT x) { m_(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) = x; }
+    FT operator()(std::size_t i, std::size_t j) const {
+      return m_(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j));
+    }
+    Eigen::MatrixXd& eigen() { return m_; }
+    const Eigen::MatrixXd& eigen() const { return m_; }
+
+   private:
+    Eigen::MatrixXd m_;
+  };
+  // Solves M x = B in the least-squares sense, x written to the first cols(M) entries of B (CGAL
+  // reads only those). Returns the (Frobenius) condition number of M.
+  static FT solve(const Matrix& M, Vector& B) {
+    const Eigen::MatrixXd& m = M.eigen();
+    const Eigen::Index cols = m.cols();
+    Eigen::VectorXd& b = B.eigen();
+    Eigen::HouseholderQR<Eigen::MatrixXd> qr(m);
+    Small R = Small::Zero(cols, cols);
+    R.triangularView<Eigen::Upper>() = qr.matrixQR().topRows(cols);
+    const double d_max = R.diagonal().cwiseAbs().maxCoeff(), d_min = R.diagonal().cwiseAbs().minCoeff();
+    if (!(d_min > d_max * 1e-14)) {  // singular to working precision (or NaN input)
+      Eigen::JacobiSVD<Eigen::MatrixXd> full(m, Eigen::ComputeThinU | Eigen::ComputeThinV);
+      b.head(cols) = full.solve(b);
+      const auto& sv = full.singularValues();
+      return sv.norm() * sv.cwiseInverse().norm();
+    }
+    const Small R_inv = R.triangularView<Eigen::Upper>().solve(Small::Identity(cols, cols));
+    Eigen::VectorXd qtb = b;
+    qtb.applyOnTheLeft(qr.householderQ().adjoint());
+    b.head(cols) = R.triangularView<Eigen::Upper>().solve(qtb.head(cols));
+    return R.norm() * R_inv.norm();
+  }
+};
+
 using Kernel = CGAL::Simple_cartesian<double>;
 using Point = Kernel::Point_3;
-using Fitting = CGAL::Monge_via_jet_fitting<Kernel>;
+using Fitting = CGAL::Monge_via_jet_fitting<Kernel, Kernel, Qr_svd_traits>;
 using Monge = Fitting::Monge_form;
 
 int coefficient_count(int degree) { return (degree + 1) * (degree + 2) / 2; }
@@ -35,12 +101,14 @@ int samples_needed(int degree, double oversampling) {
 
 Eigen::Vector3d to_eigen(const Kernel::Vector_3& v) { return {v.x(), v.y(), v.z()}; }
 
-// The samples of vertex v: v first (CGAL puts the fitting origin at the first point), then its
-// neighbourhood row, then adjacency rings around v until `wanted` samples or the component ends.
-std::vector<int> gather_samples(const Adjacency& adj, const Neighbourhoods& nb, int v, int wanted) {
+// The samples of vertex v: v first (CGAL puts the fitting origin at the first point), then the
+// nearest of its neighbourhood row up to `most` samples in all, then adjacency rings around v
+// until `wanted` samples or the component ends.
+std::vector<int> gather_samples(const Adjacency& adj, const Neighbourhoods& nb, int v, int wanted, int most) {
   std::vector<int> ids;
   ids.push_back(v);
-  if (nb.offsets.size() > static_cast<size_t>(v + 1)) ids.insert(ids.end(), nb.begin(v), nb.end(v));
+  if (nb.offsets.size() > static_cast<size_t>(v + 1))
+    ids.insert(ids.end(), nb.begin(v), nb.begin(v) + std::min(nb.count(v), most - 1));  // rows: nearest first
   if (static_cast<int>(ids.size()) >= wanted) return ids;
   std::unordered_set<int> seen(ids.begin(), ids.end());
   std::vector<int> ring = {v}, next;
@@ -75,13 +143,14 @@ bool finite(const Fit& f) {
 }
 
 // The highest-degree jet the samples support, down to a plane; degree 0 when even that fails.
-Fit fit_jet(const std::vector<Point>& pts, const CurvatureOptions& opt) {
-  const int n = static_cast<int>(pts.size());
+Fit fit_jet(const std::vector<Point>& all, int count, const CurvatureOptions& opt) {
+  const auto begin = all.begin(), end = all.begin() + count;
+  const int n = count;
   for (int d = opt.jet_degree; d >= 2; --d) {
     if (n < samples_needed(d, opt.oversampling)) continue;
     Fitting fitting;
     const int monge_degree = std::min(d, 3);
-    Monge m = fitting(pts.begin(), pts.end(), d, monge_degree);
+    Monge m = fitting(begin, end, d, monge_degree);
     if (!(fitting.condition_number() <= opt.max_condition)) continue;  // also rejects NaN
     Fit f;
     f.degree = d;
@@ -97,7 +166,7 @@ Fit fit_jet(const std::vector<Point>& pts, const CurvatureOptions& opt) {
   if (n >= 3) {
     // A plane: the smallest principal axis of the samples (the fitting's PCA normal).
     Fitting fitting;
-    Monge m = fitting(pts.begin(), pts.end(), 1, 1);
+    Monge m = fitting(begin, end, 1, 1);
     Fit f;
     f.degree = 1;
     f.normal = to_eigen(m.normal_direction());
@@ -107,6 +176,31 @@ Fit fit_jet(const std::vector<Point>& pts, const CurvatureOptions& opt) {
     }
   }
   return Fit{};
+}
+
+// reach * |k| predicted from the face normals, for the samples `ids` (ids[0] the centre): the
+// samples' largest distance to the centre times the median, over the samples beyond half that
+// reach, of the angle between their face normal and the centre's divided by their distance (the
+// normal turns by |k| per unit length along a principal direction; the median of the turning
+// over all directions is at most the largest curvature, so this errs on the side of the full
+// fit). Orientation-blind (|cos|), so inconsistent faces do not fake a fold.
+double reach_times_curvature(const Surface& s, const std::vector<Eigen::Vector3d>& reference, const std::vector<int>& ids,
+                             std::vector<double>& scratch) {
+  const Eigen::Vector3d p0 = s.V.row(ids[0]);
+  const double n0 = reference[ids[0]].norm();
+  if (n0 == 0) return 0;
+  double reach = 0;
+  for (int id : ids) reach = std::max(reach, (s.V.row(id).transpose() - p0).norm());
+  scratch.clear();
+  for (size_t i = 1; i < ids.size(); ++i) {
+    const double d = (s.V.row(ids[i]).transpose() - p0).norm(), ni = reference[ids[i]].norm();
+    if (d < 0.5 * reach || ni == 0) continue;
+    const double c = std::min(1.0, std::abs(reference[ids[0]].dot(reference[ids[i]])) / (n0 * ni));
+    scratch.push_back(std::acos(c) / d);
+  }
+  if (scratch.empty()) return 0;
+  std::nth_element(scratch.begin(), scratch.begin() + scratch.size() / 2, scratch.end());
+  return reach * scratch[scratch.size() / 2];
 }
 
 // Any unit vector orthogonal to the unit vector n.
@@ -251,6 +345,7 @@ Curvature curvature(const Surface& surface, const Adjacency& adjacency, const Ne
   if (options.jet_degree < 2 || options.jet_degree > 4)
     throw Error("curvature: the jet degree must be 2, 3 or 4 (3 or more for curvature derivatives)");
   if (!(options.oversampling >= 1)) throw Error("curvature: oversampling must be at least 1");
+  if (options.fit_samples < 1) throw Error("curvature: fit_samples must be at least 1");
   const int nv = static_cast<int>(surface.V.rows());
   if (static_cast<int>(adjacency.offsets.size()) != nv + 1)
     throw Error("curvature: the adjacency does not belong to this surface");
@@ -269,28 +364,38 @@ Curvature curvature(const Surface& surface, const Adjacency& adjacency, const Ne
   }
 
   const int wanted = samples_needed(options.jet_degree, options.oversampling);
+  const int most = std::max(wanted, options.fit_samples);
   std::vector<Fit> fits(nv);
   std::vector<int> samples(nv, 0);
   tbb::parallel_for(tbb::blocked_range<int>(0, nv, 64), [&](const tbb::blocked_range<int>& r) {
     std::vector<Point> pts;
+    std::vector<double> scratch;
     for (int v = r.begin(); v < r.end(); ++v) {
       if (adjacency.count(v) == 0) continue;  // no face: nothing to fit
-      const std::vector<int> ids = gather_samples(adjacency, neighbourhoods, v, wanted);
+      const std::vector<int> ids = gather_samples(adjacency, neighbourhoods, v, wanted, most);
       pts.clear();
       for (int id : ids) pts.emplace_back(surface.V(id, 0), surface.V(id, 1), surface.V(id, 2));
-      fits[v] = fit_jet(pts, options);
       // A jet is a height function over the tangent plane: once the samples reach a sizeable
       // fraction of the radius of curvature (coarse tubes, thin parts) the truncated Taylor
-      // series is a poor model and the third-order terms suffer first. Then refit on the nearest
-      // samples only, the fewest the degree allows with margin.
+      // series is a poor model and the third-order terms suffer first. Then fit the nearest
+      // samples only, the fewest the degree allows with margin. The turning of the face normals
+      // predicts that before any fit, which saves fitting twice; where it does not predict it,
+      // the fitted curvature still decides afterwards.
       int used = static_cast<int>(pts.size());
+      const bool predicted = used > wanted && reach_times_curvature(surface, reference, ids, scratch) > options.max_reach;
+      if (predicted) used = wanted;
+      fits[v] = fit_jet(pts, used, options);
+      if (predicted && fits[v].degree < options.jet_degree) {
+        // Too few samples for the full degree here (near-degenerate): all of them, as before.
+        Fit all = fit_jet(pts, static_cast<int>(pts.size()), options);
+        if (all.degree > fits[v].degree) fits[v] = all, used = static_cast<int>(pts.size());
+      }
       const Fit& f = fits[v];
-      if (f.degree >= 2 && used > wanted) {
+      if (!predicted && f.degree >= 2 && used > wanted) {
         double reach = 0;
         for (const Point& q : pts) reach = std::max(reach, std::sqrt(CGAL::squared_distance(q, pts[0])));
         if (reach * std::max(std::abs(f.k1), std::abs(f.k2)) > options.max_reach) {
-          const std::vector<Point> nearest(pts.begin(), pts.begin() + wanted);  // rows are nearest first
-          const Fit near = fit_jet(nearest, options);
+          const Fit near = fit_jet(pts, wanted, options);  // rows are nearest first
           if (near.degree >= f.degree) {
             fits[v] = near;
             used = wanted;
@@ -381,7 +486,17 @@ Curvature curvature(const Surface& surface, const Adjacency& adjacency, const Ne
 
 Curvature curvature(const Surface& surface, const CurvatureOptions& options) {
   const Adjacency adjacency = vertex_adjacency(surface);
-  const Neighbourhoods neighbourhoods = geodesic_neighbourhoods(surface, adjacency, options.neighbourhood);
+  // Rows of exactly the samples the fit reads: with n_i = the sample count and sigma =
+  // sqrt(n_i / pi), eq. (4)'s radius sigma s_i = sigma sqrt(pi / n_i) d_i is d_i, the distance of
+  // the n_i-th vertex settled (v itself included), so a row is v's nearest n_i - 1 neighbours that
+  // the mesh connects to it inside their ball. Cheaper than the solver's rows (64 settled, then
+  // out to h), of which the fit would read only the nearest anyway.
+  NeighbourhoodOptions nb = options.neighbourhood;
+  nb.target_count = std::max(3, std::max(samples_needed(options.jet_degree, options.oversampling), options.fit_samples));
+  nb.sigma = std::sqrt(nb.target_count / 3.14159265358979323846) * (1 + 1e-9);  // 1e-9: keep the n_i-th
+  nb.per_vertex = true;
+  nb.keep_distance = false;
+  const Neighbourhoods neighbourhoods = geodesic_neighbourhoods(surface, adjacency, nb);
   return curvature(surface, adjacency, neighbourhoods, options);
 }
 

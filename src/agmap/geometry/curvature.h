@@ -22,12 +22,20 @@ struct CurvatureOptions {
   // and, if the component is too small, the degree is lowered (4 -> 3 -> 2 -> plane).
   double oversampling = 1.5;
   // Fits whose (preconditioned) Vandermonde condition number is larger are treated as failed
-  // and retried one degree lower: nearly collinear samples give meaningless jets.
+  // and retried one degree lower: nearly collinear samples give meaningless jets. It is the
+  // Frobenius condition number |M|_F |M^+|_F, between the 2-norm one and 15 times it.
   double max_condition = 1e8;
   // When the samples reach further than max_reach / |k| (k the fitted curvature of largest
   // magnitude), the jet is refitted on the nearest samples only (the fewest oversampling allows).
   double max_reach = 0.5;
-  // Used only by the one-shot form, which gathers its own neighbourhoods.
+  // The jet is fitted to v and its nearest neighbours, this many samples in all (at least the
+  // degree's need above): about twice the 15 coefficients of degree 4, which averages the noise
+  // of real meshes. Nearer samples also keep the height-function model valid (see max_reach);
+  // a whole sigma = 4 neighbourhood (~50) costs twice as much and fits no better.
+  int fit_samples = 30;
+  // Used only by the one-shot form, which gathers its own rows of the fit_samples nearest
+  // vertices with these options' distance key (edge_paths) and cap; target_count, sigma and
+  // per_vertex are the solver's and are not used, since the fit needs a count, not a radius.
   NeighbourhoodOptions neighbourhood = {};
 };
 
@@ -54,8 +62,8 @@ struct Curvature {
 };
 
 // surface: #V x 3 positions, #F x 3 triangles; adjacency and neighbourhoods of that surface (the
-// fitting samples of vertex v are v and its neighbourhood row, grown by adjacency rings when the
-// row is too small). Every output is finite. Vertices are fitted in parallel; the result does not
+// fitting samples of vertex v are v and the nearest of its neighbourhood row, fit_samples in all,
+// grown by adjacency rings when the row is too small). Every output is finite. Vertices are fitted in parallel; the result does not
 // depend on the number of threads.
 Curvature curvature(const Surface& surface, const Adjacency& adjacency, const Neighbourhoods& neighbourhoods,
                     const CurvatureOptions& options = {});
