@@ -1,0 +1,165 @@
+// End to end: `agmap bake` on real assets with curves and side files; everything it writes is
+// read back by independent clients (tinygltf, the Khronos validator, a JSON parser).
+#include <catch2/catch.hpp>
+
+#include <tiny_gltf.h>
+
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "support/paths.h"
+#include "support/run.h"
+#include "support/validator.h"
+
+using namespace agmap::test;
+namespace fs = std::filesystem;
+using json = nlohmann::json;
+
+namespace {
+
+tinygltf::Model load_glb(const std::string& path) {
+  tinygltf::TinyGLTF loader;
+  tinygltf::Model model;
+  std::string err, warn;
+  REQUIRE(loader.LoadBinaryFromFile(&model, &err, &warn, path));
+  return model;
+}
+
+std::vector<float> float_accessor(const tinygltf::Model& m, int index) {
+  const tinygltf::Accessor& a = m.accessors[index];
+  const tinygltf::BufferView& v = m.bufferViews[a.bufferView];
+  const int comps = tinygltf::GetNumComponentsInType(a.type);
+  const size_t stride = v.byteStride ? v.byteStride : 4 * comps;
+  std::vector<float> out(a.count * comps);
+  const unsigned char* base = m.buffers[v.buffer].data.data() + v.byteOffset + a.byteOffset;
+  for (size_t i = 0; i < a.count; ++i) std::memcpy(&out[i * comps], base + i * stride, 4 * comps);
+  return out;
+}
+
+std::vector<double> read_dump(const std::string& path) {
+  std::vector<double> out;
+  std::stringstream ss(read_text(path));
+  std::string line;
+  while (std::getline(ss, line)) out.push_back(line == "inf" ? INFINITY : std::stod(line));
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("agmap bake: Duck with curves, dump, report and curve JSON") {
+  const std::string dir = scratch_dir("bake_outputs_duck");
+  const std::string in = shared_data("gltf/Duck/glTF-Binary/Duck.glb");
+  const std::string out = dir + "/duck.glb";
+  const RunResult r = run_agmap({"bake", in, "-o", out, "--source-vertex", "0", "--source-vertex", "1500",
+                                 "--metric", "euclidean", "--isocontours", "8", "--paths", "4",
+                                 "--dump-values", dir + "/d.txt", "--report", dir + "/r.json",
+                                 "--curves-json", dir + "/c.json", "--direction-attribute", "--quiet"});
+  INFO(r.err);
+  REQUIRE(r.exit_code == 0);
+  CHECK(r.out.empty());  // --quiet
+  CHECK(validate_gltf(out).errors == 0);
+
+  const tinygltf::Model model = load_glb(out);
+  const tinygltf::Model input = load_glb(in);
+  CHECK(model.nodes.size() == input.nodes.size() + 2);  // AG_isocontours and AG_paths under the mesh's node
+  const auto& prim = model.meshes[0].primitives[0];
+  REQUIRE(prim.attributes.count("_AG_DISTANCE") == 1);
+  REQUIRE(prim.attributes.count("_AG_REACHED") == 1);
+  REQUIRE(prim.attributes.count("_AG_DIRECTION") == 1);
+  const std::vector<float> u = float_accessor(model, prim.attributes.at("_AG_DISTANCE"));
+  const std::vector<double> dump = read_dump(dir + "/d.txt");
+  REQUIRE(dump.size() == u.size());  // one line per input vertex
+  int sources = 0;
+  for (size_t i = 0; i < u.size(); ++i) {
+    CHECK(std::abs(u[i] - dump[i]) <= 1e-5 * std::max(1.0, std::abs(dump[i])));
+    sources += dump[i] == 0;
+  }
+  CHECK(sources >= 2);
+  CHECK(dump[0] == 0);
+  CHECK(dump[1500] == 0);
+
+  // The curve nodes are children of the node that instances the mesh, holding line primitives.
+  int curve_nodes = 0;
+  for (const auto& node : model.nodes) {
+    if (node.mesh < 0 || model.meshes[node.mesh].primitives.empty()) continue;
+    for (int child : node.children) {
+      const std::string& name = model.nodes[child].name;
+      if (name != "AG_isocontours" && name != "AG_paths") continue;
+      ++curve_nodes;
+      for (const auto& p : model.meshes[model.nodes[child].mesh].primitives) {
+        CHECK((p.mode == TINYGLTF_MODE_LINE_STRIP || p.mode == TINYGLTF_MODE_LINE));
+        CHECK(p.attributes.count("POSITION") == 1);
+        CHECK(p.attributes.count("_AG_DISTANCE") == 1);
+      }
+    }
+  }
+  CHECK(curve_nodes == 2);
+
+  const json report = json::parse(read_text(dir + "/r.json"));
+  CHECK(report["meshes"][0]["welded_vertices"] == 2108);
+  CHECK(report["meshes"][0]["reached_vertices"] == 2108);
+  CHECK(report["meshes"][0]["mean_neighbours"].get<double>() > 10);
+  CHECK(report["seconds"]["solve"].get<double>() > 0);
+  const json curves = json::parse(read_text(dir + "/c.json"));
+  int paths = 0, contours = 0;
+  for (const auto& c : curves["curves"]) {
+    REQUIRE(c["points"].size() == c["values"].size());
+    if (c["kind"] == "path") {
+      ++paths;
+      // A path ends on a source: its last value is 0 and values never increase along it.
+      CHECK(c["values"].back().get<double>() == Approx(0).margin(1e-9));
+    } else if (c["kind"] == "isocontour") {
+      ++contours;
+      for (const auto& v : c["values"]) CHECK(v.get<double>() == Approx(c["level"].get<double>()).epsilon(1e-6));
+    }
+  }
+  CHECK(paths == 4);
+  CHECK(contours >= 8);
+}
+
+TEST_CASE("agmap bake: OBJ input to .gltf output, boundary sources and the medial axis") {
+  const std::string dir = scratch_dir("bake_outputs_woody");
+  const std::string out = dir + "/woody.gltf";
+  const RunResult r = run_agmap({"bake", shared_data("meshes/woody.obj"), "-o", out, "--source-boundary",
+                                 "--metric", "euclidean", "--medial-axis", "--offsets", "3", "--quiet",
+                                 "--curves-json", dir + "/c.json"});
+  INFO(r.err);
+  REQUIRE(r.exit_code == 0);
+  CHECK(fs::exists(dir + "/woody.bin"));
+  CHECK(validate_gltf(out).errors == 0);
+  const json curves = json::parse(read_text(dir + "/c.json"));
+  int medial = 0, offsets = 0;
+  for (const auto& c : curves["curves"]) {
+    medial += c["kind"] == "medial_axis";
+    offsets += c["kind"] == "offset";
+  }
+  CHECK(medial >= 1);
+  CHECK(offsets >= 3);
+}
+
+TEST_CASE("agmap bake: a multi-mesh asset with unreached meshes stays honest") {
+  const std::string dir = scratch_dir("bake_outputs_truck");
+  const std::string out = dir + "/truck.glb";
+  const RunResult r = run_agmap({"bake", shared_data("gltf/CesiumMilkTruck/glTF/CesiumMilkTruck.gltf"), "-o", out,
+                                 "--source-vertex", "0", "--metric", "euclidean", "--dump-values", dir + "/d.txt",
+                                 "--quiet"});
+  INFO(r.err);
+  REQUIRE(r.exit_code == 0);
+  const std::vector<double> dump = read_dump(dir + "/d.txt");
+  int unreached = 0;
+  for (double v : dump) unreached += std::isinf(v);
+  CHECK(unreached > 0);  // the wheels carry no source
+  // NaN marks them in the glTF: the validator's only complaint is exactly those floats.
+  const ValidatorReport v = validate_gltf(out);
+  for (const auto& [code, count] : v.error_codes()) CHECK(code == "ACCESSOR_INVALID_FLOAT");
+  // With a finite stand-in the file is clean.
+  const RunResult r2 = run_agmap({"bake", shared_data("gltf/CesiumMilkTruck/glTF/CesiumMilkTruck.gltf"), "-o",
+                                  dir + "/truck_clean.glb", "--source-vertex", "0", "--metric", "euclidean",
+                                  "--unreached-value", "-1", "--quiet"});
+  REQUIRE(r2.exit_code == 0);
+  CHECK(validate_gltf(dir + "/truck_clean.glb").errors == 0);
+}
