@@ -1,0 +1,71 @@
+// Maps under the curvature speed f1 (paper eq. 7) where the answer is known: on a sphere f1 is
+// isotropic and constant, so its map is the euclidean one scaled by exp(B_absolute / R).
+#include <catch2/catch.hpp>
+#include <cmath>
+
+#include "agmap/geometry/curvature.h"
+#include "agmap/mesh/shapes.h"
+#include "agmap/solver/ag_map.h"
+#include "agmap/speed/basic.h"
+#include "agmap/speed/curvature_speed.h"
+
+using namespace agmap;
+
+TEST_CASE("curvature_maps: f1 map on a sphere is the great-circle distance times exp(B_absolute / R)") {
+  const double R = 2.0;
+  const Surface s = icosphere(4, R);  // 2562 vertices
+  const Curvature k = curvature(s);
+  CurvatureSpeedOptions opt;
+  opt.B = 0.1;  // B_absolute = 0.1 * 2 sqrt(3) R = 0.69, exp(B_absolute / R) = 1.41
+  const SpeedField f1 = curvature_speed(s, k, opt);
+  const double scale = std::exp(f1.B_absolute / R);
+  REQUIRE(scale == Approx(std::exp(0.1 * 2 * std::sqrt(3.0))));
+  REQUIRE(f1.anisotropy() < 1.01);  // umbilic: the same speed in every direction
+
+  const int source = 0;
+  const AGMap curved = ag_map(s, f1, {source});
+  const AGMap flat = ag_map(s, euclidean_speed(s), {source});
+  const Eigen::Vector3d p0 = s.V.row(source).transpose() / R;
+  double worst_ratio = 0, worst_geodesic = 0;
+  int compared = 0;
+  for (int v = 0; v < s.V.rows(); ++v) {
+    const Eigen::Vector3d p = s.V.row(v).transpose() / R;
+    const double great_circle = R * std::acos(std::clamp(p.dot(p0), -1.0, 1.0));
+    if (great_circle < 0.5) continue;  // a few spacings from the source, where relative errors are large
+    REQUIRE(std::isfinite(curved.distance[v]));
+    // Against the euclidean TI map: the solver's discretisation error cancels, and what is left
+    // is the speed's deviation from exp(-B_absolute / R) (|k - 1/R| < 2e-3 gives 0.14%).
+    worst_ratio = std::max(worst_ratio, std::abs(curved.distance[v] / flat.distance[v] / scale - 1));
+    // Against the closed form: the TI solver's own error on a sphere (a few tenths of a percent).
+    worst_geodesic = std::max(worst_geodesic, std::abs(curved.distance[v] / (scale * great_circle) - 1));
+    ++compared;
+  }
+  INFO("worst relative deviation of the ratio " << worst_ratio << ", of the map from the closed form "
+                                                << worst_geodesic << " over " << compared << " vertices");
+  REQUIRE(compared > 2400);
+  CHECK(worst_ratio < 5e-3);      // measured 2.5e-3; a B off by the length scale would give 41%
+  CHECK(worst_geodesic < 1.5e-2);  // measured 5.1e-3
+}
+
+TEST_CASE("curvature_maps: f1 on a sphere scales with B as exp(B_absolute / R), not with B alone") {
+  // Two radii, one dimensionless B: B_absolute / R = B * L / R is the same on both (L = 2 sqrt(3) R),
+  // so the maps divided by R agree, and the antipode lies at pi R exp(B L / R).
+  for (double R : {0.01, 50.0}) {
+    INFO("R = " << R);
+    const Surface s = icosphere(3, R);
+    CurvatureSpeedOptions opt;
+    opt.B = 0.2;
+    const SpeedField f1 = curvature_speed(s, curvature(s), opt);
+    const AGMap m = ag_map(s, f1, {0});
+    const AGMap flat = ag_map(s, euclidean_speed(s), {0});
+    const Eigen::Vector3d p0 = s.V.row(0);
+    int antipode = 0;
+    for (int v = 1; v < s.V.rows(); ++v)
+      if ((s.V.row(v).transpose() - p0).norm() > (s.V.row(antipode).transpose() - p0).norm()) antipode = v;
+    const double scale = std::exp(0.2 * 2 * std::sqrt(3.0));  // 2.0: the same for both radii
+    REQUIRE(f1.B_absolute / R == Approx(0.2 * 2 * std::sqrt(3.0)));
+    REQUIRE(m.distance[antipode] / flat.distance[antipode] == Approx(scale).epsilon(5e-3));
+    // 642 vertices: the TI map itself is 1.4% short of pi R at the antipode.
+    REQUIRE(m.distance[antipode] == Approx(3.14159265358979323846 * R * scale).epsilon(0.03));
+  }
+}
