@@ -1,4 +1,4 @@
-// bench: the accuracy and speed tables of tools/bench/README.md. Three subcommands:
+// bench: the accuracy and speed tables of tools/bench/README.md. Four subcommands:
 //   accuracy  the paper's Section 6.1 on N random points (Figs. 7-8, Table 1): l1 on the plane and
 //             the bent cylinder over a sigma sweep, TI against TS; Delaunay vs skinny invariance
 //   meshes    the euclidean map on every mesh of ../shared/data against exact polyhedral geodesics
@@ -6,6 +6,7 @@
 //   timing    vertices, neighbours, h, gamma, preprocessing and solve time (medians), peak memory
 //             and the ratio of the solve to a plain Dijkstra over the same edges, on the shared
 //             meshes and generated meshes of 10K to 1M vertices
+//   speeds    the curvature preprocessing per vertex and the f1 / f2 solves against euclidean
 // Every table is markdown on stdout. Timings are medians of --repeat runs in this process.
 #include <CLI/CLI.hpp>
 #include <malloc.h>
@@ -22,6 +23,7 @@
 #include <vector>
 
 #include "agmap/error.h"
+#include "agmap/geometry/curvature.h"
 #include "agmap/geometry/reference_geodesic.h"
 #include "agmap/geometry/sampled_surfaces.h"
 #include "agmap/io/asset.h"
@@ -29,6 +31,7 @@
 #include "agmap/mesh/shapes.h"
 #include "agmap/solver/ag_map.h"
 #include "agmap/speed/basic.h"
+#include "agmap/speed/curvature_speed.h"
 
 using namespace agmap;
 
@@ -455,6 +458,49 @@ void timing(const std::string& data, const TimingArgs& a) {
   std::printf("\n(* VmHWM could not be reset: the peak is of the whole run so far.)\n\n");
 }
 
+// ---- speeds -----------------------------------------------------------------------------------
+
+// Issue 4's row: what the curvature preprocessing costs beside the solve, and what the
+// anisotropic speeds cost against the euclidean one on the same mesh, medians of `repeat` runs.
+void speeds(const std::string& data, int max_vertices, int repeat) {
+  std::printf("## Curvature speeds: preprocessing and solve, TI sigma 4, default gamma 4, medians of %d runs\n\n",
+              repeat);
+  std::printf("curv: CGAL jet fitting of N and C over the geodesic neighbourhoods (incl. those neighbourhoods); "
+              "f1, f2: TI solve with the curvature and curvature-variation speeds (AGMapSolver construction "
+              "and solve); share: curv / (curv + f1).\n\n");
+  std::printf("| mesh | V | curv s | curv us/vertex | euclidean s | f1 s | f1 / euclidean | f2 s | f2 / euclidean | share |\n");
+  std::printf("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+  for (const NamedSurface& m : shared_surfaces(data, max_vertices)) {
+    try {
+      const int source = first_referenced_vertex(m.surface);
+      std::vector<double> tc, te, t1, t2;
+      for (int r = 0; r < repeat; ++r) {
+        auto t0 = Clock::now();
+        const Curvature curv = curvature(m.surface);
+        tc.push_back(seconds_since(t0));
+        const SpeedField fe = euclidean_speed(m.surface);
+        const SpeedField f1 = curvature_speed(m.surface, curv);
+        const SpeedField f2 = curvature_variation_speed(m.surface, curv);
+        for (auto [field, times] : {std::pair{&fe, &te}, std::pair{&f1, &t1}, std::pair{&f2, &t2}}) {
+          t0 = Clock::now();
+          const AGMap map = ag_map(m.surface, *field, {source}, ti_options(4));
+          times->push_back(seconds_since(t0));
+        }
+      }
+      const double n = static_cast<double>(m.surface.V.rows());
+      std::printf("| %s | %ld | %.3f | %.1f | %.3f | %.3f | %.1f | %.3f | %.1f | %.0f%% |\n", m.name.c_str(),
+                  static_cast<long>(n), median(tc), 1e6 * median(tc) / n, median(te), median(t1),
+                  median(t1) / median(te), median(t2), median(t2) / median(te),
+                  100 * median(tc) / (median(tc) + median(t1)));
+    } catch (const std::exception& e) {
+      std::printf("| %s | %ld | failed: %s ||||||||\n", m.name.c_str(), static_cast<long>(m.surface.V.rows()),
+                  e.what());
+    }
+    std::fflush(stdout);
+  }
+  std::printf("\n");
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -483,11 +529,17 @@ int main(int argc, char** argv) {
   tim_cmd->add_option("--min-vertices", tim.min_vertices, "skip smaller meshes");
   tim_cmd->add_flag("--global-h", tim.global_h, "also time the paper's single global h");
 
+  int speeds_max = 100000, speeds_repeat = 3;
+  CLI::App* speeds_cmd = app.add_subcommand("speeds", "curvature preprocessing and f1/f2 solves against euclidean");
+  speeds_cmd->add_option("--max-vertices", speeds_max, "skip larger meshes");
+  speeds_cmd->add_option("--repeat", speeds_repeat, "runs per mesh; the median is reported")->check(CLI::Range(1, 100));
+
   CLI11_PARSE(app, argc, argv);
   try {
     if (*acc_cmd) accuracy(acc);
     if (*mesh_cmd) meshes(data, mesh_max);
     if (*tim_cmd) timing(data, tim);
+    if (*speeds_cmd) speeds(data, speeds_max, speeds_repeat);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "bench: %s\n", e.what());
     return 1;
