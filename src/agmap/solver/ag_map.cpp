@@ -155,9 +155,9 @@ AGMap AGMapSolver::solve(const std::vector<int>& sources) const {
   const auto t0 = std::chrono::steady_clock::now();
   AGMap out;
   if (m.options.kind == SolverKind::ti)
-    detail::march_ti(*m.surface, *m.speed, m.neighbourhoods, sources, m.gamma, m.options.projection, out);
+    detail::march_ti(*m.surface, *m.speed, m.neighbourhoods, sources, m.gamma, m.options, out);
   else
-    detail::march_ts(*m.surface, *m.speed, m.adjacency, m.h_edge, sources, m.gamma, m.options.projection, out);
+    detail::march_ts(*m.surface, *m.speed, m.adjacency, m.h_edge, sources, m.gamma, m.options, out);
   SolveStats& st = out.stats;
   st.solve_seconds = seconds_since(t0);
   st.preprocess_seconds = m.preprocess_seconds;

@@ -31,6 +31,10 @@ struct SolverOptions {
   // positive, when it replaces it (an experiment knob: a gamma below f2/f1 is not upwind-safe).
   double gamma_override = 0;
   TangentProjection projection = TangentProjection::arc_length;
+  // Lower bounds that skip eq. (5) work which cannot lower a tentative time (the chord bound in
+  // ti.cpp and the speed_max bound in segment_update.h). They leave the map unchanged; false
+  // evaluates everything in full (for tests and the bench's before/after).
+  bool prune = true;
 };
 
 struct SolveStats {

@@ -29,6 +29,9 @@ struct March {
   std::vector<int>& label;            // source index or -1 (the output's)
   double* dir;                        // 3 per vertex, world upwind direction (the output's)
   std::vector<int> nf_count;          // segments evaluated for each vertex: its |NF(x)| over time
+  std::vector<double> f_top;          // speed_max per vertex: the bound eq. (5)'s pruning uses
+  long long pruned = 0;               // updates settled by that bound
+  bool prune = true;                  // SolverOptions::prune
   std::vector<std::pair<double, int>> heap;  // min-heap by time; stale entries skipped on pop
   long long updates = 0;
 
@@ -42,6 +45,8 @@ struct March {
     label.assign(n, -1);
     out.direction.setZero(n, 3);
     dir = out.direction.data();
+    f_top.resize(n);
+    for (int v = 0; v < n; ++v) f_top[v] = speed_max(f, v);
   }
 
   // (p - x) in x's tangent frame (eq. 5's projection onto the tangent plane at x). With
@@ -95,8 +100,11 @@ struct March {
     double A[2], B[2];
     project(x, j, A);
     project(x, k, B);
-    const SegmentUpdate r = segment_update(*field, x, A, B, u[j], u[k]);
+    // Only a value below u[x] is kept, so u[x] is the cutoff: identical maps, less work.
+    const double cutoff = prune ? u[x] : std::numeric_limits<double>::infinity();
+    const SegmentUpdate r = segment_update(*field, x, A, B, u[j], u[k], cutoff, f_top[x]);
     ++updates;
+    pruned += r.pruned;
     ++nf_count[x];
     if (!(r.value < u[x])) return false;
     u[x] = r.value;
@@ -148,13 +156,14 @@ struct March {
     out.stats.mean_near_front = count ? double(total) / count : 0.0;
     out.stats.max_near_front = mx;
     out.stats.updates = updates;
+    out.stats.pruned_updates = pruned;
   }
 };
 
 // The two marches (ti.cpp, ts.cpp). sources are validated by the caller.
 void march_ti(const Surface& surface, const SpeedField& field, const Neighbourhoods& nb,
-              const std::vector<int>& sources, double gamma, TangentProjection projection, AGMap& out);
+              const std::vector<int>& sources, double gamma, const SolverOptions& options, AGMap& out);
 void march_ts(const Surface& surface, const SpeedField& field, const Adjacency& adjacency, double h,
-              const std::vector<int>& sources, double gamma, TangentProjection projection, AGMap& out);
+              const std::vector<int>& sources, double gamma, const SolverOptions& options, AGMap& out);
 
 }  // namespace agmap::detail

@@ -295,28 +295,18 @@ struct TiMarch : March {
     collect_region(x);
     region_total += long(region.size());
     const int ep = epoch;  // region members are stamped with it
-    // A lower bound that skips eq. (5) where it cannot win: every point of the projected segment
-    // x x_j lies within 2 |x_j - x| of the projected x, whose length is at least the chord
-    // |v - x| (chord and arc projections), so V >= min(u) + (|v - x| - 2 |x_j - x|) / f_max.
-    const double f_max = field->f_max;
-    double reach[2] = {0, 0}, lowest[2] = {u[x], u[x]};
-    for (int i = 0; i < npairs; ++i) {
-      reach[i] = 2 * std::sqrt(dist2(x, pairs[i][1]));
-      lowest[i] = std::min(u[x], u[pairs[i][1]]);
-    }
-    auto hopeless = [&](int v, int i) {
-      if (!keep_length || !std::isfinite(u[v])) return false;
-      const double need = (u[v] - lowest[i]) * f_max + reach[i];
-      return need <= 0 || need * need <= dist2(v, x);
-    };
+    // No chord bound here: on curved surfaces the projection to v's plane can stretch the
+    // segment x x_j far beyond 2 |x_j - x| (vectors near v's normal), so a bound from 3-D
+    // lengths alone wrongly skipped updates (tests/solver/pruning.cpp caught it on a torus).
+    // segment_update's speed_max bound works on the projected segment itself.
     auto evaluate = [&](int v) {
       const double before = u[v];
       bool better = false;
       if (point) {
         better = improve(v, x, x);
       } else {
-        if (!hopeless(v, 0)) better = improve(v, pairs[0][0], pairs[0][1]);
-        if (!same && !hopeless(v, 1)) better = improve(v, pairs[1][0], pairs[1][1]) || better;
+        better = improve(v, pairs[0][0], pairs[0][1]);
+        if (!same) better = improve(v, pairs[1][0], pairs[1][1]) || better;
       }
       if (better) {
         note_finite(v, before);
@@ -384,8 +374,9 @@ struct TiMarch : March {
 }  // namespace
 
 void march_ti(const Surface& surface, const SpeedField& field, const Neighbourhoods& nb,
-              const std::vector<int>& sources, double gamma, TangentProjection projection, AGMap& out) {
-  TiMarch m(surface, field, nb, gamma, projection, out);
+              const std::vector<int>& sources, double gamma, const SolverOptions& options, AGMap& out) {
+  TiMarch m(surface, field, nb, gamma, options.projection, out);
+  m.prune = options.prune;
   m.run(sources);
   out.stats.fallback_accepts = m.fallback;
   out.stats.mean_candidates = m.created_segments ? double(m.candidate_total) / double(m.created_segments) : 0.0;

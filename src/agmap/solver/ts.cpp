@@ -81,8 +81,9 @@ struct TsMarch : March {
 }  // namespace
 
 void march_ts(const Surface& surface, const SpeedField& field, const Adjacency& adjacency, double h,
-              const std::vector<int>& sources, double gamma, TangentProjection projection, AGMap& out) {
-  TsMarch m(surface, field, adjacency, h * gamma, projection, out);
+              const std::vector<int>& sources, double gamma, const SolverOptions& options, AGMap& out) {
+  TsMarch m(surface, field, adjacency, h * gamma, options.projection, out);
+  m.prune = options.prune;
   m.run(sources);
   out.stats.mean_update_region = m.accepted ? double(m.region_total) / double(m.accepted) : 0.0;
   out.stats.front_segments = long(m.segment_total);

@@ -26,4 +26,18 @@ inline double speed(const SpeedField& field, int v, double a1, double a2) {
   return 1.0;
 }
 
+// max over unit a of f(x_v, a), in closed form: 1 for euclidean and l1 (on the axes); for f1
+// exp(-B min_a |a^T N a|), where min_a |k(a)| is 0 unless N is definite (both principal
+// curvatures of one sign), then the smaller |eigenvalue|; for f2 1, as a cubic form vanishes in
+// some direction. The solver's lower bounds on eq. (5) use it per vertex, a tighter f2 of eq. (3).
+inline double speed_max(const SpeedField& field, int v) {
+  if (field.metric != Metric::curvature) return 1.0;
+  const double a = field.N(v, 0), b = field.N(v, 1), c = field.N(v, 2);
+  const double det = a * c - b * b;
+  if (!(det > 0)) return 1.0;  // indefinite or degenerate: an asymptotic direction, k = 0
+  const double mean = 0.5 * (a + c), half = std::sqrt(0.25 * (a - c) * (a - c) + b * b);
+  const double smallest = std::abs(mean) - half;  // both eigenvalues share mean's sign
+  return std::exp(-field.B_absolute * std::max(0.0, smallest));
+}
+
 }  // namespace agmap
