@@ -9,15 +9,33 @@ import re
 PROGRESS_LINE = re.compile(r"^agmap: \[\s*(\d+)%\]\s*(.*)$")
 
 
-def write_obj(path, vertices, polygons):
-    """vertices: sequence of (x, y, z); polygons: sequences of vertex indices (0-based).
-    The OBJ keeps Blender's vertex order, which is agmap's input-vertex numbering for OBJ."""
+def write_obj(path, vertices, polygons, uvs=None):
+    """vertices: sequence of (x, y, z); polygons: sequences of vertex indices (0-based); uvs: None,
+    or per polygon a sequence of (u, v) per corner (Blender's UV map: v up, as OBJ's vt).
+    The OBJ keeps Blender's vertex order, which is agmap's input-vertex numbering for OBJ. With
+    uvs, each distinct (u, v) is one vt line and faces are written f v/vt, so that agmap bakes
+    --texture on Blender's own UVs (it makes an atlas only when they overlap)."""
     with open(path, "w", encoding="ascii") as out:
         out.write("# written by the agmap Blender addon\n")
         for x, y, z in vertices:
             out.write("v %.9g %.9g %.9g\n" % (x, y, z))
-        for poly in polygons:
-            out.write("f " + " ".join(str(i + 1) for i in poly) + "\n")
+        if uvs is None:
+            for poly in polygons:
+                out.write("f " + " ".join(str(i + 1) for i in poly) + "\n")
+            return
+        index_of = {}
+        faces = []
+        for poly, corner_uvs in zip(polygons, uvs):
+            face = []
+            for i, (u, v) in zip(poly, corner_uvs):
+                key = ("%.9g" % u, "%.9g" % v)
+                if key not in index_of:
+                    index_of[key] = len(index_of) + 1
+                    out.write("vt %s %s\n" % key)
+                face.append("%d/%d" % (i + 1, index_of[key]))
+            faces.append(face)
+        for face in faces:
+            out.write("f " + " ".join(face) + "\n")
 
 
 def command_line(binary, obj_path, out_glb, settings, sources=(), source_points=(),

@@ -106,8 +106,13 @@ def prepare(op, context):
         job.cleanup()
         raise JobError("the mesh '%s' has no faces" % obj.name)
     job.vertex_count = len(mesh.vertices)
+    uvs = None
+    if settings["texture"] and mesh.uv_layers.active is not None:
+        # The texture is baked on the active UV map, so that it maps back onto this mesh.
+        layer = mesh.uv_layers.active.data
+        uvs = [[tuple(layer[li].uv) for li in p.loop_indices] for p in mesh.polygons]
     exchange.write_obj(job.obj_path, [tuple(v.co) for v in mesh.vertices],
-                       [tuple(p.vertices) for p in mesh.polygons])
+                       [tuple(p.vertices) for p in mesh.polygons], uvs)
     if settings["texture"]:
         job.texture_path = os.path.join(job.folder, "distance.png")
     job.command = exchange.command_line(binary, job.obj_path, job.glb_path, settings, sources, source_points,

@@ -88,6 +88,16 @@ curves = bpy.data.objects.get("Sphere_AG_curves")
 check(curves is not None and len(curves.data.edges) > 0, "Sphere_AG_curves exists with edges")
 check(curves is not None and curves.parent == sphere, "the curves object is parented to the sphere")
 
+# 1b. The texture option: agmap bakes on the sphere's active UV map (written into the OBJ) and the
+# texture comes back as an image datablock.
+result = bpy.ops.agmap.compute(metric="euclidean", sources="SELECTED", texture=True, texture_size=128)
+check(result == {"FINISHED"}, "compute with texture=True finished: %s" % result)
+bpy.ops.object.mode_set(mode="OBJECT")
+image = bpy.data.images.get("Sphere_AG_distance")
+check(image is not None, "the image datablock Sphere_AG_distance exists")
+check(image is not None and tuple(image.size) == (128, 128), "the image is 128 x 128: %s" % (tuple(image.size) if image else None))
+check(image is not None and any(p > 0 for p in image.pixels[3::4]), "the image has opaque (chart) texels")
+
 # 2. A real asset from shared/data, the source nearest to the 3D cursor, the curvature speed.
 bpy.ops.object.select_all(action="DESELECT")
 bpy.ops.wm.obj_import(filepath=os.path.join(data, "meshes", "spot", "spot.obj"))

@@ -85,9 +85,32 @@ struct CurveSet {
   std::vector<Polyline> curves;
 };
 
+// A new TEXCOORD set for every triangle primitive of a mesh (e.g. a UV atlas made by agmap).
+// glTF has one UV per vertex: a vertex whose corners get different UVs is copied, the copies
+// appended after the primitive's vertices (which keep their numbers), every attribute and the
+// values of `attributes` gathered for them, and the primitive rewritten as indexed TRIANGLES.
+struct NewUVSet {
+  int set = -1;                             // TEXCOORD_<set>; -1: none
+  // Per MeshSurface::primitives entry: 3*#T x 2 corner UVs (glTF convention) of the primitive's
+  // triangles in the order io/uv.h's mesh_uv lists them (OBJ: the file's faces).
+  std::vector<Eigen::MatrixX2d> corner_uv;
+};
+
 struct MeshOutputs {
   std::vector<VertexAttribute> attributes;
   std::vector<CurveSet> curves;
+  NewUVSet new_uv_set;
+};
+
+// An image to embed (a baked texture), and a copy of its mesh showing it through an unlit
+// material (KHR_materials_unlit), so that any viewer shows the map.
+struct EmbeddedTexture {
+  int mesh = 0;                             // index into Asset::meshes
+  std::string name;                         // of the image, texture, material and preview mesh/node
+  std::vector<unsigned char> png;           // the image file's bytes (PNG)
+  int uv_set = 0;                           // the TEXCOORD set the material reads
+  bool preview_copy = true;                 // add the preview mesh, a child node of every node instancing
+                                            // the mesh, moved aside by 1.25 times its x extent
 };
 
 struct WriteOptions {
@@ -97,6 +120,7 @@ struct WriteOptions {
   // or infinity in an accessor as an error (ACCESSOR_INVALID_FLOAT); a finite sentinel such as -1
   // gives a validator-clean file. UNSIGNED_BYTE attributes store 0 there.
   double non_finite_value = std::numeric_limits<double>::quiet_NaN();
+  std::vector<EmbeddedTexture> textures;    // images to embed (see EmbeddedTexture)
 };
 
 // Writes `asset` with `outputs` (one per asset.meshes entry, or none) to `path`: .glb or .gltf by

@@ -13,12 +13,15 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <map>
 #include <random>
 #include <set>
+#include <tuple>
 
 #include "agmap/error.h"
 #include "agmap/io/accessor.h"
 #include "agmap/io/document.h"
+#include "agmap/io/uv.h"
 
 namespace agmap {
 
@@ -366,18 +369,24 @@ void copy_gltf(const AssetDocument& doc, Out& out, bool glb) {
 
 // The OBJ as a new glTF: one vertex per distinct (v, vt, vn) corner, one primitive, one node.
 // Returns, for each output vertex, its input vertex (the OBJ `v`).
-std::vector<int> build_obj_gltf(const AssetDocument& doc, Out& out) {
+// With `new_uv` (3*#corners x 2), corners with different new UVs are different vertices too, and
+// the new UVs become TEXCOORD_<new_set>.
+std::vector<int> build_obj_gltf(const AssetDocument& doc, Out& out, const Eigen::MatrixX2d* new_uv = nullptr,
+                                int new_set = -1) {
   const ObjData& obj = doc.obj;
   bool uv = true, nrm = true;
   for (const auto& c : obj.corners) uv = uv && c[1] >= 0, nrm = nrm && c[2] >= 0;
-  std::map<std::array<int, 3>, uint32_t> vertex_of;
+  std::map<std::tuple<int, int, int, float, float>, uint32_t> vertex_of;
   std::vector<int> input_of;
   std::vector<uint32_t> idx;
-  std::vector<float> p, n, t;
-  for (const auto& c0 : obj.corners) {
+  std::vector<float> p, n, t, t_new;
+  for (size_t ci = 0; ci < obj.corners.size(); ++ci) {
+    const auto& c0 = obj.corners[ci];
     const std::array<int, 3> c{c0[0], uv ? c0[1] : -1, nrm ? c0[2] : -1};
-    auto it = vertex_of.emplace(c, static_cast<uint32_t>(input_of.size()));
+    const float nu = new_uv ? static_cast<float>((*new_uv)(ci, 0)) : 0.f, nv = new_uv ? static_cast<float>((*new_uv)(ci, 1)) : 0.f;
+    auto it = vertex_of.emplace(std::make_tuple(c[0], c[1], c[2], nu, nv), static_cast<uint32_t>(input_of.size()));
     if (it.second) {
+      if (new_uv) t_new.push_back(nu), t_new.push_back(nv);
       input_of.push_back(c[0]);
       for (int k = 0; k < 3; ++k) p.push_back(static_cast<float>(obj.positions(c[0], k)));
       if (nrm)
@@ -400,10 +409,93 @@ std::vector<int> build_obj_gltf(const AssetDocument& doc, Out& out) {
   prim["attributes"]["POSITION"] = out.add_float_accessor(p, 3, true);
   if (nrm) prim["attributes"]["NORMAL"] = out.add_float_accessor(n, 3, false);
   if (uv) prim["attributes"]["TEXCOORD_0"] = out.add_float_accessor(t, 2, false);
+  if (new_uv) prim["attributes"]["TEXCOORD_" + std::to_string(new_set)] = out.add_float_accessor(t_new, 2, false);
   prim["indices"] = out.add_index_accessor(idx, static_cast<uint32_t>(input_of.size()));
   prim["mode"] = TINYGLTF_MODE_TRIANGLES;
   j["meshes"] = ojson::array({{{"name", name}, {"primitives", ojson::array({prim})}}});
   return input_of;
+}
+
+// A copy of accessor `acc` with element i taken from element original[i] (vertex copies for a new
+// UV set). Every original vertex comes first, so min/max stay those of the input.
+int gather_accessor(const AssetDocument& doc, Out& out, int acc, const std::vector<int>& original) {
+  const std::vector<unsigned char> bytes = accessor_bytes(doc, acc);
+  const tinygltf::Accessor& a = doc.model.accessors[acc];
+  const size_t elem = static_cast<size_t>(component_count(a.type)) * component_size(a.componentType);
+  const size_t stride = (elem + 3) / 4 * 4;
+  std::vector<unsigned char> data(original.size() * stride, 0);
+  for (size_t i = 0; i < original.size(); ++i) std::memcpy(&data[i * stride], &bytes[original[i] * elem], elem);
+  const ojson& in = out.json["accessors"][acc];
+  ojson g = ojson::object();
+  g["bufferView"] = out.add_view(data.data(), data.size(), kArrayBuffer, stride == elem ? 0 : stride);
+  for (const char* key : {"componentType", "normalized", "type", "min", "max", "name"})
+    if (in.contains(key)) g[key] = in[key];
+  g["count"] = original.size();
+  return out.add_accessor(std::move(g));
+}
+
+int push_to(ojson& json, const char* key, ojson value) {
+  if (!json.contains(key) || !json[key].is_array()) json[key] = ojson::array();
+  json[key].push_back(std::move(value));
+  return static_cast<int>(json[key].size()) - 1;
+}
+
+// The image, a sampler, a texture and an unlit material showing it on a copy of the mesh.
+void embed_texture(Out& out, const Asset& asset, const EmbeddedTexture& et) {
+  if (et.mesh < 0 || et.mesh >= static_cast<int>(asset.meshes.size()))
+    throw Error(asset.path + ": embedded texture '" + et.name + "' names mesh " + std::to_string(et.mesh));
+  const MeshSurface& m = asset.meshes[et.mesh];
+  ojson& j = out.json;
+  ojson img = ojson::object();
+  img["name"] = et.name;
+  img["mimeType"] = "image/png";
+  img["bufferView"] = out.add_view(et.png.data(), et.png.size());
+  const int image = push_to(j, "images", img);
+  // Linear filtering, clamped: the gutters hold chart values for bilinear reads across seams.
+  const int sampler = push_to(j, "samplers", {{"magFilter", 9729}, {"minFilter", 9987}, {"wrapS", 33071}, {"wrapT", 33071}});
+  const int texture = push_to(j, "textures", {{"name", et.name}, {"source", image}, {"sampler", sampler}});
+  if (!et.preview_copy) return;
+  ojson mat = ojson::object();
+  mat["name"] = et.name + "_preview";
+  mat["pbrMetallicRoughness"] = {{"baseColorTexture", {{"index", texture}, {"texCoord", et.uv_set}}},
+                                 {"metallicFactor", 0.0}, {"roughnessFactor", 1.0}};
+  mat["doubleSided"] = true;
+  mat["extensions"]["KHR_materials_unlit"] = ojson::object();
+  const int material = push_to(j, "materials", mat);
+  bool used = false;
+  if (j.contains("extensionsUsed"))
+    for (const ojson& e : j["extensionsUsed"]) used = used || e == "KHR_materials_unlit";
+  if (!used) push_to(j, "extensionsUsed", "KHR_materials_unlit");
+  ojson prims = ojson::array();
+  const std::string uv_name = "TEXCOORD_" + std::to_string(et.uv_set);
+  for (const PrimitiveRange& pr : m.primitives) {
+    const ojson& src = j["meshes"][m.mesh]["primitives"][pr.primitive];
+    if (!src["attributes"].contains(uv_name)) throw Error(asset.path + ": embedded texture: a primitive has no " + uv_name);
+    ojson p = ojson::object();
+    for (const char* a : {"POSITION", "NORMAL"})
+      if (src["attributes"].contains(a)) p["attributes"][a] = src["attributes"][a];
+    // TEXCOORD sets must run 0, 1, ... without a gap: the copy carries every set up to the one shown.
+    for (int k = 0; k <= et.uv_set; ++k) {
+      const std::string name = "TEXCOORD_" + std::to_string(k);
+      if (src["attributes"].contains(name)) p["attributes"][name] = src["attributes"][name];
+    }
+    if (src.contains("indices")) p["indices"] = src["indices"];
+    if (src.contains("mode")) p["mode"] = src["mode"];
+    p["material"] = material;
+    prims.push_back(p);
+  }
+  const int mesh = push_to(j, "meshes", {{"name", et.name + "_preview"}, {"primitives", prims}});
+  const double dx = m.surface.V.rows() ? m.surface.V.col(0).maxCoeff() - m.surface.V.col(0).minCoeff() : 0.0;
+  if (!j.contains("nodes")) return;
+  const size_t n = j["nodes"].size();
+  for (size_t i = 0; i < n; ++i) {
+    const ojson& node = j["nodes"][i];
+    if (!node.contains("mesh") || !node["mesh"].is_number_integer() || node["mesh"].get<int>() != m.mesh) continue;
+    const int child = push_to(j, "nodes", {{"name", et.name + "_preview"}, {"mesh", mesh}, {"translation", {1.25 * dx, 0.0, 0.0}}});
+    ojson& parent = j["nodes"][i];
+    if (!parent.contains("children")) parent["children"] = ojson::array();
+    parent["children"].push_back(child);
+  }
 }
 
 std::string serialize_glb(const ojson& json, const std::vector<unsigned char>& bin) {
@@ -484,19 +576,56 @@ void write_asset(const Asset& asset, const std::vector<MeshOutputs>& outputs, co
 
   Out out;
   std::vector<int> obj_input_of;
+  const NewUVSet* obj_uv = !outputs.empty() && outputs[0].new_uv_set.set >= 0 ? &outputs[0].new_uv_set : nullptr;
   if (doc.kind == AssetDocument::Kind::gltf)
     copy_gltf(doc, out, ext == ".glb");
   else
-    obj_input_of = build_obj_gltf(doc, out);
+    obj_input_of = obj_uv ? build_obj_gltf(doc, out, &obj_uv->corner_uv.at(0), obj_uv->set) : build_obj_gltf(doc, out);
 
   const float missing = static_cast<float>(options.non_finite_value);
   for (size_t i = 0; i < outputs.size(); ++i) {
     const MeshSurface& m = asset.meshes[i];
+    // A new UV set on glTF primitives: vertex copies where corners of one vertex differ.
+    std::vector<std::vector<int>> copies(m.primitives.size());  // per primitive: original vertex of each output vertex
+    const NewUVSet& nuv = outputs[i].new_uv_set;
+    if (nuv.set >= 0 && doc.kind == AssetDocument::Kind::gltf) {
+      if (nuv.corner_uv.size() != m.primitives.size())
+        throw Error(path + ": new UV set: " + std::to_string(nuv.corner_uv.size()) + " primitives of UVs for " +
+                    std::to_string(m.primitives.size()));
+      const MeshUV tris = mesh_uv(asset, static_cast<int>(i), -1);
+      for (size_t p = 0; p < m.primitives.size(); ++p) {
+        const PrimitiveRange& pr = m.primitives[p];
+        const UVCopySplit split = uv_copy_split(tris.primitives[p].triangles, nuv.corner_uv[p], pr.vertex_count);
+        ojson& prim = out.json["meshes"][m.mesh]["primitives"][pr.primitive];
+        if (split.added > 0) {
+          for (auto it = prim["attributes"].begin(); it != prim["attributes"].end(); ++it)
+            it.value() = gather_accessor(doc, out, it.value().get<int>(), split.original_vertex);
+          if (prim.contains("targets"))
+            for (ojson& target : prim["targets"])
+              for (auto it = target.begin(); it != target.end(); ++it)
+                it.value() = gather_accessor(doc, out, it.value().get<int>(), split.original_vertex);
+          std::vector<uint32_t> idx(split.vertex_of_corner.begin(), split.vertex_of_corner.end());
+          prim["indices"] = out.add_index_accessor(idx, static_cast<uint32_t>(split.original_vertex.size()));
+          prim["mode"] = TINYGLTF_MODE_TRIANGLES;
+        }
+        std::vector<float> t;
+        for (Eigen::Index v = 0; v < split.vertex_uv.rows(); ++v)
+          t.push_back(static_cast<float>(split.vertex_uv(v, 0))), t.push_back(static_cast<float>(split.vertex_uv(v, 1)));
+        prim["attributes"]["TEXCOORD_" + std::to_string(nuv.set)] = out.add_float_accessor(t, 2, false);
+        copies[p] = split.original_vertex;
+      }
+    }
     for (const VertexAttribute& attr : outputs[i].attributes) {
-      for (const PrimitiveRange& pr : m.primitives) {
+      for (size_t p = 0; p < m.primitives.size(); ++p) {
+        const PrimitiveRange& pr = m.primitives[p];
         std::vector<float> f;
         std::vector<uint8_t> u;
-        if (doc.kind == AssetDocument::Kind::gltf) {
+        if (doc.kind == AssetDocument::Kind::gltf && !copies[p].empty()) {
+          for (int v : copies[p]) {
+            PrimitiveRange one{0, pr.first_input_vertex + v, 1};
+            attribute_values(attr, m, one, missing, attr.unsigned_byte ? nullptr : &f, attr.unsigned_byte ? &u : nullptr);
+          }
+        } else if (doc.kind == AssetDocument::Kind::gltf) {
           attribute_values(attr, m, pr, missing, attr.unsigned_byte ? nullptr : &f, attr.unsigned_byte ? &u : nullptr);
         } else {
           // OBJ: the output vertices are the distinct corners; each maps back to its `v`.
@@ -515,6 +644,7 @@ void write_asset(const Asset& asset, const std::vector<MeshOutputs>& outputs, co
       if (cm >= 0) attach_curves(out, m.mesh, cm, cs.node_name);
     }
   }
+  for (const EmbeddedTexture& et : options.textures) embed_texture(out, asset, et);
   put_extras(out.json, options);
 
   while (out.bin.bytes.size() % 4) out.bin.bytes.push_back(0);

@@ -12,10 +12,12 @@
 #include "agmap/error.h"
 #include "agmap/io/asset.h"
 #include "agmap/pipeline/curves.h"
+#include "agmap/pipeline/bake_points.h"
 #include "agmap/pipeline/fingerprint.h"
 #include "agmap/pipeline/options.h"
 #include "agmap/pipeline/outputs.h"
 #include "agmap/pipeline/sources.h"
+#include "agmap/pipeline/texture.h"
 #include "agmap/solver/ag_map.h"
 #include "agmap/geometry/curvature.h"
 #include "agmap/speed/basic.h"
@@ -32,8 +34,11 @@ void check_settings(const BakeSettings& s) {
   if (s.input.empty()) throw Error("bake: no input file given");
   if (s.output.empty()) throw Error(s.input + ": no output file given (-o OUTPUT)");
   const std::string ext = std::filesystem::path(s.output).extension().string();
-  if (ext != ".glb" && ext != ".gltf")
+  if (is_ply_path(s.input)) {
+    if (!is_ply_path(s.output)) throw Error(s.output + ": the output of a PLY input must end in .ply");
+  } else if (ext != ".glb" && ext != ".gltf") {
     throw Error(s.output + ": the output must end in .glb or .gltf");
+  }
   if (std::filesystem::exists(s.input) && std::filesystem::exists(s.output) &&
       std::filesystem::equivalent(s.input, s.output))
     throw Error(s.output + ": the output would overwrite the input");
@@ -108,6 +113,8 @@ BakeResult bake(const BakeSettings& settings, const ProgressCallback& progress) 
     if (progress) progress(stage, f);
   };
   check_settings(settings);
+  if (settings.as_points || is_ply_path(settings.input)) return bake_points(settings, progress);
+  check_texture_settings(settings);
   const auto t_total = Clock::now();
   BakeResult result;
   nlohmann::json& report = result.report;
@@ -249,6 +256,12 @@ BakeResult bake(const BakeSettings& settings, const ProgressCallback& progress) 
   write_options.extras["version"] = AGMAP_VERSION;
   write_options.extras["fingerprint"] = bake_fingerprint(settings);
   write_options.extras["settings"] = portable_settings(settings);
+  if (wants_texture(settings)) {
+    say("texture", 0.9);
+    const auto t_texture = Clock::now();
+    report["textures"] = bake_textures(settings, asset, distances, outputs, write_options, files);
+    timing["texture"] = seconds_since(t_texture);
+  }
   files.write_with(settings.output, [&](const std::string& path) { write_asset(asset, outputs, path, write_options); });
   timing["write"] = seconds_since(t);
   timing["total"] = seconds_since(t_total);

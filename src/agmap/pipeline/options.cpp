@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "agmap/error.h"
+#include "agmap/pipeline/texture.h"
 
 namespace agmap {
 namespace {
@@ -81,6 +82,9 @@ const std::vector<Entry>& table() {
       {{"weld-tolerance", K::number, "Weld tolerance relative to each mesh's bounding-box diagonal", {}, 0, 0.1},
        [](BakeSettings& s, const json& v) { s.weld_tolerance = v.get<double>(); },
        [](const BakeSettings& s) { return json(s.weld_tolerance); }},
+      {{"as-points", K::flag, "Treat the mesh's welded vertices as a point cloud (Euclidean neighbourhoods, estimated normals); a .ply input always is one", {}},
+       [](BakeSettings& s, const json& v) { s.as_points = v.get<bool>(); },
+       [](const BakeSettings& s) { return s.as_points ? json(true) : json(); }},
       // Side outputs
       {{"dump-values", K::path, "Write one value per input vertex (%.9g, inf where no source reaches)", {}},
        [](BakeSettings& s, const json& v) { s.dump_values = v.get<std::string>(); },
@@ -128,6 +132,25 @@ const std::vector<Entry>& table() {
       {{"valleys", K::flag, "Valley curves, as --ridges", {}},
        [](BakeSettings& s, const json& v) { s.valleys = v.get<bool>(); },
        [](const BakeSettings& s) { return json(s.valleys); }},
+      // Textures (their sizes are recorded only when a texture is baked, so other bakes keep their fingerprints)
+      {{"texture", K::path, "Bake the map in UV space: .exr (32-bit float, raw, NaN unreached), .png (16-bit grey + alpha, normalised over the reached range) or .tif; mesh m > 0 of several gets PATH with _m before the extension", {}},
+       [](BakeSettings& s, const json& v) { s.texture = v.get<std::string>(); },
+       [](const BakeSettings& s) { return json(s.texture); }},
+      {{"texture-size", K::integer, "Texture width and height in texels", {}, 1, 16384},
+       [](BakeSettings& s, const json& v) { s.texture_size = v.get<int>(); },
+       [](const BakeSettings& s) { return wants_texture(s) ? json(s.texture_size) : json(); }},
+      {{"uv-set", K::integer, "Bake on TEXCOORD_K; without it (or when it overlaps) agmap makes a UV atlas as a new TEXCOORD set", {}, 0, 1000},
+       [](BakeSettings& s, const json& v) { s.uv_set = v.get<int>(); },
+       [](const BakeSettings& s) { return wants_texture(s) ? json(s.uv_set) : json(); }},
+      {{"padding", K::integer, "Gutter texels grown around every chart (bilinear filtering and mipmaps)", {}, 0, 1024},
+       [](BakeSettings& s, const json& v) { s.padding = v.get<int>(); },
+       [](const BakeSettings& s) { return wants_texture(s) ? json(s.padding) : json(); }},
+      {{"preview", K::path, "Write a colour-mapped PNG of the texture (viridis), isolines at the --isocontours/--levels levels", {}},
+       [](BakeSettings& s, const json& v) { s.preview = v.get<std::string>(); },
+       [](const BakeSettings& s) { return json(s.preview); }},
+      {{"embed-texture", K::flag, "Embed the texture (PNG) in the output glTF, with an unlit preview material on a copy of the mesh", {}},
+       [](BakeSettings& s, const json& v) { s.embed_texture = v.get<bool>(); },
+       [](const BakeSettings& s) { return s.embed_texture ? json(true) : json(); }},
       {{"direction-attribute", K::flag, "Add _AG_DIRECTION (VEC3): the characteristic direction at each vertex", {}},
        [](BakeSettings& s, const json& v) { s.direction_attribute = v.get<bool>(); },
        [](const BakeSettings& s) { return json(s.direction_attribute); }},
