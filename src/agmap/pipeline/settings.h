@@ -16,7 +16,7 @@ namespace agmap {
 
 struct BakeSettings {
   std::string input;
-  std::string output;                     // .glb or .gltf
+  std::string output;                     // .glb or .gltf; .ply for a .ply input
 
   // Sources (at least one kind must be given).
   std::vector<long long> source_vertex;   // input-vertex numbering (OBJ: file order; glTF: meshes,
@@ -63,6 +63,8 @@ struct BakeSettings {
   bool embed_texture = false;
 
   double weld_tolerance = 1e-6;           // relative to each mesh's bounding-box diagonal
+  bool as_points = false;                 // solve a mesh's welded vertices as a point cloud (a .ply
+                                          // input always is one): pipeline/bake_points.h
   // What FLOAT outputs store for unreached vertices: NaN (what it means; glTF-Validator reports
   // each NaN as ACCESSOR_INVALID_FLOAT), or a finite value such as -1 for strict pipelines.
   double unreached_value = std::numeric_limits<double>::quiet_NaN();

@@ -1,0 +1,394 @@
+#include "agmap/pipeline/bake_points.h"
+
+#include <algorithm>
+#include <cctype>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <limits>
+#include <sstream>
+#include <utility>
+
+#include "agmap/error.h"
+#include "agmap/geometry/curvature.h"
+#include "agmap/geometry/point_normals.h"
+#include "agmap/geometry/sheets.h"
+#include "agmap/io/asset.h"
+#include "agmap/io/point_cloud.h"
+#include "agmap/mesh/point_neighbourhood.h"
+#include "agmap/pipeline/curves.h"
+#include "agmap/pipeline/fingerprint.h"
+#include "agmap/pipeline/options.h"
+#include "agmap/pipeline/outputs.h"
+#include "agmap/pipeline/sources.h"
+#include "agmap/speed/basic.h"
+#include "agmap/speed/curvature_speed.h"
+#include "agmap/version.h"
+
+namespace agmap {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+std::string lower_extension(const std::string& path) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return ext;
+}
+
+nlohmann::json percentiles_json(const Percentiles& p) {
+  return {{"p50", p.p50}, {"p90", p.p90}, {"p95", p.p95}, {"p99", p.p99}, {"max", p.max}};
+}
+
+void check_cloud_settings(const BakeSettings& s) {
+  if (s.input.empty()) throw Error("bake: no input file given");
+  if (s.output.empty()) throw Error(s.input + ": no output file given (-o OUTPUT)");
+  const std::string in = lower_extension(s.input), out = lower_extension(s.output);
+  if (in == ".ply" && out != ".ply") throw Error(s.output + ": the output of a PLY input must end in .ply");
+  if (in != ".ply" && out != ".glb" && out != ".gltf")
+    throw Error(s.output + ": the output must end in .glb or .gltf");
+  if (std::filesystem::exists(s.input) && std::filesystem::exists(s.output) &&
+      std::filesystem::equivalent(s.input, s.output))
+    throw Error(s.output + ": the output would overwrite the input");
+  if (!(s.sigma > 0)) throw Error(s.input + ": --sigma must be positive");
+  if (s.neighbors < 3) throw Error(s.input + ": --neighbors must be at least 3");
+  if (s.solver == SolverKind::ts) throw Error(s.input + ": --solver ts needs triangles; a point cloud has none");
+  if (wants_curves(s)) throw Error(s.input + ": curves (paths, isocontours, offsets, medial axis, ridges) are not made on point clouds yet");
+  if (!s.texture.empty() || !s.preview.empty() || s.embed_texture)
+    throw Error(s.input + ": textures need a mesh with UVs, not a point cloud");
+}
+
+// The settings recorded in a glTF output's extras, as bake records them: no machine paths.
+nlohmann::json portable_settings(const BakeSettings& settings) {
+  nlohmann::json s = settings_to_json(settings);
+  s.erase("output");
+  s["input"] = std::filesystem::path(settings.input).filename().string();
+  for (const OptionSpec& spec : bake_options())
+    if (spec.kind == OptionKind::path) s.erase(spec.name);
+  return s;
+}
+
+void warn_two_sheets(const std::string& name, int count, int points, double h) {
+  if (count <= 0) return;
+  std::fprintf(stderr,
+               "agmap: warning: %s: %d of %d points have neighbourhoods spanning two sheets (surfaces closer than "
+               "the neighbourhood radius h = %.4g): distances there may shortcut between sheets\n",
+               name.c_str(), count, points, h);
+}
+
+}  // namespace
+
+bool is_ply_path(const std::string& path) { return lower_extension(path) == ".ply"; }
+
+CloudMap cloud_ag_map(const RowMatrixX3d& P, const RowMatrixX3d& N, const std::vector<int>& sources,
+                      const BakeSettings& settings, const std::string& name) {
+  const int np = static_cast<int>(P.rows());
+  if (np < 3) throw Error(name + ": a point cloud needs at least 3 points, got " + std::to_string(np));
+  if (N.rows() != 0 && N.rows() != np)
+    throw Error(name + ": " + std::to_string(N.rows()) + " normals for " + std::to_string(np) + " points");
+  if (settings.solver == SolverKind::ts) throw Error(name + ": --solver ts needs triangles; a point cloud has none");
+  CloudMap out;
+  nlohmann::json& mj = out.report;
+
+  // Neighbourhoods by straight-line distance (Section 6.4 with eq. 4).
+  auto t = Clock::now();
+  NeighbourhoodOptions nopt;
+  nopt.sigma = settings.sigma;
+  nopt.target_count = settings.neighbors;
+  nopt.per_vertex = !settings.global_h;
+  nopt.keep_distance = false;
+  Neighbourhoods nb;
+  try {
+    nb = point_neighbourhoods(P, nopt);
+  } catch (const Error& e) {
+    throw Error(name + ": " + e.what());
+  }
+  out.neighbourhood_seconds = seconds_since(t);
+
+  // Normals: the file's, or estimated and oriented.
+  t = Clock::now();
+  if (N.rows() == np) {
+    out.normal = N;
+    mj["normals"] = "input";
+  } else {
+    const PointNormals pn = point_normals(P);
+    out.normal = pn.normal;
+    out.normals_estimated = true;
+    mj["normals"] = "estimated";
+    mj["normal_parts"] = pn.parts;
+    mj["unoriented_normals"] = pn.unoriented;
+  }
+  out.normal_seconds = seconds_since(t);
+
+  const SheetReport sheets = two_sheet_points(P, out.normal, nb);
+  out.two_sheet_points = sheets.count;
+  mj["two_sheet_points"] = sheets.count;
+
+  // Speed on the cloud's own normals and frames.
+  t = Clock::now();
+  nlohmann::json speed_report;
+  speed_report["metric"] = metric_name(settings.metric);
+  SpeedField speed;
+  speed.metric = settings.metric;
+  speed.normal = out.normal;
+  const bool curved = settings.metric == Metric::curvature || settings.metric == Metric::curvature_variation;
+  if (!curved) {
+    axis_tangent_frames(out.normal, settings.metric == Metric::l1 ? settings.frame_axis : 0, speed.e1, speed.e2);
+  }
+  if (settings.metric == Metric::euclidean) {
+    speed.f_min = speed.f_max = 1.0;
+  } else if (settings.metric == Metric::l1) {
+    speed_report["frame_axis"] = std::string(1, "xyz"[settings.frame_axis]);
+    speed.f_min = 1.0 / std::sqrt(2.0);  // as l1_speed: 1 / (|a1| + |a2|) over unit a
+    speed.f_max = 1.0;
+  }
+  if (curved || settings.write_curvature) {
+    // The jet fit on the same rows; its walk and its orientation want an adjacency, which a cloud
+    // lacks: the symmetric 12-nearest graph stands in, and the fit's normals are then turned to
+    // agree with the cloud's (its own orientation looks at faces).
+    Surface cloud;
+    cloud.V = P;
+    const Adjacency graph = neighbourhood_graph(nb, 12);
+    Curvature curv = curvature(cloud, graph, nb);
+    align_curvature(curv, out.normal);
+    out.curvature.setZero(np, 3);
+    out.curvature.col(0) = curv.k_min;
+    out.curvature.col(1) = curv.k_max;
+    if (curved) {
+      // curvature_speed takes its length scale from the vertices faces use: give every point a
+      // degenerate face (v, v, v) for that purpose alone.
+      Surface scaled;
+      scaled.V = P;
+      scaled.F.resize(np, 3);
+      for (int v = 0; v < np; ++v) scaled.F.row(v).setConstant(v);
+      CurvatureSpeedOptions copt;
+      copt.B = settings.B;
+      copt.anisotropy = settings.anisotropy;
+      CurvatureSpeedStats stats;
+      try {
+        speed = settings.metric == Metric::curvature ? curvature_speed(scaled, curv, copt, &stats)
+                                                     : curvature_variation_speed(scaled, curv, copt, &stats);
+      } catch (const Error& e) {
+        throw Error(name + ": " + e.what());
+      }
+      speed_report["B_mode"] = stats.mode;
+      speed_report["B"] = stats.B;
+      speed_report["B_absolute"] = stats.B_absolute;
+      speed_report["length_scale"] = stats.length_scale;
+      speed_report["gamma"] = stats.gamma;
+      if (stats.requested_gamma > 0) speed_report["requested_gamma"] = stats.requested_gamma;
+      speed_report["curvature_bound"] = stats.bound;
+      speed_report["bound_percentile"] = stats.percentile;
+      speed_report["clamped_vertices"] = stats.clamped_vertices;
+      speed_report["abs_k_min"] = percentiles_json(stats.k_min);
+      speed_report["abs_k_max"] = percentiles_json(stats.k_max);
+      speed_report["abs_C"] = percentiles_json(stats.C);
+    }
+  }
+  out.speed_seconds = seconds_since(t);
+
+  for (int s : sources)
+    if (s < 0 || s >= np)
+      throw Error(name + ": source point " + std::to_string(s) + " is out of range (the cloud has " +
+                  std::to_string(np) + " points)");
+  SolverOptions sopt;
+  sopt.kind = SolverKind::ti;
+  Surface cloud;
+  cloud.V = P;
+  out.map = ag_map(cloud, speed, std::move(nb), sources, sopt);
+  const SolveStats& st = out.map.stats;
+  mj["speed"] = speed_report;
+  mj["gamma"] = st.gamma;
+  mj["h"] = st.h_max;
+  mj["h_min"] = st.h_min;
+  mj["mean_neighbours"] = st.mean_neighbours;
+  mj["max_neighbours"] = st.max_neighbours;
+  mj["mean_near_front"] = st.mean_near_front;
+  mj["max_near_front"] = st.max_near_front;
+  mj["updates"] = st.updates;
+  int reached = 0;
+  double umax = 0;
+  for (double u : out.map.distance)
+    if (std::isfinite(u)) ++reached, umax = std::max(umax, u);
+  mj["reached_vertices"] = reached;
+  mj["max_distance"] = umax;
+  return out;
+}
+
+BakeResult bake_points(const BakeSettings& settings, const ProgressCallback& progress) {
+  auto say = [&](const std::string& stage, double f) {
+    if (progress) progress(stage, f);
+  };
+  check_cloud_settings(settings);
+  const auto t_total = Clock::now();
+  BakeResult result;
+  nlohmann::json& report = result.report;
+  report["agmap_version"] = AGMAP_VERSION;
+  report["settings"] = settings_to_json(settings);
+  report["input_kind"] = is_ply_path(settings.input) ? "ply" : "mesh vertices";
+  nlohmann::json& timing = report["seconds"];
+  report["meshes"] = nlohmann::json::array();
+  double neighbourhood_seconds = 0, normal_seconds = 0, speed_seconds = 0, preprocess_seconds = 0, solve_seconds = 0;
+  int two_sheets = 0;
+  auto add_times = [&](const CloudMap& c) {
+    neighbourhood_seconds += c.neighbourhood_seconds;
+    normal_seconds += c.normal_seconds;
+    speed_seconds += c.speed_seconds;
+    preprocess_seconds += c.map.stats.preprocess_seconds;
+    solve_seconds += c.map.stats.solve_seconds;
+    two_sheets += c.two_sheet_points;
+    warn_two_sheets(settings.input, c.two_sheet_points, static_cast<int>(c.normal.rows()), c.map.stats.h_max);
+  };
+  auto finish_timing = [&] {
+    timing["neighbourhoods"] = neighbourhood_seconds;
+    timing["normals"] = normal_seconds;
+    timing["speed"] = speed_seconds;
+    timing["preprocess"] = preprocess_seconds;
+    timing["solve"] = solve_seconds;
+    timing["extract"] = 0.0;
+  };
+
+  say("load", 0.0);
+  auto t = Clock::now();
+  OutputFiles files;  // removes what it wrote unless committed
+  if (is_ply_path(settings.input)) {
+    const PlyAsset ply = load_ply(settings.input);
+    timing["load"] = seconds_since(t);
+    const int np = static_cast<int>(ply.cloud.P.rows());
+    if (settings.source_boundary) throw Error(settings.input + ": --source-boundary: a point cloud has no boundary");
+    if (!settings.source_attribute.empty())
+      throw Error(settings.input + ": --source-attribute is not read from PLY files; use --source-vertex or --source-point");
+    std::vector<int> sources;
+    for (long long i : settings.source_vertex) {
+      if (i < 0 || i >= np)
+        throw Error(settings.input + ": --source-vertex " + std::to_string(i) + " is out of range (the cloud has " +
+                    std::to_string(np) + " points, numbered from 0)");
+      sources.push_back(static_cast<int>(i));
+    }
+    for (const Eigen::Vector3d& p : settings.source_point) {
+      Eigen::Index best = 0;
+      (ply.cloud.P.rowwise() - p.transpose()).rowwise().squaredNorm().minCoeff(&best);
+      sources.push_back(static_cast<int>(best));
+    }
+    if (sources.empty()) throw Error(settings.input + ": no source given (--source-vertex or --source-point)");
+    say("solve", 0.1);
+    const CloudMap c = cloud_ag_map(ply.cloud.P, ply.cloud.N, sources, settings, settings.input);
+    add_times(c);
+    nlohmann::json mj = c.report;
+    mj["name"] = std::filesystem::path(settings.input).stem().string();
+    mj["mesh"] = 0;
+    mj["vertices"] = np;
+    mj["welded_vertices"] = np;
+    mj["triangles"] = 0;
+    mj["sources"] = sources.size();
+    report["meshes"].push_back(mj);
+    finish_timing();
+
+    say("write", 0.9);
+    t = Clock::now();
+    const std::vector<double>& u = c.map.distance;
+    if (!settings.dump_values.empty()) {
+      std::string text;
+      char buf[64];
+      for (double x : u) {
+        if (std::isfinite(x))
+          std::snprintf(buf, sizeof buf, "%.9g\n", x);
+        else
+          std::snprintf(buf, sizeof buf, "inf\n");
+        text += buf;
+      }
+      files.write_text(settings.dump_values, text);
+    }
+    std::vector<PlyProperty> props;
+    props.push_back({"ag_distance", u});
+    for (double& x : props.back().values)
+      if (!std::isfinite(x)) x = settings.unreached_value;
+    std::vector<double> reached(u.size());
+    for (size_t i = 0; i < u.size(); ++i) reached[i] = std::isfinite(u[i]) ? 1.0 : 0.0;
+    props.push_back({"ag_reached", reached});
+    if (settings.write_curvature) {
+      std::vector<double> kmin(np), kmax(np);
+      for (int i = 0; i < np; ++i) kmin[i] = c.curvature(i, 0), kmax[i] = c.curvature(i, 1);
+      props.push_back({"ag_kmin", kmin});
+      props.push_back({"ag_kmax", kmax});
+    }
+    if (settings.direction_attribute)
+      for (int d = 0; d < 3; ++d) {
+        std::vector<double> comp(np);
+        for (int i = 0; i < np; ++i) comp[i] = c.map.direction(i, d);
+        props.push_back({std::string("ag_direction_") + "xyz"[d], comp});
+      }
+    files.write_with(settings.output, [&](const std::string& path) { write_ply(ply, props, path); });
+  } else {
+    // --as-points: each mesh's welded vertices as a cloud, the glTF written as bake writes it.
+    LoadOptions load_options;
+    load_options.weld_tolerance = settings.weld_tolerance;
+    const Asset asset = load_asset(settings.input, load_options);
+    timing["load"] = seconds_since(t);
+    const SourceSets sources = resolve_sources(asset, settings);
+    std::vector<MeshOutputs> outputs(asset.meshes.size());
+    std::vector<std::vector<double>> distances(asset.meshes.size());
+    for (size_t m = 0; m < asset.meshes.size(); ++m) {
+      const MeshSurface& mesh = asset.meshes[m];
+      const int nv = static_cast<int>(mesh.surface.V.rows());
+      std::vector<double>& u = distances[m];
+      u.assign(nv, std::numeric_limits<double>::infinity());
+      nlohmann::json mj;
+      if (!sources.per_mesh[m].empty()) {
+        say("solve", 0.1 + 0.8 * m / asset.meshes.size());
+        CloudMap c = cloud_ag_map(mesh.surface.V, RowMatrixX3d(), sources.per_mesh[m], settings,
+                                  settings.input + " (" + mesh.name + ")");
+        add_times(c);
+        u = c.map.distance;
+        mj = c.report;
+        if (settings.write_curvature) {
+          VertexAttribute kmin{"_AG_KMIN", 1, false, {}}, kmax{"_AG_KMAX", 1, false, {}};
+          for (int v = 0; v < nv; ++v) kmin.values.push_back(c.curvature(v, 0)), kmax.values.push_back(c.curvature(v, 1));
+          outputs[m].attributes.push_back(std::move(kmin));
+          outputs[m].attributes.push_back(std::move(kmax));
+        }
+        if (settings.direction_attribute) {
+          VertexAttribute dir{"_AG_DIRECTION", 3, false, {}};
+          dir.values.assign(c.map.direction.data(), c.map.direction.data() + c.map.direction.size());
+          outputs[m].attributes.push_back(std::move(dir));
+        }
+      } else {
+        int reached = 0;
+        mj["reached_vertices"] = reached;
+        mj["max_distance"] = 0.0;
+      }
+      mj["name"] = mesh.name;
+      mj["mesh"] = mesh.mesh;
+      mj["vertices"] = mesh.stats.input_vertices;
+      mj["welded_vertices"] = mesh.stats.welded_vertices;
+      mj["triangles"] = 0;  // ignored: the vertices are solved as a cloud
+      mj["sources"] = sources.per_mesh[m].size();
+      VertexAttribute dist{"_AG_DISTANCE", 1, false, u};
+      VertexAttribute reach{"_AG_REACHED", 1, true, std::vector<double>(u.size(), 0.0)};
+      for (size_t v = 0; v < u.size(); ++v) reach.values[v] = std::isfinite(u[v]) ? 1.0 : 0.0;
+      outputs[m].attributes.insert(outputs[m].attributes.begin(), {std::move(dist), std::move(reach)});
+      report["meshes"].push_back(mj);
+    }
+    finish_timing();
+    say("write", 0.9);
+    t = Clock::now();
+    if (!settings.dump_values.empty()) files.write_text(settings.dump_values, dump_values_text(asset, distances));
+    WriteOptions write_options;
+    write_options.non_finite_value = settings.unreached_value;
+    write_options.extras["version"] = AGMAP_VERSION;
+    write_options.extras["fingerprint"] = bake_fingerprint(settings);
+    write_options.extras["settings"] = portable_settings(settings);
+    files.write_with(settings.output, [&](const std::string& path) { write_asset(asset, outputs, path, write_options); });
+  }
+  report["two_sheet_points"] = two_sheets;
+  timing["write"] = seconds_since(t);
+  timing["total"] = seconds_since(t_total);
+  if (!settings.report.empty()) files.write_text(settings.report, report.dump(2) + "\n");
+  result.written = files.commit();
+  say("done", 1.0);
+  return result;
+}
+
+}  // namespace agmap

@@ -1,0 +1,46 @@
+// The bake of a point cloud (paper Section 6.4): a PLY file (or, with --as-points, any mesh's
+// welded vertices) -> Euclidean neighbourhoods -> normals (the file's, or estimated and oriented)
+// -> speed -> the TI solver on the points alone -> the cloud with `ag_distance` and `ag_reached`
+// (PLY) or the asset with _AG_DISTANCE and _AG_REACHED (glTF), --dump-values and --report.
+#pragma once
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "agmap/mesh/surface.h"
+#include "agmap/pipeline/bake.h"
+#include "agmap/pipeline/settings.h"
+#include "agmap/solver/ag_map.h"
+
+namespace agmap {
+
+bool is_ply_path(const std::string& path);  // ends in .ply, any case
+
+struct CloudMap {
+  AGMap map;                  // distance etc. per point
+  RowMatrixX3d normal;        // #P x 3: the normals the speed and the solver used
+  bool normals_estimated = false;
+  int two_sheet_points = 0;   // points whose neighbourhood spans two sheets (geometry/sheets.h)
+  RowMatrixX3d curvature;     // #P x 3 k_min, k_max, 0 when the speed needed curvature (else empty)
+  nlohmann::json report;      // the per-mesh report fields (as bake's "meshes" entries)
+  double neighbourhood_seconds = 0, normal_seconds = 0, speed_seconds = 0;
+};
+
+// The AG map of a cloud of #P points (P #P x 3; N #P x 3 oriented unit normals or empty to
+// estimate them) from `sources` (point ids) under settings.metric, frame_axis, B, anisotropy,
+// sigma, neighbors and global_h. Throws agmap::Error naming `name` on bad input (too few points,
+// --solver ts, a source out of range).
+CloudMap cloud_ag_map(const RowMatrixX3d& P, const RowMatrixX3d& N, const std::vector<int>& sources,
+                      const BakeSettings& settings, const std::string& name);
+
+// The whole bake; bake() dispatches here for a .ply input or settings.as_points. A PLY input
+// writes a PLY (same encoding and properties, plus ag_distance, ag_reached and, with
+// --write-curvature, ag_kmin and ag_kmax); --as-points on a mesh writes the glTF as bake does.
+// Sources: --source-vertex (point index in file order; for meshes the input numbering),
+// --source-point (nearest point); --source-boundary and --source-attribute only for meshes.
+// Curves and textures are not made from clouds yet: asking for them throws agmap::Error.
+// When some neighbourhoods span two sheets, one line "agmap: warning: ..." goes to stderr and the
+// report's "two_sheet_points" counts them. Failures leave no output behind.
+BakeResult bake_points(const BakeSettings& settings, const ProgressCallback& progress = {});
+
+}  // namespace agmap
