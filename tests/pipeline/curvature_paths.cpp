@@ -1,0 +1,90 @@
+// AG paths under f1 (paper eq. 7) on a real asset bend away from curved regions: compared with the
+// euclidean path between the same vertices they see less curvature and are longer (paper Fig. 1
+// and Section 6.3).
+#include <catch2/catch.hpp>
+#include <cmath>
+
+#include "agmap/extract/path.h"
+#include "agmap/geometry/curvature.h"
+#include "agmap/io/asset.h"
+#include "agmap/solver/ag_map.h"
+#include "agmap/speed/basic.h"
+#include "agmap/speed/curvature_speed.h"
+#include "support/paths.h"
+
+using namespace agmap;
+
+namespace {
+
+// The curvature magnitude max(|k_min|, |k_max|) at point p, inverse-distance weighted over the 4
+// nearest vertices (brute force: a few thousand vertices and a few hundred points).
+double curvature_at(const Surface& s, const Eigen::VectorXd& magnitude, const Eigen::Vector3d& p) {
+  std::pair<double, int> best[4];
+  for (auto& b : best) b = {1e300, -1};
+  for (int v = 0; v < s.V.rows(); ++v) {
+    const double d = (s.V.row(v).transpose() - p).squaredNorm();
+    if (d >= best[3].first) continue;
+    best[3] = {d, v};
+    for (int i = 3; i > 0 && best[i].first < best[i - 1].first; --i) std::swap(best[i], best[i - 1]);
+  }
+  double sum = 0, weight = 0;
+  for (const auto& b : best) {
+    if (b.second < 0) continue;
+    const double w = 1 / (std::sqrt(b.first) + 1e-12);
+    sum += w * magnitude[b.second];
+    weight += w;
+  }
+  return sum / weight;
+}
+
+// The arc-length mean of the curvature magnitude along a curve (each segment takes the mean of its
+// two ends).
+double mean_curvature_along(const Surface& s, const Eigen::VectorXd& magnitude, const Curve& c) {
+  double sum = 0, length = 0;
+  double previous = curvature_at(s, magnitude, c.points[0]);
+  for (size_t i = 1; i < c.points.size(); ++i) {
+    const double here = curvature_at(s, magnitude, c.points[i]);
+    const double l = (c.points[i] - c.points[i - 1]).norm();
+    sum += 0.5 * (previous + here) * l;
+    length += l;
+    previous = here;
+  }
+  return length > 0 ? sum / length : 0;
+}
+
+}  // namespace
+
+// [!mayfail]: today the TI solver's f1 map on spot (gamma 4) has ~110 spurious local minima of u
+// (the euclidean map ~20), and the tracer's descent stops on the first one it meets, so the f1
+// path ends short of the source (curve.source == -1) and the first check fails. The checks are the
+// intended ones; drop the tag when the solver's f1 maps are monotone enough to trace.
+TEST_CASE("curvature_paths: an f1 path on spot avoids the curvature the euclidean path crosses", "[!mayfail]") {
+  const Asset asset = load_asset(test::shared_data("meshes/spot/spot.obj"));
+  REQUIRE(asset.meshes.size() == 1);
+  const Surface& s = asset.meshes[0].surface;
+  const Curvature k = curvature(s);
+  CurvatureSpeedStats stats;
+  const SpeedField f1 = curvature_speed(s, k, {}, &stats);  // the default: gamma = 4
+  // The magnitude the speed sees: clamped at the bound K like the speed's tensor.
+  Eigen::VectorXd magnitude(s.V.rows());
+  for (int v = 0; v < s.V.rows(); ++v)
+    magnitude[v] = std::min(stats.bound, std::max(std::abs(k.k_min[v]), std::abs(k.k_max[v])));
+  // Source 0 and query 2283 (welded numbering): of 16 farthest-point queries from vertex 0, the
+  // euclidean path from 2283 crosses the most curvature for its length (mean clamped |k| 12 against
+  // 3 to 9 for the others, the median |k| being ~5), so a flatter detour exists and f1 (4x faster
+  // along flat directions than across the 95th-percentile curvature) should take it.
+  const int source = 0, query = 2283;
+  const AGMap curved = ag_map(s, f1, {source});
+  const AGMap flat = ag_map(s, euclidean_speed(s), {source});
+  PathOptions popt;
+  popt.sources = {source};
+  const Curve a = PathTracer(s, MapView{&curved.distance, &curved.direction}, popt).trace(query);
+  const Curve b = PathTracer(s, MapView{&flat.distance, &flat.direction}, popt).trace(query);
+  REQUIRE(b.source == source);
+  const double k_flat = mean_curvature_along(s, magnitude, b), k_curved = mean_curvature_along(s, magnitude, a);
+  INFO("f1 path: length " << curve_length(a) << ", mean |k| " << k_curved << ", source " << a.source
+                          << "; euclidean path: length " << curve_length(b) << ", mean |k| " << k_flat);
+  REQUIRE(a.source == source);
+  CHECK(k_curved < 0.8 * k_flat);
+  CHECK(curve_length(a) > 1.02 * curve_length(b));
+}
