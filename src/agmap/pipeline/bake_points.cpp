@@ -303,8 +303,12 @@ BakeResult bake_points(const BakeSettings& settings, const ProgressCallback& pro
     }
     std::vector<PlyProperty> props;
     props.push_back({"ag_distance", u});
+    // ASCII PLY has no NaN that readers agree on (CGAL's, and so agmap's own, refuses "nan"): an
+    // ASCII output stores -1 for unreached points unless --unreached-value says otherwise;
+    // ag_reached = 0 marks them either way.
+    const double unreached = std::isfinite(settings.unreached_value) || ply.binary ? settings.unreached_value : -1.0;
     for (double& x : props.back().values)
-      if (!std::isfinite(x)) x = settings.unreached_value;
+      if (!std::isfinite(x)) x = unreached;
     std::vector<double> reached(u.size());
     for (size_t i = 0; i < u.size(); ++i) reached[i] = std::isfinite(u[i]) ? 1.0 : 0.0;
     props.push_back({"ag_reached", reached});
