@@ -95,8 +95,8 @@ check(result == {"FINISHED"}, "compute with texture=True finished: %s" % result)
 bpy.ops.object.mode_set(mode="OBJECT")
 image = bpy.data.images.get("Sphere_AG_distance")
 check(image is not None, "the image datablock Sphere_AG_distance exists")
-check(image is not None and tuple(image.size) == (128, 128), "the image is 128 x 128: %s" % (tuple(image.size) if image else None))
-check(image is not None and any(p > 0 for p in image.pixels[3::4]), "the image has opaque (chart) texels")
+check(image is not None and tuple(image.size) == (128, 128), "the image is 128 x 128: %s" % (str(tuple(image.size)) if image else "none"))
+check(image is not None and any(p > 0 for p in list(image.pixels)[3::4]), "the image has opaque (chart) texels")
 
 # 2. A real asset from shared/data, the source nearest to the 3D cursor, the curvature speed.
 bpy.ops.object.select_all(action="DESELECT")
