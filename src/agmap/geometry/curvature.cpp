@@ -104,11 +104,21 @@ Eigen::Vector3d to_eigen(const Kernel::Vector_3& v) { return {v.x(), v.y(), v.z(
 // The samples of vertex v: v first (CGAL puts the fitting origin at the first point), then the
 // nearest of its neighbourhood row up to `most` samples in all, then adjacency rings around v
 // until `wanted` samples or the component ends.
-std::vector<int> gather_samples(const Adjacency& adj, const Neighbourhoods& nb, int v, int wanted, int most) {
+std::vector<int> gather_samples(const Surface& s, const Adjacency& adj, const Neighbourhoods& nb, int v, int wanted,
+                                int most) {
   std::vector<int> ids;
   ids.push_back(v);
-  if (nb.offsets.size() > static_cast<size_t>(v + 1))
-    ids.insert(ids.end(), nb.begin(v), nb.begin(v) + std::min(nb.count(v), most - 1));  // rows: nearest first
+  if (nb.offsets.size() > static_cast<size_t>(v + 1)) {
+    // Rows are nearest first. Samples tied in distance with the last one taken come too: on
+    // regular grids ties are common, and which of them a count would keep follows rounding (a
+    // scaled copy of the mesh would fit different samples).
+    int take = std::min(nb.count(v), most - 1);
+    if (take > 0) {
+      const double last = (s.V.row(nb.begin(v)[take - 1]) - s.V.row(v)).norm();
+      while (take < nb.count(v) && (s.V.row(nb.begin(v)[take]) - s.V.row(v)).norm() <= last * (1 + 1e-6)) ++take;
+    }
+    ids.insert(ids.end(), nb.begin(v), nb.begin(v) + take);
+  }
   if (static_cast<int>(ids.size()) >= wanted) return ids;
   std::unordered_set<int> seen(ids.begin(), ids.end());
   std::vector<int> ring = {v}, next;
@@ -372,7 +382,7 @@ Curvature curvature(const Surface& surface, const Adjacency& adjacency, const Ne
     std::vector<double> scratch;
     for (int v = r.begin(); v < r.end(); ++v) {
       if (adjacency.count(v) == 0) continue;  // no face: nothing to fit
-      const std::vector<int> ids = gather_samples(adjacency, neighbourhoods, v, wanted, most);
+      const std::vector<int> ids = gather_samples(surface, adjacency, neighbourhoods, v, wanted, most);
       pts.clear();
       for (int id : ids) pts.emplace_back(surface.V(id, 0), surface.V(id, 1), surface.V(id, 2));
       // A jet is a height function over the tangent plane: once the samples reach a sizeable
@@ -493,7 +503,7 @@ Curvature curvature(const Surface& surface, const CurvatureOptions& options) {
   // out to h), of which the fit would read only the nearest anyway.
   NeighbourhoodOptions nb = options.neighbourhood;
   nb.target_count = std::max(3, std::max(samples_needed(options.jet_degree, options.oversampling), options.fit_samples));
-  nb.sigma = std::sqrt(nb.target_count / 3.14159265358979323846) * (1 + 1e-9);  // 1e-9: keep the n_i-th
+  nb.sigma = std::sqrt(nb.target_count / 3.14159265358979323846) * (1 + 1e-6);  // keep the n_i-th and its ties
   nb.per_vertex = true;
   nb.keep_distance = false;
   const Neighbourhoods neighbourhoods = geodesic_neighbourhoods(surface, adjacency, nb);

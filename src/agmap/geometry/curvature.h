@@ -29,10 +29,12 @@ struct CurvatureOptions {
   // magnitude), the jet is refitted on the nearest samples only (the fewest oversampling allows).
   double max_reach = 0.5;
   // The jet is fitted to v and its nearest neighbours, this many samples in all (at least the
-  // degree's need above): about twice the 15 coefficients of degree 4, which averages the noise
-  // of real meshes. Nearer samples also keep the height-function model valid (see max_reach);
-  // a whole sigma = 4 neighbourhood (~50) costs twice as much and fits no better.
-  int fit_samples = 30;
+  // degree's need above; samples tied in distance with the last are added): about 2.4 times the
+  // 15 coefficients of degree 4, which averages the noise of real meshes (30 left the torus's
+  // third-order entry d at 0.26 where its test allows 0.25). Nearer samples also keep the
+  // height-function model valid (see max_reach); a whole sigma = 4 neighbourhood (~50) costs
+  // more and fits no better.
+  int fit_samples = 36;
   // Used only by the one-shot form, which gathers its own rows of the fit_samples nearest
   // vertices with these options' distance key (edge_paths) and cap; target_count, sigma and
   // per_vertex are the solver's and are not used, since the fit needs a count, not a radius.
