@@ -54,11 +54,10 @@ double mean_curvature_along(const Surface& s, const Eigen::VectorXd& magnitude, 
 
 }  // namespace
 
-// [!mayfail]: today the TI solver's f1 map on spot (gamma 4) has ~110 spurious local minima of u
-// (the euclidean map ~20), and the tracer's descent stops on the first one it meets, so the f1
-// path ends short of the source (curve.source == -1) and the first check fails. The checks are the
-// intended ones; drop the tag when the solver's f1 maps are monotone enough to trace.
-TEST_CASE("curvature_paths: an f1 path on spot avoids the curvature the euclidean path crosses", "[!mayfail]") {
+// The TI f1 map on spot (gamma 4) has ~110 vertices lower than all their mesh neighbours (the
+// euclidean map ~20): eq. (5) takes u(x) from near-front segments up to h * gamma away, not from
+// the one-ring. The tracer therefore looks for its next lower vertex within that radius.
+TEST_CASE("curvature_paths: an f1 path on spot avoids the curvature the euclidean path crosses") {
   const Asset asset = load_asset(test::shared_data("meshes/spot/spot.obj"));
   REQUIRE(asset.meshes.size() == 1);
   const Surface& s = asset.meshes[0].surface;
@@ -78,8 +77,12 @@ TEST_CASE("curvature_paths: an f1 path on spot avoids the curvature the euclidea
   const AGMap flat = ag_map(s, euclidean_speed(s), {source});
   PathOptions popt;
   popt.sources = {source};
-  const Curve a = PathTracer(s, MapView{&curved.distance, &curved.direction}, popt).trace(query);
-  const Curve b = PathTracer(s, MapView{&flat.distance, &flat.direction}, popt).trace(query);
+  // Each map's upwind vertices lie within its near-front radius h * gamma (as the pipeline sets it).
+  PathOptions curved_opt = popt, flat_opt = popt;
+  curved_opt.upwind_reach = curved.stats.h_max * curved.stats.gamma;
+  flat_opt.upwind_reach = flat.stats.h_max * flat.stats.gamma;
+  const Curve a = PathTracer(s, MapView{&curved.distance, &curved.direction}, curved_opt).trace(query);
+  const Curve b = PathTracer(s, MapView{&flat.distance, &flat.direction}, flat_opt).trace(query);
   REQUIRE(b.source == source);
   const double k_flat = mean_curvature_along(s, magnitude, b), k_curved = mean_curvature_along(s, magnitude, a);
   INFO("f1 path: length " << curve_length(a) << ", mean |k| " << k_curved << ", source " << a.source

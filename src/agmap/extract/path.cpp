@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <string>
+#include <unordered_set>
 
 #include "agmap/error.h"
 #include "agmap/extract/surface_query.h"
@@ -101,6 +102,28 @@ struct PathTracer::Impl {
     return p;
   }
 
+  // The lowest vertex below `lower` among those within upwind_reach of p (searched breadth-first
+  // from the face's corners, so only vertices mesh-connected inside the ball count); -1 if none.
+  int lower_within_reach(const SurfacePoint& p, double lower) const {
+    const double reach = options.upwind_reach > 0 ? options.upwind_reach : 16 * step;
+    std::vector<int> frontier;
+    for (int k = 0; k < 3; ++k) frontier.push_back(surface.F(p.face, k));
+    std::unordered_set<int> seen(frontier.begin(), frontier.end());
+    int best = -1;
+    while (!frontier.empty()) {
+      std::vector<int> next;
+      for (int v : frontier)
+        for (const int* w = adjacency.begin(v); w != adjacency.end(v); ++w) {
+          if (!seen.insert(*w).second) continue;
+          if ((surface.V.row(*w).transpose() - p.position).norm() > reach) continue;
+          next.push_back(*w);
+          if (std::isfinite(u[*w]) && u[*w] < lower && (best < 0 || u[*w] < u[best])) best = *w;
+        }
+      frontier.swap(next);
+    }
+    return best;
+  }
+
   Curve trace(int query) const {
     Curve curve;
     curve.kind = options.kind;
@@ -168,6 +191,7 @@ struct PathTracer::Impl {
         int best = -1;
         for (int v : near)
           if (std::isfinite(u[v]) && u[v] < lower && (best < 0 || u[v] < u[best])) best = v;
+        if (best < 0) best = lower_within_reach(cur, lower);
         if (best < 0) return curve;  // a local minimum that is not a source: give up honestly
         accept(at_vertex(best), u[best]);
         recent.clear();

@@ -34,6 +34,12 @@ struct PathOptions {
   std::vector<int> sources;
   double source_tolerance = 0;
   CurveKind kind = CurveKind::path;  // stamped on the curves (ridges and valleys reuse the tracer)
+  // How far (straight-line, over mesh-connected vertices) the tracer looks for a lower vertex when
+  // no vertex of the one-rings around it is lower. The TI solver computes u(x) from near-front
+  // segments up to h * gamma away (eq. 5, NF(x)), so with an anisotropic speed a vertex can be
+  // lower than every mesh neighbour without being a source; its upwind vertices lie within that
+  // radius. <= 0: eight mean edge lengths. The pipeline passes the solver's h_max * gamma.
+  double upwind_reach = 0;
 };
 
 // The per-vertex map the tracer reads, as plain arrays (AGMap's fields).

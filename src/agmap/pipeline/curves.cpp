@@ -57,7 +57,9 @@ std::vector<Curve> features(const BakeSettings& s, const Surface& surface, const
   r["f2_B_absolute"] = stats.B_absolute;
   const AGMap map = ag_map(surface, f2, seeds, solver_options);
   MapView view{&map.distance, &map.direction};
-  std::vector<Curve> curves = feature_curves(surface, set, view);
+  PathOptions path_options;
+  path_options.upwind_reach = map.stats.h_max * map.stats.gamma;
+  std::vector<Curve> curves = feature_curves(surface, set, view, path_options);
   r["curves"] = curves.size();
   return curves;
 }
@@ -87,6 +89,7 @@ std::vector<Curve> bake_curves(const BakeSettings& s, const Surface& surface, co
     }
     PathOptions o;
     o.sources = sources;
+    o.upwind_reach = map.stats.h_max * map.stats.gamma;
     MapView view{&map.distance, &map.direction};
     take(ag_paths(surface, view, queries, o), "paths");
   }
