@@ -15,6 +15,7 @@
 #include "agmap/pipeline/bake_points.h"
 #include "agmap/pipeline/fingerprint.h"
 #include "agmap/pipeline/options.h"
+#include "agmap/pipeline/report.h"
 #include "agmap/pipeline/outputs.h"
 #include "agmap/pipeline/sources.h"
 #include "agmap/pipeline/texture.h"
@@ -46,10 +47,6 @@ void check_settings(const BakeSettings& s) {
   if (s.neighbors < 3) throw Error(s.input + ": --neighbors must be at least 3");
 }
 
-nlohmann::json percentiles_json(const Percentiles& p) {
-  return {{"p50", p.p50}, {"p90", p.p90}, {"p95", p.p95}, {"p99", p.p99}, {"max", p.max}};
-}
-
 // The speed of eqs. (7) and (9) or an analytic one; `curvature` is filled when it was estimated.
 SpeedField make_speed(const BakeSettings& s, const Surface& surface, const Curvature* curv, nlohmann::json& report) {
   report["metric"] = metric_name(s.metric);
@@ -72,18 +69,7 @@ SpeedField make_speed(const BakeSettings& s, const Surface& surface, const Curva
       } catch (const Error& e) {
         throw Error(s.input + ": " + e.what());
       }
-      report["B_mode"] = stats.mode;
-      report["B"] = stats.B;
-      report["B_absolute"] = stats.B_absolute;
-      report["length_scale"] = stats.length_scale;
-      report["gamma"] = stats.gamma;
-      if (stats.requested_gamma > 0) report["requested_gamma"] = stats.requested_gamma;
-      report["curvature_bound"] = stats.bound;
-      report["bound_percentile"] = stats.percentile;
-      report["clamped_vertices"] = stats.clamped_vertices;
-      report["abs_k_min"] = percentiles_json(stats.k_min);
-      report["abs_k_max"] = percentiles_json(stats.k_max);
-      report["abs_C"] = percentiles_json(stats.C);
+      report_curvature_speed(report, stats);
       return field;
     }
   }
@@ -194,14 +180,7 @@ BakeResult bake(const BakeSettings& settings, const ProgressCallback& progress) 
       preprocess_seconds += map.stats.preprocess_seconds;
       solve_seconds += map.stats.solve_seconds;
       mj["speed"] = speed_report;
-      mj["gamma"] = map.stats.gamma;
-      mj["h"] = map.stats.h_max;
-      mj["h_min"] = map.stats.h_min;
-      mj["mean_neighbours"] = map.stats.mean_neighbours;
-      mj["max_neighbours"] = map.stats.max_neighbours;
-      mj["mean_near_front"] = map.stats.mean_near_front;
-      mj["max_near_front"] = map.stats.max_near_front;
-      mj["updates"] = map.stats.updates;
+      report_solve(mj, map);
       if (wants_curves(settings)) {
         say("curves", 0.3 + 0.6 * m / asset.meshes.size());
         const auto t_curves = Clock::now();

@@ -20,6 +20,7 @@
 #include "agmap/pipeline/curves.h"
 #include "agmap/pipeline/fingerprint.h"
 #include "agmap/pipeline/options.h"
+#include "agmap/pipeline/report.h"
 #include "agmap/pipeline/outputs.h"
 #include "agmap/pipeline/sources.h"
 #include "agmap/speed/basic.h"
@@ -36,10 +37,6 @@ std::string lower_extension(const std::string& path) {
   std::string ext = std::filesystem::path(path).extension().string();
   for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
   return ext;
-}
-
-nlohmann::json percentiles_json(const Percentiles& p) {
-  return {{"p50", p.p50}, {"p90", p.p90}, {"p95", p.p95}, {"p99", p.p99}, {"max", p.max}};
 }
 
 void check_cloud_settings(const BakeSettings& s) {
@@ -173,18 +170,7 @@ CloudMap cloud_ag_map(const RowMatrixX3d& P, const RowMatrixX3d& N, const std::v
       } catch (const Error& e) {
         throw Error(name + ": " + e.what());
       }
-      speed_report["B_mode"] = stats.mode;
-      speed_report["B"] = stats.B;
-      speed_report["B_absolute"] = stats.B_absolute;
-      speed_report["length_scale"] = stats.length_scale;
-      speed_report["gamma"] = stats.gamma;
-      if (stats.requested_gamma > 0) speed_report["requested_gamma"] = stats.requested_gamma;
-      speed_report["curvature_bound"] = stats.bound;
-      speed_report["bound_percentile"] = stats.percentile;
-      speed_report["clamped_vertices"] = stats.clamped_vertices;
-      speed_report["abs_k_min"] = percentiles_json(stats.k_min);
-      speed_report["abs_k_max"] = percentiles_json(stats.k_max);
-      speed_report["abs_C"] = percentiles_json(stats.C);
+      report_curvature_speed(speed_report, stats);
     }
   }
   out.speed_seconds = seconds_since(t);
@@ -198,22 +184,8 @@ CloudMap cloud_ag_map(const RowMatrixX3d& P, const RowMatrixX3d& N, const std::v
   Surface cloud;
   cloud.V = P;
   out.map = ag_map(cloud, speed, std::move(nb), sources, sopt);
-  const SolveStats& st = out.map.stats;
   mj["speed"] = speed_report;
-  mj["gamma"] = st.gamma;
-  mj["h"] = st.h_max;
-  mj["h_min"] = st.h_min;
-  mj["mean_neighbours"] = st.mean_neighbours;
-  mj["max_neighbours"] = st.max_neighbours;
-  mj["mean_near_front"] = st.mean_near_front;
-  mj["max_near_front"] = st.max_near_front;
-  mj["updates"] = st.updates;
-  int reached = 0;
-  double umax = 0;
-  for (double u : out.map.distance)
-    if (std::isfinite(u)) ++reached, umax = std::max(umax, u);
-  mj["reached_vertices"] = reached;
-  mj["max_distance"] = umax;
+  report_solve(mj, out.map);
   return out;
 }
 

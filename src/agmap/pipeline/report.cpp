@@ -1,0 +1,51 @@
+#include "agmap/pipeline/report.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace agmap {
+namespace {
+
+nlohmann::json percentiles_json(const Percentiles& p) {
+  return {{"p50", p.p50}, {"p90", p.p90}, {"p95", p.p95}, {"p99", p.p99}, {"max", p.max}};
+}
+
+}  // namespace
+
+void report_curvature_speed(nlohmann::json& report, const CurvatureSpeedStats& stats) {
+  report["B_mode"] = stats.mode;
+  report["B"] = stats.B;
+  report["B_absolute"] = stats.B_absolute;
+  report["length_scale"] = stats.length_scale;
+  report["gamma"] = stats.gamma;
+  if (stats.requested_gamma > 0) report["requested_gamma"] = stats.requested_gamma;
+  report["curvature_bound"] = stats.bound;
+  report["bound_percentile"] = stats.percentile;
+  report["clamped_vertices"] = stats.clamped_vertices;
+  report["abs_k_min"] = percentiles_json(stats.k_min);
+  report["abs_k_max"] = percentiles_json(stats.k_max);
+  report["abs_C"] = percentiles_json(stats.C);
+}
+
+void report_solve(nlohmann::json& report, const AGMap& map) {
+  const SolveStats& st = map.stats;
+  report["gamma"] = st.gamma;
+  report["h"] = st.h_max;
+  report["h_min"] = st.h_min;
+  report["mean_neighbours"] = st.mean_neighbours;
+  report["max_neighbours"] = st.max_neighbours;
+  report["mean_near_front"] = st.mean_near_front;
+  report["max_near_front"] = st.max_near_front;
+  report["updates"] = st.updates;
+  int reached = 0;
+  double umax = 0;
+  for (double u : map.distance)
+    if (std::isfinite(u)) {
+      ++reached;
+      umax = std::max(umax, u);
+    }
+  report["reached_vertices"] = reached;
+  report["max_distance"] = umax;
+}
+
+}  // namespace agmap

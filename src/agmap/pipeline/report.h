@@ -1,0 +1,17 @@
+// The pieces of a bake's --report that meshes and point clouds share, so both say the same
+// things under the same names.
+#pragma once
+#include <nlohmann/json.hpp>
+
+#include "agmap/solver/ag_map.h"
+#include "agmap/speed/curvature_speed.h"
+
+namespace agmap {
+
+// B_mode, B, B_absolute, length_scale, gamma, the clamp and the |k_min|, |k_max|, |C| percentiles.
+void report_curvature_speed(nlohmann::json& report, const CurvatureSpeedStats& stats);
+
+// gamma, h, h_min, neighbour and near-front sizes, updates, reached_vertices, max_distance.
+void report_solve(nlohmann::json& report, const AGMap& map);
+
+}  // namespace agmap
