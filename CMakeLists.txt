@@ -13,7 +13,8 @@ option(AGMAP_TESTS "Build the tests" ON)
 
 add_compile_options(-Wall -Wextra)
 if(AGMAP_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  # -O1 -g1: fast enough to run every test, line numbers in reports, and a build that fits CI.
+  add_compile_options(-O1 -g1 -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
