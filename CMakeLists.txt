@@ -70,6 +70,12 @@ if(bench_srcs)
   set_target_properties(bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 endif()
 
+if(AGMAP_SANITIZE)
+  # CGAL 5.5's Heat_method_3 reads a bool member before it is ever set (Surface_mesh_geodesic_distances_3,
+  # update_kronecker_delta): not ours to fix, so UBSan's bool check is off for that one file.
+  set_source_files_properties(src/agmap/geometry/reference_geodesic.cpp PROPERTIES COMPILE_OPTIONS -fno-sanitize=bool)
+endif()
+
 if(AGMAP_TESTS)
   enable_testing()
   add_subdirectory(tests)

@@ -30,8 +30,8 @@ namespace fs = std::filesystem;
 
 // CGAL's reader reports some problems on std::cerr; agmap reports one line of its own instead.
 struct SilenceCerr {
+  std::ostringstream sink;  // declared first: it must exist before old's initialiser uses it
   std::streambuf* old;
-  std::ostringstream sink;
   SilenceCerr() : old(std::cerr.rdbuf(sink.rdbuf())) {}
   ~SilenceCerr() { std::cerr.rdbuf(old); }
 };

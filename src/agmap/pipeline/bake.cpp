@@ -81,17 +81,6 @@ bool needs_curvature(const BakeSettings& s) {
          s.valleys;
 }
 
-// The settings recorded in the output's extras: no paths of the machine that baked it, so that the
-// same input and settings give the same bytes wherever they are baked.
-nlohmann::json portable_settings(const BakeSettings& settings) {
-  nlohmann::json s = settings_to_json(settings);
-  s.erase("output");
-  s["input"] = std::filesystem::path(settings.input).filename().string();
-  for (const OptionSpec& spec : bake_options())
-    if (spec.kind == OptionKind::path) s.erase(spec.name);
-  return s;
-}
-
 }  // namespace
 
 BakeResult bake(const BakeSettings& settings, const ProgressCallback& progress) {

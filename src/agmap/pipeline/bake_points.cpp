@@ -57,16 +57,6 @@ void check_cloud_settings(const BakeSettings& s) {
     throw Error(s.input + ": textures need a mesh with UVs, not a point cloud");
 }
 
-// The settings recorded in a glTF output's extras, as bake records them: no machine paths.
-nlohmann::json portable_settings(const BakeSettings& settings) {
-  nlohmann::json s = settings_to_json(settings);
-  s.erase("output");
-  s["input"] = std::filesystem::path(settings.input).filename().string();
-  for (const OptionSpec& spec : bake_options())
-    if (spec.kind == OptionKind::path) s.erase(spec.name);
-  return s;
-}
-
 void warn_two_sheets(const std::string& name, int count, int points, double h) {
   if (count <= 0) return;
   std::fprintf(stderr,
@@ -261,18 +251,7 @@ BakeResult bake_points(const BakeSettings& settings, const ProgressCallback& pro
     say("write", 0.9);
     t = Clock::now();
     const std::vector<double>& u = c.map.distance;
-    if (!settings.dump_values.empty()) {
-      std::string text;
-      char buf[64];
-      for (double x : u) {
-        if (std::isfinite(x))
-          std::snprintf(buf, sizeof buf, "%.9g\n", x);
-        else
-          std::snprintf(buf, sizeof buf, "inf\n");
-        text += buf;
-      }
-      files.write_text(settings.dump_values, text);
-    }
+    if (!settings.dump_values.empty()) files.write_text(settings.dump_values, dump_values_text(u));
     std::vector<PlyProperty> props;
     props.push_back({"ag_distance", u});
     // ASCII PLY has no NaN that readers agree on (CGAL's, and so agmap's own, refuses "nan"): an

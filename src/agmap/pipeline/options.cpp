@@ -358,6 +358,15 @@ json settings_to_json(const BakeSettings& settings) {
   return out;
 }
 
+json portable_settings(const BakeSettings& settings) {
+  json s = settings_to_json(settings);
+  s.erase("output");
+  s["input"] = std::filesystem::path(settings.input).filename().string();
+  for (const OptionSpec& spec : bake_options())
+    if (spec.kind == OptionKind::path) s.erase(spec.name);
+  return s;
+}
+
 json manifest_schema() {
   json props = json::object();
   for (const auto& spec : bake_options()) {

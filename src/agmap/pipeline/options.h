@@ -48,6 +48,10 @@ nlohmann::json option_value_from_text(const OptionSpec& spec, const std::vector<
 // extras and the fingerprint that lets batch runs skip unchanged jobs.
 nlohmann::json settings_to_json(const BakeSettings& settings);
 
+// settings_to_json without output, paths or folders (input as its file name): what an output's
+// extras record, so that the same input and settings give the same bytes wherever they are baked.
+nlohmann::json portable_settings(const BakeSettings& settings);
+
 // A JSON Schema (draft 2020-12) of a batch manifest, built from the table.
 nlohmann::json manifest_schema();
 

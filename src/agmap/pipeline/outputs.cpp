@@ -56,20 +56,30 @@ std::vector<std::string> OutputFiles::commit() {
   return written_;
 }
 
+namespace {
+void append_value(std::string& out, double u) {
+  char buf[64];
+  if (std::isfinite(u))
+    std::snprintf(buf, sizeof buf, "%.9g\n", u);
+  else
+    std::snprintf(buf, sizeof buf, "inf\n");
+  out += buf;
+}
+}  // namespace
+
+std::string dump_values_text(const std::vector<double>& values) {
+  std::string out;
+  out.reserve(values.size() * 12);
+  for (double u : values) append_value(out, u);
+  return out;
+}
+
 std::string dump_values_text(const Asset& asset, const std::vector<std::vector<double>>& welded_values) {
   std::string out;
   out.reserve(static_cast<size_t>(asset.input_vertex_count) * 12);
-  char buf[64];
-  for (size_t m = 0; m < asset.meshes.size(); ++m) {
-    for (int w : asset.meshes[m].welded_of_input) {
-      const double u = w >= 0 ? welded_values[m][w] : std::numeric_limits<double>::infinity();
-      if (std::isfinite(u))
-        std::snprintf(buf, sizeof buf, "%.9g\n", u);
-      else
-        std::snprintf(buf, sizeof buf, "inf\n");
-      out += buf;
-    }
-  }
+  for (size_t m = 0; m < asset.meshes.size(); ++m)
+    for (int w : asset.meshes[m].welded_of_input)
+      append_value(out, w >= 0 ? welded_values[m][w] : std::numeric_limits<double>::infinity());
   return out;
 }
 

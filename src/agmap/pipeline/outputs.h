@@ -30,5 +30,7 @@ class OutputFiles {
 // `--dump-values`: one line per input vertex in the input numbering, %.9g, `inf` where no source
 // reaches (and for vertices on no triangle).
 std::string dump_values_text(const Asset& asset, const std::vector<std::vector<double>>& welded_values);
+// The same for values already in input order (a point cloud's points).
+std::string dump_values_text(const std::vector<double>& values);
 
 }  // namespace agmap
