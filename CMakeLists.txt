@@ -67,6 +67,7 @@ file(GLOB bench_srcs CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tools/bench/*.cpp)
 if(bench_srcs)
   add_executable(bench ${bench_srcs})
   target_link_libraries(bench PRIVATE agmap_pipeline CLI11::CLI11)
+  target_compile_definitions(bench PRIVATE AGMAP_DEFAULT_DATA="${AGMAP_SHARED_DIR}/data")
   set_target_properties(bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 endif()
 

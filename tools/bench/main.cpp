@@ -506,10 +506,8 @@ void speeds(const std::string& data, int max_vertices, int repeat) {
 int main(int argc, char** argv) {
   CLI::App app{"agmap bench: accuracy and timing tables for tools/bench/README.md"};
   app.require_subcommand(1);
-  // Default: ../shared/data beside the repository, as CMake's AGMAP_SHARED_DIR defaults; CMake
-  // compiles this file by its absolute path, so __FILE__ locates the repository.
-  std::string data = std::string(__FILE__).substr(0, std::string(__FILE__).rfind("/tools/bench/")) +
-                     "/../shared/data";
+  // Default: CMake's AGMAP_SHARED_DIR (../shared beside the repository unless configured).
+  std::string data = AGMAP_DEFAULT_DATA;
   app.add_option("--data", data, "the shared data folder")->check(CLI::ExistingDirectory);
 
   AccuracyArgs acc;
