@@ -20,4 +20,25 @@ std::vector<double> read_accessor(const AssetDocument& doc, int accessor, bool a
 // The raw bytes of one element as stored (after sparse substitution), for byte-exact checks.
 std::vector<unsigned char> accessor_bytes(const AssetDocument& doc, int accessor);
 
+// The triangles of a TRIANGLES, TRIANGLE_STRIP or TRIANGLE_FAN index sequence, three indices
+// each (a strip's every other triangle swaps its first two corners to keep the winding).
+template <typename Index>
+std::vector<Index> unroll_triangles(const std::vector<Index>& idx, int mode) {
+  std::vector<Index> tri;
+  auto add = [&](size_t a, size_t b, size_t c) {
+    tri.push_back(idx[a]);
+    tri.push_back(idx[b]);
+    tri.push_back(idx[c]);
+  };
+  const size_t n = idx.size();
+  if (mode == TINYGLTF_MODE_TRIANGLE_STRIP) {
+    for (size_t k = 0; k + 2 < n; ++k) k % 2 == 0 ? add(k, k + 1, k + 2) : add(k + 1, k, k + 2);
+  } else if (mode == TINYGLTF_MODE_TRIANGLE_FAN) {
+    for (size_t k = 1; k + 1 < n; ++k) add(0, k, k + 1);
+  } else {
+    for (size_t k = 0; k + 2 < n; k += 3) add(k, k + 1, k + 2);
+  }
+  return tri;
+}
+
 }  // namespace agmap

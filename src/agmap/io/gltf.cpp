@@ -241,20 +241,7 @@ Asset load_gltf(const std::string& path, const LoadOptions& options) {
         for (int i = 0; i < nv; ++i) idx[i] = i;
       }
       const int base_vertex = static_cast<int>(pos.size() / 3);
-      auto add = [&](size_t a, size_t b, size_t c) {
-        tri.push_back(base_vertex + static_cast<int>(idx[a]));
-        tri.push_back(base_vertex + static_cast<int>(idx[b]));
-        tri.push_back(base_vertex + static_cast<int>(idx[c]));
-      };
-      const size_t n = idx.size();
-      if (mode == TINYGLTF_MODE_TRIANGLES) {
-        for (size_t k = 0; k + 2 < n; k += 3) add(k, k + 1, k + 2);
-      } else if (mode == TINYGLTF_MODE_TRIANGLE_STRIP) {
-        // Every other triangle flips its first two vertices to keep the winding.
-        for (size_t k = 0; k + 2 < n; ++k) k % 2 == 0 ? add(k, k + 1, k + 2) : add(k + 1, k, k + 2);
-      } else {
-        for (size_t k = 1; k + 1 < n; ++k) add(0, k, k + 1);
-      }
+      for (double i : unroll_triangles(idx, mode)) tri.push_back(base_vertex + static_cast<int>(i));
       pos.insert(pos.end(), p.begin(), p.end());
       ranges.push_back(PrimitiveRange{pi, base_vertex, nv});
 

@@ -32,20 +32,7 @@ PrimitiveUV gltf_primitive_uv(const AssetDocument& doc, const MeshSurface& m, co
   }
   for (int i : idx)
     if (i < 0 || i >= pr.vertex_count) throw Error(who + ": index " + std::to_string(i) + " is out of range");
-  std::vector<int> tri;
-  auto add = [&](size_t a, size_t b, size_t c) {
-    tri.push_back(idx[a]);
-    tri.push_back(idx[b]);
-    tri.push_back(idx[c]);
-  };
-  const size_t n = idx.size();
-  if (mode == TINYGLTF_MODE_TRIANGLES) {
-    for (size_t k = 0; k + 2 < n; k += 3) add(k, k + 1, k + 2);
-  } else if (mode == TINYGLTF_MODE_TRIANGLE_STRIP) {
-    for (size_t k = 0; k + 2 < n; ++k) k % 2 == 0 ? add(k, k + 1, k + 2) : add(k + 1, k, k + 2);
-  } else {
-    for (size_t k = 1; k + 1 < n; ++k) add(0, k, k + 1);
-  }
+  const std::vector<int> tri = unroll_triangles(idx, mode);
   PrimitiveUV out;
   out.primitive = pr.primitive;
   const int nt = static_cast<int>(tri.size() / 3);
