@@ -19,29 +19,15 @@
 #include "agmap/mesh/shapes.h"
 #include "agmap/pipeline/bake.h"
 #include "agmap/speed/basic.h"
+#include "support/accuracy.h"
 #include "support/paths.h"
 
 using namespace agmap;
+using agmap::test::mean_relative_error;
 
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
-
-double mean_relative_error(const std::vector<double>& u, const std::vector<double>& exact) {
-  double sum = 0;
-  long n = 0;
-  for (size_t i = 0; i < u.size(); ++i) {
-    REQUIRE(std::isfinite(u[i]));
-    if (exact[i] > 0) sum += std::abs(u[i] - exact[i]) / exact[i], ++n;
-  }
-  return sum / n;
-}
-
-int nearest(const RowMatrixX3d& V, double x, double y, double z) {
-  Eigen::Index best = 0;
-  (V.rowwise() - Eigen::RowVector3d(x, y, z)).rowwise().squaredNorm().minCoeff(&best);
-  return int(best);
-}
 
 Surface random_plane() {
   SquareSampleOptions o;
@@ -77,7 +63,7 @@ void write_cloud(const std::string& path, const RowMatrixX3d& P) {
 
 TEST_CASE("cloud_ag_map: a random plane cloud under l1 and euclidean, as good as the mesh") {
   const Surface plane = random_plane();
-  const int source = nearest(plane.V, 0.5, 0.5, 0);
+  const int source = agmap::test::nearest_vertex(plane.V, 0.5, 0.5, 0);
   std::vector<double> l1(plane.V.rows()), eu(plane.V.rows());
   for (int v = 0; v < plane.V.rows(); ++v) {
     const Eigen::RowVector3d d = plane.V.row(v) - plane.V.row(source);
@@ -103,7 +89,7 @@ TEST_CASE("cloud_ag_map: a random plane cloud under l1 and euclidean, as good as
 TEST_CASE("cloud_ag_map: the bent cylinder cloud under l1 and euclidean, as good as the mesh") {
   const BentCylinder cyl = bent_cylinder(random_plane());
   const Surface& s = cyl.surface;
-  const int source = nearest(s.V, cyl.radius, 0, 0.5);
+  const int source = agmap::test::nearest_vertex(s.V, cyl.radius, 0, 0.5);
   const double theta0 = std::atan2(s.V(source, 1), s.V(source, 0));
   std::vector<double> l1(s.V.rows()), eu(s.V.rows());
   for (int v = 0; v < s.V.rows(); ++v) {
@@ -137,7 +123,7 @@ TEST_CASE("cloud_ag_map: the bent cylinder cloud under l1 and euclidean, as good
 
 TEST_CASE("cloud_ag_map: a sphere cloud without normals, euclidean against great circles") {
   const RowMatrixX3d P = sphere_points(4000, 1.0, 11);
-  const int source = nearest(P, 0, 0, 1);
+  const int source = agmap::test::nearest_vertex(P, 0, 0, 1);
   const CloudMap c = cloud_ag_map(P, {}, {source}, with_metric(Metric::euclidean), "sphere");
   REQUIRE(c.normals_estimated);
   int outward = 0;
@@ -183,7 +169,7 @@ TEST_CASE("bake: PLY in, PLY out, end to end; two sheets warned; as-points on a 
   REQUIRE(dist.second);
   REQUIRE(reached.second);
   std::ifstream values(s.dump_values);
-  const int source = nearest(P, 0, 0, 1);
+  const int source = agmap::test::nearest_vertex(P, 0, 0, 1);
   int i = 0;
   double err = 0;
   for (auto it = ps.begin(); it != ps.end(); ++it, ++i) {

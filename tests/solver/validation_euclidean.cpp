@@ -10,9 +10,11 @@
 #include "agmap/mesh/shapes.h"
 #include "agmap/solver/ag_map.h"
 #include "agmap/speed/basic.h"
+#include "support/accuracy.h"
 #include "support/paths.h"
 
 using namespace agmap;
+using agmap::test::mean_relative_error;
 
 namespace {
 
@@ -45,16 +47,6 @@ Surface read_obj_positions(const std::string& path) {
   for (size_t i = 0; i < v.size(); ++i) s.V.row(i) = v[i];
   for (size_t i = 0; i < f.size(); ++i) s.F.row(i) = f[i];
   return s;
-}
-
-double mean_relative_error(const std::vector<double>& u, const std::vector<double>& exact) {
-  double sum = 0;
-  long n = 0;
-  for (size_t i = 0; i < u.size(); ++i) {
-    REQUIRE(std::isfinite(u[i]));
-    if (exact[i] > 0) sum += std::abs(u[i] - exact[i]) / exact[i], ++n;
-  }
-  return sum / n;
 }
 
 }  // namespace

@@ -7,32 +7,14 @@
 #include "agmap/geometry/sampled_surfaces.h"
 #include "agmap/solver/ag_map.h"
 #include "agmap/speed/basic.h"
+#include "support/accuracy.h"
 
 using namespace agmap;
+using agmap::test::mean_relative_error;
 
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
-
-// Mean of |u - exact| / exact over vertices with exact > 0; every vertex must be reached.
-double mean_relative_error(const std::vector<double>& u, const std::vector<double>& exact) {
-  double sum = 0;
-  long n = 0;
-  for (size_t i = 0; i < u.size(); ++i) {
-    REQUIRE(std::isfinite(u[i]));
-    if (exact[i] > 0) sum += std::abs(u[i] - exact[i]) / exact[i], ++n;
-  }
-  return sum / n;
-}
-
-int nearest(const Surface& s, double x, double y, double z) {
-  int best = 0;
-  for (int v = 1; v < s.V.rows(); ++v)
-    if ((s.V.row(v) - Eigen::RowVector3d(x, y, z)).squaredNorm() <
-        (s.V.row(best) - Eigen::RowVector3d(x, y, z)).squaredNorm())
-      best = v;
-  return best;
-}
 
 Surface random_plane() {
   SquareSampleOptions o;
@@ -55,7 +37,7 @@ SolverOptions with_kind(SolverKind kind) {
 // TS 2.0e-4 at 3000 points): it is held to the absolute bound only. See tools/bench/README.md.
 TEST_CASE("validation: l1 on a random plane is |dx| + |dy|, TI within 0.5% and no worse than TS") {
   const Surface plane = random_plane();
-  const int source = nearest(plane, 0.5, 0.5, 0);
+  const int source = agmap::test::nearest_vertex(plane.V, 0.5, 0.5, 0);
   std::vector<double> exact(plane.V.rows());
   for (int v = 0; v < plane.V.rows(); ++v)
     exact[v] = std::abs(plane.V(v, 0) - plane.V(source, 0)) + std::abs(plane.V(v, 1) - plane.V(source, 1));
@@ -74,7 +56,7 @@ TEST_CASE("validation: l1 on a random plane is |dx| + |dy|, TI within 0.5% and n
 TEST_CASE("validation: l1 on the bent cylinder is |dz| + R |dtheta|, TI within 2%") {
   const BentCylinder cyl = bent_cylinder(random_plane());
   const Surface& s = cyl.surface;
-  const int source = nearest(s, cyl.radius, 0, 0.5);  // theta = 0, mid-height
+  const int source = agmap::test::nearest_vertex(s.V, cyl.radius, 0, 0.5);  // theta = 0, mid-height
   const double theta0 = std::atan2(s.V(source, 1), s.V(source, 0));
   std::vector<double> exact(s.V.rows());
   for (int v = 0; v < s.V.rows(); ++v) {

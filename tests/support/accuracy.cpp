@@ -1,0 +1,30 @@
+#include "support/accuracy.h"
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+
+namespace agmap::test {
+
+double mean_relative_error(const std::vector<double>& u, const std::vector<double>& exact) {
+  REQUIRE(u.size() == exact.size());
+  double sum = 0;
+  long n = 0;
+  for (size_t i = 0; i < u.size(); ++i) {
+    REQUIRE(std::isfinite(u[i]));
+    if (exact[i] > 0) {
+      sum += std::abs(u[i] - exact[i]) / exact[i];
+      ++n;
+    }
+  }
+  REQUIRE(n > 0);
+  return sum / n;
+}
+
+int nearest_vertex(const RowMatrixX3d& V, double x, double y, double z) {
+  Eigen::Index best = 0;
+  (V.rowwise() - Eigen::RowVector3d(x, y, z)).rowwise().squaredNorm().minCoeff(&best);
+  return static_cast<int>(best);
+}
+
+}  // namespace agmap::test

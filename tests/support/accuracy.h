@@ -1,0 +1,16 @@
+// Error measures the validation tests share (the paper's mean relative error, Section 6.1).
+#pragma once
+#include <vector>
+
+#include "agmap/mesh/surface.h"
+
+namespace agmap::test {
+
+// Mean of |u - exact| / exact over the vertices with exact > 0; a test assertion fails when any
+// vertex of u is unreached (not finite).
+double mean_relative_error(const std::vector<double>& u, const std::vector<double>& exact);
+
+// The vertex of V nearest to (x, y, z).
+int nearest_vertex(const RowMatrixX3d& V, double x, double y, double z);
+
+}  // namespace agmap::test
