@@ -46,6 +46,17 @@ struct MeshSurface {
   WeldStats stats;
 };
 
+// A glTF primitive of mode POINTS (0), read for point-cloud bakes (pipeline/bake_points.h) and
+// otherwise carried through untouched.
+struct PointPrimitive {
+  std::string name;                 // "mesh 'name' primitive p" (for messages)
+  int mesh = 0;                     // glTF mesh index
+  int primitive = 0;                // index in mesh.primitives
+  int first_point = 0;              // offset in the point numbering (see Asset::input_vertex_count)
+  RowMatrixX3d positions;           // #P x 3, POSITION as stored (mesh-local), all finite
+  RowMatrixX3d normals;             // #P x 3 NORMAL when the primitive has it (normalized), else empty
+};
+
 struct AssetDocument;  // the loaded glTF model or OBJ data, opaque outside io/
 
 struct Asset {
@@ -54,8 +65,13 @@ struct Asset {
   // Sum over meshes: the numbering --source-vertex uses. glTF: every mesh in order (meshes with
   // no triangle primitive are skipped), then each of its TRIANGLES / TRIANGLE_STRIP / TRIANGLE_FAN
   // primitives in order, its POSITION accessor's vertices as stored; points and lines take no
-  // numbers. OBJ: the file's `v` lines in order, 0-based.
+  // numbers here. OBJ: the file's `v` lines in order, 0-based.
   int input_vertex_count = 0;
+  // glTF POINTS primitives (mode 0): mesh by mesh, primitive by primitive, as stored. Their
+  // vertices are numbered for --source-vertex AFTER all triangle vertices: point i of primitive
+  // p is input vertex input_vertex_count + p.first_point + i. An asset whose meshes hold no
+  // triangle primitive but points is baked as clouds, one per primitive (bake_points.h).
+  std::vector<PointPrimitive> point_primitives;
   std::shared_ptr<const AssetDocument> document;
 };
 
@@ -113,6 +129,12 @@ struct EmbeddedTexture {
                                             // the mesh, moved aside by 1.25 times its x extent
 };
 
+// Attributes for one glTF POINTS primitive, indexed by its vertices as stored.
+struct PointOutputs {
+  int point_primitive = 0;          // index into Asset::point_primitives
+  std::vector<VertexAttribute> attributes;  // values: #P x components (VertexAttribute rules)
+};
+
 struct WriteOptions {
   nlohmann::json extras;            // merged into asset.extras.agmap of the output
   // What FLOAT attributes (and curve _AG_DISTANCE) store where a value is not finite or a vertex
@@ -121,6 +143,7 @@ struct WriteOptions {
   // gives a validator-clean file. UNSIGNED_BYTE attributes store 0 there.
   double non_finite_value = std::numeric_limits<double>::quiet_NaN();
   std::vector<EmbeddedTexture> textures;    // images to embed (see EmbeddedTexture)
+  std::vector<PointOutputs> points;         // new accessors on POINTS primitives (glTF input only)
 };
 
 // Writes `asset` with `outputs` (one per asset.meshes entry, or none) to `path`: .glb or .gltf by

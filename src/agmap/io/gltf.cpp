@@ -4,7 +4,8 @@
 //
 // Input-vertex numbering: every mesh in order, then each of its triangle primitives (TRIANGLES,
 // TRIANGLE_STRIP, TRIANGLE_FAN) in order, its POSITION accessor's vertices as stored. Other
-// primitives (points, lines) are carried through untouched and take no numbers.
+// primitives (points, lines) are carried through untouched and take no numbers there; POINTS
+// primitives are also read into Asset::point_primitives, numbered after every triangle vertex.
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -195,6 +196,7 @@ Asset load_gltf(const std::string& path, const LoadOptions& options) {
   decode_draco_primitives(*doc);
 
   Asset asset;
+  int point_count = 0;
   for (int mi = 0; mi < static_cast<int>(model.meshes.size()); ++mi) {
     const tinygltf::Mesh& mesh = model.meshes[mi];
     const std::string mesh_name = mesh.name.empty() ? "mesh " + std::to_string(mi) : "mesh '" + mesh.name + "'";
@@ -206,8 +208,49 @@ Asset load_gltf(const std::string& path, const LoadOptions& options) {
     for (int pi = 0; pi < static_cast<int>(mesh.primitives.size()); ++pi) {
       const tinygltf::Primitive& prim = mesh.primitives[pi];
       const int mode = prim.mode < 0 ? TINYGLTF_MODE_TRIANGLES : prim.mode;
-      if (!is_triangle_mode(mode)) continue;
       const std::string who = mesh_name + " primitive " + std::to_string(pi);
+      if (mode == TINYGLTF_MODE_POINTS) {
+        PointPrimitive pp;
+        pp.name = who;
+        pp.mesh = mi;
+        pp.primitive = pi;
+        pp.first_point = point_count;
+        auto it = prim.attributes.find("POSITION");
+        if (it == prim.attributes.end()) throw fail(who + " (POINTS) has no POSITION");
+        const int pa = it->second;
+        if (pa < 0 || pa >= static_cast<int>(model.accessors.size()))
+          throw fail(who + " POSITION names accessor " + std::to_string(pa) + ", which does not exist");
+        if (model.accessors[pa].type != TINYGLTF_TYPE_VEC3) throw fail(who + " POSITION is not VEC3");
+        const std::vector<double> p = read_accessor(*doc, pa);
+        const int np = static_cast<int>(p.size() / 3);
+        pp.positions.resize(np, 3);
+        for (int i = 0; i < np; ++i)
+          for (int k = 0; k < 3; ++k) {
+            if (!std::isfinite(p[3 * i + k]))
+              throw fail(who + " POSITION point " + std::to_string(i) + " is not a finite number");
+            pp.positions(i, k) = p[3 * i + k];
+          }
+        auto nt = prim.attributes.find("NORMAL");
+        if (nt != prim.attributes.end() && nt->second >= 0 && nt->second < static_cast<int>(model.accessors.size()) &&
+            model.accessors[nt->second].type == TINYGLTF_TYPE_VEC3) {
+          const std::vector<double> n = read_accessor(*doc, nt->second);
+          if (n.size() == p.size()) {
+            pp.normals.resize(np, 3);
+            bool ok_normals = true;
+            for (int i = 0; i < np && ok_normals; ++i) {
+              const Eigen::RowVector3d v(n[3 * i], n[3 * i + 1], n[3 * i + 2]);
+              const double len = v.norm();
+              if (!(std::isfinite(len) && len > 0)) ok_normals = false;
+              else pp.normals.row(i) = v / len;
+            }
+            if (!ok_normals) pp.normals.resize(0, 3);  // estimated instead
+          }
+        }
+        point_count += np;
+        asset.point_primitives.push_back(std::move(pp));
+        continue;
+      }
+      if (!is_triangle_mode(mode)) continue;
       auto it = prim.attributes.find("POSITION");
       if (it == prim.attributes.end()) throw fail(who + " has no POSITION");
       const int pa = it->second;
@@ -273,7 +316,7 @@ Asset load_gltf(const std::string& path, const LoadOptions& options) {
     m.uv_sets = uv_sets;
     asset.meshes.push_back(std::move(m));
   }
-  if (asset.meshes.empty()) throw fail("no triangle meshes (only points or lines)");
+  if (asset.meshes.empty() && asset.point_primitives.empty()) throw fail("no triangle meshes (only lines)");
   asset.document = std::move(doc);
   return asset;
 }

@@ -644,6 +644,34 @@ void write_asset(const Asset& asset, const std::vector<MeshOutputs>& outputs, co
       if (cm >= 0) attach_curves(out, m.mesh, cm, cs.node_name);
     }
   }
+  // Per-point attributes on POINTS primitives: new accessors, the primitive's others kept.
+  for (const PointOutputs& po : options.points) {
+    if (doc.kind != AssetDocument::Kind::gltf) throw Error(path + ": point attributes need a glTF input");
+    if (po.point_primitive < 0 || po.point_primitive >= static_cast<int>(asset.point_primitives.size()))
+      throw Error(path + ": point outputs for primitive " + std::to_string(po.point_primitive) + ", which does not exist");
+    const PointPrimitive& pp = asset.point_primitives[po.point_primitive];
+    const size_t np = static_cast<size_t>(pp.positions.rows());
+    for (const VertexAttribute& attr : po.attributes) {
+      if (attr.components < 1 || attr.components > 4 || attr.values.size() != np * attr.components)
+        throw Error(path + ": attribute " + attr.name + " has " + std::to_string(attr.values.size()) + " values for " +
+                    std::to_string(np) + " points of " + pp.name);
+      int acc;
+      if (attr.unsigned_byte) {
+        std::vector<uint8_t> u(attr.values.size());
+        for (size_t k = 0; k < u.size(); ++k) {
+          const double x = attr.values[k];
+          u[k] = std::isfinite(x) ? static_cast<uint8_t>(std::lround(std::clamp(x, 0.0, 255.0))) : 0;
+        }
+        acc = out.add_ubyte_accessor(u, attr.components);
+      } else {
+        std::vector<float> f(attr.values.size());
+        for (size_t k = 0; k < f.size(); ++k)
+          f[k] = std::isfinite(attr.values[k]) ? static_cast<float>(attr.values[k]) : missing;
+        acc = out.add_float_accessor(f, attr.components, false);
+      }
+      out.json["meshes"][pp.mesh]["primitives"][pp.primitive]["attributes"][attr.name] = acc;
+    }
+  }
   for (const EmbeddedTexture& et : options.textures) embed_texture(out, asset, et);
   put_extras(out.json, options);
 

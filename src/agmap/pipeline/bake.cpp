@@ -103,6 +103,8 @@ BakeResult bake(const BakeSettings& settings, const ProgressCallback& progress) 
   load_options.weld_tolerance = settings.weld_tolerance;
   const Asset asset = load_asset(settings.input, load_options);
   timing["load"] = seconds_since(t);
+  if (asset.meshes.empty() && !asset.point_primitives.empty())
+    return bake_gltf_points(settings, asset, seconds_since(t), progress);  // POINTS only: clouds
 
   const SourceSets sources = resolve_sources(asset, settings);
 

@@ -347,3 +347,142 @@ BakeResult bake_points(const BakeSettings& settings, const ProgressCallback& pro
 }
 
 }  // namespace agmap
+
+namespace agmap {
+
+BakeResult bake_gltf_points(const BakeSettings& settings, const Asset& asset, double load_seconds,
+                            const ProgressCallback& progress) {
+  auto say = [&](const std::string& stage, double f) {
+    if (progress) progress(stage, f);
+  };
+  check_cloud_settings(settings);
+  const auto t_total = Clock::now();
+  BakeResult result;
+  nlohmann::json& report = result.report;
+  report["agmap_version"] = AGMAP_VERSION;
+  report["settings"] = settings_to_json(settings);
+  report["input_kind"] = "gltf points";
+  nlohmann::json& timing = report["seconds"];
+  timing["load"] = load_seconds;
+  report["meshes"] = nlohmann::json::array();
+  if (settings.source_boundary) throw Error(settings.input + ": --source-boundary: a point cloud has no boundary");
+  if (!settings.source_attribute.empty())
+    throw Error(settings.input + ": --source-attribute is not read from POINTS primitives; use --source-vertex or --source-point");
+
+  // Sources, per primitive: the asset's numbering (points after the triangle vertices, of which a
+  // points-only asset has none).
+  const int np_total = asset.point_primitives.empty()
+                           ? 0
+                           : asset.point_primitives.back().first_point +
+                                 static_cast<int>(asset.point_primitives.back().positions.rows());
+  const long long first = asset.input_vertex_count;
+  std::vector<std::vector<int>> sources(asset.point_primitives.size());
+  auto add_point = [&](int global_point) {
+    for (size_t p = 0; p < asset.point_primitives.size(); ++p) {
+      const PointPrimitive& pp = asset.point_primitives[p];
+      if (global_point >= pp.first_point && global_point < pp.first_point + pp.positions.rows()) {
+        sources[p].push_back(global_point - pp.first_point);
+        return;
+      }
+    }
+  };
+  int source_count = 0;
+  for (long long i : settings.source_vertex) {
+    if (i < first || i >= first + np_total)
+      throw Error(settings.input + ": --source-vertex " + std::to_string(i) + " is out of range (the asset's POINTS primitives hold vertices " +
+                  std::to_string(first) + " to " + std::to_string(first + np_total - 1) + ")");
+    add_point(static_cast<int>(i - first));
+    ++source_count;
+  }
+  for (const Eigen::Vector3d& q : settings.source_point) {
+    int best = -1;
+    double best_d = std::numeric_limits<double>::infinity();
+    for (const PointPrimitive& pp : asset.point_primitives) {
+      if (pp.positions.rows() == 0) continue;
+      Eigen::Index k = 0;
+      const double d = (pp.positions.rowwise() - q.transpose()).rowwise().squaredNorm().minCoeff(&k);
+      if (d < best_d) best_d = d, best = pp.first_point + static_cast<int>(k);
+    }
+    if (best >= 0) add_point(best), ++source_count;
+  }
+  if (source_count == 0) throw Error(settings.input + ": no source given (--source-vertex or --source-point)");
+
+  double neighbourhood_seconds = 0, normal_seconds = 0, speed_seconds = 0, preprocess_seconds = 0, solve_seconds = 0;
+  int two_sheets = 0;
+  WriteOptions write_options;
+  std::vector<double> all_values;
+  for (size_t p = 0; p < asset.point_primitives.size(); ++p) {
+    const PointPrimitive& pp = asset.point_primitives[p];
+    const int np = static_cast<int>(pp.positions.rows());
+    std::vector<double> u(np, std::numeric_limits<double>::infinity());
+    PointOutputs po;
+    po.point_primitive = static_cast<int>(p);
+    nlohmann::json mj;
+    if (!sources[p].empty()) {
+      say("solve", 0.1 + 0.8 * p / asset.point_primitives.size());
+      const CloudMap c = cloud_ag_map(pp.positions, pp.normals, sources[p], settings, settings.input + " (" + pp.name + ")");
+      neighbourhood_seconds += c.neighbourhood_seconds;
+      normal_seconds += c.normal_seconds;
+      speed_seconds += c.speed_seconds;
+      preprocess_seconds += c.map.stats.preprocess_seconds;
+      solve_seconds += c.map.stats.solve_seconds;
+      two_sheets += c.two_sheet_points;
+      warn_two_sheets(settings.input, c.two_sheet_points, np, c.map.stats.h_max);
+      u = c.map.distance;
+      mj = c.report;
+      if (settings.write_curvature) {
+        VertexAttribute kmin{"_AG_KMIN", 1, false, {}}, kmax{"_AG_KMAX", 1, false, {}};
+        for (int v = 0; v < np; ++v) kmin.values.push_back(c.curvature(v, 0)), kmax.values.push_back(c.curvature(v, 1));
+        po.attributes.push_back(std::move(kmin));
+        po.attributes.push_back(std::move(kmax));
+      }
+      if (settings.direction_attribute) {
+        VertexAttribute dir{"_AG_DIRECTION", 3, false, {}};
+        dir.values.assign(c.map.direction.data(), c.map.direction.data() + c.map.direction.size());
+        po.attributes.push_back(std::move(dir));
+      }
+    } else {
+      mj["reached_vertices"] = 0;
+      mj["max_distance"] = 0.0;
+    }
+    mj["name"] = pp.name;
+    mj["mesh"] = pp.mesh;
+    mj["primitive"] = pp.primitive;
+    mj["vertices"] = np;
+    mj["welded_vertices"] = np;
+    mj["triangles"] = 0;
+    mj["sources"] = sources[p].size();
+    report["meshes"].push_back(mj);
+    VertexAttribute dist{"_AG_DISTANCE", 1, false, u};
+    VertexAttribute reach{"_AG_REACHED", 1, true, std::vector<double>(u.size(), 0.0)};
+    for (size_t v = 0; v < u.size(); ++v) reach.values[v] = std::isfinite(u[v]) ? 1.0 : 0.0;
+    po.attributes.insert(po.attributes.begin(), {std::move(dist), std::move(reach)});
+    write_options.points.push_back(std::move(po));
+    all_values.insert(all_values.end(), u.begin(), u.end());
+  }
+  timing["neighbourhoods"] = neighbourhood_seconds;
+  timing["normals"] = normal_seconds;
+  timing["speed"] = speed_seconds;
+  timing["preprocess"] = preprocess_seconds;
+  timing["solve"] = solve_seconds;
+  timing["extract"] = 0.0;
+
+  say("write", 0.9);
+  const auto t = Clock::now();
+  OutputFiles files;  // removes what it wrote unless committed
+  if (!settings.dump_values.empty()) files.write_text(settings.dump_values, dump_values_text(all_values));
+  write_options.non_finite_value = settings.unreached_value;
+  write_options.extras["version"] = AGMAP_VERSION;
+  write_options.extras["fingerprint"] = bake_fingerprint(settings);
+  write_options.extras["settings"] = portable_settings(settings);
+  files.write_with(settings.output, [&](const std::string& path) { write_asset(asset, {}, path, write_options); });
+  report["two_sheet_points"] = two_sheets;
+  timing["write"] = seconds_since(t);
+  timing["total"] = seconds_since(t_total) + load_seconds;
+  if (!settings.report.empty()) files.write_text(settings.report, report.dump(2) + "\n");
+  result.written = files.commit();
+  say("done", 1.0);
+  return result;
+}
+
+}  // namespace agmap

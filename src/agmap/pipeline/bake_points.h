@@ -43,4 +43,17 @@ CloudMap cloud_ag_map(const RowMatrixX3d& P, const RowMatrixX3d& N, const std::v
 // report's "two_sheet_points" counts them. Failures leave no output behind.
 BakeResult bake_points(const BakeSettings& settings, const ProgressCallback& progress = {});
 
+struct Asset;
+
+// The bake of a glTF whose meshes hold POINTS primitives but no triangle primitive (bake()
+// dispatches here after loading): one cloud per POINTS primitive (its vertices as stored, the
+// NORMAL attribute when present, else estimated), no cloud spanning two primitives. Sources:
+// --source-vertex in the asset's numbering (io/asset.h: points after every triangle vertex),
+// --source-point (nearest point of any primitive); a primitive without a source is unreached.
+// Writes the glTF with _AG_DISTANCE (FLOAT; NaN, or --unreached-value, where unreached) and
+// _AG_REACHED (UNSIGNED_BYTE) on each POINTS primitive, and --write-curvature / --direction-attribute
+// as for --as-points; --dump-values lists the points in their numbering.
+BakeResult bake_gltf_points(const BakeSettings& settings, const Asset& asset, double load_seconds,
+                            const ProgressCallback& progress = {});
+
 }  // namespace agmap

@@ -1,0 +1,127 @@
+// glTF POINTS primitives baked as point clouds: a sampled sphere with positions only, through
+// bake(), against the great-circle distance; the output validator-clean, the input bytes kept.
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <algorithm>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <random>
+
+#include <nlohmann/json.hpp>
+
+#include "agmap/io/accessor.h"
+#include "agmap/io/asset.h"
+#include "agmap/io/document.h"
+#include "agmap/pipeline/bake.h"
+#include "support/accuracy.h"
+#include "support/paths.h"
+#include "support/validator.h"
+
+using namespace agmap;
+
+namespace {
+
+std::string base64(const std::string& bytes) {
+  static const char* table = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string out;
+  size_t i = 0;
+  for (; i + 2 < bytes.size(); i += 3) {
+    const unsigned v = (static_cast<unsigned char>(bytes[i]) << 16) | (static_cast<unsigned char>(bytes[i + 1]) << 8) |
+                       static_cast<unsigned char>(bytes[i + 2]);
+    out += table[(v >> 18) & 63], out += table[(v >> 12) & 63], out += table[(v >> 6) & 63], out += table[v & 63];
+  }
+  if (i + 1 == bytes.size()) {
+    const unsigned v = static_cast<unsigned char>(bytes[i]) << 16;
+    out += table[(v >> 18) & 63], out += table[(v >> 12) & 63], out += "==";
+  } else if (i + 2 == bytes.size()) {
+    const unsigned v = (static_cast<unsigned char>(bytes[i]) << 16) | (static_cast<unsigned char>(bytes[i + 1]) << 8);
+    out += table[(v >> 18) & 63], out += table[(v >> 12) & 63], out += table[(v >> 6) & 63], out += '=';
+  }
+  return out;
+}
+
+// A .gltf with one mesh holding one POINTS primitive (POSITION only).
+std::string gltf_with_points(const std::vector<float>& positions) {
+  using nlohmann::json;
+  std::string bytes(positions.size() * 4, '\0');
+  std::memcpy(bytes.data(), positions.data(), bytes.size());
+  const size_t nv = positions.size() / 3;
+  std::vector<float> lo(3, 1e30f), hi(3, -1e30f);
+  for (size_t i = 0; i < nv; ++i)
+    for (int k = 0; k < 3; ++k) lo[k] = std::min(lo[k], positions[3 * i + k]), hi[k] = std::max(hi[k], positions[3 * i + k]);
+  json doc;
+  doc["asset"] = {{"version", "2.0"}};
+  doc["scene"] = 0;
+  doc["scenes"] = json::array({{{"nodes", {0}}}});
+  doc["nodes"] = json::array({{{"mesh", 0}}});
+  doc["meshes"] = json::array({{{"name", "cloud"}, {"primitives", json::array({{{"attributes", {{"POSITION", 0}}}, {"mode", 0}}})}}});
+  doc["buffers"] = json::array({{{"byteLength", bytes.size()}, {"uri", "data:application/octet-stream;base64," + base64(bytes)}}});
+  doc["bufferViews"] = json::array({{{"buffer", 0}, {"byteOffset", 0}, {"byteLength", bytes.size()}, {"target", 34962}}});
+  doc["accessors"] = json::array({{{"bufferView", 0}, {"componentType", 5126}, {"count", nv}, {"type", "VEC3"}, {"min", lo}, {"max", hi}}});
+  return doc.dump(1);
+}
+
+}  // namespace
+
+TEST_CASE("bake: a glTF POINTS sphere is baked as a cloud, _AG_DISTANCE against the great circle") {
+  const std::string dir = agmap::test::scratch_dir("gltf_points");
+  const int n = 3000;
+  std::mt19937_64 rng(7);
+  std::normal_distribution<double> g;
+  std::vector<float> pos;
+  std::vector<Eigen::Vector3d> P;
+  for (int i = 0; i < n; ++i) {
+    Eigen::Vector3d p(g(rng), g(rng), g(rng));
+    p.normalize();
+    if (i == 0) p = Eigen::Vector3d(0, 0, 1);
+    P.push_back(p);
+    for (int k = 0; k < 3; ++k) pos.push_back(static_cast<float>(p[k]));
+  }
+  const std::string in = dir + "/sphere_points.gltf", out = dir + "/sphere_points_out.glb";
+  {
+    std::ofstream f(in);
+    f << gltf_with_points(pos);
+  }
+  BakeSettings s;
+  s.input = in;
+  s.output = out;
+  s.metric = Metric::euclidean;
+  s.source_vertex = {0};
+  s.unreached_value = -1;
+  const BakeResult r = bake(s);
+  REQUIRE(r.report["input_kind"] == "gltf points");
+
+  const Asset a = load_asset(out);
+  REQUIRE(a.meshes.empty());
+  REQUIRE(a.point_primitives.size() == 1);
+  const auto& json = a.document->json;
+  const auto& attrs = json["meshes"][0]["primitives"][0]["attributes"];
+  REQUIRE(json["meshes"][0]["primitives"][0]["mode"] == 0);
+  REQUIRE(attrs.contains("_AG_DISTANCE"));
+  REQUIRE(attrs.contains("_AG_REACHED"));
+  REQUIRE(json["accessors"][attrs["_AG_REACHED"].get<int>()]["componentType"] == 5121);
+  const std::vector<double> u = read_accessor(*a.document, attrs["_AG_DISTANCE"].get<int>());
+  const std::vector<double> reached = read_accessor(*a.document, attrs["_AG_REACHED"].get<int>(), false);
+  REQUIRE(u.size() == static_cast<size_t>(n));
+  std::vector<double> exact(n);
+  int unreached = 0;
+  for (int i = 0; i < n; ++i) {
+    exact[i] = std::acos(std::clamp(P[i].dot(P[0]), -1.0, 1.0));
+    if (reached[i] == 0) {
+      ++unreached;
+      CHECK(u[i] == -1.0);
+    }
+  }
+  CHECK(unreached == 0);
+  CHECK(agmap::test::mean_relative_error(u, exact) < 0.02);
+
+  // The original POSITION bytes are kept.
+  const std::vector<double> p = read_accessor(*a.document, attrs["POSITION"].get<int>());
+  REQUIRE(p.size() == pos.size());
+  for (size_t k = 0; k < p.size(); ++k) REQUIRE(static_cast<float>(p[k]) == pos[k]);
+
+  const agmap::test::ValidatorReport v = agmap::test::validate_gltf(out);
+  INFO(v.summary());
+  CHECK(v.errors == 0);
+}
