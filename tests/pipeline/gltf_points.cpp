@@ -13,6 +13,7 @@
 #include "agmap/io/accessor.h"
 #include "agmap/io/asset.h"
 #include "agmap/io/document.h"
+#include "agmap/io/inspect.h"
 #include "agmap/pipeline/bake.h"
 #include "support/accuracy.h"
 #include "support/paths.h"
@@ -82,6 +83,14 @@ TEST_CASE("bake: a glTF POINTS sphere is baked as a cloud, _AG_DISTANCE against 
   {
     std::ofstream f(in);
     f << gltf_with_points(pos);
+  }
+  {
+    // inspect lists the primitive as a cloud with its place in the input-vertex numbering.
+    const nlohmann::json info = inspect_json(load_asset(in));
+    REQUIRE(info["point_clouds"].size() == 1);
+    CHECK(info["point_clouds"][0]["points"] == n);
+    CHECK(info["point_clouds"][0]["first_input_vertex"] == 0);
+    CHECK(info["point_clouds"][0]["normals"] == false);
   }
   BakeSettings s;
   s.input = in;

@@ -29,6 +29,14 @@ nlohmann::json inspect_json(const Asset& asset) {
   json j;
   j["file"] = asset.path;
   j["input_vertices"] = asset.input_vertex_count;
+  // POINTS primitives, numbered after every triangle vertex (see Asset::point_primitives).
+  j["point_clouds"] = json::array();
+  for (const PointPrimitive& p : asset.point_primitives)
+    j["point_clouds"].push_back({{"mesh", p.mesh},
+                                 {"primitive", p.primitive},
+                                 {"points", p.positions.rows()},
+                                 {"first_input_vertex", asset.input_vertex_count + p.first_point},
+                                 {"normals", p.normals.rows() > 0}});
   const AssetDocument* doc = asset.document.get();
   const bool gltf = doc && doc->kind == AssetDocument::Kind::gltf;
   if (!doc) {
@@ -114,7 +122,13 @@ std::string inspect_text(const Asset& asset) {
       o << "\n";
     }
   }
-  o << "  " << j["input_vertices"] << " input vertices\n";
+  o << "  " << j["input_vertices"] << " input vertices on triangle primitives";
+  if (!j["point_clouds"].empty()) {
+    long long points = 0;
+    for (const auto& p : j["point_clouds"]) points += p["points"].get<long long>();
+    o << ", then " << points << " points";
+  }
+  o << "\n";
   for (const auto& m : j["meshes"]) {
     o << "  mesh " << m["mesh"];
     if (!m["name"].get<std::string>().empty()) o << " '" << m["name"].get<std::string>() << "'";
@@ -133,9 +147,17 @@ std::string inspect_text(const Asset& asset) {
       o << "    primitive " << p["primitive"] << ": " << p["mode"].get<std::string>() << ", " << p["vertices"]
         << " vertices" << (p["indexed"].get<bool>() ? ", indexed" : ", non-indexed") << "\n";
   }
-  for (const auto& p : j["other_primitives"])
+  for (const auto& p : j["point_clouds"])
+    o << "  mesh " << p["mesh"] << " primitive " << p["primitive"] << ": POINTS, " << p["points"]
+      << " points, input vertices " << p["first_input_vertex"] << " to "
+      << p["first_input_vertex"].get<long long>() + p["points"].get<long long>() - 1
+      << (p["normals"].get<bool>() ? ", with normals" : ", no normals")
+      << " (baked as a point cloud when the asset has no triangle mesh)\n";
+  for (const auto& p : j["other_primitives"]) {
+    if (p["mode"] == "POINTS" && !j["point_clouds"].empty()) continue;  // listed above
     o << "  mesh " << p["mesh"] << " primitive " << p["primitive"] << ": " << p["mode"].get<std::string>()
       << " (carried through)\n";
+  }
   return o.str();
 }
 
