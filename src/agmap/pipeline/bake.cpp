@@ -13,7 +13,6 @@
 #include "agmap/io/asset.h"
 #include "agmap/pipeline/curves.h"
 #include "agmap/pipeline/bake_points.h"
-#include "agmap/pipeline/fingerprint.h"
 #include "agmap/pipeline/options.h"
 #include "agmap/pipeline/report.h"
 #include "agmap/pipeline/outputs.h"
@@ -23,7 +22,6 @@
 #include "agmap/geometry/curvature.h"
 #include "agmap/speed/basic.h"
 #include "agmap/speed/curvature_speed.h"
-#include "agmap/version.h"
 
 namespace agmap {
 namespace {
@@ -93,8 +91,7 @@ BakeResult bake(const BakeSettings& settings, const ProgressCallback& progress) 
   const auto t_total = Clock::now();
   BakeResult result;
   nlohmann::json& report = result.report;
-  report["agmap_version"] = AGMAP_VERSION;
-  report["settings"] = settings_to_json(settings);
+  start_report(report, settings);
   nlohmann::json& timing = report["seconds"];
 
   say("load", 0.0);
@@ -222,10 +219,7 @@ BakeResult bake(const BakeSettings& settings, const ProgressCallback& progress) 
     files.write_text(settings.dump_values, dump_values_text(asset, distances));
   if (!settings.curves_json.empty()) files.write_text(settings.curves_json, curves_doc.dump(1) + "\n");
   WriteOptions write_options;
-  write_options.non_finite_value = settings.unreached_value;
-  write_options.extras["version"] = AGMAP_VERSION;
-  write_options.extras["fingerprint"] = bake_fingerprint(settings);
-  write_options.extras["settings"] = portable_settings(settings);
+  set_provenance(write_options, settings);
   if (wants_texture(settings)) {
     say("texture", 0.9);
     const auto t_texture = Clock::now();

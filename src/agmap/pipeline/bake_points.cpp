@@ -18,14 +18,12 @@
 #include "agmap/io/point_cloud.h"
 #include "agmap/mesh/point_neighbourhood.h"
 #include "agmap/pipeline/curves.h"
-#include "agmap/pipeline/fingerprint.h"
 #include "agmap/pipeline/options.h"
 #include "agmap/pipeline/report.h"
 #include "agmap/pipeline/outputs.h"
 #include "agmap/pipeline/sources.h"
 #include "agmap/speed/basic.h"
 #include "agmap/speed/curvature_speed.h"
-#include "agmap/version.h"
 
 namespace agmap {
 namespace {
@@ -187,8 +185,7 @@ BakeResult bake_points(const BakeSettings& settings, const ProgressCallback& pro
   const auto t_total = Clock::now();
   BakeResult result;
   nlohmann::json& report = result.report;
-  report["agmap_version"] = AGMAP_VERSION;
-  report["settings"] = settings_to_json(settings);
+  start_report(report, settings);
   report["input_kind"] = is_ply_path(settings.input) ? "ply" : "mesh vertices";
   nlohmann::json& timing = report["seconds"];
   report["meshes"] = nlohmann::json::array();
@@ -331,10 +328,7 @@ BakeResult bake_points(const BakeSettings& settings, const ProgressCallback& pro
     t = Clock::now();
     if (!settings.dump_values.empty()) files.write_text(settings.dump_values, dump_values_text(asset, distances));
     WriteOptions write_options;
-    write_options.non_finite_value = settings.unreached_value;
-    write_options.extras["version"] = AGMAP_VERSION;
-    write_options.extras["fingerprint"] = bake_fingerprint(settings);
-    write_options.extras["settings"] = portable_settings(settings);
+    set_provenance(write_options, settings);
     files.write_with(settings.output, [&](const std::string& path) { write_asset(asset, outputs, path, write_options); });
   }
   report["two_sheet_points"] = two_sheets;
@@ -359,8 +353,7 @@ BakeResult bake_gltf_points(const BakeSettings& settings, const Asset& asset, do
   const auto t_total = Clock::now();
   BakeResult result;
   nlohmann::json& report = result.report;
-  report["agmap_version"] = AGMAP_VERSION;
-  report["settings"] = settings_to_json(settings);
+  start_report(report, settings);
   report["input_kind"] = "gltf points";
   nlohmann::json& timing = report["seconds"];
   timing["load"] = load_seconds;
@@ -471,10 +464,7 @@ BakeResult bake_gltf_points(const BakeSettings& settings, const Asset& asset, do
   const auto t = Clock::now();
   OutputFiles files;  // removes what it wrote unless committed
   if (!settings.dump_values.empty()) files.write_text(settings.dump_values, dump_values_text(all_values));
-  write_options.non_finite_value = settings.unreached_value;
-  write_options.extras["version"] = AGMAP_VERSION;
-  write_options.extras["fingerprint"] = bake_fingerprint(settings);
-  write_options.extras["settings"] = portable_settings(settings);
+  set_provenance(write_options, settings);
   files.write_with(settings.output, [&](const std::string& path) { write_asset(asset, {}, path, write_options); });
   report["two_sheet_points"] = two_sheets;
   timing["write"] = seconds_since(t);

@@ -3,6 +3,10 @@
 #include <algorithm>
 #include <cmath>
 
+#include "agmap/pipeline/fingerprint.h"
+#include "agmap/pipeline/options.h"
+#include "agmap/version.h"
+
 namespace agmap {
 namespace {
 
@@ -11,6 +15,18 @@ nlohmann::json percentiles_json(const Percentiles& p) {
 }
 
 }  // namespace
+
+void start_report(nlohmann::json& report, const BakeSettings& settings) {
+  report["agmap_version"] = AGMAP_VERSION;
+  report["settings"] = settings_to_json(settings);
+}
+
+void set_provenance(WriteOptions& options, const BakeSettings& settings) {
+  options.non_finite_value = settings.unreached_value;
+  options.extras["version"] = AGMAP_VERSION;
+  options.extras["fingerprint"] = bake_fingerprint(settings);
+  options.extras["settings"] = portable_settings(settings);
+}
 
 void report_curvature_speed(nlohmann::json& report, const CurvatureSpeedStats& stats) {
   report["B_mode"] = stats.mode;

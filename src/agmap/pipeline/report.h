@@ -3,10 +3,19 @@
 #pragma once
 #include <nlohmann/json.hpp>
 
+#include "agmap/io/asset.h"
+#include "agmap/pipeline/settings.h"
 #include "agmap/solver/ag_map.h"
 #include "agmap/speed/curvature_speed.h"
 
 namespace agmap {
+
+// agmap_version and settings: how every report starts.
+void start_report(nlohmann::json& report, const BakeSettings& settings);
+
+// What every glTF a bake writes records: the unreached stand-in, and under extras the version, the
+// fingerprint (input files + settings) that batch runs compare, and the portable settings.
+void set_provenance(WriteOptions& options, const BakeSettings& settings);
 
 // B_mode, B, B_absolute, length_scale, gamma, the clamp and the |k_min|, |k_max|, |C| percentiles.
 void report_curvature_speed(nlohmann::json& report, const CurvatureSpeedStats& stats);
