@@ -55,6 +55,11 @@ struct PointPrimitive {
   int first_point = 0;              // offset in the point numbering (see Asset::input_vertex_count)
   RowMatrixX3d positions;           // #P x 3, POSITION as stored (mesh-local), all finite
   RowMatrixX3d normals;             // #P x 3 NORMAL when the primitive has it (normalized), else empty
+  // Where the scene puts it: the nodes of the glTF's scene (`scene`, else scene 0) that instance
+  // this mesh, and the world transform (column vectors, world = T * local) of the first of them;
+  // identity when no node does.
+  int instances = 0;
+  Eigen::Matrix4d world = Eigen::Matrix4d::Identity();
 };
 
 struct AssetDocument;  // the loaded glTF model or OBJ data, opaque outside io/

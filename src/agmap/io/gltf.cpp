@@ -14,6 +14,8 @@
 #include <iterator>
 #include <tuple>
 
+#include <Eigen/Geometry>
+
 #include "agmap/error.h"
 #include "agmap/io/accessor.h"
 #include "agmap/io/document.h"
@@ -43,6 +45,53 @@ std::string one_line(std::string s) {
 bool keep_image_undecoded(tinygltf::Image*, const int, std::string*, std::string*, int, int, const unsigned char*, int,
                           void*) {
   return true;
+}
+
+// A node's own transform (glTF: `matrix`, column-major, or T * R * S).
+Eigen::Matrix4d node_matrix(const tinygltf::Node& node) {
+  Eigen::Matrix4d m = Eigen::Matrix4d::Identity();
+  if (node.matrix.size() == 16) {
+    for (int c = 0; c < 4; ++c)
+      for (int r = 0; r < 4; ++r) m(r, c) = node.matrix[4 * c + r];
+    return m;
+  }
+  if (node.scale.size() == 3) m.topLeftCorner<3, 3>() = Eigen::Vector3d(node.scale[0], node.scale[1], node.scale[2]).asDiagonal();
+  if (node.rotation.size() == 4) {
+    const Eigen::Quaterniond q(node.rotation[3], node.rotation[0], node.rotation[1], node.rotation[2]);
+    m.topLeftCorner<3, 3>() = q.normalized().toRotationMatrix() * m.topLeftCorner<3, 3>();
+  }
+  if (node.translation.size() == 3) m.topRightCorner<3, 1>() << node.translation[0], node.translation[1], node.translation[2];
+  return m;
+}
+
+// For every POINTS primitive: how many nodes of the scene instance its mesh, and the world
+// transform of the first (depth-first from the scene's roots, in order). A cycle or a node reached
+// twice is not walked again.
+void place_point_primitives(const tinygltf::Model& model, std::vector<PointPrimitive>& points) {
+  if (points.empty() || model.scenes.empty()) return;
+  const int scene = model.defaultScene >= 0 && model.defaultScene < static_cast<int>(model.scenes.size()) ? model.defaultScene : 0;
+  const int nn = static_cast<int>(model.nodes.size());
+  std::vector<int> instances(model.meshes.size(), 0);
+  std::vector<Eigen::Matrix4d> world(model.meshes.size(), Eigen::Matrix4d::Identity());
+  std::vector<char> seen(nn, 0);
+  std::vector<std::pair<int, Eigen::Matrix4d>> stack;
+  const auto& roots = model.scenes[scene].nodes;
+  for (auto it = roots.rbegin(); it != roots.rend(); ++it) stack.emplace_back(*it, Eigen::Matrix4d::Identity());
+  while (!stack.empty()) {
+    auto [n, parent] = stack.back();
+    stack.pop_back();
+    if (n < 0 || n >= nn || seen[n]) continue;
+    seen[n] = 1;
+    const tinygltf::Node& node = model.nodes[n];
+    const Eigen::Matrix4d m = parent * node_matrix(node);
+    if (node.mesh >= 0 && node.mesh < static_cast<int>(model.meshes.size()) && instances[node.mesh]++ == 0)
+      world[node.mesh] = m;
+    for (auto c = node.children.rbegin(); c != node.children.rend(); ++c) stack.emplace_back(*c, m);
+  }
+  for (PointPrimitive& pp : points) {
+    pp.instances = instances[pp.mesh];
+    pp.world = world[pp.mesh];
+  }
 }
 
 uint32_t read_u32(const unsigned char* p) {
@@ -317,6 +366,7 @@ Asset load_gltf(const std::string& path, const LoadOptions& options) {
     asset.meshes.push_back(std::move(m));
   }
   if (asset.meshes.empty() && asset.point_primitives.empty()) throw fail("no triangle meshes (only lines)");
+  place_point_primitives(model, asset.point_primitives);
   asset.document = std::move(doc);
   return asset;
 }

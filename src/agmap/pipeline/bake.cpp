@@ -13,6 +13,7 @@
 #include "agmap/io/asset.h"
 #include "agmap/pipeline/curves.h"
 #include "agmap/pipeline/bake_points.h"
+#include "agmap/pipeline/gltf_clouds.h"
 #include "agmap/pipeline/options.h"
 #include "agmap/pipeline/report.h"
 #include "agmap/pipeline/outputs.h"
@@ -103,7 +104,10 @@ BakeResult bake(const BakeSettings& settings, const ProgressCallback& progress) 
   if (asset.meshes.empty() && !asset.point_primitives.empty())
     return bake_gltf_points(settings, asset, seconds_since(t), progress);  // POINTS only: clouds
 
-  const SourceSets sources = resolve_sources(asset, settings);
+  // POINTS primitives beside the meshes are clouds of their own (gltf_clouds.h): no neighbourhood
+  // joins a cloud to a mesh, and a source reaches only the surface it is on.
+  const std::vector<GltfCloud> clouds = gltf_clouds(asset, settings.point_clouds, settings.input);
+  const SourceSets sources = resolve_sources(asset, settings, &clouds);
 
   SolverOptions solver_options;
   solver_options.kind = settings.solver;
@@ -207,6 +211,17 @@ BakeResult bake(const BakeSettings& settings, const ProgressCallback& progress) 
     outputs[m].attributes.insert(outputs[m].attributes.begin(), {std::move(dist), std::move(reach)});
     report["meshes"].push_back(mj);
   }
+  GltfCloudsBake cloud_bake;
+  if (!clouds.empty()) {
+    cloud_bake = bake_gltf_clouds(settings, asset, clouds, sources.per_cloud, progress);
+    for (auto& entry : cloud_bake.report) report["meshes"].push_back(std::move(entry));
+    report["two_sheet_points"] = cloud_bake.two_sheet_points;
+    timing["neighbourhoods"] = cloud_bake.neighbourhood_seconds;
+    timing["normals"] = cloud_bake.normal_seconds;
+    speed_seconds += cloud_bake.speed_seconds;
+    preprocess_seconds += cloud_bake.preprocess_seconds;
+    solve_seconds += cloud_bake.solve_seconds;
+  }
   timing["speed"] = speed_seconds;
   timing["preprocess"] = preprocess_seconds;
   timing["solve"] = solve_seconds;
@@ -215,11 +230,13 @@ BakeResult bake(const BakeSettings& settings, const ProgressCallback& progress) 
   say("write", 0.9);
   t = Clock::now();
   OutputFiles files;  // removes what it wrote unless committed
-  if (!settings.dump_values.empty())
-    files.write_text(settings.dump_values, dump_values_text(asset, distances));
+  if (!settings.dump_values.empty())  // triangle vertices, then points: the input numbering
+    files.write_text(settings.dump_values,
+                     dump_values_text(asset, distances) + dump_values_text(cloud_bake.values));
   if (!settings.curves_json.empty()) files.write_text(settings.curves_json, curves_doc.dump(1) + "\n");
   WriteOptions write_options;
   set_provenance(write_options, settings);
+  write_options.points = std::move(cloud_bake.outputs);
   if (wants_texture(settings)) {
     say("texture", 0.9);
     const auto t_texture = Clock::now();

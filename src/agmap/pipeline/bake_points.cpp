@@ -18,6 +18,7 @@
 #include "agmap/io/point_cloud.h"
 #include "agmap/mesh/point_neighbourhood.h"
 #include "agmap/pipeline/curves.h"
+#include "agmap/pipeline/gltf_clouds.h"
 #include "agmap/pipeline/options.h"
 #include "agmap/pipeline/report.h"
 #include "agmap/pipeline/outputs.h"
@@ -53,14 +54,6 @@ void check_cloud_settings(const BakeSettings& s) {
   if (wants_curves(s)) throw Error(s.input + ": curves (paths, isocontours, offsets, medial axis, ridges) are not made on point clouds yet");
   if (!s.texture.empty() || !s.preview.empty() || s.embed_texture)
     throw Error(s.input + ": textures need a mesh with UVs, not a point cloud");
-}
-
-void warn_two_sheets(const std::string& name, int count, int points, double h) {
-  if (count <= 0) return;
-  std::fprintf(stderr,
-               "agmap: warning: %s: %d of %d points have neighbourhoods spanning two sheets (surfaces closer than "
-               "the neighbourhood radius h = %.4g): distances there may shortcut between sheets\n",
-               name.c_str(), count, points, h);
 }
 
 }  // namespace
@@ -190,7 +183,8 @@ BakeResult bake_points(const BakeSettings& settings, const ProgressCallback& pro
   nlohmann::json& timing = report["seconds"];
   report["meshes"] = nlohmann::json::array();
   double neighbourhood_seconds = 0, normal_seconds = 0, speed_seconds = 0, preprocess_seconds = 0, solve_seconds = 0;
-  int two_sheets = 0;
+  int two_sheets = 0, sheet_cloud_points = 0;
+  double sheet_h = 0;
   auto add_times = [&](const CloudMap& c) {
     neighbourhood_seconds += c.neighbourhood_seconds;
     normal_seconds += c.normal_seconds;
@@ -198,9 +192,11 @@ BakeResult bake_points(const BakeSettings& settings, const ProgressCallback& pro
     preprocess_seconds += c.map.stats.preprocess_seconds;
     solve_seconds += c.map.stats.solve_seconds;
     two_sheets += c.two_sheet_points;
-    warn_two_sheets(settings.input, c.two_sheet_points, static_cast<int>(c.normal.rows()), c.map.stats.h_max);
+    sheet_cloud_points += static_cast<int>(c.normal.rows());
+    sheet_h = std::max(sheet_h, c.map.stats.h_max);
   };
   auto finish_timing = [&] {
+    warn_two_sheets(settings.input, two_sheets, sheet_cloud_points, sheet_h);  // one line for all clouds
     timing["neighbourhoods"] = neighbourhood_seconds;
     timing["normals"] = normal_seconds;
     timing["speed"] = speed_seconds;
@@ -362,103 +358,22 @@ BakeResult bake_gltf_points(const BakeSettings& settings, const Asset& asset, do
   if (!settings.source_attribute.empty())
     throw Error(settings.input + ": --source-attribute is not read from POINTS primitives; use --source-vertex or --source-point");
 
-  // Sources, per primitive: the asset's numbering (points after the triangle vertices, of which a
-  // points-only asset has none).
-  const int np_total = asset.point_primitives.empty()
-                           ? 0
-                           : asset.point_primitives.back().first_point +
-                                 static_cast<int>(asset.point_primitives.back().positions.rows());
-  const long long first = asset.input_vertex_count;
-  std::vector<std::vector<int>> sources(asset.point_primitives.size());
-  auto add_point = [&](int global_point) {
-    for (size_t p = 0; p < asset.point_primitives.size(); ++p) {
-      const PointPrimitive& pp = asset.point_primitives[p];
-      if (global_point >= pp.first_point && global_point < pp.first_point + pp.positions.rows()) {
-        sources[p].push_back(global_point - pp.first_point);
-        return;
-      }
-    }
-  };
-  int source_count = 0;
-  for (long long i : settings.source_vertex) {
-    if (i < first || i >= first + np_total)
-      throw Error(settings.input + ": --source-vertex " + std::to_string(i) + " is out of range (the asset's POINTS primitives hold vertices " +
-                  std::to_string(first) + " to " + std::to_string(first + np_total - 1) + ")");
-    add_point(static_cast<int>(i - first));
-    ++source_count;
-  }
-  for (const Eigen::Vector3d& q : settings.source_point) {
-    int best = -1;
-    double best_d = std::numeric_limits<double>::infinity();
-    for (const PointPrimitive& pp : asset.point_primitives) {
-      if (pp.positions.rows() == 0) continue;
-      Eigen::Index k = 0;
-      const double d = (pp.positions.rowwise() - q.transpose()).rowwise().squaredNorm().minCoeff(&k);
-      if (d < best_d) best_d = d, best = pp.first_point + static_cast<int>(k);
-    }
-    if (best >= 0) add_point(best), ++source_count;
-  }
-  if (source_count == 0) throw Error(settings.input + ": no source given (--source-vertex or --source-point)");
-
-  double neighbourhood_seconds = 0, normal_seconds = 0, speed_seconds = 0, preprocess_seconds = 0, solve_seconds = 0;
-  int two_sheets = 0;
-  WriteOptions write_options;
-  std::vector<double> all_values;
-  for (size_t p = 0; p < asset.point_primitives.size(); ++p) {
-    const PointPrimitive& pp = asset.point_primitives[p];
-    const int np = static_cast<int>(pp.positions.rows());
-    std::vector<double> u(np, std::numeric_limits<double>::infinity());
-    PointOutputs po;
-    po.point_primitive = static_cast<int>(p);
-    nlohmann::json mj;
-    if (!sources[p].empty()) {
-      say("solve", 0.1 + 0.8 * p / asset.point_primitives.size());
-      const CloudMap c = cloud_ag_map(pp.positions, pp.normals, sources[p], settings, settings.input + " (" + pp.name + ")");
-      neighbourhood_seconds += c.neighbourhood_seconds;
-      normal_seconds += c.normal_seconds;
-      speed_seconds += c.speed_seconds;
-      preprocess_seconds += c.map.stats.preprocess_seconds;
-      solve_seconds += c.map.stats.solve_seconds;
-      two_sheets += c.two_sheet_points;
-      warn_two_sheets(settings.input, c.two_sheet_points, np, c.map.stats.h_max);
-      u = c.map.distance;
-      mj = c.report;
-      if (settings.write_curvature) {
-        VertexAttribute kmin{"_AG_KMIN", 1, false, {}}, kmax{"_AG_KMAX", 1, false, {}};
-        for (int v = 0; v < np; ++v) kmin.values.push_back(c.curvature(v, 0)), kmax.values.push_back(c.curvature(v, 1));
-        po.attributes.push_back(std::move(kmin));
-        po.attributes.push_back(std::move(kmax));
-      }
-      if (settings.direction_attribute) {
-        VertexAttribute dir{"_AG_DIRECTION", 3, false, {}};
-        dir.values.assign(c.map.direction.data(), c.map.direction.data() + c.map.direction.size());
-        po.attributes.push_back(std::move(dir));
-      }
-    } else {
-      mj["reached_vertices"] = 0;
-      mj["max_distance"] = 0.0;
-    }
-    mj["name"] = pp.name;
-    mj["mesh"] = pp.mesh;
-    mj["primitive"] = pp.primitive;
-    mj["vertices"] = np;
-    mj["welded_vertices"] = np;
-    mj["triangles"] = 0;
-    mj["sources"] = sources[p].size();
-    report["meshes"].push_back(mj);
-    VertexAttribute dist{"_AG_DISTANCE", 1, false, u};
-    VertexAttribute reach{"_AG_REACHED", 1, true, std::vector<double>(u.size(), 0.0)};
-    for (size_t v = 0; v < u.size(); ++v) reach.values[v] = std::isfinite(u[v]) ? 1.0 : 0.0;
-    po.attributes.insert(po.attributes.begin(), {std::move(dist), std::move(reach)});
-    write_options.points.push_back(std::move(po));
-    all_values.insert(all_values.end(), u.begin(), u.end());
-  }
-  timing["neighbourhoods"] = neighbourhood_seconds;
-  timing["normals"] = normal_seconds;
-  timing["speed"] = speed_seconds;
-  timing["preprocess"] = preprocess_seconds;
-  timing["solve"] = solve_seconds;
+  // Clouds by --point-clouds (gltf_clouds.h); sources in the asset's numbering (points after the
+  // triangle vertices, of which a points-only asset has none).
+  const std::vector<GltfCloud> clouds = gltf_clouds(asset, settings.point_clouds, settings.input);
+  const SourceSets sources = resolve_sources(asset, settings, &clouds);
+  GltfCloudsBake baked = bake_gltf_clouds(settings, asset, clouds, sources.per_cloud, progress);
+  report["meshes"] = std::move(baked.report);
+  timing["neighbourhoods"] = baked.neighbourhood_seconds;
+  timing["normals"] = baked.normal_seconds;
+  timing["speed"] = baked.speed_seconds;
+  timing["preprocess"] = baked.preprocess_seconds;
+  timing["solve"] = baked.solve_seconds;
   timing["extract"] = 0.0;
+  const int two_sheets = baked.two_sheet_points;
+  const std::vector<double>& all_values = baked.values;
+  WriteOptions write_options;
+  write_options.points = std::move(baked.outputs);
 
   say("write", 0.9);
   const auto t = Clock::now();

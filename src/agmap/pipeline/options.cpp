@@ -42,10 +42,10 @@ const std::vector<Entry>& table() {
   using K = OptionKind;
   static const std::vector<Entry> entries = {
       // Sources
-      {{"source-vertex", K::integer_list, "Source vertex in the input's numbering (OBJ: file order; glTF: meshes, then triangle primitives, as stored), 0-based; repeatable", {}, 0},
+      {{"source-vertex", K::integer_list, "Source vertex in the input's numbering (OBJ: file order; glTF: meshes, then triangle primitives, as stored, then the POINTS primitives' points), 0-based; repeatable", {}, 0},
        [](BakeSettings& s, const json& v) { auto a = to_integers(v); s.source_vertex.insert(s.source_vertex.end(), a.begin(), a.end()); },
        [](const BakeSettings& s) { return json(s.source_vertex); }},
-      {{"source-point", K::point_list, "Source at the vertex nearest to X,Y,Z (mesh-local coordinates); repeatable", {}},
+      {{"source-point", K::point_list, "Source at the vertex or point nearest to X,Y,Z (mesh-local coordinates; for a --point-clouds scene cloud, world coordinates); repeatable", {}},
        [](BakeSettings& s, const json& v) { for (const auto& p : v) s.source_point.emplace_back(p[0].get<double>(), p[1].get<double>(), p[2].get<double>()); },
        [](const BakeSettings& s) { return points_json(s.source_point); }},
       {{"source-boundary", K::flag, "Every boundary vertex is a source", {}},
@@ -85,6 +85,15 @@ const std::vector<Entry>& table() {
       {{"as-points", K::flag, "Treat the mesh's welded vertices as a point cloud (Euclidean neighbourhoods, estimated normals); a .ply input always is one", {}},
        [](BakeSettings& s, const json& v) { s.as_points = v.get<bool>(); },
        [](const BakeSettings& s) { return s.as_points ? json(true) : json(); }},
+      {{"point-clouds", K::choice, "How a glTF's POINTS primitives form clouds: scene (default: all of them as one cloud, in world coordinates), mesh (one per mesh, mesh-local) or primitive (one per primitive)", {"scene", "mesh", "primitive"}},
+       [](BakeSettings& s, const json& v) {
+         const std::string g = v.get<std::string>();
+         s.point_clouds = g == "mesh" ? PointCloudGrouping::mesh : g == "primitive" ? PointCloudGrouping::primitive : PointCloudGrouping::scene;
+       },
+       [](const BakeSettings& s) {
+         return s.point_clouds == PointCloudGrouping::scene ? json()
+                : json(s.point_clouds == PointCloudGrouping::mesh ? "mesh" : "primitive");
+       }},
       // Side outputs
       {{"dump-values", K::path, "Write one value per input vertex (%.9g, inf where no source reaches)", {}},
        [](BakeSettings& s, const json& v) { s.dump_values = v.get<std::string>(); },

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "agmap/pipeline/fingerprint.h"
 #include "agmap/pipeline/options.h"
@@ -62,6 +63,14 @@ void report_solve(nlohmann::json& report, const AGMap& map) {
     }
   report["reached_vertices"] = reached;
   report["max_distance"] = umax;
+}
+
+void warn_two_sheets(const std::string& file, int count, int points, double h) {
+  if (count <= 0) return;
+  std::fprintf(stderr,
+               "agmap: warning: %s: %d of %d points have neighbourhoods spanning two sheets (surfaces closer than "
+               "the neighbourhood radius h = %.4g): distances there may shortcut between sheets\n",
+               file.c_str(), count, points, h);
 }
 
 }  // namespace agmap

@@ -1,6 +1,8 @@
 // The pieces of a bake's --report that meshes and point clouds share, so both say the same
 // things under the same names.
 #pragma once
+#include <string>
+
 #include <nlohmann/json.hpp>
 
 #include "agmap/io/asset.h"
@@ -22,5 +24,10 @@ void report_curvature_speed(nlohmann::json& report, const CurvatureSpeedStats& s
 
 // gamma, h, h_min, neighbour and near-front sizes, updates, reached_vertices, max_distance.
 void report_solve(nlohmann::json& report, const AGMap& map);
+
+// The two-sheet warning (geometry/sheets.h), one line on stderr whatever --quiet says (it is about
+// correctness): `count` of `points` points of `file`, h the largest neighbourhood radius. Nothing
+// when count is 0.
+void warn_two_sheets(const std::string& file, int count, int points, double h);
 
 }  // namespace agmap

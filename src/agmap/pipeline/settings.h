@@ -14,6 +14,11 @@
 
 namespace agmap {
 
+// How a glTF's POINTS primitives are grouped into clouds (pipeline/gltf_clouds.h): all of the
+// scene's in world coordinates (node transforms applied), one cloud per mesh (mesh-local), or one
+// per primitive.
+enum class PointCloudGrouping { scene, mesh, primitive };
+
 struct BakeSettings {
   std::string input;
   std::string output;                     // .glb or .gltf; .ply for a .ply input
@@ -65,6 +70,7 @@ struct BakeSettings {
   double weld_tolerance = 1e-6;           // relative to each mesh's bounding-box diagonal
   bool as_points = false;                 // solve a mesh's welded vertices as a point cloud (a .ply
                                           // input always is one): pipeline/bake_points.h
+  PointCloudGrouping point_clouds = PointCloudGrouping::scene;  // glTF POINTS primitives
   // What FLOAT outputs store for unreached vertices: NaN (what it means; glTF-Validator reports
   // each NaN as ACCESSOR_INVALID_FLOAT), or a finite value such as -1 for strict pipelines.
   double unreached_value = std::numeric_limits<double>::quiet_NaN();

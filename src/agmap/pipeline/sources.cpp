@@ -24,14 +24,28 @@ WeldedVertex welded_vertex(const Asset& asset, long long input_vertex) {
   return w;
 }
 
-SourceSets resolve_sources(const Asset& asset, const BakeSettings& settings) {
+SourceSets resolve_sources(const Asset& asset, const BakeSettings& settings, const std::vector<GltfCloud>* clouds) {
   SourceSets sets;
   sets.per_mesh.resize(asset.meshes.size());
+  if (clouds) sets.per_cloud.resize(clouds->size());
   const std::string& file = settings.input;
+  long long points = 0;
+  if (clouds)
+    for (const GltfCloud& c : *clouds) points += c.P.rows();
   for (long long i : settings.source_vertex) {
-    if (i < 0 || i >= asset.input_vertex_count)
+    if (clouds && i >= asset.input_vertex_count && i < asset.input_vertex_count + points) {
+      const CloudRow r = cloud_row(asset, *clouds, i - asset.input_vertex_count);
+      sets.per_cloud[r.cloud].push_back(r.row);
+      continue;
+    }
+    if (i < 0 || i >= asset.input_vertex_count) {
+      if (points > 0)
+        throw Error(file + ": --source-vertex " + std::to_string(i) + " is out of range (the asset has " +
+                    std::to_string(asset.input_vertex_count) + " triangle vertices, then " + std::to_string(points) +
+                    " points, numbered from 0)");
       throw Error(file + ": --source-vertex " + std::to_string(i) + " is out of range (the asset has " +
                   std::to_string(asset.input_vertex_count) + " vertices, numbered from 0)");
+    }
     const WeldedVertex w = welded_vertex(asset, i);
     if (w.mesh < 0 || w.vertex < 0)
       throw Error(file + ": --source-vertex " + std::to_string(i) + " belongs to no triangle");
@@ -54,6 +68,19 @@ SourceSets resolve_sources(const Asset& asset, const BakeSettings& settings) {
           best_vertex = v;
         }
       }
+    }
+    int best_cloud = -1, best_row = -1;
+    if (clouds)
+      for (size_t c = 0; c < clouds->size(); ++c) {
+        const RowMatrixX3d& P = (*clouds)[c].P;
+        if (P.rows() == 0) continue;
+        Eigen::Index k = 0;
+        const double d = (P.rowwise() - p.transpose()).rowwise().squaredNorm().minCoeff(&k);
+        if (d < best) best = d, best_cloud = static_cast<int>(c), best_row = static_cast<int>(k);
+      }
+    if (best_cloud >= 0) {
+      sets.per_cloud[best_cloud].push_back(best_row);
+      continue;
     }
     if (best_mesh < 0) throw Error(file + ": --source-point: the asset has no vertex on a triangle");
     sets.per_mesh[best_mesh].push_back(best_vertex);
@@ -82,6 +109,11 @@ SourceSets resolve_sources(const Asset& asset, const BakeSettings& settings) {
       throw Error(file + ": --source-attribute " + settings.source_attribute + ": no vertex has a value above 0.5");
   }
   bool any = false;
+  for (auto& list : sets.per_cloud) {
+    std::sort(list.begin(), list.end());
+    list.erase(std::unique(list.begin(), list.end()), list.end());
+    any = any || !list.empty();
+  }
   for (auto& list : sets.per_mesh) {
     std::sort(list.begin(), list.end());
     list.erase(std::unique(list.begin(), list.end()), list.end());

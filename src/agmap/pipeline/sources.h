@@ -4,16 +4,22 @@
 #include <vector>
 
 #include "agmap/io/asset.h"
+#include "agmap/pipeline/gltf_clouds.h"
 #include "agmap/pipeline/settings.h"
 
 namespace agmap {
 
 struct SourceSets {
   std::vector<std::vector<int>> per_mesh;  // welded source vertices, one list per asset.meshes entry
+  std::vector<std::vector<int>> per_cloud; // rows of GltfCloud::P, one list per cloud (when clouds are given)
 };
 
-// Throws agmap::Error naming the input when no source is given or one is out of range.
-SourceSets resolve_sources(const Asset& asset, const BakeSettings& settings);
+// Throws agmap::Error naming the input when no source is given or one is out of range. With
+// `clouds` (gltf_clouds of the asset's POINTS primitives), --source-vertex numbers past the
+// triangle vertices are points of those clouds and --source-point takes the nearest of every mesh
+// vertex (mesh-local) and every cloud point (the cloud's coordinates); without, points are refused.
+SourceSets resolve_sources(const Asset& asset, const BakeSettings& settings,
+                           const std::vector<GltfCloud>* clouds = nullptr);
 
 // The mesh and welded vertex of an input vertex (the numbering --source-vertex uses).
 struct WeldedVertex {
