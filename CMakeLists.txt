@@ -53,6 +53,9 @@ agmap_stage(mesh Eigen3::Eigen TBB::tbb)
 target_include_directories(agmap_mesh PUBLIC ${CMAKE_BINARY_DIR}/generated)
 agmap_stage(io agmap_mesh TinyGLTF::TinyGLTF tinyobjloader::tinyobjloader nlohmann_json::nlohmann_json draco::draco)
 agmap_stage(geometry agmap_mesh CGAL::CGAL)
+# CGAL's point set processing takes its Parallel_tag paths (TBB) only with this defined; it stays
+# on the one TU that uses them (geometry/point_normals.cpp).
+set_source_files_properties(src/agmap/geometry/point_normals.cpp PROPERTIES COMPILE_DEFINITIONS CGAL_LINKED_WITH_TBB)
 agmap_stage(speed agmap_geometry)
 agmap_stage(solver agmap_speed agmap_mesh)
 agmap_stage(extract agmap_solver agmap_geometry)

@@ -5,6 +5,7 @@
 #include <random>
 
 #include <Eigen/Geometry>
+#include <tbb/global_control.h>
 
 #include "agmap/error.h"
 #include "agmap/mesh/shapes.h"
@@ -95,5 +96,24 @@ TEST_CASE("align_curvature: turning the normal negates every normal curvature an
     };
     REQUIRE(quad(c) == Approx(-quad(old)).margin(1e-9));
     REQUIRE(cubic(c) == Approx(-cubic(old)).margin(1e-9));
+  }
+}
+
+TEST_CASE("point_normals: the parallel estimation gives the sequential normals, whatever the thread count") {
+  const RowMatrixX3d P = sphere_points(20000, 1.5, 9);
+  for (NormalEstimator est : {NormalEstimator::jet, NormalEstimator::pca}) {
+    PointNormalOptions opt;
+    opt.estimator = est;
+    opt.parallel = false;
+    const PointNormals sequential = point_normals(P, opt);
+    opt.parallel = true;
+    for (int threads : {1, 2, 4, 7}) {
+      tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
+      const PointNormals parallel = point_normals(P, opt);
+      INFO("threads " << threads);
+      REQUIRE(parallel.parts == sequential.parts);
+      REQUIRE(parallel.unoriented == sequential.unoriented);
+      REQUIRE((parallel.normal.array() == sequential.normal.array()).all());  // bit for bit
+    }
   }
 }

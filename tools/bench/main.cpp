@@ -503,6 +503,10 @@ void speeds(const std::string& data, int max_vertices, int repeat) {
 
 }  // namespace
 
+namespace agmap {
+void point_normal_timing(const std::string& data, int repeat);  // normals.cpp
+}
+
 int main(int argc, char** argv) {
   CLI::App app{"agmap bench: accuracy and timing tables for tools/bench/README.md"};
   app.require_subcommand(1);
@@ -532,8 +536,13 @@ int main(int argc, char** argv) {
   speeds_cmd->add_option("--max-vertices", speeds_max, "skip larger meshes");
   speeds_cmd->add_option("--repeat", speeds_repeat, "runs per mesh; the median is reported")->check(CLI::Range(1, 100));
 
+  int normals_repeat = 3;
+  CLI::App* normals_cmd = app.add_subcommand("normals", "point-cloud normal estimation: sequential vs TBB (bunny)");
+  normals_cmd->add_option("--repeat", normals_repeat, "runs; the median is reported")->check(CLI::Range(1, 100));
+
   CLI11_PARSE(app, argc, argv);
   try {
+    if (*normals_cmd) agmap::point_normal_timing(data, normals_repeat);
     if (*acc_cmd) accuracy(acc);
     if (*mesh_cmd) meshes(data, mesh_max);
     if (*tim_cmd) timing(data, tim);

@@ -1,4 +1,5 @@
-// CGAL's point set processing stays in this TU: its headers are heavy.
+// CGAL's point set processing stays in this TU: its headers are heavy. The estimation runs on TBB
+// (CGAL::Parallel_tag; CMakeLists.txt defines CGAL_LINKED_WITH_TBB for this file only).
 #include "agmap/geometry/point_normals.h"
 
 #include <CGAL/Simple_cartesian.h>
@@ -6,6 +7,10 @@
 #include <CGAL/mst_orient_normals.h>
 #include <CGAL/pca_estimate_normals.h>
 #include <CGAL/property_map.h>
+
+#ifndef CGAL_LINKED_WITH_TBB
+#error "point_normals.cpp needs CGAL_LINKED_WITH_TBB (set in CMakeLists.txt) for CGAL::Parallel_tag"
+#endif
 
 #include <cmath>
 #include <string>
@@ -44,10 +49,16 @@ PointNormals point_normals(const RowMatrixX3d& points, const PointNormalOptions&
   }
   const unsigned k = static_cast<unsigned>(std::min(options.neighbors, np - 1));
   const auto params = CGAL::parameters::point_map(PointMap()).normal_map(NormalMap());
-  if (options.estimator == NormalEstimator::jet && k >= 6)  // a degree-2 jet needs 6 points
-    CGAL::jet_estimate_normals<CGAL::Sequential_tag>(items, k, params);
-  else
-    CGAL::pca_estimate_normals<CGAL::Sequential_tag>(items, k, params);
+  // Each point's fit reads only its k nearest points and writes only its own normal, so the
+  // parallel estimation gives the same normals whatever the number of threads.
+  const bool jet = options.estimator == NormalEstimator::jet && k >= 6;  // a degree-2 jet needs 6 points
+  if (options.parallel) {
+    if (jet) CGAL::jet_estimate_normals<CGAL::Parallel_tag>(items, k, params);
+    else CGAL::pca_estimate_normals<CGAL::Parallel_tag>(items, k, params);
+  } else {
+    if (jet) CGAL::jet_estimate_normals<CGAL::Sequential_tag>(items, k, params);
+    else CGAL::pca_estimate_normals<CGAL::Sequential_tag>(items, k, params);
+  }
   for (Item& it : items) std::get<2>(it) = unit(std::get<2>(it));
 
   PointNormals out;

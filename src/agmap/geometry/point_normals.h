@@ -14,6 +14,8 @@ struct PointNormalOptions {
   NormalEstimator estimator = NormalEstimator::jet;
   int neighbors = 18;       // k of the estimation and of the orientation's Riemannian graph (>= 3)
   bool orient = true;       // false: leave CGAL's arbitrary signs (for tests of the orientation)
+  bool parallel = true;     // estimation on TBB's threads (the same normals as sequential, any thread count);
+                            // the orientation is sequential either way
 };
 
 struct PointNormals {
