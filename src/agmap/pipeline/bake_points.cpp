@@ -17,6 +17,7 @@
 #include "agmap/io/asset.h"
 #include "agmap/io/point_cloud.h"
 #include "agmap/mesh/point_neighbourhood.h"
+#include "agmap/pipeline/cloud_curves.h"
 #include "agmap/pipeline/curves.h"
 #include "agmap/pipeline/gltf_clouds.h"
 #include "agmap/pipeline/options.h"
@@ -51,7 +52,7 @@ void check_cloud_settings(const BakeSettings& s) {
   if (!(s.sigma > 0)) throw Error(s.input + ": --sigma must be positive");
   if (s.neighbors < 3) throw Error(s.input + ": --neighbors must be at least 3");
   if (s.solver == SolverKind::ts) throw Error(s.input + ": --solver ts needs triangles; a point cloud has none");
-  if (wants_curves(s)) throw Error(s.input + ": curves (paths, isocontours, offsets, medial axis, ridges) are not made on point clouds yet");
+  check_cloud_curves(s);
   if (!s.texture.empty() || !s.preview.empty() || s.embed_texture)
     throw Error(s.input + ": textures need a mesh with UVs, not a point cloud");
 }
@@ -183,6 +184,8 @@ BakeResult bake_points(const BakeSettings& settings, const ProgressCallback& pro
   nlohmann::json& timing = report["seconds"];
   report["meshes"] = nlohmann::json::array();
   double neighbourhood_seconds = 0, normal_seconds = 0, speed_seconds = 0, preprocess_seconds = 0, solve_seconds = 0;
+  double extract_seconds = 0;
+  nlohmann::json curves_doc = {{"curves", nlohmann::json::array()}};
   int two_sheets = 0, sheet_cloud_points = 0;
   double sheet_h = 0;
   auto add_times = [&](const CloudMap& c) {
@@ -202,7 +205,7 @@ BakeResult bake_points(const BakeSettings& settings, const ProgressCallback& pro
     timing["speed"] = speed_seconds;
     timing["preprocess"] = preprocess_seconds;
     timing["solve"] = solve_seconds;
-    timing["extract"] = 0.0;
+    timing["extract"] = extract_seconds;
   };
 
   say("load", 0.0);
@@ -228,11 +231,27 @@ BakeResult bake_points(const BakeSettings& settings, const ProgressCallback& pro
       sources.push_back(static_cast<int>(best));
     }
     if (sources.empty()) throw Error(settings.input + ": no source given (--source-vertex or --source-point)");
+    std::vector<int> path_queries;
+    for (long long i : settings.path_from) {
+      if (i < 0 || i >= np)
+        throw Error(settings.input + ": --path-from " + std::to_string(i) + " is out of range (the cloud has " +
+                    std::to_string(np) + " points, numbered from 0)");
+      path_queries.push_back(static_cast<int>(i));
+    }
     say("solve", 0.1);
     const CloudMap c = cloud_ag_map(ply.cloud.P, ply.cloud.N, sources, settings, settings.input);
     add_times(c);
     nlohmann::json mj = c.report;
     mj["name"] = std::filesystem::path(settings.input).stem().string();
+    if (wants_curves(settings)) {
+      // A PLY holds no polylines: the curves go to --curves-json only (check_cloud_curves).
+      say("curves", 0.8);
+      const auto t_curves = Clock::now();
+      std::vector<CurveSet> sets;
+      collect_curves(cloud_curves(settings, ply.cloud.P, c, sources, path_queries, mj["curves"]), 0, mj["name"].get<std::string>(), sets,
+                     curves_doc);
+      extract_seconds += seconds_since(t_curves);
+    }
     mj["mesh"] = 0;
     mj["vertices"] = np;
     mj["welded_vertices"] = np;
@@ -245,6 +264,7 @@ BakeResult bake_points(const BakeSettings& settings, const ProgressCallback& pro
     t = Clock::now();
     const std::vector<double>& u = c.map.distance;
     if (!settings.dump_values.empty()) files.write_text(settings.dump_values, dump_values_text(u));
+    if (!settings.curves_json.empty()) files.write_text(settings.curves_json, curves_doc.dump(1) + "\n");
     std::vector<PlyProperty> props;
     props.push_back({"ag_distance", u});
     // ASCII PLY has no NaN that readers agree on (CGAL's, and so agmap's own, refuses "nan"): an
@@ -276,6 +296,17 @@ BakeResult bake_points(const BakeSettings& settings, const ProgressCallback& pro
     const Asset asset = load_asset(settings.input, load_options);
     timing["load"] = seconds_since(t);
     const SourceSets sources = resolve_sources(asset, settings);
+    std::vector<std::vector<int>> path_queries(asset.meshes.size());
+    for (long long i : settings.path_from) {
+      const WeldedVertex w = welded_vertex(asset, i);
+      if (w.mesh < 0 || w.vertex < 0)
+        throw Error(settings.input + ": --path-from " + std::to_string(i) + " is not a vertex on a triangle (the asset has " +
+                    std::to_string(asset.input_vertex_count) + " vertices)");
+      if (sources.per_mesh[w.mesh].empty())
+        throw Error(settings.input + ": --path-from " + std::to_string(i) + ": no source lies on its mesh " +
+                    asset.meshes[w.mesh].name);
+      path_queries[w.mesh].push_back(w.vertex);
+    }
     std::vector<MeshOutputs> outputs(asset.meshes.size());
     std::vector<std::vector<double>> distances(asset.meshes.size());
     for (size_t m = 0; m < asset.meshes.size(); ++m) {
@@ -291,6 +322,13 @@ BakeResult bake_points(const BakeSettings& settings, const ProgressCallback& pro
         add_times(c);
         u = c.map.distance;
         mj = c.report;
+        if (wants_curves(settings)) {
+          say("curves", 0.1 + 0.8 * (m + 0.5) / asset.meshes.size());
+          const auto t_curves = Clock::now();
+          collect_curves(cloud_curves(settings, mesh.surface.V, c, sources.per_mesh[m], path_queries[m], mj["curves"]),
+                         static_cast<int>(m), mesh.name, outputs[m].curves, curves_doc);
+          extract_seconds += seconds_since(t_curves);
+        }
         if (settings.write_curvature) {
           VertexAttribute kmin{"_AG_KMIN", 1, false, {}}, kmax{"_AG_KMAX", 1, false, {}};
           for (int v = 0; v < nv; ++v) kmin.values.push_back(c.curvature(v, 0)), kmax.values.push_back(c.curvature(v, 1));
@@ -323,6 +361,7 @@ BakeResult bake_points(const BakeSettings& settings, const ProgressCallback& pro
     say("write", 0.9);
     t = Clock::now();
     if (!settings.dump_values.empty()) files.write_text(settings.dump_values, dump_values_text(asset, distances));
+    if (!settings.curves_json.empty()) files.write_text(settings.curves_json, curves_doc.dump(1) + "\n");
     WriteOptions write_options;
     set_provenance(write_options, settings);
     files.write_with(settings.output, [&](const std::string& path) { write_asset(asset, outputs, path, write_options); });
@@ -346,6 +385,8 @@ BakeResult bake_gltf_points(const BakeSettings& settings, const Asset& asset, do
     if (progress) progress(stage, f);
   };
   check_cloud_settings(settings);
+  if (wants_curves(settings))
+    throw Error(settings.input + ": curves are not made on glTF POINTS primitives yet; bake the points as PLY, or a mesh with --as-points");
   const auto t_total = Clock::now();
   BakeResult result;
   nlohmann::json& report = result.report;
