@@ -74,8 +74,8 @@ struct Asset {
   int input_vertex_count = 0;
   // glTF POINTS primitives (mode 0): mesh by mesh, primitive by primitive, as stored. Their
   // vertices are numbered for --source-vertex AFTER all triangle vertices: point i of primitive
-  // p is input vertex input_vertex_count + p.first_point + i. An asset whose meshes hold no
-  // triangle primitive but points is baked as clouds, one per primitive (bake_points.h).
+  // p is input vertex input_vertex_count + p.first_point + i. They are baked as clouds, beside
+  // the meshes or alone, grouped by --point-clouds (pipeline/gltf_clouds.h).
   std::vector<PointPrimitive> point_primitives;
   std::shared_ptr<const AssetDocument> document;
 };
