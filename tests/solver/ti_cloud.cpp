@@ -87,7 +87,10 @@ TEST_CASE("ag_map ti: the mesh's own neighbourhoods through the precomputed entr
   // Sharing rows between stages must not change the answer: identical rows, identical map.
   const Surface s = icosphere(3);
   const SpeedField f = euclidean_speed(s);
-  const Neighbourhoods nb = geodesic_neighbourhoods(s, vertex_adjacency(s));
+  // The solver shapes its rows with the speed's normals (neighbourhood.h); so does this caller.
+  NeighbourhoodOptions no;
+  no.keep_distance = false;
+  const Neighbourhoods nb = geodesic_neighbourhoods(s, vertex_adjacency(s), no, &f.normal);
   const AGMap a = ag_map(s, f, {5});
   AGMapSolver solver(s, f, nb);
   const AGMap b = solver.solve({5});

@@ -330,8 +330,21 @@ std::vector<NamedSurface> shared_surfaces(const std::string& data, int max_verti
   return out;
 }
 
-void meshes(const std::string& data, int max_vertices) {
+struct MeshesArgs {
+  int max_vertices = 100000;
+  SolverOptions ti = ti_options(4);
+  std::string projection = "arc";
+  std::string dump_dir;  // per-vertex CSV (x, y, z, exact, ti, ts, heat) per mesh, for plots
+};
+
+void meshes(const std::string& data, const MeshesArgs& args) {
+  const int max_vertices = args.max_vertices;
   std::printf("## Euclidean map vs exact polyhedral geodesics (CGAL Surface_mesh_shortest_path)\n\n");
+  std::printf("TI: sigma %g, n_i %d, %s h, %s projection, %s.\n\n", args.ti.neighbourhood.sigma,
+              args.ti.neighbourhood.target_count, args.ti.neighbourhood.per_vertex ? "per-vertex" : "global",
+              args.projection.c_str(),
+              args.ti.short_segments ? "rows cut at 15 degrees of normal turn and at the boundary, short segments"
+                                     : "plain eq. (4) rows, every AF segment");
   std::printf("Source: the first referenced vertex. MRE over the vertices the exact distance reaches.\n\n");
   const std::vector<NamedSurface> list = shared_surfaces(data, max_vertices);
   std::printf("| mesh | vertices | TI MRE | TI max | TS MRE | heat (iDT) MRE | heat max | TI s | TS s | heat s | exact s |\n");
@@ -346,11 +359,19 @@ void meshes(const std::string& data, int max_vertices) {
       const std::vector<double> heat = heat_method_distance(m.surface, {source});
       const double t_heat = seconds_since(t0);
       const SpeedField speed = euclidean_speed(m.surface);
-      const Run ti = run_solver(m.surface, speed, source, ti_options(4));
+      const Run ti = run_solver(m.surface, speed, source, args.ti);
       const Run ts = run_solver(m.surface, speed, source, ts_options());
       const RelativeError ti_e = relative_error(ti.map.distance, exact);
       const RelativeError ts_e = relative_error(ts.map.distance, exact);
       const RelativeError heat_e = relative_error(heat, exact);
+      if (!args.dump_dir.empty()) {
+        std::ofstream csv(args.dump_dir + "/" + m.name + ".csv");
+        csv << "x,y,z,exact,ti,ts,heat\n";
+        csv.precision(9);
+        for (int v = 0; v < m.surface.V.rows(); ++v)
+          csv << m.surface.V(v, 0) << ',' << m.surface.V(v, 1) << ',' << m.surface.V(v, 2) << ',' << exact[v] << ','
+              << ti.map.distance[v] << ',' << ts.map.distance[v] << ',' << heat[v] << '\n';
+      }
       std::printf("| %s | %ld | %.3f%% | %.1f%% | %.3f%% | %.3f%% | %.1f%% | %.3f | %.3f | %.3f | %.2f |\n",
                   m.name.c_str(), static_cast<long>(m.surface.V.rows()), 100 * ti_e.mean, 100 * ti_e.max,
                   100 * ts_e.mean, 100 * heat_e.mean, 100 * heat_e.max, ti.seconds, ts.seconds, t_heat,
@@ -520,9 +541,20 @@ int main(int argc, char** argv) {
   acc_cmd->add_option("--sigma", acc.sigmas, "sigma values of the sweep (eq. 4)");
   acc_cmd->add_option("--seed", acc.seed, "point-set seed");
 
-  int mesh_max = 100000;
+  MeshesArgs mesh_args;
+  bool mesh_global_h = false;
   CLI::App* mesh_cmd = app.add_subcommand("meshes", "euclidean TI/TS vs exact geodesics and the heat method");
-  mesh_cmd->add_option("--max-vertices", mesh_max, "skip larger meshes");
+  mesh_cmd->add_option("--max-vertices", mesh_args.max_vertices, "skip larger meshes");
+  mesh_cmd->add_option("--sigma", mesh_args.ti.neighbourhood.sigma, "TI's sigma (eq. 4)");
+  mesh_cmd->add_option("--neighbors", mesh_args.ti.neighbourhood.target_count, "TI's n_i (eq. 4)");
+  mesh_cmd->add_option("--projection", mesh_args.projection, "TI's tangent projection")
+      ->check(CLI::IsMember({"arc", "chord", "orthogonal"}));
+  mesh_cmd->add_flag("--global-h", mesh_global_h, "TI with the paper's single global h");
+  bool mesh_plain_rows = false;
+  mesh_cmd->add_flag("--plain-rows", mesh_plain_rows,
+                     "TI with eq. (4) balls and every AF segment (no curvature cut, boundary visibility or short segments)");
+  mesh_cmd->add_option("--dump", mesh_args.dump_dir, "write per-vertex CSVs (x,y,z,exact,ti,ts,heat) here")
+      ->check(CLI::ExistingDirectory);
 
   TimingArgs tim;
   CLI::App* tim_cmd = app.add_subcommand("timing", "preprocessing, solve, Dijkstra ratio, memory");
@@ -544,7 +576,18 @@ int main(int argc, char** argv) {
   try {
     if (*normals_cmd) agmap::point_normal_timing(data, normals_repeat);
     if (*acc_cmd) accuracy(acc);
-    if (*mesh_cmd) meshes(data, mesh_max);
+    if (*mesh_cmd) {
+      mesh_args.ti.neighbourhood.per_vertex = !mesh_global_h;
+      if (mesh_plain_rows) {
+        mesh_args.ti.neighbourhood.max_normal_angle = 0;
+        mesh_args.ti.neighbourhood.boundary_visibility = false;
+        mesh_args.ti.short_segments = false;
+      }
+      mesh_args.ti.projection = mesh_args.projection == "arc"     ? TangentProjection::arc_length
+                                : mesh_args.projection == "chord" ? TangentProjection::chord_length
+                                                                  : TangentProjection::orthogonal;
+      meshes(data, mesh_args);
+    }
     if (*tim_cmd) timing(data, tim);
     if (*speeds_cmd) speeds(data, speeds_max, speeds_repeat);
   } catch (const std::exception& e) {

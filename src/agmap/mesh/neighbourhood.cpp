@@ -4,6 +4,8 @@
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 
+#include <Eigen/Geometry>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -17,13 +19,195 @@ namespace {
 struct Scratch {
   std::vector<double> dist;
   std::vector<int> touched;
-  explicit Scratch(size_t n) : dist(n, std::numeric_limits<double>::infinity()) {}
+  std::vector<int> mark;                    // refine_row's membership flags, all 0 between calls
+  std::vector<std::pair<int, int>> edges;   // refine_row's boundary edges
+  explicit Scratch(size_t n) : dist(n, std::numeric_limits<double>::infinity()), mark(n, 0) {}
 };
 
 struct Row {
   std::vector<int> index;
   std::vector<float> distance;
 };
+
+// The mesh boundary as a vertex-to-vertex CSR (the edges that exactly one face uses), and for each
+// boundary vertex the corners of its faces there, as pairs of the faces' other two vertices.
+struct BoundaryEdges {
+  std::vector<int> offsets, other;
+  std::vector<int> corner_offsets;              // #V+1; empty rows for interior vertices
+  std::vector<std::pair<int, int>> corners;
+  bool empty() const { return other.empty(); }
+  const int* begin(int v) const { return other.data() + offsets[v]; }
+  const int* end(int v) const { return other.data() + offsets[v + 1]; }
+  bool on_boundary(int v) const { return offsets[v + 1] > offsets[v]; }
+};
+
+BoundaryEdges boundary_edges(const Surface& surface) {
+  const int nv = static_cast<int>(surface.V.rows());
+  std::vector<std::pair<int, int>> edges;
+  edges.reserve(size_t(surface.F.rows()) * 3);
+  for (int f = 0; f < surface.F.rows(); ++f)
+    for (int c = 0; c < 3; ++c) {
+      const int a = surface.F(f, c), b = surface.F(f, (c + 1) % 3);
+      if (a != b) edges.emplace_back(std::min(a, b), std::max(a, b));
+    }
+  std::sort(edges.begin(), edges.end());
+  BoundaryEdges out;
+  out.offsets.assign(size_t(nv) + 1, 0);
+  std::vector<std::pair<int, int>> once;
+  for (size_t i = 0; i < edges.size();) {
+    size_t j = i;
+    while (j < edges.size() && edges[j] == edges[i]) ++j;
+    if (j - i == 1) {
+      once.push_back(edges[i]);
+      once.emplace_back(edges[i].second, edges[i].first);
+    }
+    i = j;
+  }
+  std::sort(once.begin(), once.end());
+  for (const auto& e : once) ++out.offsets[e.first + 1];
+  for (int v = 0; v < nv; ++v) out.offsets[v + 1] += out.offsets[v];
+  out.other.reserve(once.size());
+  for (const auto& e : once) out.other.push_back(e.second);
+  out.corner_offsets.assign(size_t(nv) + 1, 0);
+  if (once.empty()) return out;
+  std::vector<std::pair<int, std::pair<int, int>>> corners;
+  for (int f = 0; f < surface.F.rows(); ++f)
+    for (int c = 0; c < 3; ++c) {
+      const int v = surface.F(f, c);
+      if (out.on_boundary(v)) corners.push_back({v, {surface.F(f, (c + 1) % 3), surface.F(f, (c + 2) % 3)}});
+    }
+  std::sort(corners.begin(), corners.end());
+  for (const auto& e : corners) ++out.corner_offsets[e.first + 1];
+  for (int v = 0; v < nv; ++v) out.corner_offsets[v + 1] += out.corner_offsets[v];
+  for (const auto& e : corners) out.corners.push_back(e.second);
+  return out;
+}
+
+// What the refinements of neighbourhood.h need besides the options.
+struct Refine {
+  const RowMatrixX3d* normals = nullptr;
+  const BoundaryEdges* boundary = nullptr;
+  std::vector<std::pair<int, int>>* edges = nullptr;  // scratch
+};
+
+// Whether the segments p0 p1 and q0 q1 (2-D) cross at a point interior to both.
+bool segments_cross(const double p0[2], const double p1[2], const double q0[2], const double q1[2]) {
+  auto orient = [](const double a[2], const double b[2], const double c[2]) {
+    return (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]);
+  };
+  const double d1 = orient(q0, q1, p0), d2 = orient(q0, q1, p1);
+  const double d3 = orient(p0, p1, q0), d4 = orient(p0, p1, q1);
+  return ((d1 > 0 && d2 < 0) || (d1 < 0 && d2 > 0)) && ((d3 > 0 && d4 < 0) || (d3 < 0 && d4 > 0));
+}
+
+// The refinements of neighbourhood.h on one gathered row (nearest first, within `radius`): cuts
+// the row at the shrunken radius (returned) and drops hidden neighbours.
+double refine_row(const Surface& surface, const Adjacency& adj, const Refine& refine, int source,
+                  const NeighbourhoodOptions& opt, double spacing, double radius, Row& row,
+                  std::vector<int>& mark) {
+  const RowMatrixX3d& N = *refine.normals;
+  const Eigen::RowVector3d n0 = N.row(source);
+  if (opt.max_normal_angle > 0) {
+    double floor_r = opt.min_sigma * spacing;
+    for (const int* w = adj.begin(source); w != adj.end(source); ++w)
+      floor_r = std::max(floor_r, (surface.V.row(source) - surface.V.row(*w)).norm() * (1 + 1e-9));
+    const double cmin = std::cos(opt.max_normal_angle);
+    for (size_t k = 0; k < row.index.size() && row.distance[k] <= radius; ++k) {
+      if (row.distance[k] <= floor_r || n0.dot(N.row(row.index[k])) >= cmin) continue;
+      // Just inside this neighbour's distance, so that it and all farther ones leave the row.
+      radius = std::max(floor_r, std::nextafter(double(row.distance[k]), 0.0));
+      break;
+    }
+  }
+  while (!row.distance.empty() && row.distance.back() > radius) {
+    row.distance.pop_back();
+    row.index.pop_back();
+  }
+  if (!opt.boundary_visibility || refine.boundary == nullptr || refine.boundary->empty()) return radius;
+  // Boundary edges with both ends in the ball (the centre included): an edge with an end outside
+  // is at most partly inside, and a chord that it hides is hidden by the next edge in, too.
+  const BoundaryEdges& be = *refine.boundary;
+  for (int v : row.index) mark[v] = 1;
+  mark[source] = 1;
+  std::vector<std::pair<int, int>>& edges = *refine.edges;
+  edges.clear();
+  auto take = [&](int v) {
+    for (const int* w = be.begin(v); w != be.end(v); ++w)
+      if (*w > v && mark[*w]) edges.emplace_back(v, *w);
+  };
+  take(source);
+  for (int v : row.index) take(v);
+  for (int v : row.index) mark[v] = 0;
+  mark[source] = 0;
+  if (edges.empty()) return radius;  // no boundary vertex in the ball either
+  Eigen::RowVector3d t1 = std::abs(n0.x()) < 0.9 ? Eigen::RowVector3d(1, 0, 0) : Eigen::RowVector3d(0, 1, 0);
+  t1 = (t1 - t1.dot(n0) * n0).normalized();
+  const Eigen::RowVector3d t2 = n0.cross(t1);
+  auto chart = [&](int v, double out[2]) {
+    const Eigen::RowVector3d d = surface.V.row(v) - surface.V.row(source);
+    out[0] = d.dot(t1);
+    out[1] = d.dot(t2);
+  };
+  const double o[2] = {0, 0};
+  // Whether the chord leaves boundary vertex `from` into one of its faces (towards `to`): a chord
+  // that leaves through the open side of a boundary vertex runs outside the surface at once, and
+  // crosses no boundary edge properly on its way out.
+  auto enters_surface = [&](int from, int to) {
+    double f0[2], t0[2];
+    chart(from, f0);
+    chart(to, t0);
+    const double d[2] = {t0[0] - f0[0], t0[1] - f0[1]};
+    for (int c = be.corner_offsets[from]; c < be.corner_offsets[from + 1]; ++c) {
+      double a[2], b[2];
+      chart(be.corners[c].first, a);
+      chart(be.corners[c].second, b);
+      const double a0 = a[0] - f0[0], a1 = a[1] - f0[1], b0 = b[0] - f0[0], b1 = b[1] - f0[1];
+      const double ab = a0 * b1 - a1 * b0, ad = a0 * d[1] - a1 * d[0], db = d[0] * b1 - d[1] * b0;
+      const double tol = 1e-9 * (std::abs(a0 * d[1]) + std::abs(a1 * d[0]) + std::abs(d[0] * b1) + std::abs(d[1] * b0));
+      if (ab > 0 ? (ad >= -tol && db >= -tol) : (ad <= tol && db <= tol)) return true;
+    }
+    return false;
+  };
+  const bool source_on_boundary = be.on_boundary(source);
+  size_t keep = 0;
+  for (size_t k = 0; k < row.index.size(); ++k) {
+    const int p = row.index[k];
+    double pp[2];
+    chart(p, pp);
+    bool hidden = (source_on_boundary && !enters_surface(source, p)) || (be.on_boundary(p) && !enters_surface(p, source));
+    const double len2 = pp[0] * pp[0] + pp[1] * pp[1];
+    for (size_t e = 0; e < edges.size() && !hidden; ++e) {
+      const auto [a, b] = edges[e];
+      if (a == source || b == source || a == p || b == p) continue;
+      double qa[2], qb[2];
+      chart(a, qa);
+      chart(b, qb);
+      if (segments_cross(o, pp, qa, qb)) {
+        hidden = true;
+        break;
+      }
+      // A chord through a boundary vertex (grids put them exactly in line) crosses no edge
+      // properly; it stays on the surface only if it enters a face there both ways.
+      for (int w : {a, b}) {
+        const double* q = w == a ? qa : qb;
+        const double t = (q[0] * pp[0] + q[1] * pp[1]) / len2;
+        const double off = q[0] * pp[1] - q[1] * pp[0];  // |chord| times the distance from it
+        if (t > 1e-9 && t < 1 - 1e-9 && std::abs(off) <= 1e-9 * len2 &&
+            !(enters_surface(w, source) && enters_surface(w, p))) {
+          hidden = true;
+          break;
+        }
+      }
+    }
+    if (hidden) continue;
+    row.index[keep] = p;
+    row.distance[keep] = row.distance[k];
+    ++keep;
+  }
+  row.index.resize(keep);
+  row.distance.resize(keep);
+  return radius;
+}
 
 // A best-first search from `source` until the n-th settled vertex (which defines s_i) and then
 // out to the radius that s_i implies, or to `fixed_radius` when that is given. The key is the
@@ -32,7 +216,7 @@ struct Row {
 // the source inside the ball, so other sheets that pass close by stay out, and the rows do not
 // depend on how the points are triangulated; edge paths zigzag across skinny triangles and
 // overestimate distances there, which moves s_i, h_i and the rows with the triangulation.
-void gather(const Surface& surface, const Adjacency& adj, int source, const NeighbourhoodOptions& opt,
+void gather(const Surface& surface, const Adjacency& adj, Refine refine, int source, const NeighbourhoodOptions& opt,
             double fixed_radius, Scratch& scratch, Row& row, double& spacing, double& radius) {
   using Item = std::pair<double, int>;
   std::priority_queue<Item, std::vector<Item>, std::greater<Item>> heap;
@@ -90,6 +274,12 @@ void gather(const Surface& surface, const Adjacency& adj, int source, const Neig
     std::sort(order.begin(), order.end());
     for (size_t k = 0; k < order.size(); ++k) row.distance[k] = order[k].first, row.index[k] = order[k].second;
   }
+  if (refine.normals) {
+    refine.edges = &scratch.edges;
+    // `radius` stays eq. (4)'s h_i: the near front of an anisotropic speed reaches gamma h_i from
+    // it (over rows, which stay connected through the one-ring floor).
+    refine_row(surface, adj, refine, source, opt, spacing, radius, row, scratch.mark);
+  }
   // With sigma * sqrt(pi / n_i) < 1 the radius falls inside the n_i vertices already gathered.
   while (!row.distance.empty() && row.distance.back() > radius) {
     row.distance.pop_back();
@@ -102,14 +292,24 @@ void gather(const Surface& surface, const Adjacency& adj, int source, const Neig
 }  // namespace
 
 Neighbourhoods geodesic_neighbourhoods(const Surface& surface, const Adjacency& adjacency,
-                                       const NeighbourhoodOptions& options) {
+                                       const NeighbourhoodOptions& options, const RowMatrixX3d* normals) {
   if (options.target_count < 3) throw Error("neighbourhoods: --neighbors must be at least 3");
   if (!(options.sigma > 0)) throw Error("neighbourhoods: --sigma must be positive");
   const int nv = static_cast<int>(surface.V.rows());
   Neighbourhoods out;
   out.radius.assign(nv, 0.0);
   out.spacing.assign(nv, 0.0);
+  if (normals && normals->rows() != nv)
+    throw Error("neighbourhoods: " + std::to_string(normals->rows()) + " normals for " + std::to_string(nv) + " vertices");
   tbb::enumerable_thread_specific<Scratch> scratch([nv] { return Scratch(nv); });
+  // The refinements apply to per-vertex radii only: the global-h mode is the paper's.
+  BoundaryEdges boundary;
+  Refine refine;
+  if (normals && options.per_vertex) {
+    refine.normals = normals;
+    if (options.boundary_visibility) boundary = boundary_edges(surface);
+    refine.boundary = &boundary;
+  }
 
   // Rows are gathered in parallel a batch at a time and appended in vertex order, so the only
   // per-vertex storage is the final flat arrays (plus one batch of rows), not a vector pair per
@@ -128,7 +328,7 @@ Neighbourhoods geodesic_neighbourhoods(const Surface& surface, const Adjacency& 
         Scratch& s = scratch.local();
         for (int v = r.begin(); v < r.end(); ++v) {
           double spacing = 0, radius = 0;
-          gather(surface, adjacency, v, options, fixed ? h : 0.0, s, rows[v - b0], spacing, radius);
+          gather(surface, adjacency, fixed ? Refine{} : refine, v, options, fixed ? h : 0.0, s, rows[v - b0], spacing, radius);
           if (!fixed) out.spacing[v] = spacing;
           out.radius[v] = radius;
         }

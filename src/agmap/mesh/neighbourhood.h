@@ -2,6 +2,19 @@
 // the vertices within radius h of it. Distances are straight-line distances to the centre, over
 // the vertices that the mesh connects to it inside the ball (a local geodesic distance that does
 // not depend on the triangulation), or edge-path Dijkstra distances with edge_paths.
+//
+// Given vertex normals, two refinements make each row a patch on which eq. (5)'s tangent-plane
+// chart is accurate (the paper's single h is set by sampling density alone, and the error of the
+// chart grows with h over the curvature radius: on the shared meshes sigma = 2 was 2-5x more
+// accurate than sigma = 4 where the surface bends, and less accurate where it is flat):
+//   - the row stops short of the nearest neighbour whose normal turns more than max_normal_angle
+//     from the centre's, so it reaches about max_normal_angle * R for curvature radius R, but
+//     never less than min_sigma spacings nor less than the vertex's longest edge (the row always
+//     holds the mesh's one-ring, so the march can always advance where TS's would); radius[v]
+//     stays eq. (4)'s h_i, from which an anisotropic speed's near front reaches gamma h_i;
+//   - a neighbour whose chord from the centre crosses the mesh boundary (projected to the centre's
+//     tangent plane) is dropped: behind a reflex corner of a boundary the straight chord leaves the
+//     surface and would shortcut the geodesic, which bends round the corner.
 #pragma once
 #include <vector>
 
@@ -18,6 +31,10 @@ struct NeighbourhoodOptions {
   bool edge_paths = false;  // true: Dijkstra over edge lengths (triangulation-dependent)
   bool keep_distance = true;  // false: leave Neighbourhoods::distance empty (the solver does not
                               // read it; it is 4 bytes per neighbour, a third of the rows' memory)
+  // The refinements above; they apply only when normals are passed. 0 turns the shrink off.
+  double max_normal_angle = 0.26;  // radians (15 degrees)
+  double min_sigma = 1.5;          // the floor of a shrunken h_i, in sample spacings
+  bool boundary_visibility = true;
 };
 
 struct Neighbourhoods {
@@ -25,7 +42,8 @@ struct Neighbourhoods {
   std::vector<int> index;         // neighbour ids, nearest first, the vertex itself excluded
   std::vector<float> distance;    // distance to each neighbour, as NeighbourhoodOptions says (empty when
                                   // NeighbourhoodOptions::keep_distance is false)
-  std::vector<double> radius;     // h_i, the radius each row was gathered to
+  std::vector<double> radius;     // h_i of eq. (4), the radius each row was gathered to (the rows'
+                                  // refinements may keep only part of that ball)
   std::vector<double> spacing;    // s_i * sqrt(pi / n_i): the local sample spacing estimate
   double h_max = 0.0;             // eq. (4): max_i h_i
   double h_min = 0.0;             // min_i h_i (the paper's path-tracing step d uses it)
@@ -35,8 +53,11 @@ struct Neighbourhoods {
 };
 
 // Rows are computed in parallel; the result does not depend on the number of threads.
-// Isolated vertices get empty rows and radius 0.
+// Isolated vertices get empty rows and radius 0. normals: #V x 3 unit vertex normals for the
+// refinements above, or null for plain eq. (4) balls. With the paper's global h (per_vertex false)
+// the refinements are not applied: that mode reproduces the paper.
 Neighbourhoods geodesic_neighbourhoods(const Surface& surface, const Adjacency& adjacency,
-                                       const NeighbourhoodOptions& options = {});
+                                       const NeighbourhoodOptions& options = {},
+                                       const RowMatrixX3d* normals = nullptr);
 
 }  // namespace agmap

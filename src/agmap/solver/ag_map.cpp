@@ -130,7 +130,13 @@ AGMapSolver::AGMapSolver(const Surface& surface, const SpeedField& speed, const 
   if (options.kind == SolverKind::ti) {
     NeighbourhoodOptions nopt = options.neighbourhood;
     nopt.keep_distance = false;  // the march never reads it; it would be a third of the rows
-    m.neighbourhoods = geodesic_neighbourhoods(surface, m.adjacency, nopt);
+    // The speed field's normals shape the rows (neighbourhood.h): rows stop at the boundary, and
+    // for an isotropic speed they stop short where the surface bends. With gamma > 1 the near
+    // front reaches gamma h_i over the rows, and shrunken rows (like eq. (5) restricted to short
+    // segments) gave the f1 map on spot local minima that sent paths hopping across the surface
+    // (tests/pipeline/curvature_paths.cpp), so anisotropic speeds keep eq. (4)'s balls.
+    if (m.gamma > 1 + 1e-9) nopt.max_normal_angle = 0;
+    m.neighbourhoods = geodesic_neighbourhoods(surface, m.adjacency, nopt, &speed.normal);
   } else {
     for (int v = 0; v < nv; ++v)
       for (const int* w = m.adjacency.begin(v); w != m.adjacency.end(v); ++w)

@@ -35,6 +35,10 @@ struct SolverOptions {
   // ti.cpp and the speed_max bound in segment_update.h). They leave the map unchanged; false
   // evaluates everything in full (for tests and the bench's before/after).
   bool prune = true;
+  // ti: eq. (5) only on AF segments whose ends are in each other's rows (ti.cpp says why);
+  // false: on every AF segment, as the paper does. Applied to isotropic speeds only (gamma 1;
+  // ag_map.cpp says why), like NeighbourhoodOptions::max_normal_angle.
+  bool short_segments = true;
 };
 
 struct SolveStats {

@@ -2,6 +2,7 @@
 // instead of mesh edges, candidate sets C_jk of empty triangles on each candidate's tangent plane,
 // Considered as their union, and the accepted front AF updated by splitting the segment nearest
 // to each newly accepted vertex.
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <vector>
@@ -43,6 +44,7 @@ struct TiMarch : March {
   std::vector<double> xyz;      // positions of `outer`, contiguous
   std::vector<int> touched;     // vertices with a finite u that are not yet accepted (fallback)
   long long fallback = 0, candidate_total = 0, region_total = 0, accepted = 0;
+  bool short_segments = true;  // SolverOptions::short_segments
 
   TiMarch(const Surface& s, const SpeedField& f, const Neighbourhoods& n, double g, TangentProjection projection, AGMap& out)
       : March(s, f, projection, out), nb(n), gamma(g), head(this->n, -1), cand_count(this->n, 0), stamp(this->n, 0) {
@@ -54,6 +56,39 @@ struct TiMarch : March {
       epoch = 1;
     }
     return epoch;
+  }
+
+  // Whether a and b are in each other's rows (either way: per-vertex rows are not symmetric).
+  bool row_neighbours(int a, int b) const {
+    return std::find(nb.begin(a), nb.end(a), b) != nb.end(a) || std::find(nb.begin(b), nb.end(b), a) != nb.end(b);
+  }
+
+  // near_boundary[v]: v's row holds a boundary vertex (or v is one), so rows near v may have
+  // dropped hidden neighbours; elsewhere every pair within reach sees each other.
+  std::vector<unsigned char> near_boundary;
+  bool sees(int a, int b) const { return !short_segments || !near_boundary[a] || row_neighbours(a, b); }
+
+  void mark_near_boundary(const Surface& surface) {
+    near_boundary.assign(n, 0);
+    std::vector<std::pair<int, int>> edges;
+    edges.reserve(size_t(surface.F.rows()) * 3);
+    for (int f = 0; f < surface.F.rows(); ++f)
+      for (int c = 0; c < 3; ++c) {
+        const int a = surface.F(f, c), b = surface.F(f, (c + 1) % 3);
+        if (a != b) edges.emplace_back(std::min(a, b), std::max(a, b));
+      }
+    std::sort(edges.begin(), edges.end());
+    std::vector<unsigned char> on_boundary(n, 0);
+    for (size_t i = 0; i < edges.size();) {
+      size_t j = i;
+      while (j < edges.size() && edges[j] == edges[i]) ++j;
+      if (j - i == 1) on_boundary[edges[i].first] = on_boundary[edges[i].second] = 1;
+      i = j;
+    }
+    for (int v = 0; v < n; ++v) {
+      near_boundary[v] = on_boundary[v];
+      for (const int* p = nb.begin(v); p != nb.end(v) && !near_boundary[v]; ++p) near_boundary[v] = on_boundary[*p];
+    }
   }
 
   void note_finite(int v, double before) {
@@ -292,6 +327,14 @@ struct TiMarch : March {
     // eq. (5) with the new segments (or the point x) on the region around x. The two halves of a
     // two-sided segment are one segment for eq. (5).
     const bool same = npairs == 2 && pairs[0][1] == pairs[1][1];
+    // eq. (5) interpolates u linearly along a segment, which is only accurate while the segment
+    // is short against the curvature: a segment whose ends are not in each other's rows (AF
+    // segments keep one end when they split, so they can stretch far past h) is not used for
+    // eq. (5); x's point update stands in for it. Its candidate set still shapes Considered.
+    // On the shared meshes this halved the euclidean error on fandisk and the bunny.
+    bool usable[2] = {true, true};
+    if (short_segments)
+      for (int i = 0; i < npairs; ++i) usable[i] = row_neighbours(x, pairs[i][1]);
     collect_region(x);
     region_total += long(region.size());
     const int ep = epoch;  // region members are stamped with it
@@ -303,10 +346,17 @@ struct TiMarch : March {
       const double before = u[v];
       bool better = false;
       if (point) {
-        better = improve(v, x, x);
+        if (sees(v, x)) better = improve(v, x, x);
       } else {
-        better = improve(v, pairs[0][0], pairs[0][1]);
-        if (!same) better = improve(v, pairs[1][0], pairs[1][1]) || better;
+        // Near the boundary the rows leave out what the boundary hides (neighbourhood.h); a
+        // segment x x_j is applied to v only if v sees x and x_j, or the triangle v x x_j would
+        // reach round a reflex corner (candidates of the new segments come from x_j's row too).
+        const bool vx = sees(v, x);
+        const bool u0 = vx && usable[0] && sees(v, pairs[0][1]);
+        const bool u1 = vx && !same && usable[1] && sees(v, pairs[1][1]);
+        if (vx && (!u0 || (!same && !u1))) better = improve(v, x, x);
+        if (u0) better = improve(v, pairs[0][0], pairs[0][1]) || better;
+        if (u1) better = improve(v, pairs[1][0], pairs[1][1]) || better;
       }
       if (better) {
         note_finite(v, before);
@@ -377,6 +427,8 @@ void march_ti(const Surface& surface, const SpeedField& field, const Neighbourho
               const std::vector<int>& sources, double gamma, const SolverOptions& options, AGMap& out) {
   TiMarch m(surface, field, nb, gamma, options.projection, out);
   m.prune = options.prune;
+  m.short_segments = options.short_segments && gamma <= 1 + 1e-9;  // isotropic only: ag_map.cpp
+  if (m.short_segments) m.mark_near_boundary(surface);
   m.run(sources);
   out.stats.fallback_accepts = m.fallback;
   out.stats.mean_candidates = m.created_segments ? double(m.candidate_total) / double(m.created_segments) : 0.0;
