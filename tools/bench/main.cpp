@@ -7,6 +7,7 @@
 //             and the ratio of the solve to a plain Dijkstra over the same edges, on the shared
 //             meshes and generated meshes of 10K to 1M vertices
 //   speeds    the curvature preprocessing per vertex and the f1 / f2 solves against euclidean
+//   refinement the observed order of convergence on refined icospheres and random planes
 // Every table is markdown on stdout. Timings are medians of --repeat runs in this process.
 #include <CLI/CLI.hpp>
 #include <malloc.h>
@@ -388,6 +389,106 @@ void meshes(const std::string& data, const MeshesArgs& args) {
   std::printf("\n");
 }
 
+// ---- refinement: observed order of convergence -----------------------------------------------
+
+// Mean edge length: the mesh size h of the order estimate.
+double mean_edge_length(const Surface& s) {
+  double sum = 0;
+  for (int f = 0; f < s.F.rows(); ++f)
+    for (int c = 0; c < 3; ++c) sum += (s.V.row(s.F(f, c)) - s.V.row(s.F(f, (c + 1) % 3))).norm();
+  return sum / (3.0 * double(s.F.rows()));
+}
+
+struct RefinementRow {
+  std::string name;
+  long vertices = 0;
+  double h = 0;
+  double ti = 0, ts = 0;          // MRE
+  double ti_abs = 0, ts_abs = 0;  // mean |u - exact| / mean exact
+};
+
+// mean |u - exact| over mean exact, over the vertices both reach: unlike the MRE it is not
+// dominated by the first rings round a point source, whose relative error does not fall with h.
+double normalised_abs_error(const std::vector<double>& u, const std::vector<double>& exact) {
+  double num = 0, den = 0;
+  for (size_t i = 0; i < u.size(); ++i)
+    if (std::isfinite(u[i]) && std::isfinite(exact[i])) num += std::abs(u[i] - exact[i]), den += exact[i];
+  return den > 0 ? num / den : std::numeric_limits<double>::quiet_NaN();
+}
+
+void fill_errors(RefinementRow& r, const std::vector<double>& ti, const std::vector<double>& ts,
+                 const std::vector<double>& exact) {
+  r.ti = relative_error(ti, exact).mean;
+  r.ts = relative_error(ts, exact).mean;
+  r.ti_abs = normalised_abs_error(ti, exact);
+  r.ts_abs = normalised_abs_error(ts, exact);
+}
+
+// order_k = log(e_{k-1} / e_k) / log(h_{k-1} / h_k): the observed order between two levels.
+void print_refinement(const std::string& title, const std::vector<RefinementRow>& rows) {
+  std::printf("### %s\n\n", title.c_str());
+  std::printf("| mesh | V | mean edge | TI MRE | order | TS MRE | order | TI abs | order | TS abs | order |\n"
+              "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+  for (size_t k = 0; k < rows.size(); ++k) {
+    const RefinementRow& r = rows[k];
+    auto order = [&](double RefinementRow::*e) {
+      if (k == 0) return std::string("-");
+      char buf[32];
+      std::snprintf(buf, sizeof buf, "%.2f", std::log(rows[k - 1].*e / r.*e) / std::log(rows[k - 1].h / r.h));
+      return std::string(buf);
+    };
+    std::printf("| %s | %ld | %.4g | %.4f%% | %s | %.4f%% | %s | %.4f%% | %s | %.4f%% | %s |\n", r.name.c_str(),
+                r.vertices, r.h, 100 * r.ti, order(&RefinementRow::ti).c_str(), 100 * r.ts,
+                order(&RefinementRow::ts).c_str(), 100 * r.ti_abs, order(&RefinementRow::ti_abs).c_str(),
+                100 * r.ts_abs, order(&RefinementRow::ts_abs).c_str());
+    std::fflush(stdout);
+  }
+  std::printf("\n");
+}
+
+void refinement(int max_level, int max_points) {
+  std::printf("## Refinement: observed order of convergence (TI at default settings, TS)\n\n");
+  std::printf("order = log(e_coarse / e_fine) / log(h_coarse / h_fine), h the mean edge length; MRE the mean "
+              "relative error, abs = mean |u - exact| / mean exact.\n\n");
+  {
+    std::vector<RefinementRow> rows;
+    for (int level = 2; level <= max_level; ++level) {
+      const Surface s = icosphere(level);
+      std::vector<double> exact(s.V.rows());
+      for (int v = 0; v < s.V.rows(); ++v) exact[v] = std::acos(std::clamp(s.V.row(v).dot(s.V.row(0)), -1.0, 1.0));
+      const SpeedField f = euclidean_speed(s);
+      RefinementRow r{"icosphere " + std::to_string(level), long(s.V.rows()), mean_edge_length(s)};
+      fill_errors(r, run_solver(s, f, 0, ti_options(4)).map.distance, run_solver(s, f, 0, ts_options()).map.distance,
+                  exact);
+      rows.push_back(r);
+    }
+    print_refinement("Euclidean on the unit icosphere against great circles (source vertex 0)", rows);
+  }
+  for (int metric = 0; metric < 2; ++metric) {
+    std::vector<RefinementRow> rows;
+    for (int n = 1375; n <= max_points; n *= 4) {
+      SquareSampleOptions so;
+      so.count = n;
+      so.seed = 1;
+      const Surface plane = delaunay_plane(sample_unit_square(so));
+      const int source = nearest_vertex(plane, Eigen::RowVector3d(0.5, 0.5, 0));
+      std::vector<double> exact(plane.V.rows());
+      for (int v = 0; v < plane.V.rows(); ++v) {
+        const double dx = plane.V(v, 0) - plane.V(source, 0), dy = plane.V(v, 1) - plane.V(source, 1);
+        exact[v] = metric == 0 ? std::abs(dx) + std::abs(dy) : std::sqrt(dx * dx + dy * dy);
+      }
+      const SpeedField f = metric == 0 ? l1_speed(plane, 0) : euclidean_speed(plane);
+      RefinementRow r{"random plane " + std::to_string(n), long(plane.V.rows()), mean_edge_length(plane)};
+      fill_errors(r, run_solver(plane, f, source, ti_options(4)).map.distance,
+                  run_solver(plane, f, source, ts_options()).map.distance, exact);
+      rows.push_back(r);
+    }
+    print_refinement(metric == 0 ? "l1 on random planes (Delaunay), source near (0.5, 0.5)"
+                                 : "Euclidean on random planes (Delaunay), source near (0.5, 0.5)",
+                     rows);
+  }
+}
+
 // ---- timing -----------------------------------------------------------------------------------
 
 struct TimingArgs {
@@ -556,6 +657,11 @@ int main(int argc, char** argv) {
   mesh_cmd->add_option("--dump", mesh_args.dump_dir, "write per-vertex CSVs (x,y,z,exact,ti,ts,heat) here")
       ->check(CLI::ExistingDirectory);
 
+  int refine_level = 6, refine_points = 88000;
+  CLI::App* ref_cmd = app.add_subcommand("refinement", "observed order of convergence under refinement");
+  ref_cmd->add_option("--max-level", refine_level, "finest icosphere level")->check(CLI::Range(3, 8));
+  ref_cmd->add_option("--max-points", refine_points, "most random plane points (1375 x 4^k)");
+
   TimingArgs tim;
   CLI::App* tim_cmd = app.add_subcommand("timing", "preprocessing, solve, Dijkstra ratio, memory");
   tim_cmd->add_option("--repeat", tim.repeat, "runs per mesh; the median is reported")->check(CLI::Range(1, 100));
@@ -588,6 +694,7 @@ int main(int argc, char** argv) {
                                                                   : TangentProjection::orthogonal;
       meshes(data, mesh_args);
     }
+    if (*ref_cmd) refinement(refine_level, refine_points);
     if (*tim_cmd) timing(data, tim);
     if (*speeds_cmd) speeds(data, speeds_max, speeds_repeat);
   } catch (const std::exception& e) {
