@@ -341,11 +341,14 @@ struct MeshesArgs {
 void meshes(const std::string& data, const MeshesArgs& args) {
   const int max_vertices = args.max_vertices;
   std::printf("## Euclidean map vs exact polyhedral geodesics (CGAL Surface_mesh_shortest_path)\n\n");
-  std::printf("TI: sigma %g, n_i %d, %s h, %s projection, %s.\n\n", args.ti.neighbourhood.sigma,
+  std::printf("TI: sigma %g, n_i %d, %s h, %s projection, ", args.ti.neighbourhood.sigma,
               args.ti.neighbourhood.target_count, args.ti.neighbourhood.per_vertex ? "per-vertex" : "global",
-              args.projection.c_str(),
-              args.ti.short_segments ? "rows cut at 15 degrees of normal turn and at the boundary, short segments"
-                                     : "plain eq. (4) rows, every AF segment");
+              args.projection.c_str());
+  if (args.ti.short_segments)
+    std::printf("rows cut where the normal turns %.0f degrees (floor %.1f spacings) and at the boundary, short segments.\n\n",
+                args.ti.neighbourhood.max_normal_angle * 180 / kPi, args.ti.neighbourhood.min_sigma);
+  else
+    std::printf("plain eq. (4) rows, every AF segment.\n\n");
   std::printf("Source: the first referenced vertex. MRE over the vertices the exact distance reaches.\n\n");
   const std::vector<NamedSurface> list = shared_surfaces(data, max_vertices);
   std::printf("| mesh | vertices | TI MRE | TI max | TS MRE | heat (iDT) MRE | heat max | TI s | TS s | heat s | exact s |\n");
@@ -651,6 +654,9 @@ int main(int argc, char** argv) {
   mesh_cmd->add_option("--projection", mesh_args.projection, "TI's tangent projection")
       ->check(CLI::IsMember({"arc", "chord", "orthogonal"}));
   mesh_cmd->add_flag("--global-h", mesh_global_h, "TI with the paper's single global h");
+  double mesh_angle_deg = -1;
+  mesh_cmd->add_option("--max-normal-angle", mesh_angle_deg, "TI rows stop where the normal turns this many degrees");
+  mesh_cmd->add_option("--min-sigma", mesh_args.ti.neighbourhood.min_sigma, "floor of a cut row, in spacings");
   bool mesh_plain_rows = false;
   mesh_cmd->add_flag("--plain-rows", mesh_plain_rows,
                      "TI with eq. (4) balls and every AF segment (no curvature cut, boundary visibility or short segments)");
@@ -684,6 +690,7 @@ int main(int argc, char** argv) {
     if (*acc_cmd) accuracy(acc);
     if (*mesh_cmd) {
       mesh_args.ti.neighbourhood.per_vertex = !mesh_global_h;
+      if (mesh_angle_deg >= 0) mesh_args.ti.neighbourhood.max_normal_angle = mesh_angle_deg * kPi / 180;
       if (mesh_plain_rows) {
         mesh_args.ti.neighbourhood.max_normal_angle = 0;
         mesh_args.ti.neighbourhood.boundary_visibility = false;

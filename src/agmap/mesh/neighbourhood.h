@@ -32,7 +32,7 @@ struct NeighbourhoodOptions {
   bool keep_distance = true;  // false: leave Neighbourhoods::distance empty (the solver does not
                               // read it; it is 4 bytes per neighbour, a third of the rows' memory)
   // The refinements above; they apply only when normals are passed. 0 turns the shrink off.
-  double max_normal_angle = 0.26;  // radians (15 degrees)
+  double max_normal_angle = 0.35;  // radians (20 degrees; 10-30 tried in tools/bench/README.md)
   double min_sigma = 1.5;          // the floor of a shrunken h_i, in sample spacings
   bool boundary_visibility = true;
 };
