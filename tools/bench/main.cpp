@@ -345,8 +345,10 @@ void meshes(const std::string& data, const MeshesArgs& args) {
               args.ti.neighbourhood.target_count, args.ti.neighbourhood.per_vertex ? "per-vertex" : "global",
               args.projection.c_str());
   if (args.ti.short_segments)
-    std::printf("rows cut where the normal turns %.0f degrees (floor %.1f spacings) and at the boundary, short segments.\n\n",
-                args.ti.neighbourhood.max_normal_angle * 180 / kPi, args.ti.neighbourhood.min_sigma);
+    std::printf("rows cut where the normal turns %.0f degrees (floor %.1f spacings) and at the boundary, eq. (5) on "
+                "segments of row neighbours up to %.1f spacings.\n\n",
+                args.ti.neighbourhood.max_normal_angle * 180 / kPi, args.ti.neighbourhood.min_sigma,
+                args.ti.max_segment_spacings);
   else
     std::printf("plain eq. (4) rows, every AF segment.\n\n");
   std::printf("Source: the first referenced vertex. MRE over the vertices the exact distance reaches.\n\n");
@@ -657,6 +659,8 @@ int main(int argc, char** argv) {
   double mesh_angle_deg = -1;
   mesh_cmd->add_option("--max-normal-angle", mesh_angle_deg, "TI rows stop where the normal turns this many degrees");
   mesh_cmd->add_option("--min-sigma", mesh_args.ti.neighbourhood.min_sigma, "floor of a cut row, in spacings");
+  mesh_cmd->add_option("--max-segment-spacings", mesh_args.ti.max_segment_spacings,
+                       "eq. (5) only on AF segments up to this many spacings (0: row membership only)");
   bool mesh_plain_rows = false;
   mesh_cmd->add_flag("--plain-rows", mesh_plain_rows,
                      "TI with eq. (4) balls and every AF segment (no curvature cut, boundary visibility or short segments)");

@@ -135,7 +135,7 @@ AGMapSolver::AGMapSolver(const Surface& surface, const SpeedField& speed, const 
     // front reaches gamma h_i over the rows, and shrunken rows (like eq. (5) restricted to short
     // segments) gave the f1 map on spot local minima that sent paths hopping across the surface
     // (tests/pipeline/curvature_paths.cpp), so anisotropic speeds keep eq. (4)'s balls.
-    if (m.gamma > 1 + 1e-9) nopt.max_normal_angle = 0;
+    if (m.gamma > detail::kNearlyIsotropic) nopt.max_normal_angle = 0;
     m.neighbourhoods = geodesic_neighbourhoods(surface, m.adjacency, nopt, &speed.normal);
   } else {
     for (int v = 0; v < nv; ++v)

@@ -35,10 +35,16 @@ struct SolverOptions {
   // ti.cpp and the speed_max bound in segment_update.h). They leave the map unchanged; false
   // evaluates everything in full (for tests and the bench's before/after).
   bool prune = true;
+  // The previous eq. (5) minimiser of the curvature speeds (an 8-point scan and 24 golden-section
+  // steps, segment_update_scan) instead of the bounded search: for comparisons only.
+  bool scan_minimiser = false;
   // ti: eq. (5) only on AF segments whose ends are in each other's rows (ti.cpp says why);
   // false: on every AF segment, as the paper does. Applied to isotropic speeds only (gamma 1;
   // ag_map.cpp says why), like NeighbourhoodOptions::max_normal_angle.
   bool short_segments = true;
+  // With short_segments, on meshes: nor on segments longer than this many local sample spacings
+  // (Neighbourhoods::spacing; 0: row membership only). Point clouds use row membership only.
+  double max_segment_spacings = 2.0;
 };
 
 struct SolveStats {

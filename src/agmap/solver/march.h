@@ -16,6 +16,11 @@ namespace agmap::detail {
 
 enum : unsigned char { kFar = 0, kConsidered = 1, kAccepted = 2 };
 
+// Speeds with gamma up to this are treated as isotropic by the refinements that ag_map.cpp
+// applies to isotropic speeds only (jet-fitted curvature on a sphere gives f1 a gamma of
+// 1 + 1e-4, not 1, and that must not switch them off).
+constexpr double kNearlyIsotropic = 1.05;
+
 struct March {
   const double* V;   // #V x 3 row-major positions
   const double* e1;  // tangent frames of the speed field, row-major
@@ -32,6 +37,7 @@ struct March {
   std::vector<double> f_top;          // speed_max per vertex: the bound eq. (5)'s pruning uses
   long long pruned = 0;               // updates settled by that bound
   bool prune = true;                  // SolverOptions::prune
+  bool scan_minimiser = false;        // SolverOptions::scan_minimiser
   std::vector<std::pair<double, int>> heap;  // min-heap by time; stale entries skipped on pop
   long long updates = 0;
 
@@ -102,7 +108,7 @@ struct March {
     project(x, k, B);
     // Only a value below u[x] is kept, so u[x] is the cutoff: identical maps, less work.
     const double cutoff = prune ? u[x] : std::numeric_limits<double>::infinity();
-    const SegmentUpdate r = segment_update(*field, x, A, B, u[j], u[k], cutoff, f_top[x]);
+    const SegmentUpdate r = segment_update(*field, x, A, B, u[j], u[k], cutoff, f_top[x], scan_minimiser);
     ++updates;
     pruned += r.pruned;
     ++nf_count[x];

@@ -45,6 +45,7 @@ struct TiMarch : March {
   std::vector<int> touched;     // vertices with a finite u that are not yet accepted (fallback)
   long long fallback = 0, candidate_total = 0, region_total = 0, accepted = 0;
   bool short_segments = true;  // SolverOptions::short_segments
+  double max_segment_spacings = 2.0;  // SolverOptions::max_segment_spacings
 
   TiMarch(const Surface& s, const SpeedField& f, const Neighbourhoods& n, double g, TangentProjection projection, AGMap& out)
       : March(s, f, projection, out), nb(n), gamma(g), head(this->n, -1), cand_count(this->n, 0), stamp(this->n, 0) {
@@ -331,10 +332,20 @@ struct TiMarch : March {
     // is short against the curvature: a segment whose ends are not in each other's rows (AF
     // segments keep one end when they split, so they can stretch far past h) is not used for
     // eq. (5); x's point update stands in for it. Its candidate set still shapes Considered.
-    // On the shared meshes this halved the euclidean error on fandisk and the bunny.
+    // Nor is one longer than max_segment_spacings local sample spacings (Neighbourhoods::spacing).
+    // On the shared meshes row membership alone halved the euclidean error on fandisk and the
+    // bunny; the length limit of 2 spacings then took the low-poly Fox from 13% to 6% and the
+    // truck's body from 7.7% to 2.3% (tools/bench/README.md: 1, 1.5, 2 and 2.5 were tried).
     bool usable[2] = {true, true};
     if (short_segments)
-      for (int i = 0; i < npairs; ++i) usable[i] = row_neighbours(x, pairs[i][1]);
+      for (int i = 0; i < npairs; ++i) {
+        const int j = pairs[i][1];
+        usable[i] = row_neighbours(x, j);
+        if (usable[i] && max_segment_spacings > 0 && nb.spacing.size() == size_t(n)) {
+          const double r = max_segment_spacings * std::max(nb.spacing[x], nb.spacing[j]);
+          if (r > 0) usable[i] = dist2(x, j) <= r * r;
+        }
+      }
     collect_region(x);
     region_total += long(region.size());
     const int ep = epoch;  // region members are stamped with it
@@ -427,7 +438,12 @@ void march_ti(const Surface& surface, const SpeedField& field, const Neighbourho
               const std::vector<int>& sources, double gamma, const SolverOptions& options, AGMap& out) {
   TiMarch m(surface, field, nb, gamma, options.projection, out);
   m.prune = options.prune;
-  m.short_segments = options.short_segments && gamma <= 1 + 1e-9;  // isotropic only: ag_map.cpp
+  m.scan_minimiser = options.scan_minimiser;
+  m.short_segments = options.short_segments && gamma <= kNearlyIsotropic;  // isotropic only: ag_map.cpp
+  // Meshes only: on a random sphere cloud the limit made the map depend on acceptance order (the
+  // f1 and euclidean maps of tests/pipeline/cloud_curvature.cpp, which must agree up to a
+  // constant, differed by 2% at one point instead of 2e-4).
+  m.max_segment_spacings = surface.F.rows() > 0 ? options.max_segment_spacings : 0.0;
   if (m.short_segments) m.mark_near_boundary(surface);
   m.run(sources);
   out.stats.fallback_accepts = m.fallback;
