@@ -3,6 +3,8 @@
 
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <limits>
+#include <random>
 
 using namespace agmap;
 using namespace agmap::detail;
@@ -87,4 +89,95 @@ TEST_CASE("segment_update: a point update is distance over speed plus the value"
   CHECK(r.value == Approx(7.0));
   CHECK(r.a1 == Approx(0.6));
   CHECK(r.a2 == Approx(0.8));
+}
+
+namespace {
+
+// The global minimum of g on [0, 1]: the best of 10^5 + 1 samples of t, refined by golden
+// section over the two sample gaps beside it (the reference the curvature minimiser must match).
+double dense(const SpeedField& f, const double A[2], const double B[2], double uj, double uk) {
+  constexpr int n = 100000;
+  SegmentUpdate r;
+  double best = 1e300;
+  int best_i = 0;
+  for (int i = 0; i <= n; ++i) {
+    evaluate_at(f, 0, A, B, uj, uk, double(i) / n, r);
+    if (r.value < best) best = r.value, best_i = i;
+  }
+  double lo = std::max(best_i - 1, 0) / double(n), hi = std::min(best_i + 1, n) / double(n);
+  for (int it = 0; it < 60; ++it) {
+    const double c = hi - 0.618033988749895 * (hi - lo), e = lo + 0.618033988749895 * (hi - lo);
+    SegmentUpdate gc, ge;
+    evaluate_at(f, 0, A, B, uj, uk, c, gc);
+    evaluate_at(f, 0, A, B, uj, uk, e, ge);
+    best = std::min({best, gc.value, ge.value});
+    (gc.value < ge.value ? hi : lo) = gc.value < ge.value ? e : c;
+  }
+  return best;
+}
+
+struct RandomCase {
+  SpeedField f;
+  double A[2], B[2], uj, uk;
+};
+
+// Random tensors (saddles, definite, near-parabolic; gamma up to ~50) and segments: across x,
+// beside it, far away and short, through x, and with end values as a front would give them.
+RandomCase random_case(Metric metric, std::mt19937& rng) {
+  std::uniform_real_distribution<double> U(-1, 1), P(0, 1);
+  RandomCase c{one_vertex(metric), {0, 0}, {0, 0}, 0, 0};
+  if (metric == Metric::curvature) {
+    c.f.N = Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>(1, 3);
+    c.f.N << 5 * U(rng), 5 * U(rng), 5 * U(rng);
+    if (P(rng) < 0.2) c.f.N(0, 2) = c.f.N(0, 1) * c.f.N(0, 1) / (c.f.N(0, 0) + 1e-9 * U(rng));  // parabolic
+  } else {
+    c.f.C = Eigen::Matrix<double, Eigen::Dynamic, 4, Eigen::RowMajor>(1, 4);
+    c.f.C << 5 * U(rng), 5 * U(rng), 5 * U(rng), 5 * U(rng);
+  }
+  c.f.B_absolute = 0.8 * P(rng);
+  const double kind = P(rng);
+  const double cx = 3 * U(rng), cy = 3 * U(rng), len = kind < 0.5 ? 0.2 + 2 * P(rng) : 0.3 * P(rng);
+  const double th = 3.14159265358979323846 * U(rng);
+  c.A[0] = cx + len * std::cos(th), c.A[1] = cy + len * std::sin(th);
+  c.B[0] = cx - len * std::cos(th), c.B[1] = cy - len * std::sin(th);
+  if (kind > 0.9) c.A[0] = -c.B[0], c.A[1] = -c.B[1];  // x on the segment
+  if (kind > 0.97) c.A[0] = c.B[0] * 1e-9, c.A[1] = c.B[1] * 1e-9;  // x at an end
+  const double dist = std::hypot(c.A[0] - c.B[0], c.A[1] - c.B[1]);
+  c.uk = 1 + P(rng);
+  c.uj = std::max(0.0, c.uk + dist * U(rng) * (P(rng) < 0.5 ? 1 : 3));
+  return c;
+}
+
+}  // namespace
+
+TEST_CASE("segment_update: curvature minimiser matches a dense scan on random segments and tensors") {
+  std::mt19937 rng(11);
+  for (Metric metric : {Metric::curvature, Metric::curvature_variation}) {
+    int old_worse = 0;
+    double worst = 0, old_worst = 0;
+    const int trials = 3000;
+    for (int trial = 0; trial < trials; ++trial) {
+      const RandomCase c = random_case(metric, rng);
+      const double ref = dense(c.f, c.A, c.B, c.uj, c.uk);
+      const SegmentUpdate r = segment_update(c.f, 0, c.A, c.B, c.uj, c.uk);
+      const SegmentUpdate old = segment_update(c.f, 0, c.A, c.B, c.uj, c.uk, std::numeric_limits<double>::infinity(), 1.0, true);
+      INFO(metric_name(metric) << " trial " << trial << ": A " << c.A[0] << "," << c.A[1] << " B " << c.B[0] << ","
+                               << c.B[1] << " uj " << c.uj << " uk " << c.uk << " new " << r.value << " ref " << ref
+                               << " old " << old.value);
+      // The value is g at the t returned, so it cannot be below the true minimum; the reference is
+      // that minimum to ~1e-12 except at a kink (x on the segment), where the minimiser may be lower.
+      SegmentUpdate at;
+      evaluate_at(c.f, 0, c.A, c.B, c.uj, c.uk, r.t, at);
+      REQUIRE(r.value == Approx(at.value).epsilon(1e-12).margin(1e-12));
+      REQUIRE(r.t >= 0);
+      REQUIRE(r.t <= 1);
+      REQUIRE(r.value >= ref - 1e-6 * std::abs(ref));
+      REQUIRE(r.value <= ref + 1e-6 * std::abs(ref));
+      worst = std::max(worst, r.value / ref - 1);
+      old_worst = std::max(old_worst, old.value / ref - 1);
+      old_worse += old.value > ref * (1 + 1e-6);
+    }
+    WARN(metric_name(metric) << ": new minimiser worst excess " << worst << "; old: worst " << old_worst << ", "
+                             << old_worse << " of " << trials << " above 1e-6");
+  }
 }

@@ -84,6 +84,7 @@ void march_ts(const Surface& surface, const SpeedField& field, const Adjacency& 
               const std::vector<int>& sources, double gamma, const SolverOptions& options, AGMap& out) {
   TsMarch m(surface, field, adjacency, h * gamma, options.projection, out);
   m.prune = options.prune;
+  m.scan_minimiser = options.scan_minimiser;
   m.run(sources);
   out.stats.mean_update_region = m.accepted ? double(m.region_total) / double(m.accepted) : 0.0;
   out.stats.front_segments = long(m.segment_total);
