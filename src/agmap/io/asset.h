@@ -140,6 +140,17 @@ struct PointOutputs {
   std::vector<VertexAttribute> attributes;  // values: #P x components (VertexAttribute rules)
 };
 
+// The curves of one glTF POINTS cloud (pipeline/gltf_clouds.h), placed by the frame its points are in.
+struct PointCurves {
+  // >= 0: the points (and so the curves) are in this glTF mesh's local frame; each CurveSet becomes
+  // a child node of every node instancing the mesh, as MeshOutputs::curves do. -1: world
+  // coordinates; each CurveSet becomes a root node without transform of the scene the POINTS
+  // world transforms came from (`scene`, else scene 0), or a parentless node when there is none.
+  int mesh = -1;
+  std::vector<CurveSet> curves;
+  nlohmann::json node_extras;       // the nodes' "extras" (e.g. which cloud); null: none
+};
+
 struct WriteOptions {
   nlohmann::json extras;            // merged into asset.extras.agmap of the output
   // What FLOAT attributes (and curve _AG_DISTANCE) store where a value is not finite or a vertex
@@ -149,6 +160,7 @@ struct WriteOptions {
   double non_finite_value = std::numeric_limits<double>::quiet_NaN();
   std::vector<EmbeddedTexture> textures;    // images to embed (see EmbeddedTexture)
   std::vector<PointOutputs> points;         // new accessors on POINTS primitives (glTF input only)
+  std::vector<PointCurves> point_curves;    // line nodes for POINTS clouds (glTF input only)
 };
 
 // Writes `asset` with `outputs` (one per asset.meshes entry, or none) to `path`: .glb or .gltf by

@@ -259,7 +259,7 @@ int add_curve_mesh(Out& out, const CurveSet& cs, float missing) {
 }
 
 // A child node named after the curve set under every node that instances `mesh`.
-void attach_curves(Out& out, int mesh, int curve_mesh, const std::string& name) {
+void attach_curves(Out& out, int mesh, int curve_mesh, const std::string& name, const ojson& extras = ojson()) {
   if (!out.json.contains("nodes")) return;
   const size_t n = out.json["nodes"].size();
   for (size_t i = 0; i < n; ++i) {
@@ -268,6 +268,7 @@ void attach_curves(Out& out, int mesh, int curve_mesh, const std::string& name) 
     ojson child = ojson::object();
     child["name"] = name;
     child["mesh"] = curve_mesh;
+    if (!extras.is_null()) child["extras"] = extras;
     out.json["nodes"].push_back(child);
     ojson& parent = out.json["nodes"][i];
     if (!parent.contains("children")) parent["children"] = ojson::array();
@@ -438,6 +439,21 @@ int push_to(ojson& json, const char* key, ojson value) {
   if (!json.contains(key) || !json[key].is_array()) json[key] = ojson::array();
   json[key].push_back(std::move(value));
   return static_cast<int>(json[key].size()) - 1;
+}
+
+// A root node without transform for curves in world coordinates, in the scene whose node
+// transforms made those coordinates (io/gltf.cpp: `scene`, else scene 0).
+void add_root_curves(Out& out, int curve_mesh, const std::string& name, const ojson& extras) {
+  ojson node = {{"name", name}, {"mesh", curve_mesh}};
+  if (!extras.is_null()) node["extras"] = extras;
+  const int n = push_to(out.json, "nodes", node);
+  ojson& j = out.json;
+  if (!j.contains("scenes") || !j["scenes"].is_array() || j["scenes"].empty()) return;
+  int scene = j.contains("scene") && j["scene"].is_number_integer() ? j["scene"].get<int>() : 0;
+  if (scene < 0 || scene >= static_cast<int>(j["scenes"].size())) scene = 0;
+  ojson& sc = j["scenes"][scene];
+  if (!sc.contains("nodes") || !sc["nodes"].is_array()) sc["nodes"] = ojson::array();
+  sc["nodes"].push_back(n);
 }
 
 // The image, a sampler, a texture and an unlit material showing it on a copy of the mesh.
@@ -670,6 +686,27 @@ void write_asset(const Asset& asset, const std::vector<MeshOutputs>& outputs, co
         acc = out.add_float_accessor(f, attr.components, false);
       }
       out.json["meshes"][pp.mesh]["primitives"][pp.primitive]["attributes"][attr.name] = acc;
+    }
+  }
+  // Curves of POINTS clouds: in their mesh's frame under its nodes, or world curves at the root.
+  for (const PointCurves& pc : options.point_curves) {
+    if (doc.kind != AssetDocument::Kind::gltf) throw Error(path + ": point-cloud curves need a glTF input");
+    const int meshes = static_cast<int>(doc.model.meshes.size());
+    if (pc.mesh < -1 || pc.mesh >= meshes)
+      throw Error(path + ": point-cloud curves for mesh " + std::to_string(pc.mesh) + ", which does not exist");
+    const ojson extras = pc.node_extras.is_null() ? ojson() : ojson::parse(pc.node_extras.dump());
+    for (const CurveSet& cs : pc.curves) {
+      if (cs.node_name.empty()) throw Error(path + ": a curve set needs a node name");
+      for (const Polyline& pl : cs.curves)
+        if (!pl.values.empty() && pl.values.size() != pl.points.size())
+          throw Error(path + ": a polyline of " + cs.node_name + " has " + std::to_string(pl.values.size()) +
+                      " values for " + std::to_string(pl.points.size()) + " points");
+      const int cm = add_curve_mesh(out, cs, missing);
+      if (cm < 0) continue;
+      if (pc.mesh >= 0)
+        attach_curves(out, pc.mesh, cm, cs.node_name, extras);
+      else
+        add_root_curves(out, cm, cs.node_name, extras);
     }
   }
   for (const EmbeddedTexture& et : options.textures) embed_texture(out, asset, et);

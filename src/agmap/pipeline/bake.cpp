@@ -115,18 +115,9 @@ BakeResult bake(const BakeSettings& settings, const ProgressCallback& progress) 
   solver_options.neighbourhood.target_count = settings.neighbors;
   solver_options.neighbourhood.per_vertex = !settings.global_h;
 
-  // --path-from vertices, by mesh.
-  std::vector<std::vector<int>> path_queries(asset.meshes.size());
-  for (long long i : settings.path_from) {
-    const WeldedVertex w = welded_vertex(asset, i);
-    if (w.mesh < 0 || w.vertex < 0)
-      throw Error(settings.input + ": --path-from " + std::to_string(i) + " is not a vertex on a triangle (the asset has " +
-                  std::to_string(asset.input_vertex_count) + " vertices)");
-    if (sources.per_mesh[w.mesh].empty())
-      throw Error(settings.input + ": --path-from " + std::to_string(i) + ": no source lies on its mesh " +
-                  asset.meshes[w.mesh].name);
-    path_queries[w.mesh].push_back(w.vertex);
-  }
+  // --path-from vertices, by mesh and by cloud.
+  const PathQueries queries = resolve_path_queries(asset, settings, sources, clouds);
+  const std::vector<std::vector<int>>& path_queries = queries.per_mesh;
 
   std::vector<MeshOutputs> outputs(asset.meshes.size());
   nlohmann::json curves_doc = {{"curves", nlohmann::json::array()}};
@@ -213,7 +204,9 @@ BakeResult bake(const BakeSettings& settings, const ProgressCallback& progress) 
   }
   GltfCloudsBake cloud_bake;
   if (!clouds.empty()) {
-    cloud_bake = bake_gltf_clouds(settings, asset, clouds, sources.per_cloud, progress);
+    cloud_bake = bake_gltf_clouds(settings, asset, clouds, sources.per_cloud, queries.per_cloud, progress);
+    for (auto& entry : cloud_bake.curves_json) curves_doc["curves"].push_back(std::move(entry));
+    extract_seconds += cloud_bake.extract_seconds;
     for (auto& entry : cloud_bake.report) report["meshes"].push_back(std::move(entry));
     report["two_sheet_points"] = cloud_bake.two_sheet_points;
     timing["neighbourhoods"] = cloud_bake.neighbourhood_seconds;
@@ -237,6 +230,7 @@ BakeResult bake(const BakeSettings& settings, const ProgressCallback& progress) 
   WriteOptions write_options;
   set_provenance(write_options, settings);
   write_options.points = std::move(cloud_bake.outputs);
+  write_options.point_curves = std::move(cloud_bake.curves);
   if (wants_texture(settings)) {
     say("texture", 0.9);
     const auto t_texture = Clock::now();

@@ -385,8 +385,6 @@ BakeResult bake_gltf_points(const BakeSettings& settings, const Asset& asset, do
     if (progress) progress(stage, f);
   };
   check_cloud_settings(settings);
-  if (wants_curves(settings))
-    throw Error(settings.input + ": curves are not made on glTF POINTS primitives yet; bake the points as PLY, or a mesh with --as-points");
   const auto t_total = Clock::now();
   BakeResult result;
   nlohmann::json& report = result.report;
@@ -403,23 +401,27 @@ BakeResult bake_gltf_points(const BakeSettings& settings, const Asset& asset, do
   // triangle vertices, of which a points-only asset has none).
   const std::vector<GltfCloud> clouds = gltf_clouds(asset, settings.point_clouds, settings.input);
   const SourceSets sources = resolve_sources(asset, settings, &clouds);
-  GltfCloudsBake baked = bake_gltf_clouds(settings, asset, clouds, sources.per_cloud, progress);
+  const PathQueries queries = resolve_path_queries(asset, settings, sources, clouds);
+  GltfCloudsBake baked = bake_gltf_clouds(settings, asset, clouds, sources.per_cloud, queries.per_cloud, progress);
   report["meshes"] = std::move(baked.report);
   timing["neighbourhoods"] = baked.neighbourhood_seconds;
   timing["normals"] = baked.normal_seconds;
   timing["speed"] = baked.speed_seconds;
   timing["preprocess"] = baked.preprocess_seconds;
   timing["solve"] = baked.solve_seconds;
-  timing["extract"] = 0.0;
+  timing["extract"] = baked.extract_seconds;
   const int two_sheets = baked.two_sheet_points;
   const std::vector<double>& all_values = baked.values;
   WriteOptions write_options;
   write_options.points = std::move(baked.outputs);
+  write_options.point_curves = std::move(baked.curves);
 
   say("write", 0.9);
   const auto t = Clock::now();
   OutputFiles files;  // removes what it wrote unless committed
   if (!settings.dump_values.empty()) files.write_text(settings.dump_values, dump_values_text(all_values));
+  if (!settings.curves_json.empty())
+    files.write_text(settings.curves_json, nlohmann::json({{"curves", baked.curves_json}}).dump(1) + "\n");
   set_provenance(write_options, settings);
   files.write_with(settings.output, [&](const std::string& path) { write_asset(asset, {}, path, write_options); });
   report["two_sheet_points"] = two_sheets;

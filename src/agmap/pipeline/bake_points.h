@@ -38,7 +38,8 @@ CloudMap cloud_ag_map(const RowMatrixX3d& P, const RowMatrixX3d& N, const std::v
 // --write-curvature, ag_kmin and ag_kmax); --as-points on a mesh writes the glTF as bake does.
 // Sources: --source-vertex (point index in file order; for meshes the input numbering),
 // --source-point (nearest point); --source-boundary and --source-attribute only for meshes.
-// Curves and textures are not made from clouds yet: asking for them throws agmap::Error.
+// Curves (isocontours, offsets, paths, the medial axis; pipeline/cloud_curves.h) go to
+// --curves-json (PLY) or AG_* line nodes (glTF); ridges, valleys and textures throw agmap::Error.
 // When some neighbourhoods span two sheets, one line "agmap: warning: ..." goes to stderr and the
 // report's "two_sheet_points" counts them. Failures leave no output behind.
 BakeResult bake_points(const BakeSettings& settings, const ProgressCallback& progress = {});
@@ -46,13 +47,15 @@ BakeResult bake_points(const BakeSettings& settings, const ProgressCallback& pro
 struct Asset;
 
 // The bake of a glTF whose meshes hold POINTS primitives but no triangle primitive (bake()
-// dispatches here after loading): one cloud per POINTS primitive (its vertices as stored, the
-// NORMAL attribute when present, else estimated), no cloud spanning two primitives. Sources:
+// dispatches here after loading): the clouds of gltf_clouds.h grouped by --point-clouds (the
+// NORMAL attribute when every member has it, else estimated). Sources:
 // --source-vertex in the asset's numbering (io/asset.h: points after every triangle vertex),
 // --source-point (nearest point of any primitive); a primitive without a source is unreached.
 // Writes the glTF with _AG_DISTANCE (FLOAT; NaN, or --unreached-value, where unreached) and
 // _AG_REACHED (UNSIGNED_BYTE) on each POINTS primitive, and --write-curvature / --direction-attribute
-// as for --as-points; --dump-values lists the points in their numbering.
+// as for --as-points; --dump-values lists the points in their numbering. Curves as bake_gltf_clouds
+// makes them (gltf_clouds.h: AG_* nodes in the cloud's frame, --curves-json entries with "cloud"),
+// --path-from in the point numbering; ridges and valleys throw agmap::Error.
 BakeResult bake_gltf_points(const BakeSettings& settings, const Asset& asset, double load_seconds,
                             const ProgressCallback& progress = {});
 

@@ -1,6 +1,8 @@
 #include "agmap/pipeline/gltf_clouds.h"
 
+#include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <utility>
 
@@ -8,6 +10,8 @@
 
 #include "agmap/error.h"
 #include "agmap/pipeline/bake_points.h"
+#include "agmap/pipeline/cloud_curves.h"
+#include "agmap/pipeline/curves.h"
 #include "agmap/pipeline/report.h"
 
 namespace agmap {
@@ -86,9 +90,12 @@ CloudRow cloud_row(const Asset& asset, const std::vector<GltfCloud>& clouds, lon
 }
 
 GltfCloudsBake bake_gltf_clouds(const BakeSettings& settings, const Asset& asset, const std::vector<GltfCloud>& clouds,
-                                const std::vector<std::vector<int>>& sources, const ProgressCallback& progress) {
+                                const std::vector<std::vector<int>>& sources,
+                                const std::vector<std::vector<int>>& path_queries, const ProgressCallback& progress) {
   GltfCloudsBake out;
   const auto& prims = asset.point_primitives;
+  const bool curves = wants_curves(settings);
+  bool skipped_features = false;
   out.outputs.resize(prims.size());
   std::vector<std::vector<double>> per_prim(prims.size());
   for (size_t p = 0; p < prims.size(); ++p) {
@@ -112,6 +119,47 @@ GltfCloudsBake bake_gltf_clouds(const BakeSettings& settings, const Asset& asset
       points += static_cast<int>(cloud.P.rows());
       h = std::max(h, m.map.stats.h_max);
       mj = m.report;
+      if (curves) {
+        if (progress) progress("curves", 0.1 + 0.8 * (c + 0.5) / clouds.size());
+        const auto t_curves = std::chrono::steady_clock::now();
+        // Ridges and valleys are meshes' alone (cloud_curves.h): the cloud gets the other kinds.
+        BakeSettings cs = settings;
+        skipped_features = skipped_features || cs.ridges || cs.valleys;
+        cs.ridges = cs.valleys = false;
+        const std::vector<int> none;
+        const std::vector<Curve> made =
+            cloud_curves(cs, cloud.P, m, sources[c], c < path_queries.size() ? path_queries[c] : none, mj["curves"]);
+        // The curves' frame is the cloud's: world clouds' curves are roots of the scene, mesh-local
+        // ones (--point-clouds mesh or primitive, one glTF mesh each) children of the mesh's nodes.
+        PointCurves pc;
+        pc.mesh = cloud.world ? -1 : prims[cloud.members.front()].mesh;
+        pc.node_extras = {{"agmap", {{"cloud", c}, {"cloud_name", cloud.name}}}};
+        nlohmann::json doc = {{"curves", nlohmann::json::array()}};
+        collect_curves(made, -1, cloud.name, pc.curves, doc);
+        nlohmann::json primitives = nlohmann::json::array();
+        for (int p : cloud.members) primitives.push_back({{"mesh", prims[p].mesh}, {"primitive", prims[p].primitive}});
+        // "source" and "start" in the input numbering (triangle vertices, then points), as
+        // --source-vertex and --path-from take them, rather than the cloud's rows.
+        auto input_number = [&](int row) {
+          size_t k = 0;
+          while (k + 1 < cloud.members.size() && cloud.first_row[k + 1] <= row) ++k;
+          return static_cast<long long>(asset.input_vertex_count) + prims[cloud.members[k]].first_point + row -
+                 cloud.first_row[k];
+        };
+        for (nlohmann::json& j : doc["curves"]) {
+          for (const char* key : {"source", "start"})
+            if (j.contains(key)) j[key] = input_number(j[key].get<int>());
+          j.erase("mesh");
+          j.erase("mesh_name");
+          j["cloud"] = c;
+          j["cloud_name"] = cloud.name;
+          j["coordinates"] = cloud.world ? "world" : "mesh-local";
+          j["primitives"] = primitives;
+          out.curves_json.push_back(std::move(j));
+        }
+        out.curves.push_back(std::move(pc));
+        out.extract_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t_curves).count();
+      }
       for (size_t k = 0; k < cloud.members.size(); ++k) {
         const int p = cloud.members[k];
         const PointPrimitive& pp = prims[p];
@@ -144,6 +192,7 @@ GltfCloudsBake bake_gltf_clouds(const BakeSettings& settings, const Asset& asset
       mj["max_distance"] = 0.0;
     }
     mj["kind"] = "points";
+    mj["cloud"] = c;
     mj["name"] = cloud.name;
     mj["coordinates"] = cloud.world ? "world" : "mesh-local";
     mj["primitives"] = nlohmann::json::array();
@@ -157,6 +206,9 @@ GltfCloudsBake bake_gltf_clouds(const BakeSettings& settings, const Asset& asset
     out.report.push_back(std::move(mj));
   }
   warn_two_sheets(settings.input, out.two_sheet_points, points, h);
+  if (skipped_features)
+    std::fprintf(stderr, "agmap: warning: %s: --ridges and --valleys are made on the meshes only, not on POINTS clouds\n",
+                 settings.input.c_str());
   for (size_t p = 0; p < prims.size(); ++p) {
     const std::vector<double>& u = per_prim[p];
     VertexAttribute dist{"_AG_DISTANCE", 1, false, u};

@@ -40,6 +40,15 @@ CloudRow cloud_row(const Asset& asset, const std::vector<GltfCloud>& clouds, lon
 struct GltfCloudsBake {
   std::vector<PointOutputs> outputs;  // one per Asset::point_primitives entry
   std::vector<double> values;         // every point in the POINTS numbering; inf where unreached
+  // With curves asked for (curves.h wants_curves): per cloud with a source, its curves, in the
+  // cloud's frame (world: root nodes; mesh-local: under the mesh's nodes; io/asset.h PointCurves),
+  // and their --curves-json entries: curve_json with "cloud" (index into the clouds, as the
+  // report's "cloud"), "cloud_name", "coordinates" ("world" or "mesh-local") and "primitives"
+  // ([{"mesh", "primitive"}]) instead of "mesh" and "mesh_name"; "source" and "start" are point
+  // numbers in the input numbering (triangle vertices, then points).
+  std::vector<PointCurves> curves;
+  nlohmann::json curves_json = nlohmann::json::array();
+  double extract_seconds = 0;
   nlohmann::json report = nlohmann::json::array();  // one entry per cloud (as bake's "meshes" entries)
   int two_sheet_points = 0;
   double neighbourhood_seconds = 0, normal_seconds = 0, speed_seconds = 0, preprocess_seconds = 0, solve_seconds = 0;
@@ -48,9 +57,12 @@ struct GltfCloudsBake {
 // The map on every cloud with a source (sources: per cloud, rows of P), the others unreached;
 // _AG_DISTANCE (FLOAT) and _AG_REACHED (UNSIGNED_BYTE) for every POINTS primitive, with
 // --write-curvature _AG_KMIN/_AG_KMAX and with --direction-attribute _AG_DIRECTION (in the cloud's
-// frame). Prints the two-sheet warning (one line for all clouds). Throws agmap::Error naming
-// settings.input on bad input (cloud_ag_map).
+// frame). Prints the two-sheet warning (one line for all clouds). Curves as GltfCloudsBake::curves
+// (path_queries: per cloud, rows to trace --path-from paths from; empty: none); --ridges and
+// --valleys are not made on clouds: one warning line when a cloud with a source is skipped for
+// them. Throws agmap::Error naming settings.input on bad input (cloud_ag_map).
 GltfCloudsBake bake_gltf_clouds(const BakeSettings& settings, const Asset& asset, const std::vector<GltfCloud>& clouds,
-                                const std::vector<std::vector<int>>& sources, const ProgressCallback& progress = {});
+                                const std::vector<std::vector<int>>& sources,
+                                const std::vector<std::vector<int>>& path_queries, const ProgressCallback& progress = {});
 
 }  // namespace agmap

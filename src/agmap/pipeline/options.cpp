@@ -108,7 +108,7 @@ const std::vector<Entry>& table() {
        [](BakeSettings& s, const json& v) { s.unreached_value = v.get<double>(); },
        [](const BakeSettings& s) { return std::isfinite(s.unreached_value) ? json(s.unreached_value) : json(); }},
       // Curves
-      {{"curves-json", K::path, "Write every curve as JSON polylines (points, values, kind, level or source); the only place a PLY cloud's curves go", {}},
+      {{"curves-json", K::path, "Write every curve as JSON polylines (points, values, kind, level or source; a glTF POINTS cloud's curves name their \"cloud\" and \"coordinates\" instead of a mesh); the only place a PLY cloud's curves go", {}},
        [](BakeSettings& s, const json& v) { s.curves_json = v.get<std::string>(); },
        [](const BakeSettings& s) { return json(s.curves_json); }},
       {{"isocontours", K::integer, "N isocontours at evenly spaced levels inside the reached range (clouds too: glTF line nodes, or --curves-json for PLY)", {}, 0, 100000},
@@ -117,7 +117,7 @@ const std::vector<Entry>& table() {
       {{"levels", K::number_list, "Isocontours at these levels (comma-separated)", {}},
        [](BakeSettings& s, const json& v) { s.levels = to_numbers(v); },
        [](const BakeSettings& s) { return json(s.levels); }},
-      {{"path-from", K::integer_list, "Trace an AG path back to a source from this input vertex (a PLY cloud: point index); repeatable", {}, 0},
+      {{"path-from", K::integer_list, "Trace an AG path back to a source from this input vertex, numbered as --source-vertex (glTF POINTS: the points after the triangle vertices; a PLY cloud: point index); repeatable", {}, 0},
        [](BakeSettings& s, const json& v) { auto a = to_integers(v); s.path_from.insert(s.path_from.end(), a.begin(), a.end()); },
        [](const BakeSettings& s) { return json(s.path_from); }},
       {{"paths", K::integer, "Trace AG paths from N query vertices spread over the surface", {}, 0, 100000},

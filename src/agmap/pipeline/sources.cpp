@@ -125,4 +125,37 @@ SourceSets resolve_sources(const Asset& asset, const BakeSettings& settings, con
   return sets;
 }
 
+PathQueries resolve_path_queries(const Asset& asset, const BakeSettings& settings, const SourceSets& sources,
+                                 const std::vector<GltfCloud>& clouds) {
+  PathQueries q;
+  q.per_mesh.resize(asset.meshes.size());
+  q.per_cloud.resize(clouds.size());
+  const std::string& file = settings.input;
+  long long points = 0;
+  for (const GltfCloud& c : clouds) points += c.P.rows();
+  for (long long i : settings.path_from) {
+    if (i >= asset.input_vertex_count && i < asset.input_vertex_count + points) {
+      const CloudRow r = cloud_row(asset, clouds, i - asset.input_vertex_count);
+      if (r.cloud < 0 || sources.per_cloud.size() != clouds.size() || sources.per_cloud[r.cloud].empty())
+        throw Error(file + ": --path-from " + std::to_string(i) + ": no source lies on its point cloud " +
+                    (r.cloud < 0 ? std::string("?") : clouds[r.cloud].name));
+      q.per_cloud[r.cloud].push_back(r.row);
+      continue;
+    }
+    const WeldedVertex w = welded_vertex(asset, i);
+    if (w.mesh < 0 || w.vertex < 0) {
+      if (points > 0)
+        throw Error(file + ": --path-from " + std::to_string(i) + " is neither a vertex on a triangle nor a point (the asset has " +
+                    std::to_string(asset.input_vertex_count) + " triangle vertices, then " + std::to_string(points) +
+                    " points, numbered from 0)");
+      throw Error(file + ": --path-from " + std::to_string(i) + " is not a vertex on a triangle (the asset has " +
+                  std::to_string(asset.input_vertex_count) + " vertices)");
+    }
+    if (sources.per_mesh[w.mesh].empty())
+      throw Error(file + ": --path-from " + std::to_string(i) + ": no source lies on its mesh " + asset.meshes[w.mesh].name);
+    q.per_mesh[w.mesh].push_back(w.vertex);
+  }
+  return q;
+}
+
 }  // namespace agmap

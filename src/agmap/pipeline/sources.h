@@ -21,6 +21,18 @@ struct SourceSets {
 SourceSets resolve_sources(const Asset& asset, const BakeSettings& settings,
                            const std::vector<GltfCloud>* clouds = nullptr);
 
+// --path-from, by surface: welded vertices per asset.meshes entry and rows of GltfCloud::P per cloud.
+// Numbers are the input numbering (triangle vertices, then points, as --source-vertex and inspect).
+struct PathQueries {
+  std::vector<std::vector<int>> per_mesh;
+  std::vector<std::vector<int>> per_cloud;
+};
+
+// Throws agmap::Error naming the input for a number that is neither a vertex on a triangle nor a
+// point, and for one whose mesh or cloud has no source (its map is unreached there).
+PathQueries resolve_path_queries(const Asset& asset, const BakeSettings& settings, const SourceSets& sources,
+                                 const std::vector<GltfCloud>& clouds);
+
 // The mesh and welded vertex of an input vertex (the numbering --source-vertex uses).
 struct WeldedVertex {
   int mesh = -1;
