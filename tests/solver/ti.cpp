@@ -208,3 +208,24 @@ TEST_CASE("ag_map ti: bad input throws agmap::Error") {
   AGMap m = ag_map(s, f, {3, 3});
   CHECK(m.source_label[3] == 0);
 }
+
+TEST_CASE("ag_map ti: the centre of a coarse fan cap is reached (rows always hold the one-ring)") {
+  // A finely divided tube (48 around, 40 rows) closed at z = 1 by a fan from one centre vertex,
+  // like the CesiumMilkTruck's wheel hubs: the centre's edges (the radius, 1) are longer than the
+  // rim vertices' eq. (4) radii (about 4 rim spacings, 0.5), so without the one-ring in every row
+  // no accepted vertex's row holds the centre and it stayed at infinity.
+  Surface tube = cylinder(48, 40, 1.0, 1.0);
+  const int rim0 = 40 * 48, centre = int(tube.V.rows());
+  Surface s;
+  s.V.resize(centre + 1, 3);
+  s.V.topRows(centre) = tube.V;
+  s.V.row(centre) << 0, 0, 1;
+  s.F.resize(tube.F.rows() + 48, 3);
+  s.F.topRows(tube.F.rows()) = tube.F;
+  for (int k = 0; k < 48; ++k) s.F.row(tube.F.rows() + k) << rim0 + k, rim0 + (k + 1) % 48, centre;
+  const AGMap m = ag_map(s, euclidean_speed(s), {0});  // vertex 0 = (1, 0, 0) on the open end
+  REQUIRE(std::isfinite(m.distance[centre]));
+  // Geodesic: straight up the tube (1), then across the flat cap to its centre (1).
+  CHECK(m.distance[centre] == Approx(2.0).epsilon(0.02));
+  for (int v = 0; v < centre; ++v) REQUIRE(std::isfinite(m.distance[v]));
+}

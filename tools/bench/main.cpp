@@ -377,6 +377,12 @@ void meshes(const std::string& data, const MeshesArgs& args) {
         for (int v = 0; v < m.surface.V.rows(); ++v)
           csv << m.surface.V(v, 0) << ',' << m.surface.V(v, 1) << ',' << m.surface.V(v, 2) << ',' << exact[v] << ','
               << ti.map.distance[v] << ',' << ts.map.distance[v] << ',' << heat[v] << '\n';
+        std::ofstream obj(args.dump_dir + "/" + m.name + ".obj");  // the welded mesh the rows index
+        obj.precision(9);
+        for (int v = 0; v < m.surface.V.rows(); ++v)
+          obj << "v " << m.surface.V(v, 0) << ' ' << m.surface.V(v, 1) << ' ' << m.surface.V(v, 2) << '\n';
+        for (int f = 0; f < m.surface.F.rows(); ++f)
+          obj << "f " << m.surface.F(f, 0) + 1 << ' ' << m.surface.F(f, 1) + 1 << ' ' << m.surface.F(f, 2) + 1 << '\n';
       }
       std::printf("| %s | %ld | %.3f%% | %.1f%% | %.3f%% | %.3f%% | %.1f%% | %.3f | %.3f | %.3f | %.2f |\n",
                   m.name.c_str(), static_cast<long>(m.surface.V.rows()), 100 * ti_e.mean, 100 * ti_e.max,

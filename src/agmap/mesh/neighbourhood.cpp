@@ -230,6 +230,12 @@ void gather(const Surface& surface, const Adjacency& adj, Refine refine, int sou
   int settled = 0;
   double last = 0.0;
   bool have_spacing = false;
+  // Every row holds the vertex's one-ring: a vertex whose edges are all longer than its
+  // neighbours' radii (the centre of a fan on a disc) would otherwise be in no row but its own,
+  // and the march, which updates the rows of accepted vertices, would never reach it.
+  double one_ring = 0.0;
+  for (const int* w = adj.begin(source); w != adj.end(source); ++w)
+    one_ring = std::max(one_ring, (surface.V.row(source) - surface.V.row(*w)).norm() * (1 + 1e-9));
   while (!heap.empty()) {
     auto [d, v] = heap.top();
     heap.pop();
@@ -246,7 +252,7 @@ void gather(const Surface& surface, const Adjacency& adj, Refine refine, int sou
       // eq. (4): pi s_i^2 / n_i is the area per vertex near p_i.
       spacing = std::sqrt(pi * last * last / opt.target_count);
       have_spacing = true;
-      if (fixed_radius <= 0) limit = opt.sigma * spacing;
+      if (fixed_radius <= 0) limit = std::max(opt.sigma * spacing, one_ring);
     }
     for (const int* w = adj.begin(v); w != adj.end(v); ++w) {
       const double nd = opt.edge_paths ? d + (surface.V.row(v) - surface.V.row(*w)).norm()
