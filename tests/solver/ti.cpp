@@ -209,11 +209,11 @@ TEST_CASE("ag_map ti: bad input throws agmap::Error") {
   CHECK(m.source_label[3] == 0);
 }
 
-TEST_CASE("ag_map ti: the centre of a coarse fan cap is reached (rows always hold the one-ring)") {
+TEST_CASE("ag_map ti: the centre of a coarse fan cap is reached (a vertex in no row joins its neighbours' rows)") {
   // A finely divided tube (48 around, 40 rows) closed at z = 1 by a fan from one centre vertex,
   // like the CesiumMilkTruck's wheel hubs: the centre's edges (the radius, 1) are longer than the
-  // rim vertices' eq. (4) radii (about 4 rim spacings, 0.5), so without the one-ring in every row
-  // no accepted vertex's row holds the centre and it stayed at infinity.
+  // rim vertices' eq. (4) radii (about 4 rim spacings, 0.5), so no accepted vertex's row held the
+  // centre and it stayed at infinity (mesh/neighbourhood.cpp add_unlisted_vertices).
   Surface tube = cylinder(48, 40, 1.0, 1.0);
   const int rim0 = 40 * 48, centre = int(tube.V.rows());
   Surface s;

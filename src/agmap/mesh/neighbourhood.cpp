@@ -230,12 +230,7 @@ void gather(const Surface& surface, const Adjacency& adj, Refine refine, int sou
   int settled = 0;
   double last = 0.0;
   bool have_spacing = false;
-  // Every row holds the vertex's one-ring: a vertex whose edges are all longer than its
-  // neighbours' radii (the centre of a fan on a disc) would otherwise be in no row but its own,
-  // and the march, which updates the rows of accepted vertices, would never reach it.
-  double one_ring = 0.0;
-  for (const int* w = adj.begin(source); w != adj.end(source); ++w)
-    one_ring = std::max(one_ring, (surface.V.row(source) - surface.V.row(*w)).norm() * (1 + 1e-9));
+
   while (!heap.empty()) {
     auto [d, v] = heap.top();
     heap.pop();
@@ -252,7 +247,7 @@ void gather(const Surface& surface, const Adjacency& adj, Refine refine, int sou
       // eq. (4): pi s_i^2 / n_i is the area per vertex near p_i.
       spacing = std::sqrt(pi * last * last / opt.target_count);
       have_spacing = true;
-      if (fixed_radius <= 0) limit = std::max(opt.sigma * spacing, one_ring);
+      if (fixed_radius <= 0) limit = opt.sigma * spacing;
     }
     for (const int* w = adj.begin(v); w != adj.end(v); ++w) {
       const double nd = opt.edge_paths ? d + (surface.V.row(v) - surface.V.row(*w)).norm()
@@ -293,6 +288,54 @@ void gather(const Surface& surface, const Adjacency& adj, Refine refine, int sou
   }
   for (int t : scratch.touched) scratch.dist[t] = std::numeric_limits<double>::infinity();
   scratch.touched.clear();
+}
+
+// A vertex whose edges are all longer than its neighbours' radii (the centre of a coarse fan on a
+// finely divided rim, like the CesiumMilkTruck's wheel hubs) is in no row but its own, and the
+// march, which updates the rows of accepted vertices, never reaches it. Such a vertex joins the
+// rows of its mesh neighbours. Only those vertices: a one-ring floor on every row would let the
+// long edges of skinny triangles widen the rows and undo the triangulation invariance.
+void add_unlisted_vertices(const Surface& surface, const Adjacency& adjacency, Neighbourhoods& nb,
+                           bool keep_distance) {
+  const int nv = static_cast<int>(nb.offsets.size()) - 1;
+  std::vector<unsigned char> listed(nv, 0);
+  for (int v : nb.index) listed[v] = 1;
+  std::vector<std::pair<int, int>> extra;  // (row, vertex)
+  for (int v = 0; v < nv; ++v)
+    if (!listed[v])
+      for (const int* w = adjacency.begin(v); w != adjacency.end(v); ++w) extra.emplace_back(*w, v);
+  if (extra.empty()) return;
+  std::sort(extra.begin(), extra.end());
+  std::vector<int> offsets(size_t(nv) + 1, 0), index;
+  std::vector<float> distance;
+  index.reserve(nb.index.size() + extra.size());
+  if (keep_distance) distance.reserve(index.capacity());
+  std::vector<std::pair<float, int>> row;
+  size_t e = 0;
+  for (int v = 0; v < nv; ++v) {
+    row.clear();
+    const bool grows = e < extra.size() && extra[e].first == v;
+    for (int k = nb.offsets[v]; k < nb.offsets[v + 1]; ++k)
+      row.emplace_back(keep_distance ? nb.distance[k]
+                       : grows      ? static_cast<float>((surface.V.row(v) - surface.V.row(nb.index[k])).norm())
+                                    : 0.0f,
+                       nb.index[k]);
+    for (; e < extra.size() && extra[e].first == v; ++e) {
+      const int w = extra[e].second;
+      const double d = (surface.V.row(v) - surface.V.row(w)).norm();
+      row.emplace_back(static_cast<float>(d), w);
+      nb.radius[v] = std::max(nb.radius[v], d);
+    }
+    if (grows) std::stable_sort(row.begin(), row.end());  // nearest first, as rows are
+    for (const auto& [d, w] : row) {
+      index.push_back(w);
+      if (keep_distance) distance.push_back(d);
+    }
+    offsets[v + 1] = static_cast<int>(index.size());
+  }
+  nb.offsets.swap(offsets);
+  nb.index.swap(index);
+  nb.distance.swap(distance);
 }
 
 }  // namespace
@@ -358,6 +401,7 @@ Neighbourhoods geodesic_neighbourhoods(const Surface& surface, const Adjacency& 
     }
   };
   pass(false, 0.0, options.per_vertex);
+  if (options.per_vertex) add_unlisted_vertices(surface, adjacency, out, options.keep_distance);
   double h_max = 0, h_min = std::numeric_limits<double>::infinity();
   for (int v = 0; v < nv; ++v) {
     if (adjacency.count(v) == 0) continue;
