@@ -12,6 +12,7 @@
 #include <queue>
 
 #include "agmap/error.h"
+#include "agmap/mesh/topology.h"
 
 namespace agmap {
 namespace {
@@ -41,27 +42,14 @@ struct BoundaryEdges {
   bool on_boundary(int v) const { return offsets[v + 1] > offsets[v]; }
 };
 
-BoundaryEdges boundary_edges(const Surface& surface) {
+BoundaryEdges boundary_csr(const Surface& surface) {
   const int nv = static_cast<int>(surface.V.rows());
-  std::vector<std::pair<int, int>> edges;
-  edges.reserve(size_t(surface.F.rows()) * 3);
-  for (int f = 0; f < surface.F.rows(); ++f)
-    for (int c = 0; c < 3; ++c) {
-      const int a = surface.F(f, c), b = surface.F(f, (c + 1) % 3);
-      if (a != b) edges.emplace_back(std::min(a, b), std::max(a, b));
-    }
-  std::sort(edges.begin(), edges.end());
   BoundaryEdges out;
   out.offsets.assign(size_t(nv) + 1, 0);
   std::vector<std::pair<int, int>> once;
-  for (size_t i = 0; i < edges.size();) {
-    size_t j = i;
-    while (j < edges.size() && edges[j] == edges[i]) ++j;
-    if (j - i == 1) {
-      once.push_back(edges[i]);
-      once.emplace_back(edges[i].second, edges[i].first);
-    }
-    i = j;
+  for (const auto& [a, b] : agmap::boundary_edges(surface.F)) {
+    once.emplace_back(a, b);
+    once.emplace_back(b, a);
   }
   std::sort(once.begin(), once.end());
   for (const auto& e : once) ++out.offsets[e.first + 1];
@@ -356,7 +344,7 @@ Neighbourhoods geodesic_neighbourhoods(const Surface& surface, const Adjacency& 
   Refine refine;
   if (normals && options.per_vertex) {
     refine.normals = normals;
-    if (options.boundary_visibility) boundary = boundary_edges(surface);
+    if (options.boundary_visibility) boundary = boundary_csr(surface);
     refine.boundary = &boundary;
   }
 

@@ -75,12 +75,17 @@ std::vector<int> face_components(const RowMatrixX3i& F, int vertex_count, int* c
   return comp;
 }
 
-std::vector<std::vector<int>> boundary_loops(const RowMatrixX3i& F, int vertex_count) {
+std::vector<std::pair<int, int>> boundary_edges(const RowMatrixX3i& F) {
   const std::vector<FaceEdge> e = sorted_edges(F);
   std::vector<std::pair<int, int>> bnd;
   for_each_edge(e, [&](size_t i, size_t j) {
     if (j - i == 1) bnd.emplace_back(e[i].a, e[i].b);
   });
+  return bnd;
+}
+
+std::vector<std::vector<int>> boundary_loops(const RowMatrixX3i& F, int vertex_count) {
+  const std::vector<std::pair<int, int>> bnd = boundary_edges(F);
   // Vertex -> incident boundary edges in compressed rows.
   std::vector<int> offsets(vertex_count + 1, 0);
   for (const auto& be : bnd) ++offsets[be.first + 1], ++offsets[be.second + 1];

@@ -2,6 +2,7 @@
 // non-manifold edges and vertices. Works on any index list, manifold or not, and never throws on
 // non-manifold input.
 #pragma once
+#include <utility>
 #include <vector>
 
 #include "agmap/mesh/surface.h"
@@ -24,6 +25,9 @@ inline Topology surface_topology(const Surface& s) { return surface_topology(s.F
 
 // Component id (0..count-1) of each face, numbered by first face; *count receives the count.
 std::vector<int> face_components(const RowMatrixX3i& F, int vertex_count, int* count);
+
+// The boundary edges (the edges exactly one face uses), each as (lower id, higher id), sorted.
+std::vector<std::pair<int, int>> boundary_edges(const RowMatrixX3i& F);
 
 // The boundary loops as vertex chains, each in walking order (first vertex not repeated).
 std::vector<std::vector<int>> boundary_loops(const RowMatrixX3i& F, int vertex_count);

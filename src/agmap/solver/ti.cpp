@@ -7,6 +7,7 @@
 #include <limits>
 #include <vector>
 
+#include "agmap/mesh/topology.h"
 #include "agmap/solver/march.h"
 
 namespace agmap::detail {
@@ -71,21 +72,8 @@ struct TiMarch : March {
 
   void mark_near_boundary(const Surface& surface) {
     near_boundary.assign(n, 0);
-    std::vector<std::pair<int, int>> edges;
-    edges.reserve(size_t(surface.F.rows()) * 3);
-    for (int f = 0; f < surface.F.rows(); ++f)
-      for (int c = 0; c < 3; ++c) {
-        const int a = surface.F(f, c), b = surface.F(f, (c + 1) % 3);
-        if (a != b) edges.emplace_back(std::min(a, b), std::max(a, b));
-      }
-    std::sort(edges.begin(), edges.end());
     std::vector<unsigned char> on_boundary(n, 0);
-    for (size_t i = 0; i < edges.size();) {
-      size_t j = i;
-      while (j < edges.size() && edges[j] == edges[i]) ++j;
-      if (j - i == 1) on_boundary[edges[i].first] = on_boundary[edges[i].second] = 1;
-      i = j;
-    }
+    for (const auto& [a, b] : boundary_edges(surface.F)) on_boundary[a] = on_boundary[b] = 1;
     for (int v = 0; v < n; ++v) {
       near_boundary[v] = on_boundary[v];
       for (const int* p = nb.begin(v); p != nb.end(v) && !near_boundary[v]; ++p) near_boundary[v] = on_boundary[*p];
