@@ -94,7 +94,10 @@ GltfCloudsBake bake_gltf_clouds(const BakeSettings& settings, const Asset& asset
                                 const std::vector<std::vector<int>>& path_queries, const ProgressCallback& progress) {
   GltfCloudsBake out;
   const auto& prims = asset.point_primitives;
-  const bool curves = wants_curves(settings);
+  // Ridges and valleys are meshes' alone (cloud_curves.h): a cloud gets the other kinds.
+  BakeSettings cloud_settings = settings;
+  cloud_settings.ridges = cloud_settings.valleys = false;
+  const bool curves = wants_curves(cloud_settings);
   bool skipped_features = false;
   out.outputs.resize(prims.size());
   std::vector<std::vector<double>> per_prim(prims.size());
@@ -108,6 +111,7 @@ GltfCloudsBake bake_gltf_clouds(const BakeSettings& settings, const Asset& asset
     const GltfCloud& cloud = clouds[c];
     nlohmann::json mj;
     if (!sources[c].empty()) {
+      skipped_features = skipped_features || settings.ridges || settings.valleys;
       if (progress) progress("solve", 0.1 + 0.8 * c / clouds.size());
       const CloudMap m = cloud_ag_map(cloud.P, cloud.N, sources[c], settings, settings.input + " (" + cloud.name + ")");
       out.neighbourhood_seconds += m.neighbourhood_seconds;
@@ -122,13 +126,9 @@ GltfCloudsBake bake_gltf_clouds(const BakeSettings& settings, const Asset& asset
       if (curves) {
         if (progress) progress("curves", 0.1 + 0.8 * (c + 0.5) / clouds.size());
         const auto t_curves = std::chrono::steady_clock::now();
-        // Ridges and valleys are meshes' alone (cloud_curves.h): the cloud gets the other kinds.
-        BakeSettings cs = settings;
-        skipped_features = skipped_features || cs.ridges || cs.valleys;
-        cs.ridges = cs.valleys = false;
         const std::vector<int> none;
         const std::vector<Curve> made =
-            cloud_curves(cs, cloud.P, m, sources[c], c < path_queries.size() ? path_queries[c] : none, mj["curves"]);
+            cloud_curves(cloud_settings, cloud.P, m, sources[c], c < path_queries.size() ? path_queries[c] : none, mj["curves"]);
         // The curves' frame is the cloud's: world clouds' curves are roots of the scene, mesh-local
         // ones (--point-clouds mesh or primitive, one glTF mesh each) children of the mesh's nodes.
         PointCurves pc;
