@@ -29,6 +29,10 @@ struct March {
   int n = 0;
   bool keep_length = true;  // chord_length or arc_length: rescale the projection
   bool arc_length = true;   // arc_length: and lengthen the chord by arc_factor
+  // ti on meshes: the expected edge length at each vertex, sqrt(2 / sqrt 3) Neighbourhoods::spacing
+  // (see project()); empty (null): the plain arc factor, as on point clouds.
+  std::vector<double> polygon_edge_storage;
+  const double* polygon_edge = nullptr;
   std::vector<double>& u;             // tentative, then final arrival times (the output's)
   std::vector<unsigned char> state;   // kFar / kConsidered / kAccepted
   std::vector<int>& label;            // source index or -1 (the output's)
@@ -75,7 +79,21 @@ struct March {
       const double len3 = d0 * d0 + d1 * d1 + d2 * d2, len2 = out[0] * out[0] + out[1] * out[1];
       if (len2 > 0) {
         double s = std::sqrt(len3 / len2);
-        if (arc_length) s *= arc_factor(x, p);
+        if (arc_length) {
+          // On a mesh the surface is the polyhedron, whose geodesic between x and p runs over
+          // chords of about one edge e, not along the arc: an inscribed polygon of edge e on
+          // curvature radius R is d (1 - e^2 / 24 R^2) long against the chord's d (1 - d^2 / 24 R^2)
+          // and the arc's d, so it lies the fraction 1 - (e / d)^2 of the way from chord to arc
+          // (0 for a one-ring neighbour, which the mesh joins by a straight edge). e comes from
+          // the sample spacing (triangulation-invariant): an equilateral triangulation with s^2
+          // per vertex has e = s sqrt(2 / sqrt 3).
+          double w = 1;
+          if (polygon_edge) {
+            const double e = polygon_edge[x];
+            w = std::clamp(1 - e * e / len3, 0.0, 1.0);
+          }
+          s *= 1 + w * (arc_factor(x, p) - 1);
+        }
         out[0] *= s;
         out[1] *= s;
       }
