@@ -19,6 +19,7 @@
 #include "agmap/io/asset.h"
 #include "agmap/io/document.h"
 #include "agmap/pipeline/bake.h"
+#include "support/gltf_builder.h"
 #include "support/paths.h"
 #include "support/validator.h"
 
@@ -27,24 +28,7 @@ using nlohmann::json;
 
 namespace {
 
-std::string base64(const std::string& bytes) {
-  static const char* table = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-  std::string out;
-  size_t i = 0;
-  for (; i + 2 < bytes.size(); i += 3) {
-    const unsigned v = (static_cast<unsigned char>(bytes[i]) << 16) | (static_cast<unsigned char>(bytes[i + 1]) << 8) |
-                       static_cast<unsigned char>(bytes[i + 2]);
-    out += table[(v >> 18) & 63], out += table[(v >> 12) & 63], out += table[(v >> 6) & 63], out += table[v & 63];
-  }
-  if (i + 1 == bytes.size()) {
-    const unsigned v = static_cast<unsigned char>(bytes[i]) << 16;
-    out += table[(v >> 18) & 63], out += table[(v >> 12) & 63], out += "==";
-  } else if (i + 2 == bytes.size()) {
-    const unsigned v = (static_cast<unsigned char>(bytes[i]) << 16) | (static_cast<unsigned char>(bytes[i + 1]) << 8);
-    out += table[(v >> 18) & 63], out += table[(v >> 12) & 63], out += table[(v >> 6) & 63], out += '=';
-  }
-  return out;
-}
+using test::base64;
 
 struct Prim {
   std::vector<float> positions;   // 3 per vertex

@@ -16,6 +16,7 @@
 #include "agmap/io/inspect.h"
 #include "agmap/pipeline/bake.h"
 #include "support/accuracy.h"
+#include "support/gltf_builder.h"
 #include "support/paths.h"
 #include "support/validator.h"
 
@@ -23,24 +24,7 @@ using namespace agmap;
 
 namespace {
 
-std::string base64(const std::string& bytes) {
-  static const char* table = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-  std::string out;
-  size_t i = 0;
-  for (; i + 2 < bytes.size(); i += 3) {
-    const unsigned v = (static_cast<unsigned char>(bytes[i]) << 16) | (static_cast<unsigned char>(bytes[i + 1]) << 8) |
-                       static_cast<unsigned char>(bytes[i + 2]);
-    out += table[(v >> 18) & 63], out += table[(v >> 12) & 63], out += table[(v >> 6) & 63], out += table[v & 63];
-  }
-  if (i + 1 == bytes.size()) {
-    const unsigned v = static_cast<unsigned char>(bytes[i]) << 16;
-    out += table[(v >> 18) & 63], out += table[(v >> 12) & 63], out += "==";
-  } else if (i + 2 == bytes.size()) {
-    const unsigned v = (static_cast<unsigned char>(bytes[i]) << 16) | (static_cast<unsigned char>(bytes[i + 1]) << 8);
-    out += table[(v >> 18) & 63], out += table[(v >> 12) & 63], out += table[(v >> 6) & 63], out += '=';
-  }
-  return out;
-}
+using test::base64;
 
 // A .gltf with one mesh holding one POINTS primitive (POSITION only).
 std::string gltf_with_points(const std::vector<float>& positions) {

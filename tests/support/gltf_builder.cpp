@@ -9,7 +9,7 @@
 
 namespace agmap::test {
 
-static std::string base64(const std::string& bytes) {
+std::string base64(const std::string& bytes) {
   static const char* table = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
   std::string out;
   size_t i = 0;

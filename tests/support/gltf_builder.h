@@ -10,4 +10,7 @@ namespace agmap::test {
 // non-indexed primitive. Returns the .gltf JSON text.
 std::string gltf_with_triangles(const std::vector<float>& positions, const std::vector<unsigned>& indices);
 
+// Standard base64 (with '=' padding) of raw bytes, for data: URIs of hand-made buffers.
+std::string base64(const std::string& bytes);
+
 }  // namespace agmap::test
