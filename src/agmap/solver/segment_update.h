@@ -9,6 +9,23 @@
 
 namespace agmap::detail {
 
+// The real roots of a t^2 + b t + c (a linear or constant polynomial when a == 0) into r, in no
+// particular order; returns how many (0 to 2). The stable form: no cancellation in b +- sqrt(disc).
+inline int quadratic_roots(double a, double b, double c, double r[2]) {
+  int n = 0;
+  if (a == 0) {
+    if (b != 0) r[n++] = -c / b;
+    return n;
+  }
+  const double disc = b * b - 4 * a * c;
+  if (disc < 0) return 0;
+  const double q = -0.5 * (b + std::copysign(std::sqrt(disc), b));
+  r[n++] = q / a;
+  if (q != 0) r[n++] = c / q;
+  return n;
+}
+
+
 struct SegmentUpdate {
   double value;   // V_{x_j,x_k}(x) of eq. (5)
   double t;       // the minimising t in [0, 1]: the weight of x_j
@@ -244,18 +261,8 @@ struct CurvatureForm {
       // P(t) = p2 t^2 + p1 t + p0
       const double p0 = form(Bp[0], Bp[1]), p2 = form(d[0], d[1]);
       const double p1 = 2 * (c[0] * Bp[0] * d[0] + c[1] * (Bp[0] * d[1] + Bp[1] * d[0]) + c[2] * Bp[1] * d[1]);
-      int n = 0;
       double r[2];
-      if (p2 == 0) {
-        if (p1 != 0) r[n++] = -p0 / p1;
-      } else {
-        const double disc = p1 * p1 - 4 * p2 * p0;
-        if (disc >= 0) {
-          const double q = -0.5 * (p1 + std::copysign(std::sqrt(disc), p1));
-          r[n++] = q / p2;
-          if (q != 0) r[n++] = p0 / q;
-        }
-      }
+      const int n = quadratic_roots(p2, p1, p0, r);
       int m = 0;
       for (int i = 0; i < n; ++i)
         if (r[i] > 0 && r[i] < 1) out[m++] = r[i];
@@ -273,19 +280,8 @@ struct CurvatureForm {
     double ends[4] = {0, 0, 0, 1};
     int ne = 1;
     {  // P'(t) = 3 k3 t^2 + 2 k2 t + k1
-      const double a = 3 * k3, b = 2 * k2;
       double r[2];
-      int n = 0;
-      if (a == 0) {
-        if (b != 0) r[n++] = -k1 / b;
-      } else {
-        const double disc = b * b - 4 * a * k1;
-        if (disc >= 0) {
-          const double q = -0.5 * (b + std::copysign(std::sqrt(disc), b));
-          r[n++] = q / a;
-          if (q != 0) r[n++] = k1 / q;
-        }
-      }
+      const int n = quadratic_roots(3 * k3, 2 * k2, k1, r);
       if (n == 2 && r[0] > r[1]) std::swap(r[0], r[1]);
       for (int i = 0; i < n; ++i)
         if (r[i] > 0 && r[i] < 1) ends[ne++] = r[i];
