@@ -238,10 +238,7 @@ BakeResult bake(const BakeSettings& settings, const ProgressCallback& progress) 
     timing["texture"] = seconds_since(t_texture);
   }
   files.write_with(settings.output, [&](const std::string& path) { write_asset(asset, outputs, path, write_options); });
-  timing["write"] = seconds_since(t);
-  timing["total"] = seconds_since(t_total);
-  if (!settings.report.empty()) files.write_text(settings.report, report.dump(2) + "\n");
-  result.written = files.commit();
+  result.written = finish_report(report, settings, seconds_since(t), seconds_since(t_total), files);
   say("done", 1.0);
   return result;
 }

@@ -367,10 +367,7 @@ BakeResult bake_points(const BakeSettings& settings, const ProgressCallback& pro
     files.write_with(settings.output, [&](const std::string& path) { write_asset(asset, outputs, path, write_options); });
   }
   report["two_sheet_points"] = two_sheets;
-  timing["write"] = seconds_since(t);
-  timing["total"] = seconds_since(t_total);
-  if (!settings.report.empty()) files.write_text(settings.report, report.dump(2) + "\n");
-  result.written = files.commit();
+  result.written = finish_report(report, settings, seconds_since(t), seconds_since(t_total), files);
   say("done", 1.0);
   return result;
 }
@@ -425,10 +422,7 @@ BakeResult bake_gltf_points(const BakeSettings& settings, const Asset& asset, do
   set_provenance(write_options, settings);
   files.write_with(settings.output, [&](const std::string& path) { write_asset(asset, {}, path, write_options); });
   report["two_sheet_points"] = two_sheets;
-  timing["write"] = seconds_since(t);
-  timing["total"] = seconds_since(t_total) + load_seconds;
-  if (!settings.report.empty()) files.write_text(settings.report, report.dump(2) + "\n");
-  result.written = files.commit();
+  result.written = finish_report(report, settings, seconds_since(t), seconds_since(t_total) + load_seconds, files);
   say("done", 1.0);
   return result;
 }

@@ -22,6 +22,14 @@ void start_report(nlohmann::json& report, const BakeSettings& settings) {
   report["settings"] = settings_to_json(settings);
 }
 
+std::vector<std::string> finish_report(nlohmann::json& report, const BakeSettings& settings, double write_seconds,
+                                       double total_seconds, OutputFiles& files) {
+  report["seconds"]["write"] = write_seconds;
+  report["seconds"]["total"] = total_seconds;
+  if (!settings.report.empty()) files.write_text(settings.report, report.dump(2) + "\n");
+  return files.commit();
+}
+
 void set_provenance(WriteOptions& options, const BakeSettings& settings) {
   options.non_finite_value = settings.unreached_value;
   options.extras["version"] = AGMAP_VERSION;

@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "agmap/io/asset.h"
+#include "agmap/pipeline/outputs.h"
 #include "agmap/pipeline/settings.h"
 #include "agmap/solver/ag_map.h"
 #include "agmap/speed/curvature_speed.h"
@@ -14,6 +15,11 @@ namespace agmap {
 
 // agmap_version and settings: how every report starts.
 void start_report(nlohmann::json& report, const BakeSettings& settings);
+
+// How every bake ends: seconds.write and seconds.total, then --report (last, so that it holds the
+// whole report), then the commit of every output file; returns the files written.
+std::vector<std::string> finish_report(nlohmann::json& report, const BakeSettings& settings, double write_seconds,
+                                       double total_seconds, OutputFiles& files);
 
 // What every glTF a bake writes records: the unreached stand-in, and under extras the version, the
 // fingerprint (input files + settings) that batch runs compare, and the portable settings.
