@@ -34,20 +34,30 @@ struct SegmentUpdate {
   bool pruned = false;  // settled by the lower bound (value >= cutoff, not the minimum)
 };
 
-// Evaluate g(t) = tau(t) / f(x, a) + t u_j + (1 - t) u_k with p(t) = t A + (1 - t) B.
-inline void evaluate_at(const SpeedField& field, int x, const double A[2], const double B[2],
-                        double uj, double uk, double t, SegmentUpdate& out) {
+// The front point p(t) = t A + (1 - t) B seen from x: sets out.t, tau = |p(t)|, interp =
+// t u_j + (1 - t) u_k and the unit direction out.a1, a2 toward p(t). Returns true when p(t) is x
+// itself: then a = (0, 0) and out.value = interp, and g needs no speed.
+inline bool front_point_is_x(const double A[2], const double B[2], double uj, double uk, double t,
+                             SegmentUpdate& out, double& tau, double& interp) {
   const double p1 = B[0] + t * (A[0] - B[0]), p2 = B[1] + t * (A[1] - B[1]);
-  const double tau = std::sqrt(p1 * p1 + p2 * p2);
-  const double interp = uk + t * (uj - uk);
+  tau = std::sqrt(p1 * p1 + p2 * p2);
+  interp = uk + t * (uj - uk);
   out.t = t;
   if (tau < 1e-300) {
     out.value = interp;
     out.a1 = out.a2 = 0;
-    return;
+    return true;
   }
   out.a1 = p1 / tau;
   out.a2 = p2 / tau;
+  return false;
+}
+
+// Evaluate g(t) = tau(t) / f(x, a) + t u_j + (1 - t) u_k with p(t) = t A + (1 - t) B.
+inline void evaluate_at(const SpeedField& field, int x, const double A[2], const double B[2],
+                        double uj, double uk, double t, SegmentUpdate& out) {
+  double tau, interp;
+  if (front_point_is_x(A, B, uj, uk, t, out, tau, interp)) return;
   out.value = tau / speed(field, x, out.a1, out.a2) + interp;
 }
 
@@ -341,18 +351,11 @@ inline double slope(const CurvatureForm& kf, const SegmentUpdate& at, double w, 
 // g(t) of eq. (5) with the curvature speed read from kf; w_out = w(a), unit a in out.
 inline void evaluate_curvature(const CurvatureForm& kf, const double A[2], const double B[2], double uj, double uk,
                                double t, SegmentUpdate& out, double& w_out) {
-  const double p1 = B[0] + t * (A[0] - B[0]), p2 = B[1] + t * (A[1] - B[1]);
-  const double tau = std::sqrt(p1 * p1 + p2 * p2);
-  const double interp = uk + t * (uj - uk);
-  out.t = t;
-  if (tau < 1e-300) {
-    out.value = interp;
-    out.a1 = out.a2 = 0;
+  double tau, interp;
+  if (front_point_is_x(A, B, uj, uk, t, out, tau, interp)) {
     w_out = std::numeric_limits<double>::quiet_NaN();
     return;
   }
-  out.a1 = p1 / tau;
-  out.a2 = p2 / tau;
   w_out = kf.form(out.a1, out.a2);
   out.value = tau * std::exp(kf.B * std::abs(w_out)) + interp;  // tau / f
 }
