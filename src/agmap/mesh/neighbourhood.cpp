@@ -390,6 +390,14 @@ Neighbourhoods geodesic_neighbourhoods(const Surface& surface, const Adjacency& 
   };
   pass(false, 0.0, options.per_vertex);
   if (options.per_vertex) add_unlisted_vertices(surface, adjacency, out, options.keep_distance);
+  if (!boundary.empty()) {
+    out.near_boundary.assign(nv, 0);
+    for (int v = 0; v < nv; ++v) {
+      out.near_boundary[v] = boundary.on_boundary(v);
+      for (const int* p = out.begin(v); p != out.end(v) && !out.near_boundary[v]; ++p)
+        out.near_boundary[v] = boundary.on_boundary(*p);
+    }
+  }
   double h_max = 0, h_min = std::numeric_limits<double>::infinity();
   for (int v = 0; v < nv; ++v) {
     if (adjacency.count(v) == 0) continue;

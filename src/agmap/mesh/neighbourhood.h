@@ -45,6 +45,10 @@ struct Neighbourhoods {
   std::vector<double> radius;     // h_i of eq. (4), the radius each row was gathered to (the rows'
                                   // refinements may keep only part of that ball)
   std::vector<double> spacing;    // s_i * sqrt(pi / n_i): the local sample spacing estimate
+  std::vector<unsigned char> near_boundary;  // #V when rows were cut at the boundary (boundary
+                                             // visibility): 1 where the vertex or a row member lies
+                                             // on the boundary, so rows there may lack hidden
+                                             // neighbours; empty otherwise
   double h_max = 0.0;             // eq. (4): max_i h_i
   double h_min = 0.0;             // min_i h_i (the paper's path-tracing step d uses it)
   int count(int v) const { return offsets[v + 1] - offsets[v]; }

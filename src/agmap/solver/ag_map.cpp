@@ -83,6 +83,9 @@ void check_neighbourhoods(const Surface& surface, Neighbourhoods& nb) {
   if (long(nb.radius.size()) != nv)
     throw Error("solver: neighbourhood radius has " + std::to_string(nb.radius.size()) + " entries, the surface " +
                 std::to_string(nv) + " vertices");
+  if (!nb.near_boundary.empty() && long(nb.near_boundary.size()) != nv)
+    throw Error("solver: neighbourhood near_boundary has " + std::to_string(nb.near_boundary.size()) +
+                " entries, the surface " + std::to_string(nv) + " vertices");
   double h_max = 0, h_min = std::numeric_limits<double>::infinity();
   for (long v = 0; v < nv; ++v) {
     if (!(nb.radius[v] >= 0) || !std::isfinite(nb.radius[v]))

@@ -7,7 +7,6 @@
 #include <limits>
 #include <vector>
 
-#include "agmap/mesh/topology.h"
 #include "agmap/solver/march.h"
 
 namespace agmap::detail {
@@ -72,19 +71,10 @@ struct TiMarch : March {
     return std::find(nb.begin(a), nb.end(a), b) != nb.end(a) || std::find(nb.begin(b), nb.end(b), a) != nb.end(b);
   }
 
-  // near_boundary[v]: v's row holds a boundary vertex (or v is one), so rows near v may have
-  // dropped hidden neighbours; elsewhere every pair within reach sees each other.
-  std::vector<unsigned char> near_boundary;
-  bool sees(int a, int b) const { return !short_segments || !near_boundary[a] || row_neighbours(a, b); }
-
-  void mark_near_boundary(const Surface& surface) {
-    near_boundary.assign(n, 0);
-    std::vector<unsigned char> on_boundary(n, 0);
-    for (const auto& [a, b] : boundary_edges(surface.F)) on_boundary[a] = on_boundary[b] = 1;
-    for (int v = 0; v < n; ++v) {
-      near_boundary[v] = on_boundary[v];
-      for (const int* p = nb.begin(v); p != nb.end(v) && !near_boundary[v]; ++p) near_boundary[v] = on_boundary[*p];
-    }
+  // Near the boundary rows may lack the neighbours it hides (Neighbourhoods::near_boundary);
+  // elsewhere every pair within reach sees each other.
+  bool sees(int a, int b) const {
+    return !short_segments || nb.near_boundary.empty() || !nb.near_boundary[a] || row_neighbours(a, b);
   }
 
   void note_finite(int v, double before) {
@@ -439,7 +429,6 @@ void march_ti(const Surface& surface, const SpeedField& field, const Neighbourho
   // f1 and euclidean maps of tests/pipeline/cloud_curvature.cpp, which must agree up to a
   // constant, differed by 2% at one point instead of 2e-4).
   m.max_segment_spacings = surface.F.rows() > 0 ? options.max_segment_spacings : 0.0;
-  if (m.short_segments) m.mark_near_boundary(surface);
   m.run(sources);
   out.stats.fallback_accepts = m.fallback;
   out.stats.mean_candidates = m.created_segments ? double(m.candidate_total) / double(m.created_segments) : 0.0;
