@@ -29,10 +29,9 @@ struct March {
   int n = 0;
   bool keep_length = true;  // chord_length or arc_length: rescale the projection
   bool arc_length = true;   // arc_length: and lengthen the chord by arc_factor
-  // ti on meshes: the expected edge length at each vertex, sqrt(2 / sqrt 3) Neighbourhoods::spacing
-  // (see project()); empty (null): the plain arc factor, as on point clouds.
-  std::vector<double> polygon_edge_storage;
-  const double* polygon_edge = nullptr;
+  // ti on meshes: Neighbourhoods::spacing, whose sqrt(2 / sqrt 3) multiple is the expected edge
+  // length at each vertex (see project()); null: the plain arc factor, as on point clouds.
+  const double* spacing = nullptr;
   std::vector<double>& u;             // tentative, then final arrival times (the output's)
   std::vector<unsigned char> state;   // kFar / kConsidered / kAccepted
   std::vector<int>& label;            // source index or -1 (the output's)
@@ -88,8 +87,8 @@ struct March {
           // the sample spacing (triangulation-invariant): an equilateral triangulation with s^2
           // per vertex has e = s sqrt(2 / sqrt 3).
           double w = 1;
-          if (polygon_edge) {
-            const double e = polygon_edge[x];
+          if (spacing) {
+            const double e = 1.074569931823542 * spacing[x];  // sqrt(2 / sqrt 3)
             w = std::clamp(1 - e * e / len3, 0.0, 1.0);
           }
           s *= 1 + w * (arc_factor(x, p) - 1);

@@ -50,12 +50,7 @@ struct TiMarch : March {
   TiMarch(const Surface& s, const SpeedField& f, const Neighbourhoods& n, double g, TangentProjection projection, AGMap& out)
       : March(s, f, projection, out), nb(n), gamma(g), head(this->n, -1), cand_count(this->n, 0), stamp(this->n, 0) {
     // A mesh's geodesics run over its polyhedron, a cloud's over the smooth surface it samples.
-    if (s.F.rows() > 0 && nb.spacing.size() == size_t(this->n)) {
-      const double k = std::sqrt(2 / std::sqrt(3.0));
-      polygon_edge_storage.resize(this->n);
-      for (int v = 0; v < this->n; ++v) polygon_edge_storage[v] = k * nb.spacing[v];
-      polygon_edge = polygon_edge_storage.data();
-    }
+    if (s.F.rows() > 0 && nb.spacing.size() == size_t(this->n)) spacing = nb.spacing.data();
   }
 
   int next_epoch() {
