@@ -26,6 +26,7 @@
 #include "agmap/error.h"
 #include "agmap/geometry/curvature.h"
 #include "agmap/geometry/reference_geodesic.h"
+#include "agmap/extract/surface_query.h"
 #include "agmap/geometry/sampled_surfaces.h"
 #include "agmap/io/asset.h"
 #include "agmap/mesh/adjacency.h"
@@ -402,14 +403,6 @@ void meshes(const std::string& data, const MeshesArgs& args) {
 
 // ---- refinement: observed order of convergence -----------------------------------------------
 
-// Mean edge length: the mesh size h of the order estimate.
-double mean_edge_length(const Surface& s) {
-  double sum = 0;
-  for (int f = 0; f < s.F.rows(); ++f)
-    for (int c = 0; c < 3; ++c) sum += (s.V.row(s.F(f, c)) - s.V.row(s.F(f, (c + 1) % 3))).norm();
-  return sum / (3.0 * double(s.F.rows()));
-}
-
 struct RefinementRow {
   std::string name;
   long vertices = 0;
@@ -459,7 +452,8 @@ void print_refinement(const std::string& title, const std::vector<RefinementRow>
 
 void refinement(int max_level, int max_points) {
   std::printf("## Refinement: observed order of convergence (TI at default settings, TS)\n\n");
-  std::printf("order = log(e_coarse / e_fine) / log(h_coarse / h_fine), h the mean edge length; MRE the mean "
+  std::printf("order = log(e_coarse / e_fine) / log(h_coarse / h_fine), h the mean edge length (extract/"
+              "surface_query.h); MRE the mean "
               "relative error, abs = mean |u - exact| / mean exact.\n\n");
   {
     std::vector<RefinementRow> rows;
@@ -468,7 +462,7 @@ void refinement(int max_level, int max_points) {
       std::vector<double> exact(s.V.rows());
       for (int v = 0; v < s.V.rows(); ++v) exact[v] = std::acos(std::clamp(s.V.row(v).dot(s.V.row(0)), -1.0, 1.0));
       const SpeedField f = euclidean_speed(s);
-      RefinementRow r{"icosphere " + std::to_string(level), long(s.V.rows()), mean_edge_length(s)};
+      RefinementRow r{"icosphere " + std::to_string(level), long(s.V.rows()), mean_edge_length(s, vertex_adjacency(s))};
       fill_errors(r, run_solver(s, f, 0, ti_options(4)).map.distance, run_solver(s, f, 0, ts_options()).map.distance,
                   exact);
       rows.push_back(r);
@@ -489,7 +483,7 @@ void refinement(int max_level, int max_points) {
         exact[v] = metric == 0 ? std::abs(dx) + std::abs(dy) : std::sqrt(dx * dx + dy * dy);
       }
       const SpeedField f = metric == 0 ? l1_speed(plane, 0) : euclidean_speed(plane);
-      RefinementRow r{"random plane " + std::to_string(n), long(plane.V.rows()), mean_edge_length(plane)};
+      RefinementRow r{"random plane " + std::to_string(n), long(plane.V.rows()), mean_edge_length(plane, vertex_adjacency(plane))};
       fill_errors(r, run_solver(plane, f, source, ti_options(4)).map.distance,
                   run_solver(plane, f, source, ts_options()).map.distance, exact);
       rows.push_back(r);
