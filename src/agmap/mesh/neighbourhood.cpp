@@ -22,6 +22,7 @@ struct Scratch {
   std::vector<int> touched;
   std::vector<int> mark;                    // refine_row's membership flags, all 0 between calls
   std::vector<std::pair<int, int>> edges;   // refine_row's boundary edges
+  std::vector<double> edge_xy;              // and their ends in the centre's chart, 4 per edge
   explicit Scratch(size_t n) : dist(n, std::numeric_limits<double>::infinity()), mark(n, 0) {}
 };
 
@@ -76,6 +77,7 @@ struct Refine {
   const RowMatrixX3d* normals = nullptr;
   const BoundaryEdges* boundary = nullptr;
   std::vector<std::pair<int, int>>* edges = nullptr;  // scratch
+  std::vector<double>* edge_xy = nullptr;             // scratch: the edges' ends in the chart
 };
 
 // Whether the segments p0 p1 and q0 q1 (2-D) cross at a point interior to both.
@@ -137,6 +139,12 @@ double refine_row(const Surface& surface, const Adjacency& adj, const Refine& re
     out[1] = d.dot(t2);
   };
   const double o[2] = {0, 0};
+  std::vector<double>& xy = *refine.edge_xy;
+  xy.resize(4 * edges.size());
+  for (size_t e = 0; e < edges.size(); ++e) {
+    chart(edges[e].first, &xy[4 * e]);
+    chart(edges[e].second, &xy[4 * e + 2]);
+  }
   // Whether the chord leaves boundary vertex `from` into one of its faces (towards `to`): a chord
   // that leaves through the open side of a boundary vertex runs outside the surface at once, and
   // crosses no boundary edge properly on its way out.
@@ -167,9 +175,8 @@ double refine_row(const Surface& surface, const Adjacency& adj, const Refine& re
     for (size_t e = 0; e < edges.size() && !hidden; ++e) {
       const auto [a, b] = edges[e];
       if (a == source || b == source || a == p || b == p) continue;
-      double qa[2], qb[2];
-      chart(a, qa);
-      chart(b, qb);
+      const double* qa = &xy[4 * e];
+      const double* qb = &xy[4 * e + 2];
       if (segments_cross(o, pp, qa, qb)) {
         hidden = true;
         break;
@@ -265,6 +272,7 @@ void gather(const Surface& surface, const Adjacency& adj, Refine refine, int sou
   }
   if (refine.normals) {
     refine.edges = &scratch.edges;
+    refine.edge_xy = &scratch.edge_xy;
     // `radius` stays eq. (4)'s h_i: the near front of an anisotropic speed reaches gamma h_i from
     // it (over rows, which stay connected through the one-ring floor).
     refine_row(surface, adj, refine, source, opt, spacing, radius, row, scratch.mark);
