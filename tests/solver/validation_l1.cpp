@@ -30,12 +30,11 @@ SolverOptions with_kind(SolverKind kind) {
 
 }  // namespace
 
-// The paper's Fig. 7 compares TI with eq. (4)'s single h = max_i h_i against TS: that is the
-// claim checked here (TI no worse than TS). agmap's default per-vertex h_i gives interior vertices
-// smaller rows than the paper's max (boundary vertices set the max), hence fewer segment
-// directions and, on this uniform plane, about 6x the global-h error (2.6e-4 against 4.3e-5,
-// TS 2.0e-4 at 3000 points): it is held to the absolute bound only. See tools/bench/README.md.
-TEST_CASE("validation: l1 on a random plane is |dx| + |dy|, TI within 0.5% and no worse than TS") {
+// The paper's Fig. 7 compares TI with eq. (4)'s single h = max_i h_i against TS, and the issue
+// asks the same of agmap's default per-vertex h_i, whose interior rows are smaller than the paper's
+// max (boundary vertices set the max). Without front chords (solver/front_chords.h) the default
+// was 1.3x TS's error here (2.6e-4 against 2.0e-4); with them 1.93e-4 (global h 4.3e-5).
+TEST_CASE("validation: l1 on a random plane is |dx| + |dy|, TI within 0.5% and no worse than TS, with global and per-vertex h") {
   const Surface plane = random_plane();
   const int source = agmap::test::nearest_vertex(plane.V, 0.5, 0.5, 0);
   std::vector<double> exact(plane.V.rows());
@@ -51,6 +50,7 @@ TEST_CASE("validation: l1 on a random plane is |dx| + |dy|, TI within 0.5% and n
   REQUIRE(ti < 0.005);
   REQUIRE(ti <= ts);
   REQUIRE(ti_local < 0.005);
+  REQUIRE(ti_local <= ts);
 }
 
 TEST_CASE("validation: l1 on the bent cylinder is |dz| + R |dtheta|, TI within 2%") {

@@ -164,10 +164,14 @@ struct AccuracyArgs {
   unsigned long seed = 1;
 };
 
+// TI's front chords for every table (the top-level --chord-clearance and --chord-spacings).
+FrontChordOptions g_chords;
+
 SolverOptions ti_options(double sigma) {
   SolverOptions o;
   o.kind = SolverKind::ti;
   o.neighbourhood.sigma = sigma;
+  o.chords = g_chords;
   return o;
 }
 
@@ -640,6 +644,11 @@ int main(int argc, char** argv) {
   // Default: CMake's AGMAP_SHARED_DIR (../shared beside the repository unless configured).
   std::string data = AGMAP_DEFAULT_DATA;
   app.add_option("--data", data, "the shared data folder")->check(CLI::ExistingDirectory);
+  app.add_option("--chord-clearance", g_chords.clearance, "TI's front chords: empty-ball radius over half the chord (0: none)")
+      ->check(CLI::Range(0.0, 1.0));
+  app.add_option("--chord-spacings", g_chords.max_spacings, "TI's front chords: longest, in sample spacings (0: any)")
+      ->check(CLI::Range(0.0, 100.0));
+  app.add_option("--chord-normal-angle", g_chords.max_normal_angle, "TI's front chords: most normal turn, radians (0: any)");
 
   AccuracyArgs acc;
   CLI::App* acc_cmd = app.add_subcommand("accuracy", "Section 6.1: l1 plane and cylinder, sigma sweep, invariance");
@@ -694,6 +703,7 @@ int main(int argc, char** argv) {
     if (*acc_cmd) accuracy(acc);
     if (*mesh_cmd) {
       mesh_args.ti.neighbourhood.per_vertex = !mesh_global_h;
+      mesh_args.ti.chords = g_chords;
       if (mesh_angle_deg >= 0) mesh_args.ti.neighbourhood.max_normal_angle = mesh_angle_deg * kPi / 180;
       if (mesh_plain_rows) {
         mesh_args.ti.neighbourhood.max_normal_angle = 0;

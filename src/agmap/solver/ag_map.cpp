@@ -21,6 +21,7 @@ struct AGMapSolver::Impl {
   SolverOptions options;
   Adjacency adjacency;
   Neighbourhoods neighbourhoods;
+  FrontChords chords;  // ti
   double h_edge = 0;  // ts: the longest mesh edge
   double gamma = 1;
   double preprocess_seconds = 0;
@@ -114,6 +115,10 @@ AGMapSolver::AGMapSolver(const Surface& surface, const SpeedField& speed, Neighb
   m.options = options;
   m.gamma = options.gamma_override > 0 ? options.gamma_override : speed.anisotropy();
   m.neighbourhoods = std::move(neighbourhoods);
+  // Meshes only, like SolverOptions::max_segment_spacings: on the sphere cloud of
+  // tests/pipeline/cloud_curves.cpp the chords moved the medial axis of two sources off the
+  // plane between them (0.053 r against the 0.05 r allowed); clouds were not measured further.
+  if (surface.F.rows() > 0) m.chords = front_chords(surface, m.neighbourhoods, options.chords, &speed.normal);
   m.preprocess_seconds = seconds_since(t0);
 }
 
@@ -140,6 +145,7 @@ AGMapSolver::AGMapSolver(const Surface& surface, const SpeedField& speed, const 
     // (tests/pipeline/curvature_paths.cpp), so anisotropic speeds keep eq. (4)'s balls.
     if (m.gamma > detail::kNearlyIsotropic) nopt.max_normal_angle = 0;
     m.neighbourhoods = geodesic_neighbourhoods(surface, m.adjacency, nopt, &speed.normal);
+    m.chords = front_chords(surface, m.neighbourhoods, options.chords, &speed.normal);
   } else {
     for (int v = 0; v < nv; ++v)
       for (const int* w = m.adjacency.begin(v); w != m.adjacency.end(v); ++w)
@@ -164,7 +170,7 @@ AGMap AGMapSolver::solve(const std::vector<int>& sources) const {
   const auto t0 = std::chrono::steady_clock::now();
   AGMap out;
   if (m.options.kind == SolverKind::ti)
-    detail::march_ti(*m.surface, *m.speed, m.neighbourhoods, sources, m.gamma, m.options, out);
+    detail::march_ti(*m.surface, *m.speed, m.neighbourhoods, m.chords, sources, m.gamma, m.options, out);
   else
     detail::march_ts(*m.surface, *m.speed, m.adjacency, m.h_edge, sources, m.gamma, m.options, out);
   SolveStats& st = out.stats;

@@ -9,6 +9,7 @@
 
 #include "agmap/mesh/neighbourhood.h"
 #include "agmap/mesh/surface.h"
+#include "agmap/solver/front_chords.h"
 #include "agmap/speed/speed.h"
 
 namespace agmap {
@@ -45,6 +46,10 @@ struct SolverOptions {
   // With short_segments, on meshes: nor on segments longer than this many local sample spacings
   // (Neighbourhoods::spacing; 0: row membership only). Point clouds use row membership only.
   double max_segment_spacings = 2.0;
+  // ti: eq. (5) also runs on chords x y from each newly accepted x to the accepted ends y of its
+  // front chords (front_chords.h says why), for every speed. clearance = 0 turns them off: the
+  // paper's NF, the AF segments alone.
+  FrontChordOptions chords;
 };
 
 struct SolveStats {
@@ -64,6 +69,7 @@ struct SolveStats {
   double mean_update_region = 0;       // non-accepted vertices re-evaluated per acceptance
   double mean_candidates = 0;          // ti: vertices per candidate set C_jk
   long front_segments = 0;             // ti: AF segments created; ts: AF edges used
+  double mean_chords = 0;              // ti: front chords applied per acceptance (front_chords.h)
   long long fallback_accepts = 0;      // ti: vertices accepted with a tentative time that no
                                        // live candidate set held (pockets where fronts met)
 };

@@ -120,9 +120,21 @@ struct March {
   // eq. (5) through the accepted segment (j, k) (j == k: a point update); keeps the result if it
   // lowers u[x]. Returns whether it did.
   bool improve(int x, int j, int k) {
-    double A[2], B[2];
+    double A[2];
     project(x, j, A);
-    project(x, k, B);
+    return improve_from(x, j, A, k);
+  }
+
+  // improve() with x_j already projected to x's plane (A): several segments that share x_j
+  // (the TI march's halves and chords of a newly accepted vertex) project it once.
+  bool improve_from(int x, int j, const double A[2], int k) {
+    double B[2];
+    if (k == j) {
+      B[0] = A[0];
+      B[1] = A[1];
+    } else {
+      project(x, k, B);
+    }
     // Only a value below u[x] is kept, so u[x] is the cutoff: identical maps, less work.
     const double cutoff = prune ? u[x] : std::numeric_limits<double>::infinity();
     const SegmentUpdate r = segment_update(*field, x, A, B, u[j], u[k], cutoff, f_top[x], scan_minimiser);
@@ -184,7 +196,7 @@ struct March {
 };
 
 // The two marches (ti.cpp, ts.cpp). sources are validated by the caller.
-void march_ti(const Surface& surface, const SpeedField& field, const Neighbourhoods& nb,
+void march_ti(const Surface& surface, const SpeedField& field, const Neighbourhoods& nb, const FrontChords& chords,
               const std::vector<int>& sources, double gamma, const SolverOptions& options, AGMap& out);
 void march_ts(const Surface& surface, const SpeedField& field, const Adjacency& adjacency, double h,
               const std::vector<int>& sources, double gamma, const SolverOptions& options, AGMap& out);

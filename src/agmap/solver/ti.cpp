@@ -29,6 +29,7 @@ struct Entry {
 
 struct TiMarch : March {
   const Neighbourhoods& nb;
+  const FrontChords& chords;
   double gamma;
   std::vector<Segment> segments;
   std::vector<Entry> entries;
@@ -39,16 +40,18 @@ struct TiMarch : March {
   std::vector<int> stamp;       // scratch marks, compared with `epoch`
   int epoch = 0;
   // scratch, reused so the inner loop allocates nothing once warm
-  std::vector<int> region, gathered, new_cands;
+  std::vector<int> region, gathered, new_cands, live_chords;
   std::vector<std::pair<double, int>> outer;
   std::vector<double> xyz;      // positions of `outer`, contiguous
   std::vector<int> touched;     // vertices with a finite u that are not yet accepted (fallback)
-  long long fallback = 0, candidate_total = 0, region_total = 0, accepted = 0;
+  long long fallback = 0, candidate_total = 0, region_total = 0, accepted = 0, chord_total = 0;
   bool short_segments = true;  // SolverOptions::short_segments
+  double chord_min_cos = -1;   // cos of FrontChordOptions::max_normal_angle (-1: any v)
   double max_segment_spacings = 2.0;  // SolverOptions::max_segment_spacings
 
-  TiMarch(const Surface& s, const SpeedField& f, const Neighbourhoods& n, double g, TangentProjection projection, AGMap& out)
-      : March(s, f, projection, out), nb(n), gamma(g), head(this->n, -1), cand_count(this->n, 0), stamp(this->n, 0) {
+  TiMarch(const Surface& s, const SpeedField& f, const Neighbourhoods& n, const FrontChords& c, double g,
+          TangentProjection projection, AGMap& out)
+      : March(s, f, projection, out), nb(n), chords(c), gamma(g), head(this->n, -1), cand_count(this->n, 0), stamp(this->n, 0) {
     // A mesh's geodesics run over its polyhedron, a cloud's over the smooth surface it samples.
     if (s.F.rows() > 0 && nb.spacing.size() == size_t(this->n)) spacing = nb.spacing.data();
   }
@@ -326,6 +329,12 @@ struct TiMarch : March {
           if (r > 0) usable[i] = dist2(x, j) <= r * r;
         }
       }
+    // The accepted ends of x's front chords, other than the ends of the halves just made.
+    live_chords.clear();
+    if (!chords.empty())
+      for (const int* c = chords.begin(x); c != chords.end(x); ++c)
+        if (state[*c] == kAccepted && (point || (*c != pairs[0][1] && *c != pairs[1][1]))) live_chords.push_back(*c);
+    chord_total += long(live_chords.size());
     collect_region(x);
     region_total += long(region.size());
     const int ep = epoch;  // region members are stamped with it
@@ -333,28 +342,43 @@ struct TiMarch : March {
     // segment x x_j far beyond 2 |x_j - x| (vectors near v's normal), so a bound from 3-D
     // lengths alone wrongly skipped updates (tests/solver/pruning.cpp caught it on a torus).
     // segment_update's speed_max bound works on the projected segment itself.
-    auto evaluate = [&](int v) {
+    auto evaluate = [&](int v, bool with_chords) {
       const double before = u[v];
       bool better = false;
+      // Near the boundary the rows leave out what the boundary hides (neighbourhood.h); a
+      // segment x x_j is applied to v only if v sees x and x_j, or the triangle v x x_j would
+      // reach round a reflex corner (candidates of the new segments come from x_j's row too).
+      const bool vx = sees(v, x);
+      if (!vx) return;
+      double X[2];  // x in v's plane, shared by all of x's segments
+      project(v, x, X);
       if (point) {
-        if (sees(v, x)) better = improve(v, x, x);
+        better = improve_from(v, x, X, x);
       } else {
-        // Near the boundary the rows leave out what the boundary hides (neighbourhood.h); a
-        // segment x x_j is applied to v only if v sees x and x_j, or the triangle v x x_j would
-        // reach round a reflex corner (candidates of the new segments come from x_j's row too).
-        const bool vx = sees(v, x);
-        const bool u0 = vx && usable[0] && sees(v, pairs[0][1]);
-        const bool u1 = vx && !same && usable[1] && sees(v, pairs[1][1]);
-        if (vx && (!u0 || (!same && !u1))) better = improve(v, x, x);
-        if (u0) better = improve(v, pairs[0][0], pairs[0][1]) || better;
-        if (u1) better = improve(v, pairs[1][0], pairs[1][1]) || better;
+        const bool u0 = usable[0] && sees(v, pairs[0][1]);
+        const bool u1 = !same && usable[1] && sees(v, pairs[1][1]);
+        if (!u0 || (!same && !u1)) better = improve_from(v, x, X, x);
+        if (u0) better = improve_from(v, x, X, pairs[0][1]) || better;
+        if (u1) better = improve_from(v, x, X, pairs[1][1]) || better;
       }
+      if (with_chords)
+        for (int y : live_chords)
+          if (sees(v, y)) better = improve_from(v, x, X, y) || better;
       if (better) {
         note_finite(v, before);
         if (state[v] == kConsidered) push(v);
       }
     };
-    for (int v : region) evaluate(v);
+    // Chords only where v's normal is as close to x's as the chord ends' are (front_chords.h):
+    // an anisotropic speed's near front reaches gamma h_x, and a chord projected to a far tangent
+    // plane on a curved surface is a shortcut (with chords on every v, the f1 path on spot of
+    // tests/pipeline/curvature_paths.cpp came out shorter than the euclidean one). Rows cut at
+    // the curvature (isotropic speeds) keep v near enough; there the test is off: it cost spot's
+    // euclidean map 0.56% -> 0.67%.
+    const double* N = field->normal.data();
+    for (int v : region)
+      evaluate(v, !live_chords.empty() && N[3 * v] * N[3 * x] + N[3 * v + 1] * N[3 * x + 1] +
+                                                  N[3 * v + 2] * N[3 * x + 2] >= chord_min_cos);
 
     new_cands.clear();
     if (point) {
@@ -365,7 +389,7 @@ struct TiMarch : March {
     for (int v : new_cands) {
       if (stamp[v] != ep) {  // a neighbour of x_j or x_k beyond x's region: evaluate it too
         stamp[v] = ep;
-        evaluate(v);
+        evaluate(v, false);
       }
       if (state[v] == kFar && cand_count[v] > 0) {
         state[v] = kConsidered;
@@ -414,12 +438,15 @@ struct TiMarch : March {
 
 }  // namespace
 
-void march_ti(const Surface& surface, const SpeedField& field, const Neighbourhoods& nb,
+void march_ti(const Surface& surface, const SpeedField& field, const Neighbourhoods& nb, const FrontChords& chords,
               const std::vector<int>& sources, double gamma, const SolverOptions& options, AGMap& out) {
-  TiMarch m(surface, field, nb, gamma, options.projection, out);
+  TiMarch m(surface, field, nb, chords, gamma, options.projection, out);
   m.prune = options.prune;
   m.scan_minimiser = options.scan_minimiser;
   m.short_segments = options.short_segments && gamma <= kNearlyIsotropic;  // isotropic only: ag_map.cpp
+  // The near front of an isotropic speed is x's row, whose chords already passed the normal test.
+  if (options.chords.max_normal_angle > 0 && gamma > kNearlyIsotropic)
+    m.chord_min_cos = std::cos(options.chords.max_normal_angle);
   // Meshes only: on a random sphere cloud the limit made the map depend on acceptance order (the
   // f1 and euclidean maps of tests/pipeline/cloud_curvature.cpp, which must agree up to a
   // constant, differed by 2% at one point instead of 2e-4).
@@ -428,6 +455,7 @@ void march_ti(const Surface& surface, const SpeedField& field, const Neighbourho
   out.stats.fallback_accepts = m.fallback;
   out.stats.mean_candidates = m.created_segments ? double(m.candidate_total) / double(m.created_segments) : 0.0;
   out.stats.mean_update_region = m.accepted ? double(m.region_total) / double(m.accepted) : 0.0;
+  out.stats.mean_chords = m.accepted ? double(m.chord_total) / double(m.accepted) : 0.0;
   out.stats.front_segments = m.created_segments;
   m.finish(out);
 }
