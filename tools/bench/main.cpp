@@ -245,7 +245,7 @@ void accuracy(const AccuracyArgs& a) {
   std::printf("### Sigma sweep (Fig. 7c, 7e): mean relative error (MRE); TS does not depend on sigma\n\n");
   std::printf("| solver | sigma | mean neighbours | h_max | l1 plane MRE | l1 plane max | l1 cylinder MRE | euclidean plane MRE | unreached | l1 plane s | l1 cylinder s |\n");
   std::printf("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
-  std::printf("| TS | - | %.1f | - | %.3f%% | %.2f%% | %.3f%% | %.3f%% | %ld | %.3f | %.3f |\n",
+  std::printf("| TS | - | %.1f | - | %.4f%% | %.2f%% | %.3f%% | %.4f%% | %ld | %.3f | %.3f |\n",
               ts_plane.map.stats.mean_neighbours, 100 * ts_pe.mean, 100 * ts_pe.max, 100 * ts_ce.mean,
               100 * ts_ee.mean, ts_pe.unreached + ts_ce.unreached + ts_ee.unreached, ts_plane.seconds,
               ts_cyl.seconds);
@@ -256,7 +256,7 @@ void accuracy(const AccuracyArgs& a) {
     const RelativeError pe = relative_error(tp.map.distance, exact_plane);
     const RelativeError ce = relative_error(tc.map.distance, exact_cyl);
     const RelativeError ee = relative_error(te.map.distance, exact_euclid);
-    std::printf("| TI | %.1f | %.1f | %.4f | %.3f%% | %.2f%% | %.3f%% | %.3f%% | %ld | %.3f | %.3f |\n", sigma,
+    std::printf("| TI | %.1f | %.1f | %.4f | %.4f%% | %.2f%% | %.3f%% | %.4f%% | %ld | %.3f | %.3f |\n", sigma,
                 tp.map.stats.mean_neighbours, tp.map.stats.h_max, 100 * pe.mean, 100 * pe.max,
                 100 * ce.mean, 100 * ee.mean, pe.unreached + ce.unreached + ee.unreached, tp.seconds,
                 tc.seconds);
@@ -295,7 +295,7 @@ void accuracy(const AccuracyArgs& a) {
         if (!std::isfinite(c)) continue;
         sum += c, mx = std::max(mx, c), ++n;
       }
-      std::printf("| %s | %s | %.3f%% | %.3f%% | %.3f%% | %.2f%% |\n", metric == 0 ? "l1" : "euclidean",
+      std::printf("| %s | %s | %.4f%% | %.4f%% | %.4f%% | %.2f%% |\n", metric == 0 ? "l1" : "euclidean",
                   k == 0 ? "TI (sigma 4)" : "TS", 100 * relative_error(d.map.distance, exact).mean,
                   100 * relative_error(s.map.distance, exact).mean, 100 * sum / n, 100 * mx);
     }
