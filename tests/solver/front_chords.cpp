@@ -10,7 +10,10 @@
 #include "agmap/geometry/sampled_surfaces.h"
 #include "agmap/mesh/adjacency.h"
 #include "agmap/mesh/neighbourhood.h"
+#include "agmap/solver/ag_map.h"
 #include "agmap/solver/front_chords.h"
+#include "agmap/speed/basic.h"
+#include "support/accuracy.h"
 
 using namespace agmap;
 
@@ -120,4 +123,28 @@ TEST_CASE("front_chords: with normals, no chord joins vertices whose normals tur
   REQUIRE(!c.empty());
   for (int v = 0; v < tilted.rows(); ++v)
     for (const int* p = c.begin(v); p != c.end(v); ++p) REQUIRE((v % 2) == (*p % 2));
+}
+
+TEST_CASE("front_chords: on a random plane they lower TI's euclidean error and keep the map within TS's") {
+  // The point of the chords: strands of the accepted front that no segment bridged left vertices
+  // with point updates off their characteristic (front_chords.h). At 3000 points the mean relative
+  // error was 1.8e-3 without chords and 1.0e-3 with them (TS 9.2e-4).
+  const Surface s = plane(3000);
+  const int source = agmap::test::nearest_vertex(s.V, 0.5, 0.5, 0);
+  std::vector<double> exact(s.V.rows());
+  for (int v = 0; v < s.V.rows(); ++v) exact[v] = (s.V.row(v) - s.V.row(source)).norm();
+  const SpeedField speed = euclidean_speed(s);
+  SolverOptions off;
+  off.chords.clearance = 0;
+  const AGMap with = ag_map(s, speed, {source}), without = ag_map(s, speed, {source}, off);
+  SolverOptions ts;
+  ts.kind = SolverKind::ts;
+  const double e_with = agmap::test::mean_relative_error(with.distance, exact);
+  const double e_without = agmap::test::mean_relative_error(without.distance, exact);
+  const double e_ts = agmap::test::mean_relative_error(ag_map(s, speed, {source}, ts).distance, exact);
+  INFO("TI MRE with chords " << e_with << ", without " << e_without << ", TS " << e_ts);
+  CHECK(with.stats.mean_chords > 1);
+  CHECK(without.stats.mean_chords == 0);
+  CHECK(e_with < 0.7 * e_without);
+  CHECK(e_with < 1.25 * e_ts);
 }

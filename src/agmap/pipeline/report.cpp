@@ -62,6 +62,7 @@ void report_solve(nlohmann::json& report, const AGMap& map) {
   report["mean_near_front"] = st.mean_near_front;
   report["max_near_front"] = st.max_near_front;
   report["updates"] = st.updates;
+  report["mean_front_chords"] = st.mean_chords;  // ti: chords applied per acceptance (front_chords.h)
   int reached = 0;
   double umax = 0;
   for (double u : map.distance)
