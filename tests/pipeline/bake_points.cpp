@@ -77,12 +77,8 @@ TEST_CASE("cloud_ag_map: a random plane cloud under l1 and euclidean, as good as
   REQUIRE(cl1.two_sheet_points == 0);
   const double cloud_l1 = mean_relative_error(cl1.map.distance, l1);
   const double cloud_eu = mean_relative_error(ceu.map.distance, eu);
-  // Against the mesh solved the way clouds are: without front chords (solver/front_chords.h,
-  // meshes only so far); with them the mesh's euclidean map is 1.6x more accurate than the cloud's.
-  SolverOptions like_cloud;
-  like_cloud.chords.clearance = 0;
-  const double mesh_l1 = mean_relative_error(ag_map(plane, l1_speed(plane, 0), {source}, like_cloud).distance, l1);
-  const double mesh_eu = mean_relative_error(ag_map(plane, euclidean_speed(plane), {source}, like_cloud).distance, eu);
+  const double mesh_l1 = mean_relative_error(ag_map(plane, l1_speed(plane, 0), {source}).distance, l1);
+  const double mesh_eu = mean_relative_error(ag_map(plane, euclidean_speed(plane), {source}).distance, eu);
   INFO("l1 MRE cloud " << cloud_l1 << " mesh " << mesh_l1 << "; euclidean cloud " << cloud_eu << " mesh " << mesh_eu);
   REQUIRE(cloud_l1 < 0.005);
   REQUIRE(cloud_eu < 0.005);

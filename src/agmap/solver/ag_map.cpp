@@ -115,10 +115,7 @@ AGMapSolver::AGMapSolver(const Surface& surface, const SpeedField& speed, Neighb
   m.options = options;
   m.gamma = options.gamma_override > 0 ? options.gamma_override : speed.anisotropy();
   m.neighbourhoods = std::move(neighbourhoods);
-  // Meshes only, like SolverOptions::max_segment_spacings: on the sphere cloud of
-  // tests/pipeline/cloud_curves.cpp the chords moved the medial axis of two sources off the
-  // plane between them (0.053 r against the 0.05 r allowed); clouds were not measured further.
-  if (surface.F.rows() > 0) m.chords = front_chords(surface, m.neighbourhoods, options.chords, &speed.normal);
+  m.chords = front_chords(surface, m.neighbourhoods, options.chords, &speed.normal);
   m.preprocess_seconds = seconds_since(t0);
 }
 

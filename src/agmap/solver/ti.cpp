@@ -47,6 +47,7 @@ struct TiMarch : March {
   long long fallback = 0, candidate_total = 0, region_total = 0, accepted = 0, chord_total = 0;
   bool short_segments = true;  // SolverOptions::short_segments
   double chord_min_cos = -1;   // cos of FrontChordOptions::max_normal_angle (-1: any v)
+  double chord_min_parallel = -1;  // cos of FrontChordOptions::max_characteristic_angle
   double max_segment_spacings = 2.0;  // SolverOptions::max_segment_spacings
 
   TiMarch(const Surface& s, const SpeedField& f, const Neighbourhoods& n, const FrontChords& c, double g,
@@ -330,10 +331,24 @@ struct TiMarch : March {
         }
       }
     // The accepted ends of x's front chords, other than the ends of the halves just made.
+    // Not across a shock: where two fronts meet (other sources, or one front round an obstacle)
+    // u has a ridge, and interpolating along a chord over it undercuts the vertices beyond (on a
+    // sphere cloud with sources at both poles the medial axis moved twice as far off the equator).
+    // The two ends must share x's source and their characteristics must be nearly parallel.
     live_chords.clear();
-    if (!chords.empty())
-      for (const int* c = chords.begin(x); c != chords.end(x); ++c)
-        if (state[*c] == kAccepted && (point || (*c != pairs[0][1] && *c != pairs[1][1]))) live_chords.push_back(*c);
+    if (!chords.empty()) {
+      const double* ax = dir + 3 * size_t(x);
+      for (const int* c = chords.begin(x); c != chords.end(x); ++c) {
+        const int y = *c;
+        if (state[y] != kAccepted || label[y] != label[x]) continue;
+        if (!point && (y == pairs[0][1] || y == pairs[1][1])) continue;
+        const double* ay = dir + 3 * size_t(y);
+        const double cs = ax[0] * ay[0] + ax[1] * ay[1] + ax[2] * ay[2];
+        const bool at_source = ax[0] == 0 && ax[1] == 0 && ax[2] == 0;
+        if (!at_source && !(ay[0] == 0 && ay[1] == 0 && ay[2] == 0) && cs < chord_min_parallel) continue;
+        live_chords.push_back(y);
+      }
+    }
     chord_total += long(live_chords.size());
     collect_region(x);
     region_total += long(region.size());
@@ -445,6 +460,7 @@ void march_ti(const Surface& surface, const SpeedField& field, const Neighbourho
   m.scan_minimiser = options.scan_minimiser;
   m.short_segments = options.short_segments && gamma <= kNearlyIsotropic;  // isotropic only: ag_map.cpp
   // The near front of an isotropic speed is x's row, whose chords already passed the normal test.
+  m.chord_min_parallel = std::cos(options.chords.max_characteristic_angle);
   if (options.chords.max_normal_angle > 0 && gamma > kNearlyIsotropic)
     m.chord_min_cos = std::cos(options.chords.max_normal_angle);
   // Meshes only: on a random sphere cloud the limit made the map depend on acceptance order (the
