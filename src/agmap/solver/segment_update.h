@@ -576,6 +576,14 @@ inline SegmentUpdate segment_update(const SpeedField& field, int x, const double
   const double d1 = A[0] - B[0], d2 = A[1] - B[1];
   const double dd = d1 * d1 + d2 * d2;
   const double scale = A[0] * A[0] + A[1] * A[1] + B[0] * B[0] + B[1] * B[1];
+  if (field.metric == Metric::euclidean) {
+    // The commonest case, inline: the closed form of segment_update_scan's euclidean branch.
+    SegmentUpdate r;
+    const double t = dd > 1e-24 * scale ? euclidean_argmin(B, d1, d2, dd, uj - uk, 0.0, 1.0) : (uj < uk ? 1.0 : 0.0);
+    double tau, interp;
+    if (!front_point_is_x(A, B, uj, uk, t, r, tau, interp)) r.value = tau + interp;
+    return r;
+  }
   const bool curved = field.metric == Metric::curvature || field.metric == Metric::curvature_variation;
   if (scan || !curved || !(dd > 1e-24 * scale)) return segment_update_scan(field, x, A, B, uj, uk, cutoff, f_top);
   return segment_update_curvature(field, x, A, B, uj, uk, cutoff, f_top, d1, d2, dd);
