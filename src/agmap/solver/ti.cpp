@@ -131,9 +131,6 @@ struct TiMarch : March {
       xyz.resize(3 * outer.size());
       for (size_t i = 0; i < outer.size(); ++i)
         for (int c = 0; c < 3; ++c) xyz[3 * i + c] = V[3 * outer[i].second + c];
-      constexpr int kRecent = 4;
-      size_t recent[kRecent];
-      int recent_count = 0, recent_next = 0;
       for (size_t i = 0; i < outer.size(); ++i) {
         const int x = outer[i].second;
         if (state[x] == kAccepted) continue;
@@ -150,28 +147,19 @@ struct TiMarch : March {
         const double f2[3] = {e2[3 * x], e2[3 * x + 1], e2[3 * x + 2]};
         // Only a vertex nearer the segment than x (earlier in `outer`) can lie in x x_a x_b;
         // the test is orthogonal projection (containment does not depend on lengths).
-        auto inside = [&](size_t k) {
+        bool empty = true;
+        for (size_t k = 0; k < i; ++k) {
           const double* pq = &xyz[3 * k];
           const double r0 = pq[0] - px[0], r1 = pq[1] - px[1], r2 = pq[2] - px[2];
           const double q0 = r0 * f1[0] + r1 * f1[1] + r2 * f1[2];
           const double q1 = r0 * f2[0] + r1 * f2[1] + r2 * f2[2];
           // strictly inside (0, A, B): left of all three edges in the triangle's orientation
-          return sg * (A[0] * q1 - A[1] * q0) > tol && sg * (q0 * B[1] - q1 * B[0]) > tol &&
-                 sg * ((B[0] - A[0]) * (q1 - A[1]) - (B[1] - A[1]) * (q0 - A[0])) > tol;
-        };
-        // The vertex that blocked the last few candidates usually blocks this one too (the
-        // nearest to the segment's middle lies in most of its triangles), so it is tried first:
-        // the same sets, a fraction of the tests.
-        bool empty = true;
-        for (int r = 0; r < recent_count && empty; ++r)
-          if (recent[r] < i && inside(recent[r])) empty = false;
-        for (size_t k = 0; k < i && empty; ++k)
-          if (inside(k)) {
-            empty = false;
-            recent[recent_next] = k;
-            recent_next = (recent_next + 1) % kRecent;
-            recent_count = std::min(recent_count + 1, kRecent);
-          }
+          if (sg * (A[0] * q1 - A[1] * q0) <= tol) continue;
+          if (sg * (q0 * B[1] - q1 * B[0]) <= tol) continue;
+          if (sg * ((B[0] - A[0]) * (q1 - A[1]) - (B[1] - A[1]) * (q0 - A[0])) <= tol) continue;
+          empty = false;
+          break;
+        }
         if (empty) join(x);
       }
     }
