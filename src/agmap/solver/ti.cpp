@@ -320,15 +320,23 @@ struct TiMarch : March {
     // On the shared meshes row membership alone halved the euclidean error on fandisk and the
     // bunny; the length limit of 2 spacings then took the low-poly Fox from 13% to 6% and the
     // truck's body from 7.7% to 2.3% (tools/bench/README.md: 1, 1.5, 2 and 2.5 were tried).
+    collect_region(x);
+    region_total += long(region.size());
+    const int ep = epoch;  // x's row (and for gamma > 1 the walk beyond it) is stamped with it
+    // With gamma 1 the stamps are exactly x's row, so membership needs no search of it.
+    const bool stamps_are_row = !(gamma > 1 + 1e-12);
     bool usable[2] = {true, true};
     if (short_segments)
       for (int i = 0; i < npairs; ++i) {
         const int j = pairs[i][1];
-        usable[i] = row_neighbours(x, j);
-        if (usable[i] && max_segment_spacings > 0 && nb.spacing.size() == size_t(n)) {
+        if (max_segment_spacings > 0 && nb.spacing.size() == size_t(n)) {
           const double r = max_segment_spacings * std::max(nb.spacing[x], nb.spacing[j]);
-          if (r > 0) usable[i] = dist2(x, j) <= r * r;
+          if (r > 0 && dist2(x, j) > r * r) {
+            usable[i] = false;
+            continue;
+          }
         }
+        usable[i] = (stamps_are_row && stamp[j] == ep) || row_neighbours(x, j);
       }
     // The accepted ends of x's front chords, other than the ends of the halves just made.
     // Not across a shock: where two fronts meet (other sources, or one front round an obstacle)
@@ -350,9 +358,6 @@ struct TiMarch : March {
       }
     }
     chord_total += long(live_chords.size());
-    collect_region(x);
-    region_total += long(region.size());
-    const int ep = epoch;  // region members are stamped with it
     // No chord bound here: on curved surfaces the projection to v's plane can stretch the
     // segment x x_j far beyond 2 |x_j - x| (vectors near v's normal), so a bound from 3-D
     // lengths alone wrongly skipped updates (tests/solver/pruning.cpp caught it on a torus).
