@@ -163,3 +163,33 @@ TEST_CASE("agmap bake: a multi-mesh asset with unreached meshes stays honest") {
   REQUIRE(r2.exit_code == 0);
   CHECK(validate_gltf(dir + "/truck_clean.glb").errors == 0);
 }
+
+TEST_CASE("agmap bake: --no-front-chords solves with the paper's near front, and the report says so") {
+  // spot against exact polyhedral geodesics (tools/bench/README.md): 0.56% with chords, 0.74%
+  // without; here only that the flag reaches the solver and changes the map, not the accuracy.
+  const std::string dir = scratch_dir("bake_outputs_chords");
+  const std::string in = shared_data("meshes/spot/spot.obj");
+  std::vector<double> maps[2];
+  double chords[2] = {-1, -1};
+  for (int k = 0; k < 2; ++k) {
+    const std::string tag = k == 0 ? "on" : "off";
+    std::vector<std::string> args = {"bake", in, "-o", dir + "/" + tag + ".glb", "--source-vertex", "0",
+                                     "--dump-values", dir + "/" + tag + ".txt", "--report", dir + "/" + tag + ".json",
+                                     "--quiet"};
+    if (k == 1) args.push_back("--no-front-chords");
+    const RunResult r = run_agmap(args);
+    REQUIRE(r.exit_code == 0);
+    maps[k] = read_dump(dir + "/" + tag + ".txt");
+    chords[k] = json::parse(read_text(dir + "/" + tag + ".json"))["meshes"][0]["mean_front_chords"].get<double>();
+  }
+  CHECK(chords[0] > 0.1);
+  CHECK(chords[1] == 0);
+  REQUIRE(maps[0].size() == maps[1].size());
+  int differ = 0;
+  for (size_t v = 0; v < maps[0].size(); ++v) {
+    REQUIRE(std::isfinite(maps[0][v]));
+    REQUIRE(std::isfinite(maps[1][v]));
+    differ += maps[0][v] != maps[1][v];
+  }
+  CHECK(differ > int(maps[0].size()) / 10);
+}

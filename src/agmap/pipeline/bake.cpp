@@ -114,6 +114,7 @@ BakeResult bake(const BakeSettings& settings, const ProgressCallback& progress) 
   solver_options.neighbourhood.sigma = settings.sigma;
   solver_options.neighbourhood.target_count = settings.neighbors;
   solver_options.neighbourhood.per_vertex = !settings.global_h;
+  if (!settings.front_chords) solver_options.chords.clearance = 0;
 
   // --path-from vertices, by mesh and by cloud.
   const PathQueries queries = resolve_path_queries(asset, settings, sources, clouds);

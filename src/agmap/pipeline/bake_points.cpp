@@ -163,6 +163,7 @@ CloudMap cloud_ag_map(const RowMatrixX3d& P, const RowMatrixX3d& N, const std::v
                   std::to_string(np) + " points)");
   SolverOptions sopt;
   sopt.kind = SolverKind::ti;
+  if (!settings.front_chords) sopt.chords.clearance = 0;
   Surface cloud;
   cloud.V = P;
   out.map = ag_map(cloud, speed, std::move(nb), sources, sopt);

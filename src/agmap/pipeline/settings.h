@@ -39,6 +39,7 @@ struct BakeSettings {
   double sigma = 4.0;                     // eq. (4)
   int neighbors = 64;                     // n_i of eq. (4)
   bool global_h = false;                  // the paper's single h instead of per-vertex h_i
+  bool front_chords = true;               // ti: eq. (5) on front chords too (solver/front_chords.h)
 
   // Outputs beside the glTF.
   std::string dump_values;                // one value per input vertex, %.9g, inf where unreached
