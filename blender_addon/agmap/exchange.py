@@ -39,7 +39,7 @@ def write_obj(path, vertices, polygons, uvs=None):
 
 
 def command_line(binary, obj_path, out_glb, settings, sources=(), source_points=(),
-                 dump_path=None, curves_path=None, texture_path=None):
+                 dump_path=None, curves_path=None, texture_path=None, report_path=None):
     """settings: a dict with the panel's values (metric, b, anisotropy, isocontours, paths,
     offsets, medial_axis, ridges, valleys, texture_size, use_b)."""
     cmd = [binary, "bake", obj_path, "-o", out_glb, "--metric", settings["metric"]]
@@ -70,7 +70,28 @@ def command_line(binary, obj_path, out_glb, settings, sources=(), source_points=
         cmd += ["--curves-json", curves_path]
     if texture_path:
         cmd += ["--texture", texture_path, "--texture-size", str(int(settings.get("texture_size", 1024)))]
+    if report_path:
+        cmd += ["--report", report_path]
     return cmd
+
+
+def texture_warnings(report_path):
+    """agmap --report: for each mesh whose texture agmap baked on its own UV atlas (the UVs it was
+    given overlap, leave the unit square or are missing), a sentence saying why. Such an image does
+    not line up with the mesh's UV map in Blender."""
+    try:
+        with open(report_path, encoding="utf-8") as f:
+            doc = json.load(f)
+    except (OSError, ValueError):
+        return []
+    out = []
+    for t in doc.get("textures", []):
+        if t.get("uv_source") == "atlas":
+            out.append("the texture was baked on agmap's own UV atlas, not on the mesh's UV map (%s), "
+                       "so it does not line up with this mesh: give the mesh a UV map without overlaps, "
+                       "inside the unit square, and make it the active one"
+                       % t.get("atlas_reason", "no usable UVs"))
+    return out
 
 
 def read_values(path, expected_count):

@@ -31,6 +31,8 @@ class Job:
         self.dump_path = os.path.join(self.folder, "values.txt")
         self.curves_path = os.path.join(self.folder, "curves.json")
         self.texture_path = None
+        self.report_path = os.path.join(self.folder, "report.json")
+        self.warnings = []           # sentences for the user, reported when the job finishes
         self.command = []
         self.vertex_count = 0
         self.target_name = ""        # the object that receives the attribute
@@ -108,15 +110,25 @@ def prepare(op, context):
     job.vertex_count = len(mesh.vertices)
     uvs = None
     if settings["texture"] and mesh.uv_layers.active is not None:
-        # The texture is baked on the active UV map, so that it maps back onto this mesh.
-        layer = mesh.uv_layers.active.data
-        uvs = [[tuple(layer[li].uv) for li in p.loop_indices] for p in mesh.polygons]
+        # The texture is baked on the active UV map, so that it maps back onto this mesh. In Edit
+        # Mode the mesh's loop layers are empty (they live in the edit BMesh), so read them in
+        # Object Mode and go back.
+        in_edit = mesh == obj.data and obj.mode == "EDIT"
+        if in_edit:
+            bpy.ops.object.mode_set(mode="OBJECT")
+        try:
+            layer = mesh.uv_layers.active.data
+            uvs = [[tuple(layer[li].uv) for li in p.loop_indices] for p in mesh.polygons]
+        finally:
+            if in_edit:
+                bpy.ops.object.mode_set(mode="EDIT")
     exchange.write_obj(job.obj_path, [tuple(v.co) for v in mesh.vertices],
                        [tuple(p.vertices) for p in mesh.polygons], uvs)
     if settings["texture"]:
         job.texture_path = os.path.join(job.folder, "distance.png")
     job.command = exchange.command_line(binary, job.obj_path, job.glb_path, settings, sources, source_points,
-                                        job.dump_path, job.curves_path, job.texture_path)
+                                        job.dump_path, job.curves_path, job.texture_path,
+                                        job.report_path if job.texture_path else None)
     return job
 
 
@@ -193,10 +205,18 @@ def finish(job, context):
                 made.append(_curve_object("%s_AG_%s" % (target.name, kind), holder, by_kind[kind],
                                           context.collection).name)
     if job.texture_path and os.path.isfile(job.texture_path):
+        name = target.name + "_AG_distance"
         image = bpy.data.images.load(job.texture_path, check_existing=False)
-        image.name = target.name + "_AG_distance"
         image.pack()
+        old = bpy.data.images.get(name)
+        if old is not None and old != image:
+            # A rerun replaces the previous image everywhere it is used (materials keep working)
+            # instead of piling up Name.001, Name.002, ...
+            old.user_remap(image)
+            bpy.data.images.remove(old)
+        image.name = name
         made.append(image.name)
+        job.warnings.extend(exchange.texture_warnings(job.report_path))
     if was_edit:
         bpy.ops.object.mode_set(mode="EDIT")
     return target, made
@@ -239,7 +259,11 @@ class AGMAP_OT_compute(bpy.types.Operator):
             return self._fail(context, str(e))
         finally:
             job.cleanup()
-        context.window_manager.agmap_status = "done: %s" % ", ".join(["ag_distance on " + target.name] + made)
+        status = "done: %s" % ", ".join(["ag_distance on " + target.name] + made)
+        for w in job.warnings:
+            status += "; warning: " + w
+            self.report({"WARNING"}, "agmap: " + w)
+        context.window_manager.agmap_status = status
         self.report({"INFO"}, "agmap: map on %s (%s)" % (target.name, ", ".join(made) or "no curves"))
         return {"FINISHED"}
 

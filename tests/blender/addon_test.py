@@ -97,6 +97,25 @@ image = bpy.data.images.get("Sphere_AG_distance")
 check(image is not None, "the image datablock Sphere_AG_distance exists")
 check(image is not None and tuple(image.size) == (128, 128), "the image is 128 x 128: %s" % (str(tuple(image.size)) if image else "none"))
 check(image is not None and any(p > 0 for p in list(image.pixels)[3::4]), "the image has opaque (chart) texels")
+status = bpy.context.window_manager.agmap_status
+check("warning" not in status, "no warning when agmap bakes on the sphere's own UVs: %s" % status)
+
+# 1c. UVs that overlap (both halves of the sphere folded onto one): agmap bakes on its own atlas,
+# which Blender's UV map does not match, and the addon says so instead of handing back an image
+# that silently fails to line up.
+layer = sphere.data.uv_layers.active.data
+for loop_uv in layer:
+    u, v = loop_uv.uv
+    loop_uv.uv = (1.0 - 2.0 * u if u > 0.5 else 2.0 * u, v)
+bpy.ops.object.mode_set(mode="EDIT")
+result = bpy.ops.agmap.compute(metric="euclidean", sources="SELECTED", texture=True, texture_size=128)
+check(result == {"FINISHED"}, "compute with overlapping UVs finished: %s" % result)
+bpy.ops.object.mode_set(mode="OBJECT")
+status = bpy.context.window_manager.agmap_status
+check("warning: the texture was baked on agmap's own UV atlas" in status and "overlaps" in status,
+      "the status warns that the image is on agmap's atlas and why: %s" % status)
+names = sorted(i.name for i in bpy.data.images if i.name.startswith("Sphere_AG_distance"))
+check(names == ["Sphere_AG_distance"], "the rerun replaced the image instead of adding one: %s" % names)
 
 # 2. A real asset from shared/data, the source nearest to the 3D cursor, the curvature speed.
 bpy.ops.object.select_all(action="DESELECT")
