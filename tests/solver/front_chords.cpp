@@ -76,7 +76,7 @@ TEST_CASE("front_chords: the default keeps more chords, all row members, none lo
   for (int v = 0; v < s.V.rows(); ++v)
     for (const int* p = c.begin(v); p != c.end(v); ++p) {
       REQUIRE(std::find(nb.begin(v), nb.end(v), *p) != nb.end(v));
-      const double limit = defaults.max_spacings * std::max(nb.spacing[v], nb.spacing[*p]);
+      const double limit = defaults.max_spacings * std::min(nb.spacing[v], nb.spacing[*p]);
       REQUIRE((s.V.row(v) - s.V.row(*p)).norm() <= limit * (1 + 1e-12));
     }
   FrontChordOptions none;

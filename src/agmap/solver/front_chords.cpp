@@ -32,7 +32,9 @@ FrontChords front_chords(const Surface& surface, const Neighbourhoods& nb, const
       const double l2 = d2(x, y);
       if (N && N[3 * x] * N[3 * y] + N[3 * x + 1] * N[3 * y + 1] + N[3 * x + 2] * N[3 * y + 2] < min_cos) continue;
       if (limit) {
-        const double r = options.max_spacings * std::max(nb.spacing[x], nb.spacing[y]);
+        // The smaller end's spacing: where density changes (the Duck) a chord measured by its
+        // coarse end spans several of its fine end's faces (Duck 1.28% -> 1.20% at 2 spacings).
+        const double r = options.max_spacings * std::min(nb.spacing[x], nb.spacing[y]);
         if (l2 > r * r) continue;
       }
       const double m[3] = {0.5 * (V[3 * x] + V[3 * y]), 0.5 * (V[3 * x + 1] + V[3 * y + 1]),

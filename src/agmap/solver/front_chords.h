@@ -10,8 +10,9 @@
 // misses one: every mesh edge between accepted vertices is on its front. The chords give TI the
 // same cover without reading the triangulation: y is a chord end of x when no other member of x's
 // row lies in the ball at the midpoint of x y of radius clearance * |x y| / 2 (clearance 1 is the
-// Gabriel graph of the row; smaller keeps more chords), and y is within max_length of x. The
-// result depends on the points and the rows only, so it is as triangulation-invariant as they are.
+// Gabriel graph of the row; smaller keeps more chords), y is at most max_spacings local spacings
+// from x, and their normals agree. The result depends on the points, normals and rows only, so it
+// is as triangulation-invariant as they are.
 // Meshes and point clouds alike (on a sphere cloud: MRE 0.081% -> 0.077% and 0.118% -> 0.089% on
 // two samples, and the medial axis of two poles' fronts 0.0009 r -> 0.0006 r off the equator).
 #pragma once
@@ -24,9 +25,9 @@ namespace agmap {
 
 struct FrontChordOptions {
   double clearance = 0.75;        // the empty ball's radius over |x y| / 2, in (0, 1]; 0: no chords
-  // chords no longer than this many local sample spacings (Neighbourhoods::spacing, the larger of
-  // the two ends'); 0 or no spacings: any length (the empty ball still bounds it)
-  double max_spacings = 2.0;
+  // chords no longer than this many local sample spacings (Neighbourhoods::spacing, the smaller
+  // of the two ends'); 0 or no spacings: any length (the empty ball still bounds it)
+  double max_spacings = 2.5;
   // with normals: nor between vertices whose normals differ by more than this (radians; 0: any)
   double max_normal_angle = 0.17;
   // The march's guard against chords over a shock (ti.cpp): a chord is used only when both ends
