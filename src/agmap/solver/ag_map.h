@@ -46,6 +46,10 @@ struct SolverOptions {
   // With short_segments, on meshes: nor on segments longer than this many local sample spacings
   // (Neighbourhoods::spacing; 0: row membership only). Point clouds use row membership only.
   double max_segment_spacings = 2.0;
+  // ti, isotropic speeds on meshes: a candidate set C_jk holds only vertices at most this many local sample
+  // spacings beyond the segment's line (0: all of both rows, as the paper). On the 22K plane 2
+  // left the maps unchanged and took 19% off the solve; the coarse Fox moved 5.85% -> 6.15%.
+  double candidate_reach = 2.0;
   // ti: eq. (5) also runs on chords x y from each newly accepted x to the accepted ends y of its
   // front chords (front_chords.h says why), for every speed. clearance = 0 turns them off: the
   // paper's NF, the AF segments alone.

@@ -17,7 +17,8 @@ FrontChords front_chords(const Surface& surface, const Neighbourhoods& nb, const
   if (!(options.clearance > 0) || nb.offsets.size() != size_t(nv) + 1) return out;
   const double* V = surface.V.data();
   const double c2 = std::min(1.0, options.clearance) * std::min(1.0, options.clearance);
-  const bool limit = options.max_spacings > 0 && nb.spacing.size() == size_t(nv);
+  const double max_spacings = surface.F.rows() > 0 ? options.max_spacings : options.cloud_max_spacings;
+  const bool limit = max_spacings > 0 && nb.spacing.size() == size_t(nv);
   const double* N = normals && normals->rows() == nv && options.max_normal_angle > 0 ? normals->data() : nullptr;
   const double min_cos = std::cos(options.max_normal_angle);
   auto d2 = [V](int a, int b) {
@@ -34,7 +35,7 @@ FrontChords front_chords(const Surface& surface, const Neighbourhoods& nb, const
       if (limit) {
         // The smaller end's spacing: where density changes (the Duck) a chord measured by its
         // coarse end spans several of its fine end's faces (Duck 1.28% -> 1.20% at 2 spacings).
-        const double r = options.max_spacings * std::min(nb.spacing[x], nb.spacing[y]);
+        const double r = max_spacings * std::min(nb.spacing[x], nb.spacing[y]);
         if (l2 > r * r) continue;
       }
       const double m[3] = {0.5 * (V[3 * x] + V[3 * y]), 0.5 * (V[3 * x + 1] + V[3 * y + 1]),

@@ -47,6 +47,7 @@ struct TiMarch : March {
   long long fallback = 0, candidate_total = 0, region_total = 0, accepted = 0, chord_total = 0;
   bool short_segments = true;  // SolverOptions::short_segments
   double chord_min_cos = -1;   // cos of FrontChordOptions::max_normal_angle (-1: any v)
+  double candidate_reach = 0;  // SolverOptions::candidate_reach where it applies (0: the whole rows)
   double chord_min_parallel = -1;  // cos of FrontChordOptions::max_characteristic_angle
   double max_segment_spacings = 2.0;  // SolverOptions::max_segment_spacings
 
@@ -118,13 +119,20 @@ struct TiMarch : March {
       const double mid[3] = {0.5 * (V[3 * a] + V[3 * b]), 0.5 * (V[3 * a + 1] + V[3 * b + 1]),
                              0.5 * (V[3 * a + 2] + V[3 * b + 2])};
       const double eps = 1e-9 * std::sqrt(dist2(a, b));
+      // Only the band within candidate_reach spacings beyond the segment: a vertex farther out
+      // would need an empty triangle several spacings tall, and testing the far ones was most
+      // of the O(k^2) cost. Nothing nearer is lost, as only a vertex nearer the segment than a
+      // candidate can block it.
+      const double wmax = candidate_reach > 0 && nb.spacing.size() == size_t(n)
+                              ? candidate_reach * std::max(nb.spacing[a], nb.spacing[b])
+                              : std::numeric_limits<double>::infinity();
       for (int end : {a, b})
         for (const int* p = nb.begin(end); p != nb.end(end); ++p) {
           if (stamp[*p] == ep) continue;
           stamp[*p] = ep;
           const double w = (V[3 * *p] - mid[0]) * outward[0] + (V[3 * *p + 1] - mid[1]) * outward[1] +
                            (V[3 * *p + 2] - mid[2]) * outward[2];
-          if (w > eps) outer.emplace_back(w, *p);
+          if (w > eps && w <= wmax) outer.emplace_back(w, *p);
         }
       std::sort(outer.begin(), outer.end());
       // Coordinates in one contiguous block: the triangle test below reads them O(k^2) times.
@@ -464,6 +472,10 @@ void march_ti(const Surface& surface, const SpeedField& field, const Neighbourho
   m.prune = options.prune;
   m.scan_minimiser = options.scan_minimiser;
   m.short_segments = options.short_segments && gamma <= kNearlyIsotropic;  // isotropic only: ag_map.cpp
+  // Isotropic only: an anisotropic characteristic can run far from the front's normal, and with
+  // the band the f1 map on spot moved up to 23% at a vertex (tests/pipeline/curvature_minimiser.cpp).
+  // Meshes only: on a 5000-point sphere cloud the band raised the map's MRE 0.077% -> 0.087%.
+  m.candidate_reach = gamma <= kNearlyIsotropic && surface.F.rows() > 0 ? options.candidate_reach : 0.0;
   // The near front of an isotropic speed is x's row, whose chords already passed the normal test.
   m.chord_min_parallel = std::cos(options.chords.max_characteristic_angle);
   if (options.chords.max_normal_angle > 0 && gamma > kNearlyIsotropic)
