@@ -229,3 +229,30 @@ TEST_CASE("ag_map ti: the centre of a coarse fan cap is reached (a vertex in no 
   CHECK(m.distance[centre] == Approx(2.0).epsilon(0.02));
   for (int v = 0; v < centre; ++v) REQUIRE(std::isfinite(m.distance[v]));
 }
+
+TEST_CASE("ag_map ti: candidate sets from the band beyond the segment give the map of the whole rows") {
+  // SolverOptions::candidate_reach: on meshes, for isotropic speeds, C_jk skips vertices more than
+  // 2 spacings beyond the segment. They would need empty triangles several spacings tall; the map
+  // must not notice, and no vertex may be left to the fallback. On these two it is bit-identical;
+  // on the coarse Fox it is not (tools/bench/README.md).
+  for (const Surface& s : {icosphere(4), grid_plane(50, 50)}) {
+    const SpeedField f = euclidean_speed(s);
+    SolverOptions whole;
+    whole.candidate_reach = 0;
+    const AGMap band = ag_map(s, f, {0}), rows = ag_map(s, f, {0}, whole);
+    double worst = 0, mean = 0;
+    for (int v = 1; v < s.V.rows(); ++v) {
+      REQUIRE(std::isfinite(band.distance[v]));
+      const double r = std::abs(band.distance[v] - rows.distance[v]) / rows.distance[v];
+      worst = std::max(worst, r);
+      mean += r;
+    }
+    mean /= double(s.V.rows() - 1);
+    INFO("mean change " << mean << ", largest " << worst << "; candidates per set " << band.stats.mean_candidates
+                        << " against " << rows.stats.mean_candidates);
+    CHECK(band.stats.fallback_accepts == 0);
+    CHECK(band.stats.mean_candidates < rows.stats.mean_candidates);
+    CHECK(mean < 1e-4);
+    CHECK(worst < 5e-3);
+  }
+}
