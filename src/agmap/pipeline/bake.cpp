@@ -122,10 +122,9 @@ BakeResult bake(const BakeSettings& settings, const ProgressCallback& progress) 
 
   std::vector<MeshOutputs> outputs(asset.meshes.size());
   nlohmann::json curves_doc = {{"curves", nlohmann::json::array()}};
-  double extract_seconds = 0;
+  StageSeconds seconds;
   std::vector<std::vector<double>> distances(asset.meshes.size());
   report["meshes"] = nlohmann::json::array();
-  double speed_seconds = 0, preprocess_seconds = 0, solve_seconds = 0;
   for (size_t m = 0; m < asset.meshes.size(); ++m) {
     const MeshSurface& mesh = asset.meshes[m];
     const Surface& surface = mesh.surface;
@@ -150,7 +149,7 @@ BakeResult bake(const BakeSettings& settings, const ProgressCallback& progress) 
         speed_report["flipped_normals"] = curv->flipped_normals;
       }
       const SpeedField speed = make_speed(settings, surface, curv ? &*curv : nullptr, speed_report);
-      speed_seconds += seconds_since(t);
+      seconds.speed += seconds_since(t);
       if (settings.write_curvature) {
         VertexAttribute kmin{"_AG_KMIN", 1, false, {}}, kmax{"_AG_KMAX", 1, false, {}}, kdir{"_AG_KDIR_MAX", 3, false, {}};
         kmin.values.assign(curv->k_min.data(), curv->k_min.data() + curv->k_min.size());
@@ -161,8 +160,7 @@ BakeResult bake(const BakeSettings& settings, const ProgressCallback& progress) 
       say("solve", 0.2 + 0.7 * m / asset.meshes.size());
       const AGMap map = ag_map(surface, speed, sources.per_mesh[m], solver_options);
       u = map.distance;
-      preprocess_seconds += map.stats.preprocess_seconds;
-      solve_seconds += map.stats.solve_seconds;
+      seconds.add_solve(map.stats);
       mj["speed"] = speed_report;
       report_solve(mj, map);
       if (wants_curves(settings)) {
@@ -180,7 +178,7 @@ BakeResult bake(const BakeSettings& settings, const ProgressCallback& progress) 
           curves_doc["curves"].push_back(curve_json(c, static_cast<int>(m), mesh.name));
         }
         for (auto& [name, set] : sets) outputs[m].curves.push_back(std::move(set));
-        extract_seconds += seconds_since(t_curves);
+        seconds.extract += seconds_since(t_curves);
       }
       if (settings.direction_attribute) {
         VertexAttribute dir{"_AG_DIRECTION", 3, false, {}};
@@ -207,19 +205,11 @@ BakeResult bake(const BakeSettings& settings, const ProgressCallback& progress) 
   if (!clouds.empty()) {
     cloud_bake = bake_gltf_clouds(settings, asset, clouds, sources.per_cloud, queries.per_cloud, progress);
     for (auto& entry : cloud_bake.curves_json) curves_doc["curves"].push_back(std::move(entry));
-    extract_seconds += cloud_bake.extract_seconds;
     for (auto& entry : cloud_bake.report) report["meshes"].push_back(std::move(entry));
     report["two_sheet_points"] = cloud_bake.two_sheet_points;
-    timing["neighbourhoods"] = cloud_bake.neighbourhood_seconds;
-    timing["normals"] = cloud_bake.normal_seconds;
-    speed_seconds += cloud_bake.speed_seconds;
-    preprocess_seconds += cloud_bake.preprocess_seconds;
-    solve_seconds += cloud_bake.solve_seconds;
+    seconds += cloud_bake.seconds;
   }
-  timing["speed"] = speed_seconds;
-  timing["preprocess"] = preprocess_seconds;
-  timing["solve"] = solve_seconds;
-  timing["extract"] = extract_seconds;
+  seconds.write(timing);
 
   say("write", 0.9);
   t = Clock::now();

@@ -84,7 +84,8 @@ CloudMap cloud_ag_map(const RowMatrixX3d& P, const RowMatrixX3d& N, const std::v
   } catch (const Error& e) {
     throw Error(name + ": " + e.what());
   }
-  out.neighbourhood_seconds = seconds_since(t);
+  out.seconds.clouds = true;
+  out.seconds.neighbourhoods = seconds_since(t);
 
   // Normals: the file's, or estimated and oriented.
   t = Clock::now();
@@ -99,7 +100,7 @@ CloudMap cloud_ag_map(const RowMatrixX3d& P, const RowMatrixX3d& N, const std::v
     mj["normal_parts"] = pn.parts;
     mj["unoriented_normals"] = pn.unoriented;
   }
-  out.normal_seconds = seconds_since(t);
+  out.seconds.normals = seconds_since(t);
 
   const SheetReport sheets = two_sheet_points(P, out.normal, nb);
   out.two_sheet_points = sheets.count;
@@ -155,7 +156,7 @@ CloudMap cloud_ag_map(const RowMatrixX3d& P, const RowMatrixX3d& N, const std::v
       report_curvature_speed(speed_report, stats);
     }
   }
-  out.speed_seconds = seconds_since(t);
+  out.seconds.speed = seconds_since(t);
 
   for (int s : sources)
     if (s < 0 || s >= np)
@@ -167,6 +168,7 @@ CloudMap cloud_ag_map(const RowMatrixX3d& P, const RowMatrixX3d& N, const std::v
   Surface cloud;
   cloud.V = P;
   out.map = ag_map(cloud, speed, std::move(nb), sources, sopt);
+  out.seconds.add_solve(out.map.stats);
   mj["speed"] = speed_report;
   report_solve(mj, out.map);
   return out;
@@ -184,29 +186,20 @@ BakeResult bake_points(const BakeSettings& settings, const ProgressCallback& pro
   report["input_kind"] = is_ply_path(settings.input) ? "ply" : "mesh vertices";
   nlohmann::json& timing = report["seconds"];
   report["meshes"] = nlohmann::json::array();
-  double neighbourhood_seconds = 0, normal_seconds = 0, speed_seconds = 0, preprocess_seconds = 0, solve_seconds = 0;
-  double extract_seconds = 0;
+  StageSeconds seconds;
+  seconds.clouds = true;
   nlohmann::json curves_doc = {{"curves", nlohmann::json::array()}};
   int two_sheets = 0, sheet_cloud_points = 0;
   double sheet_h = 0;
   auto add_times = [&](const CloudMap& c) {
-    neighbourhood_seconds += c.neighbourhood_seconds;
-    normal_seconds += c.normal_seconds;
-    speed_seconds += c.speed_seconds;
-    preprocess_seconds += c.map.stats.preprocess_seconds;
-    solve_seconds += c.map.stats.solve_seconds;
+    seconds += c.seconds;
     two_sheets += c.two_sheet_points;
     sheet_cloud_points += static_cast<int>(c.normal.rows());
     sheet_h = std::max(sheet_h, c.map.stats.h_max);
   };
   auto finish_timing = [&] {
     warn_two_sheets(settings.input, two_sheets, sheet_cloud_points, sheet_h);  // one line for all clouds
-    timing["neighbourhoods"] = neighbourhood_seconds;
-    timing["normals"] = normal_seconds;
-    timing["speed"] = speed_seconds;
-    timing["preprocess"] = preprocess_seconds;
-    timing["solve"] = solve_seconds;
-    timing["extract"] = extract_seconds;
+    seconds.write(timing);
   };
 
   say("load", 0.0);
@@ -251,7 +244,7 @@ BakeResult bake_points(const BakeSettings& settings, const ProgressCallback& pro
       std::vector<CurveSet> sets;
       collect_curves(cloud_curves(settings, ply.cloud.P, c, sources, path_queries, mj["curves"]), 0, mj["name"].get<std::string>(), sets,
                      curves_doc);
-      extract_seconds += seconds_since(t_curves);
+      seconds.extract += seconds_since(t_curves);
     }
     mj["mesh"] = 0;
     mj["vertices"] = np;
@@ -328,7 +321,7 @@ BakeResult bake_points(const BakeSettings& settings, const ProgressCallback& pro
           const auto t_curves = Clock::now();
           collect_curves(cloud_curves(settings, mesh.surface.V, c, sources.per_mesh[m], path_queries[m], mj["curves"]),
                          static_cast<int>(m), mesh.name, outputs[m].curves, curves_doc);
-          extract_seconds += seconds_since(t_curves);
+          seconds.extract += seconds_since(t_curves);
         }
         if (settings.write_curvature) {
           VertexAttribute kmin{"_AG_KMIN", 1, false, {}}, kmax{"_AG_KMAX", 1, false, {}};
@@ -402,12 +395,7 @@ BakeResult bake_gltf_points(const BakeSettings& settings, const Asset& asset, do
   const PathQueries queries = resolve_path_queries(asset, settings, sources, clouds);
   GltfCloudsBake baked = bake_gltf_clouds(settings, asset, clouds, sources.per_cloud, queries.per_cloud, progress);
   report["meshes"] = std::move(baked.report);
-  timing["neighbourhoods"] = baked.neighbourhood_seconds;
-  timing["normals"] = baked.normal_seconds;
-  timing["speed"] = baked.speed_seconds;
-  timing["preprocess"] = baked.preprocess_seconds;
-  timing["solve"] = baked.solve_seconds;
-  timing["extract"] = baked.extract_seconds;
+  baked.seconds.write(timing);
   const int two_sheets = baked.two_sheet_points;
   const std::vector<double>& all_values = baked.values;
   WriteOptions write_options;

@@ -9,6 +9,7 @@
 
 #include "agmap/mesh/surface.h"
 #include "agmap/pipeline/bake.h"
+#include "agmap/pipeline/report.h"
 #include "agmap/pipeline/settings.h"
 #include "agmap/solver/ag_map.h"
 
@@ -23,7 +24,7 @@ struct CloudMap {
   int two_sheet_points = 0;   // points whose neighbourhood spans two sheets (geometry/sheets.h)
   RowMatrixX3d curvature;     // #P x 3 k_min, k_max, 0 when the speed needed curvature (else empty)
   nlohmann::json report;      // the per-mesh report fields (as bake's "meshes" entries)
-  double neighbourhood_seconds = 0, normal_seconds = 0, speed_seconds = 0;
+  StageSeconds seconds;       // neighbourhoods, normals, speed, preprocess, solve (clouds set)
 };
 
 // The AG map of a cloud of #P points (P #P x 3; N #P x 3 oriented unit normals or empty to

@@ -93,6 +93,7 @@ GltfCloudsBake bake_gltf_clouds(const BakeSettings& settings, const Asset& asset
                                 const std::vector<std::vector<int>>& sources,
                                 const std::vector<std::vector<int>>& path_queries, const ProgressCallback& progress) {
   GltfCloudsBake out;
+  out.seconds.clouds = true;  // a cloud bake reports its cloud stages, solved or not
   const auto& prims = asset.point_primitives;
   // Ridges and valleys are meshes' alone (cloud_curves.h): a cloud gets the other kinds.
   BakeSettings cloud_settings = settings;
@@ -114,11 +115,7 @@ GltfCloudsBake bake_gltf_clouds(const BakeSettings& settings, const Asset& asset
       skipped_features = skipped_features || settings.ridges || settings.valleys;
       if (progress) progress("solve", 0.1 + 0.8 * c / clouds.size());
       const CloudMap m = cloud_ag_map(cloud.P, cloud.N, sources[c], settings, settings.input + " (" + cloud.name + ")");
-      out.neighbourhood_seconds += m.neighbourhood_seconds;
-      out.normal_seconds += m.normal_seconds;
-      out.speed_seconds += m.speed_seconds;
-      out.preprocess_seconds += m.map.stats.preprocess_seconds;
-      out.solve_seconds += m.map.stats.solve_seconds;
+      out.seconds += m.seconds;
       out.two_sheet_points += m.two_sheet_points;
       points += static_cast<int>(cloud.P.rows());
       h = std::max(h, m.map.stats.h_max);
@@ -158,7 +155,7 @@ GltfCloudsBake bake_gltf_clouds(const BakeSettings& settings, const Asset& asset
           out.curves_json.push_back(std::move(j));
         }
         out.curves.push_back(std::move(pc));
-        out.extract_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t_curves).count();
+        out.seconds.extract += std::chrono::duration<double>(std::chrono::steady_clock::now() - t_curves).count();
       }
       for (size_t k = 0; k < cloud.members.size(); ++k) {
         const int p = cloud.members[k];

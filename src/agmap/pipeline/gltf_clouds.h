@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "agmap/io/asset.h"
+#include "agmap/pipeline/report.h"
 #include "agmap/pipeline/settings.h"
 
 namespace agmap {
@@ -48,10 +49,9 @@ struct GltfCloudsBake {
   // numbers in the input numbering (triangle vertices, then points).
   std::vector<PointCurves> curves;
   nlohmann::json curves_json = nlohmann::json::array();
-  double extract_seconds = 0;
   nlohmann::json report = nlohmann::json::array();  // one entry per cloud (as bake's "meshes" entries)
   int two_sheet_points = 0;
-  double neighbourhood_seconds = 0, normal_seconds = 0, speed_seconds = 0, preprocess_seconds = 0, solve_seconds = 0;
+  StageSeconds seconds;  // summed over the clouds; clouds set
 };
 
 // The map on every cloud with a source (sources: per cloud, rows of P), the others unreached;

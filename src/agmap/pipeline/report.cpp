@@ -22,6 +22,28 @@ void start_report(nlohmann::json& report, const BakeSettings& settings) {
   report["settings"] = settings_to_json(settings);
 }
 
+StageSeconds& StageSeconds::operator+=(const StageSeconds& o) {
+  neighbourhoods += o.neighbourhoods;
+  normals += o.normals;
+  speed += o.speed;
+  preprocess += o.preprocess;
+  solve += o.solve;
+  extract += o.extract;
+  clouds = clouds || o.clouds;
+  return *this;
+}
+
+void StageSeconds::write(nlohmann::json& seconds) const {
+  if (clouds) {
+    seconds["neighbourhoods"] = neighbourhoods;
+    seconds["normals"] = normals;
+  }
+  seconds["speed"] = speed;
+  seconds["preprocess"] = preprocess;
+  seconds["solve"] = solve;
+  seconds["extract"] = extract;
+}
+
 std::vector<std::string> finish_report(nlohmann::json& report, const BakeSettings& settings, double write_seconds,
                                        double total_seconds, OutputFiles& files) {
   report["seconds"]["write"] = write_seconds;

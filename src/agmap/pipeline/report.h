@@ -13,6 +13,20 @@
 
 namespace agmap {
 
+// Seconds per stage of one bake, summed over its meshes and clouds, for the report's "seconds".
+// neighbourhoods and normals are cloud stages, written only when `clouds` is set (a bake that
+// solved clouds), so a mesh-only report has the keys it always had.
+struct StageSeconds {
+  double neighbourhoods = 0, normals = 0, speed = 0, preprocess = 0, solve = 0, extract = 0;
+  bool clouds = false;
+  void add_solve(const SolveStats& stats) {
+    preprocess += stats.preprocess_seconds;
+    solve += stats.solve_seconds;
+  }
+  StageSeconds& operator+=(const StageSeconds& other);
+  void write(nlohmann::json& seconds) const;  // into report["seconds"]; other keys are kept
+};
+
 // agmap_version and settings: how every report starts.
 void start_report(nlohmann::json& report, const BakeSettings& settings);
 
