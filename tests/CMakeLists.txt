@@ -9,7 +9,7 @@ target_link_libraries(agmap_catch_main PUBLIC Catch2::Catch2)
 file(GLOB support_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/support/*.cpp)
 add_library(agmap_test_support STATIC ${support_srcs})
 target_include_directories(agmap_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(agmap_test_support PUBLIC agmap_mesh CGAL::CGAL Catch2::Catch2 nlohmann_json::nlohmann_json)
+target_link_libraries(agmap_test_support PUBLIC agmap_geometry agmap_mesh CGAL::CGAL Catch2::Catch2 nlohmann_json::nlohmann_json)
 target_compile_definitions(agmap_test_support PUBLIC
   AGMAP_SHARED_DIR="${AGMAP_SHARED_DIR}"
   AGMAP_SOURCE_DIR="${CMAKE_SOURCE_DIR}"

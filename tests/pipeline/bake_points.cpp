@@ -24,16 +24,11 @@
 
 using namespace agmap;
 using agmap::test::mean_relative_error;
+using agmap::test::random_plane;
 
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
-
-Surface random_plane() {
-  SquareSampleOptions o;
-  o.count = 3000;
-  return delaunay_plane(sample_unit_square(o));
-}
 
 BakeSettings with_metric(Metric m, int axis = 0) {
   BakeSettings s;

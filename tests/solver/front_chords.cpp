@@ -19,12 +19,6 @@ using namespace agmap;
 
 namespace {
 
-Surface plane(int count) {
-  SquareSampleOptions o;
-  o.count = count;
-  return delaunay_plane(sample_unit_square(o));
-}
-
 std::set<std::pair<int, int>> chord_set(const FrontChords& c, int nv) {
   std::set<std::pair<int, int>> out;
   for (int v = 0; v < nv && !c.empty(); ++v)
@@ -46,7 +40,7 @@ std::set<std::pair<int, int>> edge_set(const Surface& s) {
 }  // namespace
 
 TEST_CASE("front_chords: with clearance 1 and no length limit they are Gabriel edges, hence Delaunay edges") {
-  const Surface s = plane(3000);
+  const Surface s = agmap::test::random_plane(3000);
   const Neighbourhoods nb = geodesic_neighbourhoods(s, vertex_adjacency(s));
   FrontChordOptions o;
   o.clearance = 1;
@@ -66,7 +60,7 @@ TEST_CASE("front_chords: with clearance 1 and no length limit they are Gabriel e
 }
 
 TEST_CASE("front_chords: the default keeps more chords, all row members, none longer than the limit") {
-  const Surface s = plane(3000);
+  const Surface s = agmap::test::random_plane(3000);
   const Neighbourhoods nb = geodesic_neighbourhoods(s, vertex_adjacency(s));
   FrontChordOptions gabriel;
   gabriel.clearance = 1;
@@ -85,7 +79,7 @@ TEST_CASE("front_chords: the default keeps more chords, all row members, none lo
 }
 
 TEST_CASE("front_chords: the same on two triangulations of one point set, and for any thread count") {
-  const Surface d = plane(3000);
+  const Surface d = agmap::test::random_plane(3000);
   const Surface k = skinny_retriangulation(d).surface;
   const Neighbourhoods nd = geodesic_neighbourhoods(d, vertex_adjacency(d));
   const Neighbourhoods nk = geodesic_neighbourhoods(k, vertex_adjacency(k));
@@ -109,7 +103,7 @@ TEST_CASE("front_chords: the same on two triangulations of one point set, and fo
 
 TEST_CASE("front_chords: with normals, no chord joins vertices whose normals turn more than the limit") {
   // All normals equal: the same chords as without normals.
-  const Surface plane_mesh = plane(3000);
+  const Surface plane_mesh = agmap::test::random_plane(3000);
   const Neighbourhoods nb = geodesic_neighbourhoods(plane_mesh, vertex_adjacency(plane_mesh));
   RowMatrixX3d up(plane_mesh.V.rows(), 3);
   up.setZero();
@@ -129,7 +123,7 @@ TEST_CASE("front_chords: on a random plane they lower TI's euclidean error and k
   // The point of the chords: strands of the accepted front that no segment bridged left vertices
   // with point updates off their characteristic (front_chords.h). At 3000 points the mean relative
   // error was 1.8e-3 without chords and 1.0e-3 with them (TS 9.2e-4).
-  const Surface s = plane(3000);
+  const Surface s = agmap::test::random_plane(3000);
   const int source = agmap::test::nearest_vertex(s.V, 0.5, 0.5, 0);
   std::vector<double> exact(s.V.rows());
   for (int v = 0; v < s.V.rows(); ++v) exact[v] = (s.V.row(v) - s.V.row(source)).norm();

@@ -4,6 +4,8 @@
 
 #include <cmath>
 
+#include "agmap/geometry/sampled_surfaces.h"
+
 namespace agmap::test {
 
 double mean_relative_error(const std::vector<double>& u, const std::vector<double>& exact) {
@@ -19,6 +21,12 @@ double mean_relative_error(const std::vector<double>& u, const std::vector<doubl
   }
   REQUIRE(n > 0);
   return sum / n;
+}
+
+Surface random_plane(int count) {
+  SquareSampleOptions o;
+  o.count = count;
+  return delaunay_plane(sample_unit_square(o));
 }
 
 int nearest_vertex(const RowMatrixX3d& V, double x, double y, double z) {

@@ -10,6 +10,10 @@ namespace agmap::test {
 // vertex of u is unreached (not finite).
 double mean_relative_error(const std::vector<double>& u, const std::vector<double>& exact);
 
+// The paper's Section 6.1 plane: `count` points of the unit square (geometry/sampled_surfaces.h,
+// seed 1), Delaunay-triangulated.
+Surface random_plane(int count = 3000);
+
 // The vertex of V nearest to (x, y, z).
 int nearest_vertex(const RowMatrixX3d& V, double x, double y, double z);
 
