@@ -230,6 +230,36 @@ TEST_CASE("bake: a glTF mixing a triangle plane and a POINTS sphere bakes both, 
     CHECK(agmap::test::validate_gltf(s.output).errors == 0);
   }
 
+  SECTION("--as-points: the plane's vertices as a cloud, and the POINTS sphere baked as well") {
+    // Before, --as-points left a file's POINTS primitives out of the bake without a word.
+    BakeSettings s = euclidean(in, dir + "/as_points_out.glb");
+    s.as_points = true;
+    s.source_vertex = {0, nv};
+    s.dump_values = dir + "/as_points_values.txt";
+    s.report = dir + "/as_points_report.json";
+    bake(s);
+    const Asset a = load_asset(s.output);
+    const std::vector<double> u_mesh = attribute(a, 0, 0, "_AG_DISTANCE"), u_cloud = attribute(a, 0, 1, "_AG_DISTANCE");
+    REQUIRE(u_mesh.size() == static_cast<size_t>(nv));
+    REQUIRE(u_cloud.size() == static_cast<size_t>(np));
+    std::vector<double> exact_mesh(nv), exact_cloud(np);
+    for (int v = 0; v < nv; ++v) exact_mesh[v] = std::hypot(plane.positions[3 * v], plane.positions[3 * v + 1]);
+    for (int i = 0; i < np; ++i) exact_cloud[i] = std::acos(std::clamp(S[i].dot(S[0]), -1.0, 1.0));
+    CHECK(agmap::test::mean_relative_error(u_mesh, exact_mesh) < 0.02);
+    CHECK(agmap::test::mean_relative_error(u_cloud, exact_cloud) < 0.02);
+    const std::vector<double> dump = read_dump(s.dump_values);
+    REQUIRE(dump.size() == static_cast<size_t>(nv + np));
+    for (int i = 0; i < np; ++i) REQUIRE(dump[nv + i] == Approx(u_cloud[i]).margin(1e-6));
+    json report;
+    std::ifstream(s.report) >> report;
+    REQUIRE(report["meshes"].size() == 2);
+    CHECK(report["meshes"][1]["kind"] == "points");
+    CHECK(report["seconds"]["solve"].get<double>() > 0);
+    const agmap::test::ValidatorReport v = agmap::test::validate_gltf(s.output);
+    INFO(v.summary());
+    CHECK(agmap::test::new_validator_errors(vin, v).empty());
+  }
+
   SECTION("a source number past the points is refused, naming the file, with no output") {
     BakeSettings s = euclidean(in, dir + "/bad_out.glb");
     s.source_vertex = {nv + np};

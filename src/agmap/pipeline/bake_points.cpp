@@ -289,18 +289,13 @@ BakeResult bake_points(const BakeSettings& settings, const ProgressCallback& pro
     load_options.weld_tolerance = settings.weld_tolerance;
     const Asset asset = load_asset(settings.input, load_options);
     timing["load"] = seconds_since(t);
-    const SourceSets sources = resolve_sources(asset, settings);
-    std::vector<std::vector<int>> path_queries(asset.meshes.size());
-    for (long long i : settings.path_from) {
-      const WeldedVertex w = welded_vertex(asset, i);
-      if (w.mesh < 0 || w.vertex < 0)
-        throw Error(settings.input + ": --path-from " + std::to_string(i) + " is not a vertex on a triangle (the asset has " +
-                    std::to_string(asset.input_vertex_count) + " vertices)");
-      if (sources.per_mesh[w.mesh].empty())
-        throw Error(settings.input + ": --path-from " + std::to_string(i) + ": no source lies on its mesh " +
-                    asset.meshes[w.mesh].name);
-      path_queries[w.mesh].push_back(w.vertex);
-    }
+    // The file's POINTS primitives are clouds already and are baked as bake does for mixed
+    // files (gltf_clouds.h); --as-points turns its triangle meshes into clouds as well.
+    const std::vector<GltfCloud> clouds =
+        asset.point_primitives.empty() ? std::vector<GltfCloud>{} : gltf_clouds(asset, settings.point_clouds, settings.input);
+    const SourceSets sources = resolve_sources(asset, settings, clouds.empty() ? nullptr : &clouds);
+    const PathQueries queries = resolve_path_queries(asset, settings, sources, clouds);
+    const std::vector<std::vector<int>>& path_queries = queries.per_mesh;
     std::vector<MeshOutputs> outputs(asset.meshes.size());
     std::vector<std::vector<double>> distances(asset.meshes.size());
     for (size_t m = 0; m < asset.meshes.size(); ++m) {
@@ -351,13 +346,24 @@ BakeResult bake_points(const BakeSettings& settings, const ProgressCallback& pro
       outputs[m].attributes.insert(outputs[m].attributes.begin(), {std::move(dist), std::move(reach)});
       report["meshes"].push_back(mj);
     }
-    finish_timing();
+    GltfCloudsBake cloud_bake;
+    if (!clouds.empty()) {
+      cloud_bake = bake_gltf_clouds(settings, asset, clouds, sources.per_cloud, queries.per_cloud, progress);
+      for (auto& entry : cloud_bake.curves_json) curves_doc["curves"].push_back(std::move(entry));
+      for (auto& entry : cloud_bake.report) report["meshes"].push_back(std::move(entry));
+      seconds += cloud_bake.seconds;
+    }
+    finish_timing();  // warns for the meshes' clouds; bake_gltf_clouds warned for its own
+    two_sheets += cloud_bake.two_sheet_points;
     say("write", 0.9);
     t = Clock::now();
-    if (!settings.dump_values.empty()) files.write_text(settings.dump_values, dump_values_text(asset, distances));
+    if (!settings.dump_values.empty())
+      files.write_text(settings.dump_values, dump_values_text(asset, distances) + dump_values_text(cloud_bake.values));
     if (!settings.curves_json.empty()) files.write_text(settings.curves_json, curves_doc.dump(1) + "\n");
     WriteOptions write_options;
     set_provenance(write_options, settings);
+    write_options.points = std::move(cloud_bake.outputs);
+    write_options.point_curves = std::move(cloud_bake.curves);
     files.write_with(settings.output, [&](const std::string& path) { write_asset(asset, outputs, path, write_options); });
   }
   report["two_sheet_points"] = two_sheets;
