@@ -175,6 +175,10 @@ TEST_CASE("bake: a glTF mixing a triangle plane and a POINTS sphere bakes both, 
   REQUIRE(input.input_vertex_count == nv);
   REQUIRE(input.point_primitives.size() == 1);
   const agmap::test::ValidatorReport vin = agmap::test::validate_gltf(in);
+  // From the plane's corner (0, 0, 0) and from the sphere's north pole S[0].
+  std::vector<double> exact_mesh(nv), exact_cloud(np);
+  for (int v = 0; v < nv; ++v) exact_mesh[v] = std::hypot(plane.positions[3 * v], plane.positions[3 * v + 1]);
+  for (int i = 0; i < np; ++i) exact_cloud[i] = std::acos(std::clamp(S[i].dot(S[0]), -1.0, 1.0));
 
   SECTION("a source on the mesh and one on the cloud: each surface reached from its own") {
     BakeSettings s = euclidean(in, dir + "/mixed_out.glb");
@@ -187,9 +191,6 @@ TEST_CASE("bake: a glTF mixing a triangle plane and a POINTS sphere bakes both, 
     const std::vector<double> r_mesh = attribute(a, 0, 0, "_AG_REACHED"), r_cloud = attribute(a, 0, 1, "_AG_REACHED");
     REQUIRE(u_mesh.size() == static_cast<size_t>(nv));
     REQUIRE(u_cloud.size() == static_cast<size_t>(np));
-    std::vector<double> exact_mesh(nv), exact_cloud(np);
-    for (int v = 0; v < nv; ++v) exact_mesh[v] = std::hypot(plane.positions[3 * v], plane.positions[3 * v + 1]);
-    for (int i = 0; i < np; ++i) exact_cloud[i] = std::acos(std::clamp(S[i].dot(S[0]), -1.0, 1.0));
     CHECK(std::count(r_mesh.begin(), r_mesh.end(), 1.0) == nv);
     CHECK(std::count(r_cloud.begin(), r_cloud.end(), 1.0) == np);
     CHECK(agmap::test::mean_relative_error(u_mesh, exact_mesh) < 0.02);
@@ -242,9 +243,6 @@ TEST_CASE("bake: a glTF mixing a triangle plane and a POINTS sphere bakes both, 
     const std::vector<double> u_mesh = attribute(a, 0, 0, "_AG_DISTANCE"), u_cloud = attribute(a, 0, 1, "_AG_DISTANCE");
     REQUIRE(u_mesh.size() == static_cast<size_t>(nv));
     REQUIRE(u_cloud.size() == static_cast<size_t>(np));
-    std::vector<double> exact_mesh(nv), exact_cloud(np);
-    for (int v = 0; v < nv; ++v) exact_mesh[v] = std::hypot(plane.positions[3 * v], plane.positions[3 * v + 1]);
-    for (int i = 0; i < np; ++i) exact_cloud[i] = std::acos(std::clamp(S[i].dot(S[0]), -1.0, 1.0));
     CHECK(agmap::test::mean_relative_error(u_mesh, exact_mesh) < 0.02);
     CHECK(agmap::test::mean_relative_error(u_cloud, exact_cloud) < 0.02);
     const std::vector<double> dump = read_dump(s.dump_values);
