@@ -36,6 +36,7 @@ struct Prim {
   std::vector<float> positions;   // 3 per vertex
   std::vector<float> normals;     // 3 per vertex or empty
   std::vector<unsigned> indices;  // triangles (mode 4) or empty
+  std::vector<float> source;      // a _SOURCE (SCALAR float) value per vertex, or empty
   int mode = 0;
 };
 
@@ -72,6 +73,8 @@ struct GltfBuilder {
                                 &p.positions);
         if (!p.normals.empty())
           attrs["NORMAL"] = add(p.normals.data(), p.normals.size() * 4, p.normals.size() / 3, 5126, "VEC3", 34962, nullptr);
+        if (!p.source.empty())
+          attrs["_SOURCE"] = add(p.source.data(), p.source.size() * 4, p.source.size(), 5126, "SCALAR", 34962, nullptr);
         json jp = {{"attributes", attrs}, {"mode", p.mode}};
         if (!p.indices.empty())
           jp["indices"] = add(p.indices.data(), p.indices.size() * 4, p.indices.size(), 5125, "SCALAR", 34963, nullptr);
@@ -135,6 +138,20 @@ std::vector<double> read_dump(const std::string& path) {
   std::string line;
   while (std::getline(f, line)) v.push_back(line == "inf" ? INFINITY : std::stod(line));
   return v;
+}
+
+// bake(s) fails with one line that names the input and says `what`, and writes no output.
+void check_refused(const BakeSettings& s, const std::string& what) {
+  try {
+    bake(s);
+    FAIL("no error");
+  } catch (const Error& e) {
+    const std::string m = e.what();
+    CHECK(m.find(s.input) != std::string::npos);
+    CHECK(m.find(what) != std::string::npos);
+    CHECK(m.find('\n') == std::string::npos);
+  }
+  CHECK_FALSE(std::ifstream(s.output).good());
 }
 
 BakeSettings euclidean(const std::string& in, const std::string& out) {
@@ -258,19 +275,37 @@ TEST_CASE("bake: a glTF mixing a triangle plane and a POINTS sphere bakes both, 
     CHECK(agmap::test::new_validator_errors(vin, v).empty());
   }
 
+  SECTION("--source-attribute marks sources on triangle and on POINTS primitives") {
+    // The same sources as the first section (the plane's corner, the sphere's pole), painted.
+    GltfBuilder painted = b;
+    painted.meshes[0][0].source.assign(nv, 0.0f);
+    painted.meshes[0][0].source[0] = 1.0f;
+    painted.meshes[0][1].source.assign(np, 0.0f);
+    painted.meshes[0][1].source[0] = 1.0f;
+    const std::string pin = dir + "/painted.gltf";
+    painted.write(pin);
+    BakeSettings s = euclidean(pin, dir + "/painted_out.glb");
+    s.source_attribute = "_SOURCE";
+    s.dump_values = dir + "/painted_values.txt";
+    bake(s);
+    const std::vector<double> dump = read_dump(s.dump_values);
+    REQUIRE(dump.size() == static_cast<size_t>(nv + np));
+    CHECK(dump[0] == 0.0);
+    CHECK(dump[nv] == 0.0);
+    std::vector<double> u_mesh(dump.begin(), dump.begin() + nv), u_cloud(dump.begin() + nv, dump.end());
+    CHECK(agmap::test::mean_relative_error(u_mesh, exact_mesh) < 0.02);
+    CHECK(agmap::test::mean_relative_error(u_cloud, exact_cloud) < 0.02);
+
+    // An attribute no primitive has: one line naming the file, no output.
+    BakeSettings missing = euclidean(pin, dir + "/missing_out.glb");
+    missing.source_attribute = "_NO_SUCH";
+    check_refused(missing, "no triangle or POINTS primitive has the attribute");
+  }
+
   SECTION("a source number past the points is refused, naming the file, with no output") {
     BakeSettings s = euclidean(in, dir + "/bad_out.glb");
     s.source_vertex = {nv + np};
-    try {
-      bake(s);
-      FAIL("no error");
-    } catch (const Error& e) {
-      const std::string m = e.what();
-      CHECK(m.find(in) != std::string::npos);
-      CHECK(m.find("out of range") != std::string::npos);
-      CHECK(m.find('\n') == std::string::npos);
-    }
-    CHECK_FALSE(std::ifstream(s.output).good());
+    check_refused(s, "out of range");
   }
 }
 

@@ -8,7 +8,7 @@
 
 namespace agmap {
 
-std::vector<std::vector<double>> vertex_attribute(const Asset& asset, const std::string& name) {
+std::vector<std::vector<double>> vertex_attribute(const Asset& asset, const std::string& name, bool* found_out) {
   const AssetDocument& doc = *asset.document;
   if (doc.kind != AssetDocument::Kind::gltf)
     throw Error(asset.path + ": --source-attribute " + name + ": OBJ files carry no vertex attributes");
@@ -33,7 +33,30 @@ std::vector<std::vector<double>> vertex_attribute(const Asset& asset, const std:
       found = true;
     }
   }
-  if (!found) throw Error(asset.path + ": no triangle primitive has the attribute " + name);
+  if (found_out) *found_out = found;
+  else if (!found) throw Error(asset.path + ": no triangle primitive has the attribute " + name);
+  return out;
+}
+
+std::vector<std::vector<double>> point_attribute(const Asset& asset, const std::string& name, bool& found) {
+  found = false;
+  std::vector<std::vector<double>> out(asset.point_primitives.size());
+  if (asset.point_primitives.empty()) return out;
+  const AssetDocument& doc = *asset.document;
+  for (size_t p = 0; p < asset.point_primitives.size(); ++p) {
+    const PointPrimitive& pp = asset.point_primitives[p];
+    const size_t np = static_cast<size_t>(pp.positions.rows());
+    out[p].assign(np, std::numeric_limits<double>::quiet_NaN());
+    const auto& attributes = doc.model.meshes[pp.mesh].primitives[pp.primitive].attributes;
+    const auto it = attributes.find(name);
+    if (it == attributes.end()) continue;
+    const int components = component_count(doc.model.accessors[it->second].type);
+    const std::vector<double> values = read_accessor(doc, it->second);
+    if (components <= 0 || values.size() != np * components)
+      throw Error(asset.path + ": attribute " + name + " of " + pp.name + " does not have one value per point");
+    for (size_t i = 0; i < np; ++i) out[p][i] = values[i * components];
+    found = true;
+  }
   return out;
 }
 

@@ -391,8 +391,6 @@ BakeResult bake_gltf_points(const BakeSettings& settings, const Asset& asset, do
   timing["load"] = load_seconds;
   report["meshes"] = nlohmann::json::array();
   if (settings.source_boundary) throw Error(settings.input + ": --source-boundary: a point cloud has no boundary");
-  if (!settings.source_attribute.empty())
-    throw Error(settings.input + ": --source-attribute is not read from POINTS primitives; use --source-vertex or --source-point");
 
   // Clouds by --point-clouds (gltf_clouds.h); sources in the asset's numbering (points after the
   // triangle vertices, of which a points-only asset has none).

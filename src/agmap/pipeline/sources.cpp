@@ -95,7 +95,14 @@ SourceSets resolve_sources(const Asset& asset, const BakeSettings& settings, con
     if (!boundary) throw Error(file + ": --source-boundary: the surface is closed (it has no boundary vertices)");
   }
   if (!settings.source_attribute.empty()) {
-    const auto values = vertex_attribute(asset, settings.source_attribute);
+    // On triangle primitives and, with clouds, on POINTS primitives (a painted mask on a scan).
+    bool on_meshes = false, on_points = false;
+    const auto values = vertex_attribute(asset, settings.source_attribute, &on_meshes);
+    std::vector<std::vector<double>> point_values;
+    if (clouds) point_values = point_attribute(asset, settings.source_attribute, on_points);
+    if (!on_meshes && !on_points)
+      throw Error(file + ": --source-attribute " + settings.source_attribute + ": no " +
+                  (clouds ? "triangle or POINTS" : "triangle") + " primitive has the attribute");
     bool marked = false;
     for (size_t m = 0; m < asset.meshes.size(); ++m)
       for (size_t i = 0; i < values[m].size(); ++i) {
@@ -105,6 +112,17 @@ SourceSets resolve_sources(const Asset& asset, const BakeSettings& settings, con
           marked = true;
         }
       }
+    for (size_t c = 0; clouds && c < clouds->size(); ++c) {
+      const GltfCloud& cloud = (*clouds)[c];
+      for (size_t k = 0; k < cloud.members.size(); ++k) {
+        const std::vector<double>& pv = point_values[cloud.members[k]];
+        for (size_t i = 0; i < pv.size(); ++i)
+          if (pv[i] > 0.5) {
+            sets.per_cloud[c].push_back(cloud.first_row[k] + static_cast<int>(i));
+            marked = true;
+          }
+      }
+    }
     if (!marked)
       throw Error(file + ": --source-attribute " + settings.source_attribute + ": no vertex has a value above 0.5");
   }
