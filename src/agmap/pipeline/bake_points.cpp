@@ -212,13 +212,15 @@ BakeResult bake_points(const BakeSettings& settings, const ProgressCallback& pro
     if (settings.source_boundary) throw Error(settings.input + ": --source-boundary: a point cloud has no boundary");
     if (!settings.source_attribute.empty())
       throw Error(settings.input + ": --source-attribute is not read from PLY files; use --source-vertex or --source-point");
-    std::vector<int> sources;
-    for (long long i : settings.source_vertex) {
+    // A point number of --source-vertex or --path-from, checked against the cloud.
+    auto point_number = [&](const char* flag, long long i) {
       if (i < 0 || i >= np)
-        throw Error(settings.input + ": --source-vertex " + std::to_string(i) + " is out of range (the cloud has " +
+        throw Error(settings.input + ": " + flag + " " + std::to_string(i) + " is out of range (the cloud has " +
                     std::to_string(np) + " points, numbered from 0)");
-      sources.push_back(static_cast<int>(i));
-    }
+      return static_cast<int>(i);
+    };
+    std::vector<int> sources;
+    for (long long i : settings.source_vertex) sources.push_back(point_number("--source-vertex", i));
     for (const Eigen::Vector3d& p : settings.source_point) {
       Eigen::Index best = 0;
       (ply.cloud.P.rowwise() - p.transpose()).rowwise().squaredNorm().minCoeff(&best);
@@ -226,12 +228,7 @@ BakeResult bake_points(const BakeSettings& settings, const ProgressCallback& pro
     }
     if (sources.empty()) throw Error(settings.input + ": no source given (--source-vertex or --source-point)");
     std::vector<int> path_queries;
-    for (long long i : settings.path_from) {
-      if (i < 0 || i >= np)
-        throw Error(settings.input + ": --path-from " + std::to_string(i) + " is out of range (the cloud has " +
-                    std::to_string(np) + " points, numbered from 0)");
-      path_queries.push_back(static_cast<int>(i));
-    }
+    for (long long i : settings.path_from) path_queries.push_back(point_number("--path-from", i));
     say("solve", 0.1);
     const CloudMap c = cloud_ag_map(ply.cloud.P, ply.cloud.N, sources, settings, settings.input);
     add_times(c);
