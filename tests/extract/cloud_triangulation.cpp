@@ -13,21 +13,15 @@
 
 #include "agmap/error.h"
 #include "agmap/extract/isocontour.h"
+#include "support/accuracy.h"
 
 using namespace agmap;
+using agmap::test::sphere_points;
 
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-// Uniformly random points of the sphere of radius r (clusters and gaps included, as scans have).
-RowMatrixX3d sphere_points(int n, double r, unsigned seed) {
-  std::mt19937_64 rng(seed);
-  std::normal_distribution<double> g;
-  RowMatrixX3d P(n, 3);
-  for (int i = 0; i < n; ++i) P.row(i) = r * Eigen::RowVector3d(g(rng), g(rng), g(rng)).normalized();
-  return P;
-}
 
 RowMatrixX3d unit_rows(const RowMatrixX3d& P) {
   RowMatrixX3d N = P;

@@ -9,24 +9,10 @@
 
 #include "agmap/error.h"
 #include "agmap/mesh/shapes.h"
+#include "support/accuracy.h"
 
 using namespace agmap;
-
-namespace {
-
-// Uniform random points on the sphere of radius r (normals deliberately not kept).
-RowMatrixX3d sphere_points(int n, double r, unsigned seed) {
-  std::mt19937_64 rng(seed);
-  std::normal_distribution<double> g;
-  RowMatrixX3d P(n, 3);
-  for (int i = 0; i < n; ++i) {
-    Eigen::RowVector3d p(g(rng), g(rng), g(rng));
-    P.row(i) = r * p.normalized();
-  }
-  return P;
-}
-
-}  // namespace
+using agmap::test::sphere_points;
 
 TEST_CASE("point_normals: a sphere cloud gets radial normals, all outward") {
   const RowMatrixX3d P = sphere_points(3000, 2.0, 5);

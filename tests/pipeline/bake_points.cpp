@@ -23,6 +23,7 @@
 #include "support/paths.h"
 
 using namespace agmap;
+using agmap::test::sphere_points;
 using agmap::test::mean_relative_error;
 using agmap::test::random_plane;
 
@@ -37,13 +38,6 @@ BakeSettings with_metric(Metric m, int axis = 0) {
   return s;
 }
 
-RowMatrixX3d sphere_points(int n, double r, unsigned seed) {
-  std::mt19937_64 rng(seed);
-  std::normal_distribution<double> g;
-  RowMatrixX3d P(n, 3);
-  for (int i = 0; i < n; ++i) P.row(i) = r * Eigen::RowVector3d(g(rng), g(rng), g(rng)).normalized();
-  return P;
-}
 
 // An ASCII PLY of the points with a colour per point and no normals.
 void write_cloud(const std::string& path, const RowMatrixX3d& P) {

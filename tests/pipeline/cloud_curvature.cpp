@@ -9,19 +9,16 @@
 
 #include "agmap/pipeline/bake_points.h"
 #include "agmap/speed/curvature_speed.h"
+#include "support/accuracy.h"
 
 using namespace agmap;
 
 namespace {
 
+// Point 0 exactly at the north pole (0, 0, R).
 RowMatrixX3d sphere_cloud(int n, double R, unsigned seed) {
-  std::mt19937_64 rng(seed);
-  std::normal_distribution<double> g;
-  RowMatrixX3d P(n, 3);
-  for (int i = 0; i < n; ++i) {
-    const Eigen::RowVector3d p(g(rng), g(rng), g(rng));
-    P.row(i) = i == 0 ? Eigen::RowVector3d(0, 0, R) : Eigen::RowVector3d(R * p.normalized());
-  }
+  RowMatrixX3d P = agmap::test::sphere_points(n, R, seed);
+  P.row(0) << 0, 0, R;
   return P;
 }
 

@@ -10,18 +10,13 @@
 
 #include "agmap/error.h"
 #include "agmap/pipeline/bake_points.h"
+#include "support/accuracy.h"
 
 using namespace agmap;
+using agmap::test::sphere_points;
 
 namespace {
 
-RowMatrixX3d sphere_points(int n, double r, unsigned seed) {
-  std::mt19937_64 rng(seed);
-  std::normal_distribution<double> g;
-  RowMatrixX3d P(n, 3);
-  for (int i = 0; i < n; ++i) P.row(i) = r * Eigen::RowVector3d(g(rng), g(rng), g(rng)).normalized();
-  return P;
-}
 
 int nearest(const RowMatrixX3d& P, const Eigen::Vector3d& q) {
   Eigen::Index best = 0;

@@ -3,6 +3,7 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <random>
 
 #include "agmap/geometry/sampled_surfaces.h"
 
@@ -27,6 +28,14 @@ Surface random_plane(int count) {
   SquareSampleOptions o;
   o.count = count;
   return delaunay_plane(sample_unit_square(o));
+}
+
+RowMatrixX3d sphere_points(int n, double r, unsigned seed) {
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> g;
+  RowMatrixX3d P(n, 3);
+  for (int i = 0; i < n; ++i) P.row(i) = r * Eigen::RowVector3d(g(rng), g(rng), g(rng)).normalized();
+  return P;
 }
 
 int nearest_vertex(const RowMatrixX3d& V, double x, double y, double z) {

@@ -14,6 +14,10 @@ double mean_relative_error(const std::vector<double>& u, const std::vector<doubl
 // seed 1), Delaunay-triangulated.
 Surface random_plane(int count = 3000);
 
+// n uniformly random points of the sphere of radius r about the origin (normal deviates,
+// normalized; clusters and gaps included, as scans have), as #n x 3.
+RowMatrixX3d sphere_points(int n, double r, unsigned seed);
+
 // The vertex of V nearest to (x, y, z).
 int nearest_vertex(const RowMatrixX3d& V, double x, double y, double z);
 
