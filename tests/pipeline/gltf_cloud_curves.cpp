@@ -28,65 +28,8 @@ using nlohmann::json;
 
 namespace {
 
-using test::base64;
-
-struct Prim {
-  std::vector<float> positions;   // 3 per vertex
-  std::vector<unsigned> indices;  // triangles (mode 4) or empty
-  int mode = 0;
-};
-
-// A .gltf of meshes of primitives and the given nodes (JSON objects: mesh, translation, scale,
-// children...), `roots` the nodes of scene 0; one embedded buffer.
-struct GltfBuilder {
-  std::vector<std::vector<Prim>> meshes;
-  json nodes = json::array();
-  std::vector<int> roots;
-
-  void write(const std::string& path) const {
-    std::string bytes;
-    json accessors = json::array(), views = json::array(), jmeshes = json::array();
-    auto add = [&](const void* data, size_t size, size_t count, int component, const char* type, int target,
-                   const std::vector<float>* minmax) {
-      while (bytes.size() % 4) bytes.push_back('\0');
-      views.push_back({{"buffer", 0}, {"byteOffset", bytes.size()}, {"byteLength", size}, {"target", target}});
-      bytes.append(static_cast<const char*>(data), size);
-      json a = {{"bufferView", views.size() - 1}, {"componentType", component}, {"count", count}, {"type", type}};
-      if (minmax) {
-        std::vector<float> lo(3, 1e30f), hi(3, -1e30f);
-        for (size_t i = 0; i < count; ++i)
-          for (int k = 0; k < 3; ++k)
-            lo[k] = std::min(lo[k], (*minmax)[3 * i + k]), hi[k] = std::max(hi[k], (*minmax)[3 * i + k]);
-        a["min"] = lo, a["max"] = hi;
-      }
-      accessors.push_back(a);
-      return static_cast<int>(accessors.size() - 1);
-    };
-    for (const auto& mesh : meshes) {
-      json prims = json::array();
-      for (const Prim& p : mesh) {
-        json attrs;
-        attrs["POSITION"] = add(p.positions.data(), p.positions.size() * 4, p.positions.size() / 3, 5126, "VEC3", 34962,
-                                &p.positions);
-        json jp = {{"attributes", attrs}, {"mode", p.mode}};
-        if (!p.indices.empty())
-          jp["indices"] = add(p.indices.data(), p.indices.size() * 4, p.indices.size(), 5125, "SCALAR", 34963, nullptr);
-        prims.push_back(jp);
-      }
-      jmeshes.push_back({{"primitives", prims}});
-    }
-    json doc;
-    doc["asset"] = {{"version", "2.0"}};
-    doc["scene"] = 0;
-    doc["scenes"] = json::array({{{"nodes", roots}}});
-    doc["nodes"] = nodes;
-    doc["meshes"] = jmeshes;
-    doc["buffers"] = json::array({{{"byteLength", bytes.size()}, {"uri", "data:application/octet-stream;base64," + base64(bytes)}}});
-    doc["bufferViews"] = views;
-    doc["accessors"] = accessors;
-    std::ofstream(path) << doc.dump(1);
-  }
-};
+using Prim = test::GltfPrimitive;
+using GltfBuilder = test::GltfScene;
 
 // n points on the unit sphere, point 0 exactly at the north pole (0, 0, 1).
 Prim sphere_prim(int n, unsigned seed) {

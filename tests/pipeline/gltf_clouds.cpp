@@ -30,78 +30,8 @@ using nlohmann::json;
 
 namespace {
 
-using test::base64;
-
-struct Prim {
-  std::vector<float> positions;   // 3 per vertex
-  std::vector<float> normals;     // 3 per vertex or empty
-  std::vector<unsigned> indices;  // triangles (mode 4) or empty
-  std::vector<float> source;      // a _SOURCE (SCALAR float) value per vertex, or empty
-  int mode = 0;
-};
-
-// A .gltf: meshes of primitives, one node per entry of `nodes` (mesh index, column-major matrix or
-// empty), all roots of scene 0; one embedded buffer.
-struct GltfBuilder {
-  std::vector<std::vector<Prim>> meshes;
-  std::vector<std::pair<int, std::vector<double>>> nodes;
-
-  std::string text() const {
-    std::string bytes;
-    json accessors = json::array(), views = json::array(), jmeshes = json::array(), jnodes = json::array();
-    auto add = [&](const void* data, size_t size, size_t count, int component, const char* type, int target,
-                   const std::vector<float>* minmax) {
-      while (bytes.size() % 4) bytes.push_back('\0');
-      views.push_back({{"buffer", 0}, {"byteOffset", bytes.size()}, {"byteLength", size}, {"target", target}});
-      bytes.append(static_cast<const char*>(data), size);
-      json a = {{"bufferView", views.size() - 1}, {"componentType", component}, {"count", count}, {"type", type}};
-      if (minmax) {
-        std::vector<float> lo(3, 1e30f), hi(3, -1e30f);
-        for (size_t i = 0; i < count; ++i)
-          for (int k = 0; k < 3; ++k)
-            lo[k] = std::min(lo[k], (*minmax)[3 * i + k]), hi[k] = std::max(hi[k], (*minmax)[3 * i + k]);
-        a["min"] = lo, a["max"] = hi;
-      }
-      accessors.push_back(a);
-      return static_cast<int>(accessors.size() - 1);
-    };
-    for (const auto& mesh : meshes) {
-      json prims = json::array();
-      for (const Prim& p : mesh) {
-        json attrs;
-        attrs["POSITION"] = add(p.positions.data(), p.positions.size() * 4, p.positions.size() / 3, 5126, "VEC3", 34962,
-                                &p.positions);
-        if (!p.normals.empty())
-          attrs["NORMAL"] = add(p.normals.data(), p.normals.size() * 4, p.normals.size() / 3, 5126, "VEC3", 34962, nullptr);
-        if (!p.source.empty())
-          attrs["_SOURCE"] = add(p.source.data(), p.source.size() * 4, p.source.size(), 5126, "SCALAR", 34962, nullptr);
-        json jp = {{"attributes", attrs}, {"mode", p.mode}};
-        if (!p.indices.empty())
-          jp["indices"] = add(p.indices.data(), p.indices.size() * 4, p.indices.size(), 5125, "SCALAR", 34963, nullptr);
-        prims.push_back(jp);
-      }
-      jmeshes.push_back({{"primitives", prims}});
-    }
-    json roots = json::array();
-    for (const auto& [mesh, matrix] : nodes) {
-      json n = {{"mesh", mesh}};
-      if (!matrix.empty()) n["matrix"] = matrix;
-      jnodes.push_back(n);
-      roots.push_back(jnodes.size() - 1);
-    }
-    json doc;
-    doc["asset"] = {{"version", "2.0"}};
-    doc["scene"] = 0;
-    doc["scenes"] = json::array({{{"nodes", roots}}});
-    doc["nodes"] = jnodes;
-    doc["meshes"] = jmeshes;
-    doc["buffers"] = json::array({{{"byteLength", bytes.size()}, {"uri", "data:application/octet-stream;base64," + base64(bytes)}}});
-    doc["bufferViews"] = views;
-    doc["accessors"] = accessors;
-    return doc.dump(1);
-  }
-  void write(const std::string& path) const { std::ofstream(path) << text(); }
-};
+using Prim = test::GltfPrimitive;
+using GltfBuilder = test::GltfScene;
 
 // n points on the unit sphere around `centre`, point 0 at the north pole; unit outward normals.
 std::vector<Eigen::Vector3d> sphere_points(int n, unsigned seed) {
@@ -184,7 +114,7 @@ TEST_CASE("bake: a glTF mixing a triangle plane and a POINTS sphere bakes both, 
   const Eigen::Vector3d centre(6, 0, 0);
   GltfBuilder b;
   b.meshes = {{plane, points_prim(S, 0, np, centre, false)}};
-  b.nodes = {{0, {}}};
+  b.add_root(0);
   const std::string in = dir + "/mixed.gltf";
   b.write(in);
 
@@ -333,7 +263,7 @@ TEST_CASE("bake: a sphere cloud split into three POINTS primitives or meshes giv
 
   GltfBuilder one;
   one.meshes = {{points_prim(S, 0, np, zero, false)}};
-  one.nodes = {{0, {}}};
+  one.add_root(0);
   const std::vector<double> u1 = bake_u(one, "one", PointCloudGrouping::scene);
   std::vector<double> exact(np);
   for (int i = 0; i < np; ++i) exact[i] = std::acos(std::clamp(S[i].dot(S[0]), -1.0, 1.0));
@@ -342,7 +272,7 @@ TEST_CASE("bake: a sphere cloud split into three POINTS primitives or meshes giv
   GltfBuilder three;  // one mesh, three primitives
   three.meshes = {{points_prim(S, 0, cut1, zero, false), points_prim(S, cut1, cut2, zero, false),
                    points_prim(S, cut2, np, zero, false)}};
-  three.nodes = {{0, {}}};
+  three.add_root(0);
   SECTION("three primitives of one mesh: the same points in the same order, the same map") {
     for (PointCloudGrouping grouping : {PointCloudGrouping::scene, PointCloudGrouping::mesh}) {
       const std::vector<double> u3 = bake_u(three, "three", grouping);
@@ -379,12 +309,12 @@ TEST_CASE("bake: a sphere cloud split into three POINTS primitives or meshes giv
       }
       moved.meshes.push_back({p});
       const Eigen::Matrix4d m = T[k].matrix();
-      moved.nodes.push_back({k, std::vector<double>(m.data(), m.data() + 16)});
+      moved.add_root(k, std::vector<double>(m.data(), m.data() + 16));
     }
     // The same cloud with its normals given, in one primitive.
     GltfBuilder one_n;
     one_n.meshes = {{points_prim(S, 0, np, zero, true)}};
-    one_n.nodes = {{0, {}}};
+    one_n.add_root(0);
     const std::vector<double> u1n = bake_u(one_n, "one_normals", PointCloudGrouping::scene);
     const std::vector<double> um = bake_u(moved, "moved", PointCloudGrouping::scene);
     REQUIRE(um.size() == u1n.size());
@@ -395,7 +325,7 @@ TEST_CASE("bake: a sphere cloud split into three POINTS primitives or meshes giv
   }
   SECTION("a mesh instanced twice cannot join a scene cloud: a one-line error naming the file; mesh works") {
     GltfBuilder twice = one;
-    twice.nodes = {{0, {}}, {0, {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 5, 0, 0, 1}}};
+    twice.add_root(0, {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 5, 0, 0, 1});  // one already holds the first
     const std::string in = dir + "/twice.gltf";
     twice.write(in);
     BakeSettings s = euclidean(in, dir + "/twice_out.glb");

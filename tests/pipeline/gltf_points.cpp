@@ -22,33 +22,6 @@
 
 using namespace agmap;
 
-namespace {
-
-using test::base64;
-
-// A .gltf with one mesh holding one POINTS primitive (POSITION only).
-std::string gltf_with_points(const std::vector<float>& positions) {
-  using nlohmann::json;
-  std::string bytes(positions.size() * 4, '\0');
-  std::memcpy(bytes.data(), positions.data(), bytes.size());
-  const size_t nv = positions.size() / 3;
-  std::vector<float> lo(3, 1e30f), hi(3, -1e30f);
-  for (size_t i = 0; i < nv; ++i)
-    for (int k = 0; k < 3; ++k) lo[k] = std::min(lo[k], positions[3 * i + k]), hi[k] = std::max(hi[k], positions[3 * i + k]);
-  json doc;
-  doc["asset"] = {{"version", "2.0"}};
-  doc["scene"] = 0;
-  doc["scenes"] = json::array({{{"nodes", {0}}}});
-  doc["nodes"] = json::array({{{"mesh", 0}}});
-  doc["meshes"] = json::array({{{"name", "cloud"}, {"primitives", json::array({{{"attributes", {{"POSITION", 0}}}, {"mode", 0}}})}}});
-  doc["buffers"] = json::array({{{"byteLength", bytes.size()}, {"uri", "data:application/octet-stream;base64," + base64(bytes)}}});
-  doc["bufferViews"] = json::array({{{"buffer", 0}, {"byteOffset", 0}, {"byteLength", bytes.size()}, {"target", 34962}}});
-  doc["accessors"] = json::array({{{"bufferView", 0}, {"componentType", 5126}, {"count", nv}, {"type", "VEC3"}, {"min", lo}, {"max", hi}}});
-  return doc.dump(1);
-}
-
-}  // namespace
-
 TEST_CASE("bake: a glTF POINTS sphere is baked as a cloud, _AG_DISTANCE against the great circle") {
   const std::string dir = agmap::test::scratch_dir("gltf_points");
   const int n = 3000;
@@ -65,8 +38,12 @@ TEST_CASE("bake: a glTF POINTS sphere is baked as a cloud, _AG_DISTANCE against 
   }
   const std::string in = dir + "/sphere_points.gltf", out = dir + "/sphere_points_out.glb";
   {
-    std::ofstream f(in);
-    f << gltf_with_points(pos);
+    test::GltfScene scene;  // one mesh holding one POINTS primitive (POSITION only)
+    test::GltfPrimitive points;
+    points.positions = pos;
+    scene.meshes = {{points}};
+    scene.add_root(0);
+    scene.write(in);
   }
   {
     // inspect lists the primitive as a cloud with its place in the input-vertex numbering.
