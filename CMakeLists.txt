@@ -9,7 +9,14 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 
 option(AGMAP_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
-option(AGMAP_TESTS "Build the tests" ON)
+# The tests build by default only when agmap is the top project, not under add_subdirectory or
+# FetchContent (CMake 3.21's PROJECT_IS_TOP_LEVEL, spelled out for 3.20).
+if(CMAKE_SOURCE_DIR STREQUAL PROJECT_SOURCE_DIR)
+  set(agmap_top_level ON)
+else()
+  set(agmap_top_level OFF)
+endif()
+option(AGMAP_TESTS "Build the tests" ${agmap_top_level})
 
 add_compile_options(-Wall -Wextra)
 if(AGMAP_SANITIZE)
@@ -31,12 +38,12 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
 
 # The CLI and the tests find the binaries and data through these.
-set(AGMAP_SHARED_DIR "${CMAKE_SOURCE_DIR}/../shared" CACHE PATH "The shared/ folder with data and paper")
+set(AGMAP_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared" CACHE PATH "The shared/ folder with data and paper")
 
 # One static library per pipeline stage; the link lines encode which stage may use which
 # (solver never sees io, io never sees the solver).
 function(agmap_stage name)
-  file(GLOB_RECURSE srcs CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/agmap/${name}/*.cpp)
+  file(GLOB_RECURSE srcs CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/agmap/${name}/*.cpp)
   if(srcs)
     add_library(agmap_${name} STATIC ${srcs})
     set(vis PUBLIC)
@@ -44,13 +51,13 @@ function(agmap_stage name)
     add_library(agmap_${name} INTERFACE)
     set(vis INTERFACE)
   endif()
-  target_include_directories(agmap_${name} ${vis} ${CMAKE_SOURCE_DIR}/src)
+  target_include_directories(agmap_${name} ${vis} ${PROJECT_SOURCE_DIR}/src)
   target_link_libraries(agmap_${name} ${vis} ${ARGN})
 endfunction()
 
-configure_file(src/agmap/version.h.in ${CMAKE_BINARY_DIR}/generated/agmap/version.h @ONLY)
+configure_file(src/agmap/version.h.in ${PROJECT_BINARY_DIR}/generated/agmap/version.h @ONLY)
 agmap_stage(mesh Eigen3::Eigen TBB::tbb)
-target_include_directories(agmap_mesh PUBLIC ${CMAKE_BINARY_DIR}/generated)
+target_include_directories(agmap_mesh PUBLIC ${PROJECT_BINARY_DIR}/generated)
 agmap_stage(io agmap_mesh TinyGLTF::TinyGLTF tinyobjloader::tinyobjloader nlohmann_json::nlohmann_json draco::draco)
 agmap_stage(geometry agmap_mesh CGAL::CGAL)
 # CGAL's point set processing takes its Parallel_tag paths (TBB) only with this defined; it stays
@@ -64,14 +71,14 @@ agmap_stage(pipeline agmap_io agmap_extract agmap_bake nlohmann_json::nlohmann_j
 
 add_executable(agmap tools/agmap/main.cpp)
 target_link_libraries(agmap PRIVATE agmap_pipeline CLI11::CLI11)
-set_target_properties(agmap PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+set_target_properties(agmap PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 
-file(GLOB bench_srcs CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tools/bench/*.cpp)
+file(GLOB bench_srcs CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/tools/bench/*.cpp)
 if(bench_srcs)
   add_executable(bench ${bench_srcs})
   target_link_libraries(bench PRIVATE agmap_pipeline CLI11::CLI11)
   target_compile_definitions(bench PRIVATE AGMAP_DEFAULT_DATA="${AGMAP_SHARED_DIR}/data")
-  set_target_properties(bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+  set_target_properties(bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 endif()
 
 if(AGMAP_SANITIZE)

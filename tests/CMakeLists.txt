@@ -12,9 +12,9 @@ target_include_directories(agmap_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
 target_link_libraries(agmap_test_support PUBLIC agmap_geometry agmap_mesh CGAL::CGAL Catch2::Catch2 nlohmann_json::nlohmann_json)
 target_compile_definitions(agmap_test_support PUBLIC
   AGMAP_SHARED_DIR="${AGMAP_SHARED_DIR}"
-  AGMAP_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+  AGMAP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   AGMAP_BINARY="$<TARGET_FILE:agmap>"
-  AGMAP_TEST_OUTPUT_DIR="${CMAKE_BINARY_DIR}/test-output")
+  AGMAP_TEST_OUTPUT_DIR="${PROJECT_BINARY_DIR}/test-output")
 
 set(stage_libs io mesh geometry speed solver extract bake pipeline)
 file(GLOB_RECURSE test_srcs CONFIGURE_DEPENDS RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} */*.cpp)
@@ -35,7 +35,7 @@ foreach(src ${test_srcs})
   endif()
   target_link_libraries(${target} PRIVATE agmap_test_support Catch2::Catch2)
   catch_discover_tests(${target} TEST_PREFIX "${stage}/${name}: "
-    PROPERTIES LABELS ${stage} WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
+    PROPERTIES LABELS ${stage} WORKING_DIRECTORY ${PROJECT_BINARY_DIR})
 endforeach()
 
 # The Blender addon in Debian's Blender, headless (scripts/install-deps installs it).
