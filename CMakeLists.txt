@@ -44,6 +44,7 @@ set(AGMAP_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared" CACHE PATH "The shared/ f
 # (solver never sees io, io never sees the solver).
 function(agmap_stage name)
   file(GLOB_RECURSE srcs CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/agmap/${name}/*.cpp)
+  list(FILTER srcs EXCLUDE REGEX "_oiio\\.cpp$")  # the agmap_oiio module's, below
   if(srcs)
     add_library(agmap_${name} STATIC ${srcs})
     set(vis PUBLIC)
@@ -66,7 +67,16 @@ set_source_files_properties(src/agmap/geometry/point_normals.cpp PROPERTIES COMP
 agmap_stage(speed agmap_geometry)
 agmap_stage(solver agmap_speed agmap_mesh)
 agmap_stage(extract agmap_solver agmap_geometry)
-agmap_stage(bake agmap_mesh PkgConfig::OIIO CGAL::CGAL)
+agmap_stage(bake agmap_mesh CGAL::CGAL ${CMAKE_DL_LIBS})
+# OpenImageIO lives in a module of its own, which agmap_bake opens with dlopen on the first image
+# written (bake/texture_file_module.h): linked in, its ~250 libraries took 0.35-0.47 s of every
+# start-up. The build tree's path is compiled in; an install puts the module in lib/agmap/.
+add_library(agmap_oiio MODULE src/agmap/bake/texture_file_oiio.cpp)
+target_include_directories(agmap_oiio PRIVATE ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(agmap_oiio PRIVATE PkgConfig::OIIO)
+set_target_properties(agmap_oiio PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR} CXX_VISIBILITY_PRESET hidden)
+target_compile_definitions(agmap_bake PRIVATE AGMAP_OIIO_MODULE_PATH="$<TARGET_FILE:agmap_oiio>")
+add_dependencies(agmap_bake agmap_oiio)
 agmap_stage(pipeline agmap_io agmap_extract agmap_bake nlohmann_json::nlohmann_json)
 
 add_executable(agmap tools/agmap/main.cpp)

@@ -42,3 +42,11 @@ endforeach()
 add_test(NAME "blender/addon: install, compute, compare with --dump-values"
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/blender/run_addon_test.sh $<TARGET_FILE:agmap> ${AGMAP_SHARED_DIR}/data)
 set_tests_properties("blender/addon: install, compute, compare with --dump-values" PROPERTIES LABELS "blender;slow" TIMEOUT 600)
+
+# Tests that read images back link OpenImageIO themselves: agmap_bake only opens it at run time,
+# as the agmap_oiio module (src/agmap/bake/texture_file_module.h).
+foreach(target test_bake_texture_file test_tools_texture_cli)
+  if(TARGET ${target})
+    target_link_libraries(${target} PRIVATE PkgConfig::OIIO)
+  endif()
+endforeach()

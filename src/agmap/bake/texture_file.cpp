@@ -1,18 +1,22 @@
-// OpenImageIO writers for the texture formats; everything goes through one atomic helper.
+// Texture and preview writers; everything goes through one atomic helper, and the pixels are
+// written by OpenImageIO in the agmap_oiio module, loaded here on the first image (see
+// texture_file_module.h for why).
 #include "agmap/bake/texture_file.h"
 
 #include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <cstdint>
+#include <cstdlib>
 #include <filesystem>
 #include <functional>
 #include <system_error>
 #include <vector>
 
-#include <OpenImageIO/imageio.h>
+#include <dlfcn.h>
 #include <unistd.h>
 
+#include "agmap/bake/texture_file_module.h"
 #include "agmap/error.h"
 
 namespace agmap {
@@ -26,30 +30,93 @@ std::string lower_extension(const std::string& path) {
   return ext;
 }
 
-// Opens an OIIO writer for `path`'s format on a temporary file beside it, lets `write` fill it,
-// then renames the temporary into place. The temporary keeps the extension so any tool that
-// sniffs names sees the right format; it is removed on every failure.
-void write_atomically(const std::string& path, const OIIO::ImageSpec& spec, const void* pixels, OIIO::TypeDesc type) {
+// The agmap_oiio module, loaded once per process. Where it is looked for, in order:
+//   $AGMAP_OIIO_MODULE when set (then only there: for packagers and tests);
+//   beside the binary (or shared object) that holds this code, and in ../lib/agmap/ from there:
+//     the installed layout, <prefix>/bin/agmap and <prefix>/lib/agmap/libagmap_oiio.so;
+//   the build tree's module (AGMAP_OIIO_MODULE_PATH, set by CMake).
+// It is never unloaded: OpenImageIO keeps global state for the life of the process.
+struct OiioModule {
+  AgmapOiioWriteImage write = nullptr;
+  std::string error;  // why it could not be loaded, one line
+};
+
+const char kModuleName[] = "libagmap_oiio.so";
+
+OiioModule load_module() {
+  std::vector<std::string> candidates;
+  if (const char* env = std::getenv("AGMAP_OIIO_MODULE"); env && *env) {
+    candidates.push_back(env);
+  } else {
+    Dl_info info{};
+    if (dladdr(reinterpret_cast<void*>(&load_module), &info) && info.dli_fname && *info.dli_fname) {
+      std::error_code ec;
+      fs::path self = fs::canonical(info.dli_fname, ec);
+      if (ec) self = info.dli_fname;
+      candidates.push_back((self.parent_path() / kModuleName).string());
+      candidates.push_back((self.parent_path().parent_path() / "lib" / "agmap" / kModuleName).string());
+    }
+#ifdef AGMAP_OIIO_MODULE_PATH
+    candidates.push_back(AGMAP_OIIO_MODULE_PATH);
+#endif
+  }
+  OiioModule m;
+  std::string tried;
+  for (const std::string& path : candidates) {
+    std::error_code ec;
+    if (!fs::exists(path, ec)) {
+      tried += (tried.empty() ? "" : ", ") + path;
+      continue;
+    }
+    void* handle = ::dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
+    if (!handle) {
+      const char* why = ::dlerror();
+      m.error = "cannot load the OpenImageIO module " + path + " (" + (why ? why : "unknown dlopen error") + ")";
+      return m;
+    }
+    auto version = reinterpret_cast<AgmapOiioAbiVersion>(::dlsym(handle, "agmap_oiio_abi_version"));
+    auto write = reinterpret_cast<AgmapOiioWriteImage>(::dlsym(handle, "agmap_oiio_write_image"));
+    if (!version || !write || version() != AGMAP_OIIO_ABI_VERSION) {
+      m.error = "the OpenImageIO module " + path + " is not one this agmap can use (another version?)";
+      return m;
+    }
+    m.write = write;
+    return m;
+  }
+  m.error = std::string("the OpenImageIO module ") + kModuleName + " was not found (looked in " +
+            (tried.empty() ? std::string("no place") : tried) + ")";
+  return m;
+}
+
+const OiioModule& oiio_module() {
+  static const OiioModule module = load_module();  // thread-safe, once
+  return module;
+}
+
+// Writes `image` to a temporary file beside `path` in `path`'s format, then renames the
+// temporary into place. The temporary keeps the extension so any tool that sniffs names sees the
+// right format; it is removed on every failure.
+void write_atomically(const std::string& path, AgmapImage image) {
   const fs::path target(path);
   if (fs::is_directory(target)) throw Error(path + ": is a directory, not an image file");
+  const OiioModule& module = oiio_module();
+  if (!module.write) throw Error(path + ": cannot write images: " + module.error);
   const fs::path temp = target.parent_path() /
                         ("." + target.stem().string() + ".agmap-tmp-" + std::to_string(::getpid()) +
                          target.extension().string());
-  auto out = OIIO::ImageOutput::create(path);
-  if (!out) throw Error(path + ": OpenImageIO has no writer for this file type (" + OIIO::geterror() + ")");
-  auto fail = [&](const std::string& what) {
+  char message[1024];
+  const int status = module.write(path.c_str(), temp.string().c_str(), &image, message, sizeof message);
+  if (status != AGMAP_WRITE_OK) {
     std::error_code ec;
     fs::remove(temp, ec);
-    std::string msg = out->geterror();
-    std::replace(msg.begin(), msg.end(), '\n', ' ');
+    const std::string msg = message;
+    if (status == AGMAP_WRITE_NO_WRITER)
+      throw Error(path + ": OpenImageIO has no writer for this file type (" + msg + ")");
+    const char* what = status == AGMAP_WRITE_CANNOT_OPEN    ? "cannot open for writing"
+                       : status == AGMAP_WRITE_CANNOT_CLOSE ? "cannot finish writing"
+                                                            : "cannot write pixels";
     throw Error(path + ": " + what + (msg.empty() ? "" : " (" + msg + ")"));
-  };
-  if (!out->open(temp.string(), spec)) fail("cannot open for writing");
-  if (!out->write_image(type, pixels)) {
-    out->close();
-    fail("cannot write pixels");
   }
-  if (!out->close()) fail("cannot finish writing");
   std::error_code ec;
   fs::rename(temp, target, ec);
   if (ec) {
@@ -58,9 +125,17 @@ void write_atomically(const std::string& path, const OIIO::ImageSpec& spec, cons
   }
 }
 
-void add_range(OIIO::ImageSpec& spec, const Texture& texture) {
-  spec.attribute("agmap:value_min", static_cast<float>(texture.value_min));
-  spec.attribute("agmap:value_max", static_cast<float>(texture.value_max));
+AgmapImage image_of(const Texture& texture, int channels, int type, const void* pixels) {
+  AgmapImage image{};
+  image.width = texture.width;
+  image.height = texture.height;
+  image.channels = channels;
+  image.type = type;
+  image.pixels = pixels;
+  image.alpha_channel = -1;
+  image.value_min = static_cast<float>(texture.value_min);
+  image.value_max = static_cast<float>(texture.value_max);
+  return image;
 }
 
 }  // namespace
@@ -72,11 +147,11 @@ TextureRange write_texture(const Texture& texture, const std::string& path) {
     throw Error(path + ": texture to write is empty or its arrays do not match its size");
   const std::string ext = lower_extension(path);
   if (ext == ".exr" || ext == ".tif" || ext == ".tiff") {
-    OIIO::ImageSpec spec(W, H, 1, OIIO::TypeDesc::FLOAT);
-    spec.channelnames = {"Y"};
-    spec.attribute("compression", "zip");
-    add_range(spec, texture);
-    write_atomically(path, spec, texture.value.data(), OIIO::TypeDesc::FLOAT);
+    static const char* const names[] = {"Y"};
+    AgmapImage image = image_of(texture, 1, AGMAP_PIXEL_FLOAT, texture.value.data());
+    image.channel_names = names;
+    image.compression = "zip";
+    write_atomically(path, image);
   } else if (ext == ".png") {
     const double lo = texture.value_min, hi = texture.value_max;
     const double span = hi > lo ? hi - lo : 0.0;
@@ -88,12 +163,12 @@ TextureRange write_texture(const Texture& texture, const std::string& path) {
       pixels[2 * i] = static_cast<std::uint16_t>(std::lround(65535.0 * t));
       pixels[2 * i + 1] = 65535;
     }
-    OIIO::ImageSpec spec(W, H, 2, OIIO::TypeDesc::UINT16);
-    spec.channelnames = {"Y", "A"};
-    spec.alpha_channel = 1;
-    spec.attribute("oiio:UnassociatedAlpha", 1);  // grey is the value, not value * alpha
-    add_range(spec, texture);
-    write_atomically(path, spec, pixels.data(), OIIO::TypeDesc::UINT16);
+    static const char* const names[] = {"Y", "A"};
+    AgmapImage image = image_of(texture, 2, AGMAP_PIXEL_UINT16, pixels.data());
+    image.channel_names = names;
+    image.alpha_channel = 1;
+    image.unassociated_alpha = 1;  // grey is the value, not value * alpha
+    write_atomically(path, image);
   } else {
     throw Error(path + ": unsupported texture extension '" + ext + "' (use .exr, .png, .tif or .tiff)");
   }
@@ -104,11 +179,10 @@ void write_preview(const Texture& texture, const std::string& path, const Previe
   if (lower_extension(path) != ".png") throw Error(path + ": the preview is a PNG; give a path ending in .png");
   if (texture.width <= 0 || texture.height <= 0) throw Error(path + ": texture to preview is empty");
   const std::vector<std::uint8_t> rgba = preview_pixels(texture, options);
-  OIIO::ImageSpec spec(texture.width, texture.height, 4, OIIO::TypeDesc::UINT8);
-  spec.alpha_channel = 3;
-  spec.attribute("oiio:UnassociatedAlpha", 1);
-  add_range(spec, texture);
-  write_atomically(path, spec, rgba.data(), OIIO::TypeDesc::UINT8);
+  AgmapImage image = image_of(texture, 4, AGMAP_PIXEL_UINT8, rgba.data());
+  image.alpha_channel = 3;
+  image.unassociated_alpha = 1;
+  write_atomically(path, image);
 }
 
 }  // namespace agmap
