@@ -96,3 +96,25 @@ TEST_CASE("manifest_schema: docs/batch-manifest.schema.json is the table's schem
   const json in_repo = json::parse(agmap::test::read_text(agmap::test::source_dir("docs/batch-manifest.schema.json")));
   CHECK(in_repo == manifest_schema());
 }
+
+TEST_CASE("manifest_schema: defaults are what a bake without the option does") {
+  // The Blender addon takes its ranges and defaults from here (issue 19), so they must be the
+  // settings' own: a default BakeSettings, the curvature speeds' default anisotropy ratio (4).
+  const json props = manifest_schema()["properties"]["defaults"]["properties"];
+  const BakeSettings d;
+  CHECK(props["texture-size"]["default"] == d.texture_size);
+  CHECK(props["padding"]["default"] == d.padding);
+  CHECK(props["isocontours"]["default"] == 0);
+  CHECK(props["metric"]["default"] == "curvature");
+  CHECK(props["sigma"]["default"] == d.sigma);
+  CHECK(props["anisotropy"]["default"] == 4.0);
+  CHECK(props["anisotropy"]["maximum"] == 1000.0);
+  for (const auto& spec : bake_options()) {
+    if (spec.kind == OptionKind::flag) CHECK(props[spec.name]["default"] == false);
+    if (spec.kind == OptionKind::path || spec.kind == OptionKind::integer_list) CHECK_FALSE(props[spec.name].contains("default"));
+  }
+  // A default is inside its own range.
+  for (const auto& [name, p] : props.items())
+    if (p.contains("default") && p["default"].is_number() && p.contains("minimum"))
+      CHECK(p["default"].get<double>() >= p["minimum"].get<double>());
+}

@@ -7,6 +7,7 @@
 
 #include "agmap/error.h"
 #include "agmap/pipeline/texture.h"
+#include "agmap/speed/curvature_speed.h"
 
 namespace agmap {
 namespace {
@@ -379,11 +380,31 @@ json portable_settings(const BakeSettings& settings) {
   return s;
 }
 
+// What a bake does when an option is left out, as the schema's "default" of each option that has
+// one: read off a default BakeSettings (with a texture, so that the texture options answer),
+// and the curvature speeds' anisotropy ratio. Paths and sources have none.
+json option_defaults() {
+  BakeSettings d;
+  d.texture = "texture.png";
+  json out = settings_to_json(d);
+  out.erase("texture");
+  for (const OptionSpec& spec : bake_options()) {
+    if (spec.kind == OptionKind::flag && !out.contains(spec.name)) out[spec.name] = false;  // recorded only when set
+    if (spec.kind == OptionKind::path || spec.kind == OptionKind::text || spec.kind == OptionKind::integer_list ||
+        spec.kind == OptionKind::point_list || spec.kind == OptionKind::number_list)
+      out.erase(spec.name);
+  }
+  out["anisotropy"] = CurvatureSpeedOptions{}.default_anisotropy;
+  return out;
+}
+
 json manifest_schema() {
+  const json defaults = option_defaults();
   json props = json::object();
   for (const auto& spec : bake_options()) {
     json p;
     p["description"] = spec.help;
+    if (defaults.contains(spec.name)) p["default"] = defaults[spec.name];
     auto bounded = [&](json t) {
       if (spec.min > -1e300) t["minimum"] = spec.min;
       if (spec.max < 1e300) t["maximum"] = spec.max;
