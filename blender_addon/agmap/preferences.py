@@ -1,10 +1,10 @@
-import shutil
-
 import bpy
 
 
-def addon_name():
-    return __package__
+def _binary_changed(self, context):
+    # The option ranges and defaults come from the binary: read them again from the new one.
+    from . import reload_settings
+    reload_settings(context)
 
 
 class AgmapPreferences(bpy.types.AddonPreferences):
@@ -12,19 +12,25 @@ class AgmapPreferences(bpy.types.AddonPreferences):
 
     binary_path: bpy.props.StringProperty(
         name="agmap binary",
-        description="Path of the agmap executable; empty: found on PATH",
+        description="Path of the agmap executable; empty: $AGMAP_BINARY, PATH, then the usual install folders",
         subtype="FILE_PATH",
         default="",
+        update=_binary_changed,
+    )
+    threads: bpy.props.IntProperty(
+        name="Threads",
+        description="Threads agmap may use (0: every core); leaves cores to Blender",
+        default=0,
+        min=0,
+        max=1024,
     )
 
     def draw(self, context):
+        from . import runtime
         self.layout.prop(self, "binary_path")
-
-
-def binary(context):
-    """The agmap executable to run, or None when there is none."""
-    prefs = context.preferences.addons[addon_name()].preferences
-    path = bpy.path.abspath(prefs.binary_path) if prefs.binary_path else ""
-    if path:
-        return path
-    return shutil.which("agmap")
+        self.layout.prop(self, "threads")
+        if runtime.state["problem"]:
+            for line in runtime.state["problem"].split("; "):
+                self.layout.label(text=line)
+        else:
+            self.layout.label(text="using " + str(runtime.state["binary"]))

@@ -14,6 +14,6 @@ work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT
 export HOME="$work/home" XDG_CONFIG_HOME="$work/config" XDG_CACHE_HOME="$work/cache"
 mkdir -p "$HOME"
-(cd "$here/../../blender_addon" && python3 -m zipfile -c "$work/agmap_addon.zip" agmap)
+zip="$("$here/../../scripts/build-blender-extension" "$work")"
 blender -b --factory-startup -noaudio --python-exit-code 1 \
-  --python "$here/addon_test.py" -- "$agmap" "$work/agmap_addon.zip" "$data" "$work"
+  --python "$here/addon_test.py" -- "$agmap" "$zip" "$data" "$work"
