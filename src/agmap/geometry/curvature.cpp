@@ -88,6 +88,58 @@ class Qr_svd_traits {
 };
 
 using Kernel = CGAL::Simple_cartesian<double>;
+
+}  // namespace
+}  // namespace agmap
+
+// CGAL's fill_matrix builds each Vandermonde entry x^(k-i) y^i / (i! (k-i)! p^k) from three
+// std::pow(double, int) calls, which C++11 turns into the general pow(double, double): on the
+// shared meshes that was 28% of a whole bake's samples (perf), more than half the fit. This
+// specialisation (for agmap's own traits only) fills the same matrix from powers by
+// multiplication, the denominators once per column. x^0..x^2 are then bit-identical to pow's
+// (correctly rounded) values; x^3 and x^4 may differ in the last bit, far below the fit's noise.
+namespace CGAL {
+template <>
+template <class InputIterator>
+void Monge_via_jet_fitting<agmap::Kernel, agmap::Kernel, agmap::Qr_svd_traits>::fill_matrix(InputIterator begin,
+                                                                                          InputIterator end,
+                                                                                          std::size_t d, LAMatrix& M,
+                                                                                          LAVector& Z) {
+  // Origin at the first sample, coordinates in the PCA (fitting) basis: the same transformation
+  // as CGAL's, stored in translate_p0 for compute_Monge_basis.
+  const Point_3 point0 = D2L_converter(*begin);
+  this->translate_p0 = Aff_transformation(CGAL::TRANSLATION, Point_3(0., 0., 0.) - point0);
+  const Aff_transformation to_fitting = this->change_world2fitting * this->translate_p0;
+  thread_local std::vector<Point_3> pts;
+  pts.clear();
+  for (InputIterator it = begin; it != end; ++it) pts.push_back(to_fitting(D2L_converter(*it)));
+  FT precond = 0.;
+  for (const Point_3& q : pts) precond += CGAL::abs(q.x()) + CGAL::abs(q.y());
+  precond /= 2 * this->nb_input_pts;
+  this->preconditionning = precond;
+  FT denominator[15];
+  for (std::size_t k = 0; k <= d; k++)
+    for (std::size_t i = 0; i <= k; i++)
+      denominator[k * (k + 1) / 2 + i] =
+          (fact(static_cast<unsigned int>(i)) * fact(static_cast<unsigned int>(k - i))) *
+          std::pow(precond, static_cast<int>(k));
+  int line = 0;
+  for (const Point_3& q : pts) {
+    const FT x = q.x(), y = q.y();
+    const FT xp[5] = {1., x, x * x, x * x * x, (x * x) * (x * x)};
+    const FT yp[5] = {1., y, y * y, y * y * y, (y * y) * (y * y)};
+    Z.set(line, q.z());
+    for (std::size_t k = 0; k <= d; k++)
+      for (std::size_t i = 0; i <= k; i++)
+        M.set(line, k * (k + 1) / 2 + i, xp[k - i] * yp[i] / denominator[k * (k + 1) / 2 + i]);
+    line++;
+  }
+}
+}  // namespace CGAL
+
+namespace agmap {
+namespace {
+
 using Point = Kernel::Point_3;
 using Fitting = CGAL::Monge_via_jet_fitting<Kernel, Kernel, Qr_svd_traits>;
 using Monge = Fitting::Monge_form;
