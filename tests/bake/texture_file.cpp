@@ -95,8 +95,8 @@ TEST_CASE("write_texture: EXR and TIFF hold the raw values, PNG the normalised r
   for (size_t i = 0; i < tex.value.size(); ++i) {
     const float v = exr.f[i];
     if (std::isnan(tex.value[i])) {
-      REQUIRE(std::isnan(v));
-      REQUIRE(std::isnan(tif.f[i]));
+      REQUIRE(v == -1.0f);  // the default stand-in, finite for every reader
+      REQUIRE(tif.f[i] == -1.0f);
       REQUIRE(png.u16[2 * i + 1] == 0);  // alpha 0: background or unreached
       ++nan;
       continue;

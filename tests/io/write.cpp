@@ -144,7 +144,7 @@ TEST_CASE("write_asset: Draco input is written decoded and validates") {
   REQUIRE(b.meshes[0].surface.F == a.meshes[0].surface.F);
 }
 
-TEST_CASE("write_asset: non-finite values are NaN by default, or the value asked for") {
+TEST_CASE("write_asset: non-finite values are -1 by default, or the value asked for (NaN)") {
   const std::string dir = test::scratch_dir("io_write_nan");
   const Asset a = load_asset(test::shared_data("gltf/Box/glTF/Box.gltf"));
   MeshOutputs o;
@@ -153,8 +153,27 @@ TEST_CASE("write_asset: non-finite values are NaN by default, or the value asked
   VertexAttribute reached{"_AG_REACHED", 1, true, std::vector<double>(8, 1.0)};
   reached.values[3] = std::numeric_limits<double>::quiet_NaN();
   o.attributes = {d, reached};
+  // The default stand-in is -1: finite, so the file is validator-clean, and _AG_REACHED marks it.
+  const std::string clean_out = (fs::path(dir) / "clean.glb").string();
+  write_asset(a, {o}, clean_out);
+  {
+    const Asset c = load_asset(clean_out);
+    const ojson j = read_json(clean_out);
+    const std::vector<double> v = read_accessor(*c.document, j["meshes"][0]["primitives"][0]["attributes"]["_AG_DISTANCE"]);
+    int minus_one = 0;
+    for (size_t k = 0; k < v.size(); ++k) {
+      const bool at_3 = a.meshes[0].welded_of_input[k] == 3;
+      minus_one += v[k] == -1.0;
+      REQUIRE(v[k] == (at_3 ? -1.0 : 1.0));
+    }
+    REQUIRE(minus_one == 3);  // a cube corner is in 3 faces' vertices
+  }
+  REQUIRE(test::validate_gltf(clean_out).errors == 0);
+  // NaN when asked for: glTF-Validator calls each one an error.
+  WriteOptions wo;
+  wo.non_finite_value = std::numeric_limits<double>::quiet_NaN();
   const std::string nan_out = (fs::path(dir) / "nan.glb").string();
-  write_asset(a, {o}, nan_out);
+  write_asset(a, {o}, nan_out, wo);
   const Asset b = load_asset(nan_out);
   const ojson j = read_json(nan_out);
   const std::vector<double> v = read_accessor(*b.document, j["meshes"][0]["primitives"][0]["attributes"]["_AG_DISTANCE"]);
@@ -166,15 +185,9 @@ TEST_CASE("write_asset: non-finite values are NaN by default, or the value asked
     REQUIRE(std::isnan(v[k]) == at_3);
     REQUIRE(u[k] == (at_3 ? 0.0 : 1.0));
   }
-  REQUIRE(nans == 3);  // a cube corner is in 3 faces' vertices
-  // glTF-Validator calls every NaN an error; a finite stand-in avoids it.
+  REQUIRE(nans == 3);
   REQUIRE(test::validate_gltf(nan_out).error_codes() ==
           std::vector<std::pair<std::string, int>>{{"ACCESSOR_INVALID_FLOAT", 3}});
-  WriteOptions wo;
-  wo.non_finite_value = -1;
-  const std::string clean_out = (fs::path(dir) / "clean.glb").string();
-  write_asset(a, {o}, clean_out, wo);
-  REQUIRE(test::validate_gltf(clean_out).errors == 0);
 }
 
 TEST_CASE("write_asset: extras go under asset.extras.agmap, the input's extras stay") {

@@ -173,7 +173,7 @@ TEST_CASE("bake: a glTF mixing a triangle plane and a POINTS sphere bakes both, 
     CHECK(u_cloud[0] == 0.0);
     const std::vector<double> dump = read_dump(s.dump_values);
     REQUIRE(dump.size() == static_cast<size_t>(nv + np));
-    CHECK(std::isinf(dump[0]));
+    CHECK(dump[0] == -1.0);  // the default stand-in for unreached
     CHECK(dump[nv] == 0.0);
     CHECK(agmap::test::validate_gltf(s.output).errors == 0);
   }
@@ -283,8 +283,8 @@ TEST_CASE("bake: a sphere cloud split into three POINTS primitives or meshes giv
   SECTION("--point-clouds primitive: only the source's primitive is reached") {
     const std::vector<double> u3 = bake_u(three, "three_apart", PointCloudGrouping::primitive);
     REQUIRE(u3.size() == u1.size());
-    CHECK(std::all_of(u3.begin(), u3.begin() + cut1, [](double u) { return std::isfinite(u); }));
-    CHECK(std::none_of(u3.begin() + cut1, u3.end(), [](double u) { return std::isfinite(u); }));
+    CHECK(std::all_of(u3.begin(), u3.begin() + cut1, [](double u) { return u >= 0; }));
+    CHECK(std::all_of(u3.begin() + cut1, u3.end(), [](double u) { return u == -1.0; }));
   }
   SECTION("three meshes under rotated, scaled, moved nodes: the scene cloud in world space, with normals") {
     // Node k maps stored positions x to world A_k x + t_k; store A_k^-1 (p - t_k) so that the world

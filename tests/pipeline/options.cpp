@@ -2,6 +2,7 @@
 
 #include <catch2/catch.hpp>
 
+#include <cmath>
 #include <set>
 
 #include "agmap/error.h"
@@ -54,6 +55,26 @@ TEST_CASE("option_value_from_text: the command line's text becomes the manifest'
   CHECK(option_value_from_text(*find_bake_option("source-point"), {"1,2,3"}) == json::array({json::array({1.0, 2.0, 3.0})}));
   CHECK_THROWS_AS(option_value_from_text(*find_bake_option("source-vertex"), {"1x"}), Error);
   CHECK_THROWS_AS(option_value_from_text(*find_bake_option("sigma"), {"abc"}), Error);
+}
+
+TEST_CASE("unreached-value: -1 by default and unrecorded, nan as a word, numbers as given") {
+  const OptionSpec& spec = *find_bake_option("unreached-value");
+  BakeSettings s;
+  CHECK(s.unreached_value == -1.0);
+  CHECK_FALSE(settings_to_json(s).contains("unreached-value"));  // default bakes keep their fingerprints
+  apply_option(s, spec, option_value_from_text(spec, {"nan"}));
+  CHECK(std::isnan(s.unreached_value));
+  CHECK(settings_to_json(s)["unreached-value"] == "nan");
+  BakeSettings back;
+  apply_option(back, spec, settings_to_json(s)["unreached-value"]);  // a manifest's "nan"
+  CHECK(std::isnan(back.unreached_value));
+  apply_option(s, spec, option_value_from_text(spec, {"-2.5"}));
+  CHECK(s.unreached_value == -2.5);
+  CHECK(settings_to_json(s)["unreached-value"] == -2.5);
+  apply_option(s, spec, -1.0);
+  CHECK_FALSE(settings_to_json(s).contains("unreached-value"));
+  CHECK_THROWS_WITH(apply_option(s, spec, "none"), Catch::Contains("a number or nan"));
+  CHECK_THROWS_WITH(apply_option(s, spec, option_value_from_text(spec, {"inf"})), Catch::Contains("finite"));
 }
 
 TEST_CASE("settings_to_json: round trip through apply_option") {

@@ -44,7 +44,7 @@ std::vector<double> read_dump(const std::string& path) {
   std::vector<double> out;
   std::stringstream ss(read_text(path));
   std::string line;
-  while (std::getline(ss, line)) out.push_back(line == "inf" ? INFINITY : std::stod(line));
+  while (std::getline(ss, line)) out.push_back(std::stod(line));
   return out;
 }
 
@@ -143,25 +143,53 @@ TEST_CASE("agmap bake: OBJ input to .gltf output, boundary sources and the media
 
 TEST_CASE("agmap bake: a multi-mesh asset with unreached meshes stays honest") {
   const std::string dir = scratch_dir("bake_outputs_truck");
+  const std::string in = shared_data("gltf/CesiumMilkTruck/glTF/CesiumMilkTruck.gltf");
   const std::string out = dir + "/truck.glb";
-  const RunResult r = run_agmap({"bake", shared_data("gltf/CesiumMilkTruck/glTF/CesiumMilkTruck.gltf"), "-o", out,
-                                 "--source-vertex", "0", "--metric", "euclidean", "--dump-values", dir + "/d.txt",
-                                 "--quiet"});
+  const RunResult r = run_agmap({"bake", in, "-o", out, "--source-vertex", "0", "--metric", "euclidean",
+                                 "--dump-values", dir + "/d.txt", "--quiet"});
   INFO(r.err);
   REQUIRE(r.exit_code == 0);
   const std::vector<double> dump = read_dump(dir + "/d.txt");
   int unreached = 0;
-  for (double v : dump) unreached += std::isinf(v);
+  for (double v : dump) {
+    REQUIRE((v == -1.0 || v >= 0));  // -1, the default stand-in, or a distance
+    unreached += v == -1.0;
+  }
   CHECK(unreached > 0);  // the wheels carry no source
-  // NaN marks them in the glTF: the validator's only complaint is exactly those floats.
+  CHECK(unreached < static_cast<int>(dump.size()));
+  // By default the file is validator-clean: -1 where unreached, _AG_REACHED 0 exactly there.
   const ValidatorReport v = validate_gltf(out);
-  for (const auto& [code, count] : v.error_codes()) CHECK(code == "ACCESSOR_INVALID_FLOAT");
-  // With a finite stand-in the file is clean.
-  const RunResult r2 = run_agmap({"bake", shared_data("gltf/CesiumMilkTruck/glTF/CesiumMilkTruck.gltf"), "-o",
-                                  dir + "/truck_clean.glb", "--source-vertex", "0", "--metric", "euclidean",
-                                  "--unreached-value", "-1", "--quiet"});
+  INFO(v.summary());
+  CHECK(v.errors == 0);
+  const tinygltf::Model m = load_glb(out);
+  int marked = 0, minus_one = 0, attributes = 0;
+  for (const auto& mesh : m.meshes)
+    for (const auto& p : mesh.primitives) {
+      if (!p.attributes.count("_AG_DISTANCE")) continue;
+      ++attributes;
+      REQUIRE(p.attributes.count("_AG_REACHED"));
+      const std::vector<float> u = float_accessor(m, p.attributes.at("_AG_DISTANCE"));
+      const tinygltf::Accessor& ra = m.accessors[p.attributes.at("_AG_REACHED")];
+      REQUIRE(ra.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE);
+      const tinygltf::BufferView& rv = m.bufferViews[ra.bufferView];
+      const size_t stride = rv.byteStride ? rv.byteStride : 1;
+      for (size_t i = 0; i < ra.count; ++i) {
+        const unsigned char reached = m.buffers[rv.buffer].data[rv.byteOffset + ra.byteOffset + i * stride];
+        REQUIRE((reached == 0) == (u[i] == -1.0f));
+        marked += reached == 0;
+        minus_one += u[i] == -1.0f;
+      }
+    }
+  CHECK(attributes > 1);
+  CHECK(marked > 0);
+  CHECK(minus_one == marked);
+  // --unreached-value nan: the only errors are exactly those NaNs, one per unreached vertex stored.
+  const RunResult r2 = run_agmap({"bake", in, "-o", dir + "/truck_nan.glb", "--source-vertex", "0", "--metric",
+                                  "euclidean", "--unreached-value", "nan", "--quiet"});
+  INFO(r2.err);
   REQUIRE(r2.exit_code == 0);
-  CHECK(validate_gltf(dir + "/truck_clean.glb").errors == 0);
+  const ValidatorReport vn = validate_gltf(dir + "/truck_nan.glb");
+  CHECK(vn.error_codes() == std::vector<std::pair<std::string, int>>{{"ACCESSOR_INVALID_FLOAT", minus_one}});
 }
 
 TEST_CASE("agmap bake: --no-front-chords solves with the paper's near front, and the report says so") {

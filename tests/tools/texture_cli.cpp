@@ -113,20 +113,20 @@ void check_chart_texels(const Image& exr, const Image& png, const Corners& c) {
     const Eigen::Vector2d p = (c.uv.row(3 * t) + c.uv.row(3 * t + 1) + c.uv.row(3 * t + 2)) / 3;
     const int x = std::min(exr.width - 1, static_cast<int>(p.x() * exr.width));
     const int y = std::min(exr.height - 1, static_cast<int>(p.y() * exr.height));
-    if (!std::isfinite(exr.at(x, y)) || png.at(x, y, 1) <= 0) ++background;
+    if (!(exr.at(x, y) >= 0) || png.at(x, y, 1) <= 0) ++background;  // -1: unreached or background
   }
   CHECK(background == 0);
 }
 
 // PNG grey * (max - min) + min is the EXR value within one 16-bit step; alpha 0 exactly where the
-// EXR holds NaN.
+// EXR holds -1.
 void check_png_matches_exr(const Image& png, const Image& exr, double lo, double hi) {
   REQUIRE(png.channels == 2);
   REQUIRE(png.width == exr.width);
   int mismatched = 0, alpha_mismatched = 0, filled = 0;
   for (int y = 0; y < exr.height; ++y)
     for (int x = 0; x < exr.width; ++x) {
-      const bool finite = std::isfinite(exr.at(x, y));
+      const bool finite = exr.at(x, y) >= 0;  // -1 (the default stand-in): unreached or background
       if (finite != (png.at(x, y, 1) > 0.5f)) ++alpha_mismatched;
       if (!finite) continue;
       ++filled;

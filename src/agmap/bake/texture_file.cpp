@@ -140,7 +140,7 @@ AgmapImage image_of(const Texture& texture, int channels, int type, const void* 
 
 }  // namespace
 
-TextureRange write_texture(const Texture& texture, const std::string& path) {
+TextureRange write_texture(const Texture& texture, const std::string& path, float unreached) {
   const int W = texture.width, H = texture.height;
   if (W <= 0 || H <= 0 || texture.value.size() != static_cast<size_t>(W) * H ||
       texture.state.size() != texture.value.size())
@@ -148,7 +148,10 @@ TextureRange write_texture(const Texture& texture, const std::string& path) {
   const std::string ext = lower_extension(path);
   if (ext == ".exr" || ext == ".tif" || ext == ".tiff") {
     static const char* const names[] = {"Y"};
-    AgmapImage image = image_of(texture, 1, AGMAP_PIXEL_FLOAT, texture.value.data());
+    std::vector<float> values(texture.value);
+    for (float& v : values)
+      if (!std::isfinite(v)) v = unreached;
+    AgmapImage image = image_of(texture, 1, AGMAP_PIXEL_FLOAT, values.data());
     image.channel_names = names;
     image.compression = "zip";
     write_atomically(path, image);

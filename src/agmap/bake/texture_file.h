@@ -15,7 +15,8 @@ struct TextureRange {
 };
 
 // Writes `texture` to `path`, the format chosen by extension (case-insensitive):
-//   .exr         1 channel "Y", 32-bit float, the raw map; NaN where unreached or background.
+//   .exr         1 channel "Y", 32-bit float, the raw map; `unreached` (default -1, finite so that
+//                every reader accepts it; NaN for those who want it) where unreached or background.
 //   .tif, .tiff  the same, 32-bit float TIFF.
 //   .png         2 channels grey + alpha, 16-bit: grey = (value - min) / (max - min) over the
 //                reached range (0 when the range is a single value, 0 where unreached); alpha
@@ -24,7 +25,7 @@ struct TextureRange {
 // Every file carries the attributes "agmap:value_min" and "agmap:value_max" (float).
 // Atomic: written to a temporary file beside `path`, then renamed; on failure nothing is left.
 // Throws agmap::Error naming the file on an unknown extension or any write failure.
-TextureRange write_texture(const Texture& texture, const std::string& path);
+TextureRange write_texture(const Texture& texture, const std::string& path, float unreached = -1.0f);
 
 // Writes preview_pixels(texture, options) as an 8-bit RGBA PNG (`path` must end in .png),
 // atomically as above. Throws agmap::Error naming the file on failure.

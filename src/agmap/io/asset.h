@@ -154,10 +154,10 @@ struct PointCurves {
 struct WriteOptions {
   nlohmann::json extras;            // merged into asset.extras.agmap of the output
   // What FLOAT attributes (and curve _AG_DISTANCE) store where a value is not finite or a vertex
-  // has no welded vertex. NaN is what the attribute means, but glTF-Validator reports every NaN
-  // or infinity in an accessor as an error (ACCESSOR_INVALID_FLOAT); a finite sentinel such as -1
-  // gives a validator-clean file. UNSIGNED_BYTE attributes store 0 there.
-  double non_finite_value = std::numeric_limits<double>::quiet_NaN();
+  // has no welded vertex: -1 by default, a finite sentinel that keeps the file validator-clean
+  // (glTF-Validator reports every NaN or infinity in an accessor as ACCESSOR_INVALID_FLOAT); NaN
+  // for those who want it. UNSIGNED_BYTE attributes store 0 there.
+  double non_finite_value = -1.0;
   std::vector<EmbeddedTexture> textures;    // images to embed (see EmbeddedTexture)
   std::vector<PointOutputs> points;         // new accessors on POINTS primitives (glTF input only)
   std::vector<PointCurves> point_curves;    // line nodes for POINTS clouds (glTF input only)

@@ -216,7 +216,7 @@ BakeResult bake(const BakeSettings& settings, const ProgressCallback& progress) 
   OutputFiles files;  // removes what it wrote unless committed
   if (!settings.dump_values.empty())  // triangle vertices, then points: the input numbering
     files.write_text(settings.dump_values,
-                     dump_values_text(asset, distances) + dump_values_text(cloud_bake.values));
+                     dump_values_text(asset, distances, settings.unreached_value) + dump_values_text(cloud_bake.values, settings.unreached_value));
   if (!settings.curves_json.empty()) files.write_text(settings.curves_json, curves_doc.dump(1) + "\n");
   WriteOptions write_options;
   set_provenance(write_options, settings);

@@ -254,13 +254,13 @@ BakeResult bake_points(const BakeSettings& settings, const ProgressCallback& pro
     say("write", 0.9);
     t = Clock::now();
     const std::vector<double>& u = c.map.distance;
-    if (!settings.dump_values.empty()) files.write_text(settings.dump_values, dump_values_text(u));
+    if (!settings.dump_values.empty()) files.write_text(settings.dump_values, dump_values_text(u, settings.unreached_value));
     if (!settings.curves_json.empty()) files.write_text(settings.curves_json, curves_doc.dump(1) + "\n");
     std::vector<PlyProperty> props;
     props.push_back({"ag_distance", u});
     // ASCII PLY has no NaN that readers agree on (CGAL's, and so agmap's own, refuses "nan"): an
-    // ASCII output stores -1 for unreached points unless --unreached-value says otherwise;
-    // ag_reached = 0 marks them either way.
+    // ASCII output stores -1 for unreached points even with --unreached-value nan; ag_reached = 0
+    // marks them either way.
     const double unreached = std::isfinite(settings.unreached_value) || ply.binary ? settings.unreached_value : -1.0;
     for (double& x : props.back().values)
       if (!std::isfinite(x)) x = unreached;
@@ -355,7 +355,7 @@ BakeResult bake_points(const BakeSettings& settings, const ProgressCallback& pro
     say("write", 0.9);
     t = Clock::now();
     if (!settings.dump_values.empty())
-      files.write_text(settings.dump_values, dump_values_text(asset, distances) + dump_values_text(cloud_bake.values));
+      files.write_text(settings.dump_values, dump_values_text(asset, distances, settings.unreached_value) + dump_values_text(cloud_bake.values, settings.unreached_value));
     if (!settings.curves_json.empty()) files.write_text(settings.curves_json, curves_doc.dump(1) + "\n");
     WriteOptions write_options;
     set_provenance(write_options, settings);
@@ -406,7 +406,7 @@ BakeResult bake_gltf_points(const BakeSettings& settings, const Asset& asset, do
   say("write", 0.9);
   const auto t = Clock::now();
   OutputFiles files;  // removes what it wrote unless committed
-  if (!settings.dump_values.empty()) files.write_text(settings.dump_values, dump_values_text(all_values));
+  if (!settings.dump_values.empty()) files.write_text(settings.dump_values, dump_values_text(all_values, settings.unreached_value));
   if (!settings.curves_json.empty())
     files.write_text(settings.curves_json, nlohmann::json({{"curves", baked.curves_json}}).dump(1) + "\n");
   set_provenance(write_options, settings);

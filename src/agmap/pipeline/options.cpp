@@ -1,6 +1,8 @@
 #include "agmap/pipeline/options.h"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <filesystem>
 #include <functional>
 #include <sstream>
@@ -99,7 +101,7 @@ const std::vector<Entry>& table() {
                 : json(s.point_clouds == PointCloudGrouping::mesh ? "mesh" : "primitive");
        }},
       // Side outputs
-      {{"dump-values", K::path, "Write one value per input vertex (%.9g, inf where no source reaches)", {}},
+      {{"dump-values", K::path, "Write one value per input vertex (%.9g; -1, or --unreached-value, where no source reaches)", {}},
        [](BakeSettings& s, const json& v) { s.dump_values = v.get<std::string>(); },
        [](const BakeSettings& s) { return json(s.dump_values); }},
       {{"report", K::path, "Write a JSON report: settings, counts, h, gamma, timings", {}},
@@ -108,9 +110,16 @@ const std::vector<Entry>& table() {
       {{"write-curvature", K::flag, "Add _AG_KMIN, _AG_KMAX (FLOAT) and _AG_KDIR_MAX (VEC3): the principal curvatures and the direction of k_max", {}},
        [](BakeSettings& s, const json& v) { s.write_curvature = v.get<bool>(); },
        [](const BakeSettings& s) { return json(s.write_curvature); }},
-      {{"unreached-value", K::number, "What FLOAT outputs store where no source reaches (default NaN; glTF-Validator reports NaN as an error, -1 avoids that)", {}},
-       [](BakeSettings& s, const json& v) { s.unreached_value = v.get<double>(); },
-       [](const BakeSettings& s) { return std::isfinite(s.unreached_value) ? json(s.unreached_value) : json(); }},
+      // A number, or the word nan. The default (-1) is not recorded, so that fingerprints and
+      // extras of bakes that never set it stay what they were.
+      {{"unreached-value", K::number, "What _AG_DISTANCE, PLY ag_distance, --dump-values and float textures store where no source reaches (default -1; _AG_REACHED marks the real values); nan for NaN", {"nan"}},
+       [](BakeSettings& s, const json& v) {
+         s.unreached_value = v.is_string() ? std::numeric_limits<double>::quiet_NaN() : v.get<double>();
+       },
+       [](const BakeSettings& s) {
+         if (std::isnan(s.unreached_value)) return json("nan");
+         return s.unreached_value == kDefaultUnreachedValue ? json() : json(s.unreached_value);
+       }},
       // Curves
       {{"curves-json", K::path, "Write every curve as JSON polylines (points, values, kind, level or source; a glTF POINTS cloud's curves name their \"cloud\" and \"coordinates\" instead of a mesh); the only place a PLY cloud's curves go", {}},
        [](BakeSettings& s, const json& v) { s.curves_json = v.get<std::string>(); },
@@ -146,7 +155,7 @@ const std::vector<Entry>& table() {
        [](BakeSettings& s, const json& v) { s.valleys = v.get<bool>(); },
        [](const BakeSettings& s) { return json(s.valleys); }},
       // Textures (their sizes are recorded only when a texture is baked, so other bakes keep their fingerprints)
-      {{"texture", K::path, "Bake the map in UV space: .exr (32-bit float, raw, NaN unreached), .png (16-bit grey + alpha, normalised over the reached range) or .tif; mesh m > 0 of several gets PATH with _m before the extension", {}},
+      {{"texture", K::path, "Bake the map in UV space: .exr (32-bit float, raw, -1 or --unreached-value where unreached), .png (16-bit grey + alpha, normalised over the reached range) or .tif; mesh m > 0 of several gets PATH with _m before the extension", {}},
        [](BakeSettings& s, const json& v) { s.texture = v.get<std::string>(); },
        [](const BakeSettings& s) { return json(s.texture); }},
       {{"texture-size", K::integer, "Texture width and height in texels", {}, 1, 16384},
@@ -186,6 +195,14 @@ std::string kind_name(OptionKind k) {
   return "a value";
 }
 
+// kind_name, with a number option's words: "a number or nan".
+std::string kind_text(const OptionSpec& spec) {
+  std::string text = kind_name(spec.kind);
+  if (spec.kind == OptionKind::number)
+    for (const std::string& word : spec.choices) text += " or " + word;
+  return text;
+}
+
 std::string number_text(double x) {
   std::ostringstream ss;
   ss << x;
@@ -201,10 +218,16 @@ void check_range(const OptionSpec& spec, double x) {
   }
 }
 
+// A number option's words (OptionSpec::choices, e.g. "nan" for unreached-value) stand beside its
+// numbers.
+bool is_number_word(const OptionSpec& spec, const std::string& text) {
+  return std::find(spec.choices.begin(), spec.choices.end(), text) != spec.choices.end();
+}
+
 // Checks `value` against the spec and returns it in the one shape the setter reads.
 json normalise(const OptionSpec& spec, const json& value, const std::string& base_dir) {
   const std::string name = spec.name;
-  auto wrong = [&]() { return Error(name + ": must be " + kind_name(spec.kind) + ", got " + value.dump()); };
+  auto wrong = [&]() { return Error(name + ": must be " + kind_text(spec) + ", got " + value.dump()); };
   switch (spec.kind) {
     case OptionKind::flag:
       if (!value.is_boolean()) throw wrong();
@@ -214,6 +237,7 @@ json normalise(const OptionSpec& spec, const json& value, const std::string& bas
       check_range(spec, value.get<double>());
       return value;
     case OptionKind::number:
+      if (value.is_string() && is_number_word(spec, value.get<std::string>())) return value;
       if (!value.is_number()) throw wrong();
       check_range(spec, value.get<double>());
       return value;
@@ -265,7 +289,7 @@ json normalise(const OptionSpec& spec, const json& value, const std::string& bas
 
 json parse_scalar_text(const OptionSpec& spec, const std::string& text) {
   const std::string name = spec.name;
-  auto bad = [&]() { return Error(name + ": '" + text + "' is not " + kind_name(spec.kind)); };
+  auto bad = [&]() { return Error(name + ": '" + text + "' is not " + kind_text(spec)); };
   switch (spec.kind) {
     case OptionKind::integer:
     case OptionKind::integer_list: {
@@ -281,6 +305,7 @@ json parse_scalar_text(const OptionSpec& spec, const std::string& text) {
     }
     case OptionKind::number:
     case OptionKind::number_list: {
+      if (is_number_word(spec, text)) return text;
       size_t used = 0;
       double x = 0;
       try {
@@ -328,7 +353,7 @@ void apply_option(BakeSettings& settings, const OptionSpec& spec, const json& va
     try {
       e.set(settings, v);
     } catch (const json::exception&) {
-      throw Error(std::string(spec.name) + ": must be " + kind_name(spec.kind) + ", got " + value.dump());
+      throw Error(std::string(spec.name) + ": must be " + kind_text(spec) + ", got " + value.dump());
     }
     return;
   }
@@ -395,6 +420,7 @@ json option_defaults() {
       out.erase(spec.name);
   }
   out["anisotropy"] = CurvatureSpeedOptions{}.default_anisotropy;
+  out["unreached-value"] = kDefaultUnreachedValue;  // settings JSON leaves the default out
   return out;
 }
 
@@ -413,7 +439,12 @@ json manifest_schema() {
     switch (spec.kind) {
       case OptionKind::flag: p["type"] = "boolean"; break;
       case OptionKind::integer: p.update(bounded({{"type", "integer"}})); break;
-      case OptionKind::number: p.update(bounded({{"type", "number"}})); break;
+      case OptionKind::number:
+        if (spec.choices.empty())
+          p.update(bounded({{"type", "number"}}));
+        else
+          p["oneOf"] = json::array({bounded({{"type", "number"}}), {{"enum", spec.choices}}});
+        break;
       case OptionKind::text:
       case OptionKind::path: p["type"] = "string"; p["minLength"] = 1; break;
       case OptionKind::choice: p["enum"] = spec.choices; break;

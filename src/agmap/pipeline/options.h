@@ -27,7 +27,7 @@ struct OptionSpec {
   const char* name;                  // "source-vertex"
   OptionKind kind;
   const char* help;
-  std::vector<std::string> choices;  // choice only
+  std::vector<std::string> choices;  // choice: the values; number: words allowed beside numbers ("nan")
   double min = -1e300, max = 1e300;  // integer, number, and list elements
 };
 

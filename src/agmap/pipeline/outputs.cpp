@@ -57,29 +57,27 @@ std::vector<std::string> OutputFiles::commit() {
 }
 
 namespace {
-void append_value(std::string& out, double u) {
+void append_value(std::string& out, double u, double unreached) {
   char buf[64];
-  if (std::isfinite(u))
-    std::snprintf(buf, sizeof buf, "%.9g\n", u);
-  else
-    std::snprintf(buf, sizeof buf, "inf\n");
+  std::snprintf(buf, sizeof buf, "%.9g\n", std::isfinite(u) ? u : unreached);
   out += buf;
 }
 }  // namespace
 
-std::string dump_values_text(const std::vector<double>& values) {
+std::string dump_values_text(const std::vector<double>& values, double unreached) {
   std::string out;
   out.reserve(values.size() * 12);
-  for (double u : values) append_value(out, u);
+  for (double u : values) append_value(out, u, unreached);
   return out;
 }
 
-std::string dump_values_text(const Asset& asset, const std::vector<std::vector<double>>& welded_values) {
+std::string dump_values_text(const Asset& asset, const std::vector<std::vector<double>>& welded_values,
+                             double unreached) {
   std::string out;
   out.reserve(static_cast<size_t>(asset.input_vertex_count) * 12);
   for (size_t m = 0; m < asset.meshes.size(); ++m)
     for (int w : asset.meshes[m].welded_of_input)
-      append_value(out, w >= 0 ? welded_values[m][w] : std::numeric_limits<double>::infinity());
+      append_value(out, w >= 0 ? welded_values[m][w] : unreached, unreached);
   return out;
 }
 

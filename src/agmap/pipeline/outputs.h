@@ -27,10 +27,11 @@ class OutputFiles {
   bool committed_ = false;
 };
 
-// `--dump-values`: one line per input vertex in the input numbering, %.9g, `inf` where no source
-// reaches (and for vertices on no triangle).
-std::string dump_values_text(const Asset& asset, const std::vector<std::vector<double>>& welded_values);
+// `--dump-values`: one line per input vertex in the input numbering, %.9g, `unreached` (%.9g: -1,
+// or nan) where no source reaches (non-finite values, and vertices on no triangle).
+std::string dump_values_text(const Asset& asset, const std::vector<std::vector<double>>& welded_values,
+                             double unreached);
 // The same for values already in input order (a point cloud's points).
-std::string dump_values_text(const std::vector<double>& values);
+std::string dump_values_text(const std::vector<double>& values, double unreached);
 
 }  // namespace agmap

@@ -19,6 +19,8 @@ namespace agmap {
 // per primitive.
 enum class PointCloudGrouping { scene, mesh, primitive };
 
+constexpr double kDefaultUnreachedValue = -1.0;
+
 struct BakeSettings {
   std::string input;
   std::string output;                     // .glb or .gltf; .ply for a .ply input
@@ -42,7 +44,7 @@ struct BakeSettings {
   bool front_chords = true;               // ti: eq. (5) on front chords too (solver/front_chords.h)
 
   // Outputs beside the glTF.
-  std::string dump_values;                // one value per input vertex, %.9g, inf where unreached
+  std::string dump_values;                // one value per input vertex, %.9g, unreached_value where unreached
   std::string report;                     // JSON report
   std::string curves_json;
   bool write_curvature = false;           // _AG_KMIN, _AG_KMAX, _AG_KDIR_MAX
@@ -72,9 +74,12 @@ struct BakeSettings {
   bool as_points = false;                 // solve a mesh's welded vertices as a point cloud (a .ply
                                           // input always is one): pipeline/bake_points.h
   PointCloudGrouping point_clouds = PointCloudGrouping::scene;  // glTF POINTS primitives
-  // What FLOAT outputs store for unreached vertices: NaN (what it means; glTF-Validator reports
-  // each NaN as ACCESSOR_INVALID_FLOAT), or a finite value such as -1 for strict pipelines.
-  double unreached_value = std::numeric_limits<double>::quiet_NaN();
+  // What every output stores for unreached vertices (_AG_DISTANCE, PLY ag_distance, --dump-values,
+  // float textures): -1 by default, finite so that every consumer accepts the file (glTF-Validator
+  // reports each NaN as ACCESSOR_INVALID_FLOAT; Blender's nodes and three.js break on it) and
+  // unmistakable since distances are >= 0; _AG_REACHED (ag_reached, the PNG alpha) says which
+  // values are real. NaN (`--unreached-value nan`) for those who want it.
+  double unreached_value = kDefaultUnreachedValue;
 };
 
 // Progress of a long bake: a stage name and a fraction in [0, 1] of the whole bake.

@@ -232,7 +232,9 @@ json bake_textures(const BakeSettings& settings, const Asset& asset, const std::
     json ex = r;
     if (!settings.texture.empty()) {
       const std::string path = texture_path(settings.texture, static_cast<int>(mi));
-      files.write_with(path, [&](const std::string& p) { write_texture(tex, p); });
+      files.write_with(path, [&](const std::string& p) {
+        write_texture(tex, p, static_cast<float>(settings.unreached_value));
+      });
       r["file"] = path;
       ex["file"] = fs::path(path).filename().string();
     }
