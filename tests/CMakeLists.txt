@@ -42,6 +42,11 @@ endforeach()
 add_test(NAME "blender/addon: install, compute, compare with --dump-values"
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/blender/run_addon_test.sh $<TARGET_FILE:agmap> ${AGMAP_SHARED_DIR}/data)
 set_tests_properties("blender/addon: install, compute, compare with --dump-values" PROPERTIES LABELS "blender;slow" TIMEOUT 600)
+# The gallery script still bakes and renders (one asset, 48 px, 1 sample; the pictures in docs/gallery are made by hand).
+add_test(NAME "blender/gallery: scripts/gallery renders one asset at low resolution"
+  COMMAND ${PROJECT_SOURCE_DIR}/scripts/gallery --agmap $<TARGET_FILE:agmap> --data ${AGMAP_SHARED_DIR}/data
+          --only spot-ridges --size 48 --samples 1 --out ${PROJECT_BINARY_DIR}/gallery-check)
+set_tests_properties("blender/gallery: scripts/gallery renders one asset at low resolution" PROPERTIES LABELS "blender;slow" TIMEOUT 600)
 
 # Tests that read images back link OpenImageIO themselves: agmap_bake only opens it at run time,
 # as the agmap_oiio module (src/agmap/bake/texture_file_module.h).
