@@ -67,6 +67,13 @@ def _settings_dict(op):
     return {name: getattr(op, name) for name in properties.setting_names(runtime.state["specs"])}
 
 
+# foreach_get copies without a per-item Python call only when the array's type is the property's
+# raw type: in Blender 3.4 loop and loop-triangle indices are unsigned (uint32: 0.05 s for 327K
+# triangles instead of 0.36 s as int32); later versions store them as int. Values are the same.
+LOOP_INDEX = np.uint32 if bpy.app.version < (3, 6, 0) else np.int32
+TRI_INDEX = np.uint32 if bpy.app.version < (4, 1, 0) else np.int32
+
+
 def _array(collection, attr, dtype, width=1):
     out = np.empty(len(collection) * width, dtype)
     collection.foreach_get(attr, out)
@@ -107,9 +114,9 @@ def _export(part, obj, mesh, settings, context):
     if len(mesh.loop_triangles) == 0:
         raise JobError("the mesh '%s' has no faces" % obj.name)
     part.vertex_count = len(co)
-    part.tri_loops = _array(mesh.loop_triangles, "loops", np.int32, 3)
-    part.tri_polygons = _array(mesh.loop_triangles, "polygon_index", np.int32)
-    tri_verts = _array(mesh.loop_triangles, "vertices", np.int32, 3)
+    part.tri_loops = _array(mesh.loop_triangles, "loops", TRI_INDEX, 3).astype(np.int64)
+    part.tri_polygons = _array(mesh.loop_triangles, "polygon_index", TRI_INDEX).astype(np.int64)
+    tri_verts = _array(mesh.loop_triangles, "vertices", TRI_INDEX, 3)
     if settings["texture"]:
         part.texture = os.path.join(os.path.dirname(part.input), os.path.basename(part.input)[:-7] + "_distance.png")
     if settings["texture"] and mesh.uv_layers.active is not None:
@@ -176,13 +183,15 @@ def prepare(op, context):
         if job.was_edit:
             bpy.ops.object.mode_set(mode="EDIT")
     prefs = runtime.preferences(context)
-    threads = prefs.threads if prefs is not None and runtime.state["has_threads"] else 0
+    threads = prefs.threads if prefs is not None else 0
     if len(job.parts) == 1:
         p = job.parts[0]
-        job.command = exchange.bake_command(binary, p.input, p.output, p.options, threads)
+        job.command = exchange.bake_command(binary, p.input, p.output, p.options,
+                                            threads if runtime.state["threads_bake"] else 0)
     else:
         exchange.write_manifest(job.manifest, [(p.input, p.output, p.options) for p in job.parts])
-        job.command = exchange.batch_command(binary, job.manifest, threads) + ["--report", job.batch_report]
+        job.command = exchange.batch_command(binary, job.manifest, threads if runtime.state["threads_batch"] else 0) + [
+            "--report", job.batch_report]
     runtime.state["last_command"] = list(job.command)
     return job
 
@@ -205,7 +214,7 @@ def _curve_object(name, parent, polylines, collection):
             if closed and n > 2:
                 edges.append(np.array([[first + n - 1, first]]))
         first += n
-    edges = np.concatenate(edges).astype(np.int32) if edges else np.zeros((0, 2), np.int32)
+    edges = np.concatenate(edges).astype(LOOP_INDEX) if edges else np.zeros((0, 2), LOOP_INDEX)
     mesh = bpy.data.meshes.new(name)
     mesh.vertices.add(count)
     mesh.vertices.foreach_set("co", co.reshape(-1))

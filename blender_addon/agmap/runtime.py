@@ -11,7 +11,8 @@ from . import exchange
 
 ADDON_DIR = os.path.dirname(os.path.abspath(__file__))
 
-state = {"binary": None, "looked": [], "specs": {}, "problem": None, "key": None, "has_threads": False}
+state = {"binary": None, "looked": [], "specs": {}, "problem": None, "key": None, "threads_bake": False,
+         "threads_batch": False}
 
 
 def preferences(context=None):
@@ -34,7 +35,7 @@ def refresh(context=None):
     state["looked"] = looked
     if key == state["key"]:
         return False
-    state.update(binary=binary, key=key, specs={}, problem=None, has_threads=False)
+    state.update(binary=binary, key=key, specs={}, problem=None, threads_bake=False, threads_batch=False)
     if binary is None:
         state["problem"] = "agmap was not found; looked in: " + "; ".join(looked)
         return True
@@ -44,9 +45,11 @@ def refresh(context=None):
         if run.returncode != 0:
             raise ValueError(run.stderr.strip() or "exit code %d" % run.returncode)
         state["specs"] = exchange.option_specs(json.loads(run.stdout))
-        bake_help = subprocess.run([binary, "bake", "--help"], stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
-                                   text=True, timeout=30).stdout
-        state["has_threads"] = "--threads" in bake_help
+        # --threads is newer than the option table; pass it only to the commands that take it.
+        for command in ("bake", "batch"):
+            text = subprocess.run([binary, command, "--help"], stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                                  text=True, timeout=30).stdout
+            state["threads_" + command] = "--threads" in text
     except (OSError, ValueError, subprocess.TimeoutExpired) as e:
         state["problem"] = "%s manifest-schema failed: %s" % (binary, e)
     return True
