@@ -14,6 +14,9 @@ import numpy as np
 PROGRESS_LINE = re.compile(r"^agmap: \[\s*(\d+)%\]\s*(.*)$")
 BATCH_LINE = re.compile(r"^agmap: \[(\d+)/(\d+)\]\s*(\S+)\s*(.*)$")
 UNREACHED_LINE = re.compile(r"unreached", re.IGNORECASE)
+# agmap's warning: "agmap: warning: FILE: 7746 of 7958 vertices of mesh 'Suzanne' unreached: 2 of its 3
+# parts have no source (--source-per-part puts one on each)" -> the reason after "unreached:".
+UNREACHED_WHY = re.compile(r"unreached:\s*([^(;]+)")
 
 GLB_MAGIC = 0x46546C67
 CHUNK_JSON = 0x4E4F534A
@@ -302,26 +305,23 @@ def texture_info(report):
 
 def partial_map(reached, report=None, messages=()):
     """A sentence on the part of the mesh no source reaches, or None when the map covers it all:
-    the unreached share, and why (agmap's own words when it says, else its report's parts)."""
+    the unreached share, and why: the report's parts without a source (agmap's report per mesh:
+    parts, parts_without_source), else agmap's own warning line, else a general reason."""
     total = int(len(reached))
     unreached = total - int(np.count_nonzero(reached))
     if total == 0 or unreached == 0:
         return None
     why = None
-    for line in messages:
-        line = line.strip()
-        if UNREACHED_LINE.search(line) and ":" in line:
-            why = line.split(":", 2)[-1].strip() if line.startswith("agmap:") else line
-            why = why.split(": ", 1)[1] if ": " in why and "unreached" in why.split(": ", 1)[0] else why
-            break
-    if why is None and report:
-        for m in report.get("meshes", []):
-            parts = m.get("parts") or m.get("components")
-            without = m.get("parts_without_source", m.get("unreached_parts"))
-            if isinstance(parts, int) and isinstance(without, int) and without > 0:
-                why = "%d of its %d parts have no source" % (without, parts)
-            elif isinstance(parts, int) and parts > 1:
-                why = "it has %d parts and not every one has a source" % parts
+    for m in (report or {}).get("meshes", []):
+        parts, without = m.get("parts"), m.get("parts_without_source")
+        if isinstance(parts, int) and isinstance(without, int) and without > 0:
+            why = "%d of its %d parts %s no source" % (without, parts, "has" if without == 1 else "have")
+    if why is None:
+        for line in messages:
+            m = UNREACHED_WHY.search(line)
+            if m:
+                why = m.group(1).strip()
+                break
     if why is None:
         why = "no source reaches them (a separate part without a source, or a vertex on no face)"
     return "%d of %d vertices (%.1f%%) unreached: %s; they hold ag_distance -1 and ag_reached False" % (

@@ -308,28 +308,56 @@ check(cmd[1] == "batch", "one agmap batch run: %s" % cmd[1:3])
 check(same_values(ball_a, reference_values(ball_a, [5], ["--metric", "euclidean"])), "BallA's map from its own source")
 check(same_values(ball_b, reference_values(ball_b, [0, 50], ["--metric", "euclidean"])), "BallB's map from its own sources")
 
-# --- 9. Geometry Nodes: the isoline group, made on request -------------------------------------
+# --- 9. Geometry Nodes: the isoline group, made on request ---------------------------------------
 only_active(sphere)
 check(bpy.data.node_groups.get("AG Isolines") is None, "no node group before it is asked for")
-result = bpy.ops.agmap.add_isolines(spacing=0.5)
+result = bpy.ops.agmap.add_isolines(spacing=0.5, thickness=0.01)
 check(result == {"FINISHED"}, "add_isolines finished")
 mod = sphere.modifiers.get("AG Isolines")
 check(mod is not None and mod.type == "NODES" and mod.node_group is not None and mod.node_group.name == "AG Isolines",
       "the modifier AG Isolines uses the node group AG Isolines")
-evaluated = sphere.evaluated_get(bpy.context.evaluated_depsgraph_get()).to_mesh()
-mat_names = [m.name if m else "" for m in evaluated.materials]
-stripe = mat_names.index("AG isoline") if "AG isoline" in mat_names else -1
-faces = [p for p in evaluated.polygons if p.material_index == stripe] if stripe >= 0 else []
-ed = np.empty(len(evaluated.vertices), np.float32)
-evaluated.attributes["ag_distance"].data.foreach_get("value", ed)
-near_level = [abs(np.mean(ed[list(p.vertices)]) / 0.5 - round(np.mean(ed[list(p.vertices)]) / 0.5)) for p in faces]
-# Width 0.15 of the spacing: a stripe face's mean lies within 0.075 spacings of a level (measured
-# max 0.07); a face's corners straddle at most one edge length (0.2 on this sphere = 0.4 spacings).
-check(len(faces) > 0 and max(near_level) <= 0.075 + 1e-6,
-      "every stripe face lies on a level: worst %.3f spacings" % (max(near_level) if near_level else -1))
-check(len(faces) > 0 and len(evaluated.polygons) == len(sphere.data.polygons) + len(faces),
-      "the evaluated mesh is the sphere plus %d stripe faces with the material AG isoline" % len(faces))
-sphere.evaluated_get(bpy.context.evaluated_depsgraph_get()).to_mesh_clear()
+
+
+def isoline_tubes(obj):
+    """The evaluated vertices of the AG isoline tubes (the faces with that material)."""
+    ev = obj.evaluated_get(bpy.context.evaluated_depsgraph_get()).to_mesh()
+    names = [m.name if m else "" for m in ev.materials]
+    co = np.empty(len(ev.vertices) * 3, np.float32)
+    ev.vertices.foreach_get("co", co)
+    mat = np.empty(len(ev.polygons), np.int32)
+    ev.polygons.foreach_get("material_index", mat)
+    picked = set()
+    if "AG isoline" in names:
+        k = names.index("AG isoline")
+        for p in ev.polygons:
+            if mat[p.index] == k:
+                picked.update(p.vertices)
+    out = co.reshape(-1, 3)[sorted(picked)] if picked else np.zeros((0, 3), np.float32)
+    obj.evaluated_get(bpy.context.evaluated_depsgraph_get()).to_mesh_clear()
+    return out
+
+
+check(len(isoline_tubes(sphere)) > 0, "tubes on the sphere's AG map")
+# Known answer: ag_distance = z + 1 on a UV sphere, spacing 0.25: the isolines are the circles
+# z = -0.75 ... 0.75 (7 levels, the equator through vertices), each tube vertex within the radius
+# (0.01; a hexagon profile: measured 0.00866) of its level, since z is linear along every edge.
+bpy.ops.mesh.primitive_uv_sphere_add(segments=32, ring_count=16, radius=1.0, location=(0, -6, 0))
+lined = bpy.context.active_object
+lz = np.empty(len(lined.data.vertices) * 3, np.float32)
+lined.data.vertices.foreach_get("co", lz)
+lz = lz.reshape(-1, 3)[:, 2] + 1.0
+lined.data.attributes.new("ag_distance", "FLOAT", "POINT").data.foreach_set("value", lz)
+result = bpy.ops.agmap.add_isolines(spacing=0.25, thickness=0.01)
+tz = isoline_tubes(lined)[:, 2] + 1.0
+levels = np.round(tz / 0.25) * 0.25
+check(result == {"FINISHED"} and len(tz) > 0 and float(np.abs(tz - levels).max()) <= 0.01,
+      "every isoline tube vertex lies within its radius of a level: worst %.4f" % (float(np.abs(tz - levels).max()) if len(tz) else -1))
+check(sorted(set(np.round(levels, 3).tolist())) == [0.25, 0.5, 0.75, 1.0, 1.25, 1.5, 1.75],
+      "the 7 levels are all drawn: %s" % sorted(set(np.round(levels, 3).tolist())))
+lined.data.attributes["ag_distance"].data.foreach_set("value", np.where(lz > 1.0, -1.0, lz).astype(np.float32))
+lined.data.update()
+tz = isoline_tubes(lined)[:, 2] + 1.0
+check(len(tz) > 0 and float(tz.max()) <= 1.0 + 0.01, "no isolines where ag_distance is -1 (unreached): top %.3f" % (float(tz.max()) if len(tz) else -1))
 
 # --- 10. A real asset: spot, the source nearest to the 3D cursor, the curvature speed -----------
 bpy.ops.object.select_all(action="DESELECT")
