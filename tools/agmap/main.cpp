@@ -5,6 +5,7 @@
 #include <CLI/CLI.hpp>
 
 #include <cstdio>
+#include <cstdlib>
 #include <iostream>
 #include <map>
 #include <string>
@@ -90,6 +91,25 @@ int main(int argc, char** argv) {
   batch->add_flag("--force", batch_options.force, "Rebake jobs whose outputs are up to date");
   batch->add_option("--report", batch_report, "Write a JSON report of every job");
   batch->add_flag("-q,--quiet", batch_options.quiet, "Print nothing but errors");
+  std::string shard_text;
+  int shard_count = 0;
+  batch->add_option("--shard", shard_text,
+                    "Run only shard I/N (I from 0) of the manifest: the jobs whose output path hashes to I modulo N; "
+                    "auto: from Slurm array or Kubernetes Indexed Job variables (docs/batch.md)");
+  batch->add_option("--shard-count", shard_count, "With --shard auto on Kubernetes: the number of shards (else AGMAP_SHARD_COUNT)")
+      ->check(CLI::Range(1, 1000000));
+  batch->add_option("--cache", batch_options.cache,
+                    "A folder of finished outputs shared by shards and runs, keyed by the bake fingerprint: "
+                    "a job found there is copied, not baked");
+
+  std::string merged_report;
+  std::vector<std::string> shard_reports;
+  bool merge_quiet = false;
+  CLI::App* batch_report_cmd = app.add_subcommand(
+      "batch-report", "Merge the --report files of a batch's shards; exit code 0 only when every job of the manifest succeeded");
+  batch_report_cmd->add_option("output", merged_report, "OUT.json: the merged report")->required();
+  batch_report_cmd->add_option("reports", shard_reports, "SHARD.json...: one report per shard")->required();
+  batch_report_cmd->add_flag("-q,--quiet", merge_quiet, "Print nothing but errors");
 
   CLI::App* schema = app.add_subcommand("manifest-schema", "Print the JSON Schema of batch manifests");
 
@@ -118,15 +138,60 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (*batch) {
+      // A shard that cannot be worked out is bad usage (exit 2), before any job runs.
+      agmap::Shard shard;
+      try {
+        if (shard_text == "auto") {
+          std::map<std::string, std::string> env;
+          for (const std::string& name : agmap::shard_environment_names())
+            if (const char* v = std::getenv(name.c_str())) env[name] = v;
+          shard = agmap::shard_from_environment(env, shard_count);
+        } else if (!shard_text.empty()) {
+          shard = agmap::parse_shard(shard_text);
+        }
+      } catch (const agmap::Error& e) {
+        std::cerr << "agmap: batch: " << e.what() << "\n";
+        return 2;
+      }
       const auto jobs = agmap::read_manifest(manifest);
       batch_options.terminal = isatty(STDOUT_FILENO) != 0;
-      const agmap::BatchOutcome outcome = agmap::run_batch(jobs, batch_options);
+      if (shard.count > 1 && !batch_options.quiet) {
+        std::cout << "agmap: shard " << shard.index << "/" << shard.count << ": "
+                  << agmap::jobs_of_shard(jobs, shard).size() << " of " << jobs.size() << " jobs\n";
+      }
+      agmap::BatchOutcome outcome = agmap::run_batch(agmap::jobs_of_shard(jobs, shard), batch_options);
+      outcome.manifest = manifest;
+      outcome.manifest_hash = agmap::manifest_hash(manifest);
+      outcome.manifest_jobs = static_cast<int>(jobs.size());
+      outcome.shard = shard;
       if (!batch_report.empty()) {
         agmap::OutputFiles files;
         files.write_text(batch_report, outcome.report().dump(2) + "\n");
         files.commit();
       }
       return outcome.all_succeeded() ? 0 : 1;
+    }
+    if (*batch_report_cmd) {
+      const agmap::MergedReport merged = agmap::merge_batch_reports(shard_reports);
+      agmap::OutputFiles files;
+      files.write_text(merged_report, merged.report.dump(2) + "\n");
+      files.commit();
+      const nlohmann::json& r = merged.report;
+      if (!merged.missing.empty()) {
+        std::string list;
+        for (size_t i = 0; i < merged.missing.size() && i < 20; ++i) list += (i ? ", " : "") + std::to_string(merged.missing[i]);
+        if (merged.missing.size() > 20) list += ", ...";
+        std::cerr << "agmap: batch-report: " << merged.missing.size() << " of " << r["manifest_jobs"].get<int>()
+                  << " jobs are in no report (jobs " << list << "): a shard's report is missing\n";
+      }
+      for (const auto& j : r["jobs"])
+        if (j.value("status", "") == "failed") std::cerr << "agmap: " << j.value("error", j.value("name", "")) << "\n";
+      if (!merge_quiet)
+        std::cout << "agmap: " << r["manifest_jobs"].get<int>() << " jobs in " << r["shards"].size() << " of "
+                  << r["shard_count"].get<int>() << " shards: " << r["baked"].get<int>() << " baked, "
+                  << r["skipped"].get<int>() << " skipped, " << r["cached"].get<int>() << " cached, "
+                  << r["failed"].get<int>() << " failed, " << merged.missing.size() << " missing\n";
+      return merged.all_succeeded ? 0 : 1;
     }
     if (*bake) {
       agmap::ProgressPrinter printer(std::cout, isatty(STDOUT_FILENO) != 0, bake_command.quiet);

@@ -104,12 +104,25 @@ nlohmann::json gltf_json(const std::string& path) {
 
 }  // namespace
 
+nlohmann::json location_free_settings(const BakeSettings& settings) {
+  nlohmann::json s = settings_to_json(settings);
+  s.erase("report");  // where the report goes does not change the output
+  const fs::path output = fs::absolute(settings.output).lexically_normal();
+  const fs::path folder = output.parent_path();
+  s["input"] = fs::path(settings.input).filename().string();  // outputs record the input's name
+  s["output"] = output.filename().string();
+  for (const OptionSpec& spec : bake_options())
+    if (spec.kind == OptionKind::path && s.contains(spec.name) && s[spec.name].is_string()) {
+      const std::string p = s[spec.name].get<std::string>();
+      if (p != "-") s[spec.name] = fs::absolute(p).lexically_normal().lexically_relative(folder).generic_string();
+    }
+  return s;
+}
+
 std::string bake_fingerprint(const BakeSettings& settings) {
   Hasher h;
   h.add(std::string(AGMAP_VERSION));
-  nlohmann::json s = settings_to_json(settings);
-  s.erase("report");  // where the report goes does not change the output
-  h.add(s.dump());
+  h.add(location_free_settings(settings).dump());
   const fs::path input(settings.input);
   const std::string text = read_file(input);
   h.add(text);
@@ -120,6 +133,15 @@ std::string bake_fingerprint(const BakeSettings& settings) {
       if (fs::is_regular_file(p, ec)) h.add(read_file(p));
     }
   return h.hex();
+}
+
+std::vector<std::string> gltf_external_files(const std::string& gltf_path) {
+  std::vector<std::string> out;
+  std::error_code ec;
+  if (fs::path(gltf_path).extension() != ".gltf" || !fs::is_regular_file(gltf_path, ec)) return out;
+  for (const fs::path& p : referenced_files(gltf_path, read_file(gltf_path)))
+    if (fs::is_regular_file(p, ec)) out.push_back(p.lexically_normal().string());
+  return out;
 }
 
 std::string stored_fingerprint(const std::string& gltf_path) {

@@ -1,15 +1,30 @@
 // A bake's fingerprint: a hash of agmap's version, the bytes of every file of the input asset
 // (the .gltf and the buffers and images it names) and the settings. Each output records it in
-// its extras, so that a batch run can skip a job whose output is up to date.
+// its extras, so that a batch run can skip a job whose output is up to date, and `batch --cache`
+// stores finished outputs under it. It does not depend on where the input and the outputs are:
+// the same asset baked with the same settings into another folder (another shard's machine, a
+// second checkout) has the same fingerprint and the same output bytes, so a cache entry is valid
+// for it.
 #pragma once
 #include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
 
 #include "agmap/pipeline/settings.h"
 
 namespace agmap {
 
+// The settings as the fingerprint sees them: the input and output as file names, every other
+// path relative to the output's folder, no report path (where the report goes changes no output).
+nlohmann::json location_free_settings(const BakeSettings& settings);
+
 // 32 hex digits. Throws agmap::Error when the input cannot be read.
 std::string bake_fingerprint(const BakeSettings& settings);
+
+// The buffer and image files a .gltf names by URI (data: URIs left out) that exist; nothing for
+// other files.
+std::vector<std::string> gltf_external_files(const std::string& gltf_path);
 
 // The fingerprint stored in a glTF/GLB that agmap wrote, or "" when there is none (no such file,
 // not agmap's, unreadable).
