@@ -291,11 +291,15 @@ TEST_CASE("Dockerfile: Debian 12, built as scripts/setup builds it, runtime pack
   REQUIRE(from.size() == 2);
   for (const std::string& image : from) CHECK(std::regex_match(image, std::regex(R"(debian:(12|bookworm)(-slim)?)")));
   CHECK_THAT(text, Catch::Contains("RUN scripts/setup"));
-  CHECK_THAT(text, Catch::Contains("scripts/runtime-packages build/agmap"));
+  CHECK_THAT(text, Catch::Contains("scripts/runtime-packages build/agmap build/libagmap_oiio.so"));
   CHECK_THAT(text, Catch::Contains("COPY --from=build /src/agmap/build/agmap /usr/local/bin/agmap"));
+  // The installed layout in which agmap finds its OpenImageIO module (bake/texture_file.cpp).
+  CHECK_THAT(text, Catch::Contains("COPY --from=build /src/agmap/build/libagmap_oiio.so /usr/local/lib/agmap/libagmap_oiio.so"));
   CHECK_THAT(text, Catch::Contains("ENTRYPOINT [\"agmap\"]"));
-  // What the second stage installs: Debian packages, among them the libraries agmap links.
-  const RunResult r = run({source_dir("scripts/runtime-packages"), agmap_binary()});
+  const std::string module = (fs::path(agmap_binary()).parent_path() / "libagmap_oiio.so").string();
+  REQUIRE(fs::exists(module));
+  // What the second stage installs: Debian packages, among them the libraries agmap and its module link.
+  const RunResult r = run({source_dir("scripts/runtime-packages"), agmap_binary(), module});
   INFO(r.err);
   REQUIRE(r.exit_code == 0);
   for (const char* p : {"libopenimageio2.4", "libtbb12", "libstdc++6"}) CHECK_THAT(r.out, Catch::Contains(p));
@@ -303,7 +307,8 @@ TEST_CASE("Dockerfile: Debian 12, built as scripts/setup builds it, runtime pack
   std::string package;
   while (std::getline(ss, package)) CHECK(run({"dpkg-query", "-W", package}).exit_code == 0);
   // Every file the build stage copies is in the repository (the context) and not left out by .dockerignore.
-  for (const char* f : {"scripts/setup", "scripts/install-deps", "CMakeLists.txt"}) CHECK(fs::exists(source_dir(f)));
+  for (const char* f : {"scripts/setup", "scripts/install-deps", "CMakeLists.txt", "samples/duck/Duck.glb"})
+    CHECK(fs::exists(source_dir(f)));
 }
 
 namespace {
