@@ -58,6 +58,7 @@ class Job:
         self.messages = []           # everything agmap printed that is not progress
         self.progress = 0.0
         self.was_edit = False
+        self.settings = {}
 
     def cleanup(self):
         shutil.rmtree(self.folder, ignore_errors=True)
@@ -155,6 +156,7 @@ def prepare(op, context):
                        % "; ".join(runtime.state["looked"]))
     settings = _settings_dict(op)
     job = Job()
+    job.settings = settings
     job.was_edit = context.mode == "EDIT_MESH"
     try:
         if job.was_edit:
@@ -287,6 +289,8 @@ def finish_part(job, part, context):
     said = [l for l in job.messages if "'%s'" % source.name in l]
     partial = exchange.partial_map(reached, report, said)
     if partial:
+        if "source-per-part" in runtime.state["specs"] and not job.settings.get("source_per_part"):
+            partial += "; 'Source on every part' (agmap --source-per-part) puts a source on each part"
         warnings.append("%s: %s" % (target.name, partial))
 
     made = []
