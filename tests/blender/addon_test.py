@@ -74,6 +74,48 @@ looked = runtime.state["looked"]
 check(runtime.state["binary"] is None and os.path.join(work, "empty-bin", "agmap") in looked
       and "/usr/local/bin/agmap" in looked, "not found: the places looked at include PATH and install folders: %s" % looked)
 check(runtime.state["problem"] is not None and "looked in" in runtime.state["problem"], "the problem says where it looked")
+
+
+class Layout:
+    """Records what a panel draws: labels and operator buttons (Panel.draw needs only a layout)."""
+
+    def __init__(self, log):
+        self.log = log
+
+    def column(self, **kw):
+        return self
+
+    row = box = column
+
+    def separator(self, **kw):
+        pass
+
+    def label(self, text="", **kw):
+        self.log.append(("label", text))
+
+    def prop(self, *a, **kw):
+        self.log.append(("prop", a[1] if len(a) > 1 else ""))
+
+    def prop_search(self, *a, **kw):
+        pass
+
+    def operator(self, idname, text="", **kw):
+        self.log.append(("operator", idname, text))
+        return type("Props", (), {"__annotations__": {}})()
+
+
+def panel_draws():
+    log = []
+    panel = type("P", (), {"layout": Layout(log)})()
+    bpy.types.AGMAP_PT_panel.draw(panel, bpy.context)
+    return log
+
+
+drawn = panel_draws()
+labels = [e[1] for e in drawn if e[0] == "label"]
+check(any("not found" in l for l in labels) and os.path.join(work, "empty-bin", "agmap") in labels
+      and "/usr/local/bin/agmap" in labels and any("Preferences" in l for l in labels),
+      "the panel lists where agmap was looked for and where to set it: %s" % labels)
 try:
     result = bpy.ops.agmap.compute(sources="CURSOR")
 except RuntimeError as e:
@@ -271,8 +313,12 @@ status = bpy.context.window_manager.agmap_status
 check("%d of %d vertices (50.0%%) unreached" % (n_twin // 2, n_twin) in status,
       "the status gives the unreached share: %s" % status)
 check("part" in status.split("unreached", 1)[1], "and why (parts without a source): %s" % status)
-check(bpy.context.window_manager.agmap_partial, "the panel offers the source-per-part option")
+check(bpy.context.window_manager.agmap_partial, "the partial map is flagged for the panel")
 if "source_per_part" in bpy.ops.agmap.compute.get_rna_type().properties:
+    drawn = panel_draws()
+    check(("operator", "agmap.compute", "Compute with a source on every part") in drawn,
+          "the panel offers the source-per-part option: %s" % [e for e in drawn if e[0] == "operator"])
+    check("--source-per-part" in bpy.context.window_manager.agmap_status, "and the report names it")
     select_only(twins, {0})
     result = bpy.ops.agmap.compute(metric="euclidean", sources="SELECTED", source_per_part=True)
     bpy.ops.object.mode_set(mode="OBJECT")
