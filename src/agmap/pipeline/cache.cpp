@@ -3,8 +3,11 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <signal.h>
+
 #include <atomic>
 #include <cerrno>
+#include <chrono>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -72,14 +75,57 @@ void copy_bytes(const fs::path& src, const fs::path& dst, bool durable) {
   }
 }
 
-// A name no other thread or process on any machine sharing the cache picks.
+std::string host_name();
+
+// A name no other thread or process on any machine sharing the cache picks: <host>-<pid>-<n>-<random>.
 std::string unique_suffix() {
   static std::atomic<unsigned> counter{0};
   std::random_device rd;
+  return host_name() + "-" + std::to_string(::getpid()) + "-" + std::to_string(counter++) + "-" + std::to_string(rd());
+}
+
+std::string host_name() {
   char host[64] = "host";
   ::gethostname(host, sizeof host - 1);
-  return std::string(host) + "-" + std::to_string(::getpid()) + "-" + std::to_string(counter++) + "-" +
-         std::to_string(rd());
+  host[sizeof host - 1] = '\0';
+  return host;
+}
+
+// Staging folders of adders that died mid-add (SIGKILL, a lost node): on this host those whose
+// process is gone, from any host those a day old. Names are <fingerprint>-<tag>-<host>-<pid>-<n>-<random>.
+void remove_abandoned_staging(const fs::path& staging_root) {
+  const std::string host = host_name();
+  const auto day_ago = fs::file_time_type::clock::now() - std::chrono::hours(24);
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(staging_root, ec)) {
+    const std::string name = e.path().filename().string();
+    std::vector<std::string> parts;
+    for (size_t start = 0;;) {
+      const size_t dash = name.find('-', start);
+      parts.push_back(name.substr(start, dash == std::string::npos ? std::string::npos : dash - start));
+      if (dash == std::string::npos) break;
+      start = dash + 1;
+    }
+    bool abandoned = false;
+    if (parts.size() >= 6) {
+      // host names may hold dashes: the pid is the third part from the end.
+      std::string owner = parts[2];
+      for (size_t i = 3; i + 3 < parts.size(); ++i) owner += "-" + parts[i];
+      const std::string& pid_text = parts[parts.size() - 3];
+      const bool numeric = !pid_text.empty() && pid_text.find_first_not_of("0123456789") == std::string::npos;
+      if (owner == host && numeric && pid_text.size() < 10) {
+        const pid_t pid = static_cast<pid_t>(std::stol(pid_text));
+        abandoned = ::kill(pid, 0) != 0 && errno == ESRCH;
+      }
+    }
+    std::error_code time_ec;
+    const auto written = fs::last_write_time(e.path(), time_ec);
+    if (!time_ec && written < day_ago) abandoned = true;
+    if (abandoned) {
+      std::error_code ignore;
+      fs::remove_all(e.path(), ignore);
+    }
+  }
 }
 
 // entry.json of a whole entry (every file there with its recorded size), or null.
@@ -166,7 +212,8 @@ void add_to_cache(const std::string& cache_dir, const std::string& fingerprint, 
   fs::create_directories(dir.parent_path(), ec);
   if (!fs::is_directory(staging_root) || !fs::is_directory(dir.parent_path()))
     throw Error(cache_dir + ": the cache folder cannot be created or written");
-  const fs::path staging = staging_root / (fingerprint + "-" + unique_suffix());
+  remove_abandoned_staging(staging_root);
+  const fs::path staging = staging_root / (fingerprint + "-add-" + unique_suffix());
   if (!fs::create_directory(staging, ec)) throw Error(cache_dir + ": cannot make " + staging.string() + ": " + ec.message());
   try {
     json files = json::array();

@@ -7,6 +7,8 @@
 // relative to the output's folder, their sizes, and the bake's report) and the files as 0, 1, ...
 // An entry is built in DIR/.staging/ and renamed into place in one step, so a reader on a shared
 // file system sees a whole entry or none, and two shards adding the same entry cannot mix files.
+// A staging folder left by an adder that died (its process gone on this host, or a day old) is
+// removed by the next add.
 #pragma once
 #include <optional>
 #include <string>
