@@ -64,15 +64,18 @@ std::map<std::string, std::string> tree_bytes(const std::string& dir) {
   return out;
 }
 
-// The outputs of an unsharded run of the farm manifest, made once.
+// The outputs of an unsharded run of the farm manifest, made once per process. ctest runs each
+// test case in a process of its own, maybe at once: each gets a folder of its own.
 const std::map<std::string, std::string>& unsharded_outputs() {
   static const std::map<std::string, std::string> outputs = [] {
-    const std::string dir = scratch_dir("farm_unsharded");
+    const std::string dir = scratch_dir("farm_unsharded_" + std::to_string(::getpid()));
     const RunResult r = run_agmap({"batch", write_farm_manifest(dir), "--quiet", "--jobs", "2", "--report", dir + "/report.json"});
     REQUIRE(r.exit_code == 0);
     const json report = json::parse(read_text(dir + "/report.json"));
     REQUIRE(report["baked"] == farm_jobs);
-    return tree_bytes(dir + "/out");
+    auto bytes = tree_bytes(dir + "/out");
+    fs::remove_all(dir);
+    return bytes;
   }();
   return outputs;
 }
