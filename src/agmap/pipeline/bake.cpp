@@ -15,6 +15,7 @@
 #include "agmap/pipeline/bake_points.h"
 #include "agmap/pipeline/gltf_clouds.h"
 #include "agmap/pipeline/options.h"
+#include "agmap/pipeline/parts.h"
 #include "agmap/pipeline/report.h"
 #include "agmap/pipeline/outputs.h"
 #include "agmap/pipeline/sources.h"
@@ -124,6 +125,7 @@ BakeResult bake(const BakeSettings& settings, const ProgressCallback& progress) 
   nlohmann::json curves_doc = {{"curves", nlohmann::json::array()}};
   StageSeconds seconds;
   std::vector<std::vector<double>> distances(asset.meshes.size());
+  std::vector<Coverage> coverage;
   report["meshes"] = nlohmann::json::array();
   for (size_t m = 0; m < asset.meshes.size(); ++m) {
     const MeshSurface& mesh = asset.meshes[m];
@@ -198,6 +200,9 @@ BakeResult bake(const BakeSettings& settings, const ProgressCallback& progress) 
       }
     mj["reached_vertices"] = reached;
     mj["max_distance"] = umax;
+    const Parts parts = mesh_parts(surface.F, static_cast<int>(surface.V.rows()));
+    coverage.push_back(map_coverage("mesh '" + mesh.name + "'", u, &parts));
+    report_coverage(mj, coverage.back());
     outputs[m].attributes.insert(outputs[m].attributes.begin(), {std::move(dist), std::move(reach)});
     report["meshes"].push_back(mj);
   }
@@ -208,7 +213,9 @@ BakeResult bake(const BakeSettings& settings, const ProgressCallback& progress) 
     for (auto& entry : cloud_bake.report) report["meshes"].push_back(std::move(entry));
     report["two_sheet_points"] = cloud_bake.two_sheet_points;
     seconds += cloud_bake.seconds;
+    coverage.insert(coverage.end(), cloud_bake.coverage.begin(), cloud_bake.coverage.end());
   }
+  warn_unreached(settings.input, coverage, report);
   seconds.write(timing);
 
   say("write", 0.9);

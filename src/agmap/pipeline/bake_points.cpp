@@ -86,6 +86,13 @@ CloudMap cloud_ag_map(const RowMatrixX3d& P, const RowMatrixX3d& N, const std::v
   }
   out.seconds.clouds = true;
   out.seconds.neighbourhoods = seconds_since(t);
+  out.parts = cloud_parts(nb);
+  out.sources = sources;
+  if (settings.source_per_part) {
+    std::optional<Eigen::Vector3d> point;
+    if (!settings.source_point.empty()) point = settings.source_point.front();
+    add_part_sources(out.parts, P, point, out.sources);
+  }
 
   // Normals: the file's, or estimated and oriented.
   t = Clock::now();
@@ -158,7 +165,7 @@ CloudMap cloud_ag_map(const RowMatrixX3d& P, const RowMatrixX3d& N, const std::v
   }
   out.seconds.speed = seconds_since(t);
 
-  for (int s : sources)
+  for (int s : out.sources)
     if (s < 0 || s >= np)
       throw Error(name + ": source point " + std::to_string(s) + " is out of range (the cloud has " +
                   std::to_string(np) + " points)");
@@ -167,7 +174,7 @@ CloudMap cloud_ag_map(const RowMatrixX3d& P, const RowMatrixX3d& N, const std::v
   if (!settings.front_chords) sopt.chords.clearance = 0;
   Surface cloud;
   cloud.V = P;
-  out.map = ag_map(cloud, speed, std::move(nb), sources, sopt);
+  out.map = ag_map(cloud, speed, std::move(nb), out.sources, sopt);
   out.seconds.add_solve(out.map.stats);
   mj["speed"] = speed_report;
   report_solve(mj, out.map);
@@ -226,7 +233,8 @@ BakeResult bake_points(const BakeSettings& settings, const ProgressCallback& pro
       (ply.cloud.P.rowwise() - p.transpose()).rowwise().squaredNorm().minCoeff(&best);
       sources.push_back(static_cast<int>(best));
     }
-    if (sources.empty()) throw Error(settings.input + ": no source given (--source-vertex or --source-point)");
+    if (sources.empty() && !settings.source_per_part)
+      throw Error(settings.input + ": no source given (--source-vertex, --source-point or --source-per-part)");
     std::vector<int> path_queries;
     for (long long i : settings.path_from) path_queries.push_back(point_number("--path-from", i));
     say("solve", 0.1);
@@ -239,7 +247,7 @@ BakeResult bake_points(const BakeSettings& settings, const ProgressCallback& pro
       say("curves", 0.8);
       const auto t_curves = Clock::now();
       std::vector<CurveSet> sets;
-      collect_curves(cloud_curves(settings, ply.cloud.P, c, sources, path_queries, mj["curves"]), 0, mj["name"].get<std::string>(), sets,
+      collect_curves(cloud_curves(settings, ply.cloud.P, c, c.sources, path_queries, mj["curves"]), 0, mj["name"].get<std::string>(), sets,
                      curves_doc);
       seconds.extract += seconds_since(t_curves);
     }
@@ -247,9 +255,12 @@ BakeResult bake_points(const BakeSettings& settings, const ProgressCallback& pro
     mj["vertices"] = np;
     mj["welded_vertices"] = np;
     mj["triangles"] = 0;
-    mj["sources"] = sources.size();
+    mj["sources"] = c.sources.size();
+    const Coverage coverage = map_coverage("cloud '" + mj["name"].get<std::string>() + "'", c.map.distance, &c.parts);
+    report_coverage(mj, coverage);
     report["meshes"].push_back(mj);
     finish_timing();
+    warn_unreached(settings.input, {coverage}, report);
 
     say("write", 0.9);
     t = Clock::now();
@@ -295,23 +306,28 @@ BakeResult bake_points(const BakeSettings& settings, const ProgressCallback& pro
     const std::vector<std::vector<int>>& path_queries = queries.per_mesh;
     std::vector<MeshOutputs> outputs(asset.meshes.size());
     std::vector<std::vector<double>> distances(asset.meshes.size());
+    std::vector<Coverage> coverage;
     for (size_t m = 0; m < asset.meshes.size(); ++m) {
       const MeshSurface& mesh = asset.meshes[m];
       const int nv = static_cast<int>(mesh.surface.V.rows());
       std::vector<double>& u = distances[m];
       u.assign(nv, std::numeric_limits<double>::infinity());
       nlohmann::json mj;
-      if (!sources.per_mesh[m].empty()) {
+      const std::string label = "mesh '" + mesh.name + "'";
+      size_t source_count = sources.per_mesh[m].size();
+      if (!sources.per_mesh[m].empty() || settings.source_per_part) {
         say("solve", 0.1 + 0.8 * m / asset.meshes.size());
         CloudMap c = cloud_ag_map(mesh.surface.V, RowMatrixX3d(), sources.per_mesh[m], settings,
                                   settings.input + " (" + mesh.name + ")");
         add_times(c);
         u = c.map.distance;
         mj = c.report;
+        source_count = c.sources.size();
+        coverage.push_back(map_coverage(label, u, &c.parts));
         if (wants_curves(settings)) {
           say("curves", 0.1 + 0.8 * (m + 0.5) / asset.meshes.size());
           const auto t_curves = Clock::now();
-          collect_curves(cloud_curves(settings, mesh.surface.V, c, sources.per_mesh[m], path_queries[m], mj["curves"]),
+          collect_curves(cloud_curves(settings, mesh.surface.V, c, c.sources, path_queries[m], mj["curves"]),
                          static_cast<int>(m), mesh.name, outputs[m].curves, curves_doc);
           seconds.extract += seconds_since(t_curves);
         }
@@ -330,13 +346,15 @@ BakeResult bake_points(const BakeSettings& settings, const ProgressCallback& pro
         int reached = 0;
         mj["reached_vertices"] = reached;
         mj["max_distance"] = 0.0;
+        coverage.push_back(map_coverage(label, u, nullptr));  // no neighbourhoods, so no parts
       }
       mj["name"] = mesh.name;
       mj["mesh"] = mesh.mesh;
       mj["vertices"] = mesh.stats.input_vertices;
       mj["welded_vertices"] = mesh.stats.welded_vertices;
       mj["triangles"] = 0;  // ignored: the vertices are solved as a cloud
-      mj["sources"] = sources.per_mesh[m].size();
+      mj["sources"] = source_count;
+      report_coverage(mj, coverage.back());
       VertexAttribute dist{"_AG_DISTANCE", 1, false, u};
       VertexAttribute reach{"_AG_REACHED", 1, true, std::vector<double>(u.size(), 0.0)};
       for (size_t v = 0; v < u.size(); ++v) reach.values[v] = std::isfinite(u[v]) ? 1.0 : 0.0;
@@ -352,6 +370,8 @@ BakeResult bake_points(const BakeSettings& settings, const ProgressCallback& pro
     }
     finish_timing();  // warns for the meshes' clouds; bake_gltf_clouds warned for its own
     two_sheets += cloud_bake.two_sheet_points;
+    coverage.insert(coverage.end(), cloud_bake.coverage.begin(), cloud_bake.coverage.end());
+    warn_unreached(settings.input, coverage, report);
     say("write", 0.9);
     t = Clock::now();
     if (!settings.dump_values.empty())
@@ -397,6 +417,7 @@ BakeResult bake_gltf_points(const BakeSettings& settings, const Asset& asset, do
   GltfCloudsBake baked = bake_gltf_clouds(settings, asset, clouds, sources.per_cloud, queries.per_cloud, progress);
   report["meshes"] = std::move(baked.report);
   baked.seconds.write(timing);
+  warn_unreached(settings.input, baked.coverage, report);
   const int two_sheets = baked.two_sheet_points;
   const std::vector<double>& all_values = baked.values;
   WriteOptions write_options;

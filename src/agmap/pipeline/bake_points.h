@@ -9,6 +9,7 @@
 
 #include "agmap/mesh/surface.h"
 #include "agmap/pipeline/bake.h"
+#include "agmap/pipeline/parts.h"
 #include "agmap/pipeline/report.h"
 #include "agmap/pipeline/settings.h"
 #include "agmap/solver/ag_map.h"
@@ -25,11 +26,15 @@ struct CloudMap {
   RowMatrixX3d curvature;     // #P x 3 k_min, k_max, 0 when the speed needed curvature (else empty)
   nlohmann::json report;      // the per-mesh report fields (as bake's "meshes" entries)
   StageSeconds seconds;       // neighbourhoods, normals, speed, preprocess, solve (clouds set)
+  std::vector<int> sources;   // the sources solved from: the given ones, and with --source-per-part
+                              // one on every part without
+  Parts parts;                // the cloud's parts (parts.h cloud_parts)
 };
 
 // The AG map of a cloud of #P points (P #P x 3; N #P x 3 oriented unit normals or empty to
 // estimate them) from `sources` (point ids) under settings.metric, frame_axis, B, anisotropy,
-// sigma, neighbors and global_h. Throws agmap::Error naming `name` on bad input (too few points,
+// sigma, neighbors and global_h; with settings.source_per_part a source on every part without one.
+// Throws agmap::Error naming `name` on bad input (too few points,
 // --solver ts, a source out of range).
 CloudMap cloud_ag_map(const RowMatrixX3d& P, const RowMatrixX3d& N, const std::vector<int>& sources,
                       const BakeSettings& settings, const std::string& name);

@@ -111,7 +111,9 @@ GltfCloudsBake bake_gltf_clouds(const BakeSettings& settings, const Asset& asset
   for (size_t c = 0; c < clouds.size(); ++c) {
     const GltfCloud& cloud = clouds[c];
     nlohmann::json mj;
-    if (!sources[c].empty()) {
+    const std::string label = "cloud '" + cloud.name + "'";
+    size_t source_count = sources[c].size();
+    if (!sources[c].empty() || settings.source_per_part) {
       skipped_features = skipped_features || settings.ridges || settings.valleys;
       if (progress) progress("solve", 0.1 + 0.8 * c / clouds.size());
       const CloudMap m = cloud_ag_map(cloud.P, cloud.N, sources[c], settings, settings.input + " (" + cloud.name + ")");
@@ -120,12 +122,14 @@ GltfCloudsBake bake_gltf_clouds(const BakeSettings& settings, const Asset& asset
       points += static_cast<int>(cloud.P.rows());
       h = std::max(h, m.map.stats.h_max);
       mj = m.report;
+      source_count = m.sources.size();
+      out.coverage.push_back(map_coverage(label, m.map.distance, &m.parts));
       if (curves) {
         if (progress) progress("curves", 0.1 + 0.8 * (c + 0.5) / clouds.size());
         const auto t_curves = std::chrono::steady_clock::now();
         const std::vector<int> none;
         const std::vector<Curve> made =
-            cloud_curves(cloud_settings, cloud.P, m, sources[c], c < path_queries.size() ? path_queries[c] : none, mj["curves"]);
+            cloud_curves(cloud_settings, cloud.P, m, m.sources, c < path_queries.size() ? path_queries[c] : none, mj["curves"]);
         // The curves' frame is the cloud's: world clouds' curves are roots of the scene, mesh-local
         // ones (--point-clouds mesh or primitive, one glTF mesh each) children of the mesh's nodes.
         PointCurves pc;
@@ -187,6 +191,8 @@ GltfCloudsBake bake_gltf_clouds(const BakeSettings& settings, const Asset& asset
     } else {
       mj["reached_vertices"] = 0;
       mj["max_distance"] = 0.0;
+      out.coverage.push_back(
+          map_coverage(label, std::vector<double>(cloud.P.rows(), std::numeric_limits<double>::infinity()), nullptr));
     }
     mj["kind"] = "points";
     mj["cloud"] = c;
@@ -199,7 +205,8 @@ GltfCloudsBake bake_gltf_clouds(const BakeSettings& settings, const Asset& asset
     mj["vertices"] = cloud.P.rows();
     mj["welded_vertices"] = cloud.P.rows();
     mj["triangles"] = 0;
-    mj["sources"] = sources[c].size();
+    mj["sources"] = source_count;
+    report_coverage(mj, out.coverage.back());
     out.report.push_back(std::move(mj));
   }
   warn_two_sheets(settings.input, out.two_sheet_points, points, h);

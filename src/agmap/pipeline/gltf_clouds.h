@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "agmap/io/asset.h"
+#include "agmap/pipeline/parts.h"
 #include "agmap/pipeline/report.h"
 #include "agmap/pipeline/settings.h"
 
@@ -52,6 +53,7 @@ struct GltfCloudsBake {
   nlohmann::json report = nlohmann::json::array();  // one entry per cloud (as bake's "meshes" entries)
   int two_sheet_points = 0;
   StageSeconds seconds;  // summed over the clouds; clouds set
+  std::vector<Coverage> coverage;  // one per cloud, for the unreached warning (parts.h)
 };
 
 // The map on every cloud with a source (sources: per cloud, rows of P), the others unreached;

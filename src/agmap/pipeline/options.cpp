@@ -57,6 +57,9 @@ const std::vector<Entry>& table() {
       {{"source-attribute", K::text, "The vertices where this vertex attribute (e.g. _SOURCE) is above 0.5 are sources", {}},
        [](BakeSettings& s, const json& v) { s.source_attribute = v.get<std::string>(); },
        [](const BakeSettings& s) { return json(s.source_attribute); }},
+      {{"source-per-part", K::flag, "Put a source on every part (connected piece of a mesh or cloud) that has none: its vertex nearest the first --source-point, else its first vertex", {}},
+       [](BakeSettings& s, const json& v) { s.source_per_part = v.get<bool>(); },
+       [](const BakeSettings& s) { return s.source_per_part ? json(true) : json(); }},
       // Speed and solver
       {{"metric", K::choice, "Speed function", {"euclidean", "l1", "curvature", "curvature-variation"}},
        [](BakeSettings& s, const json& v) { s.metric = parse_metric(v.get<std::string>()); },
@@ -330,6 +333,10 @@ json parse_scalar_text(const OptionSpec& spec, const std::string& text) {
 }
 
 }  // namespace
+
+// Declared in texture.h; here so that the option table (and a fuzz build of it) links without
+// the texture stage.
+bool wants_texture(const BakeSettings& s) { return !s.texture.empty() || !s.preview.empty() || s.embed_texture; }
 
 const std::vector<OptionSpec>& bake_options() {
   static const std::vector<OptionSpec> specs = [] {

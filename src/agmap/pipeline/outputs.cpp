@@ -19,12 +19,30 @@ OutputFiles::~OutputFiles() {
     std::error_code ec;
     fs::remove(p, ec);
   }
+  for (auto it = made_folders_.rbegin(); it != made_folders_.rend(); ++it) {
+    std::error_code ec;
+    fs::remove(*it, ec);  // only if empty: another writer may have put something there
+  }
+}
+
+void OutputFiles::make_folders(const std::string& path) {
+  const fs::path parent = fs::absolute(fs::path(path)).parent_path();
+  std::vector<fs::path> missing;
+  std::error_code ec;
+  for (fs::path p = parent; !p.empty() && !fs::exists(p, ec); p = p.parent_path()) {
+    missing.push_back(p);
+    if (p == p.parent_path()) break;
+  }
+  for (auto it = missing.rbegin(); it != missing.rend(); ++it) {
+    if (!fs::create_directory(*it, ec) && !fs::is_directory(*it))
+      throw Error(path + ": cannot make the folder " + it->string() + (ec ? ": " + ec.message() : std::string()));
+    made_folders_.push_back(it->string());
+  }
 }
 
 void OutputFiles::write_text(const std::string& path, const std::string& text) {
   const fs::path target(path);
-  if (target.has_parent_path() && !fs::is_directory(target.parent_path()))
-    throw Error(path + ": the folder does not exist");
+  make_folders(path);
   const fs::path tmp = target.string() + ".agmap-tmp";
   {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
@@ -47,6 +65,7 @@ void OutputFiles::write_text(const std::string& path, const std::string& text) {
 }
 
 void OutputFiles::write_with(const std::string& path, const std::function<void(const std::string&)>& writer) {
+  make_folders(path);
   writer(path);
   written_.push_back(path);
 }

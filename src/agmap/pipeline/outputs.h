@@ -10,7 +10,8 @@
 namespace agmap {
 
 // Collects the files one bake writes. Each is written atomically (a temporary file beside it,
-// then a rename); if the bake fails before commit(), the destructor removes them all.
+// then a rename), its missing parent folders made first, as build tools and Blender do; if the
+// bake fails before commit(), the destructor removes them all, and the folders it made.
 class OutputFiles {
  public:
   OutputFiles() = default;
@@ -23,7 +24,9 @@ class OutputFiles {
   std::vector<std::string> commit();
 
  private:
+  void make_folders(const std::string& path);
   std::vector<std::string> written_;
+  std::vector<std::string> made_folders_;  // outermost first
   bool committed_ = false;
 };
 

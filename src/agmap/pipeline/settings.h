@@ -31,6 +31,9 @@ struct BakeSettings {
   std::vector<Eigen::Vector3d> source_point;  // nearest vertex, in mesh-local coordinates
   bool source_boundary = false;           // every boundary vertex
   std::string source_attribute;           // vertices whose attribute value is above 0.5
+  // Every part (a mesh's face-connected piece, a cloud's neighbourhood-connected piece) that no
+  // other source reaches gets one: its vertex nearest the first --source-point, else its first.
+  bool source_per_part = false;
 
   // Speed and solver.
   Metric metric = Metric::curvature;

@@ -7,6 +7,7 @@
 #include "agmap/error.h"
 #include "agmap/extract/sources.h"
 #include "agmap/io/attribute.h"
+#include "agmap/pipeline/parts.h"
 
 namespace agmap {
 
@@ -126,7 +127,16 @@ SourceSets resolve_sources(const Asset& asset, const BakeSettings& settings, con
     if (!marked)
       throw Error(file + ": --source-attribute " + settings.source_attribute + ": no vertex has a value above 0.5");
   }
-  bool any = false;
+  if (settings.source_per_part && !settings.as_points) {
+    // Clouds get theirs from their neighbourhoods (cloud_ag_map), which are not built yet.
+    std::optional<Eigen::Vector3d> point;
+    if (!settings.source_point.empty()) point = settings.source_point.front();
+    for (size_t m = 0; m < asset.meshes.size(); ++m) {
+      const Surface& s = asset.meshes[m].surface;
+      add_part_sources(mesh_parts(s.F, static_cast<int>(s.V.rows())), s.V, point, sets.per_mesh[m]);
+    }
+  }
+  bool any = settings.source_per_part;  // every part gets one
   for (auto& list : sets.per_cloud) {
     std::sort(list.begin(), list.end());
     list.erase(std::unique(list.begin(), list.end()), list.end());
@@ -138,8 +148,8 @@ SourceSets resolve_sources(const Asset& asset, const BakeSettings& settings, con
     any = any || !list.empty();
   }
   if (!any)
-    throw Error(file + ": no source vertex: give --source-vertex, --source-point, --source-boundary or "
-                       "--source-attribute");
+    throw Error(file + ": no source vertex: give --source-vertex, --source-point, --source-boundary, "
+                       "--source-attribute or --source-per-part");
   return sets;
 }
 

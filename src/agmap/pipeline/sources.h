@@ -18,6 +18,8 @@ struct SourceSets {
 // `clouds` (gltf_clouds of the asset's POINTS primitives), --source-vertex numbers past the
 // triangle vertices are points of those clouds and --source-point takes the nearest of every mesh
 // vertex (mesh-local) and every cloud point (the cloud's coordinates); without, points are refused.
+// --source-per-part adds a source to every part of a mesh without one (parts.h; not with
+// --as-points, whose parts are the clouds' and come from their neighbourhoods in cloud_ag_map).
 SourceSets resolve_sources(const Asset& asset, const BakeSettings& settings,
                            const std::vector<GltfCloud>* clouds = nullptr);
 

@@ -96,8 +96,6 @@ std::vector<unsigned char> png_bytes(const Texture& texture, const std::string& 
 
 }  // namespace
 
-bool wants_texture(const BakeSettings& s) { return !s.texture.empty() || !s.preview.empty() || s.embed_texture; }
-
 void check_texture_settings(const BakeSettings& s) {
   if (!s.texture.empty()) {
     const std::string e = lower_extension(s.texture);
