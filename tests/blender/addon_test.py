@@ -312,7 +312,7 @@ check(d is not None and bool(np.all(d[far] == -1.0)) and bool(np.all(d[~far] >= 
 status = bpy.context.window_manager.agmap_status
 check("%d of %d vertices (50.0%%) unreached" % (n_twin // 2, n_twin) in status,
       "the status gives the unreached share: %s" % status)
-check("part" in status.split("unreached", 1)[1], "and why (parts without a source): %s" % status)
+check("unreached: 1 of its 2 parts has no source" in status, "and why, from agmap's report: %s" % status)
 check(bpy.context.window_manager.agmap_partial, "the partial map is flagged for the panel")
 if "source_per_part" in bpy.ops.agmap.compute.get_rna_type().properties:
     drawn = panel_draws()
@@ -327,8 +327,7 @@ if "source_per_part" in bpy.ops.agmap.compute.get_rna_type().properties:
           "source_per_part: every part reached")
     check("unreached" not in bpy.context.window_manager.agmap_status, "and no partial-map warning")
 else:
-    # Until the CLI's --source-per-part lands (issue 15) the panel cannot offer it; say so loudly.
-    print("SKIP source_per_part: this agmap has no --source-per-part")
+    check(False, "the binary has --source-per-part (agmap manifest-schema lists source-per-part)")
 
 # --- 8. Several objects, one press, one agmap batch run, each with its own sources -------------
 bpy.ops.mesh.primitive_ico_sphere_add(subdivisions=3, radius=1.0, location=(0, 6, 0))
