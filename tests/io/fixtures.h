@@ -85,16 +85,25 @@ class GltfBuilder {
     return write_text(dir, name + ".gltf", j.dump(2));
   }
   std::string write_embedded(const std::string& dir, const std::string& name) const {
-    ojson j = json;
-    j["buffers"] = ojson::array({{{"byteLength", bin.size()}, {"uri", "data:application/octet-stream;base64," + base64(bin)}}});
-    return write_text(dir, name + ".gltf", j.dump(2));
+    return write_text(dir, name + ".gltf", embedded_text());
   }
   std::string write_glb(const std::string& dir, const std::string& name) const {
+    return write_text(dir, name + ".glb", glb_bytes());
+  }
+  // The file contents themselves: .gltf text with a data: URI buffer, and GLB bytes.
+  std::string embedded_text() const {
     ojson j = json;
-    std::vector<unsigned char> b = bin;
-    while (b.size() % 4) b.push_back(0);
+    j["buffers"] = ojson::array({{{"byteLength", bin.size()}, {"uri", "data:application/octet-stream;base64," + base64(bin)}}});
+    return j.dump(2);
+  }
+  std::string glb_bytes() const {
+    ojson j = json;
     if (!bin.empty()) j["buffers"] = ojson::array({{{"byteLength", bin.size()}}});
-    std::string js = j.dump();
+    return glb(j.dump(), bin);
+  }
+  // A GLB of this JSON text (padded with spaces) and BIN chunk (padded with zeros; none if empty).
+  static std::string glb(std::string js, std::vector<unsigned char> b) {
+    while (b.size() % 4) b.push_back(0);
     while (js.size() % 4) js += ' ';
     std::string out = "glTF";
     auto put = [&](uint32_t v) { out.append(reinterpret_cast<const char*>(&v), 4); };
@@ -108,7 +117,7 @@ class GltfBuilder {
       put(0x004E4942u);
       out.append(reinterpret_cast<const char*>(b.data()), b.size());
     }
-    return write_text(dir, name + ".glb", out);
+    return out;
   }
 
   static std::string write_text(const std::string& dir, const std::string& name, const std::string& text) {

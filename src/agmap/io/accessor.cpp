@@ -7,6 +7,7 @@
 #include <limits>
 
 #include "agmap/error.h"
+#include "agmap/io/limits.h"
 
 namespace agmap {
 
@@ -103,38 +104,56 @@ std::vector<unsigned char> accessor_bytes(const AssetDocument& doc, int index) {
   const int nc = component_count(a.type), cs = component_size(a.componentType);
   if (nc == 0 || cs == 0) throw Error(doc.path + ": " + who + " has an unknown type or componentType");
   const size_t elem = static_cast<size_t>(nc) * cs;
-  std::vector<unsigned char> out(a.count * elem, 0);
 
   auto decoded = doc.decoded_accessors.find(index);
   if (decoded != doc.decoded_accessors.end()) {
-    if (decoded->second.size() != out.size()) throw Error(doc.path + ": " + who + ": decoded size mismatch");
+    if (a.count > decoded->second.size() / elem || decoded->second.size() != a.count * elem)
+      throw Error(doc.path + ": " + who + ": decoded size mismatch");
     return decoded->second;
   }
+  // The count is checked against the bytes that hold the elements before anything is allocated:
+  // a count of 2^31 over a 36-byte buffer is refused here, not by std::bad_alloc.
+  View v;
+  size_t stride = elem;
   if (a.bufferView >= 0) {
-    const View v = buffer_view(doc, a.bufferView, who);
-    const size_t stride = v.stride ? v.stride : elem;
+    v = buffer_view(doc, a.bufferView, who);
+    if (v.stride) stride = v.stride;
     if (v.stride && v.stride < elem)
       throw Error(doc.path + ": " + who + " has elements of " + std::to_string(elem) + " bytes but byteStride " +
                   std::to_string(v.stride));
-    if (a.count > 0) {
-      const size_t last = a.byteOffset + (a.count - 1) * stride + elem;
-      if (a.byteOffset > v.size || last > v.size || (a.count - 1) > (v.size / (stride ? stride : 1)))
-        throw Error(doc.path + ": " + who + " (" + std::to_string(a.count) + " elements) reaches byte " +
-                    std::to_string(last) + " of buffer view " + std::to_string(a.bufferView) + ", which has " +
-                    std::to_string(v.size));
+    if (a.count > 0 && (a.byteOffset > v.size || v.size - a.byteOffset < elem ||
+                        a.count - 1 > (v.size - a.byteOffset - elem) / stride)) {
+      // The last byte the accessor would read, as a double: the exact figure can overflow size_t.
+      const double last = static_cast<double>(a.byteOffset) + static_cast<double>(a.count - 1) * stride + elem;
+      throw Error(doc.path + ": " + who + " (count " + std::to_string(a.count) + ") reaches byte " +
+                  std::to_string(static_cast<unsigned long long>(std::min(last, 1.8e19))) + " of buffer view " +
+                  std::to_string(a.bufferView) + ", which has " + std::to_string(v.size) + " bytes");
     }
-    for (size_t i = 0; i < a.count; ++i) std::memcpy(&out[i * elem], v.data + a.byteOffset + i * stride, elem);
+  } else if (a.count > kMaxZeroAccessorElements) {
+    // No bytes hold a bufferView-less accessor (zeros plus sparse substitutions), so its count is
+    // bounded by a plain limit instead.
+    throw Error(doc.path + ": " + who + " (count " + std::to_string(a.count) +
+                ") has no bufferView and more elements than the " + std::to_string(kMaxZeroAccessorElements) +
+                " agmap reads as zeros");
   }
+  std::vector<unsigned char> out(a.count * elem, 0);
+  if (a.bufferView >= 0)
+    for (size_t i = 0; i < a.count; ++i) std::memcpy(&out[i * elem], v.data + a.byteOffset + i * stride, elem);
   if (a.sparse.isSparse) {
     const int n = a.sparse.count;
-    const int ics = component_size(a.sparse.indices.componentType);
-    if (n < 0 || ics == 0 || (ics == 1 && a.sparse.indices.componentType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE))
-      throw Error(doc.path + ": " + who + " has a bad sparse section");
+    const int ict = a.sparse.indices.componentType;
+    const int ics = component_size(ict);
+    if (n < 0 || (ict != TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE && ict != TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT &&
+                  ict != TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT))
+      throw Error(doc.path + ": " + who + " has a bad sparse section (count or indices componentType)");
+    if (a.sparse.indices.byteOffset < 0 || a.sparse.values.byteOffset < 0)
+      throw Error(doc.path + ": " + who + " sparse byteOffset is negative");
     const View iv = buffer_view(doc, a.sparse.indices.bufferView, who + " sparse indices");
     const View vv = buffer_view(doc, a.sparse.values.bufferView, who + " sparse values");
     const size_t ioff = static_cast<size_t>(a.sparse.indices.byteOffset), voff = static_cast<size_t>(a.sparse.values.byteOffset);
-    if (ioff + static_cast<size_t>(n) * ics > iv.size || voff + static_cast<size_t>(n) * elem > vv.size)
-      throw Error(doc.path + ": " + who + " sparse section lies past the end of its buffer view");
+    if (ioff > iv.size || static_cast<size_t>(n) > (iv.size - ioff) / ics || voff > vv.size ||
+        static_cast<size_t>(n) > (vv.size - voff) / elem)
+      throw Error(doc.path + ": " + who + " sparse count " + std::to_string(n) + " lies past the end of its buffer views");
     for (int k = 0; k < n; ++k) {
       const double di = decode_component(iv.data + ioff + static_cast<size_t>(k) * ics, a.sparse.indices.componentType, false);
       if (!(di >= 0 && di < static_cast<double>(a.count)))

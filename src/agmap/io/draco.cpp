@@ -42,22 +42,26 @@ bool convert_point(const draco::PointAttribute& att, draco::PointIndex p, int co
 
 void decode_draco_primitives(AssetDocument& doc) {
   auto fail = [&](const std::string& problem) { return Error(doc.path + ": " + problem); };
-  const auto& json_meshes = doc.json.contains("meshes") ? doc.json["meshes"] : nlohmann::ordered_json::array();
+  const nlohmann::ordered_json none = nlohmann::ordered_json::array();
+  const auto& json_meshes = doc.json.contains("meshes") && doc.json["meshes"].is_array() ? doc.json["meshes"] : none;
   for (int mi = 0; mi < static_cast<int>(json_meshes.size()); ++mi) {
-    const auto& prims = json_meshes[mi].contains("primitives") ? json_meshes[mi]["primitives"] : nlohmann::ordered_json::array();
+    const auto& jm = json_meshes[mi];
+    const auto& prims = jm.is_object() && jm.contains("primitives") && jm["primitives"].is_array() ? jm["primitives"] : none;
     for (int pi = 0; pi < static_cast<int>(prims.size()); ++pi) {
       const auto& prim = prims[pi];
-      if (!prim.contains("extensions") || !prim["extensions"].contains("KHR_draco_mesh_compression")) continue;
+      if (!prim.is_object() || !prim.contains("extensions") || !prim["extensions"].is_object() ||
+          !prim["extensions"].contains("KHR_draco_mesh_compression"))
+        continue;
       const std::string who = "mesh " + std::to_string(mi) + " primitive " + std::to_string(pi) + " (Draco)";
       const auto& ext = prim["extensions"]["KHR_draco_mesh_compression"];
-      if (!ext.contains("bufferView") || !ext["bufferView"].is_number_integer() || !ext.contains("attributes") ||
+      if (!ext.is_object() || !ext.contains("bufferView") || !ext["bufferView"].is_number_integer() || !ext.contains("attributes") ||
           !ext["attributes"].is_object())
         throw fail(who + ": the extension needs bufferView and attributes");
       const int bvi = ext["bufferView"].get<int>();
       if (bvi < 0 || bvi >= static_cast<int>(doc.model.bufferViews.size())) throw fail(who + ": bad bufferView");
       const tinygltf::BufferView& bv = doc.model.bufferViews[bvi];
       if (bv.buffer < 0 || bv.buffer >= static_cast<int>(doc.buffers.size()) ||
-          bv.byteOffset + bv.byteLength > doc.buffers[bv.buffer].size())
+          bv.byteOffset > doc.buffers[bv.buffer].size() || bv.byteLength > doc.buffers[bv.buffer].size() - bv.byteOffset)
         throw fail(who + ": its buffer view lies past the end of its buffer");
 
       draco::DecoderBuffer stream;
@@ -70,10 +74,15 @@ void decode_draco_primitives(AssetDocument& doc) {
 
       // Indices.
       if (prim.contains("indices")) {
+        if (!prim["indices"].is_number_integer()) throw fail(who + ": indices is not an accessor number");
         const int ai = prim["indices"].get<int>();
         if (ai < 0 || ai >= static_cast<int>(doc.model.accessors.size())) throw fail(who + ": bad indices accessor");
         const tinygltf::Accessor& a = doc.model.accessors[ai];
         const int cs = component_size(a.componentType);
+        if (a.type != TINYGLTF_TYPE_SCALAR || (a.componentType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE &&
+                                               a.componentType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT &&
+                                               a.componentType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT))
+          throw fail(who + ": indices accessor " + std::to_string(ai) + " is not unsigned integer scalars");
         if (a.count != static_cast<size_t>(nf) * 3)
           throw fail(who + ": indices accessor has " + std::to_string(a.count) + " entries, Draco decoded " +
                      std::to_string(nf) + " triangles");
@@ -96,8 +105,10 @@ void decode_draco_primitives(AssetDocument& doc) {
       }
       // Attributes named in the extension; others on the primitive are plain accessors.
       for (auto it = ext["attributes"].begin(); it != ext["attributes"].end(); ++it) {
-        if (!prim.contains("attributes") || !prim["attributes"].contains(it.key()))
+        if (!prim.contains("attributes") || !prim["attributes"].is_object() || !prim["attributes"].contains(it.key()))
           throw fail(who + ": attribute " + it.key() + " is in the extension but not on the primitive");
+        if (!prim["attributes"][it.key()].is_number_integer() || !it.value().is_number_unsigned())
+          throw fail(who + ": attribute " + it.key() + " is not an accessor number and a Draco attribute id");
         const int ai = prim["attributes"][it.key()].get<int>();
         if (ai < 0 || ai >= static_cast<int>(doc.model.accessors.size())) throw fail(who + ": bad accessor for " + it.key());
         const tinygltf::Accessor& a = doc.model.accessors[ai];

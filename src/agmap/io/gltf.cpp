@@ -12,6 +12,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <limits>
 #include <tuple>
 
 #include <Eigen/Geometry>
@@ -20,6 +21,7 @@
 #include "agmap/io/accessor.h"
 #include "agmap/io/document.h"
 #include "agmap/io/draco.h"
+#include "agmap/io/limits.h"
 
 namespace agmap {
 
@@ -165,6 +167,7 @@ Asset load_gltf(const std::string& path, const LoadOptions& options) {
   doc->kind = AssetDocument::Kind::gltf;
   doc->path = path;
   doc->base_dir = fs::path(path).parent_path().string();
+  check_json_depth(path, json_text, "the glTF JSON");
   try {
     doc->json = nlohmann::ordered_json::parse(json_text);
   } catch (const nlohmann::json::exception& e) {
@@ -271,6 +274,8 @@ Asset load_gltf(const std::string& path, const LoadOptions& options) {
           throw fail(who + " POSITION names accessor " + std::to_string(pa) + ", which does not exist");
         if (model.accessors[pa].type != TINYGLTF_TYPE_VEC3) throw fail(who + " POSITION is not VEC3");
         const std::vector<double> p = read_accessor(*doc, pa);
+        if (p.size() / 3 > static_cast<size_t>(std::numeric_limits<int>::max() - point_count))
+          throw fail(who + " POSITION count: more than 2^31 - 1 points in the file");
         const int np = static_cast<int>(p.size() / 3);
         pp.positions.resize(np, 3);
         for (int i = 0; i < np; ++i)
@@ -307,6 +312,8 @@ Asset load_gltf(const std::string& path, const LoadOptions& options) {
         throw fail(who + " POSITION names accessor " + std::to_string(pa) + ", which does not exist");
       if (model.accessors[pa].type != TINYGLTF_TYPE_VEC3) throw fail(who + " POSITION is not VEC3");
       const std::vector<double> p = read_accessor(*doc, pa);
+      if (p.size() / 3 > static_cast<size_t>(std::numeric_limits<int>::max()) - pos.size() / 3)
+        throw fail(who + " POSITION count: more than 2^31 - 1 vertices in " + mesh_name);
       const int nv = static_cast<int>(p.size() / 3);
       for (int i = 0; i < nv; ++i)
         for (int k = 0; k < 3; ++k)
