@@ -17,11 +17,22 @@ else()
   set(agmap_top_level OFF)
 endif()
 option(AGMAP_TESTS "Build the tests" ${agmap_top_level})
+# libFuzzer targets of the loaders (tests/fuzz/CMakeLists.txt); needs clang (Debian's clang 14).
+option(AGMAP_FUZZ "Build the loaders' libFuzzer targets (clang): -fsanitize=fuzzer,address,undefined" OFF)
 
 add_compile_options(-Wall -Wextra)
 if(AGMAP_SANITIZE)
   # -O1 -g1: fast enough to run every test, line numbers in reports, and a build that fits CI.
   add_compile_options(-O1 -g1 -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+if(AGMAP_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "AGMAP_FUZZ needs clang: -DCMAKE_CXX_COMPILER=clang++-14")
+  endif()
+  # Every library built here gets the fuzzer's coverage; only the loaders are built (target fuzz).
+  add_compile_options(-O1 -g1 -fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
@@ -100,4 +111,7 @@ endif()
 if(AGMAP_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(AGMAP_FUZZ AND NOT AGMAP_TESTS)
+  add_subdirectory(tests/fuzz)
 endif()
