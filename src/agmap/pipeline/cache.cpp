@@ -195,6 +195,7 @@ void add_to_cache(const std::string& cache_dir, const std::string& fingerprint, 
   const fs::path report_path = settings.report.empty() ? fs::path() : fs::absolute(settings.report).lexically_normal();
   std::vector<fs::path> sources;
   auto add = [&](const fs::path& p) {
+    if (p == "-") return;  // stdout, not a file
     const fs::path a = fs::absolute(p).lexically_normal();
     if (a == report_path || a == output) return;
     for (const fs::path& s : sources)
