@@ -419,22 +419,27 @@ TEST_CASE("samples/slurm: a real one-node Slurm runs the array over the manifest
   const std::string manifest = write_farm_manifest(dir + "/assets");
   LocalSlurm slurm(dir + "/slurm");
   const int tasks = 3;
-  const RunResult r = run({"env", "SLURM_CONF=" + slurm.conf, "AGMAP=" + agmap_binary(), "AGMAP_REPORTS=" + dir + "/reports",
-                           "timeout", "240", "sbatch", "--array=0-" + std::to_string(tasks - 1), "--cpus-per-task=1",
-                           "--wait", "--chdir=" + dir, "--output=" + dir + "/task-%a.log",
-                           source_dir("samples/slurm/bake-array.sbatch"), manifest, dir + "/cache"});
-  INFO(r.out << r.err << tail(dir + "/task-0.log") << tail(dir + "/slurm/log/slurmctld.log"));
-  REQUIRE(r.exit_code == 0);
-  CHECK_THAT(r.out, Catch::Contains("Submitted batch job"));
-  std::vector<std::string> merge{"batch-report", dir + "/all.json"};
+  // As docs/batch.md runs it: the array, then the merge as a job that waits for the whole array.
+  const RunResult array = run({"env", "SLURM_CONF=" + slurm.conf, "AGMAP=" + agmap_binary(), "AGMAP_REPORTS=" + dir + "/reports",
+                               "sbatch", "--parsable", "--array=0-" + std::to_string(tasks - 1), "--cpus-per-task=1",
+                               "--chdir=" + dir, "--output=" + dir + "/task-%a.log",
+                               source_dir("samples/slurm/bake-array.sbatch"), manifest, dir + "/cache"});
+  INFO(array.out << array.err);
+  REQUIRE(array.exit_code == 0);
+  const std::string job_id = array.out.substr(0, array.out.find_first_of(";\n"));
+  const RunResult merge = run({"env", "SLURM_CONF=" + slurm.conf, "timeout", "240", "sbatch", "--wait",
+                               "--dependency=afterany:" + job_id, "--chdir=" + dir, "--output=" + dir + "/merge.log",
+                               "--wrap", "'" + agmap_binary() + "' batch-report all.json reports/shard-*.json"});
+  INFO(merge.out << merge.err << tail(dir + "/merge.log") << tail(dir + "/task-0.log") << tail(dir + "/slurm/log/slurmctld.log"));
+  REQUIRE(merge.exit_code == 0);
+  CHECK_THAT(read_text(dir + "/merge.log"), Catch::Contains("7 jobs in 3 of 3 shards: 7 baked"));
   for (int t = 0; t < tasks; ++t) {
     const std::string report = dir + "/reports/shard-" + std::to_string(t) + ".json";
     REQUIRE(fs::exists(report));
     CHECK(read_json(report)["shard"] == json({{"index", t}, {"count", tasks}}));
-    merge.push_back(report);
   }
-  const RunResult merged = run_agmap(merge);
-  CHECK(merged.exit_code == 0);
-  CHECK(read_json(dir + "/all.json")["baked"] == farm_jobs);
+  const json all = read_json(dir + "/all.json");
+  CHECK(all["baked"] == farm_jobs);
+  CHECK(all["all_succeeded"] == true);
   check_same_outputs(dir + "/assets/out");
 }
