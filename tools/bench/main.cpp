@@ -34,6 +34,7 @@
 #include "agmap/solver/ag_map.h"
 #include "agmap/speed/basic.h"
 #include "agmap/speed/curvature_speed.h"
+#include "curvature.h"
 
 using namespace agmap;
 
@@ -697,6 +698,26 @@ int main(int argc, char** argv) {
   CLI::App* normals_cmd = app.add_subcommand("normals", "point-cloud normal estimation: sequential vs TBB (bunny)");
   normals_cmd->add_option("--repeat", normals_repeat, "runs; the median is reported")->check(CLI::Range(1, 100));
 
+  bench::CurvatureBenchArgs curv_args;
+  std::string curv_solver = "ti";
+  CLI::App* curv_cmd = app.add_subcommand("curvature", "f1 / f2 maps against euclidean: minima, contour pieces, near front, solve time");
+  curv_cmd->add_option("--extra", curv_args.extra, "a folder of more .obj meshes (e.g. common-3d-test-models)")
+      ->check(CLI::ExistingDirectory);
+  curv_cmd->add_option("--only", curv_args.only, "meshes whose name contains one of these");
+  curv_cmd->add_option("--metric", curv_args.metrics, "f1 and / or f2")->check(CLI::IsMember({"f1", "f2"}));
+  curv_cmd->add_option("--repeat", curv_args.repeat, "runs per map; the median is reported")->check(CLI::Range(1, 100));
+  curv_cmd->add_option("--max-vertices", curv_args.max_vertices, "skip larger meshes");
+  curv_cmd->add_flag("!--no-generated", curv_args.generated, "leave out the generated meshes");
+  curv_cmd->add_flag("--heat", curv_args.heat, "whole in-process bake against CGAL's heat method");
+  curv_cmd->add_option("--anisotropy", curv_args.anisotropy, "the speed's gamma (default 4)");
+  curv_cmd->add_option("--B", curv_args.B, "dimensionless B instead of --anisotropy");
+  curv_cmd->add_option("--label", curv_args.label, "a name for this variant in the title");
+  curv_cmd->add_option("--solver", curv_solver, "ti or ts")->check(CLI::IsMember({"ti", "ts"}));
+  curv_cmd->add_option("--sigma", curv_args.solver.neighbourhood.sigma, "sigma of eq. (4)");
+  double nf_normal_deg = -1;
+  curv_cmd->add_option("--near-front-normal-angle", nf_normal_deg, "TI near front: most normal turn from x*, degrees (0: any)");
+  curv_cmd->add_option("--gamma-override", curv_args.solver.gamma_override, "the solver's gamma instead of the speed's (experiments)");
+
   CLI11_PARSE(app, argc, argv);
   try {
     if (*normals_cmd) agmap::point_normal_timing(data, normals_repeat);
@@ -718,6 +739,13 @@ int main(int argc, char** argv) {
     if (*ref_cmd) refinement(refine_level, refine_points);
     if (*tim_cmd) timing(data, tim);
     if (*speeds_cmd) speeds(data, speeds_max, speeds_repeat);
+    if (*curv_cmd) {
+      curv_args.data = data;
+      curv_args.solver.kind = curv_solver == "ts" ? SolverKind::ts : SolverKind::ti;
+      curv_args.solver.chords = g_chords;
+      if (nf_normal_deg >= 0) curv_args.solver.near_front_normal_angle = nf_normal_deg * kPi / 180;
+      bench::curvature_bench(curv_args);
+    }
   } catch (const std::exception& e) {
     std::fprintf(stderr, "bench: %s\n", e.what());
     return 1;

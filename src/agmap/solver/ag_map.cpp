@@ -135,12 +135,11 @@ AGMapSolver::AGMapSolver(const Surface& surface, const SpeedField& speed, const 
   if (options.kind == SolverKind::ti) {
     NeighbourhoodOptions nopt = options.neighbourhood;
     nopt.keep_distance = false;  // the march never reads it; it would be a third of the rows
-    // The speed field's normals shape the rows (neighbourhood.h): rows stop at the boundary, and
-    // for an isotropic speed they stop short where the surface bends. With gamma > 1 the near
-    // front reaches gamma h_i over the rows, and shrunken rows (like eq. (5) restricted to short
-    // segments) gave the f1 map on spot local minima that sent paths hopping across the surface
-    // (tests/pipeline/curvature_paths.cpp), so anisotropic speeds keep eq. (4)'s balls.
-    if (m.gamma > detail::kNearlyIsotropic) nopt.max_normal_angle = 0;
+    // The speed field's normals shape the rows (neighbourhood.h): rows stop at the boundary and
+    // where the surface bends, for every speed. Anisotropic speeds used to keep eq. (4)'s plain
+    // balls, because shrunken rows gave the f1 map local minima; the minima came from the near
+    // front reaching through the surface instead (ti.cpp collect_region), and with the near front
+    // kept on the surface the cut rows took the f1 map on fandisk from 165 minima to 8.
     m.neighbourhoods = geodesic_neighbourhoods(surface, m.adjacency, nopt, &speed.normal);
     m.chords = front_chords(surface, m.neighbourhoods, options.chords, &speed.normal);
   } else {

@@ -40,16 +40,20 @@ struct SolverOptions {
   // steps, segment_update_scan) instead of the bounded search: for comparisons only.
   bool scan_minimiser = false;
   // ti: eq. (5) only on AF segments whose ends are in each other's rows (ti.cpp says why);
-  // false: on every AF segment, as the paper does. Applied to isotropic speeds only (gamma 1;
-  // ag_map.cpp says why), like NeighbourhoodOptions::max_normal_angle.
+  // false: on every AF segment, as the paper does. Not applied to l1 (ti.cpp says why).
   bool short_segments = true;
   // With short_segments, on meshes: nor on segments longer than this many local sample spacings
   // (Neighbourhoods::spacing; 0: row membership only). Point clouds use row membership only.
   double max_segment_spacings = 2.0;
-  // ti, isotropic speeds on meshes: a candidate set C_jk holds only vertices at most this many local sample
+  // ti on meshes: a candidate set C_jk holds only vertices at most this many local sample
   // spacings beyond the segment's line (0: all of both rows, as the paper). On the 22K plane 2
   // left the maps unchanged and took 19% off the solve; the coarse Fox moved 5.85% -> 6.15%.
   double candidate_reach = 2.0;
+  // ti, gamma > 1: the near front of x* (the vertices its new segments update) reaches
+  // gamma times x*'s row along the surface, over rows, and only vertices whose normal turns at
+  // most this many radians from x*'s (0: any; ti.cpp says why: through the surface, eq. (5)'s
+  // tangent-plane chart shortcuts the geodesic and makes the f1 map's local minima).
+  double near_front_normal_angle = 0.35;
   // ti: eq. (5) also runs on chords x y from each newly accepted x to the accepted ends y of its
   // front chords (front_chords.h says why), for every speed. clearance = 0 turns them off: the
   // paper's NF, the AF segments alone.
@@ -92,8 +96,9 @@ struct AGMap {
 // solved on one surface (ridges and valleys need a second map). It keeps references to `surface`
 // and `speed`, which must outlive it. The constructor throws agmap::Error when the speed field's
 // arrays do not have #V rows, its bounds are not 0 < f_min <= f_max < inf, or F indexes outside V.
-// ti: NF(x) holds the segments created by accepting a vertex x* with x within gamma * h_{x*} of
-// x* (h_{x*} its neighbourhood radius, the global h with per_vertex = false).
+// ti: NF(x) holds the segments created by accepting a vertex x* with x within gamma * r_{x*} of
+// x* along the surface (r_{x*} the reach of x*'s row: its farthest member; the rows follow the
+// surface, see ti.cpp collect_region), x's normal within near_front_normal_angle of x*'s.
 // ts: h is the longest mesh edge.
 //
 // Precomputed neighbourhoods (the second constructor; ti only). For point clouds (surface.F

@@ -50,6 +50,7 @@ struct TiMarch : March {
   double candidate_reach = 0;  // SolverOptions::candidate_reach where it applies (0: the whole rows)
   double chord_min_parallel = -1;  // cos of FrontChordOptions::max_characteristic_angle
   double max_segment_spacings = 2.0;  // SolverOptions::max_segment_spacings
+  double near_front_min_cos = -2;      // cos of SolverOptions::near_front_normal_angle (-2: any)
 
   TiMarch(const Surface& s, const SpeedField& f, const Neighbourhoods& n, const FrontChords& c, double g,
           TangentProjection projection, AGMap& out)
@@ -233,18 +234,36 @@ struct TiMarch : March {
     for (int c = 0; c < 3; ++c) out[c] = p[c] * s;
   }
 
-  // Non-accepted vertices within gamma * h_x of x (the NF radius): x's row, and for gamma > 1 a
-  // breadth-first walk over rows bounded by the euclidean radius.
+  // The vertices x's new segments update (x's share of their near fronts): x's row, and for
+  // gamma > 1 a breadth-first walk over rows within gamma times the row's reach of x.
+  //
+  // Along the surface, not through it. eq. (5) at v measures the segment in v's tangent plane,
+  // which is only a faithful chart of the surface while the normal turns little between them:
+  // across a crease or round a tight bend the projected distance is the chord through the solid,
+  // shorter than any path on the surface, and v comes out below its neighbours. The rows already
+  // stop where the normal turns max_normal_angle (neighbourhood.h) for that reason; the walk
+  // keeps to vertices whose normal is within near_front_normal_angle of x's, and the radius is
+  // gamma times the row's reach (its farthest member), not eq. (4)'s h_x, so that as gamma -> 1
+  // the region becomes the row, the euclidean march's region. Measured with the f1 map (gamma 4)
+  // on the shared meshes, eq. (4) balls and the walk to gamma h_x gave fandisk 165 spurious
+  // minima, spot 123, the Duck 92 (euclidean: 0, 0, 2); on the surface: 8, 2, 16
+  // (tools/bench/README.md, "curvature maps"). At gamma 1.0002 the old walk alone gave fandisk
+  // 53 minima with a speed constant to 2e-4: the chart, not the anisotropy, made them.
+  // Beyond the normal limit a characteristic is relayed by the vertices in between, as it is on
+  // any curved patch: the sphere and cylinder closed forms stay within their tolerances.
   void collect_region(int x) {
     region.clear();
     const int ep = next_epoch();
     stamp[x] = ep;
+    double reach2 = 0;
     for (const int* p = nb.begin(x); p != nb.end(x); ++p) {
       stamp[*p] = ep;
       if (state[*p] != kAccepted) region.push_back(*p);
+      reach2 = std::max(reach2, dist2(*p, x));
     }
     if (gamma > 1 + 1e-12) {
-      const double r = gamma * nb.radius[x], r2 = r * r;
+      const double r2 = gamma * gamma * reach2;
+      const double* N = field->normal.data();
       gathered.assign(nb.begin(x), nb.end(x));
       for (size_t i = 0; i < gathered.size(); ++i) {
         const int q = gathered[i];
@@ -252,6 +271,8 @@ struct TiMarch : March {
           if (stamp[*p] == ep) continue;
           stamp[*p] = ep;
           if (dist2(*p, x) > r2) continue;
+          if (N[3 * *p] * N[3 * x] + N[3 * *p + 1] * N[3 * x + 1] + N[3 * *p + 2] * N[3 * x + 2] < near_front_min_cos)
+            continue;
           gathered.push_back(*p);
           if (state[*p] != kAccepted) region.push_back(*p);
         }
@@ -471,11 +492,14 @@ void march_ti(const Surface& surface, const SpeedField& field, const Neighbourho
   TiMarch m(surface, field, nb, chords, gamma, options.projection, out);
   m.prune = options.prune;
   m.scan_minimiser = options.scan_minimiser;
-  m.short_segments = options.short_segments && gamma <= kNearlyIsotropic;  // isotropic only: ag_map.cpp
-  // Isotropic only: an anisotropic characteristic can run far from the front's normal, and with
-  // the band the f1 map on spot moved up to 23% at a vertex (tests/pipeline/curvature_minimiser.cpp).
+  // Not for l1: its map is piecewise linear on a plane, so eq. (5)'s interpolation is exact on a
+  // segment of any length, and with the rule its TI error on the random plane of
+  // tests/solver/validation_l1.cpp rose from 1.9e-4 to 2.5e-4, past TS's 2.0e-4. On curved maps it
+  // is needed: without it the f1 map on fandisk had 17 spurious minima instead of 8.
+  m.short_segments = options.short_segments && field.metric != Metric::l1;
   // Meshes only: on a 5000-point sphere cloud the band raised the map's MRE 0.077% -> 0.087%.
-  m.candidate_reach = gamma <= kNearlyIsotropic && surface.F.rows() > 0 ? options.candidate_reach : 0.0;
+  m.candidate_reach = surface.F.rows() > 0 ? options.candidate_reach : 0.0;
+  if (options.near_front_normal_angle > 0) m.near_front_min_cos = std::cos(options.near_front_normal_angle);
   // The near front of an isotropic speed is x's row, whose chords already passed the normal test.
   m.chord_min_parallel = std::cos(options.chords.max_characteristic_angle);
   if (options.chords.max_normal_angle > 0 && gamma > kNearlyIsotropic)

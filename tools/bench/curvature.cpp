@@ -1,0 +1,230 @@
+// bench curvature: the roughness and cost of the curvature maps (issue 14) against the euclidean
+// map on the same mesh, in the same run. Roughness: spurious minima (vertices below all their mesh
+// neighbours that are not sources: a true AG map has none, u falls along every optimal path) and
+// the pieces of 10 evenly spaced isocontours (what `--isocontours 10` writes). Cost: the solve
+// (AGMapSolver construction and solve, medians), near-front evaluations per vertex, eq. (5)
+// evaluations; and the whole in-process bake (curvature + speed + solve) against CGAL's heat
+// method with intrinsic Delaunay on the same mesh.
+#include "curvature.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <dirent.h>
+#include <functional>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "agmap/error.h"
+#include "agmap/extract/isocontour.h"
+#include "agmap/geometry/curvature.h"
+#include "agmap/geometry/reference_geodesic.h"
+#include "agmap/geometry/sampled_surfaces.h"
+#include "agmap/io/asset.h"
+#include "agmap/mesh/adjacency.h"
+#include "agmap/mesh/shapes.h"
+#include "agmap/solver/ag_map.h"
+#include "agmap/speed/basic.h"
+#include "agmap/speed/curvature_speed.h"
+
+namespace agmap::bench {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+double median(std::vector<double> v) {
+  if (v.empty()) return std::numeric_limits<double>::quiet_NaN();
+  std::sort(v.begin(), v.end());
+  const size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+struct Named {
+  std::string name;
+  Surface surface;
+};
+
+// The shared meshes the issue names (the glTF ones too), then every .obj of the extra folder,
+// then generated ones.
+std::vector<Named> surfaces(const CurvatureBenchArgs& a) {
+  std::vector<std::string> files;
+  for (const char* rel : {"meshes/fandisk.obj", "meshes/spot/spot.obj", "meshes/stanford-bunny.obj", "meshes/woody.obj",
+                          "gltf/Duck/glTF-Binary/Duck.glb", "gltf/Fox/glTF-Binary/Fox.glb"})
+    files.push_back(a.data + "/" + rel);
+  if (!a.extra.empty()) {
+    std::vector<std::string> extra;
+    if (DIR* d = opendir(a.extra.c_str())) {
+      while (dirent* e = readdir(d)) {
+        const std::string n = e->d_name;
+        if (n.size() > 4 && n.substr(n.size() - 4) == ".obj") extra.push_back(a.extra + "/" + n);
+      }
+      closedir(d);
+    }
+    std::sort(extra.begin(), extra.end());
+    files.insert(files.end(), extra.begin(), extra.end());
+  }
+  std::vector<Named> out;
+  auto wanted = [&](const std::string& name) {
+    if (a.only.empty()) return true;
+    for (const std::string& o : a.only)
+      if (name.find(o) != std::string::npos) return true;
+    return false;
+  };
+  for (const std::string& f : files) {
+    const std::string base = f.substr(f.find_last_of('/') + 1);
+    if (!wanted(base)) continue;
+    try {
+      const Asset asset = load_asset(f);
+      // The largest mesh of the asset (the Fox and Duck have one).
+      const MeshSurface* best = nullptr;
+      for (const MeshSurface& m : asset.meshes)
+        if (m.surface.F.rows() > 0 && (!best || m.surface.V.rows() > best->surface.V.rows())) best = &m;
+      if (best && best->surface.V.rows() <= a.max_vertices) out.push_back({base, best->surface});
+    } catch (const std::exception& e) {
+      std::printf("(skipped %s: %s)\n\n", f.c_str(), e.what());
+    }
+  }
+  if (a.generated) {
+    const std::vector<std::pair<std::string, std::function<Surface()>>> gen = {
+        {"torus 120x40", [] { return torus(120, 40, 1.0, 0.3); }},
+        {"bumpy plane 10K", [] {
+           SquareSampleOptions so;
+           so.count = 10000;
+           so.seed = 3;
+           Surface s = delaunay_plane(sample_unit_square(so));
+           for (int v = 0; v < s.V.rows(); ++v)
+             s.V(v, 2) = 0.06 * std::sin(6 * M_PI * s.V(v, 0)) * std::sin(4 * M_PI * s.V(v, 1));
+           return s;
+         }},
+        {"icosphere 5", [] { return icosphere(5); }}};
+    for (const auto& [name, make] : gen)
+      if (wanted(name)) out.push_back({name, make()});
+  }
+  return out;
+}
+
+int first_referenced_vertex(const Surface& s) {
+  int best = std::numeric_limits<int>::max();
+  for (int f = 0; f < s.F.rows(); ++f)
+    for (int c = 0; c < 3; ++c) best = std::min(best, s.F(f, c));
+  return best;
+}
+
+}  // namespace
+
+int spurious_minima(const Adjacency& adjacency, const std::vector<double>& u, const std::vector<int>& sources) {
+  std::vector<char> is_source(u.size(), 0);
+  for (int s : sources) is_source[s] = 1;
+  int count = 0;
+  for (int v = 0; v < int(u.size()); ++v) {
+    if (is_source[v] || !std::isfinite(u[v]) || adjacency.count(v) == 0) continue;
+    bool lowest = true;
+    for (const int* w = adjacency.begin(v); w != adjacency.end(v) && lowest; ++w) lowest = u[v] < u[*w];
+    count += lowest;
+  }
+  return count;
+}
+
+int contour_pieces(const Surface& s, const std::vector<double>& u, int levels) {
+  IsocontourOptions o;
+  o.count = levels;
+  return int(isocontours(s, u, o).size());
+}
+
+namespace {
+
+struct MapRun {
+  AGMap map;
+  double seconds = 0;  // median of AGMapSolver construction + solve
+  int minima = 0, pieces = 0;
+};
+
+MapRun run(const Surface& s, const Adjacency& adj, const SpeedField& f, int source, const SolverOptions& o,
+           int repeat) {
+  MapRun r;
+  std::vector<double> t;
+  for (int i = 0; i < repeat; ++i) {
+    const auto t0 = Clock::now();
+    r.map = ag_map(s, f, {source}, o);
+    t.push_back(seconds_since(t0));
+  }
+  r.seconds = median(t);
+  r.minima = spurious_minima(adj, r.map.distance, {source});
+  r.pieces = contour_pieces(s, r.map.distance, 10);
+  return r;
+}
+
+}  // namespace
+
+void curvature_bench(const CurvatureBenchArgs& a) {
+  const std::vector<Named> list = surfaces(a);
+  std::printf("## Curvature maps against the euclidean map, TI defaults, one source (the first referenced "
+              "vertex), medians of %d runs%s\n\n",
+              a.repeat, a.label.empty() ? "" : (" — " + a.label).c_str());
+  std::printf("min: spurious minima (below all mesh neighbours, not a source); pieces: curves of 10 evenly "
+              "spaced isocontours; NF: eq. (5) evaluations per reached vertex; upd: eq. (5) evaluations "
+              "(millions); solve: AGMapSolver construction + solve.%s%s\n\n",
+              a.compare_global ? " vs global: MRE of the map against --near-front global." : "",
+              a.heat ? " whole: curvature + speed + solve; heat: CGAL heat method (iDT) on the same mesh." : "");
+  std::printf("| mesh | V | metric | gamma | nbrs | NF | upd M | solve s | / euclidean | min | min eu | pieces | pieces eu |%s%s\n",
+              a.compare_global ? " vs global |" : "", a.heat ? " whole s | heat s | whole / heat |" : "");
+  std::printf("|---|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|%s%s\n", a.compare_global ? "---:|" : "",
+              a.heat ? "---:|---:|---:|" : "");
+  for (const Named& m : list) {
+    try {
+      const Surface& s = m.surface;
+      const Adjacency adj = vertex_adjacency(s);
+      const int source = first_referenced_vertex(s);
+      std::vector<double> tcurv;
+      Curvature k;
+      for (int i = 0; i < std::max(1, a.heat ? a.repeat : 1); ++i) {
+        const auto t0 = Clock::now();
+        k = curvature(s);
+        tcurv.push_back(seconds_since(t0));
+      }
+      double heat_s = 0;
+      if (a.heat) {
+        std::vector<double> th;
+        for (int i = 0; i < a.repeat; ++i) {
+          const auto t0 = Clock::now();
+          const std::vector<double> h = heat_method_distance(s, {source});
+          th.push_back(seconds_since(t0));
+        }
+        heat_s = median(th);
+      }
+      const SpeedField fe = euclidean_speed(s);
+      const MapRun eu = run(s, adj, fe, source, a.solver, a.repeat);
+      for (const std::string& metric : a.metrics) {
+        CurvatureSpeedOptions copt;
+        if (a.anisotropy > 0) copt.anisotropy = a.anisotropy;
+        if (a.B >= 0) copt.B = a.B;
+        const auto t0 = Clock::now();
+        const SpeedField f = metric == "f2" ? curvature_variation_speed(s, k, copt) : curvature_speed(s, k, copt);
+        const double t_speed = seconds_since(t0);
+        const MapRun r = run(s, adj, f, source, a.solver, a.repeat);
+        std::string extra;
+        char buf[128];
+        if (a.heat) {
+          const double whole = median(tcurv) + t_speed + r.seconds;
+          std::snprintf(buf, sizeof buf, " %.3f | %.3f | %.2f |", whole, heat_s, whole / heat_s);
+          extra += buf;
+        }
+        const SolveStats& st = r.map.stats;
+        std::printf("| %s | %ld | %s | %.3g | %.1f | %.0f | %.2f | %.3f | %.2f | %d | %d | %d | %d |%s\n", m.name.c_str(),
+                    long(s.V.rows()), metric.c_str(), st.gamma, st.mean_neighbours, st.mean_near_front,
+                    1e-6 * double(st.updates), r.seconds, r.seconds / eu.seconds, r.minima, eu.minima, r.pieces,
+                    eu.pieces, extra.c_str());
+        std::fflush(stdout);
+      }
+    } catch (const std::exception& e) {
+      std::printf("| %s | %ld | failed: %s |\n", m.name.c_str(), long(m.surface.V.rows()), e.what());
+    }
+  }
+  std::printf("\n");
+}
+
+}  // namespace agmap::bench

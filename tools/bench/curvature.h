@@ -1,0 +1,35 @@
+// bench curvature (curvature.cpp): roughness and cost of the f1 / f2 maps against euclidean.
+#pragma once
+#include <string>
+#include <vector>
+
+#include "agmap/mesh/adjacency.h"
+#include "agmap/mesh/surface.h"
+#include "agmap/solver/ag_map.h"
+
+namespace agmap::bench {
+
+struct CurvatureBenchArgs {
+  std::string data;                   // the shared data folder
+  std::string extra;                  // a folder of further .obj meshes (not in the repository)
+  std::vector<std::string> only;      // keep meshes whose name contains one of these
+  std::vector<std::string> metrics = {"f1"};  // f1 and / or f2
+  int repeat = 3;
+  int max_vertices = 200000;
+  bool generated = true;              // the torus, bumpy plane and icosphere
+  bool heat = false;                  // whole in-process bake against CGAL's heat method
+  bool compare_global = false;        // MRE against --near-front global
+  double anisotropy = 0;              // > 0: --anisotropy (else the default, 4)
+  double B = -1;                      // >= 0: --B instead
+  std::string label;                  // printed in the title (which variant ran)
+  SolverOptions solver;
+};
+
+// Vertices strictly below every mesh neighbour, sources and unreached vertices excepted.
+int spurious_minima(const Adjacency& adjacency, const std::vector<double>& u, const std::vector<int>& sources);
+// Curves of `levels` evenly spaced isocontours (extract/isocontour.h), as --isocontours writes.
+int contour_pieces(const Surface& s, const std::vector<double>& u, int levels);
+
+void curvature_bench(const CurvatureBenchArgs& args);
+
+}  // namespace agmap::bench
