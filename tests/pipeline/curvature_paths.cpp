@@ -54,9 +54,9 @@ double mean_curvature_along(const Surface& s, const Eigen::VectorXd& magnitude, 
 
 }  // namespace
 
-// The TI f1 map on spot (gamma 4) has ~110 vertices lower than all their mesh neighbours (the
-// euclidean map ~20): eq. (5) takes u(x) from near-front segments up to h * gamma away, not from
-// the one-ring. The tracer therefore looks for its next lower vertex within that radius.
+// eq. (5) takes u(x) from near-front segments up to h * gamma away, not from the one-ring (the
+// TI f1 map on spot once had ~110 vertices lower than all their mesh neighbours, 2 since the near
+// front stays on the surface). The tracer looks for its next lower vertex within that radius.
 TEST_CASE("curvature_paths: an f1 path on spot avoids the curvature the euclidean path crosses") {
   const Asset asset = load_asset(test::shared_data("meshes/spot/spot.obj"));
   REQUIRE(asset.meshes.size() == 1);
