@@ -49,10 +49,20 @@ check(manifest.get("type") == "add-on", "type add-on")
 check(manifest.get("blender_version_min") == "4.2.0", "blender_version_min 4.2.0")
 check(manifest.get("license") == ["SPDX:GPL-3.0-or-later"], "license [SPDX:GPL-3.0-or-later]: %s" % manifest.get("license"))
 check(re.fullmatch(r"\d+\.\d+\.\d+", manifest.get("version", "")) is not None, "version is semantic: %s" % manifest.get("version"))
-tagline = manifest.get("tagline", "")
-check(0 < len(tagline) <= 64 and tagline[-1].isalnum(), "tagline of at most 64 characters, no final punctuation")
-check(isinstance(manifest.get("permissions", {}), dict) and all(isinstance(v, str) and v for v in manifest.get("permissions", {}).values()),
-      "permissions as a table of reasons")
+# Blender's validator (bl_pkg): tagline and each permission's reason are terse descriptions, at most
+# 64 characters, ending in a letter, digit or closing bracket; permission keys from a fixed set.
+
+
+def terse(text):
+    return isinstance(text, str) and 0 < len(text) <= 64 and text == text.strip() and (text[-1].isalnum() or text[-1] in ")]}")
+
+
+check(terse(manifest.get("tagline")), "tagline of at most 64 characters, no final punctuation")
+permissions = manifest.get("permissions", {})
+check(isinstance(permissions, dict) and set(permissions) <= {"files", "network", "clipboard", "camera", "microphone"}
+      and all(terse(v) for v in permissions.values()), "permissions: a table of known keys with terse reasons")
+check("__" not in manifest["id"] and not manifest["id"].startswith("_") and not manifest["id"].endswith("_"),
+      "id with single separators, no leading or trailing _")
 bl_version = re.search(r'"version":\s*\((\d+),\s*(\d+),\s*(\d+)\)', init_text)
 check(bl_version is not None and ".".join(bl_version.groups()) == manifest.get("version"),
       "bl_info's version is the manifest's")
