@@ -167,12 +167,11 @@ void curvature_bench(const CurvatureBenchArgs& a) {
               a.repeat, a.label.empty() ? "" : (" — " + a.label).c_str());
   std::printf("min: spurious minima (below all mesh neighbours, not a source); pieces: curves of 10 evenly "
               "spaced isocontours; NF: eq. (5) evaluations per reached vertex; upd: eq. (5) evaluations "
-              "(millions); solve: AGMapSolver construction + solve.%s%s\n\n",
-              a.compare_global ? " vs global: MRE of the map against --near-front global." : "",
+              "(millions); solve: AGMapSolver construction + solve.%s\n\n",
               a.heat ? " whole: curvature + speed + solve; heat: CGAL heat method (iDT) on the same mesh." : "");
-  std::printf("| mesh | V | metric | gamma | nbrs | NF | upd M | solve s | / euclidean | min | min eu | pieces | pieces eu |%s%s\n",
-              a.compare_global ? " vs global |" : "", a.heat ? " whole s | heat s | whole / heat |" : "");
-  std::printf("|---|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|%s%s\n", a.compare_global ? "---:|" : "",
+  std::printf("| mesh | V | metric | gamma | nbrs | NF | upd M | solve s | / euclidean | min | min eu | pieces | pieces eu |%s\n",
+              a.heat ? " whole s | heat s | whole / heat |" : "");
+  std::printf("|---|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|%s\n",
               a.heat ? "---:|---:|---:|" : "");
   for (const Named& m : list) {
     try {
@@ -186,15 +185,19 @@ void curvature_bench(const CurvatureBenchArgs& a) {
         k = curvature(s);
         tcurv.push_back(seconds_since(t0));
       }
-      double heat_s = 0;
+      double heat_s = std::numeric_limits<double>::quiet_NaN();  // NaN: CGAL refused the mesh
       if (a.heat) {
         std::vector<double> th;
-        for (int i = 0; i < a.repeat; ++i) {
-          const auto t0 = Clock::now();
-          const std::vector<double> h = heat_method_distance(s, {source});
-          th.push_back(seconds_since(t0));
+        try {
+          for (int i = 0; i < a.repeat; ++i) {
+            const auto t0 = Clock::now();
+            const std::vector<double> h = heat_method_distance(s, {source});
+            th.push_back(seconds_since(t0));
+          }
+          heat_s = median(th);
+        } catch (const std::exception& e) {
+          std::printf("(%s: no heat-method time: %s)\n", m.name.c_str(), e.what());
         }
-        heat_s = median(th);
       }
       const SpeedField fe = euclidean_speed(s);
       const MapRun eu = run(s, adj, fe, source, a.solver, a.repeat);

@@ -18,7 +18,6 @@ struct CurvatureBenchArgs {
   int max_vertices = 200000;
   bool generated = true;              // the torus, bumpy plane and icosphere
   bool heat = false;                  // whole in-process bake against CGAL's heat method
-  bool compare_global = false;        // MRE against --near-front global
   double anisotropy = 0;              // > 0: --anisotropy (else the default, 4)
   double B = -1;                      // >= 0: --B instead
   std::string label;                  // printed in the title (which variant ran)
