@@ -93,6 +93,8 @@ agmap_stage(pipeline agmap_io agmap_extract agmap_bake nlohmann_json::nlohmann_j
 add_executable(agmap tools/agmap/main.cpp)
 target_link_libraries(agmap PRIVATE agmap_pipeline CLI11::CLI11)
 set_target_properties(agmap PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+# The library, Python module, install rules and .deb (issue 18).
+include(${PROJECT_SOURCE_DIR}/cmake/AgmapLibrary.cmake)
 
 file(GLOB bench_srcs CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/tools/bench/*.cpp)
 if(bench_srcs)

@@ -16,7 +16,7 @@ target_compile_definitions(agmap_test_support PUBLIC
   AGMAP_BINARY="$<TARGET_FILE:agmap>"
   AGMAP_TEST_OUTPUT_DIR="${PROJECT_BINARY_DIR}/test-output")
 
-set(stage_libs io mesh geometry speed solver extract bake pipeline)
+set(stage_libs io mesh geometry speed solver extract bake pipeline api)
 file(GLOB_RECURSE test_srcs CONFIGURE_DEPENDS RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} */*.cpp)
 foreach(src ${test_srcs})
   get_filename_component(stage ${src} DIRECTORY)
@@ -58,3 +58,22 @@ endforeach()
 
 # The loaders' fuzz targets, replayed over their seeds and every crash found (tests/fuzz/).
 add_subdirectory(fuzz)
+
+# The Python module against the CLI, and the installed package (cmake --install, a consumer
+# project, cpack -G DEB, dpkg -x), with Debian's pytest. Release build only: the module is not
+# built with the sanitizers (an ASan library cannot load into python3), and the package tests
+# install what the Release build made.
+if(TARGET agmap_python)
+  set(agmap_pytest_env "PYTHONPATH=${PROJECT_BINARY_DIR}/python" "AGMAP_BINARY=${PROJECT_BINARY_DIR}/agmap"
+      "AGMAP_SHARED_DIR=${AGMAP_SHARED_DIR}" "AGMAP_SOURCE_DIR=${PROJECT_SOURCE_DIR}" "AGMAP_BUILD_DIR=${PROJECT_BINARY_DIR}")
+  add_test(NAME "python/agmap: the module against the CLI's --dump-values"
+    COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider --basetemp=${PROJECT_BINARY_DIR}/test-output/pytest-python
+            ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  set_tests_properties("python/agmap: the module against the CLI's --dump-values" PROPERTIES
+    ENVIRONMENT "${agmap_pytest_env}" LABELS python TIMEOUT 600)
+  add_test(NAME "package: cmake --install, a consumer project, cpack -G DEB, dpkg -x"
+    COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider --basetemp=${PROJECT_BINARY_DIR}/test-output/pytest-package
+            ${CMAKE_CURRENT_SOURCE_DIR}/package)
+  set_tests_properties("package: cmake --install, a consumer project, cpack -G DEB, dpkg -x" PROPERTIES
+    ENVIRONMENT "${agmap_pytest_env}" LABELS "package;slow" TIMEOUT 600)
+endif()
