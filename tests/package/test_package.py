@@ -106,15 +106,24 @@ def test_deb_package(tmp_path, build_dir, woody, cli_values):
     elves = [p for p in glob.glob(str(root / "usr" / "**" / "*"), recursive=True)
              if os.path.isfile(p) and not os.path.islink(p) and open(p, "rb").read(4) == b"\x7fELF"]
     assert any(p.endswith("/usr/bin/agmap") for p in elves)
-    # Every shared library an ELF file of the package needs comes from the package itself or
-    # from a Debian package that Depends names.
+    # Every shared library an ELF file of the package links directly (its NEEDED entries; what
+    # those need in turn their own packages depend on) comes from the package itself or from a
+    # Debian package that Depends names.
     env = dict(os.environ, LD_LIBRARY_PATH=str(root / "usr" / "lib"))
     for elf in elves:
+        needed = [line.split()[-1] for line in run(["objdump", "-p", elf]).stdout.splitlines()
+                  if line.split()[:1] == ["NEEDED"]]
+        resolved = {}
         for line in run(["ldd", elf], env=env).stdout.splitlines():
-            if "=>" not in line or "not found" in line:
-                assert "not found" not in line, f"{elf}: {line}"
-                continue
-            lib = line.split("=>")[1].split("(")[0].strip()
+            if "=>" in line:
+                name, rest = line.split("=>")
+                resolved[name.strip()] = rest.split("(")[0].strip()
+            elif line.strip().startswith("/"):  # the dynamic loader, by its path
+                path = line.split("(")[0].strip()
+                resolved[os.path.basename(path)] = path
+        for name in needed:
+            lib = resolved.get(name, "")
+            assert lib and lib != "not found", f"{elf}: {name} not found"
             if lib.startswith(str(root)):
                 continue
             package = owner_package(lib)
@@ -131,7 +140,7 @@ def test_deb_package(tmp_path, build_dir, woody, cli_values):
     duck = os.path.join(env_path("AGMAP_SOURCE_DIR"), "samples", "duck", "Duck.glb")
     env = dict(os.environ, AGMAP_OIIO_MODULE=str(root / "usr/lib/agmap/libagmap_oiio.so"))
     run([str(root / "usr/bin/agmap"), "bake", duck, "-o", str(d / "duck.glb"), "--source-vertex", "0",
-         "--texture", str(d / "duck.png"), "--texture-size", "64", "--quiet"], env=env)
+         "--texture", str(d / "duck.png"), "--texture-size", "256", "--padding", "2", "--quiet"], env=env)
     assert (d / "duck.png").stat().st_size > 0
     module = module_check(str(root / "usr/lib/python3/dist-packages"), woody, cli_values)
     assert module.startswith(str(root))
