@@ -145,7 +145,7 @@ TEST_CASE("DistanceSolver: many source sets, each equal to the one-shot map, als
   CHECK(map.direction.row(100).norm() == Approx(1.0));
 }
 
-TEST_CASE("distance: rows split at a seam weld into one vertex and get one value; unused rows get -1") {
+TEST_CASE("distance: rows split at a seam weld into one vertex with one value, unused rows get -1") {
   Eigen::MatrixXd V;
   Eigen::MatrixXi F;
   plane(V, F, 800);
