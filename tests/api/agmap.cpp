@@ -12,6 +12,7 @@
 #include <thread>
 
 #include "support/accuracy.h"
+#include "support/obj_positions.h"
 #include "support/paths.h"
 #include "support/run.h"
 
@@ -19,32 +20,11 @@ using namespace agmap;
 
 namespace {
 
-// `v` and `f` lines of an OBJ (f: v, v/vt, v/vt/vn; polygons as fans), as the CLI numbers them.
+// The OBJ's `v` and `f` lines as the public matrices.
 void read_obj(const std::string& path, Eigen::MatrixXd& V, Eigen::MatrixXi& F) {
-  std::ifstream in(path);
-  REQUIRE(in);
-  std::vector<Eigen::RowVector3d> v;
-  std::vector<Eigen::RowVector3i> f;
-  std::string line;
-  while (std::getline(in, line)) {
-    std::istringstream ss(line);
-    std::string tag;
-    ss >> tag;
-    if (tag == "v") {
-      Eigen::RowVector3d p;
-      ss >> p.x() >> p.y() >> p.z();
-      v.push_back(p);
-    } else if (tag == "f") {
-      std::vector<int> ids;
-      std::string corner;
-      while (ss >> corner) ids.push_back(std::stoi(corner.substr(0, corner.find('/'))) - 1);
-      for (size_t k = 2; k < ids.size(); ++k) f.emplace_back(ids[0], ids[k - 1], ids[k]);
-    }
-  }
-  V.resize(static_cast<int>(v.size()), 3);
-  F.resize(static_cast<int>(f.size()), 3);
-  for (size_t i = 0; i < v.size(); ++i) V.row(i) = v[i];
-  for (size_t i = 0; i < f.size(); ++i) F.row(i) = f[i];
+  const Surface s = test::read_obj_positions(path);
+  V = s.V;
+  F = s.F;
 }
 
 std::vector<double> read_dump(const std::string& path) {
