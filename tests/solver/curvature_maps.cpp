@@ -73,3 +73,42 @@ TEST_CASE("curvature_maps: f1 on a sphere scales with B as exp(B_absolute / R), 
     REQUIRE(m.distance[antipode] == Approx(3.14159265358979323846 * R * scale).epsilon(0.03));
   }
 }
+
+namespace {
+
+// Vertices strictly below every mesh neighbour that are not sources: a true AG map has none
+// (u falls along every optimal path), so each one is a defect of the discrete map.
+int spurious_minima(const Surface& s, const std::vector<double>& u, int source) {
+  std::vector<std::vector<int>> nbrs(s.V.rows());
+  for (int f = 0; f < s.F.rows(); ++f)
+    for (int c = 0; c < 3; ++c) nbrs[s.F(f, c)].push_back(s.F(f, (c + 1) % 3)), nbrs[s.F(f, (c + 1) % 3)].push_back(s.F(f, c));
+  int count = 0;
+  for (int v = 0; v < s.V.rows(); ++v) {
+    if (v == source || nbrs[v].empty() || !std::isfinite(u[v])) continue;
+    bool lowest = true;
+    for (int w : nbrs[v]) lowest = lowest && u[v] < u[w];
+    count += lowest;
+  }
+  return count;
+}
+
+}  // namespace
+
+TEST_CASE("curvature_maps: the default f1 map on a torus has no more spurious minima than the euclidean one") {
+  // Issue 14: with eq. (4)'s balls and a near front walked to gamma h through the solid, this
+  // map had 73 vertices below all their neighbours (euclidean: 0); with the near front kept on
+  // the surface (solver/ti.cpp collect_region) it has 0 (bench curvature, torus 120x40).
+  const Surface s = torus(120, 40, 1.0, 0.3);  // 4800 vertices, curvature from 0.77 to 3.3
+  const Curvature k = curvature(s);
+  const SpeedField f1 = curvature_speed(s, k);  // the default: gamma 4
+  REQUIRE(f1.anisotropy() == Approx(4).epsilon(1e-6));
+  const AGMap curved = ag_map(s, f1, {0});
+  const AGMap flat = ag_map(s, euclidean_speed(s), {0});
+  const int m1 = spurious_minima(s, curved.distance, 0), me = spurious_minima(s, flat.distance, 0);
+  INFO("f1 minima " << m1 << ", euclidean " << me << ", f1 mean near front " << curved.stats.mean_near_front);
+  CHECK(me == 0);
+  // euclidean + 0.1% of the vertices (issue 14's target) is 4; measured 0.
+  CHECK(m1 <= me + 4);
+  // The near front per vertex was 1072 evaluations; measured 115 (the walk along the surface).
+  CHECK(curved.stats.mean_near_front < 300);
+}
