@@ -118,18 +118,12 @@ CloudMap cloud_ag_map(const RowMatrixX3d& P, const RowMatrixX3d& N, const std::v
   nlohmann::json speed_report;
   speed_report["metric"] = metric_name(settings.metric);
   SpeedField speed;
-  speed.metric = settings.metric;
-  speed.normal = out.normal;
   const bool curved = settings.metric == Metric::curvature || settings.metric == Metric::curvature_variation;
-  if (!curved) {
-    axis_tangent_frames(out.normal, settings.metric == Metric::l1 ? settings.frame_axis : 0, speed.e1, speed.e2);
-  }
   if (settings.metric == Metric::euclidean) {
-    speed.f_min = speed.f_max = 1.0;
+    speed = euclidean_speed(out.normal);
   } else if (settings.metric == Metric::l1) {
     speed_report["frame_axis"] = std::string(1, "xyz"[settings.frame_axis]);
-    speed.f_min = 1.0 / std::sqrt(2.0);  // as l1_speed: 1 / (|a1| + |a2|) over unit a
-    speed.f_max = 1.0;
+    speed = l1_speed(out.normal, settings.frame_axis);
   }
   if (curved || settings.write_curvature) {
     // The jet fit on the same rows; its walk and its orientation want an adjacency, which a cloud
@@ -144,19 +138,15 @@ CloudMap cloud_ag_map(const RowMatrixX3d& P, const RowMatrixX3d& N, const std::v
     out.curvature.col(0) = curv.k_min;
     out.curvature.col(1) = curv.k_max;
     if (curved) {
-      // curvature_speed takes its length scale from the vertices faces use: give every point a
-      // degenerate face (v, v, v) for that purpose alone.
-      Surface scaled;
-      scaled.V = P;
-      scaled.F.resize(np, 3);
-      for (int v = 0; v < np; ++v) scaled.F.row(v).setConstant(v);
+      // B is relative to the cloud's bounding-box diagonal, as a mesh's to its own.
+      const double L = np > 0 ? (P.colwise().maxCoeff() - P.colwise().minCoeff()).norm() : 0.0;
       CurvatureSpeedOptions copt;
       copt.B = settings.B;
       copt.anisotropy = settings.anisotropy;
       CurvatureSpeedStats stats;
       try {
-        speed = settings.metric == Metric::curvature ? curvature_speed(scaled, curv, copt, &stats)
-                                                     : curvature_variation_speed(scaled, curv, copt, &stats);
+        speed = settings.metric == Metric::curvature ? curvature_speed(curv, L, copt, &stats)
+                                                     : curvature_variation_speed(curv, L, copt, &stats);
       } catch (const Error& e) {
         throw Error(name + ": " + e.what());
       }

@@ -29,20 +29,24 @@ void axis_tangent_frames(const RowMatrixX3d& normal, int axis, RowMatrixX3d& e1,
   }
 }
 
-SpeedField euclidean_speed(const Surface& surface) {
+SpeedField euclidean_speed(const RowMatrixX3d& normal) {
   SpeedField field;
   field.metric = Metric::euclidean;
-  field.normal = vertex_normals(surface);
+  field.normal = normal;
   axis_tangent_frames(field.normal, 0, field.e1, field.e2);
   field.f_min = field.f_max = 1.0;
   return field;
 }
 
-SpeedField l1_speed(const Surface& surface, int axis) {
+SpeedField euclidean_speed(const Surface& surface) { return euclidean_speed(vertex_normals(surface)); }
+
+SpeedField l1_speed(const Surface& surface, int axis) { return l1_speed(vertex_normals(surface), axis); }
+
+SpeedField l1_speed(const RowMatrixX3d& normal, int axis) {
   if (axis < 0 || axis > 2) throw Error("speed: frame axis must be 0, 1 or 2 (x, y, z), got " + std::to_string(axis));
   SpeedField field;
   field.metric = Metric::l1;
-  field.normal = vertex_normals(surface);
+  field.normal = normal;
   axis_tangent_frames(field.normal, axis, field.e1, field.e2);
   // 1 / (|a1| + |a2|) over unit a: 1 on the axes, 1/sqrt(2) on the diagonals (eq. 3 bounds).
   field.f_min = 1.0 / std::sqrt(2.0);

@@ -12,12 +12,17 @@ namespace agmap {
 // is used, so every vertex gets a frame. Throws agmap::Error if axis is not 0, 1 or 2.
 void axis_tangent_frames(const RowMatrixX3d& normal, int axis, RowMatrixX3d& e1, RowMatrixX3d& e2);
 
-// f = 1 everywhere, f_min = f_max = 1 (gamma = 1). Normals from vertex_normals(); the frame is
-// the x-axis frame (any frame gives the same map).
+// f = 1 everywhere, f_min = f_max = 1 (gamma = 1), on #V x 3 unit normals (a mesh's or a
+// cloud's); the frame is the x-axis frame (any frame gives the same map).
+SpeedField euclidean_speed(const RowMatrixX3d& normal);
+// The same with the normals from vertex_normals(surface).
 SpeedField euclidean_speed(const Surface& surface);
 
-// The l1 metric in the frame of world axis `axis` (0/1/2 = x/y/z): f = 1 / (|a1| + |a2|), which
-// lies in [1/sqrt(2), 1], so gamma = sqrt(2). Throws agmap::Error if axis is not 0, 1 or 2.
+// The l1 metric in the frame of world axis `axis` (0/1/2 = x/y/z) on #V x 3 unit normals:
+// f = 1 / (|a1| + |a2|), which lies in [1/sqrt(2), 1], so gamma = sqrt(2). Throws agmap::Error if
+// axis is not 0, 1 or 2.
+SpeedField l1_speed(const RowMatrixX3d& normal, int axis = 0);
+// The same with the normals from vertex_normals(surface).
 SpeedField l1_speed(const Surface& surface, int axis = 0);
 
 }  // namespace agmap

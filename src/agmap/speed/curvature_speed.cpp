@@ -32,11 +32,19 @@ Percentiles percentiles(std::vector<double> values) {
   return p;
 }
 
-void check(const Surface& surface, const Curvature& k, const CurvatureSpeedOptions& opt) {
+void check(const Surface& surface, const Curvature& k, const CurvatureSpeedOptions&) {
   const int nv = static_cast<int>(surface.V.rows());
-  if (k.normal.rows() != nv || k.N.rows() != nv || k.C.rows() != nv || static_cast<int>(k.degree.size()) != nv)
+  if (k.normal.rows() != nv)
     throw Error("curvature speed: the curvature does not belong to this surface (" + std::to_string(k.normal.rows()) +
                 " rows for " + std::to_string(nv) + " vertices)");
+}
+
+// The curvature's own arrays agree in rows, and the options are sane.
+void check(const Curvature& k, const CurvatureSpeedOptions& opt) {
+  const int nv = static_cast<int>(k.normal.rows());
+  if (k.N.rows() != nv || k.C.rows() != nv || static_cast<int>(k.degree.size()) != nv)
+    throw Error("curvature speed: the curvature's arrays disagree (" + std::to_string(k.normal.rows()) + " normals, " +
+                std::to_string(k.N.rows()) + " tensors)");
   if (opt.B && opt.anisotropy) throw Error("curvature speed: give --B or --anisotropy, not both");
   if (opt.B && !(*opt.B >= 0 && std::isfinite(*opt.B)))
     throw Error("curvature speed: --B must be a finite number >= 0, got " + std::to_string(*opt.B));
@@ -129,7 +137,13 @@ double length_scale(const Surface& surface) {
 SpeedField curvature_speed(const Surface& surface, const Curvature& k, const CurvatureSpeedOptions& options,
                            CurvatureSpeedStats* stats) {
   check(surface, k, options);
-  const int nv = static_cast<int>(surface.V.rows());
+  return curvature_speed(k, length_scale(surface), options, stats);
+}
+
+SpeedField curvature_speed(const Curvature& k, double L, const CurvatureSpeedOptions& options,
+                           CurvatureSpeedStats* stats) {
+  check(k, options);
+  const int nv = static_cast<int>(k.normal.rows());
   CurvatureSpeedStats st;
   st.metric = Metric::curvature;
   std::vector<double> cmax;
@@ -168,7 +182,7 @@ SpeedField curvature_speed(const Surface& surface, const Curvature& k, const Cur
     flattest = std::min(flattest, lo * hi <= 0 ? 0.0 : std::min(std::abs(lo), std::abs(hi)));
   }
   if (!std::isfinite(flattest)) flattest = 0;
-  choose_B(options, length_scale(surface), 1, K, flattest, field, st);
+  choose_B(options, L, 1, K, flattest, field, st);
   if (stats) *stats = st;
   return field;
 }
@@ -176,7 +190,13 @@ SpeedField curvature_speed(const Surface& surface, const Curvature& k, const Cur
 SpeedField curvature_variation_speed(const Surface& surface, const Curvature& k, const CurvatureSpeedOptions& options,
                                      CurvatureSpeedStats* stats) {
   check(surface, k, options);
-  const int nv = static_cast<int>(surface.V.rows());
+  return curvature_variation_speed(k, length_scale(surface), options, stats);
+}
+
+SpeedField curvature_variation_speed(const Curvature& k, double L, const CurvatureSpeedOptions& options,
+                                     CurvatureSpeedStats* stats) {
+  check(k, options);
+  const int nv = static_cast<int>(k.normal.rows());
   CurvatureSpeedStats st;
   st.metric = Metric::curvature_variation;
   std::vector<double> cmax;
@@ -197,7 +217,7 @@ SpeedField curvature_variation_speed(const Surface& surface, const Curvature& k,
   }
   // A cubic form is odd, C(-a) = -C(a), so it vanishes in some direction at every vertex: m = 0.
   // The clamp bound is the largest clamped |C|, which equals K unless every vertex is below it.
-  choose_B(options, length_scale(surface), 2, std::min(K, clamped_max), 0.0, field, st);
+  choose_B(options, L, 2, std::min(K, clamped_max), 0.0, field, st);
   if (stats) *stats = st;
   return field;
 }

@@ -76,9 +76,16 @@ double length_scale(const Surface& surface);
 // Throws agmap::Error when both B and anisotropy are given, or on a negative B or gamma < 1.
 SpeedField curvature_speed(const Surface& surface, const Curvature& curvature, const CurvatureSpeedOptions& options = {},
                            CurvatureSpeedStats* stats = nullptr);
+// The same on any #V rows of curvature (a mesh's or a cloud's) with the length scale L given (the
+// B of options is relative to it; length_scale(surface) for a mesh, the points' bounding-box
+// diagonal for a cloud).
+SpeedField curvature_speed(const Curvature& curvature, double length_scale, const CurvatureSpeedOptions& options = {},
+                           CurvatureSpeedStats* stats = nullptr);
 
 // f2 (eq. 9): as curvature_speed with metric curvature_variation, C clamped, N zero.
 SpeedField curvature_variation_speed(const Surface& surface, const Curvature& curvature,
+                                     const CurvatureSpeedOptions& options = {}, CurvatureSpeedStats* stats = nullptr);
+SpeedField curvature_variation_speed(const Curvature& curvature, double length_scale,
                                      const CurvatureSpeedOptions& options = {}, CurvatureSpeedStats* stats = nullptr);
 
 }  // namespace agmap
