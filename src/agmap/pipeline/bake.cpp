@@ -1,29 +1,33 @@
+// The one bake: load every input kind into parts -> resolve sources once -> bake each part
+// (part.h: speed, solve, curves, attributes, report entry) -> write each output format. A part is
+// a mesh or a cloud; where its values go back to (a glTF or OBJ mesh, the POINTS primitives of a
+// glTF cloud, a PLY file) is its Origin.
 #include "agmap/pipeline/bake.h"
 
+#include <algorithm>
+#include <cctype>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <limits>
-#include <map>
 #include <optional>
+
+#include <Eigen/LU>
 
 #include "agmap/error.h"
 #include "agmap/io/asset.h"
-#include "agmap/pipeline/curves.h"
+#include "agmap/io/point_cloud.h"
 #include "agmap/pipeline/bake_points.h"
+#include "agmap/pipeline/cloud_curves.h"
+#include "agmap/pipeline/curves.h"
 #include "agmap/pipeline/gltf_clouds.h"
-#include "agmap/pipeline/options.h"
+#include "agmap/pipeline/outputs.h"
+#include "agmap/pipeline/part.h"
 #include "agmap/pipeline/parts.h"
 #include "agmap/pipeline/report.h"
-#include "agmap/pipeline/outputs.h"
 #include "agmap/pipeline/sources.h"
 #include "agmap/pipeline/texture.h"
-#include "agmap/solver/ag_map.h"
-#include "agmap/geometry/curvature.h"
-#include "agmap/speed/basic.h"
-#include "agmap/speed/curvature_speed.h"
 
 namespace agmap {
 namespace {
@@ -31,13 +35,20 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
+std::string lower_extension(const std::string& path) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return ext;
+}
+
+// The checks every bake makes before it reads anything (extensions in any case).
 void check_settings(const BakeSettings& s) {
   if (s.input.empty()) throw Error("bake: no input file given");
   if (s.output.empty()) throw Error(s.input + ": no output file given (-o OUTPUT)");
-  const std::string ext = std::filesystem::path(s.output).extension().string();
+  const std::string out = lower_extension(s.output);
   if (is_ply_path(s.input)) {
-    if (!is_ply_path(s.output)) throw Error(s.output + ": the output of a PLY input must end in .ply");
-  } else if (ext != ".glb" && ext != ".gltf") {
+    if (out != ".ply") throw Error(s.output + ": the output of a PLY input must end in .ply");
+  } else if (out != ".glb" && out != ".gltf") {
     throw Error(s.output + ": the output must end in .glb or .gltf");
   }
   if (std::filesystem::exists(s.input) && std::filesystem::exists(s.output) &&
@@ -47,38 +58,238 @@ void check_settings(const BakeSettings& s) {
   if (s.neighbors < 3) throw Error(s.input + ": --neighbors must be at least 3");
 }
 
-// The speed of eqs. (7) and (9) or an analytic one; `curvature` is filled when it was estimated.
-SpeedField make_speed(const BakeSettings& s, const Surface& surface, const Curvature* curv, nlohmann::json& report) {
-  report["metric"] = metric_name(s.metric);
-  switch (s.metric) {
-    case Metric::euclidean:
-      return euclidean_speed(surface);
-    case Metric::l1:
-      report["frame_axis"] = std::string(1, "xyz"[s.frame_axis]);
-      return l1_speed(surface, s.frame_axis);
-    case Metric::curvature:
-    case Metric::curvature_variation: {
-      CurvatureSpeedOptions options;
-      options.B = s.B;
-      options.anisotropy = s.anisotropy;
-      CurvatureSpeedStats stats;
-      SpeedField field;
-      try {
-        field = s.metric == Metric::curvature ? curvature_speed(surface, *curv, options, &stats)
-                                              : curvature_variation_speed(surface, *curv, options, &stats);
-      } catch (const Error& e) {
-        throw Error(s.input + ": " + e.what());
-      }
-      report_curvature_speed(report, stats);
-      return field;
-    }
-  }
-  throw Error(s.input + ": unknown metric");
+// What a bake whose every part is a cloud (a PLY, --as-points, a points-only glTF) cannot do.
+void check_cloud_settings(const BakeSettings& s) {
+  if (s.solver == SolverKind::ts) throw Error(s.input + ": --solver ts needs triangles; a point cloud has none");
+  check_cloud_curves(s);
+  if (!s.texture.empty() || !s.preview.empty() || s.embed_texture)
+    throw Error(s.input + ": textures need a mesh with UVs, not a point cloud");
 }
 
-bool needs_curvature(const BakeSettings& s) {
-  return s.metric == Metric::curvature || s.metric == Metric::curvature_variation || s.write_curvature || s.ridges ||
-         s.valleys;
+// Where a part's values go back to.
+struct Origin {
+  int mesh = -1;   // asset.meshes index
+  int cloud = -1;  // index into Input::clouds
+};
+
+// Every input kind as parts, with what the writers need to put the values back.
+struct Input {
+  std::optional<Asset> asset;     // glTF or OBJ
+  std::optional<PlyAsset> ply;
+  std::vector<GltfCloud> clouds;  // the glTF's POINTS primitives (gltf_clouds.h)
+  std::vector<Part> parts;        // the meshes (asset.meshes order), then the clouds; a PLY: one
+  std::vector<Origin> origins;    // one per part
+  std::vector<nlohmann::json> identity;  // one per part: the report entry's name and numbering keys
+  const char* input_kind = nullptr;      // the report's "input_kind" (none for meshes)
+  bool all_clouds = false;
+};
+
+Input load_input(const BakeSettings& settings) {
+  Input in;
+  if (is_ply_path(settings.input)) {
+    in.ply = load_ply(settings.input);
+    in.input_kind = "ply";
+    in.all_clouds = true;
+    Part p;
+    p.kind = PartKind::cloud;
+    p.name = std::filesystem::path(settings.input).stem().string();
+    p.label = "cloud '" + p.name + "'";
+    p.context = settings.input;
+    p.surface.V = in.ply->cloud.P;
+    p.N = in.ply->cloud.N;
+    const int np = static_cast<int>(p.surface.V.rows());
+    in.identity.push_back({{"name", p.name}, {"mesh", 0}, {"vertices", np}, {"welded_vertices", np}, {"triangles", 0}});
+    in.parts.push_back(std::move(p));
+    in.origins.push_back({});
+    return in;
+  }
+  LoadOptions load_options;
+  load_options.weld_tolerance = settings.weld_tolerance;
+  in.asset = load_asset(settings.input, load_options);
+  const Asset& asset = *in.asset;
+  if (settings.as_points) in.input_kind = "mesh vertices";
+  else if (asset.meshes.empty() && !asset.point_primitives.empty()) in.input_kind = "gltf points";
+  in.all_clouds = settings.as_points || (asset.meshes.empty() && !asset.point_primitives.empty());
+  for (size_t m = 0; m < asset.meshes.size(); ++m) {
+    const MeshSurface& mesh = asset.meshes[m];
+    Part p;
+    p.kind = settings.as_points ? PartKind::cloud : PartKind::mesh;
+    p.name = mesh.name;
+    p.label = "mesh '" + mesh.name + "'";
+    p.context = settings.as_points ? settings.input + " (" + mesh.name + ")" : settings.input;
+    p.surface.V = mesh.surface.V;
+    if (!settings.as_points) p.surface.F = mesh.surface.F;
+    in.identity.push_back({{"name", mesh.name},
+                           {"mesh", mesh.mesh},
+                           {"vertices", mesh.stats.input_vertices},
+                           {"welded_vertices", mesh.stats.welded_vertices},
+                           {"triangles", p.surface.F.rows()}});  // 0 with --as-points: solved as a cloud
+    in.parts.push_back(std::move(p));
+    in.origins.push_back({static_cast<int>(m), -1});
+  }
+  // POINTS primitives are clouds of their own: no neighbourhood joins a cloud to a mesh, and a
+  // source reaches only the surface it is on.
+  if (!asset.point_primitives.empty()) in.clouds = gltf_clouds(asset, settings.point_clouds, settings.input);
+  const auto& prims = asset.point_primitives;
+  for (size_t c = 0; c < in.clouds.size(); ++c) {
+    const GltfCloud& cloud = in.clouds[c];
+    Part p;
+    p.kind = PartKind::cloud;
+    p.name = cloud.name;
+    p.label = "cloud '" + cloud.name + "'";
+    p.context = settings.input + " (" + cloud.name + ")";
+    p.surface.V = cloud.P;
+    p.N = cloud.N;
+    nlohmann::json id = {{"kind", "points"},
+                         {"cloud", c},
+                         {"name", cloud.name},
+                         {"coordinates", cloud.world ? "world" : "mesh-local"},
+                         {"primitives", nlohmann::json::array()},
+                         {"mesh", prims[cloud.members.front()].mesh},
+                         {"vertices", cloud.P.rows()},
+                         {"welded_vertices", cloud.P.rows()},
+                         {"triangles", 0}};
+    for (int k : cloud.members) id["primitives"].push_back({{"mesh", prims[k].mesh}, {"primitive", prims[k].primitive}});
+    if (cloud.members.size() == 1) id["primitive"] = prims[cloud.members.front()].primitive;
+    in.identity.push_back(std::move(id));
+    in.parts.push_back(std::move(p));
+    in.origins.push_back({-1, static_cast<int>(c)});
+  }
+  return in;
+}
+
+// Sources and --path-from queries, as rows of each part.
+struct PartSources {
+  std::vector<std::vector<int>> sources, path_queries;
+};
+
+PartSources resolve_part_sources(const BakeSettings& settings, const Input& in) {
+  PartSources out;
+  const bool points_only = in.asset && in.asset->meshes.empty() && !in.clouds.empty();
+  if ((in.ply || points_only) && settings.source_boundary)
+    throw Error(settings.input + ": --source-boundary: a point cloud has no boundary");
+  if (in.ply) {
+    const int np = static_cast<int>(in.ply->cloud.P.rows());
+    if (!settings.source_attribute.empty())
+      throw Error(settings.input + ": --source-attribute is not read from PLY files; use --source-vertex or --source-point");
+    // A point number of --source-vertex or --path-from, checked against the cloud.
+    auto point_number = [&](const char* flag, long long i) {
+      if (i < 0 || i >= np)
+        throw Error(settings.input + ": " + flag + " " + std::to_string(i) + " is out of range (the cloud has " +
+                    std::to_string(np) + " points, numbered from 0)");
+      return static_cast<int>(i);
+    };
+    std::vector<int> sources, queries;
+    for (long long i : settings.source_vertex) sources.push_back(point_number("--source-vertex", i));
+    for (const Eigen::Vector3d& p : settings.source_point) {
+      Eigen::Index best = 0;
+      (in.ply->cloud.P.rowwise() - p.transpose()).rowwise().squaredNorm().minCoeff(&best);
+      sources.push_back(static_cast<int>(best));
+    }
+    if (sources.empty() && !settings.source_per_part)
+      throw Error(settings.input + ": no source given (--source-vertex, --source-point or --source-per-part)");
+    for (long long i : settings.path_from) queries.push_back(point_number("--path-from", i));
+    out.sources = {sources};
+    out.path_queries = {queries};
+    return out;
+  }
+  const Asset& asset = *in.asset;
+  const SourceSets sets = resolve_sources(asset, settings, in.clouds.empty() ? nullptr : &in.clouds);
+  const PathQueries queries = resolve_path_queries(asset, settings, sets, in.clouds);
+  for (const Origin& o : in.origins) {
+    out.sources.push_back(o.mesh >= 0 ? sets.per_mesh[o.mesh] : sets.per_cloud[o.cloud]);
+    out.path_queries.push_back(o.mesh >= 0 ? queries.per_mesh[o.mesh] : queries.per_cloud[o.cloud]);
+  }
+  return out;
+}
+
+// The curves of a glTF cloud: line nodes in the cloud's frame (world clouds' curves are roots of
+// the scene, mesh-local ones children of the mesh's nodes) and --curves-json entries naming the
+// cloud, its coordinates and primitives, with "source" and "start" in the input numbering
+// (triangle vertices, then points) as --source-vertex and --path-from take them.
+void collect_cloud_curves(const Asset& asset, const GltfCloud& cloud, int c, const std::vector<Curve>& curves,
+                          std::vector<PointCurves>& nodes, nlohmann::json& doc) {
+  const auto& prims = asset.point_primitives;
+  PointCurves pc;
+  pc.mesh = cloud.world ? -1 : prims[cloud.members.front()].mesh;
+  pc.node_extras = {{"agmap", {{"cloud", c}, {"cloud_name", cloud.name}}}};
+  nlohmann::json own = {{"curves", nlohmann::json::array()}};
+  collect_curves(curves, -1, cloud.name, pc.curves, own);
+  nlohmann::json primitives = nlohmann::json::array();
+  for (int p : cloud.members) primitives.push_back({{"mesh", prims[p].mesh}, {"primitive", prims[p].primitive}});
+  auto input_number = [&](int row) {
+    size_t k = 0;
+    while (k + 1 < cloud.members.size() && cloud.first_row[k + 1] <= row) ++k;
+    return static_cast<long long>(asset.input_vertex_count) + prims[cloud.members[k]].first_point + row -
+           cloud.first_row[k];
+  };
+  for (nlohmann::json& j : own["curves"]) {
+    for (const char* key : {"source", "start"})
+      if (j.contains(key)) j[key] = input_number(j[key].get<int>());
+    j.erase("mesh");
+    j.erase("mesh_name");
+    j["cloud"] = c;
+    j["cloud_name"] = cloud.name;
+    j["coordinates"] = cloud.world ? "world" : "mesh-local";
+    j["primitives"] = primitives;
+    doc["curves"].push_back(std::move(j));
+  }
+  nodes.push_back(std::move(pc));
+}
+
+// The rows of one POINTS primitive of a cloud, directions turned back into the primitive's own
+// frame (a direction d in the world is A d_local).
+PointOutputs primitive_outputs(const Asset& asset, const GltfCloud& cloud, size_t member,
+                               const std::vector<VertexAttribute>& attributes) {
+  const int p = cloud.members[member];
+  const PointPrimitive& pp = asset.point_primitives[p];
+  const size_t r0 = cloud.first_row[member], np = static_cast<size_t>(pp.positions.rows());
+  const bool moved = cloud.world && pp.instances > 0;
+  const Eigen::Matrix3d back =
+      moved ? Eigen::Matrix3d(pp.world.topLeftCorner<3, 3>().inverse()) : Eigen::Matrix3d::Identity();
+  PointOutputs po;
+  po.point_primitive = p;
+  for (const VertexAttribute& a : attributes) {
+    VertexAttribute slice{a.name, a.components, a.unsigned_byte, {}};
+    const size_t nc = a.components;
+    slice.values.assign(a.values.begin() + r0 * nc, a.values.begin() + (r0 + np) * nc);
+    if (nc == 3 && !a.unsigned_byte)  // _AG_DIRECTION, _AG_KDIR_MAX
+      for (size_t i = 0; i < np; ++i) {
+        Eigen::Vector3d d = back * Eigen::Vector3d(slice.values[3 * i], slice.values[3 * i + 1], slice.values[3 * i + 2]);
+        if (moved && d.norm() > 0) d.normalize();
+        for (int k = 0; k < 3; ++k) slice.values[3 * i + k] = d[k];
+      }
+    po.attributes.push_back(std::move(slice));
+  }
+  return po;
+}
+
+void write_ply_output(const BakeSettings& settings, const PlyAsset& ply, const PartBake& baked, OutputFiles& files) {
+  const std::vector<double>& u = baked.distance;
+  std::vector<PlyProperty> props;
+  props.push_back({"ag_distance", u});
+  // ASCII PLY has no NaN that readers agree on (CGAL's, and so agmap's own, refuses "nan"): an
+  // ASCII output stores -1 for unreached points even with --unreached-value nan; ag_reached = 0
+  // marks them either way.
+  const double unreached = std::isfinite(settings.unreached_value) || ply.binary ? settings.unreached_value : -1.0;
+  for (double& x : props.back().values)
+    if (!std::isfinite(x)) x = unreached;
+  std::vector<double> reached(u.size());
+  for (size_t i = 0; i < u.size(); ++i) reached[i] = std::isfinite(u[i]) ? 1.0 : 0.0;
+  props.push_back({"ag_reached", reached});
+  const Eigen::Index np = static_cast<Eigen::Index>(u.size());
+  auto column = [&](const RowMatrixX3d& m, int c) {
+    std::vector<double> v(np);
+    for (Eigen::Index i = 0; i < np; ++i) v[i] = m(i, c);
+    return v;
+  };
+  if (baked.curvature.rows() > 0) {
+    props.push_back({"ag_kmin", column(baked.curvature, 0)});
+    props.push_back({"ag_kmax", column(baked.curvature, 1)});
+  }
+  if (baked.direction.rows() > 0)
+    for (int d = 0; d < 3; ++d) props.push_back({std::string("ag_direction_") + "xyz"[d], column(baked.direction, d)});
+  files.write_with(settings.output, [&](const std::string& path) { write_ply(ply, props, path); });
 }
 
 }  // namespace
@@ -88,8 +299,10 @@ BakeResult bake(const BakeSettings& settings, const ProgressCallback& progress) 
     if (progress) progress(stage, f);
   };
   check_settings(settings);
-  if (settings.as_points || is_ply_path(settings.input)) return bake_points(settings, progress);
-  check_texture_settings(settings);
+  if (settings.as_points || is_ply_path(settings.input))
+    check_cloud_settings(settings);
+  else
+    check_texture_settings(settings);
   const auto t_total = Clock::now();
   BakeResult result;
   nlohmann::json& report = result.report;
@@ -98,144 +311,102 @@ BakeResult bake(const BakeSettings& settings, const ProgressCallback& progress) 
 
   say("load", 0.0);
   auto t = Clock::now();
-  LoadOptions load_options;
-  load_options.weld_tolerance = settings.weld_tolerance;
-  const Asset asset = load_asset(settings.input, load_options);
+  const Input in = load_input(settings);
   timing["load"] = seconds_since(t);
-  if (asset.meshes.empty() && !asset.point_primitives.empty())
-    return bake_gltf_points(settings, asset, seconds_since(t), progress);  // POINTS only: clouds
+  if (in.input_kind) report["input_kind"] = in.input_kind;
+  if (in.all_clouds) check_cloud_settings(settings);
+  const PartSources sources = resolve_part_sources(settings, in);
 
-  // POINTS primitives beside the meshes are clouds of their own (gltf_clouds.h): no neighbourhood
-  // joins a cloud to a mesh, and a source reaches only the surface it is on.
-  const std::vector<GltfCloud> clouds = gltf_clouds(asset, settings.point_clouds, settings.input);
-  const SourceSets sources = resolve_sources(asset, settings, &clouds);
-
-  SolverOptions solver_options;
-  solver_options.kind = settings.solver;
-  solver_options.neighbourhood.sigma = settings.sigma;
-  solver_options.neighbourhood.target_count = settings.neighbors;
-  solver_options.neighbourhood.per_vertex = !settings.global_h;
-  if (!settings.front_chords) solver_options.chords.clearance = 0;
-
-  // --path-from vertices, by mesh and by cloud.
-  const PathQueries queries = resolve_path_queries(asset, settings, sources, clouds);
-  const std::vector<std::vector<int>>& path_queries = queries.per_mesh;
-
-  std::vector<MeshOutputs> outputs(asset.meshes.size());
-  nlohmann::json curves_doc = {{"curves", nlohmann::json::array()}};
+  // Each part once, meshes and clouds alike.
+  const size_t n = in.parts.size();
+  std::vector<PartBake> baked(n);
   StageSeconds seconds;
-  std::vector<std::vector<double>> distances(asset.meshes.size());
   std::vector<Coverage> coverage;
+  int two_sheets = 0, sheet_points = 0;
+  double sheet_h = 0;
+  bool any_cloud = false, skipped_features = false;
   report["meshes"] = nlohmann::json::array();
-  for (size_t m = 0; m < asset.meshes.size(); ++m) {
-    const MeshSurface& mesh = asset.meshes[m];
-    const Surface& surface = mesh.surface;
-    nlohmann::json mj;
-    mj["name"] = mesh.name;
-    mj["mesh"] = mesh.mesh;
-    mj["vertices"] = mesh.stats.input_vertices;
-    mj["welded_vertices"] = mesh.stats.welded_vertices;
-    mj["triangles"] = surface.F.rows();
-    mj["sources"] = sources.per_mesh[m].size();
-    std::vector<double>& u = distances[m];
-    u.assign(surface.V.rows(), std::numeric_limits<double>::infinity());
-    if (!sources.per_mesh[m].empty()) {
-      say("speed", 0.1 + 0.7 * m / asset.meshes.size());
-      t = Clock::now();
-      nlohmann::json speed_report;
-      std::optional<Curvature> curv;
-      if (needs_curvature(settings)) {
-        CurvatureOptions copt;
-        copt.neighbourhood = solver_options.neighbourhood;
-        curv = curvature(surface, copt);
-        speed_report["flipped_normals"] = curv->flipped_normals;
-      }
-      const SpeedField speed = make_speed(settings, surface, curv ? &*curv : nullptr, speed_report);
-      seconds.speed += seconds_since(t);
-      if (settings.write_curvature) {
-        VertexAttribute kmin{"_AG_KMIN", 1, false, {}}, kmax{"_AG_KMAX", 1, false, {}}, kdir{"_AG_KDIR_MAX", 3, false, {}};
-        kmin.values.assign(curv->k_min.data(), curv->k_min.data() + curv->k_min.size());
-        kmax.values.assign(curv->k_max.data(), curv->k_max.data() + curv->k_max.size());
-        kdir.values.assign(curv->e2.data(), curv->e2.data() + curv->e2.size());
-        for (auto* a : {&kmin, &kmax, &kdir}) outputs[m].attributes.push_back(std::move(*a));
-      }
-      say("solve", 0.2 + 0.7 * m / asset.meshes.size());
-      const AGMap map = ag_map(surface, speed, sources.per_mesh[m], solver_options);
-      u = map.distance;
-      seconds.add_solve(map.stats);
-      mj["speed"] = speed_report;
-      report_solve(mj, map);
-      if (wants_curves(settings)) {
-        say("curves", 0.3 + 0.6 * m / asset.meshes.size());
-        const auto t_curves = Clock::now();
-        nlohmann::json curve_report;
-        const std::vector<Curve> curves = bake_curves(settings, surface, map, sources.per_mesh[m], path_queries[m],
-                                                      curv ? &*curv : nullptr, solver_options, curve_report);
-        mj["curves"] = curve_report;
-        std::map<std::string, CurveSet> sets;
-        for (const Curve& c : curves) {
-          CurveSet& set = sets[curve_node_name(c.kind)];
-          set.node_name = curve_node_name(c.kind);
-          set.curves.push_back({c.points, c.values, c.closed});
-          curves_doc["curves"].push_back(curve_json(c, static_cast<int>(m), mesh.name));
-        }
-        for (auto& [name, set] : sets) outputs[m].curves.push_back(std::move(set));
-        seconds.extract += seconds_since(t_curves);
-      }
-      if (settings.direction_attribute) {
-        VertexAttribute dir{"_AG_DIRECTION", 3, false, {}};
-        dir.values.assign(map.direction.data(), map.direction.data() + map.direction.size());
-        outputs[m].attributes.push_back(std::move(dir));
-      }
-    }
-    int reached = 0;
-    VertexAttribute dist{"_AG_DISTANCE", 1, false, u};
-    VertexAttribute reach{"_AG_REACHED", 1, true, std::vector<double>(u.size(), 0.0)};
-    double umax = 0;
-    for (size_t v = 0; v < u.size(); ++v)
-      if (std::isfinite(u[v])) {
-        reach.values[v] = 1;
-        ++reached;
-        umax = std::max(umax, u[v]);
-      }
-    mj["reached_vertices"] = reached;
-    mj["max_distance"] = umax;
-    const Parts parts = mesh_parts(surface.F, static_cast<int>(surface.V.rows()));
-    coverage.push_back(map_coverage("mesh '" + mesh.name + "'", u, &parts));
-    report_coverage(mj, coverage.back());
-    outputs[m].attributes.insert(outputs[m].attributes.begin(), {std::move(dist), std::move(reach)});
-    report["meshes"].push_back(mj);
+  for (size_t i = 0; i < n; ++i) {
+    const Part& part = in.parts[i];
+    baked[i] = bake_part(settings, part, sources.sources[i], sources.path_queries[i], progress, 0.1 + 0.8 * i / n,
+                         0.1 + 0.8 * (i + 1) / n);
+    const PartBake& b = baked[i];
+    seconds += b.seconds;
+    coverage.push_back(b.coverage);
+    nlohmann::json entry = b.report;
+    entry.update(in.identity[i]);
+    report["meshes"].push_back(std::move(entry));
+    if (part.kind != PartKind::cloud) continue;
+    any_cloud = true;
+    if (!b.solved) continue;
+    two_sheets += b.two_sheet_points;
+    sheet_points += static_cast<int>(part.surface.V.rows());
+    sheet_h = std::max(sheet_h, b.h_max);
+    skipped_features = skipped_features || settings.ridges || settings.valleys;
   }
-  GltfCloudsBake cloud_bake;
-  if (!clouds.empty()) {
-    cloud_bake = bake_gltf_clouds(settings, asset, clouds, sources.per_cloud, queries.per_cloud, progress);
-    for (auto& entry : cloud_bake.curves_json) curves_doc["curves"].push_back(std::move(entry));
-    for (auto& entry : cloud_bake.report) report["meshes"].push_back(std::move(entry));
-    report["two_sheet_points"] = cloud_bake.two_sheet_points;
-    seconds += cloud_bake.seconds;
-    coverage.insert(coverage.end(), cloud_bake.coverage.begin(), cloud_bake.coverage.end());
+  if (any_cloud) {
+    warn_two_sheets(settings.input, two_sheets, sheet_points, sheet_h);  // one line for all clouds
+    report["two_sheet_points"] = two_sheets;
   }
+  if (skipped_features)
+    std::fprintf(stderr, "agmap: warning: %s: --ridges and --valleys are made on the meshes only, not on POINTS clouds\n",
+                 settings.input.c_str());
   warn_unreached(settings.input, coverage, report);
   seconds.write(timing);
 
   say("write", 0.9);
   t = Clock::now();
   OutputFiles files;  // removes what it wrote unless committed
-  if (!settings.dump_values.empty())  // triangle vertices, then points: the input numbering
-    files.write_text(settings.dump_values,
-                     dump_values_text(asset, distances, settings.unreached_value) + dump_values_text(cloud_bake.values, settings.unreached_value));
-  if (!settings.curves_json.empty()) files.write_text(settings.curves_json, curves_doc.dump(1) + "\n");
-  WriteOptions write_options;
-  set_provenance(write_options, settings);
-  write_options.points = std::move(cloud_bake.outputs);
-  write_options.point_curves = std::move(cloud_bake.curves);
-  if (wants_texture(settings)) {
-    say("texture", 0.9);
-    const auto t_texture = Clock::now();
-    report["textures"] = bake_textures(settings, asset, distances, outputs, write_options, files);
-    timing["texture"] = seconds_since(t_texture);
+  nlohmann::json curves_doc = {{"curves", nlohmann::json::array()}};
+  if (in.ply) {
+    std::vector<CurveSet> unused;  // a PLY holds no polylines: --curves-json only (check_cloud_curves)
+    collect_curves(baked[0].curves, 0, in.parts[0].name, unused, curves_doc);
+    if (!settings.dump_values.empty())
+      files.write_text(settings.dump_values, dump_values_text(baked[0].distance, settings.unreached_value));
+    if (!settings.curves_json.empty()) files.write_text(settings.curves_json, curves_doc.dump(1) + "\n");
+    write_ply_output(settings, *in.ply, baked[0], files);
+  } else {
+    const Asset& asset = *in.asset;
+    std::vector<MeshOutputs> outputs(asset.meshes.size());
+    std::vector<std::vector<double>> distances(asset.meshes.size());
+    WriteOptions write_options;
+    const auto& prims = asset.point_primitives;
+    std::vector<PointOutputs> point_outputs(prims.size());
+    for (size_t p = 0; p < prims.size(); ++p) point_outputs[p].point_primitive = static_cast<int>(p);
+    for (size_t i = 0; i < n; ++i) {
+      const Origin& o = in.origins[i];
+      const std::vector<VertexAttribute> attributes = part_attributes(baked[i]);
+      if (o.mesh >= 0) {
+        distances[o.mesh] = baked[i].distance;
+        outputs[o.mesh].attributes = attributes;
+        collect_curves(baked[i].curves, o.mesh, in.parts[i].name, outputs[o.mesh].curves, curves_doc);
+        continue;
+      }
+      const GltfCloud& cloud = in.clouds[o.cloud];
+      for (size_t k = 0; k < cloud.members.size(); ++k)
+        point_outputs[cloud.members[k]] = primitive_outputs(asset, cloud, k, attributes);
+      if (baked[i].solved && wants_curves(settings))
+        collect_cloud_curves(asset, cloud, o.cloud, baked[i].curves, write_options.point_curves, curves_doc);
+    }
+    if (!settings.dump_values.empty()) {
+      // Triangle vertices, then points: the input numbering.
+      std::vector<double> points;
+      for (const PointOutputs& po : point_outputs)
+        points.insert(points.end(), po.attributes[0].values.begin(), po.attributes[0].values.end());
+      files.write_text(settings.dump_values, dump_values_text(asset, distances, settings.unreached_value) +
+                                                 dump_values_text(points, settings.unreached_value));
+    }
+    if (!settings.curves_json.empty()) files.write_text(settings.curves_json, curves_doc.dump(1) + "\n");
+    set_provenance(write_options, settings);
+    write_options.points = std::move(point_outputs);
+    if (wants_texture(settings)) {
+      say("texture", 0.9);
+      const auto t_texture = Clock::now();
+      report["textures"] = bake_textures(settings, asset, distances, outputs, write_options, files);
+      timing["texture"] = seconds_since(t_texture);
+    }
+    files.write_with(settings.output, [&](const std::string& path) { write_asset(asset, outputs, path, write_options); });
   }
-  files.write_with(settings.output, [&](const std::string& path) { write_asset(asset, outputs, path, write_options); });
   result.written = finish_report(report, settings, seconds_since(t), seconds_since(t_total), files);
   say("done", 1.0);
   return result;

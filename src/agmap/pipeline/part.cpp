@@ -1,0 +1,193 @@
+#include "agmap/pipeline/part.h"
+
+#include <chrono>
+#include <functional>
+#include <cmath>
+#include <limits>
+#include <optional>
+
+#include "agmap/error.h"
+#include "agmap/geometry/curvature.h"
+#include "agmap/io/asset.h"
+#include "agmap/pipeline/bake_points.h"
+#include "agmap/pipeline/cloud_curves.h"
+#include "agmap/pipeline/curves.h"
+#include "agmap/solver/ag_map.h"
+#include "agmap/speed/basic.h"
+#include "agmap/speed/curvature_speed.h"
+
+namespace agmap {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+bool needs_curvature(const BakeSettings& s) {
+  return s.metric == Metric::curvature || s.metric == Metric::curvature_variation || s.write_curvature || s.ridges ||
+         s.valleys;
+}
+
+SolverOptions mesh_solver_options(const BakeSettings& s) {
+  SolverOptions o;
+  o.kind = s.solver;
+  o.neighbourhood.sigma = s.sigma;
+  o.neighbourhood.target_count = s.neighbors;
+  o.neighbourhood.per_vertex = !s.global_h;
+  if (!s.front_chords) o.chords.clearance = 0;
+  return o;
+}
+
+// The speed of eqs. (7) and (9) or an analytic one on a mesh.
+SpeedField mesh_speed(const BakeSettings& s, const Surface& surface, const Curvature* curv, nlohmann::json& report) {
+  report["metric"] = metric_name(s.metric);
+  switch (s.metric) {
+    case Metric::euclidean:
+      return euclidean_speed(surface);
+    case Metric::l1:
+      report["frame_axis"] = std::string(1, "xyz"[s.frame_axis]);
+      return l1_speed(surface, s.frame_axis);
+    case Metric::curvature:
+    case Metric::curvature_variation: {
+      CurvatureSpeedOptions options;
+      options.B = s.B;
+      options.anisotropy = s.anisotropy;
+      CurvatureSpeedStats stats;
+      SpeedField field;
+      try {
+        field = s.metric == Metric::curvature ? curvature_speed(surface, *curv, options, &stats)
+                                              : curvature_variation_speed(surface, *curv, options, &stats);
+      } catch (const Error& e) {
+        throw Error(s.input + ": " + e.what());
+      }
+      report_curvature_speed(report, stats);
+      return field;
+    }
+  }
+  throw Error(s.input + ": unknown metric");
+}
+
+// The mesh branch: neighbourhoods on the triangles, inside ag_map.
+void bake_mesh(const BakeSettings& settings, const Part& part, const std::vector<int>& path_queries,
+               const std::function<void(const char*, double)>& say, PartBake& out) {
+  const Surface& surface = part.surface;
+  const SolverOptions solver_options = mesh_solver_options(settings);
+  auto t = Clock::now();
+  say("speed", 0.0);
+  nlohmann::json speed_report;
+  std::optional<Curvature> curv;
+  if (needs_curvature(settings)) {
+    CurvatureOptions copt;
+    copt.neighbourhood = solver_options.neighbourhood;
+    curv = curvature(surface, copt);
+    speed_report["flipped_normals"] = curv->flipped_normals;
+  }
+  const SpeedField speed = mesh_speed(settings, surface, curv ? &*curv : nullptr, speed_report);
+  out.seconds.speed += seconds_since(t);
+  if (settings.write_curvature) {
+    out.curvature.setZero(surface.V.rows(), 3);
+    out.curvature.col(0) = curv->k_min;
+    out.curvature.col(1) = curv->k_max;
+    out.curvature_direction = curv->e2;
+  }
+  say("solve", 0.1);
+  const AGMap map = ag_map(surface, speed, out.sources, solver_options);
+  out.distance = map.distance;
+  out.seconds.add_solve(map.stats);
+  out.report["speed"] = speed_report;
+  report_solve(out.report, map);
+  if (wants_curves(settings)) {
+    say("curves", 0.8);
+    t = Clock::now();
+    out.curves = bake_curves(settings, surface, map, out.sources, path_queries, curv ? &*curv : nullptr, solver_options,
+                             out.report["curves"]);
+    out.seconds.extract += seconds_since(t);
+  }
+  if (settings.direction_attribute) out.direction = map.direction;
+  const Parts parts = mesh_parts(surface.F, static_cast<int>(surface.V.rows()));
+  out.coverage = map_coverage(part.label, out.distance, &parts);
+}
+
+// The cloud branch: Euclidean neighbourhoods and the cloud's normals (cloud_ag_map).
+void bake_cloud(const BakeSettings& settings, const Part& part, const std::vector<int>& sources,
+                const std::vector<int>& path_queries, const std::function<void(const char*, double)>& say,
+                PartBake& out) {
+  say("solve", 0.0);
+  const CloudMap c = cloud_ag_map(part.surface.V, part.N, sources, settings, part.context);
+  out.sources = c.sources;
+  out.distance = c.map.distance;
+  out.seconds += c.seconds;
+  out.report = c.report;
+  out.two_sheet_points = c.two_sheet_points;
+  out.h_max = c.map.stats.h_max;
+  if (settings.write_curvature) {
+    out.curvature = c.curvature;
+    out.curvature_direction = c.curvature_direction;
+  }
+  if (settings.direction_attribute) out.direction = c.map.direction;
+  // Ridges and valleys are meshes' alone (cloud_curves.h): a cloud gets the other kinds.
+  BakeSettings cloud_settings = settings;
+  cloud_settings.ridges = cloud_settings.valleys = false;
+  if (wants_curves(cloud_settings)) {
+    say("curves", 0.8);
+    const auto t = Clock::now();
+    out.curves = cloud_curves(cloud_settings, part.surface.V, c, c.sources, path_queries, out.report["curves"]);
+    out.seconds.extract += seconds_since(t);
+  }
+  out.coverage = map_coverage(part.label, out.distance, &c.parts);
+}
+
+}  // namespace
+
+PartBake bake_part(const BakeSettings& settings, const Part& part, const std::vector<int>& sources,
+                   const std::vector<int>& path_queries, const ProgressCallback& progress, double progress_from,
+                   double progress_to) {
+  auto say = [&](const char* stage, double f) {
+    if (progress) progress(stage, progress_from + f * (progress_to - progress_from));
+  };
+  PartBake out;
+  out.sources = sources;
+  out.seconds.clouds = part.kind == PartKind::cloud;
+  if (sources.empty() && !settings.source_per_part) {
+    out.distance.assign(part.surface.V.rows(), std::numeric_limits<double>::infinity());
+    out.report["reached_vertices"] = 0;
+    out.report["max_distance"] = 0.0;
+    if (part.kind == PartKind::mesh) {
+      const Parts parts = mesh_parts(part.surface.F, static_cast<int>(part.surface.V.rows()));
+      out.coverage = map_coverage(part.label, out.distance, &parts);
+    } else {
+      out.coverage = map_coverage(part.label, out.distance, nullptr);  // no neighbourhoods, so no parts
+    }
+  } else if (part.kind == PartKind::mesh) {
+    out.solved = true;
+    bake_mesh(settings, part, path_queries, say, out);
+  } else {
+    out.solved = true;
+    bake_cloud(settings, part, sources, path_queries, say, out);
+  }
+  out.report["sources"] = out.sources.size();
+  report_coverage(out.report, out.coverage);
+  return out;
+}
+
+std::vector<VertexAttribute> part_attributes(const PartBake& baked) {
+  const std::vector<double>& u = baked.distance;
+  std::vector<VertexAttribute> out;
+  out.push_back({"_AG_DISTANCE", 1, false, u});
+  out.push_back({"_AG_REACHED", 1, true, std::vector<double>(u.size(), 0.0)});
+  for (size_t v = 0; v < u.size(); ++v) out.back().values[v] = std::isfinite(u[v]) ? 1.0 : 0.0;
+  auto column = [](const RowMatrixX3d& m, int c) {
+    std::vector<double> v(m.rows());
+    for (Eigen::Index i = 0; i < m.rows(); ++i) v[i] = m(i, c);
+    return v;
+  };
+  auto rows = [](const RowMatrixX3d& m) { return std::vector<double>(m.data(), m.data() + m.size()); };
+  if (baked.curvature.rows() > 0) {
+    out.push_back({"_AG_KMIN", 1, false, column(baked.curvature, 0)});
+    out.push_back({"_AG_KMAX", 1, false, column(baked.curvature, 1)});
+    out.push_back({"_AG_KDIR_MAX", 3, false, rows(baked.curvature_direction)});
+  }
+  if (baked.direction.rows() > 0) out.push_back({"_AG_DIRECTION", 3, false, rows(baked.direction)});
+  return out;
+}
+
+}  // namespace agmap
