@@ -430,4 +430,14 @@ TEST_CASE("merge_batch_reports: shards in manifest order, missing shards, failur
   write_text(dir + "/plain.json", "{\"jobs\": []}");
   CHECK_THROWS_WITH(merge_batch_reports({dir + "/plain.json"}), Catch::Contains("not an agmap batch report"));
   CHECK_THROWS_WITH(merge_batch_reports({dir + "/none.json"}), Catch::Contains("none.json: no such report"));
+  // Reports of the right shape with wrong types are refused by name, not with an internal error.
+  for (const char* text : {R"({"manifest_jobs": 1, "jobs": [], "shard": 3})",
+                           R"({"manifest_jobs": 1, "jobs": [], "shard": {"index": 2, "count": 2}})",
+                           R"({"manifest_jobs": 1, "jobs": [], "manifest_hash": 5})",
+                           R"({"manifest_jobs": 1, "jobs": [{"job": 1, "status": 7}]})",
+                           R"({"manifest_jobs": 1, "jobs": [{"job": 1, "status": "failed", "error": []}]})"}) {
+    write_text(dir + "/odd.json", text);
+    INFO(text);
+    CHECK_THROWS_WITH(merge_batch_reports({dir + "/odd.json"}), Catch::Contains("odd.json: not an agmap batch report"));
+  }
 }

@@ -428,8 +428,18 @@ MergedReport merge_batch_reports(const std::vector<std::string>& report_paths) {
     if (!r.is_object() || !r.contains("jobs") || !r["jobs"].is_array() || !r.contains("manifest_jobs") ||
         !r["manifest_jobs"].is_number_integer())
       throw Error(path + ": not an agmap batch report (no jobs and manifest_jobs)");
-    const int index = r.contains("shard") ? r["shard"].value("index", 0) : 0;
-    const int count = r.contains("shard") ? r["shard"].value("count", 1) : 1;
+    int index = 0, count = 1;  // a report without "shard" is of a whole manifest
+    if (r.contains("shard")) {
+      const json& sh = r["shard"];
+      if (!sh.is_object() || !sh.contains("index") || !sh["index"].is_number_integer() || !sh.contains("count") ||
+          !sh["count"].is_number_integer() || sh["count"].get<int>() < 1 || sh["index"].get<int>() < 0 ||
+          sh["index"].get<int>() >= sh["count"].get<int>())
+        throw Error(path + ": not an agmap batch report (shard is not {index, count})");
+      index = sh["index"].get<int>();
+      count = sh["count"].get<int>();
+    }
+    for (const char* key : {"manifest", "manifest_hash"})
+      if (r.contains(key) && !r[key].is_string()) throw Error(path + ": not an agmap batch report (" + key + " is not text)");
     const std::string h = r.value("manifest_hash", "");
     if (first.empty()) {
       first = path;
@@ -448,7 +458,9 @@ MergedReport merge_batch_reports(const std::vector<std::string>& report_paths) {
     if (!fresh)
       throw Error(path + ": shard " + std::to_string(index) + "/" + std::to_string(count) + " is also in " + seen->second);
     for (const json& j : r["jobs"]) {
-      if (!j.is_object() || !j.contains("job") || !j["job"].is_number_integer() || !j.contains("status"))
+      if (!j.is_object() || !j.contains("job") || !j["job"].is_number_integer() || !j.contains("status") ||
+          !j["status"].is_string() || (j.contains("error") && !j["error"].is_string()) ||
+          (j.contains("name") && !j["name"].is_string()))
         throw Error(path + ": not an agmap batch report (a job without its number or status)");
       const int n = j["job"].get<int>();
       if (n < 1 || n > manifest_jobs)
