@@ -88,3 +88,56 @@ TEST_CASE("medial_axis: a single source has no axis; bad labels are errors") {
   bad[3] = 7;
   CHECK_THROWS_AS(medial_axis(s, m.distance, m.direction, bad, {60}), Error);
 }
+
+TEST_CASE("medial_axis: the rectangle's axis comes as three polylines of the skeleton's length") {
+  // The skeleton graph has two junctions of degree 3 and four free ends: six odd nodes, so three
+  // polylines at least (corner-mid-line-corner and two corner branches). Its length is
+  // 1 + 4 sqrt(2) / 2 = 3.83; the corner tips, where the rim's sampling decides, are shorter.
+  const Surface s = grid_plane(40, 20, 2.0, 1.0);
+  const std::vector<int> rim = boundary_vertices(s);
+  const AnalyticMap m = nearest_source_map(s, rim);
+  const std::vector<Curve> axis = medial_axis(s, m.distance, m.direction, m.label, rim);
+  double length = 0, longest = 0;
+  for (const Curve& c : axis) length += curve_length(c), longest = std::max(longest, curve_length(c));
+  INFO("pieces " << axis.size() << ", length " << length << ", longest " << longest);
+  CHECK(axis.size() == 3);
+  CHECK(length == Approx(3.83).margin(0.2));
+  CHECK(longest == Approx(1 + std::sqrt(2.0)).margin(0.15));  // the mid-line with a corner branch at each end
+}
+
+TEST_CASE("medial_axis: spurs standing on the source set along the characteristics are removed") {
+  // The analytic map of a strip's two long sides, with the direction field turned towards the
+  // nearer long side everywhere: two vertices near the lower side get the upper side's direction,
+  // which makes a short spur of jumps standing on the lower side, along the characteristics.
+  const Surface s = grid_plane(40, 20, 2.0, 1.0);
+  std::vector<int> sides;
+  for (int v = 0; v < s.V.rows(); ++v)
+    if (s.V(v, 1) < 1e-9 || s.V(v, 1) > 1 - 1e-9) sides.push_back(v);
+  AnalyticMap m = nearest_source_map(s, sides);
+  int spur = 0;
+  for (int v = 0; v < s.V.rows(); ++v)
+    if (std::abs(s.V(v, 0) - 1.0) < 1e-9 && s.V(v, 1) > 0.01 && s.V(v, 1) < 0.16) {
+      m.direction.row(v) = Eigen::RowVector3d(0, 1, 0);  // pointing away from the lower side
+      ++spur;
+    }
+  REQUIRE(spur == 3);
+  MedialAxisOptions keep;
+  keep.characteristic_cosine = 2;  // off
+  keep.prune_length = 0.01;
+  keep.prune_radius_ratio = 0;
+  MedialAxisOptions remove = keep;
+  remove.characteristic_cosine = 0.9;
+  auto low_points = [&](const std::vector<Curve>& axis) {
+    int n = 0;
+    for (const Curve& c : axis)
+      for (const Eigen::Vector3d& p : c.points) n += p.y() < 0.3;
+    return n;
+  };
+  CHECK(low_points(medial_axis(s, m.distance, m.direction, m.label, sides, keep)) > 0);
+  const std::vector<Curve> cleaned = medial_axis(s, m.distance, m.direction, m.label, sides, remove);
+  CHECK(low_points(cleaned) == 0);
+  REQUIRE(!cleaned.empty());
+  double length = 0;
+  for (const Curve& c : cleaned) length += curve_length(c);
+  CHECK(length == Approx(2.0).margin(0.1));  // the mid-line y = 0.5 stays
+}

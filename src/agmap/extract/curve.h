@@ -30,4 +30,13 @@ struct Curve {
 // Sum of the segment lengths (with the closing segment when closed).
 double curve_length(const Curve& curve);
 
+// Joins open curves of the same kind whose ends meet (closer than `tolerance`) into the longest
+// polylines the meeting points allow: at a point where k curve ends meet, they are paired off
+// straightest continuation first (k = 2: joined; k = 3: two joined, one ends there), and a chain
+// that comes back to its start becomes one closed curve. Values follow their points; the joined
+// curve keeps the level of its parts (when they agree) and the start and source of its first part.
+// Closed curves and curves of fewer than two points are returned unchanged. The result lists the
+// joined curves in the order of their first part.
+std::vector<Curve> join_curves(std::vector<Curve> curves, double tolerance);
+
 }  // namespace agmap

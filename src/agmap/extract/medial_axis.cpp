@@ -20,6 +20,7 @@ constexpr double kPi = 3.14159265358979323846;
 struct Graph {
   std::vector<Eigen::Vector3d> position;
   std::vector<double> value;
+  std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> directions;  // of an edge node's two ends; 0 at centres
   std::vector<std::vector<int>> segments;  // per node: incident segment ids
   std::vector<std::pair<int, int>> ends;   // per segment: its two nodes
   std::vector<char> alive;                 // per segment
@@ -27,6 +28,7 @@ struct Graph {
   int add_node(const Eigen::Vector3d& p, double u) {
     position.push_back(p);
     value.push_back(u);
+    directions.emplace_back(Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero());
     segments.emplace_back();
     return static_cast<int>(position.size()) - 1;
   }
@@ -137,15 +139,23 @@ std::vector<Curve> medial_axis(const Surface& surface, const std::vector<double>
     if (l < -1 || l >= n_sources) throw Error("medial_axis: label " + std::to_string(l) + " is not a source index");
 
   const Adjacency adjacency = vertex_adjacency(surface);
-  const double prune_length = options.prune_length >= 0 ? options.prune_length : 3 * mean_edge_length(surface, adjacency);
+  const double mean_edge = mean_edge_length(surface, adjacency);
+  const double prune_length = options.prune_length >= 0 ? options.prune_length : 3 * mean_edge;
   const double cos_min = std::cos(options.min_angle_degrees * kPi / 180);
   std::unordered_map<long long, double> separation_cache;  // keyed by the ordered source pair
 
   auto jumps = [&](int i, int j) {
     if (!std::isfinite(u[i]) || !std::isfinite(u[j]) || label[i] < 0 || label[j] < 0) return false;
     if (label[i] == label[j] || is_source[i] || is_source[j]) return false;
-    if (options.criterion == MedialCriterion::direction_angle)
-      return direction.row(i).dot(direction.row(j)) < cos_min;
+    if (options.criterion == MedialCriterion::direction_angle) {
+      if (!(direction.row(i).dot(direction.row(j)) < cos_min)) return false;
+      // Fronts that meet: the two ends' downwind directions close in along the edge (a shock),
+      // rather than spread apart (an expansion fan, as around a point source) or run side by
+      // side (direction noise along a characteristic). Closing speed along the edge, in [-2, 2]:
+      // 2 across a strip's mid-line, 1.41 across a right angle's bisector.
+      const Eigen::RowVector3d e = surface.V.row(j) - surface.V.row(i);
+      return (direction.row(j) - direction.row(i)).dot(e) > options.min_closing * e.norm();
+    }
     int a = sources[label[i]], b = sources[label[j]];
     if (a == b) return false;
     if (a > b) std::swap(a, b);
@@ -174,6 +184,7 @@ std::vector<Curve> medial_axis(const Surface& surface, const std::vector<double>
     if (std::abs(wj - wi) > 1e-12 * e.norm()) t = std::clamp((u[j] - u[i] + wj) / (wj - wi), 0.0, 1.0);
     const Eigen::Vector3d p = surface.V.row(i).transpose() + t * e;
     const int id = g.add_node(p, (1 - t) * u[i] + t * u[j]);
+    g.directions[id] = {direction.row(i).transpose(), direction.row(j).transpose()};
     node_of_edge.emplace(key, id);
     return id;
   };
@@ -198,6 +209,25 @@ std::vector<Curve> medial_axis(const Surface& surface, const std::vector<double>
     }
   }
 
+  // A branch along the characteristics: mean |cos| between its chord and the directions at its
+  // edge nodes (both ends of each edge).
+  auto along_characteristics = [&](const Branch& b) {
+    const Eigen::Vector3d chord = g.position[b.nodes.back()] - g.position[b.nodes.front()];
+    const double len = chord.norm();
+    if (!(len > 0)) return false;
+    double sum = 0;
+    int count = 0;
+    for (int n : b.nodes)
+      for (const Eigen::Vector3d* d : {&g.directions[n].first, &g.directions[n].second})
+        if (d->squaredNorm() > 0) sum += std::abs(d->dot(chord)) / (len * d->norm()), ++count;
+    return count > 0 && sum / count > options.characteristic_cosine;
+  };
+  auto stands_on_sources = [&](const Branch& b, const std::vector<int>& degree) {
+    for (int n : {b.nodes.front(), b.nodes.back()})
+      if (degree[n] == 1 && g.value[n] <= 3 * mean_edge) return true;
+    return false;
+  };
+
   // Pruning: spurs first, repeatedly (removing one can turn its junction into a plain chain node
   // and expose a spur of the spur), then short isolated pieces.
   for (bool changed = true; changed;) {
@@ -210,6 +240,11 @@ std::vector<Curve> medial_axis(const Surface& surface, const std::vector<double>
     for (const Branch& b : branches(g)) {
       if (b.closed) continue;
       const int d0 = degree[b.nodes.front()], d1 = degree[b.nodes.back()];
+      if ((d0 == 1 || d1 == 1) && stands_on_sources(b, degree) && along_characteristics(b)) {
+        remove.insert(remove.end(), b.segs.begin(), b.segs.end());
+        changed = true;
+        continue;
+      }
       const bool spur = (d0 == 1 && d1 >= 3) || (d1 == 1 && d0 >= 3);
       if (!spur) continue;
       const double junction_u = g.value[d0 >= 3 ? b.nodes.front() : b.nodes.back()];
@@ -232,7 +267,8 @@ std::vector<Curve> medial_axis(const Surface& surface, const std::vector<double>
     }
     out.push_back(std::move(c));
   }
-  return out;
+  // Branches share their junction nodes exactly; the tolerance only absorbs rounding.
+  return join_curves(std::move(out), 1e-9 * std::max(mean_edge, 1e-300));
 }
 
 }  // namespace agmap

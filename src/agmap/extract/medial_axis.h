@@ -9,6 +9,11 @@
 // it joins them at its centre (a branch end or a junction). The pieces are then pruned: a spur (a
 // branch from a junction to a free end) shorter than max(prune_length, prune_radius_ratio * u at
 // the junction) is removed, repeatedly, and any remaining piece shorter than prune_length too.
+// A spur or piece that stands on the source set (its free end within 3 mean edge lengths, in u)
+// and runs along the characteristics is removed whatever its length: fronts meet across a shock,
+// never along a characteristic (on a straight stretch of the set, TI's direction noise makes
+// such spurs every few edges; a corner's bisector meets the characteristics at half the corner's
+// angle and stays). The branches left are joined into the longest polylines (join_curves).
 #pragma once
 #include <vector>
 
@@ -35,16 +40,24 @@ struct MedialAxisOptions {
   MedialCriterion criterion = MedialCriterion::direction_angle;
   double separation_ratio = 1.5;
   double min_angle_degrees = 60;
+  // direction_angle: and the ends' downwind directions close in along the edge at least this fast
+  // (|W_j - W_i| projected on the edge's direction; 2 across a strip's mid-line).
+  double min_closing = 0.1;
   // Spurs and pieces shorter than this are noise. < 0: three mean edge lengths.
   double prune_length = -1;
   // Spurs shorter than this times u at their junction are noise too (0 turns it off).
   double prune_radius_ratio = 0.5;
+  // A branch standing on the source set whose chord has a mean |cos| with the characteristic
+  // directions at its points above this runs along them: removed (0.71 on a right angle's
+  // bisector, 0.97 on that of a 150-degree corner; > 1 turns it off).
+  double characteristic_cosine = 0.9;
 };
 
 // surface: #V x 3, #F x 3. u: #V distances from the source set (+inf unreached); direction: #V x 3
 // unit upwind tangents; label: #V indices into `sources` (-1 unreached), as the solver returns
 // them; sources: the source vertex ids the map was solved from. Returns the axis as curves of kind
-// medial_axis, one per branch between junctions and ends, with interpolated u per point.
+// medial_axis, the branches joined into the longest polylines (through a junction, the
+// straightest continuation), with interpolated u per point.
 // Throws agmap::Error when the arrays do not match the surface or a label is out of range.
 std::vector<Curve> medial_axis(const Surface& surface, const std::vector<double>& u, const RowMatrixX3d& direction,
                                const std::vector<int>& label, const std::vector<int>& sources,

@@ -59,7 +59,8 @@ std::vector<Curve> features(const BakeSettings& s, const Surface& surface, const
   MapView view{&map.distance, &map.direction};
   PathOptions path_options;
   path_options.upwind_reach = map.stats.h_max * map.stats.gamma;
-  std::vector<Curve> curves = feature_curves(surface, set, view, path_options);
+  // Traces from one group's queries meet at their seeds: joined there into the feature's lines.
+  std::vector<Curve> curves = join_curves(feature_curves(surface, set, view, path_options), 1e-9 * bbox_diagonal(surface));
   r["curves"] = curves.size();
   return curves;
 }
@@ -71,8 +72,12 @@ std::vector<Curve> bake_curves(const BakeSettings& s, const Surface& surface, co
                                const Curvature* curvature, const SolverOptions& solver_options,
                                nlohmann::json& report) {
   std::vector<Curve> all;
+  // Per kind: its pieces (the polylines written) and their total length.
   auto take = [&](std::vector<Curve> curves, const char* name) {
     report[name] = curves.size();
+    double length = 0;
+    for (const Curve& c : curves) length += curve_length(c);
+    report[std::string(name) + "_length"] = length;
     for (auto& c : curves) all.push_back(std::move(c));
   };
   if (s.isocontours > 0 || !s.levels.empty()) {
