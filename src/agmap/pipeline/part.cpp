@@ -12,6 +12,7 @@
 #include "agmap/pipeline/bake_points.h"
 #include "agmap/pipeline/cloud_curves.h"
 #include "agmap/pipeline/curves.h"
+#include "agmap/pipeline/progress.h"
 #include "agmap/solver/ag_map.h"
 #include "agmap/speed/basic.h"
 #include "agmap/speed/curvature_speed.h"
@@ -90,7 +91,12 @@ void bake_mesh(const BakeSettings& settings, const Part& part, const std::vector
     out.curvature_direction = curv->e2;
   }
   say("solve", 0.1);
-  const AGMap map = ag_map(surface, speed, out.sources, solver_options);
+  // The accepted fraction as it grows ("solve: 40% accepted, ~12 s left"); the ridge and valley
+  // maps of bake_curves report none of their own.
+  SolverOptions solve_options = solver_options;
+  solve_options.progress =
+      solve_progress([&say](const std::string& stage, double f) { say(stage.c_str(), f); }, 0.1, 0.8);
+  const AGMap map = ag_map(surface, speed, out.sources, solve_options);
   out.distance = map.distance;
   out.seconds.add_solve(map.stats);
   out.report["speed"] = speed_report;

@@ -4,6 +4,7 @@
 //       sets of empty triangles on tangent planes, the near front within h * gamma, update eq. (5).
 //   ts: the same OUM on the mesh's own triangles (Sethian and Vladimirsky), the paper's baseline.
 #pragma once
+#include <functional>
 #include <memory>
 #include <vector>
 
@@ -58,6 +59,9 @@ struct SolverOptions {
   // front chords (front_chords.h says why), for every speed. clearance = 0 turns them off: the
   // paper's NF, the AF segments alone.
   FrontChordOptions chords;
+  // Called with the fraction of the surface's vertices accepted so far, about every 1/200 of
+  // them, from the thread that solves (empty: none). For progress bars; it must not throw.
+  std::function<void(double accepted_fraction)> progress;
 };
 
 struct SolveStats {

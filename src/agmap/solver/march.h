@@ -148,6 +148,18 @@ struct March {
     return true;
   }
 
+  // SolverOptions::progress, called every `progress_step` acceptances.
+  const std::function<void(double)>* progress = nullptr;
+  long long progress_count = 0, progress_step = 1;
+  void accepted_one() {
+    if (progress && ++progress_count % progress_step == 0) (*progress)(double(progress_count) / double(n));
+  }
+  void watch_progress(const std::function<void(double)>& f) {
+    if (!f) return;
+    progress = &f;
+    progress_step = std::max<long long>(1, n / 200);
+  }
+
   void push(int v) {
     heap.emplace_back(u[v], v);
     std::push_heap(heap.begin(), heap.end(), std::greater<>());

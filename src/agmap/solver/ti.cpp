@@ -464,7 +464,7 @@ struct TiMarch : March {
     for (int v = 0; v < n; ++v)
       if (state[v] == kConsidered && std::isfinite(u[v])) push(v);
     for (;;) {
-      for (int v = pop(); v >= 0; v = pop()) accept(v);
+      for (int v = pop(); v >= 0; v = pop()) accept(v), accepted_one();
       // Safety net: a vertex with a tentative time that no live candidate set holds (a pocket
       // left where fronts met) is made Considered so that it is accepted rather than lost.
       size_t keep = 0;
@@ -508,6 +508,7 @@ void march_ti(const Surface& surface, const SpeedField& field, const Neighbourho
   // f1 and euclidean maps of tests/pipeline/cloud_curvature.cpp, which must agree up to a
   // constant, differed by 2% at one point instead of 2e-4).
   m.max_segment_spacings = surface.F.rows() > 0 ? options.max_segment_spacings : 0.0;
+  m.watch_progress(options.progress);
   m.run(sources);
   out.stats.fallback_accepts = m.fallback;
   out.stats.mean_candidates = m.created_segments ? double(m.candidate_total) / double(m.created_segments) : 0.0;

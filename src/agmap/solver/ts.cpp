@@ -74,7 +74,7 @@ struct TsMarch : March {
   void run(const std::vector<int>& sources) {
     const std::vector<int> unique = seed(sources);
     for (int s : unique) accept(s, true);
-    for (int v = pop(); v >= 0; v = pop()) accept(v, false);
+    for (int v = pop(); v >= 0; v = pop()) accept(v, false), accepted_one();
   }
 };
 
@@ -85,6 +85,7 @@ void march_ts(const Surface& surface, const SpeedField& field, const Adjacency& 
   TsMarch m(surface, field, adjacency, h * gamma, options.projection, out);
   m.prune = options.prune;
   m.scan_minimiser = options.scan_minimiser;
+  m.watch_progress(options.progress);
   m.run(sources);
   out.stats.mean_update_region = m.accepted ? double(m.region_total) / double(m.accepted) : 0.0;
   out.stats.front_segments = long(m.segment_total);
