@@ -68,6 +68,12 @@ function(agmap_stage name)
 endfunction()
 
 configure_file(src/agmap/version.h.in ${PROJECT_BINARY_DIR}/generated/agmap/version.h @ONLY)
+# The build's identity (commit, dirty flag; a source hash without git), refreshed on every build.
+add_custom_target(agmap_build_id
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DOUT=${PROJECT_BINARY_DIR}/generated/agmap/build_id.h
+          -P ${PROJECT_SOURCE_DIR}/cmake/build_id.cmake
+  BYPRODUCTS ${PROJECT_BINARY_DIR}/generated/agmap/build_id.h
+  COMMENT "agmap build identity")
 agmap_stage(mesh Eigen3::Eigen TBB::tbb)
 target_include_directories(agmap_mesh PUBLIC ${PROJECT_BINARY_DIR}/generated)
 agmap_stage(io agmap_mesh TinyGLTF::TinyGLTF tinyobjloader::tinyobjloader nlohmann_json::nlohmann_json draco::draco)
@@ -89,6 +95,7 @@ set_target_properties(agmap_oiio PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${PROJECT_B
 target_compile_definitions(agmap_bake PRIVATE AGMAP_OIIO_MODULE_PATH="$<TARGET_FILE:agmap_oiio>")
 add_dependencies(agmap_bake agmap_oiio)
 agmap_stage(pipeline agmap_io agmap_extract agmap_bake nlohmann_json::nlohmann_json)
+add_dependencies(agmap_pipeline agmap_build_id)
 
 add_executable(agmap tools/agmap/main.cpp)
 target_link_libraries(agmap PRIVATE agmap_pipeline CLI11::CLI11)

@@ -153,6 +153,9 @@ struct PointCurves {
 
 struct WriteOptions {
   nlohmann::json extras;            // merged into asset.extras.agmap of the output
+  // asset.generator of the output ("agmap 0.1.0 (git:...)"); the input's, when it had one and
+  // differs, goes to asset.extras.agmap.input_generator. Empty: the input's generator is kept.
+  std::string generator;
   // What FLOAT attributes (and curve _AG_DISTANCE) store where a value is not finite or a vertex
   // has no welded vertex: -1 by default, a finite sentinel that keeps the file validator-clean
   // (glTF-Validator reports every NaN or infinity in an accessor as ACCESSOR_INVALID_FLOAT); NaN
@@ -161,6 +164,11 @@ struct WriteOptions {
   std::vector<EmbeddedTexture> textures;    // images to embed (see EmbeddedTexture)
   std::vector<PointOutputs> points;         // new accessors on POINTS primitives (glTF input only)
   std::vector<PointCurves> point_curves;    // line nodes for POINTS clouds (glTF input only)
+  // Also write the map as a TEXCOORD set on every primitive that gets _AG_DISTANCE: the next free
+  // set of that primitive, u = _AG_DISTANCE (non_finite_value where unreached, 0 when that is not
+  // finite), v = _AG_REACHED (1 or 0); its accessor is named "AG_map_texcoord". Tools and engines
+  // that drop custom attributes (gltfpack, most engines) keep it.
+  bool map_texcoord = false;
 };
 
 // Writes `asset` with `outputs` (one per asset.meshes entry, or none) to `path`: .glb or .gltf by

@@ -20,6 +20,7 @@
 #include "agmap/error.h"
 #include "agmap/io/accessor.h"
 #include "agmap/io/document.h"
+#include "agmap/io/gltf_refs.h"
 #include "agmap/io/draco.h"
 #include "agmap/io/limits.h"
 
@@ -233,6 +234,20 @@ Asset load_gltf(const std::string& path, const LoadOptions& options) {
   }
   if (!ok) throw fail(one_line(err.empty() ? "tinygltf could not load it" : err));
   for (const auto& [mi, pi, ai] : draco_indices) doc->model.meshes[mi].primitives[pi].indices = ai;
+  // An earlier agmap output: its UV atlas and --map-texcoord sets and its AG_* meshes (curves, the
+  // texture preview) are agmap's own, not the asset's; the re-bake makes them again (gltf_refs.h),
+  // so the loader reads the asset as it was before.
+  const bool agmap_output = written_by_agmap(doc->json);
+  if (agmap_output) {
+    for (tinygltf::Mesh& mesh : doc->model.meshes)
+      for (tinygltf::Primitive& prim : mesh.primitives)
+        for (auto it = prim.attributes.begin(); it != prim.attributes.end();) {
+          const bool ours = it->first.rfind("TEXCOORD_", 0) == 0 && it->second >= 0 &&
+                            it->second < static_cast<int>(doc->model.accessors.size()) &&
+                            agmap_texcoord_name(doc->model.accessors[it->second].name);
+          it = ours ? prim.attributes.erase(it) : std::next(it);
+        }
+  }
   const tinygltf::Model& model = doc->model;
   if (model.buffers.size() != (doc->json.contains("buffers") ? doc->json["buffers"].size() : 0))
     throw fail("buffer count differs between parsers");
@@ -251,6 +266,7 @@ Asset load_gltf(const std::string& path, const LoadOptions& options) {
   int point_count = 0;
   for (int mi = 0; mi < static_cast<int>(model.meshes.size()); ++mi) {
     const tinygltf::Mesh& mesh = model.meshes[mi];
+    if (agmap_output && mesh.name.rfind("AG_", 0) == 0) continue;
     const std::string mesh_name = mesh.name.empty() ? "mesh " + std::to_string(mi) : "mesh '" + mesh.name + "'";
     std::vector<double> pos;
     std::vector<int> tri;

@@ -1,6 +1,7 @@
 // inspect_json / inspect_text: the report behind `agmap inspect`.
 #include "agmap/io/inspect.h"
 
+#include <fstream>
 #include <sstream>
 
 #include "agmap/io/document.h"
@@ -159,6 +160,51 @@ std::string inspect_text(const Asset& asset) {
       << " (carried through)\n";
   }
   return o.str();
+}
+
+nlohmann::json inspect_ply_json(const PlyAsset& ply) {
+  using nlohmann::json;
+  json j;
+  j["file"] = ply.path;
+  j["format"] = "ply";
+  j["encoding"] = ply.binary ? "binary" : "ascii";
+  j["points"] = ply.cloud.P.rows();
+  j["normals"] = ply.cloud.N.rows() > 0;
+  // The header as written: "element NAME COUNT" lines, each followed by its "property ..." lines.
+  json elements = json::array();
+  std::ifstream in(ply.path, std::ios::binary);
+  std::string line;
+  while (std::getline(in, line) && line.rfind("end_header", 0) != 0) {
+    std::istringstream ss(line);
+    std::string word;
+    ss >> word;
+    if (word == "element") {
+      std::string name;
+      long long count = 0;
+      ss >> name >> count;
+      elements.push_back({{"name", name}, {"count", count}, {"properties", json::array()}});
+    } else if (word == "property" && !elements.empty()) {
+      std::string last, w;
+      while (ss >> w) last = w;  // "property float x", "property list uchar int vertex_indices"
+      elements.back()["properties"].push_back(last);
+    }
+  }
+  j["elements"] = elements;
+  return j;
+}
+
+std::string inspect_ply_text(const PlyAsset& ply) {
+  const nlohmann::json j = inspect_ply_json(ply);
+  std::ostringstream out;
+  out << ply.path << ": PLY (" << j["encoding"].get<std::string>() << "), " << j["points"].get<long long>() << " points, "
+      << (j["normals"].get<bool>() ? "with" : "without") << " normals\n";
+  for (const auto& e : j["elements"]) {
+    out << "  element " << e["name"].get<std::string>() << ": " << e["count"].get<long long>();
+    std::string props;
+    for (const auto& p : e["properties"]) props += (props.empty() ? "" : " ") + p.get<std::string>();
+    out << " (" << props << ")\n";
+  }
+  return out.str();
 }
 
 }  // namespace agmap

@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "agmap/io/asset.h"
+#include "agmap/io/point_cloud.h"
 
 namespace agmap {
 
@@ -20,5 +21,11 @@ nlohmann::json inspect_json(const Asset& asset);
 
 // The same as a few human-readable lines.
 std::string inspect_text(const Asset& asset);
+
+// A PLY file: {"file", "format": "ply", "encoding": "ascii"|"binary", "points", "normals",
+//  "elements": [{"name", "count", "properties": ["x", ...]}]} (the header's elements, e.g. vertex
+//  and face, with their property names) and the same as text.
+nlohmann::json inspect_ply_json(const PlyAsset& ply);
+std::string inspect_ply_text(const PlyAsset& ply);
 
 }  // namespace agmap

@@ -6,7 +6,8 @@
 //
 // KHR_draco_mesh_compression: the output carries the decoded indices and attributes as plain
 // accessors and the extension is dropped from those primitives (and from extensionsUsed and
-// extensionsRequired when no primitive uses it any more); the compressed buffer view stays, unused.
+// extensionsRequired when no primitive uses it any more); the compressed buffer view is dropped
+// (gltf_refs.h), as is everything agmap wrote into an input that is an earlier agmap output.
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -21,6 +22,7 @@
 #include "agmap/error.h"
 #include "agmap/io/accessor.h"
 #include "agmap/io/document.h"
+#include "agmap/io/gltf_refs.h"
 #include "agmap/io/uv.h"
 
 namespace agmap {
@@ -277,9 +279,22 @@ void attach_curves(Out& out, int mesh, int curve_mesh, const std::string& name, 
 }
 
 void put_extras(ojson& json, const WriteOptions& options) {
-  if (options.extras.is_null()) return;
-  const ojson extras = ojson::parse(options.extras.dump());
   ojson& asset = json["asset"];
+  ojson extras = options.extras.is_null() ? ojson() : ojson::parse(options.extras.dump());
+  if (!options.generator.empty()) {
+    // A re-bake keeps the first tool's name, not agmap's own earlier one.
+    const ojson* earlier = asset.contains("extras") && asset["extras"].is_object() && asset["extras"].contains("agmap") &&
+                                   asset["extras"]["agmap"].is_object() && asset["extras"]["agmap"].contains("input_generator")
+                               ? &asset["extras"]["agmap"]["input_generator"]
+                               : nullptr;
+    if (earlier)
+      extras["input_generator"] = *earlier;
+    else if (asset.contains("generator") && asset["generator"].is_string() && asset["generator"] != options.generator &&
+             asset["generator"].get<std::string>().rfind("agmap", 0) != 0)
+      extras["input_generator"] = asset["generator"];
+    asset["generator"] = options.generator;
+  }
+  if (extras.is_null()) return;
   if (!asset.contains("extras") || asset["extras"].is_object()) {
     asset["extras"]["agmap"] = extras;
   } else if (!json.contains("extras") || json["extras"].is_object()) {
@@ -287,10 +302,12 @@ void put_extras(ojson& json, const WriteOptions& options) {
   }
 }
 
-// The input's glTF with every buffer merged into out.bin and its images embedded.
-void copy_gltf(const AssetDocument& doc, Out& out, bool glb) {
+// The input's glTF with every buffer merged into out.bin and its images embedded; of an earlier
+// agmap output, without agmap's attributes, and the objects to drop (gltf_refs.h).
+GltfDrop copy_gltf(const AssetDocument& doc, Out& out, bool glb) {
   out.json = doc.json;
   ojson& j = out.json;
+  const GltfDrop drop = written_by_agmap(j) ? strip_agmap_outputs(j) : GltfDrop{};
   std::vector<size_t> base(doc.buffers.size());
   for (size_t b = 0; b < doc.buffers.size(); ++b) base[b] = out.bin.append(doc.buffers[b].data(), doc.buffers[b].size(), 16);
   ojson merged = ojson::object();
@@ -366,6 +383,7 @@ void copy_gltf(const AssetDocument& doc, Out& out, bool glb) {
           j[key] = kept;
       }
   }
+  return drop;
 }
 
 // The OBJ as a new glTF: one vertex per distinct (v, vt, vn) corner, one primitive, one node.
@@ -410,7 +428,11 @@ std::vector<int> build_obj_gltf(const AssetDocument& doc, Out& out, const Eigen:
   prim["attributes"]["POSITION"] = out.add_float_accessor(p, 3, true);
   if (nrm) prim["attributes"]["NORMAL"] = out.add_float_accessor(n, 3, false);
   if (uv) prim["attributes"]["TEXCOORD_0"] = out.add_float_accessor(t, 2, false);
-  if (new_uv) prim["attributes"]["TEXCOORD_" + std::to_string(new_set)] = out.add_float_accessor(t_new, 2, false);
+  if (new_uv) {
+    const int acc = out.add_float_accessor(t_new, 2, false);
+    out.json["accessors"][acc]["name"] = "AG_atlas";  // gltf_refs.h: a re-bake makes it again
+    prim["attributes"]["TEXCOORD_" + std::to_string(new_set)] = acc;
+  }
   prim["indices"] = out.add_index_accessor(idx, static_cast<uint32_t>(input_of.size()));
   prim["mode"] = TINYGLTF_MODE_TRIANGLES;
   j["meshes"] = ojson::array({{{"name", name}, {"primitives", ojson::array({prim})}}});
@@ -433,6 +455,24 @@ int gather_accessor(const AssetDocument& doc, Out& out, int acc, const std::vect
     if (in.contains(key)) g[key] = in[key];
   g["count"] = original.size();
   return out.add_accessor(std::move(g));
+}
+
+// --map-texcoord: u = distance, v = reached, as the next free TEXCOORD set of `prim`.
+void add_map_texcoord(Out& out, ojson& prim, const std::vector<float>& distance, const std::vector<uint8_t>& reached,
+                      float missing) {
+  if (distance.empty() || distance.size() != reached.size()) return;
+  std::vector<float> t;
+  t.reserve(2 * distance.size());
+  for (size_t k = 0; k < distance.size(); ++k) {
+    const float u = reached[k] ? distance[k] : missing;
+    t.push_back(std::isfinite(u) ? u : 0.f);
+    t.push_back(reached[k] ? 1.f : 0.f);
+  }
+  int set = 0;
+  while (prim["attributes"].contains("TEXCOORD_" + std::to_string(set))) ++set;
+  const int acc = out.add_float_accessor(t, 2, false);
+  out.json["accessors"][acc]["name"] = "AG_map_texcoord";
+  prim["attributes"]["TEXCOORD_" + std::to_string(set)] = acc;
 }
 
 int push_to(ojson& json, const char* key, ojson value) {
@@ -591,10 +631,11 @@ void write_asset(const Asset& asset, const std::vector<MeshOutputs>& outputs, co
   }
 
   Out out;
+  GltfDrop drop;
   std::vector<int> obj_input_of;
   const NewUVSet* obj_uv = !outputs.empty() && outputs[0].new_uv_set.set >= 0 ? &outputs[0].new_uv_set : nullptr;
   if (doc.kind == AssetDocument::Kind::gltf)
-    copy_gltf(doc, out, ext == ".glb");
+    drop = copy_gltf(doc, out, ext == ".glb");
   else
     obj_input_of = obj_uv ? build_obj_gltf(doc, out, &obj_uv->corner_uv.at(0), obj_uv->set) : build_obj_gltf(doc, out);
 
@@ -627,10 +668,14 @@ void write_asset(const Asset& asset, const std::vector<MeshOutputs>& outputs, co
         std::vector<float> t;
         for (Eigen::Index v = 0; v < split.vertex_uv.rows(); ++v)
           t.push_back(static_cast<float>(split.vertex_uv(v, 0))), t.push_back(static_cast<float>(split.vertex_uv(v, 1)));
-        prim["attributes"]["TEXCOORD_" + std::to_string(nuv.set)] = out.add_float_accessor(t, 2, false);
+        const int atlas = out.add_float_accessor(t, 2, false);
+        out.json["accessors"][atlas]["name"] = "AG_atlas";  // gltf_refs.h: a re-bake makes it again
+        prim["attributes"]["TEXCOORD_" + std::to_string(nuv.set)] = atlas;
         copies[p] = split.original_vertex;
       }
     }
+    std::vector<std::vector<float>> map_distance(m.primitives.size());  // --map-texcoord's u and v
+    std::vector<std::vector<uint8_t>> map_reached(m.primitives.size());
     for (const VertexAttribute& attr : outputs[i].attributes) {
       for (size_t p = 0; p < m.primitives.size(); ++p) {
         const PrimitiveRange& pr = m.primitives[p];
@@ -653,8 +698,14 @@ void write_asset(const Asset& asset, const std::vector<MeshOutputs>& outputs, co
         const int acc = attr.unsigned_byte ? out.add_ubyte_accessor(u, attr.components)
                                            : out.add_float_accessor(f, attr.components, false);
         out.json["meshes"][m.mesh]["primitives"][pr.primitive]["attributes"][attr.name] = acc;
+        if (options.map_texcoord && attr.name == "_AG_DISTANCE" && attr.components == 1) map_distance[p] = f;
+        if (options.map_texcoord && attr.name == "_AG_REACHED" && attr.components == 1) map_reached[p] = u;
       }
     }
+    if (options.map_texcoord)
+      for (size_t p = 0; p < m.primitives.size(); ++p)
+        add_map_texcoord(out, out.json["meshes"][m.mesh]["primitives"][m.primitives[p].primitive], map_distance[p],
+                         map_reached[p], missing);
     for (const CurveSet& cs : outputs[i].curves) {
       const int cm = add_curve_mesh(out, cs, missing);
       if (cm >= 0) attach_curves(out, m.mesh, cm, cs.node_name);
@@ -667,6 +718,8 @@ void write_asset(const Asset& asset, const std::vector<MeshOutputs>& outputs, co
       throw Error(path + ": point outputs for primitive " + std::to_string(po.point_primitive) + ", which does not exist");
     const PointPrimitive& pp = asset.point_primitives[po.point_primitive];
     const size_t np = static_cast<size_t>(pp.positions.rows());
+    std::vector<float> map_distance;
+    std::vector<uint8_t> map_reached;
     for (const VertexAttribute& attr : po.attributes) {
       if (attr.components < 1 || attr.components > 4 || attr.values.size() != np * attr.components)
         throw Error(path + ": attribute " + attr.name + " has " + std::to_string(attr.values.size()) + " values for " +
@@ -679,14 +732,18 @@ void write_asset(const Asset& asset, const std::vector<MeshOutputs>& outputs, co
           u[k] = std::isfinite(x) ? static_cast<uint8_t>(std::lround(std::clamp(x, 0.0, 255.0))) : 0;
         }
         acc = out.add_ubyte_accessor(u, attr.components);
+        if (attr.name == "_AG_REACHED" && attr.components == 1) map_reached = u;
       } else {
         std::vector<float> f(attr.values.size());
         for (size_t k = 0; k < f.size(); ++k)
           f[k] = std::isfinite(attr.values[k]) ? static_cast<float>(attr.values[k]) : missing;
         acc = out.add_float_accessor(f, attr.components, false);
+        if (attr.name == "_AG_DISTANCE" && attr.components == 1) map_distance = f;
       }
       out.json["meshes"][pp.mesh]["primitives"][pp.primitive]["attributes"][attr.name] = acc;
     }
+    if (options.map_texcoord)
+      add_map_texcoord(out, out.json["meshes"][pp.mesh]["primitives"][pp.primitive], map_distance, map_reached, missing);
   }
   // Curves of POINTS clouds: in their mesh's frame under its nodes, or world curves at the root.
   for (const PointCurves& pc : options.point_curves) {
@@ -711,6 +768,8 @@ void write_asset(const Asset& asset, const std::vector<MeshOutputs>& outputs, co
   }
   for (const EmbeddedTexture& et : options.textures) embed_texture(out, asset, et);
   put_extras(out.json, options);
+  // A re-bake replaces agmap's earlier outputs; a decoded Draco primitive's compressed view goes.
+  if (doc.kind == AssetDocument::Kind::gltf) compact_gltf(out.json, out.bin.bytes, doc.json, drop);
 
   while (out.bin.bytes.size() % 4) out.bin.bytes.push_back(0);
   ojson& buffer = out.json["buffers"];

@@ -13,6 +13,7 @@
 
 #include "agmap/error.h"
 #include "agmap/pipeline/options.h"
+#include "agmap/build_id.h"
 #include "agmap/version.h"
 
 namespace agmap {
@@ -119,9 +120,14 @@ nlohmann::json location_free_settings(const BakeSettings& settings) {
   return s;
 }
 
+const char* build_id() { return AGMAP_BUILD_ID; }
+
+std::string version_line() { return std::string("agmap ") + AGMAP_VERSION + " (" + AGMAP_BUILD_ID + ")"; }
+
 std::string bake_fingerprint(const BakeSettings& settings) {
   Hasher h;
   h.add(std::string(AGMAP_VERSION));
+  h.add(std::string(AGMAP_BUILD_ID));  // another build may make other outputs from the same input
   h.add(location_free_settings(settings).dump());
   const fs::path input(settings.input);
   const std::string text = read_file(input);

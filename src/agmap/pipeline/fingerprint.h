@@ -1,4 +1,4 @@
-// A bake's fingerprint: a hash of agmap's version, the bytes of every file of the input asset
+// A bake's fingerprint: a hash of agmap's version and build identity, the bytes of every file of the input asset
 // (the .gltf and the buffers and images it names) and the settings. Each output records it in
 // its extras, so that a batch run can skip a job whose output is up to date, and `batch --cache`
 // stores finished outputs under it. It does not depend on where the input and the outputs are:
@@ -18,6 +18,11 @@ namespace agmap {
 // The settings as the fingerprint sees them: the input and output as file names, every other
 // path relative to the output's folder, no report path (where the report goes changes no output).
 nlohmann::json location_free_settings(const BakeSettings& settings);
+// The identity of this build (cmake/build_id.cmake): "git:<commit>", "git:<commit>-dirty.<hash>"
+// or "src:<hash of the sources>".
+const char* build_id();
+// "agmap 0.1.0 (git:...)": what --version prints and asset.generator says.
+std::string version_line();
 
 // 32 hex digits. Throws agmap::Error when the input cannot be read.
 std::string bake_fingerprint(const BakeSettings& settings);

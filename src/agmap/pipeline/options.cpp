@@ -104,10 +104,10 @@ const std::vector<Entry>& table() {
                 : json(s.point_clouds == PointCloudGrouping::mesh ? "mesh" : "primitive");
        }},
       // Side outputs
-      {{"dump-values", K::path, "Write one value per input vertex (%.9g; -1, or --unreached-value, where no source reaches)", {}},
+      {{"dump-values", K::path, "Write one value per input vertex (%.9g; -1, or --unreached-value, where no source reaches); '-': stdout", {}},
        [](BakeSettings& s, const json& v) { s.dump_values = v.get<std::string>(); },
        [](const BakeSettings& s) { return json(s.dump_values); }},
-      {{"report", K::path, "Write a JSON report: settings, counts, h, gamma, timings", {}},
+      {{"report", K::path, "Write a JSON report: settings, counts, h, gamma, timings; '-': stdout", {}},
        [](BakeSettings& s, const json& v) { s.report = v.get<std::string>(); },
        [](const BakeSettings& s) { return json(s.report); }},
       {{"write-curvature", K::flag, "Add _AG_KMIN, _AG_KMAX (FLOAT) and _AG_KDIR_MAX (VEC3): the principal curvatures and the direction of k_max", {}},
@@ -124,7 +124,7 @@ const std::vector<Entry>& table() {
          return s.unreached_value == kDefaultUnreachedValue ? json() : json(s.unreached_value);
        }},
       // Curves
-      {{"curves-json", K::path, "Write every curve as JSON polylines (points, values, kind, level or source; a glTF POINTS cloud's curves name their \"cloud\" and \"coordinates\" instead of a mesh); the only place a PLY cloud's curves go", {}},
+      {{"curves-json", K::path, "Write every curve as JSON polylines (points, values, kind, level or source; a glTF POINTS cloud's curves name their \"cloud\" and \"coordinates\" instead of a mesh); the only place a PLY cloud's curves go; '-': stdout", {}},
        [](BakeSettings& s, const json& v) { s.curves_json = v.get<std::string>(); },
        [](const BakeSettings& s) { return json(s.curves_json); }},
       {{"isocontours", K::integer, "N isocontours at evenly spaced levels inside the reached range (clouds too: glTF line nodes, or --curves-json for PLY)", {}, 0, 100000},
@@ -179,6 +179,9 @@ const std::vector<Entry>& table() {
       {{"direction-attribute", K::flag, "Add _AG_DIRECTION (VEC3): the characteristic direction at each vertex", {}},
        [](BakeSettings& s, const json& v) { s.direction_attribute = v.get<bool>(); },
        [](const BakeSettings& s) { return json(s.direction_attribute); }},
+      {{"map-texcoord", K::flag, "Also write the map as the next free TEXCOORD set (u = distance, v = 1 where reached, else 0), which gltfpack and engines keep where they drop _AG_* attributes", {}},
+       [](BakeSettings& s, const json& v) { s.map_texcoord = v.get<bool>(); },
+       [](const BakeSettings& s) { return s.map_texcoord ? json(true) : json(); }},
   };
   return entries;
 }
@@ -351,6 +354,14 @@ const OptionSpec* find_bake_option(const std::string& name) {
   for (const auto& spec : bake_options())
     if (name == spec.name) return &spec;
   return nullptr;
+}
+
+json option_defaults();  // below, beside the schema that shows them too
+
+json option_default(const OptionSpec& spec) {
+  static const json defaults = option_defaults();
+  const auto it = defaults.find(spec.name);
+  return it == defaults.end() || it->is_boolean() ? json() : *it;
 }
 
 void apply_option(BakeSettings& settings, const OptionSpec& spec, const json& value, const std::string& base_dir) {

@@ -35,6 +35,10 @@ struct OptionSpec {
 const std::vector<OptionSpec>& bake_options();
 const OptionSpec* find_bake_option(const std::string& name);
 
+// The option's value in a default BakeSettings, as apply_option takes it; null where agmap
+// chooses it per input (B, anisotropy, the medial-axis pruning) or there is none (paths, lists).
+nlohmann::json option_default(const OptionSpec& spec);
+
 // Sets one option from its JSON value (a manifest field, or a command-line value converted by
 // option_value_from_text). Throws agmap::Error("<name>: <problem>") on a wrong type or range.
 // `base_dir` resolves relative paths (empty: leave them as they are).

@@ -41,6 +41,10 @@ void OutputFiles::make_folders(const std::string& path) {
 }
 
 void OutputFiles::write_text(const std::string& path, const std::string& text) {
+  if (path == "-") {  // stdout: printed by commit(), so that a failed bake prints none of it
+    stdout_text_ += text;
+    return;
+  }
   const fs::path target(path);
   make_folders(path);
   const fs::path tmp = target.string() + ".agmap-tmp";
@@ -72,6 +76,7 @@ void OutputFiles::write_with(const std::string& path, const std::function<void(c
 
 std::vector<std::string> OutputFiles::commit() {
   committed_ = true;
+  if (!stdout_text_.empty()) std::fwrite(stdout_text_.data(), 1, stdout_text_.size(), stdout), std::fflush(stdout);
   return written_;
 }
 

@@ -12,6 +12,7 @@ namespace agmap {
 // Collects the files one bake writes. Each is written atomically (a temporary file beside it,
 // then a rename), its missing parent folders made first, as build tools and Blender do; if the
 // bake fails before commit(), the destructor removes them all, and the folders it made.
+// The path "-" of write_text means stdout: the text is held and printed by commit().
 class OutputFiles {
  public:
   OutputFiles() = default;
@@ -27,6 +28,7 @@ class OutputFiles {
   void make_folders(const std::string& path);
   std::vector<std::string> written_;
   std::vector<std::string> made_folders_;  // outermost first
+  std::string stdout_text_;
   bool committed_ = false;
 };
 

@@ -19,6 +19,7 @@ nlohmann::json percentiles_json(const Percentiles& p) {
 
 void start_report(nlohmann::json& report, const BakeSettings& settings) {
   report["agmap_version"] = AGMAP_VERSION;
+  report["agmap_build"] = build_id();
   report["settings"] = settings_to_json(settings);
 }
 
@@ -55,6 +56,9 @@ std::vector<std::string> finish_report(nlohmann::json& report, const BakeSetting
 void set_provenance(WriteOptions& options, const BakeSettings& settings) {
   options.non_finite_value = settings.unreached_value;
   options.extras["version"] = AGMAP_VERSION;
+  options.extras["build"] = build_id();
+  options.map_texcoord = settings.map_texcoord;
+  options.generator = version_line();
   options.extras["fingerprint"] = bake_fingerprint(settings);
   options.extras["settings"] = portable_settings(settings);
 }

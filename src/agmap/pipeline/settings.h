@@ -52,6 +52,7 @@ struct BakeSettings {
   std::string curves_json;
   bool write_curvature = false;           // _AG_KMIN, _AG_KMAX, _AG_KDIR_MAX
   bool direction_attribute = false;       // _AG_DIRECTION
+  bool map_texcoord = false;              // the map also as a TEXCOORD set (u distance, v reached)
 
   // Curves.
   int isocontours = 0;

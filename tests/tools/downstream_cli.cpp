@@ -1,0 +1,197 @@
+// End to end: what happens to agmap's map downstream, through the real npm tools (pinned in
+// tests/downstream, installed by scripts/install-deps). glTF-Transform keeps the _AG_* attributes
+// and the --map-texcoord set; gltfpack 1.3 drops the attributes ("ignoring custom attribute") and
+// keeps the set with -kv, exactly with -vtf. Values are compared vertex by vertex, matched by the
+// asset's own UVs where the tool reorders vertices. docs/outputs.md lists which flags keep what.
+#include <catch2/catch.hpp>
+
+#include <tiny_gltf.h>
+
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <map>
+
+#include "support/paths.h"
+#include "support/run.h"
+#include "support/validator.h"
+
+using namespace agmap::test;
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string tool(const std::string& name) {
+  const std::string path = source_dir("tests/downstream/node_modules/.bin/" + name);
+  INFO("missing " << path << ": run scripts/install-deps (npm ci in tests/downstream)");
+  REQUIRE(fs::exists(path));
+  return path;
+}
+
+tinygltf::Model load(const std::string& path) {
+  tinygltf::TinyGLTF loader;
+  tinygltf::Model model;
+  std::string err, warn;
+  INFO(err);
+  REQUIRE(loader.LoadBinaryFromFile(&model, &err, &warn, path));
+  return model;
+}
+
+// An accessor's values as doubles, count x components (normalized integers mapped to [0, 1]).
+std::vector<double> values(const tinygltf::Model& m, int index) {
+  const tinygltf::Accessor& a = m.accessors.at(index);
+  const tinygltf::BufferView& v = m.bufferViews.at(a.bufferView);
+  const int comps = tinygltf::GetNumComponentsInType(a.type);
+  const int size = tinygltf::GetComponentSizeInBytes(a.componentType);
+  const size_t stride = v.byteStride ? v.byteStride : size_t(size) * comps;
+  std::vector<double> out;
+  const unsigned char* base = m.buffers[v.buffer].data.data() + v.byteOffset + a.byteOffset;
+  for (size_t i = 0; i < a.count; ++i)
+    for (int c = 0; c < comps; ++c) {
+      const unsigned char* p = base + i * stride + c * size;
+      double x = 0;
+      switch (a.componentType) {
+        case TINYGLTF_COMPONENT_TYPE_FLOAT: { float f; std::memcpy(&f, p, 4); x = f; break; }
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: x = *p / (a.normalized ? 255.0 : 1.0); break;
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: { uint16_t s; std::memcpy(&s, p, 2); x = s / (a.normalized ? 65535.0 : 1.0); break; }
+        case TINYGLTF_COMPONENT_TYPE_SHORT: { int16_t s; std::memcpy(&s, p, 2); x = a.normalized ? std::max(s / 32767.0, -1.0) : s; break; }
+        default: FAIL("component type " << a.componentType);
+      }
+      out.push_back(x);
+    }
+  return out;
+}
+
+int attribute(const tinygltf::Primitive& p, const std::string& name) {
+  auto it = p.attributes.find(name);
+  return it == p.attributes.end() ? -1 : it->second;
+}
+
+// The TEXCOORD set agmap wrote for --map-texcoord (its accessor named AG_map_texcoord in agmap's
+// file; other tools may drop names, so the last set is taken when none is named).
+std::string map_set(const tinygltf::Model& m, const tinygltf::Primitive& p) {
+  std::string last;
+  for (const auto& [name, acc] : p.attributes) {
+    if (name.rfind("TEXCOORD_", 0) != 0) continue;
+    if (m.accessors[acc].name == "AG_map_texcoord") return name;
+    if (name > last) last = name;
+  }
+  return last;
+}
+
+struct Baked {
+  std::vector<double> position, distance, reached;  // per vertex of the Duck's one primitive
+};
+
+Baked baked_duck(const std::string& path) {
+  const tinygltf::Model m = load(path);
+  REQUIRE(m.meshes.size() >= 1);
+  const tinygltf::Primitive& p = m.meshes[0].primitives.at(0);
+  Baked b;
+  b.position = values(m, attribute(p, "POSITION"));
+  b.distance = values(m, attribute(p, "_AG_DISTANCE"));
+  b.reached = values(m, attribute(p, "_AG_REACHED"));
+  return b;
+}
+
+}  // namespace
+
+TEST_CASE("agmap bake --map-texcoord: u = _AG_DISTANCE, v = _AG_REACHED, on the next free set") {
+  const std::string dir = scratch_dir("downstream_texcoord");
+  const std::string out = dir + "/duck.glb";
+  const RunResult r = run_agmap({"bake", shared_data("gltf/Duck/glTF-Binary/Duck.glb"), "-o", out, "--source-vertex", "0",
+                                 "--metric", "euclidean", "--map-texcoord", "-q"});
+  INFO(r.err);
+  REQUIRE(r.exit_code == 0);
+  const ValidatorReport v = validate_gltf(out);
+  INFO(v.summary());
+  CHECK(v.errors == 0);
+  const tinygltf::Model m = load(out);
+  const tinygltf::Primitive& p = m.meshes[0].primitives[0];
+  REQUIRE(attribute(p, "TEXCOORD_0") >= 0);  // the Duck's own
+  const int t = attribute(p, "TEXCOORD_1");
+  REQUIRE(t >= 0);
+  CHECK(m.accessors[t].name == "AG_map_texcoord");
+  const std::vector<double> uv = values(m, t), d = values(m, attribute(p, "_AG_DISTANCE")),
+                            reached = values(m, attribute(p, "_AG_REACHED"));
+  REQUIRE(uv.size() == 2 * d.size());
+  double umax = 0;
+  for (size_t i = 0; i < d.size(); ++i) {
+    CHECK(uv[2 * i] == d[i]);
+    CHECK(uv[2 * i + 1] == reached[i]);
+    umax = std::max(umax, d[i]);
+  }
+  CHECK(umax > 100);  // the Duck is about 160 units across: the map is far from [0, 1]
+}
+
+TEST_CASE("downstream: glTF-Transform copy keeps _AG_DISTANCE, _AG_REACHED and the map set") {
+  const std::string dir = scratch_dir("downstream_gltf_transform");
+  const std::string out = dir + "/duck.glb", copied = dir + "/copied.glb";
+  REQUIRE(run_agmap({"bake", shared_data("gltf/Duck/glTF-Binary/Duck.glb"), "-o", out, "--source-vertex", "0", "--metric",
+                     "euclidean", "--map-texcoord", "-q"})
+              .exit_code == 0);
+  const RunResult r = run({tool("gltf-transform"), "copy", out, copied});
+  INFO(r.out << r.err);
+  REQUIRE(r.exit_code == 0);
+  const Baked a = baked_duck(out), b = baked_duck(copied);
+  CHECK(b.distance == a.distance);
+  CHECK(b.reached == a.reached);
+  const tinygltf::Model m = load(copied);
+  const tinygltf::Primitive& p = m.meshes[0].primitives[0];
+  REQUIRE(attribute(p, "TEXCOORD_1") >= 0);
+  const std::vector<double> uv = values(m, attribute(p, "TEXCOORD_1"));
+  for (size_t i = 0; i < a.distance.size(); ++i) CHECK(uv[2 * i] == a.distance[i]);
+}
+
+TEST_CASE("downstream: gltfpack drops _AG_* attributes; with -kv -vtf it keeps the map set exactly") {
+  const std::string dir = scratch_dir("downstream_gltfpack");
+  const std::string out = dir + "/duck.glb";
+  REQUIRE(run_agmap({"bake", shared_data("gltf/Duck/glTF-Binary/Duck.glb"), "-o", out, "--source-vertex", "0", "--metric",
+                     "euclidean", "--map-texcoord", "-q"})
+              .exit_code == 0);
+  // The map by the Duck's own UV (gltfpack bakes node transforms into positions and quantizes
+  // them; with -vtf it keeps texture coordinates as floats, so TEXCOORD_0 finds each vertex).
+  const tinygltf::Model in = load(out);
+  const tinygltf::Primitive& ip = in.meshes[0].primitives[0];
+  const std::vector<double> in_uv = values(in, attribute(ip, "TEXCOORD_0")), in_u = values(in, attribute(ip, "_AG_DISTANCE"));
+  std::map<std::pair<double, double>, double> at;
+  std::map<std::pair<double, double>, int> uses;
+  for (size_t i = 0; i < in_u.size(); ++i) {
+    const std::pair<double, double> key{in_uv[2 * i], in_uv[2 * i + 1]};
+    at[key] = in_u[i];
+    ++uses[key];
+  }
+
+  // Without -kv, gltfpack drops the map set too: no material reads it.
+  const RunResult plain = run({tool("gltfpack"), "-i", out, "-o", dir + "/plain.glb"});
+  INFO(plain.out << plain.err);
+  REQUIRE(plain.exit_code == 0);
+  CHECK((plain.out + plain.err).find("ignoring custom attribute _AG_DISTANCE") != std::string::npos);
+  CHECK(attribute(load(dir + "/plain.glb").meshes[0].primitives[0], "TEXCOORD_1") < 0);
+
+  const std::string packed = dir + "/packed.glb";
+  const RunResult r = run({tool("gltfpack"), "-kv", "-vtf", "-i", out, "-o", packed});
+  INFO(r.out << r.err);
+  REQUIRE(r.exit_code == 0);
+  CHECK(validate_gltf(packed).errors == 0);
+  const tinygltf::Model m = load(packed);
+  size_t matched = 0, total = 0;
+  for (const tinygltf::Mesh& mesh : m.meshes)
+    for (const tinygltf::Primitive& p : mesh.primitives) {
+      CHECK(attribute(p, "_AG_DISTANCE") < 0);
+      REQUIRE(attribute(p, "TEXCOORD_1") >= 0);
+      const std::vector<double> uv0 = values(m, attribute(p, "TEXCOORD_0")), uv = values(m, attribute(p, "TEXCOORD_1"));
+      for (size_t i = 0; i < uv.size() / 2; ++i) {
+        ++total;
+        const std::pair<double, double> key{uv0[2 * i], uv0[2 * i + 1]};
+        auto it = at.find(key);
+        if (it == at.end() || uses[key] > 1) continue;  // a UV two input vertices share: ambiguous
+        ++matched;
+        CHECK(uv[2 * i] == it->second);
+        CHECK(uv[2 * i + 1] == 1.0);
+      }
+    }
+  // Measured: every output vertex is matched but those whose UV two input vertices share.
+  CHECK(total > 0);
+  CHECK(matched > total * 9 / 10);
+}
