@@ -121,12 +121,14 @@ TEST_CASE("medial_axis: spurs standing on the source set along the characteristi
       ++spur;
     }
   REQUIRE(spur == 3);
+  // The spur is a thin loop open at the bottom: two vertical sides (x = 0.975 and 1.025, along
+  // the directions) and a short cap, so its mean |cos| is about 0.86.
   MedialAxisOptions keep;
   keep.characteristic_cosine = 2;  // off
   keep.prune_length = 0.01;
   keep.prune_radius_ratio = 0;
   MedialAxisOptions remove = keep;
-  remove.characteristic_cosine = 0.9;
+  remove.characteristic_cosine = MedialAxisOptions{}.characteristic_cosine;
   auto low_points = [&](const std::vector<Curve>& axis) {
     int n = 0;
     for (const Curve& c : axis)

@@ -147,15 +147,8 @@ std::vector<Curve> medial_axis(const Surface& surface, const std::vector<double>
   auto jumps = [&](int i, int j) {
     if (!std::isfinite(u[i]) || !std::isfinite(u[j]) || label[i] < 0 || label[j] < 0) return false;
     if (label[i] == label[j] || is_source[i] || is_source[j]) return false;
-    if (options.criterion == MedialCriterion::direction_angle) {
-      if (!(direction.row(i).dot(direction.row(j)) < cos_min)) return false;
-      // Fronts that meet: the two ends' downwind directions close in along the edge (a shock),
-      // rather than spread apart (an expansion fan, as around a point source) or run side by
-      // side (direction noise along a characteristic). Closing speed along the edge, in [-2, 2]:
-      // 2 across a strip's mid-line, 1.41 across a right angle's bisector.
-      const Eigen::RowVector3d e = surface.V.row(j) - surface.V.row(i);
-      return (direction.row(j) - direction.row(i)).dot(e) > options.min_closing * e.norm();
-    }
+    if (options.criterion == MedialCriterion::direction_angle)
+      return direction.row(i).dot(direction.row(j)) < cos_min;
     int a = sources[label[i]], b = sources[label[j]];
     if (a == b) return false;
     if (a > b) std::swap(a, b);
@@ -209,18 +202,24 @@ std::vector<Curve> medial_axis(const Surface& surface, const std::vector<double>
     }
   }
 
-  // A branch along the characteristics: mean |cos| between its chord and the directions at its
-  // edge nodes (both ends of each edge).
+  // A branch along the characteristics: the mean over its segments, weighted by length, of |cos|
+  // between the segment and the directions at its ends' edge nodes (both ends of each edge).
   auto along_characteristics = [&](const Branch& b) {
-    const Eigen::Vector3d chord = g.position[b.nodes.back()] - g.position[b.nodes.front()];
-    const double len = chord.norm();
-    if (!(len > 0)) return false;
-    double sum = 0;
-    int count = 0;
-    for (int n : b.nodes)
-      for (const Eigen::Vector3d* d : {&g.directions[n].first, &g.directions[n].second})
-        if (d->squaredNorm() > 0) sum += std::abs(d->dot(chord)) / (len * d->norm()), ++count;
-    return count > 0 && sum / count > options.characteristic_cosine;
+    double sum = 0, weight = 0;
+    for (size_t k = 0; k + 1 < b.nodes.size(); ++k) {
+      const Eigen::Vector3d seg = g.position[b.nodes[k + 1]] - g.position[b.nodes[k]];
+      const double len = seg.norm();
+      if (!(len > 0)) continue;
+      double c = 0;
+      int count = 0;
+      for (int n : {b.nodes[k], b.nodes[k + 1]})
+        for (const Eigen::Vector3d* d : {&g.directions[n].first, &g.directions[n].second})
+          if (d->squaredNorm() > 0) c += std::abs(d->dot(seg)) / (len * d->norm()), ++count;
+      if (count == 0) continue;
+      sum += len * c / count;
+      weight += len;
+    }
+    return weight > 0 && sum / weight > options.characteristic_cosine;
   };
   auto stands_on_sources = [&](const Branch& b, const std::vector<int>& degree) {
     for (int n : {b.nodes.front(), b.nodes.back()})

@@ -40,17 +40,14 @@ struct MedialAxisOptions {
   MedialCriterion criterion = MedialCriterion::direction_angle;
   double separation_ratio = 1.5;
   double min_angle_degrees = 60;
-  // direction_angle: and the ends' downwind directions close in along the edge at least this fast
-  // (|W_j - W_i| projected on the edge's direction; 2 across a strip's mid-line).
-  double min_closing = 0.1;
   // Spurs and pieces shorter than this are noise. < 0: three mean edge lengths.
   double prune_length = -1;
   // Spurs shorter than this times u at their junction are noise too (0 turns it off).
   double prune_radius_ratio = 0.5;
-  // A branch standing on the source set whose chord has a mean |cos| with the characteristic
-  // directions at its points above this runs along them: removed (0.71 on a right angle's
-  // bisector, 0.97 on that of a 150-degree corner; > 1 turns it off).
-  double characteristic_cosine = 0.9;
+  // A branch standing on the source set whose segments have a mean |cos| (length-weighted) with
+  // the characteristic directions at their ends above this runs along them: removed (0.71 on a
+  // right angle's bisector, so corners up to about 105 degrees keep theirs; > 1 turns it off).
+  double characteristic_cosine = 0.8;
 };
 
 // surface: #V x 3, #F x 3. u: #V distances from the source set (+inf unreached); direction: #V x 3
