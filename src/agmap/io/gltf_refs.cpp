@@ -307,6 +307,22 @@ bool compact_gltf(ojson& j, std::vector<unsigned char>& bin, const ojson& input,
     else
       j[kArrays[k]] = std::move(kept);
   }
+  // The preview material's extension, once no material is unlit any more.
+  bool unlit = false;
+  if (j.contains("materials"))
+    for (const ojson& m : j["materials"])
+      unlit = unlit || (m.contains("extensions") && m["extensions"].is_object() && m["extensions"].contains("KHR_materials_unlit"));
+  if (!unlit)
+    for (const char* key : {"extensionsUsed", "extensionsRequired"}) {
+      if (!j.contains(key) || !j[key].is_array()) continue;
+      ojson kept = ojson::array();
+      for (const ojson& e : j[key])
+        if (e != "KHR_materials_unlit") kept.push_back(e);
+      if (kept.empty())
+        j.erase(key);
+      else
+        j[key] = std::move(kept);
+    }
   return true;
 }
 

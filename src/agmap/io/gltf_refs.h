@@ -34,7 +34,8 @@ GltfDrop strip_agmap_outputs(nlohmann::ordered_json& json);
 // `json` was copied from) referenced but nothing in `json` references any more, repeated until
 // nothing changes; renumbers every reference and moves the bytes of the remaining buffer views of
 // buffer 0 together in `bin` (each view keeps its offset modulo 16, so every accessor stays
-// aligned). Objects the input held without referencing them stay. Does nothing and returns false
+// aligned). Objects the input held without referencing them stay. KHR_materials_unlit leaves
+// extensionsUsed when no material is unlit any more. Does nothing and returns false
 // when the document uses an extension whose references it does not know (they could point at a
 // renumbered object).
 bool compact_gltf(nlohmann::ordered_json& json, std::vector<unsigned char>& bin, const nlohmann::ordered_json& input,

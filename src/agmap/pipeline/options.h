@@ -35,8 +35,9 @@ struct OptionSpec {
 const std::vector<OptionSpec>& bake_options();
 const OptionSpec* find_bake_option(const std::string& name);
 
-// The option's value in a default BakeSettings, as apply_option takes it; null where agmap
-// chooses it per input (B, anisotropy, the medial-axis pruning) or there is none (paths, lists).
+// The option's default as the manifest schema gives it (a default BakeSettings, as a texture bake
+// has it); null for flags and where there is none (paths, lists, sources) or agmap chooses it
+// per input (B). What `bake --help` shows.
 nlohmann::json option_default(const OptionSpec& spec);
 
 // Sets one option from its JSON value (a manifest field, or a command-line value converted by
