@@ -4,6 +4,7 @@
 // inspect reads PLY.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -150,4 +151,44 @@ TEST_CASE("agmap bake: progress inside the solve, a plain line per 10% accepted"
   CHECK(middle);               // "solve: 50% accepted, ~N s left"
   CHECK(solve_lines >= 10);    // 0%, 10%, ..., 90% (the Duck's one component is reached whole)
   CHECK(solve_lines <= 11);
+}
+
+TEST_CASE("agmap bake: PLY output carries quality = ag_distance, which MeshLab shows") {
+  const std::string dir = scratch_dir("cli_ply_quality");
+  const std::string in = dir + "/sphere.ply", out = dir + "/out.ply";
+  {
+    std::ostringstream f;
+    const int n = 800;
+    f << "ply\nformat ascii 1.0\nelement vertex " << n << "\nproperty float x\nproperty float y\nproperty float z\nend_header\n";
+    for (int i = 0; i < n; ++i) {  // a Fibonacci sphere: evenly spread, deterministic
+      const double z = 1 - (2.0 * i + 1) / n, r = std::sqrt(1 - z * z), phi = i * 2.399963229728653;
+      f << r * std::cos(phi) << ' ' << r * std::sin(phi) << ' ' << z << '\n';
+    }
+    write_text(in, f.str());
+  }
+  const RunResult r = run_agmap({"bake", in, "-o", out, "--source-vertex", "0", "--metric", "euclidean", "-q"});
+  INFO(r.err);
+  REQUIRE(r.exit_code == 0);
+  std::istringstream text(read_text(out));
+  std::string line;
+  std::vector<std::string> props;
+  while (std::getline(text, line) && line != "end_header")
+    if (line.rfind("property ", 0) == 0) props.push_back(line.substr(line.rfind(' ') + 1));
+  const auto column = [&](const std::string& name) { return std::find(props.begin(), props.end(), name) - props.begin(); };
+  const size_t q = column("quality"), d = column("ag_distance");
+  REQUIRE(q < props.size());
+  REQUIRE(d < props.size());
+  int rows = 0;
+  double largest = 0;
+  while (std::getline(text, line)) {
+    std::istringstream ss(line);
+    std::vector<double> v;
+    for (double x; ss >> x;) v.push_back(x);
+    REQUIRE(v.size() == props.size());
+    CHECK(v[q] == v[d]);
+    largest = std::max(largest, v[q]);
+    ++rows;
+  }
+  CHECK(rows == 800);
+  CHECK(largest == Approx(M_PI).epsilon(0.05));  // the antipode of the source on the unit sphere
 }

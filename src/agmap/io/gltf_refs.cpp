@@ -312,18 +312,21 @@ bool compact_gltf(ojson& j, std::vector<unsigned char>& bin, const ojson& input,
   if (j.contains("materials"))
     for (const ojson& m : j["materials"])
       unlit = unlit || (m.contains("extensions") && m["extensions"].is_object() && m["extensions"].contains("KHR_materials_unlit"));
-  if (!unlit)
-    for (const char* key : {"extensionsUsed", "extensionsRequired"}) {
-      if (!j.contains(key) || !j[key].is_array()) continue;
-      ojson kept = ojson::array();
-      for (const ojson& e : j[key])
-        if (e != "KHR_materials_unlit") kept.push_back(e);
-      if (kept.empty())
-        j.erase(key);
-      else
-        j[key] = std::move(kept);
-    }
+  if (!unlit) drop_extension_name(j, "KHR_materials_unlit");
   return true;
+}
+
+void drop_extension_name(ojson& j, const std::string& name) {
+  for (const char* key : {"extensionsUsed", "extensionsRequired"}) {
+    if (!j.contains(key) || !j[key].is_array()) continue;
+    ojson kept = ojson::array();
+    for (const ojson& e : j[key])
+      if (e != name) kept.push_back(e);
+    if (kept.empty())
+      j.erase(key);
+    else
+      j[key] = std::move(kept);
+  }
 }
 
 }  // namespace agmap

@@ -41,4 +41,7 @@ GltfDrop strip_agmap_outputs(nlohmann::ordered_json& json);
 bool compact_gltf(nlohmann::ordered_json& json, std::vector<unsigned char>& bin, const nlohmann::ordered_json& input,
                   const GltfDrop& drop);
 
+// Takes `name` out of extensionsUsed and extensionsRequired (each removed when it empties).
+void drop_extension_name(nlohmann::ordered_json& json, const std::string& name);
+
 }  // namespace agmap

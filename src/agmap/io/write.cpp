@@ -371,17 +371,7 @@ GltfDrop copy_gltf(const AssetDocument& doc, Out& out, bool glb) {
       if (mesh.contains("primitives"))
         for (const ojson& prim : mesh["primitives"])
           if (prim.contains("extensions") && prim["extensions"].contains("KHR_draco_mesh_compression")) still_used = true;
-    if (!still_used)
-      for (const char* key : {"extensionsUsed", "extensionsRequired"}) {
-        if (!j.contains(key)) continue;
-        ojson kept = ojson::array();
-        for (const ojson& e : j[key])
-          if (e != "KHR_draco_mesh_compression") kept.push_back(e);
-        if (kept.empty())
-          j.erase(key);
-        else
-          j[key] = kept;
-      }
+    if (!still_used) drop_extension_name(j, "KHR_draco_mesh_compression");
   }
   return drop;
 }

@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <limits>
 #include <optional>
 
@@ -31,6 +32,18 @@
 
 namespace agmap {
 namespace {
+
+// The header of a PLY file up to end_header ("" when unreadable).
+std::string ply_text_header(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::string header, line;
+  while (std::getline(in, line) && header.size() < 65536) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    header += line + "\n";
+    if (line == "end_header") break;
+  }
+  return header;
+}
 
 using Clock = std::chrono::steady_clock;
 double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
@@ -277,6 +290,9 @@ void write_ply_output(const BakeSettings& settings, const PlyAsset& ply, const P
   std::vector<double> reached(u.size());
   for (size_t i = 0; i < u.size(); ++i) reached[i] = std::isfinite(u[i]) ? 1.0 : 0.0;
   props.push_back({"ag_reached", reached});
+  // MeshLab shows a vertex `quality` without set-up (issue 15); ag_distance stays the contract.
+  // An input that has its own quality keeps it.
+  if (ply_text_header(settings.input).find(" quality\n") == std::string::npos) props.push_back({"quality", props.front().values});
   const Eigen::Index np = static_cast<Eigen::Index>(u.size());
   auto column = [&](const RowMatrixX3d& m, int c) {
     std::vector<double> v(np);
