@@ -20,7 +20,6 @@ constexpr double kPi = 3.14159265358979323846;
 struct Graph {
   std::vector<Eigen::Vector3d> position;
   std::vector<double> value;
-  std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> directions;  // of an edge node's two ends; 0 at centres
   std::vector<std::vector<int>> segments;  // per node: incident segment ids
   std::vector<std::pair<int, int>> ends;   // per segment: its two nodes
   std::vector<char> alive;                 // per segment
@@ -28,7 +27,6 @@ struct Graph {
   int add_node(const Eigen::Vector3d& p, double u) {
     position.push_back(p);
     value.push_back(u);
-    directions.emplace_back(Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero());
     segments.emplace_back();
     return static_cast<int>(position.size()) - 1;
   }
@@ -139,8 +137,7 @@ std::vector<Curve> medial_axis(const Surface& surface, const std::vector<double>
     if (l < -1 || l >= n_sources) throw Error("medial_axis: label " + std::to_string(l) + " is not a source index");
 
   const Adjacency adjacency = vertex_adjacency(surface);
-  const double mean_edge = mean_edge_length(surface, adjacency);
-  const double prune_length = options.prune_length >= 0 ? options.prune_length : 3 * mean_edge;
+  const double prune_length = options.prune_length >= 0 ? options.prune_length : 3 * mean_edge_length(surface, adjacency);
   const double cos_min = std::cos(options.min_angle_degrees * kPi / 180);
   std::unordered_map<long long, double> separation_cache;  // keyed by the ordered source pair
 
@@ -177,7 +174,6 @@ std::vector<Curve> medial_axis(const Surface& surface, const std::vector<double>
     if (std::abs(wj - wi) > 1e-12 * e.norm()) t = std::clamp((u[j] - u[i] + wj) / (wj - wi), 0.0, 1.0);
     const Eigen::Vector3d p = surface.V.row(i).transpose() + t * e;
     const int id = g.add_node(p, (1 - t) * u[i] + t * u[j]);
-    g.directions[id] = {direction.row(i).transpose(), direction.row(j).transpose()};
     node_of_edge.emplace(key, id);
     return id;
   };
@@ -202,31 +198,6 @@ std::vector<Curve> medial_axis(const Surface& surface, const std::vector<double>
     }
   }
 
-  // A branch along the characteristics: the mean over its segments, weighted by length, of |cos|
-  // between the segment and the directions at its ends' edge nodes (both ends of each edge).
-  auto along_characteristics = [&](const Branch& b) {
-    double sum = 0, weight = 0;
-    for (size_t k = 0; k + 1 < b.nodes.size(); ++k) {
-      const Eigen::Vector3d seg = g.position[b.nodes[k + 1]] - g.position[b.nodes[k]];
-      const double len = seg.norm();
-      if (!(len > 0)) continue;
-      double c = 0;
-      int count = 0;
-      for (int n : {b.nodes[k], b.nodes[k + 1]})
-        for (const Eigen::Vector3d* d : {&g.directions[n].first, &g.directions[n].second})
-          if (d->squaredNorm() > 0) c += std::abs(d->dot(seg)) / (len * d->norm()), ++count;
-      if (count == 0) continue;
-      sum += len * c / count;
-      weight += len;
-    }
-    return weight > 0 && sum / weight > options.characteristic_cosine;
-  };
-  auto stands_on_sources = [&](const Branch& b, const std::vector<int>& degree) {
-    for (int n : {b.nodes.front(), b.nodes.back()})
-      if (degree[n] == 1 && g.value[n] <= 3 * mean_edge) return true;
-    return false;
-  };
-
   // Pruning: spurs first, repeatedly (removing one can turn its junction into a plain chain node
   // and expose a spur of the spur), then short isolated pieces.
   for (bool changed = true; changed;) {
@@ -239,11 +210,6 @@ std::vector<Curve> medial_axis(const Surface& surface, const std::vector<double>
     for (const Branch& b : branches(g)) {
       if (b.closed) continue;
       const int d0 = degree[b.nodes.front()], d1 = degree[b.nodes.back()];
-      if ((d0 == 1 || d1 == 1) && stands_on_sources(b, degree) && along_characteristics(b)) {
-        remove.insert(remove.end(), b.segs.begin(), b.segs.end());
-        changed = true;
-        continue;
-      }
       const bool spur = (d0 == 1 && d1 >= 3) || (d1 == 1 && d0 >= 3);
       if (!spur) continue;
       const double junction_u = g.value[d0 >= 3 ? b.nodes.front() : b.nodes.back()];
@@ -267,7 +233,7 @@ std::vector<Curve> medial_axis(const Surface& surface, const std::vector<double>
     out.push_back(std::move(c));
   }
   // Branches share their junction nodes exactly; the tolerance only absorbs rounding.
-  return join_curves(std::move(out), 1e-9 * std::max(mean_edge, 1e-300));
+  return join_curves(std::move(out), 1e-9 * std::max(prune_length, 1e-300));
 }
 
 }  // namespace agmap

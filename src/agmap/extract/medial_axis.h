@@ -9,11 +9,7 @@
 // it joins them at its centre (a branch end or a junction). The pieces are then pruned: a spur (a
 // branch from a junction to a free end) shorter than max(prune_length, prune_radius_ratio * u at
 // the junction) is removed, repeatedly, and any remaining piece shorter than prune_length too.
-// A spur or piece that stands on the source set (its free end within 3 mean edge lengths, in u)
-// and runs along the characteristics is removed whatever its length: fronts meet across a shock,
-// never along a characteristic (on a straight stretch of the set, TI's direction noise makes
-// such spurs every few edges; a corner's bisector meets the characteristics at half the corner's
-// angle and stays). The branches left are joined into the longest polylines (join_curves).
+// The branches left are joined into the longest polylines (join_curves).
 #pragma once
 #include <vector>
 
@@ -44,10 +40,6 @@ struct MedialAxisOptions {
   double prune_length = -1;
   // Spurs shorter than this times u at their junction are noise too (0 turns it off).
   double prune_radius_ratio = 0.5;
-  // A branch standing on the source set whose segments have a mean |cos| (length-weighted) with
-  // the characteristic directions at their ends above this runs along them: removed (0.71 on a
-  // right angle's bisector, so corners up to about 105 degrees keep theirs; > 1 turns it off).
-  double characteristic_cosine = 0.8;
 };
 
 // surface: #V x 3, #F x 3. u: #V distances from the source set (+inf unreached); direction: #V x 3
