@@ -95,15 +95,16 @@ const OiioModule& oiio_module() {
 
 // Writes `image` to a temporary file beside `path` in `path`'s format, then renames the
 // temporary into place. The temporary keeps the extension so any tool that sniffs names sees the
-// right format; it is removed on every failure.
+// right format; it is removed on every failure. Its name is the same on every run: a run killed
+// while writing leaves it behind, and the rerun writes over it and renames it (a per-process name
+// stayed as a stray file in the output folder, tests/tools/batch_interrupt.cpp).
 void write_atomically(const std::string& path, AgmapImage image) {
   const fs::path target(path);
   if (fs::is_directory(target)) throw Error(path + ": is a directory, not an image file");
   const OiioModule& module = oiio_module();
   if (!module.write) throw Error(path + ": cannot write images: " + module.error);
   const fs::path temp = target.parent_path() /
-                        ("." + target.stem().string() + ".agmap-tmp-" + std::to_string(::getpid()) +
-                         target.extension().string());
+                        ("." + target.stem().string() + ".agmap-tmp" + target.extension().string());
   char message[1024];
   const int status = module.write(path.c_str(), temp.string().c_str(), &image, message, sizeof message);
   if (status != AGMAP_WRITE_OK) {

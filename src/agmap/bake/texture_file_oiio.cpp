@@ -54,6 +54,9 @@ extern "C" __attribute__((visibility("default"))) int agmap_oiio_write_image(con
       put_message(OIIO::geterror(), message, message_size);
       return AGMAP_WRITE_NO_WRITER;
     }
+    // OpenEXR and TIFF files otherwise record the time of writing (capDate, DateTime), so that two
+    // bakes of the same job differed (tests/tools/batch_interrupt.cpp); a map has no capture date.
+    if (std::string(out->format_name()) != "png") spec.attribute("DateTime", "1970:01:01 00:00:00");
     if (!out->open(temp_path, spec)) {
       put_message(out->geterror(), message, message_size);
       return AGMAP_WRITE_CANNOT_OPEN;

@@ -566,10 +566,10 @@ std::string serialize_glb(const ojson& json, const std::vector<unsigned char>& b
   return out;
 }
 
-// Writes `data` to a temporary file beside `target`; returns its path.
+// Writes `data` to a temporary file beside `target`; returns its path. The name is the same on
+// every run, so that a rerun after a killed one replaces and renames the temporary it left.
 fs::path write_temp(const fs::path& target, const std::string& data, const std::string& report_path) {
-  std::random_device rd;
-  const fs::path tmp = target.parent_path() / ("." + target.filename().string() + ".tmp" + std::to_string(rd()));
+  const fs::path tmp = target.parent_path() / ("." + target.filename().string() + ".agmap-tmp");
   {
     std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
     if (!f) throw Error(report_path + ": cannot create a file in " + target.parent_path().string());
