@@ -2,9 +2,10 @@
 # - Normal builds (gcc; Release and ASan+UBSan in scripts/test): fuzz_replay_<name> runs it on
 #   the seed corpus and every crash ever found (seeds/<name>/, crashes/<name>/), as a ctest test.
 # - -DAGMAP_FUZZ=ON with clang 14: fuzz_<name> linked with libFuzzer, over the loader libraries
-#   only (agmap_io, agmap_mesh) plus tinygltf and tinyobjloader compiled in from their headers;
+#   only (agmap_io, agmap_mesh) plus tinygltf and tinyobjloader compiled in from their headers
+#   (the manifest target: pipeline/manifest.cpp and options.cpp, speed/speed.cpp, not the bake);
 #   `cmake --build B --target fuzz` builds them and tests/fuzz/run runs each for a bounded time.
-set(fuzz_targets gltf obj ply draco)
+set(fuzz_targets gltf obj ply draco manifest)
 if(AGMAP_FUZZ)
   add_library(agmap_fuzz_third_party OBJECT third_party.cpp)
   target_compile_options(agmap_fuzz_third_party PRIVATE -w)  # their code, their warnings
@@ -25,7 +26,15 @@ foreach(name ${fuzz_targets})
     set_tests_properties("fuzz/${name}: replay the seeds and every crash found" PROPERTIES LABELS fuzz)
   endif()
   target_include_directories(${target} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
-  target_link_libraries(${target} PRIVATE agmap_io)
+  if(name STREQUAL "manifest" AND AGMAP_FUZZ)
+    target_sources(${target} PRIVATE ${PROJECT_SOURCE_DIR}/src/agmap/pipeline/manifest.cpp
+                   ${PROJECT_SOURCE_DIR}/src/agmap/pipeline/options.cpp ${PROJECT_SOURCE_DIR}/src/agmap/speed/speed.cpp)
+    target_link_libraries(${target} PRIVATE agmap_io CGAL::CGAL)
+  elseif(name STREQUAL "manifest")
+    target_link_libraries(${target} PRIVATE agmap_pipeline)
+  else()
+    target_link_libraries(${target} PRIVATE agmap_io)
+  endif()
   set_target_properties(${target} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/fuzz)
 endforeach()
 

@@ -38,8 +38,9 @@ int main(int argc, char** argv) {
     return 2;
   }
   const fs::path data = argv[1], seeds = argv[2];
-  const fs::path gltf = seeds / "gltf", obj = seeds / "obj", ply = seeds / "ply", draco = seeds / "draco";
-  for (const fs::path& d : {gltf, obj, ply, draco}) fs::remove_all(d);
+  const fs::path gltf = seeds / "gltf", obj = seeds / "obj", ply = seeds / "ply", draco = seeds / "draco",
+                 manifest = seeds / "manifest";
+  for (const fs::path& d : {gltf, obj, ply, draco, manifest}) fs::remove_all(d);
 
   // glTF: real assets (binary, embedded, sparse, Draco), every accessor layout, the tables.
   for (const char* rel : {"gltf/Box/glTF-Binary/Box.glb", "gltf/BoxTextured/glTF-Binary/BoxTextured.glb",
@@ -101,6 +102,26 @@ int main(int argc, char** argv) {
     for (uint8_t flags : {uint8_t(0x10 | 0x04), uint8_t(0x10), uint8_t(0x10 | 0x04 | 0x01), uint8_t(0x10 | 0x04 | 0x08)})
       put(draco, "box_" + std::to_string(flags) + ".bin", std::string(1, char(flags)) + le32(24) + le32(36) + stream);
   }
+  // Manifests: the sample, every kind of option value, and broken ones.
+  put(manifest, "jobs.json",
+      "{\"defaults\": {\"metric\": \"curvature\", \"anisotropy\": 4, \"isocontours\": 12, \"report\": \"r.json\"},\n"
+      " \"jobs\": [{\"input\": \"a.glb\", \"output\": \"out/a.glb\", \"source-vertex\": [0, 5]},\n"
+      "          {\"input\": \"b.obj\", \"output\": \"out/b.glb\", \"source-point\": [0, 1, 0], \"metric\": \"euclidean\",\n"
+      "           \"paths\": 8, \"texture\": \"out/b.png\", \"texture-size\": 512, \"embed-texture\": true,\n"
+      "           \"levels\": [0.5, 1.5], \"solver\": \"ts\", \"sigma\": 2.5, \"unreached-value\": \"nan\"}]}\n");
+  put(manifest, "every_kind.json",
+      "{\"jobs\": [{\"input\": \"c.ply\", \"output\": \"c_out.ply\", \"source-point\": [[0, 0, 0], [1, 1, 1]],\n"
+      " \"as-points\": true, \"neighbors\": 12, \"offsets\": 3, \"offset-distances\": [0.1, 0.2], \"ridges\": true,\n"
+      " \"valleys\": true, \"medial-axis\": true, \"dump-values\": \"-\", \"weld-tolerance\": 0.001,\n"
+      " \"curves-json\": \"c.json\", \"frame-axis\": [0, 0, 1], \"source-attribute\": \"_SOURCE\"}]}\n");
+  put(manifest, "duplicate_output.json",
+      "{\"jobs\": [{\"input\": \"a.glb\", \"output\": \"o.glb\"}, {\"input\": \"b.glb\", \"output\": \"o.glb\"}]}");
+  put(manifest, "unknown_field.json", "{\"jobs\": [{\"input\": \"a.glb\", \"output\": \"o.glb\", \"colour\": 3}]}");
+  put(manifest, "bad_types.json",
+      "{\"defaults\": {\"anisotropy\": \"x\", \"source-vertex\": [-1]}, \"jobs\": [{\"input\": 3, \"output\": []}]}");
+  put(manifest, "deep_300.json", "{\"jobs\": [{\"input\": \"a.glb\", \"output\": \"o.glb\", \"levels\": " +
+                                     agmap::test::nested_arrays(300) + "}]}");
+  put(manifest, "not_object.json", "[{\"jobs\": []}]");
   std::cout << "seeds written under " << seeds.string() << "\n";
   return 0;
 }

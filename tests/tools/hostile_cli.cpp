@@ -42,3 +42,17 @@ TEST_CASE("agmap bake, inspect: hostile inputs exit 1 with one line naming the f
     }
   }
 }
+
+TEST_CASE("agmap batch: a manifest nesting 100,000 arrays exits 1 with one line, no crash") {
+  const std::string dir = scratch_dir("cli_hostile_manifest");
+  const std::string manifest = dir + "/jobs.json";
+  write_text(manifest, "{\"jobs\": [{\"input\": \"a.glb\", \"output\": \"o.glb\", \"levels\": " + nested_arrays(100000) + "}]}");
+  const RunResult r = run_agmap({"batch", manifest});
+  INFO(r.err);
+  CHECK(r.exit_code == 1);
+  const auto lines = r.err_lines();
+  REQUIRE(lines.size() == 1);
+  CHECK(lines[0] == "agmap: " + manifest +
+                        ": the manifest nests arrays and objects deeper than 256 levels at 'jobs[0].levels[0][0][0][0][0]...'");
+  CHECK(!fs::exists(dir + "/o.glb"));
+}
