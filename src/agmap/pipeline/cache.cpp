@@ -170,6 +170,12 @@ std::optional<CacheRestore> restore_from_cache(const std::string& cache_dir, con
         fs::remove(tmp, rename_ec);
         throw Error(path + ": cannot be written from the cache " + cache_dir);
       }
+      // A bake of this job killed while writing left its writers' temporaries (texture_file.cpp:
+      // .<stem>.agmap-tmp<ext>; io/write.cpp: .<name>.agmap-tmp); a bake would replace them, a
+      // restore does not, so they go now (tests/tools/batch_interrupt.cpp found one after a kill).
+      const fs::path p(path);
+      fs::remove(p.parent_path() / ("." + p.stem().string() + ".agmap-tmp" + p.extension().string()), rename_ec);
+      fs::remove(p.parent_path() / ("." + p.filename().string() + ".agmap-tmp"), rename_ec);
     });
   }
   CacheRestore r;
