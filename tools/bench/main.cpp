@@ -637,6 +637,8 @@ void speeds(const std::string& data, int max_vertices, int repeat) {
 
 namespace agmap {
 void point_normal_timing(const std::string& data, int repeat);  // normals.cpp
+void pipeline_tables(const std::string& data, const std::vector<std::string>& tables, int repeat, int max_vertices,
+                     int largest, bool f1_solve, const std::vector<std::string>& metrics);  // prep.cpp
 }
 
 int main(int argc, char** argv) {
@@ -718,9 +720,25 @@ int main(int argc, char** argv) {
   curv_cmd->add_option("--near-front-normal-angle", nf_normal_deg, "TI near front: most normal turn from x*, degrees (0: any)");
   curv_cmd->add_option("--gamma-override", curv_args.solver.gamma_override, "the solver's gamma instead of the speed's (experiments)");
 
+  std::vector<std::string> pipeline_sections = {"startup", "curvature", "scale"};
+  int pipeline_repeat = 3, pipeline_max = 200000, pipeline_largest = 1000000;
+  bool pipeline_no_f1 = false;
+  std::vector<std::string> pipeline_metrics = {"euclidean", "curvature"};
+  CLI::App* pipeline_cmd = app.add_subcommand("pipeline", "start-up, curvature stage vs solve, 100K-1M whole-process bakes (prep.cpp)");
+  pipeline_cmd->add_option("--tables", pipeline_sections, "which tables")->check(CLI::IsMember({"startup", "curvature", "scale"}));
+  pipeline_cmd->add_option("--repeat", pipeline_repeat, "runs per row; the median is reported")->check(CLI::Range(1, 100));
+  pipeline_cmd->add_option("--max-vertices", pipeline_max, "curvature table: skip larger meshes");
+  pipeline_cmd->add_option("--largest", pipeline_largest, "scale table: 1000000 adds the 1M rows, less leaves them out");
+  pipeline_cmd->add_flag("--no-f1-solve", pipeline_no_f1, "curvature table: skip the (slow) f1 solves");
+  pipeline_cmd->add_option("--metrics", pipeline_metrics, "scale table: the bakes' metrics")
+      ->check(CLI::IsMember({"euclidean", "curvature"}));
+
   CLI11_PARSE(app, argc, argv);
   try {
     if (*normals_cmd) agmap::point_normal_timing(data, normals_repeat);
+    if (*pipeline_cmd)
+      agmap::pipeline_tables(data, pipeline_sections, pipeline_repeat, pipeline_max, pipeline_largest, !pipeline_no_f1,
+                              pipeline_metrics);
     if (*acc_cmd) accuracy(acc);
     if (*mesh_cmd) {
       mesh_args.ti.neighbourhood.per_vertex = !mesh_global_h;

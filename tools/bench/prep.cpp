@@ -1,0 +1,348 @@
+// bench pipeline: what surrounds the solve (issue 14). Three tables, each with its baseline
+// measured in the same run:
+//   startup    the agmap binary's start-up (--version) and a texture-free bake against exec of
+//              /bin/true, through fork/exec as a build step runs it
+//   curvature  the curvature stage (jet fitting and its rows) against the solves on the same mesh
+//   scale      whole-process euclidean and f1 bakes of random sphere meshes of 100K and 1M points
+//              (the binary, as a user runs it): seconds per stage, peak RSS, bytes per vertex
+// Timings are medians of --repeat runs; ratios are to a row of the same run.
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <tbb/global_control.h>
+#include <unistd.h>
+
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Surface_mesh.h>
+#include <CGAL/convex_hull_3.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "agmap/error.h"
+#include "agmap/geometry/curvature.h"
+#include "agmap/geometry/reference_geodesic.h"
+#include "agmap/io/asset.h"
+#include "agmap/mesh/adjacency.h"
+#include "agmap/mesh/neighbourhood.h"
+#include "agmap/mesh/shapes.h"
+#include "agmap/solver/ag_map.h"
+#include "agmap/speed/basic.h"
+#include "agmap/speed/curvature_speed.h"
+
+extern char** environ;
+
+namespace agmap {
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+double median_of(std::vector<double> v) {
+  if (v.empty()) return NAN;
+  std::sort(v.begin(), v.end());
+  const size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+// ---- child processes --------------------------------------------------------------------------
+
+struct ChildRun {
+  double seconds = 0;
+  long peak_kib = 0;  // the child's ru_maxrss
+  int status = -1;
+};
+
+// Runs argv (stdout and stderr to /dev/null unless `log` is given), waits, and returns the wall
+// time and the child's peak resident set.
+// The peak comes from /usr/bin/time's %M, not from this process's wait4: a child spawned from
+// here starts with this process's memory map, and Linux folds its high-water mark into the
+// child's ru_maxrss at exec (the bench holds a generated 1M mesh: every later child "peaked" at
+// 784 MB). time(1) is small, so its children's peaks are their own.
+ChildRun run_child(const std::vector<std::string>& command, const std::string& log = "/dev/null") {
+  const std::string peak_file = (fs::temp_directory_path() / ("agmap-bench-peak-" + std::to_string(::getpid()))).string();
+  std::vector<std::string> args = {"/usr/bin/time", "-f", "%M", "-o", peak_file};
+  args.insert(args.end(), command.begin(), command.end());
+  std::vector<char*> argv;
+  for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, 1, "/dev/null", O_WRONLY, 0);
+  posix_spawn_file_actions_addopen(&actions, 2, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  ChildRun r;
+  const auto t0 = Clock::now();
+  pid_t pid = 0;
+  if (posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ) != 0)
+    throw Error("bench: cannot run " + args[0]);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  r.seconds = since(t0);
+  std::ifstream peak(peak_file);
+  std::string line, last;
+  while (std::getline(peak, line))
+    if (!line.empty()) last = line;  // "Command exited with non-zero status" may come first
+  r.peak_kib = last.empty() ? -1 : std::stol(last);
+  fs::remove(peak_file);
+  r.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  posix_spawn_file_actions_destroy(&actions);
+  return r;
+}
+
+// The agmap binary beside this bench binary (both are built into the build folder's root).
+std::string agmap_beside() {
+  const fs::path self = fs::read_symlink("/proc/self/exe");
+  const fs::path p = self.parent_path() / "agmap";
+  if (!fs::exists(p)) throw Error("bench: no agmap binary beside " + self.string() + " (build the agmap target)");
+  return p.string();
+}
+
+// ---- generated meshes ---------------------------------------------------------------------------
+
+// n uniformly random points on the unit sphere (normalised normal deviates, seed fixed),
+// triangulated as their convex hull (CGAL): Delaunay-like triangles of random sizes, vertices in
+// the hull's order, which keeps no spatial order: what a scan or a point cloud gives.
+Surface random_sphere(int n, unsigned seed = 1) {
+  using K = CGAL::Exact_predicates_inexact_constructions_kernel;
+  using Mesh = CGAL::Surface_mesh<K::Point_3>;
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> g;
+  std::vector<K::Point_3> pts;
+  pts.reserve(n);
+  while (static_cast<int>(pts.size()) < n) {
+    const double x = g(rng), y = g(rng), z = g(rng), r = std::sqrt(x * x + y * y + z * z);
+    if (r > 1e-9) pts.emplace_back(x / r, y / r, z / r);
+  }
+  Mesh mesh;
+  CGAL::convex_hull_3(pts.begin(), pts.end(), mesh);
+  Surface s;
+  s.V.resize(static_cast<Eigen::Index>(mesh.number_of_vertices()), 3);
+  for (auto v : mesh.vertices()) {
+    const auto& p = mesh.point(v);
+    s.V.row(static_cast<int>(v)) << p.x(), p.y(), p.z();
+  }
+  s.F.resize(static_cast<Eigen::Index>(mesh.number_of_faces()), 3);
+  int f = 0;
+  for (auto face : mesh.faces()) {
+    int k = 0;
+    for (auto v : vertices_around_face(mesh.halfedge(face), mesh)) s.F(f, k++) = static_cast<int>(v);
+    ++f;
+  }
+  return s;
+}
+
+void write_obj(const Surface& s, const std::string& path) {
+  std::FILE* out = std::fopen(path.c_str(), "w");
+  if (!out) throw Error(path + ": cannot write");
+  for (Eigen::Index v = 0; v < s.V.rows(); ++v) std::fprintf(out, "v %.17g %.17g %.17g\n", s.V(v, 0), s.V(v, 1), s.V(v, 2));
+  for (Eigen::Index f = 0; f < s.F.rows(); ++f) std::fprintf(out, "f %d %d %d\n", s.F(f, 0) + 1, s.F(f, 1) + 1, s.F(f, 2) + 1);
+  std::fclose(out);
+}
+
+// ---- startup -----------------------------------------------------------------------------------
+
+void startup_table(const std::string& data, int repeat) {
+  const std::string agmap = agmap_beside();
+  const std::string fandisk = data + "/meshes/fandisk.obj";
+  const fs::path dir = fs::temp_directory_path() / ("agmap-bench-startup-" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const int quick = std::max(20, 4 * repeat);
+  std::vector<double> t_true, t_version, t_bake, t_heat;
+  for (int r = 0; r < quick; ++r) {
+    t_true.push_back(run_child({"/bin/true"}).seconds);
+    t_version.push_back(run_child({agmap, "--version"}).seconds);
+  }
+  for (int r = 0; r < repeat; ++r) {
+    const ChildRun b = run_child({agmap, "bake", fandisk, "-o", (dir / "f.glb").string(), "--metric", "euclidean",
+                                  "--source-vertex", "0", "--quiet"});
+    if (b.status != 0) throw Error("bench: the fandisk bake failed");
+    t_bake.push_back(b.seconds);
+  }
+  const Surface s = load_asset(fandisk).meshes.at(0).surface;
+  for (int r = 0; r < repeat; ++r) {
+    const auto t0 = Clock::now();
+    heat_method_distance(s, {0});
+    t_heat.push_back(since(t0));
+  }
+  fs::remove_all(dir);
+  std::printf("## Start-up: the agmap binary through fork/exec, medians (%d runs of the first two, %d of the rest)\n\n",
+              quick, repeat);
+  std::printf("| what | median s | / exec of /bin/true |\n|---|---:|---:|\n");
+  const double base = median_of(t_true);
+  std::printf("| exec of /bin/true (baseline) | %.4f | 1.0 |\n", base);
+  std::printf("| `agmap --version` | %.4f | %.1f |\n", median_of(t_version), median_of(t_version) / base);
+  std::printf("| `agmap bake fandisk.obj --metric euclidean` (whole process) | %.3f | %.0f |\n", median_of(t_bake),
+              median_of(t_bake) / base);
+  std::printf("| heat-idt on fandisk (CGAL, in this process: no load, no write) | %.3f | %.0f |\n\n",
+              median_of(t_heat), median_of(t_heat) / base);
+  std::fflush(stdout);
+}
+
+// ---- curvature ---------------------------------------------------------------------------------
+
+struct NamedMesh {
+  std::string name;
+  Surface surface;
+};
+
+// The rows curvature()'s one-shot form gathers for itself (curvature.cpp): the fit's 36 nearest.
+Neighbourhoods own_rows(const Surface& s, const Adjacency& adj) {
+  NeighbourhoodOptions nb;
+  nb.target_count = CurvatureOptions{}.fit_samples;
+  nb.sigma = std::sqrt(nb.target_count / 3.14159265358979323846) * (1 + 1e-6);
+  nb.keep_distance = false;
+  return geodesic_neighbourhoods(s, adj, nb);
+}
+
+void curvature_table(const std::string& data, int repeat, int max_vertices, bool f1_solve) {
+  std::vector<NamedMesh> meshes;
+  for (const char* rel : {"meshes/fandisk.obj", "meshes/spot/spot.obj", "meshes/stanford-bunny.obj"}) {
+    const Asset a = load_asset(data + "/" + rel);
+    const std::string name = fs::path(rel).stem().string();
+    meshes.push_back({name, a.meshes.at(0).surface});
+  }
+  meshes.push_back({"torus 400x100", torus(400, 100)});
+  meshes.push_back({"random sphere 100K", random_sphere(100000)});
+  std::printf("## Curvature stage against the solve, medians of %d runs (solves: one run)\n\n", repeat);
+  std::printf("rows: the geodesic neighbourhoods the stage reads; fit: jet fitting over them "
+              "(curvature()); stage: rows + fit, what the bake pays before the speed; 1 thread: the "
+              "stage on one thread; speed: curvature_speed (f1) from the tensors; euclidean solve, f1 "
+              "solve: AGMapSolver construction + solve from vertex 0, gamma 4; share: stage / f1 solve "
+              "(target <= 0.25).\n\n");
+  std::printf("| mesh | V | rows s | fit s | stage s | 1 thread s | speed s | euclidean solve s | f1 solve s | share |\n");
+  std::printf("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+  for (const NamedMesh& m : meshes) {
+    if (m.surface.V.rows() > max_vertices) continue;
+    const Surface& s = m.surface;
+    std::vector<double> t_rows, t_fit, t_one, t_speed;
+    Curvature curv;
+    for (int r = 0; r < repeat; ++r) {
+      const Adjacency adj = vertex_adjacency(s);
+      auto t0 = Clock::now();
+      const Neighbourhoods rows = own_rows(s, adj);
+      t_rows.push_back(since(t0));
+      t0 = Clock::now();
+      curv = curvature(s, adj, rows);
+      t_fit.push_back(since(t0));
+      t0 = Clock::now();
+      curvature_speed(s, curv);
+      t_speed.push_back(since(t0));
+    }
+    {
+      tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
+      const Adjacency adj = vertex_adjacency(s);
+      const auto t0 = Clock::now();
+      const Neighbourhoods rows = own_rows(s, adj);
+      curvature(s, adj, rows);
+      t_one.push_back(since(t0));
+    }
+    auto t0 = Clock::now();
+    ag_map(s, euclidean_speed(s), {0});
+    const double t_euc = since(t0);
+    double t_f1 = NAN;
+    if (f1_solve) {
+      const SpeedField f1 = curvature_speed(s, curv);
+      t0 = Clock::now();
+      ag_map(s, f1, {0});
+      t_f1 = since(t0);
+    }
+    const double stage = median_of(t_rows) + median_of(t_fit);
+    std::printf("| %s | %ld | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.2f |\n", m.name.c_str(),
+                static_cast<long>(s.V.rows()), median_of(t_rows), median_of(t_fit), stage, median_of(t_one),
+                median_of(t_speed), t_euc, t_f1, stage / t_f1);
+    std::fflush(stdout);
+  }
+  std::printf("\n");
+}
+
+// ---- scale -------------------------------------------------------------------------------------
+
+struct BakeRow {
+  double wall = 0;
+  long peak_kib = 0;
+  nlohmann::json seconds;
+};
+
+BakeRow bake_row(const std::string& agmap, const std::string& input, const fs::path& dir, const std::string& metric,
+                 int repeat) {
+  std::vector<double> wall;
+  std::vector<long> peak;
+  std::vector<nlohmann::json> reports;
+  for (int r = 0; r < repeat; ++r) {
+    const std::string report = (dir / "report.json").string();
+    const ChildRun c = run_child({agmap, "bake", input, "-o", (dir / "out.glb").string(), "--metric", metric,
+                                  "--source-vertex", "0", "--report", report, "--quiet"},
+                                 (dir / "stderr.txt").string());
+    if (c.status != 0) throw Error("bench: the " + metric + " bake of " + input + " failed (see " + (dir / "stderr.txt").string() + ")");
+    wall.push_back(c.seconds);
+    peak.push_back(c.peak_kib);
+    std::ifstream in(report);
+    reports.push_back(nlohmann::json::parse(in));
+  }
+  // The run with the median wall time gives the stage seconds, so they add up to it.
+  std::vector<int> order(repeat);
+  for (int i = 0; i < repeat; ++i) order[i] = i;
+  std::sort(order.begin(), order.end(), [&](int a, int b) { return wall[a] < wall[b]; });
+  BakeRow row;
+  row.wall = median_of(wall);
+  std::sort(peak.begin(), peak.end());
+  row.peak_kib = peak[peak.size() / 2];
+  row.seconds = reports[order[repeat / 2]]["seconds"];
+  return row;
+}
+
+void scale_table(int repeat, int largest, const std::vector<std::string>& metrics) {
+  const std::string agmap = agmap_beside();
+  const fs::path dir = fs::temp_directory_path() / ("agmap-bench-scale-" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  std::printf("## Scale: whole-process bakes of random sphere meshes (the binary, one source), medians of %d runs\n\n",
+              repeat);
+  std::printf("wall: fork/exec to exit; load, preprocess (neighbourhoods and set-up), speed (curvature and "
+              "f1), solve, write: the report's seconds of the median run; peak: the process's maximum RSS; "
+              "bytes/vertex: peak / V; ratio: wall / the 100K row of the same metric.\n\n");
+  std::printf("| mesh | metric | V | wall s | load | preprocess | speed | solve | write | peak MB | bytes/vertex | ratio |\n");
+  std::printf("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+  std::vector<int> sizes = {100000};
+  if (largest >= 1000000) sizes.push_back(1000000);
+  for (const std::string& metric : metrics) {
+    double base = NAN;
+    for (int n : sizes) {
+      const std::string input = (dir / ("sphere-" + std::to_string(n) + ".obj")).string();
+      if (!fs::exists(input)) write_obj(random_sphere(n), input);
+      const int reps = n >= 1000000 ? std::min(repeat, 2) : repeat;
+      const BakeRow row = bake_row(agmap, input, dir, metric, reps);
+      if (n == sizes.front()) base = row.wall;
+      auto sec = [&](const char* key) { return row.seconds.contains(key) ? row.seconds[key].get<double>() : 0.0; };
+      std::printf("| random sphere %dK | %s | %d | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f | %.0f | %.0f | %.1f |\n",
+                  n / 1000, metric.c_str(), n, row.wall, sec("load"), sec("preprocess"), sec("speed"), sec("solve"),
+                  sec("write"), row.peak_kib / 1024.0, 1024.0 * row.peak_kib / n, row.wall / base);
+      std::fflush(stdout);
+    }
+  }
+  std::printf("\n");
+  fs::remove_all(dir);
+}
+
+}  // namespace
+
+void pipeline_tables(const std::string& data, const std::vector<std::string>& tables, int repeat, int max_vertices,
+                     int largest, bool f1_solve, const std::vector<std::string>& metrics) {
+  for (const std::string& t : tables) {
+    if (t == "startup") startup_table(data, repeat);
+    if (t == "curvature") curvature_table(data, repeat, max_vertices, f1_solve);
+    if (t == "scale") scale_table(repeat, largest, metrics);
+  }
+}
+
+}  // namespace agmap
