@@ -93,7 +93,7 @@ def test_install_and_a_consumer_project(tmp_path, build_dir, woody, cli_values):
 def test_deb_package(tmp_path, build_dir, woody, cli_values):
     out = tmp_path / "deb"
     run(["cpack", "-G", "DEB", "--config", os.path.join(build_dir, "CPackConfig.cmake"), "-B", str(out)])
-    version = run([env_path("AGMAP_BINARY"), "--version"]).stdout.split()[-1]
+    version = run([env_path("AGMAP_BINARY"), "--version"]).stdout.split()[1]  # "agmap 0.1.0 (git:...)"
     deb = out / f"agmap_{version}_amd64.deb"
     assert deb.exists(), os.listdir(out)
     depends = run(["dpkg-deb", "-f", str(deb), "Depends"]).stdout.strip()

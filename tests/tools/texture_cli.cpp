@@ -3,6 +3,7 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -26,6 +27,29 @@ namespace fs = std::filesystem;
 using json = nlohmann::json;
 
 namespace {
+
+// A copy of an agmap GLB output without asset.extras.agmap. The loader reads an agmap output as
+// the asset was before agmap (it hides agmap's own UV atlas so that a re-bake replaces it, issue
+// 15); without the marker it reads the atlas as the plain TEXCOORD set a viewer sees.
+std::string without_agmap_marker(const std::string& glb, const std::string& copy) {
+  const std::string bytes = read_text(glb);
+  uint32_t json_length = 0;
+  std::memcpy(&json_length, bytes.data() + 12, 4);
+  json doc = json::parse(bytes.substr(20, json_length));
+  doc["asset"]["extras"].erase("agmap");
+  std::string text = doc.dump();
+  text.append((4 - text.size() % 4) % 4, ' ');
+  const std::string rest = bytes.substr(20 + json_length);  // the BIN chunk, as it was
+  const uint32_t total = static_cast<uint32_t>(12 + 8 + text.size() + rest.size());
+  const uint32_t length = static_cast<uint32_t>(text.size()), type = 0x4E4F534Au;
+  std::string out = bytes.substr(0, 8);
+  out.append(reinterpret_cast<const char*>(&total), 4);
+  out.append(reinterpret_cast<const char*>(&length), 4);
+  out.append(reinterpret_cast<const char*>(&type), 4);
+  out += text + rest;
+  std::ofstream(copy, std::ios::binary) << out;
+  return copy;
+}
 
 struct Image {
   int width = 0, height = 0, channels = 0;
@@ -269,7 +293,7 @@ TEST_CASE("bake --texture: Box without UVs gets an atlas as TEXCOORD_0, embedded
   CHECK(t["atlas"]["flipped"] == 0);
 
   // The new set exists, and has exactly the vertex copies its corners need.
-  const Asset in = load_asset(input), out = load_asset(output);
+  const Asset in = load_asset(input), out = load_asset(without_agmap_marker(output, dir + "/box_plain.glb"));
   REQUIRE(out.meshes[0].uv_sets == std::vector<int>{0});
   const MeshUV before = mesh_uv(in, 0, -1), after = mesh_uv(out, 0, 0);
   REQUIRE(after.complete);
@@ -348,10 +372,12 @@ TEST_CASE("bake --texture: bad flags and failed bakes leave no file") {
     }
   }
   SECTION("the glTF cannot be written after the texture was") {
-    const RunResult r = run_agmap({"bake", input, "-o", dir + "/missing/out.glb", "--metric", "euclidean",
+    // A missing folder is made (issue 15), so the output's folder is one that cannot be: a file.
+    write_text(dir + "/blocker", "");
+    const RunResult r = run_agmap({"bake", input, "-o", dir + "/blocker/out.glb", "--metric", "euclidean",
                                    "--source-vertex", "0", "--texture", dir + "/t.exr", "--texture-size", "64",
                                    "--preview", dir + "/p.png", "--quiet"});
     CHECK(r.exit_code == 1);
-    CHECK(fs::is_empty(dir));
+    CHECK(std::distance(fs::directory_iterator(dir), fs::directory_iterator()) == 1);  // the blocker alone
   }
 }
