@@ -150,7 +150,9 @@ TEST_CASE("batch --shard I/N: N = 1, 3, 4 make the bytes of one unsharded run, e
       // A rerun of every shard skips everything.
       const RunResult again = run_agmap({"batch", manifest, "--shard", "2/4", "--quiet", "--report", dir + "/again.json"});
       CHECK(again.exit_code == 0);
-      for (const json& j : read_json(dir + "/again.json")["jobs"]) CHECK(j["status"] == "skipped");
+      // Held in a local: a range-for over read_json(...)["jobs"] would walk a destroyed temporary.
+      const json again_report = read_json(dir + "/again.json");
+      for (const json& j : again_report["jobs"]) CHECK(j["status"] == "skipped");
     }
   }
 }
