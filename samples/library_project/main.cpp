@@ -37,8 +37,10 @@ int main(int argc, char** argv) {
       for (size_t k = 2; k < ids.size(); ++k) f.insert(f.end(), {ids[0], ids[k - 1], ids[k]});
     }
   }
-  const Eigen::MatrixXd V = Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>>(v.data(), v.size() / 3, 3);
-  const Eigen::MatrixXi F = Eigen::Map<Eigen::Matrix<int, Eigen::Dynamic, 3, Eigen::RowMajor>>(f.data(), f.size() / 3, 3);
+  const Eigen::MatrixXd V = Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>>(
+      v.data(), v.size() / 3, 3);
+  const Eigen::MatrixXi F =
+      Eigen::Map<Eigen::Matrix<int, Eigen::Dynamic, 3, Eigen::RowMajor>>(f.data(), f.size() / 3, 3);
   agmap::DistanceOptions options;
   if (argc > 3) options.metric = argv[3];
   try {

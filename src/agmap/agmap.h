@@ -17,12 +17,11 @@
 // the argument and the problem. The objects are immutable after construction: solve() may be
 // called from several threads at once.
 #pragma once
+#include <Eigen/Core>
 #include <memory>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "agmap/error.h"
 
@@ -66,25 +65,28 @@ struct SurfaceCurve {
 
 // V: #V x 3 vertex positions; F: #F x 3 triangles, indices into V; sources: rows of V (at least
 // one; duplicates allowed). Returns #V arrival times, -1 where unreached.
-AGMAP_EXPORT std::vector<double> distance(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, const std::vector<int>& sources,
-                             const DistanceOptions& options = {});
+AGMAP_EXPORT std::vector<double> distance(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F,
+                                          const std::vector<int>& sources,
+                                          const DistanceOptions& options = {});
 
 // Keeps the welded surface, its neighbourhoods, curvature and speed for many source sets.
 class AGMAP_EXPORT DistanceSolver {
  public:
   // V, F as for distance(); throws agmap::Error on bad input or options.
-  DistanceSolver(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, const DistanceOptions& options = {});
+  DistanceSolver(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F,
+                 const DistanceOptions& options = {});
   ~DistanceSolver();
   DistanceSolver(DistanceSolver&&) noexcept;
   DistanceSolver& operator=(DistanceSolver&&) noexcept;
 
   std::vector<double> solve(const std::vector<int>& sources) const;  // as distance()
-  DistanceMap solve_map(const std::vector<int>& sources) const;       // with directions
+  DistanceMap solve_map(const std::vector<int>& sources) const;      // with directions
   // The AG path from row `start` back to a source of `map` (a map of this solver), along its
   // characteristic directions: from the start's position to the source's, u decreasing.
   SurfaceCurve trace_path(const DistanceMap& map, int start) const;
   // The isocontours u = level of a #V map (-1 or any non-finite value: unreached, skipped).
-  std::vector<SurfaceCurve> isocontours(const std::vector<double>& u, const std::vector<double>& levels) const;
+  std::vector<SurfaceCurve> isocontours(const std::vector<double>& u,
+                                        const std::vector<double>& levels) const;
   int rows() const;  // #V
 
  private:
@@ -96,8 +98,10 @@ class AGMAP_EXPORT DistanceSolver {
 // positions (at least 3), N #P x 3 oriented normals or empty to estimate them (CGAL jet normals,
 // oriented per connected part), sources rows of P. options.solver must be "ti". Returns #P
 // arrival times, -1 where unreached.
-AGMAP_EXPORT std::vector<double> distance_points(const Eigen::MatrixXd& P, const std::vector<int>& sources,
-                                    const Eigen::MatrixXd& N = Eigen::MatrixXd(), const DistanceOptions& options = {});
+AGMAP_EXPORT std::vector<double> distance_points(const Eigen::MatrixXd& P,
+                                                 const std::vector<int>& sources,
+                                                 const Eigen::MatrixXd& N = Eigen::MatrixXd(),
+                                                 const DistanceOptions& options = {});
 
 // Keeps a cloud's neighbourhoods, normals, curvature and speed for many source sets.
 class AGMAP_EXPORT PointDistanceSolver {
@@ -120,13 +124,16 @@ class AGMAP_EXPORT PointDistanceSolver {
 
 // One-shot curves on a mesh (welded as DistanceOptions{}.weld_tolerance says).
 // isocontours: u #V (per row of V; -1 or non-finite: unreached); one or more polylines per level.
-AGMAP_EXPORT std::vector<SurfaceCurve> isocontours(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, const std::vector<double>& u,
-                                  const std::vector<double>& levels);
+AGMAP_EXPORT std::vector<SurfaceCurve> isocontours(const Eigen::MatrixXd& V,
+                                                   const Eigen::MatrixXi& F,
+                                                   const std::vector<double>& u,
+                                                   const std::vector<double>& levels);
 // The path from row `start` down u to a source (a row with u = 0). direction: the #V x 3
 // upwind directions of a DistanceMap, or empty to descend along the gradient of u (exact for
 // isotropic maps; an anisotropic map's characteristics differ from it, so pass them).
-AGMAP_EXPORT SurfaceCurve trace_path(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, const std::vector<double>& u, int start,
-                    const Eigen::MatrixXd& direction = Eigen::MatrixXd());
+AGMAP_EXPORT SurfaceCurve trace_path(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F,
+                                     const std::vector<double>& u, int start,
+                                     const Eigen::MatrixXd& direction = Eigen::MatrixXd());
 
 AGMAP_EXPORT const char* version();  // "0.1.0": the project version
 

@@ -2,10 +2,9 @@
 // per-row values out): known answers on a plane and a sphere cloud, equality with the CLI's
 // --dump-values on a shared mesh, the solver object against the one-shot form, welding of
 // split vertices, curves, and the one-line errors.
-#include <catch2/catch.hpp>
-
 #include <agmap/agmap.h>
 
+#include <catch2/catch.hpp>
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -85,8 +84,17 @@ TEST_CASE("distance: equals the CLI's --dump-values on woody.obj, default and ts
   f2.anisotropy = 3;
   for (const Case& c : {Case{{}, {}}, Case{{"--metric", "euclidean", "--solver", "ts"}, ts},
                         Case{{"--metric", "curvature-variation", "--anisotropy", "3"}, f2}}) {
-    std::vector<std::string> args = {"bake", obj, "-o", dir + "/out.glb", "--source-vertex", "7", "--source-vertex",
-                                     "300", "--dump-values", dir + "/u.txt", "--quiet"};
+    std::vector<std::string> args = {"bake",
+                                     obj,
+                                     "-o",
+                                     dir + "/out.glb",
+                                     "--source-vertex",
+                                     "7",
+                                     "--source-vertex",
+                                     "300",
+                                     "--dump-values",
+                                     dir + "/u.txt",
+                                     "--quiet"};
     args.insert(args.end(), c.flags.begin(), c.flags.end());
     const test::RunResult r = test::run_agmap(args);
     INFO(r.err);
@@ -101,7 +109,8 @@ TEST_CASE("distance: equals the CLI's --dump-values on woody.obj, default and ts
   }
 }
 
-TEST_CASE("DistanceSolver: many source sets, each equal to the one-shot map, also from two threads") {
+TEST_CASE(
+    "DistanceSolver: many source sets, each equal to the one-shot map, also from two threads") {
   Eigen::MatrixXd V;
   Eigen::MatrixXi F;
   read_obj(test::shared_data("meshes/woody.obj"), V, F);
@@ -110,7 +119,8 @@ TEST_CASE("DistanceSolver: many source sets, each equal to the one-shot map, als
   const std::vector<std::vector<int>> sets = {{0}, {100, 400}, {693}};
   std::vector<std::vector<double>> threaded(sets.size());
   std::vector<std::thread> threads;
-  for (size_t k = 0; k < 2; ++k) threads.emplace_back([&, k] { threaded[k] = solver.solve(sets[k]); });
+  for (size_t k = 0; k < 2; ++k)
+    threads.emplace_back([&, k] { threaded[k] = solver.solve(sets[k]); });
   for (auto& t : threads) t.join();
   threaded[2] = solver.solve(sets[2]);
   for (size_t k = 0; k < sets.size(); ++k) {
@@ -125,7 +135,8 @@ TEST_CASE("DistanceSolver: many source sets, each equal to the one-shot map, als
   CHECK(map.direction.row(100).norm() == Approx(1.0));
 }
 
-TEST_CASE("distance: rows split at a seam weld into one vertex with one value, unused rows get -1") {
+TEST_CASE(
+    "distance: rows split at a seam weld into one vertex with one value, unused rows get -1") {
   Eigen::MatrixXd V;
   Eigen::MatrixXi F;
   plane(V, F, 800);
@@ -135,7 +146,8 @@ TEST_CASE("distance: rows split at a seam weld into one vertex with one value, u
   Vs << V, V, Eigen::RowVector3d(9, 9, 9);  // the last row: used by no face
   Eigen::MatrixXi Fs = F;
   for (Eigen::Index f = 0; f < F.rows(); ++f)
-    if ((V.row(F(f, 0)) + V.row(F(f, 1)) + V.row(F(f, 2))).x() / 3 > 0.5) Fs.row(f).array() += static_cast<int>(n);
+    if ((V.row(F(f, 0)) + V.row(F(f, 1)) + V.row(F(f, 2))).x() / 3 > 0.5)
+      Fs.row(f).array() += static_cast<int>(n);
   DistanceOptions o;
   o.metric = "euclidean";
   const std::vector<double> whole = distance(V, F, {0}, o);
@@ -178,7 +190,8 @@ TEST_CASE("isocontours: on the plane from its centre, circles at their level") {
   o.metric = "euclidean";
   const DistanceSolver solver(V, F, o);
   const std::vector<double> u = solver.solve({source});
-  for (const std::vector<SurfaceCurve>& curves : {isocontours(V, F, u, {0.2, 0.3}), solver.isocontours(u, {0.2, 0.3})}) {
+  for (const std::vector<SurfaceCurve>& curves :
+       {isocontours(V, F, u, {0.2, 0.3}), solver.isocontours(u, {0.2, 0.3})}) {
     REQUIRE(curves.size() == 2);
     for (const SurfaceCurve& c : curves) {
       CHECK(c.closed);
@@ -204,8 +217,9 @@ TEST_CASE("trace_path: from a corner of the plane straight back to the source") 
   const DistanceSolver solver(V, F, o);
   const DistanceMap map = solver.solve_map({source});
   const double straight = (V.row(start) - V.row(source)).norm();
-  for (const SurfaceCurve& p : {solver.trace_path(map, start), trace_path(V, F, map.distance, start, map.direction),
-                            trace_path(V, F, map.distance, start)}) {
+  for (const SurfaceCurve& p :
+       {solver.trace_path(map, start), trace_path(V, F, map.distance, start, map.direction),
+        trace_path(V, F, map.distance, start)}) {
     REQUIRE(p.source == source);
     REQUIRE(p.points.rows() > 2);
     CHECK((p.points.row(0) - V.row(start)).norm() == 0);
@@ -235,26 +249,33 @@ TEST_CASE("agmap.h errors: one line naming the argument") {
   DistanceOptions o;
   o.metric = "taxicab";
   CHECK(message([&] { distance(V, F, {0}, o); }) ==
-        "metric: unknown metric 'taxicab' (expected euclidean, l1, curvature or curvature-variation)");
+        "metric: unknown metric 'taxicab' (expected euclidean, l1, curvature or "
+        "curvature-variation)");
   CHECK(message([&] { distance(V, F, {}); }) == "sources: no source vertex given");
-  CHECK(message([&] { distance(V, F, {200}); }) == "sources: vertex 200 is out of range (there are 200 rows, numbered from 0)");
-  CHECK(message([&] { distance(V.leftCols(2), F, {0}); }) == "V: 2 columns, expected 3 (#V x 3 positions)");
+  CHECK(message([&] { distance(V, F, {200}); }) ==
+        "sources: vertex 200 is out of range (there are 200 rows, numbered from 0)");
+  CHECK(message([&] { distance(V.leftCols(2), F, {0}); }) ==
+        "V: 2 columns, expected 3 (#V x 3 positions)");
   Eigen::MatrixXi bad = F;
   bad(3, 1) = 500;
-  CHECK(message([&] { distance(V, bad, {0}); }) == "F: triangle 3 refers to vertex 500 (V has 200 rows)");
+  CHECK(message([&] { distance(V, bad, {0}); }) ==
+        "F: triangle 3 refers to vertex 500 (V has 200 rows)");
   Eigen::MatrixXd nan = V;
   nan(5, 2) = std::nan("");
   CHECK(message([&] { distance(nan, F, {0}); }) == "V: row 5 is not finite");
   o = {};
   o.B = 1;
   o.anisotropy = 2;
-  CHECK(message([&] { distance(V, F, {0}, o); }) == "curvature speed: give --B or --anisotropy, not both");
+  CHECK(message([&] { distance(V, F, {0}, o); }) ==
+        "curvature speed: give --B or --anisotropy, not both");
   o = {};
   o.anisotropy = 5000;
-  CHECK(message([&] { distance(V, F, {0}, o); }) == "anisotropy: 5000 is out of range (must be 1 to 1000)");
+  CHECK(message([&] { distance(V, F, {0}, o); }) ==
+        "anisotropy: 5000 is out of range (must be 1 to 1000)");
   o = {};
   o.solver = "ts";
-  CHECK(message([&] { distance_points(V, {0}, Eigen::MatrixXd(), o); }) == "solver: ts needs triangles; a point cloud has none");
+  CHECK(message([&] { distance_points(V, {0}, Eigen::MatrixXd(), o); }) ==
+        "solver: ts needs triangles; a point cloud has none");
   CHECK(message([&] { DistanceSolver(V, F).isocontours(std::vector<double>(3, 0.0), {0.5}); }) ==
         "u: 3 values for 200 rows of V");
 }

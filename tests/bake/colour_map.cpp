@@ -20,9 +20,12 @@ Texture ramp(int W, int H) {
 
 TEST_CASE("colour_map: viridis matches matplotlib's table at its ends and middle") {
   // matplotlib viridis: #440154 at 0, #21918C at 0.5, #FDE725 at 1.
-  REQUIRE((colour_map(ColourMap::viridis, 0.0) - rgb8(0x44, 0x01, 0x54)).cwiseAbs().maxCoeff() < 0.02);
-  REQUIRE((colour_map(ColourMap::viridis, 0.5) - rgb8(0x21, 0x91, 0x8C)).cwiseAbs().maxCoeff() < 0.02);
-  REQUIRE((colour_map(ColourMap::viridis, 1.0) - rgb8(0xFD, 0xE7, 0x25)).cwiseAbs().maxCoeff() < 0.02);
+  REQUIRE((colour_map(ColourMap::viridis, 0.0) - rgb8(0x44, 0x01, 0x54)).cwiseAbs().maxCoeff() <
+          0.02);
+  REQUIRE((colour_map(ColourMap::viridis, 0.5) - rgb8(0x21, 0x91, 0x8C)).cwiseAbs().maxCoeff() <
+          0.02);
+  REQUIRE((colour_map(ColourMap::viridis, 1.0) - rgb8(0xFD, 0xE7, 0x25)).cwiseAbs().maxCoeff() <
+          0.02);
   // clamped outside [0, 1]
   REQUIRE(colour_map(ColourMap::viridis, -3.0) == colour_map(ColourMap::viridis, 0.0));
   REQUIRE(colour_map(ColourMap::viridis, 7.0) == colour_map(ColourMap::viridis, 1.0));
@@ -31,8 +34,12 @@ TEST_CASE("colour_map: viridis matches matplotlib's table at its ends and middle
 TEST_CASE("colour_map: turbo runs dark blue -> green -> dark red, within [0,1]") {
   // Turbo's table: (0.190, 0.072, 0.232) at 0, (0.480, 0.016, 0.011) at 1; the polynomial fit
   // is loosest at the ends.
-  REQUIRE((colour_map(ColourMap::turbo, 0.0) - Eigen::Vector3d(0.190, 0.072, 0.232)).cwiseAbs().maxCoeff() < 0.13);
-  REQUIRE((colour_map(ColourMap::turbo, 1.0) - Eigen::Vector3d(0.480, 0.016, 0.011)).cwiseAbs().maxCoeff() < 0.1);
+  REQUIRE((colour_map(ColourMap::turbo, 0.0) - Eigen::Vector3d(0.190, 0.072, 0.232))
+              .cwiseAbs()
+              .maxCoeff() < 0.13);
+  REQUIRE((colour_map(ColourMap::turbo, 1.0) - Eigen::Vector3d(0.480, 0.016, 0.011))
+              .cwiseAbs()
+              .maxCoeff() < 0.1);
   const Eigen::Vector3d mid = colour_map(ColourMap::turbo, 0.5);
   REQUIRE(mid.y() > 0.9);  // the bright green-yellow middle
   for (double t = 0; t <= 1.0; t += 0.01) {
@@ -54,8 +61,10 @@ TEST_CASE("preview_pixels: colours follow the map, background is transparent, is
     return Eigen::Vector3d(px[i], px[i + 1], px[i + 2]) / 255.0;
   };
   // value_min/max are 0 and 1 from the corners; texel x holds (x + 0.5) / 64.
-  REQUIRE((colour(63, 3) - colour_map(ColourMap::viridis, 63.5 / 64)).cwiseAbs().maxCoeff() < 0.003);
-  REQUIRE((colour(20, 3) - colour_map(ColourMap::viridis, 20.5 / 64)).cwiseAbs().maxCoeff() < 0.003);
+  REQUIRE((colour(63, 3) - colour_map(ColourMap::viridis, 63.5 / 64)).cwiseAbs().maxCoeff() <
+          0.003);
+  REQUIRE((colour(20, 3) - colour_map(ColourMap::viridis, 20.5 / 64)).cwiseAbs().maxCoeff() <
+          0.003);
   REQUIRE(px[4 * (3 * 64 + 20) + 3] == 255);
 
   opt.isolines = {0.5, 0.25};

@@ -42,15 +42,16 @@ TEST_CASE("add_gutters: a chart grows by exactly `padding` rings with its values
 
 TEST_CASE("add_gutters: neighbouring charts split the gap, each filling its own side") {
   UVTriangles t;
-  add_rect(t, 0.0, 0.0, 0.25, 1.0, 1.0);   // texel columns 0..7 of 32
-  add_rect(t, 0.5, 0.0, 0.75, 1.0, 2.0);   // columns 16..23: a gap of 8 columns (8..15)
+  add_rect(t, 0.0, 0.0, 0.25, 1.0, 1.0);  // texel columns 0..7 of 32
+  add_rect(t, 0.5, 0.0, 0.75, 1.0, 2.0);  // columns 16..23: a gap of 8 columns (8..15)
   Texture tex = rasterise(t, {32, 32});
   add_gutters(tex, 8);
   for (int y = 0; y < 32; ++y) {
     for (int x = 8; x <= 11; ++x) REQUIRE(tex.at(x, y) == 1.0f);   // nearer the first chart
     for (int x = 12; x <= 15; ++x) REQUIRE(tex.at(x, y) == 2.0f);  // nearer the second
     for (int x = 24; x < 32; ++x) REQUIRE(tex.at(x, y) == 2.0f);   // right of the second, 8 rings
-    for (int x = 8; x < 32; ++x) REQUIRE(tex.state_at(x, y) == (x < 16 || x > 23 ? Texel::gutter : Texel::chart));
+    for (int x = 8; x < 32; ++x)
+      REQUIRE(tex.state_at(x, y) == (x < 16 || x > 23 ? Texel::gutter : Texel::chart));
   }
 }
 

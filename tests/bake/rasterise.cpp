@@ -1,9 +1,8 @@
 #include "agmap/bake/rasterise.h"
 
+#include <Eigen/LU>
 #include <catch2/catch.hpp>
 #include <cmath>
-
-#include <Eigen/LU>
 
 #include "agmap/error.h"
 #include "agmap/mesh/shapes.h"
@@ -58,8 +57,9 @@ double max_pixel_gradient(const UVTriangles& t, int W, int H) {
 TEST_CASE("rasterise: a linear map is exact at every texel and the square is covered") {
   const Surface s = grid_plane(7, 5);  // [0,1]^2, UV = (x, y)
   auto f = [](double u, double v) { return 3.0 * u - 2.0 * v + 1.0; };
-  const UVTriangles t = corners(s, [](const Eigen::Vector3d& p) { return Eigen::Vector2d(p.x(), p.y()); },
-                                [&](const Eigen::Vector3d& p) { return f(p.x(), p.y()); });
+  const UVTriangles t = corners(
+      s, [](const Eigen::Vector3d& p) { return Eigen::Vector2d(p.x(), p.y()); },
+      [&](const Eigen::Vector3d& p) { return f(p.x(), p.y()); });
   const Texture tex = rasterise(t, {64, 32});
   REQUIRE(tex.width == 64);
   REQUIRE(tex.height == 32);
@@ -103,7 +103,8 @@ TEST_CASE("rasterise: conservative coverage leaves no texel inside a triangle as
       s,
       [&](const Eigen::Vector3d& p) {
         // x/y -> angle in [0, 1) without the seam triangles wrapping: use z and x only.
-        return Eigen::Vector2d(0.5 + 0.45 * p.x(), 0.5 - 0.45 * std::asin(std::clamp(p.z(), -1.0, 1.0)) / (pi / 2));
+        return Eigen::Vector2d(0.5 + 0.45 * p.x(),
+                               0.5 - 0.45 * std::asin(std::clamp(p.z(), -1.0, 1.0)) / (pi / 2));
       },
       [](const Eigen::Vector3d& p) { return p.y(); });
   const Texture tex = rasterise(t, {256, 256});
@@ -160,8 +161,8 @@ TEST_CASE("rasterise: unreached corners stay NaN, reached ones keep their value"
   const Texture tex = rasterise(t, {32, 32});
   REQUIRE(tex.value_min == 2.0);
   REQUIRE(tex.value_max == 4.0);
-  REQUIRE(std::isnan(tex.at(0, 31)));                  // next to the unreached corner (0, 1)
-  REQUIRE(tex.at(0, 0) == Approx(2.0).margin(0.1));   // the reached corners keep their values
+  REQUIRE(std::isnan(tex.at(0, 31)));                // next to the unreached corner (0, 1)
+  REQUIRE(tex.at(0, 0) == Approx(2.0).margin(0.1));  // the reached corners keep their values
   REQUIRE(tex.at(31, 0) == Approx(4.0).margin(0.1));
   // Along the reached edge v = 0 the map is the reached corners' interpolation.
   REQUIRE(tex.at(16, 0) == Approx(2.0 + 2.0 * 16.5 / 32.0).margin(0.1));

@@ -1,10 +1,10 @@
 #include "agmap/bake/texture_file.h"
 
+#include <OpenImageIO/imageio.h>
+
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <filesystem>
-
-#include <OpenImageIO/imageio.h>
 
 #include "agmap/bake/gutter.h"
 #include "agmap/bake/rasterise.h"
@@ -19,9 +19,9 @@ namespace {
 
 struct ReadImage {
   OIIO::ImageSpec spec;
-  std::vector<float> f;           // for float files
-  std::vector<std::uint16_t> u16; // for 16-bit files
-  std::vector<std::uint8_t> u8;   // for 8-bit files
+  std::vector<float> f;            // for float files
+  std::vector<std::uint16_t> u16;  // for 16-bit files
+  std::vector<std::uint8_t> u8;    // for 8-bit files
 };
 
 ReadImage read_back(const std::string& path) {
@@ -57,7 +57,8 @@ Texture sample_texture() {
     for (int k = 0; k < 3; ++k) {
       const Eigen::Vector3d p = s.V.row(s.F(f, k));
       t.uv.row(3 * f + k) << 0.1 + 0.6 * p.x(), 0.2 + 0.5 * p.y();
-      t.value.push_back(p.x() > 0.75 && p.y() > 0.75 ? std::numeric_limits<double>::quiet_NaN() : 2.0 + p.norm());
+      t.value.push_back(p.x() > 0.75 && p.y() > 0.75 ? std::numeric_limits<double>::quiet_NaN()
+                                                     : 2.0 + p.norm());
     }
   Texture tex = rasterise(t, {128, 96});
   add_gutters(tex, 4);
@@ -77,7 +78,8 @@ TEST_CASE("write_texture: EXR and TIFF hold the raw values, PNG the normalised r
   const Texture tex = sample_texture();
   const TextureRange range = write_texture(tex, dir + "/map.exr");
   REQUIRE(range.min == Approx(2.0));
-  REQUIRE(range.max == Approx(2.0 + std::sqrt(1.0 + 0.7 * 0.7)));  // (1, 0.7): the farthest reached vertex
+  REQUIRE(range.max ==
+          Approx(2.0 + std::sqrt(1.0 + 0.7 * 0.7)));  // (1, 0.7): the farthest reached vertex
   REQUIRE(write_texture(tex, dir + "/map.TIF").max == range.max);
   REQUIRE(write_texture(tex, dir + "/map.png").min == range.min);
   REQUIRE(no_temporaries(dir));

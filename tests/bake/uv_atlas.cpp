@@ -23,7 +23,8 @@ void check_atlas(const Surface& s, const UVAtlas& a, const UVAtlasOptions& opt) 
   REQUIRE(a.uv.maxCoeff() <= 1.0);
   // Every triangle positive area in (u, 1 - v): the surface's orientation kept.
   for (int f = 0; f < nf; ++f) {
-    const Eigen::Vector2d p0(a.uv(3 * f, 0), 1 - a.uv(3 * f, 1)), p1(a.uv(3 * f + 1, 0), 1 - a.uv(3 * f + 1, 1)),
+    const Eigen::Vector2d p0(a.uv(3 * f, 0), 1 - a.uv(3 * f, 1)),
+        p1(a.uv(3 * f + 1, 0), 1 - a.uv(3 * f + 1, 1)),
         p2(a.uv(3 * f + 2, 0), 1 - a.uv(3 * f + 2, 1));
     const Eigen::Vector2d e1 = p1 - p0, e2 = p2 - p0;
     REQUIRE(e1.x() * e2.y() - e1.y() * e2.x() > 0);
@@ -47,10 +48,12 @@ void check_atlas(const Surface& s, const UVAtlas& a, const UVAtlasOptions& opt) 
   for (size_t c = 0; c < a.charts.size(); ++c) {
     UVTriangles t;
     t.uv.resize(3 * a.charts[c].size(), 2);
-    for (size_t i = 0; i < a.charts[c].size(); ++i) t.uv.middleRows(3 * i, 3) = a.uv.middleRows(3 * a.charts[c][i], 3);
+    for (size_t i = 0; i < a.charts[c].size(); ++i)
+      t.uv.middleRows(3 * i, 3) = a.uv.middleRows(3 * a.charts[c][i], 3);
     t.value.assign(t.uv.rows(), static_cast<double>(c));
     Texture tex = rasterise(t, {N, N});
-    add_gutters(tex, opt.margin_texels / 2 - 1);  // conservative coverage may take one texel more per side
+    add_gutters(
+        tex, opt.margin_texels / 2 - 1);  // conservative coverage may take one texel more per side
     for (size_t i = 0; i < owner.size(); ++i)
       if (tex.state[i] != Texel::background) {
         REQUIRE(owner[i] == -1);
@@ -58,7 +61,8 @@ void check_atlas(const Surface& s, const UVAtlas& a, const UVAtlasOptions& opt) 
       }
   }
   // The split list: exactly the vertices whose corners lie in more than one place.
-  for (int v : a.split.split_vertices) REQUIRE(std::count(a.split.original_vertex.begin(), a.split.original_vertex.end(), v) > 1);
+  for (int v : a.split.split_vertices)
+    REQUIRE(std::count(a.split.original_vertex.begin(), a.split.original_vertex.end(), v) > 1);
 }
 
 }  // namespace
@@ -93,9 +97,9 @@ TEST_CASE("uv_atlas: a sphere is cut into disks with bounded distortion") {
   REQUIRE(a.distortion.angle_mean < 1.1);
   REQUIRE(a.distortion.area_mean < 1.3);
   REQUIRE(a.distortion.square_use > 0.3);
-  WARN("icosphere(3): " << a.charts.size() << " charts, L2 " << a.distortion.stretch_l2 << ", angle "
-                        << a.distortion.angle_mean << ", area " << a.distortion.area_mean << ", use "
-                        << a.distortion.square_use);
+  WARN("icosphere(3): " << a.charts.size() << " charts, L2 " << a.distortion.stretch_l2
+                        << ", angle " << a.distortion.angle_mean << ", area "
+                        << a.distortion.area_mean << ", use " << a.distortion.square_use);
 }
 
 TEST_CASE("uv_atlas: spot (a real mesh) gets a valid atlas with bounded distortion") {

@@ -13,7 +13,8 @@ namespace {
 Eigen::MatrixX2d plane_uv(const Surface& s, double a, double b) {
   Eigen::MatrixX2d uv(3 * s.F.rows(), 2);
   for (int f = 0; f < s.F.rows(); ++f)
-    for (int k = 0; k < 3; ++k) uv.row(3 * f + k) << a * s.V(s.F(f, k), 0), 1.0 - b * s.V(s.F(f, k), 1);
+    for (int k = 0; k < 3; ++k)
+      uv.row(3 * f + k) << a * s.V(s.F(f, k), 0), 1.0 - b * s.V(s.F(f, k), 1);
   return uv;
 }
 }  // namespace

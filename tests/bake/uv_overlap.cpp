@@ -12,7 +12,8 @@ TEST_CASE("uv_overlap: a chart laid out once has none; duplicated it overlaps it
   const Surface s = grid_plane(6, 4);
   Eigen::MatrixX2d uv(3 * s.F.rows(), 2);
   for (int f = 0; f < s.F.rows(); ++f)
-    for (int k = 0; k < 3; ++k) uv.row(3 * f + k) << 0.5 * s.V(s.F(f, k), 0), 0.5 * s.V(s.F(f, k), 1);
+    for (int k = 0; k < 3; ++k)
+      uv.row(3 * f + k) << 0.5 * s.V(s.F(f, k), 0), 0.5 * s.V(s.F(f, k), 1);
   REQUIRE(uv_overlap(uv).pair_count == 0);  // neighbours share edges and corners only
 
   // A second primitive stacked on the same UVs (as mirrored or instanced charts are).

@@ -1,11 +1,10 @@
 // Analytic maps and small helpers shared by the extract tests: exact distances whose level sets,
 // paths and skeletons are known in closed form.
 #pragma once
+#include <Eigen/Geometry>
 #include <cmath>
 #include <limits>
 #include <vector>
-
-#include <Eigen/Geometry>
 
 #include "agmap/extract/surface_query.h"
 #include "agmap/mesh/shapes.h"
@@ -38,7 +37,8 @@ inline AnalyticMap nearest_source_map(const Surface& s, const std::vector<int>& 
       }
     }
   for (int v = 0; v < nv; ++v)
-    if (m.distance[v] > 0) m.direction.row(v) = (s.V.row(sources[m.label[v]]) - s.V.row(v)) / m.distance[v];
+    if (m.distance[v] > 0)
+      m.direction.row(v) = (s.V.row(sources[m.label[v]]) - s.V.row(v)) / m.distance[v];
   return m;
 }
 
@@ -91,9 +91,11 @@ inline Surface unit_disk(int n) {
 }
 
 // Distance from p to the segment [a, b].
-inline double segment_distance(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+inline double segment_distance(const Eigen::Vector3d& p, const Eigen::Vector3d& a,
+                               const Eigen::Vector3d& b) {
   const Eigen::Vector3d ab = b - a;
-  const double t = ab.squaredNorm() > 0 ? std::clamp((p - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0) : 0.0;
+  const double t =
+      ab.squaredNorm() > 0 ? std::clamp((p - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0) : 0.0;
   return (a + t * ab - p).norm();
 }
 

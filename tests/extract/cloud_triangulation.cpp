@@ -4,8 +4,8 @@
 // latitude; points of a second sheet never join the first's triangles.
 #include "agmap/extract/cloud_triangulation.h"
 
-#include <catch2/catch.hpp>
 #include <Eigen/Geometry>
+#include <catch2/catch.hpp>
 #include <cmath>
 #include <map>
 #include <random>
@@ -21,7 +21,6 @@ using agmap::test::sphere_points;
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
-
 
 RowMatrixX3d unit_rows(const RowMatrixX3d& P) {
   RowMatrixX3d N = P;
@@ -55,8 +54,8 @@ TEST_CASE("cloud_triangulation: a random sphere cloud gives a closed oriented su
   const CloudTriangulation t = cloud_triangulation(P, unit_rows(P));
   const Surface& s = t.surface;
   const EdgeCount e = count_edges(s);
-  INFO("triangles " << s.F.rows() << " boundary " << e.boundary << " filled " << t.filled_holes << " isolated "
-                    << t.isolated_points << " rejected " << t.rejected);
+  INFO("triangles " << s.F.rows() << " boundary " << e.boundary << " filled " << t.filled_holes
+                    << " isolated " << t.isolated_points << " rejected " << t.rejected);
   CHECK(e.worst_multiplicity == 1);  // every directed edge once: edge-manifold and oriented
   CHECK(e.boundary == 0);
   CHECK(t.boundary_edges == 0);
@@ -78,7 +77,8 @@ TEST_CASE("cloud_triangulation: isocontours of the exact map are one circle per 
   const CloudTriangulation t = cloud_triangulation(P, unit_rows(P));
   const Eigen::Vector3d pole(0, 0, 1);
   std::vector<double> u(P.rows());
-  for (int i = 0; i < P.rows(); ++i) u[i] = r * std::acos(std::clamp(P.row(i).normalized().dot(pole), -1.0, 1.0));
+  for (int i = 0; i < P.rows(); ++i)
+    u[i] = r * std::acos(std::clamp(P.row(i).normalized().dot(pole), -1.0, 1.0));
   IsocontourOptions o;
   o.levels = {0.4, 1.5, 3.1, 4.6, 5.8};
   const std::vector<Curve> curves = isocontours(t.surface, u, o);

@@ -58,7 +58,8 @@ TEST_CASE("isocontours: circles of the right radius on a sphere around a pole") 
     CHECK(c.closed);
     CHECK(c.level == options.levels[k]);
     double worst = 0;
-    for (const Eigen::Vector3d& x : c.points) worst = std::max(worst, std::abs(std::acos(x.normalized().dot(p)) - c.level));
+    for (const Eigen::Vector3d& x : c.points)
+      worst = std::max(worst, std::abs(std::acos(x.normalized().dot(p)) - c.level));
     // Points sit on chords; the linear interpolant of the exact distance is off by O(h^2).
     CHECK(worst < 3e-3);
     CHECK(curve_length(c) == Approx(2 * kPi * std::sin(c.level)).epsilon(0.01));

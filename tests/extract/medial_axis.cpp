@@ -15,19 +15,24 @@ namespace {
 // The medial axis of [0,2] x [0,1]: the mid-line y = 0.5 for x in [0.5, 1.5] and the four corner
 // bisectors meeting it.
 const std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> kSkeleton{
-    {{0.5, 0.5, 0}, {1.5, 0.5, 0}}, {{0, 0, 0}, {0.5, 0.5, 0}}, {{0, 1, 0}, {0.5, 0.5, 0}},
-    {{2, 0, 0}, {1.5, 0.5, 0}},     {{2, 1, 0}, {1.5, 0.5, 0}}};
+    {{0.5, 0.5, 0}, {1.5, 0.5, 0}},
+    {{0, 0, 0}, {0.5, 0.5, 0}},
+    {{0, 1, 0}, {0.5, 0.5, 0}},
+    {{2, 0, 0}, {1.5, 0.5, 0}},
+    {{2, 1, 0}, {1.5, 0.5, 0}}};
 
 double skeleton_distance(const Eigen::Vector3d& p, size_t first = 0, size_t last = 5) {
   double d = std::numeric_limits<double>::infinity();
-  for (size_t k = first; k < last; ++k) d = std::min(d, segment_distance(p, kSkeleton[k].first, kSkeleton[k].second));
+  for (size_t k = first; k < last; ++k)
+    d = std::min(d, segment_distance(p, kSkeleton[k].first, kSkeleton[k].second));
   return d;
 }
 
 double curves_distance(const Eigen::Vector3d& p, const std::vector<Curve>& curves) {
   double d = std::numeric_limits<double>::infinity();
   for (const Curve& c : curves)
-    for (size_t i = 0; i + 1 < c.points.size(); ++i) d = std::min(d, segment_distance(p, c.points[i], c.points[i + 1]));
+    for (size_t i = 0; i + 1 < c.points.size(); ++i)
+      d = std::min(d, segment_distance(p, c.points[i], c.points[i + 1]));
   return d;
 }
 
@@ -38,7 +43,8 @@ TEST_CASE("medial_axis: a rectangle's boundary gives its mid-line and corner bra
   const Surface s = grid_plane(40, 20, 2.0, 1.0);
   const std::vector<int> rim = boundary_vertices(s);
   const AnalyticMap m = nearest_source_map(s, rim);
-  for (MedialCriterion criterion : {MedialCriterion::source_separation, MedialCriterion::direction_angle}) {
+  for (MedialCriterion criterion :
+       {MedialCriterion::source_separation, MedialCriterion::direction_angle}) {
     MedialAxisOptions options;
     options.criterion = criterion;
     const std::vector<Curve> axis = medial_axis(s, m.distance, m.direction, m.label, rim, options);
@@ -54,8 +60,8 @@ TEST_CASE("medial_axis: a rectangle's boundary gives its mid-line and corner bra
         CHECK(c.values[i] == Approx(to_rim).margin(h));
       }
     }
-    INFO("criterion " << static_cast<int>(criterion) << ", farthest axis point from the skeleton: " << worst / h
-                      << " edges");
+    INFO("criterion " << static_cast<int>(criterion)
+                      << ", farthest axis point from the skeleton: " << worst / h << " edges");
     CHECK(worst < 0.75 * h);
     // Every part of the skeleton away from the corners (where the rim's sampling decides) is found.
     for (size_t k = 0; k < kSkeleton.size(); ++k)
@@ -73,7 +79,8 @@ TEST_CASE("medial_axis: the prune threshold removes the corner branches") {
   const std::vector<int> rim = boundary_vertices(s);
   const AnalyticMap m = nearest_source_map(s, rim);
   MedialAxisOptions options;
-  options.prune_length = 0.9;  // longer than a corner branch (0.71), shorter than the mid-line (1.0)
+  options.prune_length =
+      0.9;  // longer than a corner branch (0.71), shorter than the mid-line (1.0)
   const std::vector<Curve> axis = medial_axis(s, m.distance, m.direction, m.label, rim, options);
   REQUIRE(axis.size() == 1);
   for (const Eigen::Vector3d& p : axis[0].points) CHECK(skeleton_distance(p, 0, 1) < 0.04);
@@ -98,9 +105,11 @@ TEST_CASE("medial_axis: the rectangle's axis comes as three polylines of the ske
   const AnalyticMap m = nearest_source_map(s, rim);
   const std::vector<Curve> axis = medial_axis(s, m.distance, m.direction, m.label, rim);
   double length = 0, longest = 0;
-  for (const Curve& c : axis) length += curve_length(c), longest = std::max(longest, curve_length(c));
+  for (const Curve& c : axis)
+    length += curve_length(c), longest = std::max(longest, curve_length(c));
   INFO("pieces " << axis.size() << ", length " << length << ", longest " << longest);
   CHECK(axis.size() == 3);
   CHECK(length == Approx(3.83).margin(0.2));
-  CHECK(longest == Approx(1 + std::sqrt(2.0)).margin(0.15));  // the mid-line with a corner branch at each end
+  CHECK(longest ==
+        Approx(1 + std::sqrt(2.0)).margin(0.15));  // the mid-line with a corner branch at each end
 }

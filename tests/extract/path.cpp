@@ -1,9 +1,8 @@
 #include "agmap/extract/path.h"
 
+#include <Eigen/Geometry>
 #include <catch2/catch.hpp>
 #include <cmath>
-
-#include <Eigen/Geometry>
 
 #include "agmap/error.h"
 #include "agmap/mesh/shapes.h"
@@ -33,7 +32,8 @@ double check_path(const Surface& s, const Curve& c, int query, int source) {
   CHECK(c.values.back() == 0.0);
   for (size_t i = 1; i < c.values.size(); ++i) CHECK(c.values[i] < c.values[i - 1]);
   double worst = 0;
-  for (const Eigen::Vector3d& p : c.points) worst = std::max(worst, segment_distance(p, c.points.front(), c.points.back()));
+  for (const Eigen::Vector3d& p : c.points)
+    worst = std::max(worst, segment_distance(p, c.points.front(), c.points.back()));
   return worst;
 }
 
@@ -46,13 +46,15 @@ TEST_CASE("ag_paths: straight on a plane under the euclidean metric") {
   const AnalyticMap m = nearest_source_map(s, {source});
   const std::vector<int> queries = spread_query_vertices(s, m.distance, 12);
   REQUIRE(queries.size() == 12);
-  for (auto interpolation : {DirectionInterpolation::barycentric, DirectionInterpolation::neighbour_average}) {
+  for (auto interpolation :
+       {DirectionInterpolation::barycentric, DirectionInterpolation::neighbour_average}) {
     PathOptions options;
     options.interpolation = interpolation;
     const std::vector<Curve> paths = ag_paths(s, {&m.distance, &m.direction}, queries, options);
     REQUIRE(paths.size() == queries.size());
     double worst = 0;
-    for (size_t k = 0; k < paths.size(); ++k) worst = std::max(worst, check_path(s, paths[k], queries[k], source));
+    for (size_t k = 0; k < paths.size(); ++k)
+      worst = std::max(worst, check_path(s, paths[k], queries[k], source));
     INFO("largest deviation from the straight line, in edge lengths: " << worst / h);
     // Measured: 0.010 h barycentric, 0.108 h for the neighbour average, which blends directions
     // of vertices up to two edges away and so bends near the source, where they fan out.
@@ -70,7 +72,8 @@ TEST_CASE("ag_paths: great circles on a sphere") {
     const Curve c = tracer.trace(q);
     check_path(s, c, q, pole);
     // Every point stays on the plane through the centre, the pole and the query.
-    const Eigen::Vector3d n = Eigen::Vector3d(s.V.row(pole)).cross(Eigen::Vector3d(s.V.row(q))).normalized();
+    const Eigen::Vector3d n =
+        Eigen::Vector3d(s.V.row(pole)).cross(Eigen::Vector3d(s.V.row(q))).normalized();
     double worst = 0;
     for (const Eigen::Vector3d& p : c.points) worst = std::max(worst, std::abs(n.dot(p)));
     CHECK(worst < 0.01);  // edges are about 0.08 long
@@ -84,8 +87,10 @@ TEST_CASE("ag_paths: a path ends on the nearest of several sources") {
   const int a = nearest_vertex(s, {0.5, 0.5, 0}), b = nearest_vertex(s, {2.5, 0.5, 0});
   const AnalyticMap m = nearest_source_map(s, {a, b});
   const PathTracer tracer(s, {&m.distance, &m.direction});
-  check_path(s, tracer.trace(nearest_vertex(s, {1.2, 0.9, 0})), nearest_vertex(s, {1.2, 0.9, 0}), a);
-  check_path(s, tracer.trace(nearest_vertex(s, {1.8, 0.1, 0})), nearest_vertex(s, {1.8, 0.1, 0}), b);
+  check_path(s, tracer.trace(nearest_vertex(s, {1.2, 0.9, 0})), nearest_vertex(s, {1.2, 0.9, 0}),
+             a);
+  check_path(s, tracer.trace(nearest_vertex(s, {1.8, 0.1, 0})), nearest_vertex(s, {1.8, 0.1, 0}),
+             b);
 }
 
 TEST_CASE("ag_paths: wrong directions still descend and end on the source") {

@@ -123,7 +123,8 @@ TEST_CASE("feature_curves: curves traced back on a map from the seeds follow the
       const std::vector<int> seeds = f.seeds();
       CHECK(std::find(seeds.begin(), seeds.end(), curve.source) != seeds.end());
       for (size_t i = 1; i < curve.values.size(); ++i) CHECK(curve.values[i] < curve.values[i - 1]);
-      for (const Eigen::Vector3d& p : curve.points) CHECK(line_distance(p.x(), phase) <= dx / 2 + 1e-9);
+      for (const Eigen::Vector3d& p : curve.points)
+        CHECK(line_distance(p.x(), phase) <= dx / 2 + 1e-9);
       total += curve_length(curve);
     }
     CHECK(total == Approx(2 * 3.0).margin(0.2));  // both lines, end to end

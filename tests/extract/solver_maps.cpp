@@ -28,7 +28,8 @@ TEST_CASE("ag_paths: on the TI solver's euclidean map of a plane, straight to th
     REQUIRE(c.points.size() >= 2);
     CHECK(c.points.back() == Eigen::Vector3d(s.V.row(source)));
     for (size_t i = 1; i < c.values.size(); ++i) CHECK(c.values[i] < c.values[i - 1]);
-    for (const Eigen::Vector3d& p : c.points) worst = std::max(worst, segment_distance(p, c.points.front(), c.points.back()));
+    for (const Eigen::Vector3d& p : c.points)
+      worst = std::max(worst, segment_distance(p, c.points.front(), c.points.back()));
   }
   INFO("largest deviation from the straight line: " << worst / h << " edges");
   CHECK(worst < 0.5 * h);
@@ -41,7 +42,10 @@ TEST_CASE("isocontours: on the TI solver's map of a sphere, circles around the p
   // The contours can be no better than the map at the vertices: measure the solver's error first.
   double vertex_error = 0;
   for (int v = 0; v < s.V.rows(); ++v)
-    vertex_error = std::max(vertex_error, std::abs(map.distance[v] - std::acos(std::clamp(s.V.row(v).normalized().dot(pole), -1.0, 1.0))));
+    vertex_error =
+        std::max(vertex_error,
+                 std::abs(map.distance[v] -
+                          std::acos(std::clamp(s.V.row(v).normalized().dot(pole), -1.0, 1.0))));
   INFO("solver's largest vertex error: " << vertex_error);
   IsocontourOptions options;
   options.levels = {0.5, 1.2, 2.0};
@@ -50,7 +54,8 @@ TEST_CASE("isocontours: on the TI solver's map of a sphere, circles around the p
   for (const Curve& c : curves) {
     CHECK(c.closed);
     double worst = 0;
-    for (const Eigen::Vector3d& p : c.points) worst = std::max(worst, std::abs(std::acos(p.normalized().dot(pole)) - c.level));
+    for (const Eigen::Vector3d& p : c.points)
+      worst = std::max(worst, std::abs(std::acos(p.normalized().dot(pole)) - c.level));
     INFO("level " << c.level << ": largest angular error " << worst);
     CHECK(worst < vertex_error + 0.01);  // plus the chord error of edges about 0.15 long
     CHECK(curve_length(c) == Approx(2 * kPi * std::sin(c.level)).epsilon(0.03));
@@ -62,11 +67,15 @@ TEST_CASE("medial_axis: on the TI solver's labels of a rectangle's boundary, the
   const double h = 0.05;
   const std::vector<int> rim = boundary_vertices(s);
   const AGMap map = ag_map(s, euclidean_speed(s), rim);
-  const std::vector<Curve> axis = medial_axis(s, map.distance, map.direction, map.source_label, rim);  // direction_angle
+  const std::vector<Curve> axis =
+      medial_axis(s, map.distance, map.direction, map.source_label, rim);  // direction_angle
   REQUIRE(!axis.empty());
   const std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> skeleton{
-      {{0.5, 0.5, 0}, {1.5, 0.5, 0}}, {{0, 0, 0}, {0.5, 0.5, 0}}, {{0, 1, 0}, {0.5, 0.5, 0}},
-      {{2, 0, 0}, {1.5, 0.5, 0}},     {{2, 1, 0}, {1.5, 0.5, 0}}};
+      {{0.5, 0.5, 0}, {1.5, 0.5, 0}},
+      {{0, 0, 0}, {0.5, 0.5, 0}},
+      {{0, 1, 0}, {0.5, 0.5, 0}},
+      {{2, 0, 0}, {1.5, 0.5, 0}},
+      {{2, 1, 0}, {1.5, 0.5, 0}}};
   double worst = 0, midline = std::numeric_limits<double>::infinity();
   for (const Curve& c : axis)
     for (const Eigen::Vector3d& p : c.points) {

@@ -48,11 +48,13 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const uint8_t* stream = data + 9;
   const size_t stream_size = size - 9;
   const std::string n = std::to_string(count);
-  const std::string position_id = std::to_string((data[0] >> 4) & 3), normal_id = std::to_string(data[0] >> 6);
-  std::string attributes = "\"POSITION\":1", draco_attributes = "\"POSITION\":" + position_id, accessors =
-      "{\"componentType\":" + std::to_string(index_type) + ",\"count\":" + std::to_string(index_count) +
-      ",\"type\":\"SCALAR\"},{\"componentType\":5126,\"count\":" + n +
-      ",\"type\":\"VEC3\",\"min\":[-1,-1,-1],\"max\":[1,1,1]}";
+  const std::string position_id = std::to_string((data[0] >> 4) & 3),
+                    normal_id = std::to_string(data[0] >> 6);
+  std::string attributes = "\"POSITION\":1", draco_attributes = "\"POSITION\":" + position_id,
+              accessors = "{\"componentType\":" + std::to_string(index_type) +
+                          ",\"count\":" + std::to_string(index_count) +
+                          ",\"type\":\"SCALAR\"},{\"componentType\":5126,\"count\":" + n +
+                          ",\"type\":\"VEC3\",\"min\":[-1,-1,-1],\"max\":[1,1,1]}";
   int next = 2;
   if (normal) {
     attributes += ",\"NORMAL\":" + std::to_string(next++);
@@ -67,14 +69,24 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string json =
       "{\"asset\":{\"version\":\"2.0\"},\"extensionsUsed\":[\"KHR_draco_mesh_compression\"],"
       "\"extensionsRequired\":[\"KHR_draco_mesh_compression\"],"
-      "\"buffers\":[{\"byteLength\":" + std::to_string(stream_size) + "}],"
-      "\"bufferViews\":[{\"buffer\":0,\"byteOffset\":0,\"byteLength\":" + std::to_string(stream_size) + "}],"
-      "\"accessors\":[" + accessors + "],"
-      "\"meshes\":[{\"primitives\":[{\"attributes\":{" + attributes + "},\"indices\":0,\"mode\":4,"
-      "\"extensions\":{\"KHR_draco_mesh_compression\":{\"bufferView\":0,\"attributes\":{" + draco_attributes + "}}}}]}],"
+      "\"buffers\":[{\"byteLength\":" +
+      std::to_string(stream_size) +
+      "}],"
+      "\"bufferViews\":[{\"buffer\":0,\"byteOffset\":0,\"byteLength\":" +
+      std::to_string(stream_size) +
+      "}],"
+      "\"accessors\":[" +
+      accessors +
+      "],"
+      "\"meshes\":[{\"primitives\":[{\"attributes\":{" +
+      attributes +
+      "},\"indices\":0,\"mode\":4,"
+      "\"extensions\":{\"KHR_draco_mesh_compression\":{\"bufferView\":0,\"attributes\":{" +
+      draco_attributes +
+      "}}}}]}],"
       "\"nodes\":[{\"mesh\":0}],\"scenes\":[{\"nodes\":[0]}],\"scene\":0}";
   const std::string file = glb(json, stream, stream_size);
-  const std::string path =
-      agmap::fuzz::input_file(reinterpret_cast<const uint8_t*>(file.data()), file.size(), "input.glb");
+  const std::string path = agmap::fuzz::input_file(reinterpret_cast<const uint8_t*>(file.data()),
+                                                   file.size(), "input.glb");
   return agmap::fuzz::run([&] { agmap::load_asset(path); });
 }

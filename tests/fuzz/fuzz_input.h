@@ -18,12 +18,14 @@ namespace agmap::fuzz {
 inline std::string input_file(const uint8_t* data, size_t size, const std::string& name) {
   static const std::filesystem::path dir = [] {
     const char* tmp = std::getenv("TMPDIR");
-    std::filesystem::path d = std::filesystem::path(tmp && *tmp ? tmp : "/tmp") / ("agmap-fuzz-" + std::to_string(getpid()));
+    std::filesystem::path d = std::filesystem::path(tmp && *tmp ? tmp : "/tmp") /
+                              ("agmap-fuzz-" + std::to_string(getpid()));
     std::filesystem::create_directories(d);
     return d;
   }();
   const std::string path = (dir / name).string();
-  std::ofstream(path, std::ios::binary | std::ios::trunc).write(reinterpret_cast<const char*>(data), static_cast<std::streamsize>(size));
+  std::ofstream(path, std::ios::binary | std::ios::trunc)
+      .write(reinterpret_cast<const char*>(data), static_cast<std::streamsize>(size));
   return path;
 }
 

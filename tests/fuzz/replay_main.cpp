@@ -17,10 +17,12 @@ int main(int argc, char** argv) {
   namespace fs = std::filesystem;
   std::vector<fs::path> files;
   for (int i = 1; i < argc; ++i) {
-    if (fs::is_regular_file(argv[i])) files.emplace_back(argv[i]);
+    if (fs::is_regular_file(argv[i]))
+      files.emplace_back(argv[i]);
     else if (fs::is_directory(argv[i]))
       for (const auto& e : fs::recursive_directory_iterator(argv[i]))
-        if (e.is_regular_file() && e.path().filename().string()[0] != '.') files.push_back(e.path());
+        if (e.is_regular_file() && e.path().filename().string()[0] != '.')
+          files.push_back(e.path());
   }
   std::sort(files.begin(), files.end());
   if (files.empty()) {

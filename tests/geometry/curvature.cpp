@@ -1,8 +1,8 @@
 #include "agmap/geometry/curvature.h"
 
 #define TINYOBJLOADER_IMPLEMENTATION
-#include <tiny_obj_loader.h>
 #include <tbb/global_control.h>
+#include <tiny_obj_loader.h>
 
 #include <Eigen/Geometry>
 #include <catch2/catch.hpp>
@@ -32,7 +32,8 @@ Surface height_field(int n, const std::function<double(double, double)>& height)
 int closest_vertex(const Surface& s, const Eigen::Vector3d& p) {
   int best = 0;
   for (int v = 1; v < s.V.rows(); ++v)
-    if ((s.V.row(v).transpose() - p).squaredNorm() < (s.V.row(best).transpose() - p).squaredNorm()) best = v;
+    if ((s.V.row(v).transpose() - p).squaredNorm() < (s.V.row(best).transpose() - p).squaredNorm())
+      best = v;
   return best;
 }
 
@@ -43,7 +44,8 @@ double normal_curvature(const Curvature& k, int v, const Eigen::Vector3d& a) {
 }
 double cubic(const Curvature& k, int v, const Eigen::Vector3d& a) {
   const double x = a.dot(k.e1.row(v)), y = a.dot(k.e2.row(v));
-  return k.C(v, 0) * x * x * x + 3 * k.C(v, 1) * x * x * y + 3 * k.C(v, 2) * x * y * y + k.C(v, 3) * y * y * y;
+  return k.C(v, 0) * x * x * x + 3 * k.C(v, 1) * x * x * y + 3 * k.C(v, 2) * x * y * y +
+         k.C(v, 3) * y * y * y;
 }
 
 void require_finite_and_orthonormal(const Curvature& k) {
@@ -194,7 +196,7 @@ TEST_CASE("curvature: torus principal curvatures, directions and derivative agai
   REQUIRE(k.k_min[inner] == Approx(-1 / (R - r)).margin(5e-3));
   REQUIRE(k.k_max[outer] == Approx(1 / r).margin(3e-2));
   REQUIRE(k.normal(outer, 0) > 1 - 1e-6);
-  REQUIRE(k.normal(inner, 0) < -(1 - 1e-6));  // outward from the tube: towards the axis
+  REQUIRE(k.normal(inner, 0) < -(1 - 1e-6));     // outward from the tube: towards the axis
   REQUIRE(std::abs(k.e1(outer, 1)) > 1 - 1e-6);  // around the z axis
   REQUIRE(std::abs(k.e2(outer, 2)) > 1 - 1e-6);  // around the tube
 }
@@ -203,8 +205,8 @@ TEST_CASE("curvature: error falls with refinement on the torus") {
   const TorusErrors coarse = torus_errors(48, 12, 1.0, 0.25);
   const TorusErrors medium = torus_errors(96, 24, 1.0, 0.25);
   const TorusErrors fine = torus_errors(192, 48, 1.0, 0.25);
-  INFO("k: " << coarse.k << " " << medium.k << " " << fine.k << "  b: " << coarse.b << " " << medium.b << " "
-             << fine.b);
+  INFO("k: " << coarse.k << " " << medium.k << " " << fine.k << "  b: " << coarse.b << " "
+             << medium.b << " " << fine.b);
   REQUIRE(medium.k < 0.5 * coarse.k);
   REQUIRE(fine.k < 0.5 * medium.k);
   REQUIRE(medium.b < 0.7 * coarse.b);
@@ -214,7 +216,8 @@ TEST_CASE("curvature: error falls with refinement on the torus") {
 TEST_CASE("curvature: third-order coefficients of z = x^3/6 + x y^2/2") {
   // h_xxx = h_xyy = 1, all other third derivatives 0, curvature 0 at the origin: with the height
   // measured along -normal = -z, C(a, a, a) = -(a_x^3 + 3 a_x a_y^2).
-  const Surface s = height_field(40, [](double x, double y) { return x * x * x / 6 + x * y * y / 2; });
+  const Surface s =
+      height_field(40, [](double x, double y) { return x * x * x / 6 + x * y * y / 2; });
   const Curvature k = curvature(s);
   require_finite_and_orthonormal(k);
   const int o = closest_vertex(s, Eigen::Vector3d::Zero());
@@ -236,12 +239,14 @@ TEST_CASE("curvature: third-order coefficients of z = x^3/6 + x y^2/2") {
 }
 
 TEST_CASE("curvature: cubic_form_max against the maximum over a fine sweep") {
-  const double cases[][4] = {{1, 0, 0, 0}, {0, 1, 0, 0}, {0.3, -0.7, 0.2, 1.1}, {-2, 0.5, 0.5, -2}, {0, 0, 0, 0}};
+  const double cases[][4] = {
+      {1, 0, 0, 0}, {0, 1, 0, 0}, {0.3, -0.7, 0.2, 1.1}, {-2, 0.5, 0.5, -2}, {0, 0, 0, 0}};
   for (const auto& c : cases) {
     double sweep = 0;
     for (int i = 0; i < 200000; ++i) {
       const double t = kPi * i / 200000, x = std::cos(t), y = std::sin(t);
-      sweep = std::max(sweep, std::abs(c[0] * x * x * x + 3 * c[1] * x * x * y + 3 * c[2] * x * y * y + c[3] * y * y * y));
+      sweep = std::max(sweep, std::abs(c[0] * x * x * x + 3 * c[1] * x * x * y +
+                                       3 * c[2] * x * y * y + c[3] * y * y * y));
     }
     const double m = cubic_form_max(c[0], c[1], c[2], c[3]);
     REQUIRE(m >= sweep - 1e-12);
@@ -328,7 +333,8 @@ TEST_CASE("curvature: one thread and many give identical results") {
 }
 
 TEST_CASE("curvature: the real meshes give finite, face-consistent fields") {
-  for (const char* name : {"meshes/woody.obj", "meshes/spot/spot.obj", "meshes/fandisk.obj", "meshes/stanford-bunny.obj"}) {
+  for (const char* name : {"meshes/woody.obj", "meshes/spot/spot.obj", "meshes/fandisk.obj",
+                           "meshes/stanford-bunny.obj"}) {
     INFO(name);
     const Surface s = load_obj(test::shared_data(name));
     const Curvature k = curvature(s);

@@ -1,11 +1,11 @@
 #include "agmap/geometry/point_normals.h"
 
+#include <tbb/global_control.h>
+
+#include <Eigen/Geometry>
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <random>
-
-#include <Eigen/Geometry>
-#include <tbb/global_control.h>
 
 #include "agmap/error.h"
 #include "agmap/mesh/shapes.h"
@@ -47,7 +47,8 @@ TEST_CASE("point_normals: two separate parts are each oriented; bad input throws
   const PointNormals pn = point_normals(P);
   REQUIRE(pn.parts == 2);
   for (int i = 0; i < 1600; ++i) {
-    const Eigen::RowVector3d c = i < 800 ? Eigen::RowVector3d(0, 0, 0) : Eigen::RowVector3d(10, 0, 0);
+    const Eigen::RowVector3d c =
+        i < 800 ? Eigen::RowVector3d(0, 0, 0) : Eigen::RowVector3d(10, 0, 0);
     REQUIRE(pn.normal.row(i).dot((P.row(i) - c).normalized()) > 0.95);
   }
   REQUIRE_THROWS_AS(point_normals(RowMatrixX3d(2, 3)), Error);
@@ -68,7 +69,10 @@ TEST_CASE("align_curvature: turning the normal negates every normal curvature an
   for (int v = 0; v < s.V.rows(); v += 7) {
     REQUIRE(c.k_min[v] <= c.k_max[v]);
     REQUIRE(c.k_min[v] == Approx(-1.0).margin(0.05));
-    REQUIRE(Eigen::RowVector3d(c.e2.row(v)).isApprox(Eigen::RowVector3d(c.normal.row(v)).cross(Eigen::RowVector3d(c.e1.row(v))), 1e-9));
+    REQUIRE(
+        Eigen::RowVector3d(c.e2.row(v))
+            .isApprox(Eigen::RowVector3d(c.normal.row(v)).cross(Eigen::RowVector3d(c.e1.row(v))),
+                      1e-9));
     const double t = angle(rng);
     // One tangent direction, in both frames.
     const Eigen::RowVector3d a = std::cos(t) * old.e1.row(v) + std::sin(t) * old.e2.row(v);
@@ -78,14 +82,17 @@ TEST_CASE("align_curvature: turning the normal negates every normal curvature an
     };
     auto cubic = [&](const Curvature& k) {
       const double x = a.dot(k.e1.row(v)), y = a.dot(k.e2.row(v));
-      return k.C(v, 0) * x * x * x + 3 * k.C(v, 1) * x * x * y + 3 * k.C(v, 2) * x * y * y + k.C(v, 3) * y * y * y;
+      return k.C(v, 0) * x * x * x + 3 * k.C(v, 1) * x * x * y + 3 * k.C(v, 2) * x * y * y +
+             k.C(v, 3) * y * y * y;
     };
     REQUIRE(quad(c) == Approx(-quad(old)).margin(1e-9));
     REQUIRE(cubic(c) == Approx(-cubic(old)).margin(1e-9));
   }
 }
 
-TEST_CASE("point_normals: the parallel estimation gives the sequential normals, whatever the thread count") {
+TEST_CASE(
+    "point_normals: the parallel estimation gives the sequential normals, whatever the thread "
+    "count") {
   const RowMatrixX3d P = sphere_points(20000, 1.5, 9);
   for (NormalEstimator est : {NormalEstimator::jet, NormalEstimator::pca}) {
     PointNormalOptions opt;

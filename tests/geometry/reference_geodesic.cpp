@@ -68,7 +68,8 @@ TEST_CASE("exact_geodesic_distance: great circles on a sphere, other components 
   const int source = 0;
   const std::vector<double> d = exact_geodesic_distance(sphere, {source});
   for (int v = 0; v < sphere.V.rows(); ++v) {
-    const double angle = std::acos(std::clamp(sphere.V.row(v).dot(sphere.V.row(source)), -1.0, 1.0));
+    const double angle =
+        std::acos(std::clamp(sphere.V.row(v).dot(sphere.V.row(source)), -1.0, 1.0));
     // The inscribed polyhedron is a little smaller than the sphere.
     REQUIRE(d[v] <= angle + 1e-9);
     REQUIRE(d[v] >= 0.99 * angle - 1e-9);
@@ -77,7 +78,8 @@ TEST_CASE("exact_geodesic_distance: great circles on a sphere, other components 
   Surface two;
   const int n = static_cast<int>(sphere.V.rows());
   two.V.resize(2 * n + 1, 3);
-  two.V << sphere.V, (sphere.V.rowwise() + Eigen::RowVector3d(5, 0, 0)), Eigen::RowVector3d(9, 9, 9);
+  two.V << sphere.V, (sphere.V.rowwise() + Eigen::RowVector3d(5, 0, 0)),
+      Eigen::RowVector3d(9, 9, 9);
   two.F.resize(2 * sphere.F.rows(), 3);
   two.F << sphere.F, (sphere.F.array() + n).matrix();
   const std::vector<double> d2 = exact_geodesic_distance(two, {source});

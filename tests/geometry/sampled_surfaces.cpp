@@ -1,11 +1,10 @@
 #include "agmap/geometry/sampled_surfaces.h"
 
+#include <Eigen/Geometry>
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <map>
 #include <set>
-
-#include <Eigen/Geometry>
 
 #include "agmap/error.h"
 #include "agmap/mesh/adjacency.h"

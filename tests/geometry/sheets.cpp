@@ -96,7 +96,8 @@ TEST_CASE("two_sheet_points: a sharp 90-degree crease is one sheet") {
   const int before = two_sheet_points(P, N, nb, plane_tests_only).count;
   const int after = two_sheet_points(P, N, nb).count;
   INFO("flagged without the surface walk " << before << ", with " << after << " of " << P.rows());
-  CHECK(before > 0);  // what the plane and normal tests alone say: the false alarm this guards against
+  CHECK(before >
+        0);  // what the plane and normal tests alone say: the false alarm this guards against
   CHECK(after == 0);
 }
 
@@ -106,7 +107,7 @@ TEST_CASE("two_sheet_points: a thin but finely sampled tube is one sheet, a plat
   NeighbourhoodOptions wide;
   wide.sigma = 6;  // h about 5.5 spacings, the tube's diameter 3.8
   const Neighbourhoods nb = point_neighbourhoods(P, wide);
-  REQUIRE(nb.h_min > 2 * r);  // the far side of the tube is inside every neighbourhood
+  REQUIRE(nb.h_min > 2 * r);    // the far side of the tube is inside every neighbourhood
   RowMatrixX3d N(P.rows(), 3);  // exact outward normals
   for (int i = 0; i < P.rows(); ++i) N.row(i) = Eigen::RowVector3d(0, P(i, 1), P(i, 2)) / r;
   SheetOptions plane_tests_only;

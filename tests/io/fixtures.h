@@ -6,10 +6,9 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 namespace agmap::test {
 
@@ -19,9 +18,7 @@ class GltfBuilder {
   ojson json;
   std::vector<unsigned char> bin;
 
-  GltfBuilder() {
-    json["asset"] = {{"version", "2.0"}, {"generator", "agmap tests"}};
-  }
+  GltfBuilder() { json["asset"] = {{"version", "2.0"}, {"generator", "agmap tests"}}; }
 
   template <class T>
   int view(const std::vector<T>& data, int stride = 0, int target = 0) {
@@ -37,8 +34,8 @@ class GltfBuilder {
     json["bufferViews"].push_back(v);
     return static_cast<int>(json["bufferViews"].size()) - 1;
   }
-  int accessor(int view, int component_type, size_t count, const std::string& type, size_t offset = 0,
-               bool normalized = false) {
+  int accessor(int view, int component_type, size_t count, const std::string& type,
+               size_t offset = 0, bool normalized = false) {
     ojson a = {{"componentType", component_type}, {"count", count}, {"type", type}};
     if (view >= 0) a["bufferView"] = view;
     if (offset) a["byteOffset"] = offset;
@@ -53,8 +50,10 @@ class GltfBuilder {
   }
   int float_positions(const std::vector<float>& p) {
     const int a = accessor(view(p, 0, 34962), 5126, p.size() / 3, "VEC3");
-    std::vector<double> mn(3, std::numeric_limits<double>::infinity()), mx(3, -std::numeric_limits<double>::infinity());
-    for (size_t i = 0; i < p.size(); ++i) mn[i % 3] = std::min(mn[i % 3], double(p[i])), mx[i % 3] = std::max(mx[i % 3], double(p[i]));
+    std::vector<double> mn(3, std::numeric_limits<double>::infinity()),
+        mx(3, -std::numeric_limits<double>::infinity());
+    for (size_t i = 0; i < p.size(); ++i)
+      mn[i % 3] = std::min(mn[i % 3], double(p[i])), mx[i % 3] = std::max(mx[i % 3], double(p[i]));
     min_max(a, mn, mx);
     return a;
   }
@@ -72,7 +71,8 @@ class GltfBuilder {
   int node(int mesh, const std::string& name) {
     json["nodes"].push_back({{"name", name}, {"mesh", mesh}});
     const int n = static_cast<int>(json["nodes"].size()) - 1;
-    if (!json.contains("scenes")) json["scenes"] = ojson::array({{{"nodes", ojson::array()}}}), json["scene"] = 0;
+    if (!json.contains("scenes"))
+      json["scenes"] = ojson::array({{{"nodes", ojson::array()}}}), json["scene"] = 0;
     json["scenes"][0]["nodes"].push_back(n);
     return n;
   }
@@ -93,7 +93,8 @@ class GltfBuilder {
   // The file contents themselves: .gltf text with a data: URI buffer, and GLB bytes.
   std::string embedded_text() const {
     ojson j = json;
-    j["buffers"] = ojson::array({{{"byteLength", bin.size()}, {"uri", "data:application/octet-stream;base64," + base64(bin)}}});
+    j["buffers"] = ojson::array({{{"byteLength", bin.size()},
+                                  {"uri", "data:application/octet-stream;base64," + base64(bin)}}});
     return j.dump(2);
   }
   std::string glb_bytes() const {
@@ -120,7 +121,8 @@ class GltfBuilder {
     return out;
   }
 
-  static std::string write_text(const std::string& dir, const std::string& name, const std::string& text) {
+  static std::string write_text(const std::string& dir, const std::string& name,
+                                const std::string& text) {
     const std::string p = (std::filesystem::path(dir) / name).string();
     std::ofstream(p, std::ios::binary) << text;
     return p;
@@ -156,12 +158,14 @@ inline GltfBuilder many_kinds() {
   const int sheet = b.mesh("sheet");
   {
     const int p0 = b.float_positions({0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0});
-    const int i0 = b.accessor(b.view(std::vector<uint16_t>{0, 1, 2, 0, 2, 3}, 0, 34963), 5123, 6, "SCALAR");
+    const int i0 =
+        b.accessor(b.view(std::vector<uint16_t>{0, 1, 2, 0, 2, 3}, 0, 34963), 5123, 6, "SCALAR");
     b.primitive(sheet, p0, i0);
     const int p1 = b.float_positions({1, 0, 0, 2, 0, 0, 1, 1, 0, 2, 1, 0});
     b.primitive(sheet, p1, -1, 5);
     const int p2 = b.float_positions({1, 1.5f, 0, 0, 1, 0, 1, 1, 0, 2, 1, 0});
-    const int i2 = b.accessor(b.view(std::vector<uint8_t>{0, 1, 2, 3}, 0, 34963), 5121, 4, "SCALAR");
+    const int i2 =
+        b.accessor(b.view(std::vector<uint8_t>{0, 1, 2, 3}, 0, 34963), 5121, 4, "SCALAR");
     b.primitive(sheet, p2, i2, 6);
     const int p3 = b.float_positions({0, 0, 1, 1, 1, 1});
     b.primitive(sheet, p3, -1, 1);

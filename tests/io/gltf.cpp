@@ -2,10 +2,9 @@
 // sparse and quantized accessors, Draco, non-triangle primitives carried through.
 #include <tiny_gltf.h>
 
+#include <Eigen/Geometry>
 #include <catch2/catch.hpp>
 #include <cmath>
-
-#include <Eigen/Geometry>
 
 #include "agmap/io/accessor.h"
 #include "agmap/io/asset.h"
@@ -75,7 +74,8 @@ void check_many_kinds(const Asset& a) {
 TEST_CASE("load_asset: glTF numbering, strips, fans, strides, quantized and sparse accessors") {
   const std::string dir = test::scratch_dir("io_gltf_kinds");
   const GltfBuilder b = many_kinds();
-  for (const std::string& p : {b.write_gltf(dir, "kinds"), b.write_embedded(dir, "kinds_embedded"), b.write_glb(dir, "kinds")}) {
+  for (const std::string& p : {b.write_gltf(dir, "kinds"), b.write_embedded(dir, "kinds_embedded"),
+                               b.write_glb(dir, "kinds")}) {
     INFO(p);
     check_many_kinds(load_asset(p));
     const test::ValidatorReport r = test::validate_gltf(p);
@@ -89,15 +89,19 @@ TEST_CASE("load_asset: the shared glTF samples weld to the counts SOURCES.md giv
     const char* file;
     int input, welded, components, uv_sets;
   };
-  for (const Case& c : {Case{"gltf/Box/glTF/Box.gltf", 24, 8, 1, 0}, Case{"gltf/Box/glTF-Binary/Box.glb", 24, 8, 1, 0},
-                        Case{"gltf/Box/glTF-Draco-Binary/Box_Draco.glb", 24, 8, 1, 0},
-                        Case{"gltf/BoxTextured/glTF/BoxTextured.gltf", 24, 8, 1, 1},
-                        Case{"gltf/BoxTextured/glTF-Binary/BoxTextured.glb", 24, 8, 1, 1},
-                        Case{"gltf/BoxTextured/glTF-Embedded/BoxTextured.gltf", 24, 8, 1, 1},
-                        Case{"gltf/Duck/glTF/Duck.gltf", 2399, 2108, 1, 1}, Case{"gltf/Duck/glTF-Binary/Duck.glb", 2399, 2108, 1, 1},
-                        Case{"gltf/Fox/glTF/Fox.gltf", 1728, 290, 1, 1}, Case{"gltf/Fox/glTF-Binary/Fox.glb", 1728, 290, 1, 1},
-                        Case{"gltf/SimpleSparseAccessor/glTF/SimpleSparseAccessor.gltf", 14, 14, 1, 0},
-                        Case{"gltf/SimpleSparseAccessor/glTF-Embedded/SimpleSparseAccessor.gltf", 14, 14, 1, 0}}) {
+  for (const Case& c :
+       {Case{"gltf/Box/glTF/Box.gltf", 24, 8, 1, 0},
+        Case{"gltf/Box/glTF-Binary/Box.glb", 24, 8, 1, 0},
+        Case{"gltf/Box/glTF-Draco-Binary/Box_Draco.glb", 24, 8, 1, 0},
+        Case{"gltf/BoxTextured/glTF/BoxTextured.gltf", 24, 8, 1, 1},
+        Case{"gltf/BoxTextured/glTF-Binary/BoxTextured.glb", 24, 8, 1, 1},
+        Case{"gltf/BoxTextured/glTF-Embedded/BoxTextured.gltf", 24, 8, 1, 1},
+        Case{"gltf/Duck/glTF/Duck.gltf", 2399, 2108, 1, 1},
+        Case{"gltf/Duck/glTF-Binary/Duck.glb", 2399, 2108, 1, 1},
+        Case{"gltf/Fox/glTF/Fox.gltf", 1728, 290, 1, 1},
+        Case{"gltf/Fox/glTF-Binary/Fox.glb", 1728, 290, 1, 1},
+        Case{"gltf/SimpleSparseAccessor/glTF/SimpleSparseAccessor.gltf", 14, 14, 1, 0},
+        Case{"gltf/SimpleSparseAccessor/glTF-Embedded/SimpleSparseAccessor.gltf", 14, 14, 1, 0}}) {
     INFO(c.file);
     const Asset a = load_asset(test::shared_data(c.file));
     REQUIRE(a.meshes.size() == 1);
@@ -110,10 +114,12 @@ TEST_CASE("load_asset: the shared glTF samples weld to the counts SOURCES.md giv
     REQUIRE(s.degenerate_faces == 0);
   }
   // Closed surfaces.
-  for (const char* f : {"gltf/Box/glTF/Box.gltf", "gltf/Duck/glTF/Duck.gltf", "gltf/Fox/glTF-Binary/Fox.glb"})
+  for (const char* f :
+       {"gltf/Box/glTF/Box.gltf", "gltf/Duck/glTF/Duck.gltf", "gltf/Fox/glTF-Binary/Fox.glb"})
     REQUIRE(load_asset(test::shared_data(f)).meshes[0].stats.boundary_loops == 0);
   // The milk truck: two meshes, two primitives each; the numbering runs over both.
-  const Asset truck = load_asset(test::shared_data("gltf/CesiumMilkTruck/glTF/CesiumMilkTruck.gltf"));
+  const Asset truck =
+      load_asset(test::shared_data("gltf/CesiumMilkTruck/glTF/CesiumMilkTruck.gltf"));
   REQUIRE(truck.meshes.size() == 2);
   REQUIRE(truck.meshes[0].stats.input_vertices + truck.meshes[1].stats.input_vertices == 2978);
   REQUIRE(truck.meshes[1].first_input_vertex == truck.meshes[0].stats.input_vertices);
@@ -125,8 +131,10 @@ TEST_CASE("load_asset: Draco decodes to the same box as the plain GLB") {
   const Asset plain = load_asset(test::shared_data("gltf/Box/glTF-Binary/Box.glb"));
   const Asset draco = load_asset(test::shared_data("gltf/Box/glTF-Draco-Binary/Box_Draco.glb"));
   REQUIRE(draco.meshes[0].surface.F.rows() == 12);
-  const Eigen::RowVector3d lo0 = plain.meshes[0].surface.V.colwise().minCoeff(), hi0 = plain.meshes[0].surface.V.colwise().maxCoeff();
-  const Eigen::RowVector3d lo1 = draco.meshes[0].surface.V.colwise().minCoeff(), hi1 = draco.meshes[0].surface.V.colwise().maxCoeff();
+  const Eigen::RowVector3d lo0 = plain.meshes[0].surface.V.colwise().minCoeff(),
+                           hi0 = plain.meshes[0].surface.V.colwise().maxCoeff();
+  const Eigen::RowVector3d lo1 = draco.meshes[0].surface.V.colwise().minCoeff(),
+                           hi1 = draco.meshes[0].surface.V.colwise().maxCoeff();
   REQUIRE((lo0 - lo1).norm() < 1e-3);
   REQUIRE((hi0 - hi1).norm() < 1e-3);
   REQUIRE(draco.meshes[0].stats.boundary_loops == 0);

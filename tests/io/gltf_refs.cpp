@@ -1,11 +1,10 @@
 // compact_gltf and strip_agmap_outputs on hand-made documents whose answer is known: which objects
 // go, how every index is renumbered, which bytes the repacked buffer holds and where.
-#include <catch2/catch.hpp>
+#include "agmap/io/gltf_refs.h"
 
+#include <catch2/catch.hpp>
 #include <cstdint>
 #include <vector>
-
-#include "agmap/io/gltf_refs.h"
 
 using namespace agmap;
 using ojson = nlohmann::ordered_json;
@@ -24,14 +23,18 @@ ojson document(std::vector<unsigned char>& bin) {
   j["nodes"] = ojson::array({{{"name", "user"}, {"mesh", 0}, {"children", {2}}},
                              {{"name", "other"}, {"mesh", 1}},
                              {{"name", "AG_curves"}, {"mesh", 2}}});
-  j["meshes"] = ojson::array({{{"primitives", ojson::array({{{"attributes", {{"POSITION", 0}, {"_AG_DISTANCE", 1}}}}})}},
-                              {{"primitives", ojson::array({{{"attributes", {{"POSITION", 2}}}}})}},
-                              {{"name", "AG_curves"}, {"primitives", ojson::array({{{"attributes", {{"POSITION", 3}}}, {"mode", 3}}})}}});
+  j["meshes"] = ojson::array(
+      {{{"primitives", ojson::array({{{"attributes", {{"POSITION", 0}, {"_AG_DISTANCE", 1}}}}})}},
+       {{"primitives", ojson::array({{{"attributes", {{"POSITION", 2}}}}})}},
+       {{"name", "AG_curves"},
+        {"primitives", ojson::array({{{"attributes", {{"POSITION", 3}}}, {"mode", 3}}})}}});
   j["accessors"] = ojson::array();
   j["bufferViews"] = ojson::array();
   bin.clear();
   for (int i = 0; i < 5; ++i) {
-    if (i < 4) j["accessors"].push_back({{"bufferView", i}, {"componentType", 5126}, {"count", 1}, {"type", "SCALAR"}});
+    if (i < 4)
+      j["accessors"].push_back(
+          {{"bufferView", i}, {"componentType", 5126}, {"count", 1}, {"type", "SCALAR"}});
     j["bufferViews"].push_back({{"buffer", 0}, {"byteOffset", 16 * i}, {"byteLength", 4}});
     bin.resize(16 * i + 4, 0);
     for (int k = 0; k < 4; ++k) bin[16 * i + k] = static_cast<unsigned char>(10 + i);
@@ -57,7 +60,9 @@ TEST_CASE("strip_agmap_outputs: _AG_ attributes and AG_ nodes and meshes of an a
   CHECK_FALSE(written_by_agmap(plain));
 }
 
-TEST_CASE("compact_gltf: dropped objects and what only they referenced go, indices renumbered, bytes repacked") {
+TEST_CASE(
+    "compact_gltf: dropped objects and what only they referenced go, indices renumbered, bytes "
+    "repacked") {
   std::vector<unsigned char> bin;
   ojson j = document(bin);
   const ojson input = j;
@@ -86,11 +91,14 @@ TEST_CASE("compact_gltf: dropped objects and what only they referenced go, indic
   CHECK(j["scenes"][0]["nodes"] == ojson::array({0, 1}));
 }
 
-TEST_CASE("compact_gltf: a Draco-style view that only an extension referenced goes; unknown extensions stop it") {
+TEST_CASE(
+    "compact_gltf: a Draco-style view that only an extension referenced goes; unknown extensions "
+    "stop it") {
   std::vector<unsigned char> bin;
   ojson j = document(bin);
   j["asset"].erase("extras");
-  j["meshes"][1]["primitives"][0]["extensions"]["KHR_draco_mesh_compression"] = {{"bufferView", 4}, {"attributes", {{"POSITION", 0}}}};
+  j["meshes"][1]["primitives"][0]["extensions"]["KHR_draco_mesh_compression"] = {
+      {"bufferView", 4}, {"attributes", {{"POSITION", 0}}}};
   j["extensionsUsed"] = {"KHR_draco_mesh_compression"};
   const ojson input = j;
   // What write_asset does to a decoded primitive: the extension is dropped.
@@ -112,12 +120,14 @@ TEST_CASE("compact_gltf: materials, textures, images and samplers follow their u
   std::vector<unsigned char> bin;
   ojson j = document(bin);
   j["asset"].erase("extras");
-  j["images"] = ojson::array({{{"name", "user"}, {"bufferView", 4}}, {{"name", "AG_distance"}, {"uri", "x.png"}}});
+  j["images"] = ojson::array(
+      {{{"name", "user"}, {"bufferView", 4}}, {{"name", "AG_distance"}, {"uri", "x.png"}}});
   j["samplers"] = ojson::array({{{"magFilter", 9729}}, {{"magFilter", 9728}}});
   j["textures"] = ojson::array({{{"source", 0}, {"sampler", 0}}, {{"source", 1}, {"sampler", 1}}});
   j["materials"] = ojson::array(
       {{{"name", "user"}, {"pbrMetallicRoughness", {{"baseColorTexture", {{"index", 0}}}}}},
-       {{"name", "AG_distance_preview"}, {"pbrMetallicRoughness", {{"baseColorTexture", {{"index", 1}}}}}}});
+       {{"name", "AG_distance_preview"},
+        {"pbrMetallicRoughness", {{"baseColorTexture", {{"index", 1}}}}}}});
   j["meshes"][0]["primitives"][0]["material"] = 0;
   j["meshes"][2]["primitives"][0]["material"] = 1;
   const ojson input = j;
@@ -130,5 +140,6 @@ TEST_CASE("compact_gltf: materials, textures, images and samplers follow their u
   REQUIRE(j["images"].size() == 1);
   REQUIRE(j["samplers"].size() == 1);
   CHECK(j["samplers"][0]["magFilter"] == 9729);
-  CHECK(j["images"][0]["bufferView"] == 3);  // views 0, 1, 2, 4 stay (accessor 1 kept its attribute here)
+  CHECK(j["images"][0]["bufferView"] ==
+        3);  // views 0, 1, 2, 4 stay (accessor 1 kept its attribute here)
 }

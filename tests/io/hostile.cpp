@@ -18,20 +18,24 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::string write_file(const std::string& dir, const std::string& name, const std::string& content) {
+std::string write_file(const std::string& dir, const std::string& name,
+                       const std::string& content) {
   const std::string p = (fs::path(dir) / name).string();
   std::ofstream(p, std::ios::binary) << content;
   return p;
 }
 
 void load_any(const std::string& path) {
-  if (fs::path(path).extension() == ".ply") load_ply(path);
-  else load_asset(path);
+  if (fs::path(path).extension() == ".ply")
+    load_ply(path);
+  else
+    load_asset(path);
 }
 
 }  // namespace
 
-TEST_CASE("load_asset, load_ply: the table of hostile inputs is refused with one line naming the field") {
+TEST_CASE(
+    "load_asset, load_ply: the table of hostile inputs is refused with one line naming the field") {
   const std::string dir = test::scratch_dir("io_hostile");
   for (const test::HostileInput& c : test::hostile_inputs()) {
     const std::string path = write_file(dir, c.file, c.content);
@@ -56,13 +60,18 @@ TEST_CASE("load_asset, load_ply: the table of hostile inputs is refused with one
 TEST_CASE("load_asset: JSON nesting up to the limit loads; brackets inside strings do not count") {
   const std::string dir = test::scratch_dir("io_hostile_json");
   // 254 levels of extras below the root object, the mesh array and the mesh: 257 in all would fail.
-  const Asset deep = load_asset(write_file(dir, "deep_ok.gltf", test::triangle_gltf(test::nested_arrays(253))));
+  const Asset deep =
+      load_asset(write_file(dir, "deep_ok.gltf", test::triangle_gltf(test::nested_arrays(253))));
   CHECK(deep.meshes.size() == 1);
-  CHECK_THROWS_WITH(load_asset(write_file(dir, "deep_over.gltf", test::triangle_gltf(test::nested_arrays(254)))),
-                    Catch::Contains("deeper than 256 levels"));
+  CHECK_THROWS_WITH(
+      load_asset(write_file(dir, "deep_over.gltf", test::triangle_gltf(test::nested_arrays(254)))),
+      Catch::Contains("deeper than 256 levels"));
   const std::string brackets = "\"" + std::string(1000, '[') + "\\\"{{{\"";
-  CHECK(load_asset(write_file(dir, "strings.gltf", test::triangle_gltf("{\"s\": " + brackets + "}"))).meshes.size() == 1);
-  CHECK(load_asset(write_file(dir, "strings.glb", test::triangle_glb("[" + brackets + "]"))).meshes.size() == 1);
+  CHECK(
+      load_asset(write_file(dir, "strings.gltf", test::triangle_gltf("{\"s\": " + brackets + "}")))
+          .meshes.size() == 1);
+  CHECK(load_asset(write_file(dir, "strings.glb", test::triangle_glb("[" + brackets + "]")))
+            .meshes.size() == 1);
 }
 
 TEST_CASE("load_asset: OBJ polygons, relative indices and mtllib lines within the limits load") {
@@ -70,7 +79,9 @@ TEST_CASE("load_asset: OBJ polygons, relative indices and mtllib lines within th
   // A convex 2,000-gon (a circle): 1,998 triangles from tinyobjloader's ear clipping.
   std::string text;
   const int n = 2000;
-  for (int i = 0; i < n; ++i) text += "v " + std::to_string(std::cos(2 * M_PI * i / n)) + " " + std::to_string(std::sin(2 * M_PI * i / n)) + " 0\n";
+  for (int i = 0; i < n; ++i)
+    text += "v " + std::to_string(std::cos(2 * M_PI * i / n)) + " " +
+            std::to_string(std::sin(2 * M_PI * i / n)) + " 0\n";
   text += "f";
   for (int i = 1; i <= n; ++i) text += " " + std::to_string(i);
   text += "\n";
@@ -78,27 +89,31 @@ TEST_CASE("load_asset: OBJ polygons, relative indices and mtllib lines within th
   CHECK(circle.meshes.at(0).stats.input_triangles == n - 2);
   // Relative indices, v//vn corners, and a material library agmap does not read (/dev/zero
   // would never end).
-  const Asset rel = load_asset(write_file(dir, "relative.obj",
-                                          "mtllib /dev/zero\nv 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 1\nusemtl x\nf -3//1 -2//1 -1//1\n"));
+  const Asset rel = load_asset(write_file(
+      dir, "relative.obj",
+      "mtllib /dev/zero\nv 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 1\nusemtl x\nf -3//1 -2//1 -1//1\n"));
   CHECK(rel.meshes.at(0).stats.input_triangles == 1);
 }
 
 TEST_CASE("load_ply: faces in ASCII and binary, and 200,000 binary points, load") {
   const std::string dir = test::scratch_dir("io_hostile_ply");
   const std::string xyz = "property float x\nproperty float y\nproperty float z\n";
-  const PlyAsset ascii = load_ply(write_file(dir, "faces.ply",
-                                             "ply\nformat ascii 1.0\nelement vertex 3\n" + xyz +
-                                                 "element face 1\nproperty list uchar int vertex_indices\nend_header\n"
-                                                 "0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n"));
+  const PlyAsset ascii =
+      load_ply(write_file(dir, "faces.ply",
+                          "ply\nformat ascii 1.0\nelement vertex 3\n" + xyz +
+                              "element face 1\nproperty list uchar int vertex_indices\nend_header\n"
+                              "0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n"));
   CHECK(ascii.cloud.P.rows() == 3);
   std::string body;
   const int n = 200000;
   body.reserve(12 * n + 13);
-  for (int i = 0; i < n; ++i) body += test::lef(float(i % 500)) + test::lef(float(i / 500)) + test::lef(0);
+  for (int i = 0; i < n; ++i)
+    body += test::lef(float(i % 500)) + test::lef(float(i / 500)) + test::lef(0);
   body += "\x03" + test::le32(0) + test::le32(1) + test::le32(2);
-  const PlyAsset big = load_ply(write_file(dir, "big.ply",
-                                           "ply\nformat binary_little_endian 1.0\nelement vertex " + std::to_string(n) + "\n" +
-                                               xyz + "element face 1\nproperty list uchar int vertex_indices\nend_header\n" + body));
+  const PlyAsset big = load_ply(write_file(
+      dir, "big.ply",
+      "ply\nformat binary_little_endian 1.0\nelement vertex " + std::to_string(n) + "\n" + xyz +
+          "element face 1\nproperty list uchar int vertex_indices\nend_header\n" + body));
   REQUIRE(big.cloud.P.rows() == n);
   CHECK(big.cloud.P(n - 1, 1) == 399);
 }

@@ -17,7 +17,9 @@ namespace fs = std::filesystem;
 
 namespace {
 
-GltfBuilder triangle(const std::vector<float>& p, const std::vector<uint16_t>& idx) { return test::triangle_builder(p, idx); }
+GltfBuilder triangle(const std::vector<float>& p, const std::vector<uint16_t>& idx) {
+  return test::triangle_builder(p, idx);
+}
 
 std::string read_bytes(const std::string& p) {
   std::ifstream in(p, std::ios::binary);
@@ -43,11 +45,13 @@ void expect_error(const std::string& path, const std::string& problem) {
 TEST_CASE("load_asset, load_ply: a table of malformed inputs") {
   const std::string dir = test::scratch_dir("io_malformed");
   const std::vector<float> tri = {0, 0, 0, 1, 0, 0, 0, 1, 0};
-  for (const test::HostileInput& c : test::malformed_inputs(read_bytes(test::shared_data("gltf/Box/glTF-Binary/Box.glb")))) {
+  for (const test::HostileInput& c :
+       test::malformed_inputs(read_bytes(test::shared_data("gltf/Box/glTF-Binary/Box.glb")))) {
     const std::string path = GltfBuilder::write_text(dir, c.file, c.content);
     if (fs::path(path).extension() == ".ply") {
       INFO(path << " should fail with '" << c.problem << "'");
-      REQUIRE_THROWS_WITH(load_ply(path), Catch::StartsWith(path + ": ") && Catch::Contains(c.problem));
+      REQUIRE_THROWS_WITH(load_ply(path),
+                          Catch::StartsWith(path + ": ") && Catch::Contains(c.problem));
     } else {
       expect_error(path, c.problem);
     }
@@ -70,8 +74,10 @@ TEST_CASE("load_asset: non-manifold and open input loads and is reported, not re
   const std::vector<float> p = {0, 0, 0, 1, 0, 0, 0, 1, 0, 0, -1, 0, 0, 0, 1, 2, 0, 0, 2, 1, 0};
   GltfBuilder b;
   const int m = b.mesh("fan");
-  b.primitive(m, b.float_positions(p), b.accessor(b.view(std::vector<uint16_t>{0, 1, 2, 1, 0, 3, 0, 1, 4, 1, 5, 6}, 0, 34963),
-                                                  5123, 12, "SCALAR"));
+  b.primitive(
+      m, b.float_positions(p),
+      b.accessor(b.view(std::vector<uint16_t>{0, 1, 2, 1, 0, 3, 0, 1, 4, 1, 5, 6}, 0, 34963), 5123,
+                 12, "SCALAR"));
   b.node(m, "fan");
   const Asset a = load_asset(b.write_glb(dir, "fan"));
   REQUIRE(a.meshes[0].stats.nonmanifold_edges == 1);

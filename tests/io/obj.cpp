@@ -19,10 +19,11 @@ std::string write_text(const std::string& dir, const std::string& name, const st
 
 TEST_CASE("load_asset: OBJ quads are triangulated and keep the file's vertex order") {
   const std::string dir = test::scratch_dir("io_obj_quads");
-  const std::string p = write_text(dir, "quad.obj",
-                                   "# two quads\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 2 0 0\nv 2 1 0\n"
-                                   "vt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\nvt 1 0\nvt 1 1\n"
-                                   "f 1/1 2/2 3/3 4/4\nf 2/5 5/2 6/3 3/6\n");
+  const std::string p =
+      write_text(dir, "quad.obj",
+                 "# two quads\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 2 0 0\nv 2 1 0\n"
+                 "vt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\nvt 1 0\nvt 1 1\n"
+                 "f 1/1 2/2 3/3 4/4\nf 2/5 5/2 6/3 3/6\n");
   const Asset a = load_asset(p);
   REQUIRE(a.meshes.size() == 1);
   const MeshSurface& m = a.meshes[0];
@@ -43,7 +44,8 @@ TEST_CASE("load_asset: the shared OBJ meshes") {
     const char* file;
     int v, welded, components, loops;
   };
-  for (const Case& c : {Case{"meshes/fandisk.obj", 6475, 6475, 1, 0}, Case{"meshes/spot/spot.obj", 2930, 2930, 1, 0},
+  for (const Case& c : {Case{"meshes/fandisk.obj", 6475, 6475, 1, 0},
+                        Case{"meshes/spot/spot.obj", 2930, 2930, 1, 0},
                         Case{"meshes/stanford-bunny.obj", 35947, 35947 - 1113, 1, 5},
                         Case{"meshes/woody.obj", 694, 694, 1, 1}}) {
     INFO(c.file);
@@ -61,7 +63,8 @@ TEST_CASE("load_asset: the shared OBJ meshes") {
   const Asset bunny = load_asset(test::shared_data("meshes/stanford-bunny.obj"));
   REQUIRE(bunny.meshes[0].stats.boundary_edges == 223);
   REQUIRE(bunny.meshes[0].stats.unreferenced_vertices == 1113);
-  REQUIRE(load_asset(test::shared_data("meshes/spot/spot.obj")).meshes[0].uv_sets == std::vector<int>{0});
+  REQUIRE(load_asset(test::shared_data("meshes/spot/spot.obj")).meshes[0].uv_sets ==
+          std::vector<int>{0});
 }
 
 TEST_CASE("load_asset: malformed OBJ files throw one line naming the file") {
@@ -71,12 +74,13 @@ TEST_CASE("load_asset: malformed OBJ files throw one line naming the file") {
     const char* text;
     const char* problem;
   };
-  for (const Case& c : {Case{"nofaces.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\n", "no faces"},
-                        Case{"badnum.obj", "v 0 0 0\nv 1 x 0\nv 0 1 0\nf 1 2 3\n", "bad vertex"},
-                        Case{"nan.obj", "v 0 0 0\nv nan 0 0\nv 0 1 0\nf 1 2 3\n", "non-finite"},
-                        Case{"range.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 9\n", "vertex"},
-                        Case{"degenerate.obj", "v 0 0 0\nv 1 0 0\nv 2 0 0\nf 1 2 3\n", "degenerate"},
-                        Case{"empty.obj", "", "no vertices"}}) {
+  for (const Case& c :
+       {Case{"nofaces.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\n", "no faces"},
+        Case{"badnum.obj", "v 0 0 0\nv 1 x 0\nv 0 1 0\nf 1 2 3\n", "bad vertex"},
+        Case{"nan.obj", "v 0 0 0\nv nan 0 0\nv 0 1 0\nf 1 2 3\n", "non-finite"},
+        Case{"range.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 9\n", "vertex"},
+        Case{"degenerate.obj", "v 0 0 0\nv 1 0 0\nv 2 0 0\nf 1 2 3\n", "degenerate"},
+        Case{"empty.obj", "", "no vertices"}}) {
     INFO(c.name);
     const std::string p = write_text(dir, c.name, c.text);
     try {
@@ -94,7 +98,8 @@ TEST_CASE("load_asset: malformed OBJ files throw one line naming the file") {
 TEST_CASE("load_asset: a directory, a missing path and an unknown extension") {
   const std::string dir = test::scratch_dir("io_obj_paths");
   REQUIRE_THROWS_WITH(load_asset(dir), Catch::Contains(dir + ": is a directory"));
-  REQUIRE_THROWS_WITH(load_asset(dir + "/missing.obj"), Catch::Contains("missing.obj: no such file"));
+  REQUIRE_THROWS_WITH(load_asset(dir + "/missing.obj"),
+                      Catch::Contains("missing.obj: no such file"));
   const std::string p = write_text(dir, "x.stl", "solid x\n");
   REQUIRE_THROWS_WITH(load_asset(p), Catch::Contains("unsupported file type"));
 }

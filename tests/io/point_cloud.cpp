@@ -25,19 +25,21 @@ const int kPoints = 5;
 // A PLY of 5 points with normals and a uchar colour, ASCII or binary little endian, by hand.
 void write_test_ply(const std::string& path, bool binary) {
   std::ofstream out(path, std::ios::binary);
-  out << "ply\nformat " << (binary ? "binary_little_endian" : "ascii") << " 1.0\ncomment made by a test\n"
+  out << "ply\nformat " << (binary ? "binary_little_endian" : "ascii")
+      << " 1.0\ncomment made by a test\n"
       << "element vertex " << kPoints << "\nproperty float x\nproperty float y\nproperty float z\n"
       << "property float nx\nproperty float ny\nproperty float nz\n"
       << "property uchar red\nproperty uchar green\nproperty uchar blue\nend_header\n";
   for (int i = 0; i < kPoints; ++i) {
     const float f[6] = {float(i), float(2 * i), 0.5f, 0, 0, 2};
-    const unsigned char c[3] = {static_cast<unsigned char>(10 * i), 200, static_cast<unsigned char>(255 - i)};
+    const unsigned char c[3] = {static_cast<unsigned char>(10 * i), 200,
+                                static_cast<unsigned char>(255 - i)};
     if (binary) {
       out.write(reinterpret_cast<const char*>(f), sizeof f);
       out.write(reinterpret_cast<const char*>(c), sizeof c);
     } else {
-      out << f[0] << ' ' << f[1] << ' ' << f[2] << ' ' << f[3] << ' ' << f[4] << ' ' << f[5] << ' ' << int(c[0])
-          << ' ' << int(c[1]) << ' ' << int(c[2]) << '\n';
+      out << f[0] << ' ' << f[1] << ' ' << f[2] << ' ' << f[3] << ' ' << f[4] << ' ' << f[5] << ' '
+          << int(c[0]) << ' ' << int(c[1]) << ' ' << int(c[2]) << '\n';
     }
   }
 }
@@ -54,7 +56,8 @@ std::string header_of(const std::string& path) {
 TEST_CASE("load_ply / write_ply: ASCII and binary round trips keep colours and add ag_distance") {
   const std::string dir = test::scratch_dir("io_point_cloud");
   for (bool binary : {false, true}) {
-    const std::string in = dir + (binary ? "/bin.ply" : "/ascii.ply"), out = dir + (binary ? "/bin_out.ply" : "/ascii_out.ply");
+    const std::string in = dir + (binary ? "/bin.ply" : "/ascii.ply"),
+                      out = dir + (binary ? "/bin_out.ply" : "/ascii_out.ply");
     write_test_ply(in, binary);
     const PlyAsset asset = load_ply(in);
     REQUIRE(asset.binary == binary);
@@ -67,12 +70,14 @@ TEST_CASE("load_ply / write_ply: ASCII and binary round trips keep colours and a
     }
     // Unreached (non-finite) values become NaN; CGAL's ASCII reader cannot parse "nan", so only
     // the binary case carries one (see the report of issue 9).
-    std::vector<double> d = {0, 1.5, 2.25, binary ? std::numeric_limits<double>::infinity() : 3.0, 4};
+    std::vector<double> d = {0, 1.5, 2.25, binary ? std::numeric_limits<double>::infinity() : 3.0,
+                             4};
     write_ply(asset, {{"ag_distance", d}}, out);
     REQUIRE_FALSE(std::filesystem::exists(out + ".agmap-tmp"));
     const std::string header = header_of(out);
     INFO(header);
-    REQUIRE(header.find(binary ? "format binary_little_endian" : "format ascii") != std::string::npos);
+    REQUIRE(header.find(binary ? "format binary_little_endian" : "format ascii") !=
+            std::string::npos);
     REQUIRE(header.find("property uchar red") != std::string::npos);
     REQUIRE(header.find("property float ag_distance") != std::string::npos);
     // Read back with CGAL itself: every property and value is there.
@@ -111,7 +116,8 @@ TEST_CASE("load_ply: no normals, malformed and missing files") {
   const std::string dir = test::scratch_dir("io_point_cloud_bad");
   {
     std::ofstream out(dir + "/plain.ply");
-    out << "ply\nformat ascii 1.0\nelement vertex 3\nproperty double x\nproperty double y\nproperty double z\n"
+    out << "ply\nformat ascii 1.0\nelement vertex 3\nproperty double x\nproperty double "
+           "y\nproperty double z\n"
            "end_header\n0 0 0\n1 0 0\n0 1 0\n";
   }
   const PlyAsset plain = load_ply(dir + "/plain.ply");
@@ -125,7 +131,8 @@ TEST_CASE("load_ply: no normals, malformed and missing files") {
   REQUIRE_THROWS_AS(load_ply(dir + "/missing.ply"), Error);
   {
     std::ofstream out(dir + "/empty.ply");
-    out << "ply\nformat ascii 1.0\nelement vertex 0\nproperty float x\nproperty float y\nproperty float z\nend_header\n";
+    out << "ply\nformat ascii 1.0\nelement vertex 0\nproperty float x\nproperty float y\nproperty "
+           "float z\nend_header\n";
   }
   REQUIRE_THROWS_AS(load_ply(dir + "/empty.ply"), Error);
 }

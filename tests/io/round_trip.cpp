@@ -71,8 +71,9 @@ void check_round_trip(const std::string& input, const std::string& output) {
   tinygltf::TinyGLTF loader;
   tinygltf::Model model;
   std::string err, warn;
-  const bool ok = output.substr(output.size() - 4) == ".glb" ? loader.LoadBinaryFromFile(&model, &err, &warn, output)
-                                                              : loader.LoadASCIIFromFile(&model, &err, &warn, output);
+  const bool ok = output.substr(output.size() - 4) == ".glb"
+                      ? loader.LoadBinaryFromFile(&model, &err, &warn, output)
+                      : loader.LoadASCIIFromFile(&model, &err, &warn, output);
   INFO(err);
   REQUIRE(ok);
   REQUIRE(model.buffers.size() == 1);
@@ -99,12 +100,14 @@ void check_round_trip(const std::string& input, const std::string& output) {
       REQUIRE(model.meshes[i].primitives.size() == m0.meshes[i].primitives.size());
       for (size_t p = 0; p < m0.meshes[i].primitives.size(); ++p) {
         REQUIRE(model.meshes[i].primitives[p].material == m0.meshes[i].primitives[p].material);
-        REQUIRE(model.meshes[i].primitives[p].targets.size() == m0.meshes[i].primitives[p].targets.size());
+        REQUIRE(model.meshes[i].primitives[p].targets.size() ==
+                m0.meshes[i].primitives[p].targets.size());
         for (const auto& kv : m0.meshes[i].primitives[p].attributes)
           REQUIRE(model.meshes[i].primitives[p].attributes.at(kv.first) == kv.second);
       }
     }
-    REQUIRE(model.extensionsUsed.size() + (din.draco_primitives.empty() ? 0 : 1) == m0.extensionsUsed.size());
+    REQUIRE(model.extensionsUsed.size() + (din.draco_primitives.empty() ? 0 : 1) ==
+            m0.extensionsUsed.size());
   } else {
     REQUIRE(model.meshes.size() == 2);
     REQUIRE(model.nodes.size() == 2);
@@ -124,7 +127,8 @@ void check_round_trip(const std::string& input, const std::string& output) {
     REQUIRE(out.input_vertex_count == in.input_vertex_count);
     for (size_t a = 0; a < din.model.accessors.size(); ++a) {
       INFO("accessor " << a);
-      REQUIRE(accessor_bytes(din, static_cast<int>(a)) == accessor_bytes(dout, static_cast<int>(a)));
+      REQUIRE(accessor_bytes(din, static_cast<int>(a)) ==
+              accessor_bytes(dout, static_cast<int>(a)));
     }
   }
 
@@ -156,16 +160,19 @@ void check_round_trip(const std::string& input, const std::string& output) {
       }
     }
     // The curve mesh and its nodes.
-    const int curve_mesh = static_cast<int>(model.meshes.size()) - static_cast<int>(in.meshes.size()) + static_cast<int>(i);
+    const int curve_mesh = static_cast<int>(model.meshes.size()) -
+                           static_cast<int>(in.meshes.size()) + static_cast<int>(i);
     REQUIRE(model.meshes[curve_mesh].name == "AG_paths");
     REQUIRE(model.meshes[curve_mesh].primitives[0].mode == TINYGLTF_MODE_LINE_STRIP);
-    const tinygltf::Accessor& cp = model.accessors[model.meshes[curve_mesh].primitives[0].attributes.at("POSITION")];
+    const tinygltf::Accessor& cp =
+        model.accessors[model.meshes[curve_mesh].primitives[0].attributes.at("POSITION")];
     REQUIRE(cp.minValues.size() == 3);
     REQUIRE(cp.maxValues.size() == 3);
     for (size_t n = 0; n < model.nodes.size(); ++n)
       if (model.nodes[n].mesh == ms.mesh) {
         bool found = false;
-        for (int c : model.nodes[n].children) found = found || (model.nodes[c].name == "AG_paths" && model.nodes[c].mesh == curve_mesh);
+        for (int c : model.nodes[n].children)
+          found = found || (model.nodes[c].name == "AG_paths" && model.nodes[c].mesh == curve_mesh);
         REQUIRE(found);
       }
   }
@@ -178,7 +185,8 @@ TEST_CASE("write_asset: round trip of every shared glTF and OBJ, checked by glTF
   const std::vector<std::string> inputs = shared_inputs();
   REQUIRE(inputs.size() >= 17);
   for (const std::string& input : inputs) {
-    const std::string stem = fs::path(input).parent_path().filename().string() + "_" + fs::path(input).stem().string();
+    const std::string stem =
+        fs::path(input).parent_path().filename().string() + "_" + fs::path(input).stem().string();
     const bool from_obj = fs::path(input).extension() == ".obj";
     test::ValidatorReport before;
     if (!from_obj) before = test::validate_gltf(input);
@@ -197,7 +205,8 @@ TEST_CASE("write_asset: round trip of every shared glTF and OBJ, checked by glTF
       REQUIRE(after.raw.value("truncated", false) == false);
     }
   }
-  // A .gltf gets exactly one buffer beside it and needs nothing else: the input's images travel inside.
+  // A .gltf gets exactly one buffer beside it and needs nothing else: the input's images travel
+  // inside.
   REQUIRE(fs::exists(fs::path(dir) / "glTF_Duck.bin"));
   for (const auto& e : fs::directory_iterator(dir)) REQUIRE(e.path().extension() != ".png");
 }

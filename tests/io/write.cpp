@@ -2,12 +2,12 @@
 // or LINES under every instancing node, Draco stored decoded, non-finite values, extras, atomic
 // writes that leave nothing on failure and never touch the input.
 #include <tiny_gltf.h>
+#include <unistd.h>
 
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
-#include <unistd.h>
 
 #include "agmap/error.h"
 #include "agmap/io/accessor.h"
@@ -67,12 +67,14 @@ std::vector<std::string> files_in(const std::string& dir) {
 
 }  // namespace
 
-TEST_CASE("write_asset: attributes on triangle primitives only, curves under every instancing node") {
+TEST_CASE(
+    "write_asset: attributes on triangle primitives only, curves under every instancing node") {
   const std::string dir = test::scratch_dir("io_write_kinds");
   const std::string input = test::many_kinds().write_gltf(dir, "kinds");
   const Asset a = load_asset(input);
   std::vector<MeshOutputs> outs;
-  for (size_t i = 0; i < a.meshes.size(); ++i) outs.push_back(ramp(a.meshes[i], i == 0 ? 40 : 2, i == 1));
+  for (size_t i = 0; i < a.meshes.size(); ++i)
+    outs.push_back(ramp(a.meshes[i], i == 0 ? 40 : 2, i == 1));
   for (const char* name : {"out.glb", "out.gltf"}) {
     const std::string out = (fs::path(dir) / name).string();
     INFO(out);
@@ -118,12 +120,15 @@ TEST_CASE("write_asset: attributes on triangle primitives only, curves under eve
     // Values go back to every input vertex through the weld: the strip's first vertex is the
     // square's second one.
     const Asset back = load_asset(out);
-    const std::vector<double> d0 = read_accessor(*back.document, sheet[0]["attributes"]["_AG_DISTANCE"]);
-    const std::vector<double> d1 = read_accessor(*back.document, sheet[1]["attributes"]["_AG_DISTANCE"]);
+    const std::vector<double> d0 =
+        read_accessor(*back.document, sheet[0]["attributes"]["_AG_DISTANCE"]);
+    const std::vector<double> d1 =
+        read_accessor(*back.document, sheet[1]["attributes"]["_AG_DISTANCE"]);
     REQUIRE(d1[0] == d0[1]);
     REQUIRE(d0[1] == a.meshes[0].welded_of_input[1]);
   }
-  REQUIRE(files_in(dir) == std::vector<std::string>{"kinds.bin", "kinds.gltf", "out.bin", "out.glb", "out.gltf"});
+  REQUIRE(files_in(dir) ==
+          std::vector<std::string>{"kinds.bin", "kinds.gltf", "out.bin", "out.glb", "out.gltf"});
 }
 
 TEST_CASE("write_asset: Draco input is written decoded and validates") {
@@ -135,7 +140,9 @@ TEST_CASE("write_asset: Draco input is written decoded and validates") {
   REQUIRE_FALSE(j.contains("extensionsRequired"));
   REQUIRE_FALSE(j.contains("extensionsUsed"));
   REQUIRE_FALSE(j["meshes"][0]["primitives"][0].contains("extensions"));
-  REQUIRE(j["accessors"][j["meshes"][0]["primitives"][0]["attributes"]["POSITION"].get<int>()].contains("bufferView"));
+  REQUIRE(
+      j["accessors"][j["meshes"][0]["primitives"][0]["attributes"]["POSITION"].get<int>()].contains(
+          "bufferView"));
   const test::ValidatorReport r = test::validate_gltf(out);
   INFO(r.summary());
   REQUIRE(r.errors == 0);
@@ -159,7 +166,8 @@ TEST_CASE("write_asset: non-finite values are -1 by default, or the value asked 
   {
     const Asset c = load_asset(clean_out);
     const ojson j = read_json(clean_out);
-    const std::vector<double> v = read_accessor(*c.document, j["meshes"][0]["primitives"][0]["attributes"]["_AG_DISTANCE"]);
+    const std::vector<double> v =
+        read_accessor(*c.document, j["meshes"][0]["primitives"][0]["attributes"]["_AG_DISTANCE"]);
     int minus_one = 0;
     for (size_t k = 0; k < v.size(); ++k) {
       const bool at_3 = a.meshes[0].welded_of_input[k] == 3;
@@ -176,8 +184,10 @@ TEST_CASE("write_asset: non-finite values are -1 by default, or the value asked 
   write_asset(a, {o}, nan_out, wo);
   const Asset b = load_asset(nan_out);
   const ojson j = read_json(nan_out);
-  const std::vector<double> v = read_accessor(*b.document, j["meshes"][0]["primitives"][0]["attributes"]["_AG_DISTANCE"]);
-  const std::vector<double> u = read_accessor(*b.document, j["meshes"][0]["primitives"][0]["attributes"]["_AG_REACHED"]);
+  const std::vector<double> v =
+      read_accessor(*b.document, j["meshes"][0]["primitives"][0]["attributes"]["_AG_DISTANCE"]);
+  const std::vector<double> u =
+      read_accessor(*b.document, j["meshes"][0]["primitives"][0]["attributes"]["_AG_REACHED"]);
   int nans = 0;
   for (size_t k = 0; k < v.size(); ++k) {
     const bool at_3 = a.meshes[0].welded_of_input[k] == 3;
@@ -221,14 +231,20 @@ TEST_CASE("write_asset: failures leave nothing behind and the input is never wri
   const auto before = files_in(dir);
 
   REQUIRE_THROWS_WITH(write_asset(a, {}, input), Catch::Contains("would overwrite the input"));
-  REQUIRE_THROWS_WITH(write_asset(a, {}, (fs::path(dir) / "Box0.gltf").string()), Catch::Contains("would overwrite the input"));
-  REQUIRE_THROWS_WITH(write_asset(a, {}, (fs::path(dir) / "out.obj").string()), Catch::Contains("must end in .glb or .gltf"));
-  REQUIRE_THROWS_WITH(write_asset(a, {}, (fs::path(dir) / "no" / "out.glb").string()), Catch::Contains("does not exist"));
+  REQUIRE_THROWS_WITH(write_asset(a, {}, (fs::path(dir) / "Box0.gltf").string()),
+                      Catch::Contains("would overwrite the input"));
+  REQUIRE_THROWS_WITH(write_asset(a, {}, (fs::path(dir) / "out.obj").string()),
+                      Catch::Contains("must end in .glb or .gltf"));
+  REQUIRE_THROWS_WITH(write_asset(a, {}, (fs::path(dir) / "no" / "out.glb").string()),
+                      Catch::Contains("does not exist"));
   MeshOutputs wrong;
-  wrong.attributes.push_back(VertexAttribute{"_AG_DISTANCE", 1, false, std::vector<double>(7, 0.0)});
-  REQUIRE_THROWS_WITH(write_asset(a, {wrong}, (fs::path(dir) / "out.glb").string()), Catch::Contains("7 values for 8 welded"));
+  wrong.attributes.push_back(
+      VertexAttribute{"_AG_DISTANCE", 1, false, std::vector<double>(7, 0.0)});
+  REQUIRE_THROWS_WITH(write_asset(a, {wrong}, (fs::path(dir) / "out.glb").string()),
+                      Catch::Contains("7 values for 8 welded"));
   wrong.attributes[0] = VertexAttribute{"AG_DISTANCE", 1, false, std::vector<double>(8, 0.0)};
-  REQUIRE_THROWS_WITH(write_asset(a, {wrong}, (fs::path(dir) / "out.gltf").string()), Catch::Contains("must start with '_'"));
+  REQUIRE_THROWS_WITH(write_asset(a, {wrong}, (fs::path(dir) / "out.gltf").string()),
+                      Catch::Contains("must start with '_'"));
   REQUIRE_THROWS_WITH(write_asset(a, {wrong, wrong}, (fs::path(dir) / "out.gltf").string()),
                       Catch::Contains("2 mesh outputs for 1 meshes"));
   REQUIRE(files_in(dir) == before);
@@ -256,9 +272,10 @@ TEST_CASE("write_asset: failures leave nothing behind and the input is never wri
 
 TEST_CASE("write_asset: OBJ input becomes a glTF with positions, normals and UVs") {
   const std::string dir = test::scratch_dir("io_write_obj");
-  const std::string p = GltfBuilder::write_text(dir, "quad.obj",
-                                                "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\n"
-                                                "vn 0 0 1\nf 1/1/1 2/2/1 3/3/1 4/4/1\n");
+  const std::string p =
+      GltfBuilder::write_text(dir, "quad.obj",
+                              "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\n"
+                              "vn 0 0 1\nf 1/1/1 2/2/1 3/3/1 4/4/1\n");
   const Asset a = load_asset(p);
   const std::string out = (fs::path(dir) / "quad.glb").string();
   MeshOutputs o;
@@ -275,11 +292,13 @@ TEST_CASE("write_asset: OBJ input becomes a glTF with positions, normals and UVs
   const std::vector<double> d = read_accessor(*b.document, attrs["_AG_DISTANCE"]);
   const std::vector<double> pos = read_accessor(*b.document, attrs["POSITION"]);
   for (int k = 0; k < 4; ++k) {
-    REQUIRE(uv[2 * k] == pos[3 * k]);            // u = x
+    REQUIRE(uv[2 * k] == pos[3 * k]);                // u = x
     REQUIRE(uv[2 * k + 1] == 1.0 - pos[3 * k + 1]);  // v flipped: glTF's origin is top-left
     int w = -1;  // the welded vertex at this output vertex's position
     for (int v = 0; v < a.meshes[0].surface.V.rows(); ++v)
-      if (a.meshes[0].surface.V(v, 0) == pos[3 * k] && a.meshes[0].surface.V(v, 1) == pos[3 * k + 1]) w = v;
+      if (a.meshes[0].surface.V(v, 0) == pos[3 * k] &&
+          a.meshes[0].surface.V(v, 1) == pos[3 * k + 1])
+        w = v;
     REQUIRE(d[k] == w);
   }
 }

@@ -35,7 +35,8 @@ TEST_CASE("vertex_normals: an open sheet keeps its majority winding; unused vert
   g.V.conservativeResize(g.V.rows() + 1, 3);
   g.V.row(g.V.rows() - 1) << 9, 9, 9;
   RowMatrixX3d N = vertex_normals(g);
-  for (int v = 0; v < g.V.rows(); ++v) REQUIRE((N.row(v) - Eigen::RowVector3d(0, 0, 1)).norm() < 1e-12);
+  for (int v = 0; v < g.V.rows(); ++v)
+    REQUIRE((N.row(v) - Eigen::RowVector3d(0, 0, 1)).norm() < 1e-12);
 }
 
 TEST_CASE("vertex_normals: an index outside V throws") {

@@ -1,7 +1,7 @@
 #include "agmap/mesh/point_neighbourhood.h"
 
-#include <catch2/catch.hpp>
 #include <algorithm>
+#include <catch2/catch.hpp>
 #include <cmath>
 
 #include "agmap/error.h"
@@ -26,7 +26,8 @@ TEST_CASE("point_neighbourhoods: rows are exactly the balls of eq. (4), nearest 
       if (w != v && (grid.V.row(w) - grid.V.row(v)).norm() <= nb.radius[v]) expected.push_back(w);
     std::vector<int> row(nb.begin(v), nb.end(v));
     for (size_t k = 0; k < row.size(); ++k) {
-      REQUIRE(nb.distance[nb.offsets[v] + k] == Approx((grid.V.row(row[k]) - grid.V.row(v)).norm()).epsilon(1e-6));
+      REQUIRE(nb.distance[nb.offsets[v] + k] ==
+              Approx((grid.V.row(row[k]) - grid.V.row(v)).norm()).epsilon(1e-6));
       if (k > 0) REQUIRE(nb.distance[nb.offsets[v] + k] >= nb.distance[nb.offsets[v] + k - 1]);
     }
     std::sort(row.begin(), row.end());

@@ -46,7 +46,8 @@ void seamed_uv_sphere(int rings, int segments, RowMatrixX3d& V, RowMatrixX3i& F)
   for (int r = 0; r <= rings; ++r)
     for (int c = 0; c < cols; ++c) {
       const double theta = pi * r / rings, phi = 2 * pi * (c % segments) / segments;
-      V.row(r * cols + c) << std::sin(theta) * std::cos(phi), std::sin(theta) * std::sin(phi), std::cos(theta);
+      V.row(r * cols + c) << std::sin(theta) * std::cos(phi), std::sin(theta) * std::sin(phi),
+          std::cos(theta);
     }
   F.resize(2 * rings * segments, 3);
   int f = 0;
@@ -75,7 +76,8 @@ TEST_CASE("weld_vertices: a cube split into 24 vertices welds to 8") {
   REQUIRE(w.unreferenced_vertices == 0);
   REQUIRE(w.tolerance == Approx(1e-6 * std::sqrt(3.0)));
   REQUIRE(w.welded_of_input.size() == 24);
-  for (int i = 0; i < 24; ++i) REQUIRE((w.surface.V.row(w.welded_of_input[i]) - V.row(i)).norm() == 0.0);
+  for (int i = 0; i < 24; ++i)
+    REQUIRE((w.surface.V.row(w.welded_of_input[i]) - V.row(i)).norm() == 0.0);
   // Welded vertices are numbered by first occurrence.
   REQUIRE(w.welded_of_input[0] == 0);
   REQUIRE(w.input_of_welded[0] == 0);
@@ -106,7 +108,8 @@ TEST_CASE("weld_vertices: a UV sphere's seam welds shut") {
   REQUIRE(t.boundary_loops == 0);
   REQUIRE(t.nonmanifold_edges == 0);
   REQUIRE(t.nonmanifold_vertices == 0);
-  REQUIRE(w.surface.V.rows() - (w.surface.F.rows() * 3 / 2) + w.surface.F.rows() == 2);  // Euler: sphere
+  REQUIRE(w.surface.V.rows() - (w.surface.F.rows() * 3 / 2) + w.surface.F.rows() ==
+          2);  // Euler: sphere
 }
 
 TEST_CASE("weld_vertices: tolerance is relative to the bounding-box diagonal") {
@@ -130,7 +133,8 @@ TEST_CASE("weld_vertices: neighbours across a cell border merge, farther ones do
   const double diag = std::sqrt(3.0);
   const double tol = 1e-6 * diag;
   RowMatrixX3d V(6, 3);
-  V << 0, 0, 0, 1, 1, 1, 0.5, 0.5, 0.5, 0.5 + 0.4 * tol, 0.5, 0.5, 0.5 - 0.4 * tol, 0.5, 0.5, 0.5, 0.5 + 3 * tol, 0.5;
+  V << 0, 0, 0, 1, 1, 1, 0.5, 0.5, 0.5, 0.5 + 0.4 * tol, 0.5, 0.5, 0.5 - 0.4 * tol, 0.5, 0.5, 0.5,
+      0.5 + 3 * tol, 0.5;
   RowMatrixX3i F(0, 3);
   int clusters = 0;
   const std::vector<int> c = position_clusters(V, tol, &clusters);
@@ -144,10 +148,10 @@ TEST_CASE("weld_vertices: degenerate faces are dropped and counted, unused verti
   RowMatrixX3d V(6, 3);
   V << 0, 0, 0, 1, 0, 0, 0, 1, 0, 2, 0, 0, 5, 5, 5, 0, 0, 0;
   RowMatrixX3i F(4, 3);
-  F << 0, 1, 2,   // good
-      0, 1, 3,    // zero area: collinear
-      1, 1, 2,    // repeated index
-      5, 1, 2;    // duplicate of face 0 after welding (5 == 0): kept, it is not degenerate
+  F << 0, 1, 2,  // good
+      0, 1, 3,   // zero area: collinear
+      1, 1, 2,   // repeated index
+      5, 1, 2;   // duplicate of face 0 after welding (5 == 0): kept, it is not degenerate
   const WeldResult w = weld_vertices(V, F);
   REQUIRE(w.degenerate_faces == 2);
   REQUIRE(w.surface.F.rows() == 2);

@@ -23,9 +23,9 @@
 #include "support/paths.h"
 
 using namespace agmap;
-using agmap::test::sphere_points;
 using agmap::test::mean_relative_error;
 using agmap::test::random_plane;
+using agmap::test::sphere_points;
 
 namespace {
 
@@ -38,14 +38,15 @@ BakeSettings with_metric(Metric m, int axis = 0) {
   return s;
 }
 
-
 // An ASCII PLY of the points with a colour per point and no normals.
 void write_cloud(const std::string& path, const RowMatrixX3d& P) {
   std::ofstream out(path);
   out << "ply\nformat ascii 1.0\nelement vertex " << P.rows()
-      << "\nproperty double x\nproperty double y\nproperty double z\nproperty uchar red\nend_header\n";
+      << "\nproperty double x\nproperty double y\nproperty double z\nproperty uchar "
+         "red\nend_header\n";
   out.precision(17);
-  for (int i = 0; i < P.rows(); ++i) out << P(i, 0) << ' ' << P(i, 1) << ' ' << P(i, 2) << ' ' << (i % 256) << '\n';
+  for (int i = 0; i < P.rows(); ++i)
+    out << P(i, 0) << ' ' << P(i, 1) << ' ' << P(i, 2) << ' ' << (i % 256) << '\n';
 }
 
 }  // namespace
@@ -66,9 +67,12 @@ TEST_CASE("cloud_ag_map: a random plane cloud under l1 and euclidean, as good as
   REQUIRE(cl1.two_sheet_points == 0);
   const double cloud_l1 = mean_relative_error(cl1.map.distance, l1);
   const double cloud_eu = mean_relative_error(ceu.map.distance, eu);
-  const double mesh_l1 = mean_relative_error(ag_map(plane, l1_speed(plane, 0), {source}).distance, l1);
-  const double mesh_eu = mean_relative_error(ag_map(plane, euclidean_speed(plane), {source}).distance, eu);
-  INFO("l1 MRE cloud " << cloud_l1 << " mesh " << mesh_l1 << "; euclidean cloud " << cloud_eu << " mesh " << mesh_eu);
+  const double mesh_l1 =
+      mean_relative_error(ag_map(plane, l1_speed(plane, 0), {source}).distance, l1);
+  const double mesh_eu =
+      mean_relative_error(ag_map(plane, euclidean_speed(plane), {source}).distance, eu);
+  INFO("l1 MRE cloud " << cloud_l1 << " mesh " << mesh_l1 << "; euclidean cloud " << cloud_eu
+                       << " mesh " << mesh_eu);
   REQUIRE(cloud_l1 < 0.005);
   REQUIRE(cloud_eu < 0.005);
   REQUIRE(cloud_l1 <= 1.25 * mesh_l1 + 1e-4);
@@ -103,7 +107,8 @@ TEST_CASE("cloud_ag_map: the bent cylinder cloud under l1 and euclidean, as good
   const double cloud_eu = mean_relative_error(ceu.map.distance, eu);
   const double mesh_l1 = mean_relative_error(ag_map(s, l1_speed(s, 2), {source}).distance, l1);
   const double mesh_eu = mean_relative_error(ag_map(s, euclidean_speed(s), {source}).distance, eu);
-  INFO("l1 MRE cloud " << cloud_l1 << " mesh " << mesh_l1 << "; euclidean cloud " << cloud_eu << " mesh " << mesh_eu);
+  INFO("l1 MRE cloud " << cloud_l1 << " mesh " << mesh_l1 << "; euclidean cloud " << cloud_eu
+                       << " mesh " << mesh_eu);
   REQUIRE(cloud_l1 < 0.02);
   REQUIRE(cloud_eu < 0.02);
   REQUIRE(cloud_l1 <= 1.25 * mesh_l1 + 1e-3);
@@ -122,7 +127,8 @@ TEST_CASE("cloud_ag_map: a sphere cloud without normals, euclidean against great
   }
   REQUIRE(outward == P.rows());  // all outward (mst_orient_normals seeds the top point upward)
   std::vector<double> exact(P.rows());
-  for (int v = 0; v < P.rows(); ++v) exact[v] = std::acos(std::clamp(P.row(v).dot(P.row(source)), -1.0, 1.0));
+  for (int v = 0; v < P.rows(); ++v)
+    exact[v] = std::acos(std::clamp(P.row(v).dot(P.row(source)), -1.0, 1.0));
   const double mre = mean_relative_error(c.map.distance, exact);
   INFO("MRE " << mre);
   REQUIRE(mre < 0.02);
@@ -207,8 +213,10 @@ TEST_CASE("bake: PLY in, PLY out, end to end; two sheets warned; as-points on a 
   {
     std::ofstream obj(dir + "/ico.obj");
     obj.precision(17);
-    for (int v = 0; v < ico.V.rows(); ++v) obj << "v " << ico.V(v, 0) << ' ' << ico.V(v, 1) << ' ' << ico.V(v, 2) << '\n';
-    for (int f = 0; f < ico.F.rows(); ++f) obj << "f " << ico.F(f, 0) + 1 << ' ' << ico.F(f, 1) + 1 << ' ' << ico.F(f, 2) + 1 << '\n';
+    for (int v = 0; v < ico.V.rows(); ++v)
+      obj << "v " << ico.V(v, 0) << ' ' << ico.V(v, 1) << ' ' << ico.V(v, 2) << '\n';
+    for (int f = 0; f < ico.F.rows(); ++f)
+      obj << "f " << ico.F(f, 0) + 1 << ' ' << ico.F(f, 1) + 1 << ' ' << ico.F(f, 2) + 1 << '\n';
   }
   BakeSettings a;
   a.input = dir + "/ico.obj";

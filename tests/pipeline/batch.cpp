@@ -1,8 +1,7 @@
 #include "agmap/pipeline/batch.h"
 
-#include <catch2/catch.hpp>
-
 #include <algorithm>
+#include <catch2/catch.hpp>
 #include <cmath>
 #include <filesystem>
 #include <map>
@@ -32,8 +31,11 @@ TEST_CASE("read_manifest: defaults, overrides and paths relative to the manifest
   const std::string dir = scratch_dir("batch_read");
   const json doc = {{"defaults", {{"metric", "euclidean"}, {"source-vertex", {0}}, {"sigma", 3}}},
                     {"jobs", json::array({{{"input", "a.glb"}, {"output", "out/a.glb"}},
-                                          {{"input", "/abs/b.obj"}, {"output", "b.glb"}, {"sigma", 5},
-                                           {"source-vertex", {2, 3}}, {"report", "b.json"}}})}};
+                                          {{"input", "/abs/b.obj"},
+                                           {"output", "b.glb"},
+                                           {"sigma", 5},
+                                           {"source-vertex", {2, 3}},
+                                           {"report", "b.json"}}})}};
   const auto jobs = read_manifest(write_manifest(dir, doc));
   REQUIRE(jobs.size() == 2);
   CHECK(jobs[0].settings.input == (fs::path(dir) / "a.glb").lexically_normal().string());
@@ -55,16 +57,21 @@ TEST_CASE("read_manifest: errors name the job and the field") {
   };
   const json ok_job = {{"input", "a.glb"}, {"output", "a_out.glb"}};
   const std::vector<Case> cases = {
-      {{{"jobs", json::array({ok_job, {{"input", "b.glb"}, {"output", "b_out.glb"}, {"sigmaa", 2}}})}},
+      {{{"jobs",
+         json::array({ok_job, {{"input", "b.glb"}, {"output", "b_out.glb"}, {"sigmaa", 2}}})}},
        {"job 2", "b.glb", "unknown field", "sigmaa"}},
       {{{"jobs", json::array({{{"input", "c.glb"}, {"output", "c_out.glb"}, {"sigma", "big"}}})}},
        {"job 1", "c.glb", "sigma", "number"}},
-      {{{"jobs", json::array({ok_job, {{"input", "a.glb"}, {"output", "a_out2.glb"}}, {{"output", "d_out.glb"}}})}},
+      {{{"jobs",
+         json::array(
+             {ok_job, {{"input", "a.glb"}, {"output", "a_out2.glb"}}, {{"output", "d_out.glb"}}})}},
        {"job 3", "missing field 'input'"}},
       {{{"jobs", json::array({{{"input", "e.glb"}}})}}, {"job 1", "missing field 'output'"}},
-      {{{"defaults", {{"metric", "round"}}}, {"jobs", json::array({ok_job})}}, {"defaults", "metric", "not one of"}},
+      {{{"defaults", {{"metric", "round"}}}, {"jobs", json::array({ok_job})}},
+       {"defaults", "metric", "not one of"}},
       {{{"job", json::array({ok_job})}}, {"unknown top-level field", "job"}},
-      {{{"jobs", json::array({{{"input", "f.glb"}, {"output", "f_out.glb"}, {"source-vertex", {-1}}}})}},
+      {{{"jobs",
+         json::array({{{"input", "f.glb"}, {"output", "f_out.glb"}, {"source-vertex", {-1}}}})}},
        {"job 1", "source-vertex", "range"}},
   };
   for (const Case& c : cases) {
@@ -85,19 +92,24 @@ TEST_CASE("read_manifest: errors name the job and the field") {
   CHECK_THROWS_WITH(read_manifest(dir + "/none.json"), Catch::Contains("no such manifest"));
 }
 
-TEST_CASE("run_batch: shared assets with one broken job, then incremental and deterministic reruns") {
+TEST_CASE(
+    "run_batch: shared assets with one broken job, then incremental and deterministic reruns") {
   const std::string dir = scratch_dir("batch_run");
   const json doc = {
       {"defaults", {{"metric", "euclidean"}, {"source-vertex", {0}}}},
-      {"jobs", json::array({
-                   {{"input", shared_data("gltf/Box/glTF-Binary/Box.glb")}, {"output", "out/box.glb"}},
-                   {{"input", shared_data("gltf/Duck/glTF/Duck.gltf")}, {"output", "out/duck.gltf"}},
-                   {{"input", shared_data("gltf/Fox/glTF-Binary/Fox.glb")}, {"output", "out/fox.glb"}},
-                   {{"input", shared_data("meshes/woody.obj")}, {"output", "out/woody.glb"}, {"metric", "l1"}},
-                   {{"input", "missing/nothing.glb"}, {"output", "out/broken.glb"}},
-                   {{"input", shared_data("gltf/BoxTextured/glTF-Embedded/BoxTextured.gltf")},
-                    {"output", "out/box_textured.glb"}, {"dump-values", "out/box_textured.txt"}},
-               })}};
+      {"jobs",
+       json::array({
+           {{"input", shared_data("gltf/Box/glTF-Binary/Box.glb")}, {"output", "out/box.glb"}},
+           {{"input", shared_data("gltf/Duck/glTF/Duck.gltf")}, {"output", "out/duck.gltf"}},
+           {{"input", shared_data("gltf/Fox/glTF-Binary/Fox.glb")}, {"output", "out/fox.glb"}},
+           {{"input", shared_data("meshes/woody.obj")},
+            {"output", "out/woody.glb"},
+            {"metric", "l1"}},
+           {{"input", "missing/nothing.glb"}, {"output", "out/broken.glb"}},
+           {{"input", shared_data("gltf/BoxTextured/glTF-Embedded/BoxTextured.gltf")},
+            {"output", "out/box_textured.glb"},
+            {"dump-values", "out/box_textured.txt"}},
+       })}};
   fs::create_directories(dir + "/out");
   const auto jobs = read_manifest(write_manifest(dir, doc));
   BatchOptions options;
@@ -126,11 +138,13 @@ TEST_CASE("run_batch: shared assets with one broken job, then incremental and de
 
   // Again: every good job is up to date.
   const BatchOutcome second = run_batch(jobs, options);
-  for (size_t i = 0; i < second.jobs.size(); ++i) CHECK(second.jobs[i].status == (i == 4 ? "failed" : "skipped"));
+  for (size_t i = 0; i < second.jobs.size(); ++i)
+    CHECK(second.jobs[i].status == (i == 4 ? "failed" : "skipped"));
 
   // --force rebakes to the same bytes, with one thread and with two.
   std::vector<std::string> before;
-  for (size_t i = 0; i < jobs.size(); ++i) before.push_back(i == 4 ? "" : read_text(jobs[i].settings.output));
+  for (size_t i = 0; i < jobs.size(); ++i)
+    before.push_back(i == 4 ? "" : read_text(jobs[i].settings.output));
   for (int threads : {1, 2}) {
     BatchOptions forced = options;
     forced.force = true;
@@ -150,15 +164,18 @@ namespace {
 std::vector<BatchJob> numbered_jobs(const std::string& dir, int n) {
   json jobs = json::array();
   for (int i = 0; i < n; ++i)
-    jobs.push_back({{"input", "in/a" + std::to_string(i) + ".glb"}, {"output", "out/a" + std::to_string(i) + ".glb"}});
-  return read_manifest(write_manifest(dir, {{"defaults", {{"source-vertex", {0}}}}, {"jobs", jobs}}));
+    jobs.push_back({{"input", "in/a" + std::to_string(i) + ".glb"},
+                    {"output", "out/a" + std::to_string(i) + ".glb"}});
+  return read_manifest(
+      write_manifest(dir, {{"defaults", {{"source-vertex", {0}}}}, {"jobs", jobs}}));
 }
 
 // Every regular file under dir, by relative path, with its bytes.
 std::map<std::string, std::string> tree_bytes(const std::string& dir) {
   std::map<std::string, std::string> out;
   for (const auto& e : fs::recursive_directory_iterator(dir))
-    if (e.is_regular_file()) out[fs::relative(e.path(), dir).generic_string()] = read_text(e.path().string());
+    if (e.is_regular_file())
+      out[fs::relative(e.path(), dir).generic_string()] = read_text(e.path().string());
   return out;
 }
 
@@ -186,22 +203,36 @@ TEST_CASE("parse_shard: I/N from 0, and bad values") {
 TEST_CASE("shard_from_environment: Slurm arrays, Kubernetes Indexed Jobs, and what is missing") {
   using Env = std::map<std::string, std::string>;
   // --array=0-3
-  Shard s = shard_from_environment({{"SLURM_ARRAY_TASK_ID", "2"}, {"SLURM_ARRAY_TASK_COUNT", "4"}, {"SLURM_ARRAY_TASK_MIN", "0"}}, 0);
+  Shard s = shard_from_environment({{"SLURM_ARRAY_TASK_ID", "2"},
+                                    {"SLURM_ARRAY_TASK_COUNT", "4"},
+                                    {"SLURM_ARRAY_TASK_MIN", "0"}},
+                                   0);
   CHECK((s.index == 2 && s.count == 4));
   // --array=1-4 (numbered from 1)
-  s = shard_from_environment({{"SLURM_ARRAY_TASK_ID", "1"}, {"SLURM_ARRAY_TASK_COUNT", "4"}, {"SLURM_ARRAY_TASK_MIN", "1"}}, 0);
+  s = shard_from_environment({{"SLURM_ARRAY_TASK_ID", "1"},
+                              {"SLURM_ARRAY_TASK_COUNT", "4"},
+                              {"SLURM_ARRAY_TASK_MIN", "1"}},
+                             0);
   CHECK((s.index == 0 && s.count == 4));
   // --array=10-40:10
-  s = shard_from_environment({{"SLURM_ARRAY_TASK_ID", "30"}, {"SLURM_ARRAY_TASK_COUNT", "4"},
-                              {"SLURM_ARRAY_TASK_MIN", "10"}, {"SLURM_ARRAY_TASK_STEP", "10"}}, 0);
+  s = shard_from_environment({{"SLURM_ARRAY_TASK_ID", "30"},
+                              {"SLURM_ARRAY_TASK_COUNT", "4"},
+                              {"SLURM_ARRAY_TASK_MIN", "10"},
+                              {"SLURM_ARRAY_TASK_STEP", "10"}},
+                             0);
   CHECK((s.index == 2 && s.count == 4));
   // --array=1,3,7: not contiguous
-  CHECK_THROWS_WITH(shard_from_environment({{"SLURM_ARRAY_TASK_ID", "7"}, {"SLURM_ARRAY_TASK_COUNT", "3"},
-                                            {"SLURM_ARRAY_TASK_MIN", "1"}}, 0),
+  CHECK_THROWS_WITH(shard_from_environment({{"SLURM_ARRAY_TASK_ID", "7"},
+                                            {"SLURM_ARRAY_TASK_COUNT", "3"},
+                                            {"SLURM_ARRAY_TASK_MIN", "1"}},
+                                           0),
                     Catch::Contains("task 7") && Catch::Contains("--array=0-2"));
-  CHECK_THROWS_WITH(shard_from_environment({{"SLURM_ARRAY_TASK_ID", "1"}}, 0), Catch::Contains("SLURM_ARRAY_TASK_COUNT"));
-  CHECK_THROWS_WITH(shard_from_environment({{"SLURM_ARRAY_TASK_ID", "1"}, {"SLURM_ARRAY_TASK_COUNT", "4"},
-                                            {"SLURM_ARRAY_TASK_MIN", "0"}}, 3),
+  CHECK_THROWS_WITH(shard_from_environment({{"SLURM_ARRAY_TASK_ID", "1"}}, 0),
+                    Catch::Contains("SLURM_ARRAY_TASK_COUNT"));
+  CHECK_THROWS_WITH(shard_from_environment({{"SLURM_ARRAY_TASK_ID", "1"},
+                                            {"SLURM_ARRAY_TASK_COUNT", "4"},
+                                            {"SLURM_ARRAY_TASK_MIN", "0"}},
+                                           3),
                     Catch::Contains("--shard-count 3") && Catch::Contains("4 tasks"));
   // Kubernetes: the index, the count from the flag or the variable (the flag wins).
   s = shard_from_environment({{"JOB_COMPLETION_INDEX", "5"}, {"AGMAP_SHARD_COUNT", "8"}}, 0);
@@ -210,13 +241,16 @@ TEST_CASE("shard_from_environment: Slurm arrays, Kubernetes Indexed Jobs, and wh
   CHECK((s.index == 5 && s.count == 6));
   CHECK_THROWS_WITH(shard_from_environment({{"JOB_COMPLETION_INDEX", "0"}}, 0),
                     Catch::Contains("--shard-count") && Catch::Contains("AGMAP_SHARD_COUNT"));
-  CHECK_THROWS_WITH(shard_from_environment({{"JOB_COMPLETION_INDEX", "8"}, {"AGMAP_SHARD_COUNT", "8"}}, 0),
-                    Catch::Contains("not below the shard count 8"));
-  CHECK_THROWS_WITH(shard_from_environment({{"JOB_COMPLETION_INDEX", "x"}, {"AGMAP_SHARD_COUNT", "8"}}, 0),
-                    Catch::Contains("JOB_COMPLETION_INDEX=x") && Catch::Contains("whole number"));
+  CHECK_THROWS_WITH(
+      shard_from_environment({{"JOB_COMPLETION_INDEX", "8"}, {"AGMAP_SHARD_COUNT", "8"}}, 0),
+      Catch::Contains("not below the shard count 8"));
+  CHECK_THROWS_WITH(
+      shard_from_environment({{"JOB_COMPLETION_INDEX", "x"}, {"AGMAP_SHARD_COUNT", "8"}}, 0),
+      Catch::Contains("JOB_COMPLETION_INDEX=x") && Catch::Contains("whole number"));
   // Neither.
-  CHECK_THROWS_WITH(shard_from_environment(Env{{"AGMAP_SHARD_COUNT", "4"}}, 0),
-                    Catch::Contains("SLURM_ARRAY_TASK_ID") && Catch::Contains("JOB_COMPLETION_INDEX"));
+  CHECK_THROWS_WITH(
+      shard_from_environment(Env{{"AGMAP_SHARD_COUNT", "4"}}, 0),
+      Catch::Contains("SLURM_ARRAY_TASK_ID") && Catch::Contains("JOB_COMPLETION_INDEX"));
 }
 
 TEST_CASE("jobs_of_shard: every job in exactly one shard, none moved by appended jobs") {
@@ -232,7 +266,8 @@ TEST_CASE("jobs_of_shard: every job in exactly one shard, none moved by appended
       // 6.1). The bound is 4 sd of 200/N either side: a hash that ignores most of the key fails it.
       CHECK(static_cast<double>(part.size()) > 200.0 / n - 4 * std::sqrt(200.0 / n));
       CHECK(static_cast<double>(part.size()) < 200.0 / n + 4 * std::sqrt(200.0 / n) + 1);
-      for (size_t k = 1; k < part.size(); ++k) CHECK(part[k - 1].number < part[k].number);  // manifest order
+      for (size_t k = 1; k < part.size(); ++k)
+        CHECK(part[k - 1].number < part[k].number);  // manifest order
       for (const BatchJob& j : part) {
         CHECK(owner[static_cast<size_t>(j.number - 1)] == -1);
         owner[static_cast<size_t>(j.number - 1)] = i;
@@ -256,11 +291,16 @@ TEST_CASE("read_manifest: two jobs with one output") {
                     Catch::Contains("job 2") && Catch::Contains("also the output of job 1"));
 }
 
-TEST_CASE("bake_fingerprint: the same wherever the job's folder is, different when what it makes differs") {
+TEST_CASE(
+    "bake_fingerprint: the same wherever the job's folder is, different when what it makes "
+    "differs") {
   const std::string dir = scratch_dir("batch_fingerprint");
   const std::string box = shared_data("gltf/Box/glTF-Binary/Box.glb");
   auto job = [&](const std::string& folder, const json& extra) {
-    json j = {{"input", box}, {"output", folder + "/box.glb"}, {"source-vertex", {0}}, {"texture", folder + "/tex/box.png"},
+    json j = {{"input", box},
+              {"output", folder + "/box.glb"},
+              {"source-vertex", {0}},
+              {"texture", folder + "/tex/box.png"},
               {"report", folder + "/r.json"}};
     j.update(extra);
     return read_manifest(write_manifest(dir, {{"jobs", json::array({j})}}))[0].settings;
@@ -268,10 +308,12 @@ TEST_CASE("bake_fingerprint: the same wherever the job's folder is, different wh
   const std::string a = bake_fingerprint(job("x", json::object()));
   CHECK(a.size() == 32);
   CHECK(bake_fingerprint(job("/elsewhere/y", json::object())) == a);
-  CHECK(bake_fingerprint(job("x", {{"report", "z/other.json"}})) == a);  // the report changes no output
+  CHECK(bake_fingerprint(job("x", {{"report", "z/other.json"}})) ==
+        a);  // the report changes no output
   CHECK(bake_fingerprint(job("x", {{"sigma", 3}})) != a);
-  CHECK(bake_fingerprint(job("x", {{"texture", "x/box.png"}})) != a);   // the texture beside the output
-  CHECK(bake_fingerprint(job("x", {{"output", "x/box2.glb"}})) != a);   // its name is in the .glb
+  CHECK(bake_fingerprint(job("x", {{"texture", "x/box.png"}})) !=
+        a);  // the texture beside the output
+  CHECK(bake_fingerprint(job("x", {{"output", "x/box2.glb"}})) != a);  // its name is in the .glb
   // The input's bytes and name (outputs record it), not its folder.
   fs::create_directories(dir + "/elsewhere");
   const std::string copy = dir + "/elsewhere/Box.glb";
@@ -295,11 +337,18 @@ TEST_CASE("run_batch --cache: a second batch into another folder copies every jo
     const json doc = {
         {"defaults", {{"metric", "euclidean"}, {"source-vertex", {0}}}},
         {"jobs", json::array({
-                     {{"input", shared_data("gltf/BoxTextured/glTF/BoxTextured.gltf")}, {"output", out + "/box.glb"},
-                      {"texture", out + "/tex/box.png"}, {"preview", out + "/tex/box_preview.png"}, {"texture-size", 64}},
-                     {{"input", shared_data("gltf/Duck/glTF/Duck.gltf")}, {"output", out + "/duck.gltf"},
-                      {"isocontours", 4}, {"curves-json", out + "/duck_curves.json"}, {"dump-values", out + "/duck.txt"}},
-                     {{"input", shared_data("meshes/woody.obj")}, {"output", out + "/woody.glb"},
+                     {{"input", shared_data("gltf/BoxTextured/glTF/BoxTextured.gltf")},
+                      {"output", out + "/box.glb"},
+                      {"texture", out + "/tex/box.png"},
+                      {"preview", out + "/tex/box_preview.png"},
+                      {"texture-size", 64}},
+                     {{"input", shared_data("gltf/Duck/glTF/Duck.gltf")},
+                      {"output", out + "/duck.gltf"},
+                      {"isocontours", 4},
+                      {"curves-json", out + "/duck_curves.json"},
+                      {"dump-values", out + "/duck.txt"}},
+                     {{"input", shared_data("meshes/woody.obj")},
+                      {"output", out + "/woody.glb"},
                       {"report", out + "/woody_report.json"}},
                  })}};
     write_text(dir + "/" + out + ".json", doc.dump());
@@ -327,14 +376,16 @@ TEST_CASE("run_batch --cache: a second batch into another folder copies every jo
   auto a = tree_bytes(dir + "/a"), b = tree_bytes(dir + "/b");
   // The report is this job's (its paths, the cache it came from), not a copy of the first.
   const json report_b = json::parse(b.at("woody_report.json"));
-  CHECK(report_b["settings"]["output"] == (fs::path(dir) / "b/woody.glb").lexically_normal().string());
+  CHECK(report_b["settings"]["output"] ==
+        (fs::path(dir) / "b/woody.glb").lexically_normal().string());
   CHECK(report_b["cache"]["fingerprint"] == second.jobs[2].fingerprint);
   a.erase("woody_report.json");
   b.erase("woody_report.json");
   std::vector<std::string> names;
   for (const auto& [name, bytes] : a) names.push_back(name);
-  CHECK(names == std::vector<std::string>{"box.glb", "duck.bin", "duck.gltf", "duck.txt", "duck_curves.json",
-                                          "tex/box.png", "tex/box_preview.png", "woody.glb"});
+  CHECK(names == std::vector<std::string>{"box.glb", "duck.bin", "duck.gltf", "duck.txt",
+                                          "duck_curves.json", "tex/box.png", "tex/box_preview.png",
+                                          "woody.glb"});
   CHECK(a == b);
   // The copies carry their fingerprint: a rerun finds them up to date.
   for (const JobOutcome& j : run_batch(second_jobs, options).jobs) CHECK(j.status == "skipped");
@@ -362,11 +413,14 @@ TEST_CASE("run_batch --cache: a second batch into another folder copies every jo
   for (const JobOutcome& j : run_batch(second_jobs, forced).jobs) CHECK(j.status == "baked");
 }
 
-TEST_CASE("run_batch --cache: a cache that cannot be written leaves the jobs baked, with a warning") {
+TEST_CASE(
+    "run_batch --cache: a cache that cannot be written leaves the jobs baked, with a warning") {
   const std::string dir = scratch_dir("batch_cache_unwritable");
   write_text(dir + "/cache", "a file, not a folder");
   const json doc = {{"jobs", json::array({{{"input", shared_data("gltf/Box/glTF-Binary/Box.glb")},
-                                           {"output", "box.glb"}, {"source-vertex", {0}}, {"metric", "euclidean"}}})}};
+                                           {"output", "box.glb"},
+                                           {"source-vertex", {0}},
+                                           {"metric", "euclidean"}}})}};
   BatchOptions options;
   options.quiet = true;
   options.cache = dir + "/cache";
@@ -377,9 +431,11 @@ TEST_CASE("run_batch --cache: a cache that cannot be written leaves the jobs bak
   CHECK(out.report()["jobs"][0].contains("cache_warning"));
 }
 
-TEST_CASE("merge_batch_reports: shards in manifest order, missing shards, failures, mixed manifests") {
+TEST_CASE(
+    "merge_batch_reports: shards in manifest order, missing shards, failures, mixed manifests") {
   const std::string dir = scratch_dir("batch_merge");
-  auto shard_report = [&](const std::string& name, int index, int count, std::vector<std::pair<int, std::string>> jobs,
+  auto shard_report = [&](const std::string& name, int index, int count,
+                          std::vector<std::pair<int, std::string>> jobs,
                           const std::string& hash = "h1") {
     BatchOutcome o;
     o.manifest = "jobs.json";
@@ -420,24 +476,32 @@ TEST_CASE("merge_batch_reports: shards in manifest order, missing shards, failur
   CHECK_FALSE(m.all_succeeded);
   CHECK(m.report["failed"] == 1);
 
-  CHECK_THROWS_WITH(merge_batch_reports({s0, s1, f1}), Catch::Contains("f1.json") && Catch::Contains("also in"));
+  CHECK_THROWS_WITH(merge_batch_reports({s0, s1, f1}),
+                    Catch::Contains("f1.json") && Catch::Contains("also in"));
   const std::string other = shard_report("other.json", 1, 3, {{1, "baked"}}, "h2");
-  CHECK_THROWS_WITH(merge_batch_reports({s0, other}), Catch::Contains("other.json") && Catch::Contains("another manifest"));
+  CHECK_THROWS_WITH(merge_batch_reports({s0, other}),
+                    Catch::Contains("other.json") && Catch::Contains("another manifest"));
   const std::string four = shard_report("four.json", 1, 4, {{1, "baked"}});
-  CHECK_THROWS_WITH(merge_batch_reports({s0, four}), Catch::Contains("four.json") && Catch::Contains("3 shards"));
+  CHECK_THROWS_WITH(merge_batch_reports({s0, four}),
+                    Catch::Contains("four.json") && Catch::Contains("3 shards"));
   write_text(dir + "/bad.json", "{");
-  CHECK_THROWS_WITH(merge_batch_reports({dir + "/bad.json"}), Catch::Contains("bad.json: not valid JSON"));
+  CHECK_THROWS_WITH(merge_batch_reports({dir + "/bad.json"}),
+                    Catch::Contains("bad.json: not valid JSON"));
   write_text(dir + "/plain.json", "{\"jobs\": []}");
-  CHECK_THROWS_WITH(merge_batch_reports({dir + "/plain.json"}), Catch::Contains("not an agmap batch report"));
-  CHECK_THROWS_WITH(merge_batch_reports({dir + "/none.json"}), Catch::Contains("none.json: no such report"));
+  CHECK_THROWS_WITH(merge_batch_reports({dir + "/plain.json"}),
+                    Catch::Contains("not an agmap batch report"));
+  CHECK_THROWS_WITH(merge_batch_reports({dir + "/none.json"}),
+                    Catch::Contains("none.json: no such report"));
   // Reports of the right shape with wrong types are refused by name, not with an internal error.
-  for (const char* text : {R"({"manifest_jobs": 1, "jobs": [], "shard": 3})",
-                           R"({"manifest_jobs": 1, "jobs": [], "shard": {"index": 2, "count": 2}})",
-                           R"({"manifest_jobs": 1, "jobs": [], "manifest_hash": 5})",
-                           R"({"manifest_jobs": 1, "jobs": [{"job": 1, "status": 7}]})",
-                           R"({"manifest_jobs": 1, "jobs": [{"job": 1, "status": "failed", "error": []}]})"}) {
+  for (const char* text :
+       {R"({"manifest_jobs": 1, "jobs": [], "shard": 3})",
+        R"({"manifest_jobs": 1, "jobs": [], "shard": {"index": 2, "count": 2}})",
+        R"({"manifest_jobs": 1, "jobs": [], "manifest_hash": 5})",
+        R"({"manifest_jobs": 1, "jobs": [{"job": 1, "status": 7}]})",
+        R"({"manifest_jobs": 1, "jobs": [{"job": 1, "status": "failed", "error": []}]})"}) {
     write_text(dir + "/odd.json", text);
     INFO(text);
-    CHECK_THROWS_WITH(merge_batch_reports({dir + "/odd.json"}), Catch::Contains("odd.json: not an agmap batch report"));
+    CHECK_THROWS_WITH(merge_batch_reports({dir + "/odd.json"}),
+                      Catch::Contains("odd.json: not an agmap batch report"));
   }
 }

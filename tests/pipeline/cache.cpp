@@ -1,10 +1,9 @@
 #include "agmap/pipeline/cache.h"
 
-#include <catch2/catch.hpp>
-
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <catch2/catch.hpp>
 #include <filesystem>
 #include <thread>
 
@@ -21,7 +20,8 @@ namespace {
 
 const std::string fp = "0123456789abcdef0123456789abcdef";
 
-// A finished "bake" of three files: an output, a texture in a subfolder, a values file; and its report.
+// A finished "bake" of three files: an output, a texture in a subfolder, a values file; and its
+// report.
 BakeSettings fake_bake(const std::string& dir, const std::string& tag) {
   fs::create_directories(dir + "/tex");
   BakeSettings s;
@@ -36,7 +36,9 @@ BakeSettings fake_bake(const std::string& dir, const std::string& tag) {
   return s;
 }
 
-std::vector<std::string> written(const BakeSettings& s) { return {s.texture, s.dump_values, s.output, s.report}; }
+std::vector<std::string> written(const BakeSettings& s) {
+  return {s.texture, s.dump_values, s.output, s.report};
+}
 
 size_t count_entries(const std::string& cache) {
   size_t n = 0;
@@ -47,7 +49,9 @@ size_t count_entries(const std::string& cache) {
 
 }  // namespace
 
-TEST_CASE("add_to_cache, restore_from_cache: the files by their place beside the output, the report kept") {
+TEST_CASE(
+    "add_to_cache, restore_from_cache: the files by their place beside the output, the report "
+    "kept") {
   const std::string dir = scratch_dir("cache_roundtrip");
   const std::string cache = dir + "/cache";
   const BakeSettings a = fake_bake(dir + "/a", "x");
@@ -75,7 +79,8 @@ TEST_CASE("add_to_cache, restore_from_cache: the files by their place beside the
     CHECK(e.path().string().find(".agmap-tmp") == std::string::npos);
 }
 
-TEST_CASE("add_to_cache: eight adders of one fingerprint at once leave one whole entry and no staging") {
+TEST_CASE(
+    "add_to_cache: eight adders of one fingerprint at once leave one whole entry and no staging") {
   const std::string dir = scratch_dir("cache_concurrent");
   const std::string cache = dir + "/cache";
   std::vector<BakeSettings> bakes;
@@ -83,7 +88,8 @@ TEST_CASE("add_to_cache: eight adders of one fingerprint at once leave one whole
   std::vector<std::thread> threads;
   for (int round = 0; round < 5; ++round) {
     fs::remove_all(cache);
-    for (const BakeSettings& s : bakes) threads.emplace_back([&, s] { add_to_cache(cache, fp, s, written(s), json::object()); });
+    for (const BakeSettings& s : bakes)
+      threads.emplace_back([&, s] { add_to_cache(cache, fp, s, written(s), json::object()); });
     for (auto& t : threads) t.join();
     threads.clear();
     CHECK(count_entries(cache) == 1);
@@ -109,8 +115,10 @@ TEST_CASE("add_to_cache: staging folders of adders that died are removed, live o
   ::waitpid(child, nullptr, 0);  // a process id that no process has now
   const fs::path staging = fs::path(cache) / ".staging";
   const fs::path dead = staging / (fp + "-add-" + host + "-" + std::to_string(child) + "-0-7");
-  const fs::path alive = staging / (fp + "-add-" + host + "-" + std::to_string(::getpid()) + "-0-7");
-  const fs::path other_host = staging / (fp + "-add-some-other-host-" + std::to_string(child) + "-0-7");
+  const fs::path alive =
+      staging / (fp + "-add-" + host + "-" + std::to_string(::getpid()) + "-0-7");
+  const fs::path other_host =
+      staging / (fp + "-add-some-other-host-" + std::to_string(child) + "-0-7");
   for (const fs::path& p : {dead, alive, other_host}) {
     fs::create_directories(p);
     write_text((p / "0").string(), "half");

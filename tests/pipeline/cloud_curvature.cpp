@@ -3,7 +3,6 @@
 // is isotropic and constant, so the map is the euclidean one times exp(B_absolute / R); on a
 // cylinder f1 is 1 along the axis and exp(-B_absolute / R) around it; C = 0 on both, so f2 = 1.
 #include <catch2/catch.hpp>
-
 #include <cmath>
 #include <random>
 
@@ -48,14 +47,17 @@ TEST_CASE("cloud_ag_map: f1 on a sphere cloud is the euclidean map times exp(B_a
     INFO("R = " << R);
     const RowMatrixX3d P = sphere_cloud(4000, R, 21);
     const double B = 0.1;  // B_absolute = B L, L ~ 2 sqrt(3) R: exp(B_absolute / R) ~ 1.41
-    const CloudMap flat = cloud_ag_map(P, RowMatrixX3d(), {0}, with_metric(Metric::euclidean, B), "sphere");
-    const CloudMap f1 = cloud_ag_map(P, RowMatrixX3d(), {0}, with_metric(Metric::curvature, B), "sphere");
+    const CloudMap flat =
+        cloud_ag_map(P, RowMatrixX3d(), {0}, with_metric(Metric::euclidean, B), "sphere");
+    const CloudMap f1 =
+        cloud_ag_map(P, RowMatrixX3d(), {0}, with_metric(Metric::curvature, B), "sphere");
     const double B_absolute = f1.report["speed"]["B_absolute"].get<double>();
     REQUIRE(B_absolute / f1.report["speed"]["length_scale"].get<double>() == Approx(B));
     const double scale = std::exp(B_absolute / R);
     REQUIRE(scale > 1.35);
     REQUIRE(f1.curvature.rows() == P.rows());
-    // The jet fit on the cloud: k_min = k_max = 1/R (outward normals: positive as on the icosphere).
+    // The jet fit on the cloud: k_min = k_max = 1/R (outward normals: positive as on the
+    // icosphere).
     int compared = 0;
     double worst = 0, mean = 0;
     for (int v = 0; v < P.rows(); ++v) {
@@ -73,21 +75,26 @@ TEST_CASE("cloud_ag_map: f1 on a sphere cloud is the euclidean map times exp(B_a
     CHECK(worst < 5e-3);  // measured 2.1e-4
     double k_err = 0;
     for (int v = 0; v < P.rows(); ++v)
-      k_err = std::max(k_err, std::max(std::abs(f1.curvature(v, 0) * R - 1), std::abs(f1.curvature(v, 1) * R - 1)));
+      k_err = std::max(k_err, std::max(std::abs(f1.curvature(v, 0) * R - 1),
+                                       std::abs(f1.curvature(v, 1) * R - 1)));
     INFO("worst |k R - 1| " << k_err);
     CHECK(k_err < 0.01);  // measured 2.8e-4
   }
 }
 
-TEST_CASE("cloud_ag_map: f1 on a cylinder cloud is euclidean along the axis, exp(B_absolute / R) slower around it") {
+TEST_CASE(
+    "cloud_ag_map: f1 on a cylinder cloud is euclidean along the axis, exp(B_absolute / R) slower "
+    "around it") {
   const double R = 1.0, half = 2.0;
   const RowMatrixX3d P = cylinder_cloud(8000, R, half, 5);
   // b = B_absolute / R = 0.3 keeps the unit ball of the metric convex (b <= 1/2), so straight lines
   // on the unrolled cylinder are its geodesics.
   const double L = std::sqrt(4 * R * R + 4 * R * R + 4 * half * half);
   const double B = 0.3 * R / L;
-  const CloudMap flat = cloud_ag_map(P, RowMatrixX3d(), {0}, with_metric(Metric::euclidean, B), "cylinder");
-  const CloudMap f1 = cloud_ag_map(P, RowMatrixX3d(), {0}, with_metric(Metric::curvature, B), "cylinder");
+  const CloudMap flat =
+      cloud_ag_map(P, RowMatrixX3d(), {0}, with_metric(Metric::euclidean, B), "cylinder");
+  const CloudMap f1 =
+      cloud_ag_map(P, RowMatrixX3d(), {0}, with_metric(Metric::curvature, B), "cylinder");
   const double b = f1.report["speed"]["B_absolute"].get<double>() / R;
   REQUIRE(b == Approx(0.3).epsilon(0.02));
   double axial = 0, around = 0;
@@ -95,7 +102,8 @@ TEST_CASE("cloud_ag_map: f1 on a cylinder cloud is euclidean along the axis, exp
   for (int v = 0; v < P.rows(); ++v) {
     const double a = std::atan2(P(v, 1), P(v, 0)), z = P(v, 2);
     const double ratio = f1.map.distance[v] / flat.map.distance[v];
-    if (std::abs(a) < 0.05 && std::abs(z) > 0.3 && std::abs(z) < half - 0.3) {  // along the axis: f1 = 1
+    if (std::abs(a) < 0.05 && std::abs(z) > 0.3 &&
+        std::abs(z) < half - 0.3) {  // along the axis: f1 = 1
       axial += std::abs(ratio - 1);
       ++n_axial;
     }
@@ -107,20 +115,24 @@ TEST_CASE("cloud_ag_map: f1 on a cylinder cloud is euclidean along the axis, exp
   REQUIRE(n_axial > 20);
   REQUIRE(n_around > 20);
   axial /= n_axial, around /= n_around;
-  INFO("mean deviation along the axis " << axial << " (of 1), around " << around << " (of exp(b) = " << std::exp(b) << ")");
+  INFO("mean deviation along the axis " << axial << " (of 1), around " << around
+                                        << " (of exp(b) = " << std::exp(b) << ")");
   CHECK(axial < 0.005);  // measured 1.1e-3
   CHECK(around < 0.01);  // measured 3.8e-3
 }
 
 TEST_CASE("cloud_ag_map: f2 on sphere and cylinder clouds (C = 0) is the euclidean map") {
-  // A B that would matter: B_absolute |C| = 0.5 at |C| = 1 / R^2, the size of C on a torus of tube R.
+  // A B that would matter: B_absolute |C| = 0.5 at |C| = 1 / R^2, the size of C on a torus of tube
+  // R.
   for (int shape = 0; shape < 2; ++shape) {
     const double R = 1.0;
     const RowMatrixX3d P = shape == 0 ? sphere_cloud(4000, R, 8) : cylinder_cloud(8000, R, 2.0, 9);
     const double L = shape == 0 ? 2 * std::sqrt(3.0) * R : std::sqrt(8 * R * R + 16);
     const double B = 0.5 * R * R / (L * L);
-    const CloudMap flat = cloud_ag_map(P, RowMatrixX3d(), {0}, with_metric(Metric::euclidean, B), "cloud");
-    const CloudMap f2 = cloud_ag_map(P, RowMatrixX3d(), {0}, with_metric(Metric::curvature_variation, B), "cloud");
+    const CloudMap flat =
+        cloud_ag_map(P, RowMatrixX3d(), {0}, with_metric(Metric::euclidean, B), "cloud");
+    const CloudMap f2 =
+        cloud_ag_map(P, RowMatrixX3d(), {0}, with_metric(Metric::curvature_variation, B), "cloud");
     REQUIRE(f2.report["speed"]["B_absolute"].get<double>() == Approx(0.5 * R * R).epsilon(0.02));
     double mean = 0;
     int compared = 0;
@@ -130,8 +142,9 @@ TEST_CASE("cloud_ag_map: f2 on sphere and cylinder clouds (C = 0) is the euclide
       ++compared;
     }
     mean /= compared;
-    INFO((shape == 0 ? "sphere" : "cylinder") << ": mean deviation of the f2 map from the euclidean " << mean
-                                               << ", |C| p50 " << f2.report["speed"]["abs_C"]["p50"]);
+    INFO((shape == 0 ? "sphere" : "cylinder")
+         << ": mean deviation of the f2 map from the euclidean " << mean << ", |C| p50 "
+         << f2.report["speed"]["abs_C"]["p50"]);
     CHECK(mean < 0.005);  // measured 3.1e-4 (sphere), 1.7e-4 (cylinder)
   }
 }

@@ -3,8 +3,8 @@
 // r sin(u / r)), and AG paths run back along great circles, u strictly decreasing, to the source.
 #include "agmap/pipeline/cloud_curves.h"
 
-#include <catch2/catch.hpp>
 #include <Eigen/Geometry>
+#include <catch2/catch.hpp>
 #include <cmath>
 #include <random>
 
@@ -16,7 +16,6 @@ using namespace agmap;
 using agmap::test::sphere_points;
 
 namespace {
-
 
 int nearest(const RowMatrixX3d& P, const Eigen::Vector3d& q) {
   Eigen::Index best = 0;
@@ -78,8 +77,9 @@ TEST_CASE("cloud_curves: AG paths on a sphere cloud follow great circles to the 
   const SphereCloud s = sphere_cloud();
   const Eigen::Vector3d pole(0, 0, 1);
   std::vector<int> queries;
-  for (const Eigen::Vector3d& q : {Eigen::Vector3d(1, 0, 0.2), Eigen::Vector3d(-0.3, 0.8, -0.5),
-                                   Eigen::Vector3d(0.1, -0.6, -0.9), Eigen::Vector3d(0.7, 0.7, 0.6)})
+  for (const Eigen::Vector3d& q :
+       {Eigen::Vector3d(1, 0, 0.2), Eigen::Vector3d(-0.3, 0.8, -0.5),
+        Eigen::Vector3d(0.1, -0.6, -0.9), Eigen::Vector3d(0.7, 0.7, 0.6)})
     queries.push_back(nearest(s.P, s.r * q.normalized()));
   BakeSettings settings;
   settings.path_from = {0};  // asks for paths; the queries themselves are passed below
@@ -112,7 +112,8 @@ TEST_CASE("cloud_curves: offsets and the medial axis of two sources on a sphere 
   // Sources at the two poles: the medial axis is the equator, offsets are latitude circles.
   SphereCloud s;
   s.P = sphere_points(5000, s.r, 8);
-  const int north = nearest(s.P, Eigen::Vector3d(0, 0, s.r)), south = nearest(s.P, Eigen::Vector3d(0, 0, -s.r));
+  const int north = nearest(s.P, Eigen::Vector3d(0, 0, s.r)),
+            south = nearest(s.P, Eigen::Vector3d(0, 0, -s.r));
   s.P.row(north) << 0, 0, s.r;
   s.P.row(south) << 0, 0, -s.r;
   BakeSettings settings;
@@ -128,7 +129,8 @@ TEST_CASE("cloud_curves: offsets and the medial axis of two sources on a sphere 
     if (c.kind == CurveKind::offset) {
       ++offsets;
       CHECK(c.closed);
-      for (const Eigen::Vector3d& p : c.points) CHECK(std::abs(std::hypot(p.x(), p.y()) - s.r * std::sin(1.0 / s.r)) < 0.03 * s.r);
+      for (const Eigen::Vector3d& p : c.points)
+        CHECK(std::abs(std::hypot(p.x(), p.y()) - s.r * std::sin(1.0 / s.r)) < 0.03 * s.r);
     } else if (c.kind == CurveKind::medial_axis) {
       medial_length += curve_length(c);
       for (const Eigen::Vector3d& p : c.points) worst_z = std::max(worst_z, std::abs(p.z()));

@@ -34,8 +34,8 @@ TEST_CASE("segment_update_curvature: f1 and f2 maps on spot against the scan min
       ++n;
     }
     mean /= n;
-    INFO("mean |change| " << mean << ", largest increase " << worst << "; " << lower << " lower, " << higher
-                          << " higher of " << n);
+    INFO("mean |change| " << mean << ", largest increase " << worst << "; " << lower << " lower, "
+                          << higher << " higher of " << n);
     // Measured: f1 mean 5.5e-3, 2652 lower and 176 higher (up to 14.7% at one vertex, where the
     // acceptance order changed: not understood yet); f2 mean 1.4e-4, 2726 lower, 45 higher (2.2%).
     // With the polyhedral arc factor on meshes (march.h project()): f1 2487 lower, 277 higher.

@@ -25,7 +25,8 @@ double curvature_at(const Surface& s, const Eigen::VectorXd& magnitude, const Ei
     const double d = (s.V.row(v).transpose() - p).squaredNorm();
     if (d >= best[3].first) continue;
     best[3] = {d, v};
-    for (int i = 3; i > 0 && best[i].first < best[i - 1].first; --i) std::swap(best[i], best[i - 1]);
+    for (int i = 3; i > 0 && best[i].first < best[i - 1].first; --i)
+      std::swap(best[i], best[i - 1]);
   }
   double sum = 0, weight = 0;
   for (const auto& b : best) {
@@ -77,16 +78,20 @@ TEST_CASE("curvature_paths: an f1 path on spot avoids the curvature the euclidea
   const AGMap flat = ag_map(s, euclidean_speed(s), {source});
   PathOptions popt;
   popt.sources = {source};
-  // Each map's upwind vertices lie within its near-front radius h * gamma (as the pipeline sets it).
+  // Each map's upwind vertices lie within its near-front radius h * gamma (as the pipeline sets
+  // it).
   PathOptions curved_opt = popt, flat_opt = popt;
   curved_opt.upwind_reach = curved.stats.h_max * curved.stats.gamma;
   flat_opt.upwind_reach = flat.stats.h_max * flat.stats.gamma;
-  const Curve a = PathTracer(s, MapView{&curved.distance, &curved.direction}, curved_opt).trace(query);
+  const Curve a =
+      PathTracer(s, MapView{&curved.distance, &curved.direction}, curved_opt).trace(query);
   const Curve b = PathTracer(s, MapView{&flat.distance, &flat.direction}, flat_opt).trace(query);
   REQUIRE(b.source == source);
-  const double k_flat = mean_curvature_along(s, magnitude, b), k_curved = mean_curvature_along(s, magnitude, a);
+  const double k_flat = mean_curvature_along(s, magnitude, b),
+               k_curved = mean_curvature_along(s, magnitude, a);
   INFO("f1 path: length " << curve_length(a) << ", mean |k| " << k_curved << ", source " << a.source
-                          << "; euclidean path: length " << curve_length(b) << ", mean |k| " << k_flat);
+                          << "; euclidean path: length " << curve_length(b) << ", mean |k| "
+                          << k_flat);
   REQUIRE(a.source == source);
   CHECK(k_curved < 0.8 * k_flat);
   CHECK(curve_length(a) > 1.02 * curve_length(b));

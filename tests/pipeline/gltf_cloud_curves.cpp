@@ -3,16 +3,14 @@
 // world; the isocontours of the euclidean map from its north pole are circles of latitude on it,
 // AG paths end on the source with u decreasing, a file mixing a triangle mesh and the cloud gets
 // curves on both, and every output passes the Khronos glTF-Validator.
-#include <catch2/catch.hpp>
-
+#include <Eigen/Geometry>
 #include <algorithm>
+#include <catch2/catch.hpp>
 #include <cmath>
 #include <fstream>
 #include <functional>
-#include <random>
-
-#include <Eigen/Geometry>
 #include <nlohmann/json.hpp>
+#include <random>
 
 #include "agmap/error.h"
 #include "agmap/io/accessor.h"
@@ -37,7 +35,8 @@ Prim sphere_prim(int n, unsigned seed) {
   std::normal_distribution<double> g;
   Prim p;
   for (int i = 0; i < n; ++i) {
-    const Eigen::Vector3d x = i == 0 ? Eigen::Vector3d(0, 0, 1) : Eigen::Vector3d(g(rng), g(rng), g(rng)).normalized();
+    const Eigen::Vector3d x =
+        i == 0 ? Eigen::Vector3d(0, 0, 1) : Eigen::Vector3d(g(rng), g(rng), g(rng)).normalized();
     for (int k = 0; k < 3; ++k) p.positions.push_back(static_cast<float>(x[k]));
   }
   return p;
@@ -48,7 +47,8 @@ Prim plane_prim(int g) {
   Prim plane;
   plane.mode = 4;
   for (int j = 0; j < g; ++j)
-    for (int i = 0; i < g; ++i) plane.positions.insert(plane.positions.end(), {3.0f * i / (g - 1), 3.0f * j / (g - 1), 0.0f});
+    for (int i = 0; i < g; ++i)
+      plane.positions.insert(plane.positions.end(), {3.0f * i / (g - 1), 3.0f * j / (g - 1), 0.0f});
   for (int j = 0; j + 1 < g; ++j)
     for (int i = 0; i + 1 < g; ++i) {
       const unsigned a = j * g + i, b = a + 1, c = a + g, d = c + 1;
@@ -62,8 +62,14 @@ Prim plane_prim(int g) {
 const Eigen::Vector3d kCentre(2.0, -1.0, 3.0);
 constexpr double kRadius = 1.5;
 
-json parent_node(int child) { return {{"name", "moved"}, {"translation", {kCentre.x(), kCentre.y(), kCentre.z()}}, {"children", {child}}}; }
-json scaled_node(int mesh) { return {{"name", "scaled"}, {"mesh", mesh}, {"scale", {kRadius, kRadius, kRadius}}}; }
+json parent_node(int child) {
+  return {{"name", "moved"},
+          {"translation", {kCentre.x(), kCentre.y(), kCentre.z()}},
+          {"children", {child}}};
+}
+json scaled_node(int mesh) {
+  return {{"name", "scaled"}, {"mesh", mesh}, {"scale", {kRadius, kRadius, kRadius}}};
+}
 
 Eigen::Matrix4d local_matrix(const nlohmann::ordered_json& node) {
   Eigen::Matrix4d m = Eigen::Matrix4d::Identity();
@@ -73,13 +79,16 @@ Eigen::Matrix4d local_matrix(const nlohmann::ordered_json& node) {
   }
   Eigen::Affine3d a = Eigen::Affine3d::Identity();
   if (node.contains("translation"))
-    a.translate(Eigen::Vector3d(node["translation"][0].get<double>(), node["translation"][1].get<double>(),
+    a.translate(Eigen::Vector3d(node["translation"][0].get<double>(),
+                                node["translation"][1].get<double>(),
                                 node["translation"][2].get<double>()));
   if (node.contains("rotation"))
-    a.rotate(Eigen::Quaterniond(node["rotation"][3].get<double>(), node["rotation"][0].get<double>(),
-                                node["rotation"][1].get<double>(), node["rotation"][2].get<double>()));
+    a.rotate(
+        Eigen::Quaterniond(node["rotation"][3].get<double>(), node["rotation"][0].get<double>(),
+                           node["rotation"][1].get<double>(), node["rotation"][2].get<double>()));
   if (node.contains("scale"))
-    a.scale(Eigen::Vector3d(node["scale"][0].get<double>(), node["scale"][1].get<double>(), node["scale"][2].get<double>()));
+    a.scale(Eigen::Vector3d(node["scale"][0].get<double>(), node["scale"][1].get<double>(),
+                            node["scale"][2].get<double>()));
   return a.matrix();
 }
 
@@ -95,13 +104,16 @@ struct WorldLine {
 std::vector<WorldLine> world_lines(const Asset& a, const std::string& node_name) {
   const auto& j = a.document->json;
   std::vector<WorldLine> out;
-  std::function<void(int, const Eigen::Matrix4d&, bool)> walk = [&](int n, const Eigen::Matrix4d& parent, bool root) {
+  std::function<void(int, const Eigen::Matrix4d&, bool)> walk = [&](int n,
+                                                                    const Eigen::Matrix4d& parent,
+                                                                    bool root) {
     const auto& node = j["nodes"][n];
     const Eigen::Matrix4d world = parent * local_matrix(node);
     if (node.value("name", std::string()) == node_name && node.contains("mesh")) {
       for (const auto& prim : j["meshes"][node["mesh"].get<int>()]["primitives"]) {
         REQUIRE(prim["mode"] == 3);  // LINE_STRIP
-        const std::vector<double> p = read_accessor(*a.document, prim["attributes"]["POSITION"].get<int>());
+        const std::vector<double> p =
+            read_accessor(*a.document, prim["attributes"]["POSITION"].get<int>());
         WorldLine line;
         line.values = read_accessor(*a.document, prim["attributes"]["_AG_DISTANCE"].get<int>());
         for (size_t i = 0; i + 2 < p.size(); i += 3)
@@ -114,7 +126,8 @@ std::vector<WorldLine> world_lines(const Asset& a, const std::string& node_name)
     if (node.contains("children"))
       for (const auto& c : node["children"]) walk(c.get<int>(), world, false);
   };
-  for (const auto& r : j["scenes"][j.value("scene", 0)]["nodes"]) walk(r.get<int>(), Eigen::Matrix4d::Identity(), true);
+  for (const auto& r : j["scenes"][j.value("scene", 0)]["nodes"])
+    walk(r.get<int>(), Eigen::Matrix4d::Identity(), true);
   return out;
 }
 
@@ -130,12 +143,14 @@ BakeSettings euclidean(const std::string& in, const std::string& out) {
 // Isocontours at `levels` of the map from the world sphere's north pole: one closed line per
 // level, every point on the sphere and on the circle of latitude at geodesic distance u * unit
 // (unit: world length per unit of the map, which is solved in the cloud's frame).
-void check_latitude_circles(const std::vector<WorldLine>& lines, const std::vector<double>& levels, double unit = 1.0) {
+void check_latitude_circles(const std::vector<WorldLine>& lines, const std::vector<double>& levels,
+                            double unit = 1.0) {
   REQUIRE(lines.size() == levels.size());
   std::vector<double> seen;
   for (const WorldLine& line : lines) {
     REQUIRE(line.points.size() > 20);
-    CHECK((line.points.front() - line.points.back()).norm() < 1e-6);  // closed: the strip repeats its first point
+    CHECK((line.points.front() - line.points.back()).norm() <
+          1e-6);  // closed: the strip repeats its first point
     const double u = line.values.front();
     seen.push_back(u);
     const double expected = kRadius * std::sin(u * unit / kRadius);
@@ -143,7 +158,8 @@ void check_latitude_circles(const std::vector<WorldLine>& lines, const std::vect
     for (const Eigen::Vector3d& p : line.points) {
       const Eigen::Vector3d d = p - kCentre;
       worst_radius = std::max(worst_radius, std::abs(d.norm() - kRadius));
-      worst_latitude = std::max(worst_latitude, std::abs(std::hypot(d.x(), d.y()) * kRadius / d.norm() - expected));
+      worst_latitude = std::max(worst_latitude,
+                                std::abs(std::hypot(d.x(), d.y()) * kRadius / d.norm() - expected));
     }
     INFO("level " << u);
     CHECK(worst_radius < 0.02 * kRadius);  // chords of a 3000-point cloud sag slightly inside
@@ -161,7 +177,8 @@ void check_valid(const std::string& path) {
 
 }  // namespace
 
-TEST_CASE("bake: curves on a glTF POINTS sphere under moved and scaled nodes lie on it in world space") {
+TEST_CASE(
+    "bake: curves on a glTF POINTS sphere under moved and scaled nodes lie on it in world space") {
   const std::string dir = agmap::test::scratch_dir("gltf_cloud_curves");
   const int np = 3000;
   GltfBuilder b;
@@ -172,7 +189,9 @@ TEST_CASE("bake: curves on a glTF POINTS sphere under moved and scaled nodes lie
   b.write(in);
   const std::vector<double> levels = {0.6, 1.5, 2.4, 3.6};
 
-  SECTION("--point-clouds scene: isocontours are root nodes in world coordinates, circles of latitude") {
+  SECTION(
+      "--point-clouds scene: isocontours are root nodes in world coordinates, circles of "
+      "latitude") {
     BakeSettings s = euclidean(in, dir + "/scene_out.glb");
     s.source_vertex = {0};
     s.levels = levels;
@@ -196,7 +215,8 @@ TEST_CASE("bake: curves on a glTF POINTS sphere under moved and scaled nodes lie
       CHECK(c["coordinates"] == "world");
       CHECK(c["primitives"] == json::array({{{"mesh", 0}, {"primitive", 0}}}));
       CHECK_FALSE(c.contains("mesh"));
-      const Eigen::Vector3d p(c["points"][0][0].get<double>(), c["points"][0][1].get<double>(), c["points"][0][2].get<double>());
+      const Eigen::Vector3d p(c["points"][0][0].get<double>(), c["points"][0][1].get<double>(),
+                              c["points"][0][2].get<double>());
       CHECK(std::abs((p - kCentre).norm() - kRadius) < 0.02 * kRadius);
     }
     json report;
@@ -222,13 +242,16 @@ TEST_CASE("bake: curves on a glTF POINTS sphere under moved and scaled nodes lie
     REQUIRE(doc["curves"].size() == s.levels.size());
     for (const json& c : doc["curves"]) {
       CHECK(c["coordinates"] == "mesh-local");
-      const Eigen::Vector3d p(c["points"][0][0].get<double>(), c["points"][0][1].get<double>(), c["points"][0][2].get<double>());
+      const Eigen::Vector3d p(c["points"][0][0].get<double>(), c["points"][0][1].get<double>(),
+                              c["points"][0][2].get<double>());
       CHECK(std::abs(p.norm() - 1.0) < 0.02);  // the unit sphere as stored
     }
     check_valid(s.output);
   }
 
-  SECTION("--path-from points: paths end on the source with u decreasing, numbered in the input numbering") {
+  SECTION(
+      "--path-from points: paths end on the source with u decreasing, numbered in the input "
+      "numbering") {
     BakeSettings s = euclidean(in, dir + "/paths_out.glb");
     s.source_vertex = {0};
     s.path_from = {17, 1234, 2999};
@@ -244,7 +267,8 @@ TEST_CASE("bake: curves on a glTF POINTS sphere under moved and scaled nodes lie
       CHECK((l.points.back() - pole).norm() < 1e-5);
       CHECK(l.values.back() == 0);
       for (size_t i = 1; i < l.values.size(); ++i) CHECK(l.values[i] < l.values[i - 1]);
-      for (const Eigen::Vector3d& p : l.points) CHECK(std::abs((p - kCentre).norm() - kRadius) < 0.02 * kRadius);
+      for (const Eigen::Vector3d& p : l.points)
+        CHECK(std::abs((p - kCentre).norm() - kRadius) < 0.02 * kRadius);
     }
     json doc;
     std::ifstream(s.curves_json) >> doc;
@@ -256,9 +280,11 @@ TEST_CASE("bake: curves on a glTF POINTS sphere under moved and scaled nodes lie
       starts.push_back(c["start"].get<long long>());
       // It starts at its query point, in world coordinates.
       const int q = c["start"].get<int>();
-      const Eigen::Vector3d start = kCentre + kRadius * Eigen::Vector3d(sphere.positions[3 * q], sphere.positions[3 * q + 1],
-                                                                        sphere.positions[3 * q + 2]);
-      const Eigen::Vector3d p(c["points"][0][0].get<double>(), c["points"][0][1].get<double>(), c["points"][0][2].get<double>());
+      const Eigen::Vector3d start =
+          kCentre + kRadius * Eigen::Vector3d(sphere.positions[3 * q], sphere.positions[3 * q + 1],
+                                              sphere.positions[3 * q + 2]);
+      const Eigen::Vector3d p(c["points"][0][0].get<double>(), c["points"][0][1].get<double>(),
+                              c["points"][0][2].get<double>());
       CHECK((p - start).norm() < 1e-5);
     }
     std::sort(starts.begin(), starts.end());
@@ -300,7 +326,8 @@ TEST_CASE("bake: a glTF mixing a triangle plane and a POINTS sphere gets curves 
   // The plane's isocontours: quarter circles round (0, 0, 0) under its own node; the sphere's:
   // latitude circles, roots of the scene.
   std::vector<WorldLine> plane_lines, sphere_lines;
-  for (WorldLine& l : world_lines(a, "AG_isocontours")) (l.root ? sphere_lines : plane_lines).push_back(std::move(l));
+  for (WorldLine& l : world_lines(a, "AG_isocontours"))
+    (l.root ? sphere_lines : plane_lines).push_back(std::move(l));
   REQUIRE(plane_lines.size() == 2);
   for (const WorldLine& l : plane_lines) {
     CHECK(l.extras.is_null());

@@ -2,24 +2,23 @@
 // mixing a triangle plane and a POINTS sphere bakes both (sources on either, each reaching its own
 // surface), --dump-values in the input numbering, validator-clean; a sphere split into three
 // primitives, or three meshes under transformed nodes, gives the map of one primitive.
-#include <catch2/catch.hpp>
+#include "agmap/pipeline/gltf_clouds.h"
 
+#include <Eigen/Geometry>
 #include <algorithm>
+#include <catch2/catch.hpp>
 #include <cmath>
 #include <cstring>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <random>
 #include <sstream>
-
-#include <Eigen/Geometry>
-#include <nlohmann/json.hpp>
 
 #include "agmap/error.h"
 #include "agmap/io/accessor.h"
 #include "agmap/io/asset.h"
 #include "agmap/io/document.h"
 #include "agmap/pipeline/bake.h"
-#include "agmap/pipeline/gltf_clouds.h"
 #include "support/accuracy.h"
 #include "support/gltf_builder.h"
 #include "support/paths.h"
@@ -45,8 +44,8 @@ std::vector<Eigen::Vector3d> sphere_points(int n, unsigned seed) {
   return P;
 }
 
-Prim points_prim(const std::vector<Eigen::Vector3d>& P, size_t from, size_t to, const Eigen::Vector3d& centre,
-                 bool normals) {
+Prim points_prim(const std::vector<Eigen::Vector3d>& P, size_t from, size_t to,
+                 const Eigen::Vector3d& centre, bool normals) {
   Prim p;
   for (size_t i = from; i < to; ++i)
     for (int k = 0; k < 3; ++k) {
@@ -95,7 +94,8 @@ BakeSettings euclidean(const std::string& in, const std::string& out) {
 
 }  // namespace
 
-TEST_CASE("bake: a glTF mixing a triangle plane and a POINTS sphere bakes both, sources on either") {
+TEST_CASE(
+    "bake: a glTF mixing a triangle plane and a POINTS sphere bakes both, sources on either") {
   const std::string dir = agmap::test::scratch_dir("gltf_clouds_mixed");
   // Mesh 0: a 31 x 31 grid on z = 0 over [0, 3]^2 (primitive 0, triangles) and, in the same mesh,
   // a POINTS sphere of radius 1 around (6, 0, 0) (primitive 1).
@@ -103,7 +103,8 @@ TEST_CASE("bake: a glTF mixing a triangle plane and a POINTS sphere bakes both, 
   Prim plane;
   plane.mode = 4;
   for (int j = 0; j < g; ++j)
-    for (int i = 0; i < g; ++i) plane.positions.insert(plane.positions.end(), {3.0f * i / (g - 1), 3.0f * j / (g - 1), 0.0f});
+    for (int i = 0; i < g; ++i)
+      plane.positions.insert(plane.positions.end(), {3.0f * i / (g - 1), 3.0f * j / (g - 1), 0.0f});
   for (int j = 0; j + 1 < g; ++j)
     for (int i = 0; i + 1 < g; ++i) {
       const unsigned a = j * g + i, b = a + 1, c = a + g, d = c + 1;
@@ -124,7 +125,8 @@ TEST_CASE("bake: a glTF mixing a triangle plane and a POINTS sphere bakes both, 
   const agmap::test::ValidatorReport vin = agmap::test::validate_gltf(in);
   // From the plane's corner (0, 0, 0) and from the sphere's north pole S[0].
   std::vector<double> exact_mesh(nv), exact_cloud(np);
-  for (int v = 0; v < nv; ++v) exact_mesh[v] = std::hypot(plane.positions[3 * v], plane.positions[3 * v + 1]);
+  for (int v = 0; v < nv; ++v)
+    exact_mesh[v] = std::hypot(plane.positions[3 * v], plane.positions[3 * v + 1]);
   for (int i = 0; i < np; ++i) exact_cloud[i] = std::acos(std::clamp(S[i].dot(S[0]), -1.0, 1.0));
 
   SECTION("a source on the mesh and one on the cloud: each surface reached from its own") {
@@ -134,8 +136,10 @@ TEST_CASE("bake: a glTF mixing a triangle plane and a POINTS sphere bakes both, 
     s.report = dir + "/mixed_report.json";
     bake(s);
     const Asset a = load_asset(s.output);
-    const std::vector<double> u_mesh = attribute(a, 0, 0, "_AG_DISTANCE"), u_cloud = attribute(a, 0, 1, "_AG_DISTANCE");
-    const std::vector<double> r_mesh = attribute(a, 0, 0, "_AG_REACHED"), r_cloud = attribute(a, 0, 1, "_AG_REACHED");
+    const std::vector<double> u_mesh = attribute(a, 0, 0, "_AG_DISTANCE"),
+                              u_cloud = attribute(a, 0, 1, "_AG_DISTANCE");
+    const std::vector<double> r_mesh = attribute(a, 0, 0, "_AG_REACHED"),
+                              r_cloud = attribute(a, 0, 1, "_AG_REACHED");
     REQUIRE(u_mesh.size() == static_cast<size_t>(nv));
     REQUIRE(u_cloud.size() == static_cast<size_t>(np));
     CHECK(std::count(r_mesh.begin(), r_mesh.end(), 1.0) == nv);
@@ -166,7 +170,8 @@ TEST_CASE("bake: a glTF mixing a triangle plane and a POINTS sphere bakes both, 
     s.dump_values = dir + "/cloud_only_values.txt";
     bake(s);
     const Asset a = load_asset(s.output);
-    const std::vector<double> r_mesh = attribute(a, 0, 0, "_AG_REACHED"), u_mesh = attribute(a, 0, 0, "_AG_DISTANCE");
+    const std::vector<double> r_mesh = attribute(a, 0, 0, "_AG_REACHED"),
+                              u_mesh = attribute(a, 0, 0, "_AG_DISTANCE");
     const std::vector<double> u_cloud = attribute(a, 0, 1, "_AG_DISTANCE");
     CHECK(std::count(r_mesh.begin(), r_mesh.end(), 0.0) == nv);
     CHECK(std::count(u_mesh.begin(), u_mesh.end(), -1.0) == nv);
@@ -187,7 +192,8 @@ TEST_CASE("bake: a glTF mixing a triangle plane and a POINTS sphere bakes both, 
     s.report = dir + "/as_points_report.json";
     bake(s);
     const Asset a = load_asset(s.output);
-    const std::vector<double> u_mesh = attribute(a, 0, 0, "_AG_DISTANCE"), u_cloud = attribute(a, 0, 1, "_AG_DISTANCE");
+    const std::vector<double> u_mesh = attribute(a, 0, 0, "_AG_DISTANCE"),
+                              u_cloud = attribute(a, 0, 1, "_AG_DISTANCE");
     REQUIRE(u_mesh.size() == static_cast<size_t>(nv));
     REQUIRE(u_cloud.size() == static_cast<size_t>(np));
     CHECK(agmap::test::mean_relative_error(u_mesh, exact_mesh) < 0.02);
@@ -222,7 +228,8 @@ TEST_CASE("bake: a glTF mixing a triangle plane and a POINTS sphere bakes both, 
     REQUIRE(dump.size() == static_cast<size_t>(nv + np));
     CHECK(dump[0] == 0.0);
     CHECK(dump[nv] == 0.0);
-    std::vector<double> u_mesh(dump.begin(), dump.begin() + nv), u_cloud(dump.begin() + nv, dump.end());
+    std::vector<double> u_mesh(dump.begin(), dump.begin() + nv),
+        u_cloud(dump.begin() + nv, dump.end());
     CHECK(agmap::test::mean_relative_error(u_mesh, exact_mesh) < 0.02);
     CHECK(agmap::test::mean_relative_error(u_cloud, exact_cloud) < 0.02);
 
@@ -239,7 +246,9 @@ TEST_CASE("bake: a glTF mixing a triangle plane and a POINTS sphere bakes both, 
   }
 }
 
-TEST_CASE("bake: a sphere cloud split into three POINTS primitives or meshes gives the map of one primitive") {
+TEST_CASE(
+    "bake: a sphere cloud split into three POINTS primitives or meshes gives the map of one "
+    "primitive") {
   const std::string dir = agmap::test::scratch_dir("gltf_clouds_split");
   const int np = 3000;
   const std::vector<Eigen::Vector3d> S = sphere_points(np, 11);
@@ -286,7 +295,9 @@ TEST_CASE("bake: a sphere cloud split into three POINTS primitives or meshes giv
     CHECK(std::all_of(u3.begin(), u3.begin() + cut1, [](double u) { return u >= 0; }));
     CHECK(std::all_of(u3.begin() + cut1, u3.end(), [](double u) { return u == -1.0; }));
   }
-  SECTION("three meshes under rotated, scaled, moved nodes: the scene cloud in world space, with normals") {
+  SECTION(
+      "three meshes under rotated, scaled, moved nodes: the scene cloud in world space, with "
+      "normals") {
     // Node k maps stored positions x to world A_k x + t_k; store A_k^-1 (p - t_k) so that the world
     // points are the sphere's again.
     GltfBuilder moved;
@@ -305,7 +316,9 @@ TEST_CASE("bake: a sphere cloud split into three POINTS primitives or meshes giv
       const Eigen::Matrix3d n_back = T[k].linear().transpose();  // normals: (A^-T)^-1 = A^T
       for (size_t i = from[k]; i < to[k]; ++i) {
         const Eigen::Vector3d x = inv * S[i], n = (n_back * S[i]).normalized();
-        for (int c = 0; c < 3; ++c) p.positions.push_back(static_cast<float>(x[c])), p.normals.push_back(static_cast<float>(n[c]));
+        for (int c = 0; c < 3; ++c)
+          p.positions.push_back(static_cast<float>(x[c])),
+              p.normals.push_back(static_cast<float>(n[c]));
       }
       moved.meshes.push_back({p});
       const Eigen::Matrix4d m = T[k].matrix();
@@ -323,9 +336,12 @@ TEST_CASE("bake: a sphere cloud split into three POINTS primitives or meshes giv
     CHECK(worst < 1e-3);  // float storage of the moved points: world positions agree to ~1e-7
     CHECK(agmap::test::mean_relative_error(um, exact) < 0.02);
   }
-  SECTION("a mesh instanced twice cannot join a scene cloud: a one-line error naming the file; mesh works") {
+  SECTION(
+      "a mesh instanced twice cannot join a scene cloud: a one-line error naming the file; mesh "
+      "works") {
     GltfBuilder twice = one;
-    twice.add_root(0, {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 5, 0, 0, 1});  // one already holds the first
+    twice.add_root(
+        0, {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 5, 0, 0, 1});  // one already holds the first
     const std::string in = dir + "/twice.gltf";
     twice.write(in);
     BakeSettings s = euclidean(in, dir + "/twice_out.glb");

@@ -1,14 +1,13 @@
 // glTF POINTS primitives baked as point clouds: a sampled sphere with positions only, through
 // bake(), against the great-circle distance; the output validator-clean, the input bytes kept.
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
-#include <algorithm>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
-#include <random>
-
 #include <nlohmann/json.hpp>
+#include <random>
 
 #include "agmap/io/accessor.h"
 #include "agmap/io/asset.h"
@@ -72,7 +71,8 @@ TEST_CASE("bake: a glTF POINTS sphere is baked as a cloud, _AG_DISTANCE against 
   REQUIRE(attrs.contains("_AG_REACHED"));
   REQUIRE(json["accessors"][attrs["_AG_REACHED"].get<int>()]["componentType"] == 5121);
   const std::vector<double> u = read_accessor(*a.document, attrs["_AG_DISTANCE"].get<int>());
-  const std::vector<double> reached = read_accessor(*a.document, attrs["_AG_REACHED"].get<int>(), false);
+  const std::vector<double> reached =
+      read_accessor(*a.document, attrs["_AG_REACHED"].get<int>(), false);
   REQUIRE(u.size() == static_cast<size_t>(n));
   std::vector<double> exact(n);
   int unreached = 0;

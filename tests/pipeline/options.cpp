@@ -1,7 +1,6 @@
 #include "agmap/pipeline/options.h"
 
 #include <catch2/catch.hpp>
-
 #include <cmath>
 #include <set>
 
@@ -19,8 +18,8 @@ TEST_CASE("bake_options: every option name is unique and documented") {
     CHECK(std::string(spec.help).size() > 10);
     CHECK(find_bake_option(spec.name) == &spec);
   }
-  for (const char* contract : {"source-vertex", "source-point", "metric", "frame-axis", "solver", "sigma",
-                               "neighbors", "dump-values", "report", "B", "anisotropy"})
+  for (const char* contract : {"source-vertex", "source-point", "metric", "frame-axis", "solver",
+                               "sigma", "neighbors", "dump-values", "report", "B", "anisotropy"})
     CHECK(names.count(contract) == 1);
 }
 
@@ -41,18 +40,25 @@ TEST_CASE("apply_option: values, types and ranges") {
   apply_option(s, *find_bake_option("report"), "out/r.json", "/base");
   CHECK(s.report == "/base/out/r.json");
 
-  CHECK_THROWS_WITH(apply_option(s, *find_bake_option("sigma"), -1.0), Catch::Contains("sigma") && Catch::Contains("range"));
-  CHECK_THROWS_WITH(apply_option(s, *find_bake_option("sigma"), "4"), Catch::Contains("must be a number"));
-  CHECK_THROWS_WITH(apply_option(s, *find_bake_option("neighbors"), 4.5), Catch::Contains("integer"));
-  CHECK_THROWS_WITH(apply_option(s, *find_bake_option("metric"), "spherical"), Catch::Contains("not one of"));
-  CHECK_THROWS_WITH(apply_option(s, *find_bake_option("source-point"), json::array({1, 2})), Catch::Contains("source-point"));
+  CHECK_THROWS_WITH(apply_option(s, *find_bake_option("sigma"), -1.0),
+                    Catch::Contains("sigma") && Catch::Contains("range"));
+  CHECK_THROWS_WITH(apply_option(s, *find_bake_option("sigma"), "4"),
+                    Catch::Contains("must be a number"));
+  CHECK_THROWS_WITH(apply_option(s, *find_bake_option("neighbors"), 4.5),
+                    Catch::Contains("integer"));
+  CHECK_THROWS_WITH(apply_option(s, *find_bake_option("metric"), "spherical"),
+                    Catch::Contains("not one of"));
+  CHECK_THROWS_WITH(apply_option(s, *find_bake_option("source-point"), json::array({1, 2})),
+                    Catch::Contains("source-point"));
   CHECK_THROWS_AS(apply_option(s, *find_bake_option("global-h"), 1), Error);
 }
 
 TEST_CASE("option_value_from_text: the command line's text becomes the manifest's JSON") {
-  CHECK(option_value_from_text(*find_bake_option("source-vertex"), {"1", "2"}) == json::array({1, 2}));
+  CHECK(option_value_from_text(*find_bake_option("source-vertex"), {"1", "2"}) ==
+        json::array({1, 2}));
   CHECK(option_value_from_text(*find_bake_option("sigma"), {"3", "2.5"}) == json(2.5));
-  CHECK(option_value_from_text(*find_bake_option("source-point"), {"1,2,3"}) == json::array({json::array({1.0, 2.0, 3.0})}));
+  CHECK(option_value_from_text(*find_bake_option("source-point"), {"1,2,3"}) ==
+        json::array({json::array({1.0, 2.0, 3.0})}));
   CHECK_THROWS_AS(option_value_from_text(*find_bake_option("source-vertex"), {"1x"}), Error);
   CHECK_THROWS_AS(option_value_from_text(*find_bake_option("sigma"), {"abc"}), Error);
 }
@@ -61,7 +67,8 @@ TEST_CASE("unreached-value: -1 by default and unrecorded, nan as a word, numbers
   const OptionSpec& spec = *find_bake_option("unreached-value");
   BakeSettings s;
   CHECK(s.unreached_value == -1.0);
-  CHECK_FALSE(settings_to_json(s).contains("unreached-value"));  // default bakes keep their fingerprints
+  CHECK_FALSE(
+      settings_to_json(s).contains("unreached-value"));  // default bakes keep their fingerprints
   apply_option(s, spec, option_value_from_text(spec, {"nan"}));
   CHECK(std::isnan(s.unreached_value));
   CHECK(settings_to_json(s)["unreached-value"] == "nan");
@@ -74,7 +81,8 @@ TEST_CASE("unreached-value: -1 by default and unrecorded, nan as a word, numbers
   apply_option(s, spec, -1.0);
   CHECK_FALSE(settings_to_json(s).contains("unreached-value"));
   CHECK_THROWS_WITH(apply_option(s, spec, "none"), Catch::Contains("a number or nan"));
-  CHECK_THROWS_WITH(apply_option(s, spec, option_value_from_text(spec, {"inf"})), Catch::Contains("finite"));
+  CHECK_THROWS_WITH(apply_option(s, spec, option_value_from_text(spec, {"inf"})),
+                    Catch::Contains("finite"));
 }
 
 TEST_CASE("settings_to_json: round trip through apply_option") {
@@ -114,7 +122,8 @@ TEST_CASE("manifest_schema: names every option and requires jobs") {
 
 TEST_CASE("manifest_schema: docs/batch-manifest.schema.json is the table's schema") {
   // Regenerate with: build/agmap manifest-schema > docs/batch-manifest.schema.json
-  const json in_repo = json::parse(agmap::test::read_text(agmap::test::source_dir("docs/batch-manifest.schema.json")));
+  const json in_repo = json::parse(
+      agmap::test::read_text(agmap::test::source_dir("docs/batch-manifest.schema.json")));
   CHECK(in_repo == manifest_schema());
 }
 
@@ -132,7 +141,8 @@ TEST_CASE("manifest_schema: defaults are what a bake without the option does") {
   CHECK(props["anisotropy"]["maximum"] == 1000.0);
   for (const auto& spec : bake_options()) {
     if (spec.kind == OptionKind::flag) CHECK(props[spec.name]["default"] == false);
-    if (spec.kind == OptionKind::path || spec.kind == OptionKind::integer_list) CHECK_FALSE(props[spec.name].contains("default"));
+    if (spec.kind == OptionKind::path || spec.kind == OptionKind::integer_list)
+      CHECK_FALSE(props[spec.name].contains("default"));
   }
   // A default is inside its own range.
   for (const auto& [name, p] : props.items())

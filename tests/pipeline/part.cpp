@@ -2,7 +2,6 @@
 #include "agmap/pipeline/part.h"
 
 #include <catch2/catch.hpp>
-
 #include <cmath>
 #include <fstream>
 
@@ -60,13 +59,14 @@ double share_around_axis(const Surface& s, const RowMatrixX3d& kdir, double degr
 
 }  // namespace
 
-TEST_CASE("bake_part: a mesh part and a cloud part give the same attributes, k_max around a cylinder") {
+TEST_CASE(
+    "bake_part: a mesh part and a cloud part give the same attributes, k_max around a cylinder") {
   const Surface s = cylinder(48, 24, 1.0, 2.0);  // 48 x 25 vertices
   const BakeSettings settings = curvature_settings();
   const PartBake mesh = bake_part(settings, part_of(s, PartKind::mesh), {0}, {}, {}, 0, 1);
   const PartBake cloud = bake_part(settings, part_of(s, PartKind::cloud), {0}, {}, {}, 0, 1);
-  const std::vector<std::string> expected = {"_AG_DISTANCE", "_AG_REACHED", "_AG_KMIN", "_AG_KMAX", "_AG_KDIR_MAX",
-                                             "_AG_DIRECTION"};
+  const std::vector<std::string> expected = {"_AG_DISTANCE", "_AG_REACHED",  "_AG_KMIN",
+                                             "_AG_KMAX",     "_AG_KDIR_MAX", "_AG_DIRECTION"};
   CHECK(names(part_attributes(mesh)) == expected);
   CHECK(names(part_attributes(cloud)) == expected);  // clouds used to lack _AG_KDIR_MAX
   REQUIRE(mesh.curvature_direction.rows() == s.V.rows());
@@ -102,8 +102,10 @@ TEST_CASE("bake: --as-points --write-curvature writes _AG_KDIR_MAX as a mesh bak
   {
     std::ofstream f(in);
     f.precision(17);
-    for (Eigen::Index v = 0; v < s.V.rows(); ++v) f << "v " << s.V(v, 0) << " " << s.V(v, 1) << " " << s.V(v, 2) << "\n";
-    for (Eigen::Index t = 0; t < s.F.rows(); ++t) f << "f " << s.F(t, 0) + 1 << " " << s.F(t, 1) + 1 << " " << s.F(t, 2) + 1 << "\n";
+    for (Eigen::Index v = 0; v < s.V.rows(); ++v)
+      f << "v " << s.V(v, 0) << " " << s.V(v, 1) << " " << s.V(v, 2) << "\n";
+    for (Eigen::Index t = 0; t < s.F.rows(); ++t)
+      f << "f " << s.F(t, 0) + 1 << " " << s.F(t, 1) + 1 << " " << s.F(t, 2) + 1 << "\n";
   }
   BakeSettings settings = curvature_settings();
   settings.input = in;
@@ -115,5 +117,6 @@ TEST_CASE("bake: --as-points --write-curvature writes _AG_KDIR_MAX as a mesh bak
   const auto& attrs = a.document->json["meshes"][0]["primitives"][0]["attributes"];
   REQUIRE(attrs.contains("_AG_KDIR_MAX"));
   const std::vector<double> d = read_accessor(*a.document, attrs["_AG_KDIR_MAX"].get<int>(), true);
-  REQUIRE(d.size() == 3 * static_cast<size_t>(s.V.rows()));  // OBJ output: one vertex per distinct corner
+  REQUIRE(d.size() ==
+          3 * static_cast<size_t>(s.V.rows()));  // OBJ output: one vertex per distinct corner
 }

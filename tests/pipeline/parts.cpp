@@ -2,9 +2,8 @@
 // one mesh, as Suzanne's eyes and head), with known counts and known nearest vertices.
 #include "agmap/pipeline/parts.h"
 
-#include <catch2/catch.hpp>
-
 #include <algorithm>
+#include <catch2/catch.hpp>
 #include <cmath>
 #include <fstream>
 
@@ -28,7 +27,8 @@ std::string three_spheres(const std::string& dir) {
   std::ofstream f(path);
   f.precision(17);
   for (int k = 0; k < 3; ++k)
-    for (Eigen::Index v = 0; v < s.V.rows(); ++v) f << "v " << s.V(v, 0) + 3 * k << " " << s.V(v, 1) << " " << s.V(v, 2) << "\n";
+    for (Eigen::Index v = 0; v < s.V.rows(); ++v)
+      f << "v " << s.V(v, 0) + 3 * k << " " << s.V(v, 1) << " " << s.V(v, 2) << "\n";
   for (int k = 0; k < 3; ++k)
     for (Eigen::Index t = 0; t < s.F.rows(); ++t)
       f << "f " << s.F(t, 0) + 1 + k * s.V.rows() << " " << s.F(t, 1) + 1 + k * s.V.rows() << " "
@@ -101,16 +101,19 @@ TEST_CASE("unreached_warning: the counts, as a user reads them") {
   CHECK(unreached_warning({body}).empty());
 }
 
-TEST_CASE("bake: a source on one of three parts warns with the counts; --source-per-part reaches all") {
+TEST_CASE(
+    "bake: a source on one of three parts warns with the counts; --source-per-part reaches all") {
   const std::string dir = test::scratch_dir("pipeline_parts");
   const std::string in = three_spheres(dir);
-  const test::RunResult r = test::run_agmap({"bake", in, "-o", dir + "/one.glb", "--source-vertex", "0", "--metric",
-                                       "euclidean", "--report", dir + "/one.json", "--quiet"});
+  const test::RunResult r =
+      test::run_agmap({"bake", in, "-o", dir + "/one.glb", "--source-vertex", "0", "--metric",
+                       "euclidean", "--report", dir + "/one.json", "--quiet"});
   REQUIRE(r.exit_code == 0);
   // 3 x 162 welded vertices, 2 spheres unreached; the line also comes with --quiet.
-  const std::string line = "agmap: warning: " + in +
-                           ": 324 of 486 vertices of mesh 'three' unreached: 2 of its 3 parts have no source "
-                           "(--source-per-part puts one on each)";
+  const std::string line =
+      "agmap: warning: " + in +
+      ": 324 of 486 vertices of mesh 'three' unreached: 2 of its 3 parts have no source "
+      "(--source-per-part puts one on each)";
   CHECK(r.err_lines() == std::vector<std::string>{line});
   const json report = json::parse(test::read_text(dir + "/one.json"));
   CHECK(report["meshes"][0]["unreached_vertices"] == 324);
@@ -123,9 +126,10 @@ TEST_CASE("bake: a source on one of three parts warns with the counts; --source-
   // sphere's top vertex, and the others get theirs too (the direction to the point leans 0.003 rad
   // from the vertical, far less than the icosphere's 0.3 rad between vertices), so every sphere
   // holds the great-circle distance from its top.
-  const test::RunResult all = test::run_agmap({"bake", in, "-o", dir + "/all.glb", "--source-point", "3,0,1000",
-                                               "--source-per-part", "--metric", "euclidean", "--dump-values",
-                                               dir + "/all.txt", "--report", dir + "/all.json", "--quiet"});
+  const test::RunResult all =
+      test::run_agmap({"bake", in, "-o", dir + "/all.glb", "--source-point", "3,0,1000",
+                       "--source-per-part", "--metric", "euclidean", "--dump-values",
+                       dir + "/all.txt", "--report", dir + "/all.json", "--quiet"});
   INFO(all.err);
   REQUIRE(all.exit_code == 0);
   CHECK(all.err_lines().empty());
@@ -149,8 +153,9 @@ TEST_CASE("bake: a source on one of three parts warns with the counts; --source-
   CHECK(json::parse(test::read_text(dir + "/all.json"))["meshes"][0]["parts_without_source"] == 0);
 
   // Alone it is a source option of its own: every part gets its first vertex.
-  const test::RunResult alone = test::run_agmap({"bake", in, "-o", dir + "/alone.glb", "--source-per-part", "--metric",
-                                           "euclidean", "--dump-values", dir + "/alone.txt", "--quiet"});
+  const test::RunResult alone =
+      test::run_agmap({"bake", in, "-o", dir + "/alone.glb", "--source-per-part", "--metric",
+                       "euclidean", "--dump-values", dir + "/alone.txt", "--quiet"});
   REQUIRE(alone.exit_code == 0);
   const std::vector<double> ua = read_dump(dir + "/alone.txt");
   for (int k = 0; k < 3; ++k) CHECK(ua[k * 162] == 0.0);

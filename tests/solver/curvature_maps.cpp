@@ -11,7 +11,8 @@
 
 using namespace agmap;
 
-TEST_CASE("curvature_maps: f1 map on a sphere is the great-circle distance times exp(B_absolute / R)") {
+TEST_CASE(
+    "curvature_maps: f1 map on a sphere is the great-circle distance times exp(B_absolute / R)") {
   const double R = 2.0;
   const Surface s = icosphere(4, R);  // 2562 vertices
   const Curvature k = curvature(s);
@@ -31,25 +32,29 @@ TEST_CASE("curvature_maps: f1 map on a sphere is the great-circle distance times
   for (int v = 0; v < s.V.rows(); ++v) {
     const Eigen::Vector3d p = s.V.row(v).transpose() / R;
     const double great_circle = R * std::acos(std::clamp(p.dot(p0), -1.0, 1.0));
-    if (great_circle < 0.5) continue;  // a few spacings from the source, where relative errors are large
+    if (great_circle < 0.5)
+      continue;  // a few spacings from the source, where relative errors are large
     REQUIRE(std::isfinite(curved.distance[v]));
     // Against the euclidean TI map: the solver's discretisation error cancels, and what is left
     // is the speed's deviation from exp(-B_absolute / R) (|k - 1/R| < 2e-3 gives 0.14%).
-    worst_ratio = std::max(worst_ratio, std::abs(curved.distance[v] / flat.distance[v] / scale - 1));
+    worst_ratio =
+        std::max(worst_ratio, std::abs(curved.distance[v] / flat.distance[v] / scale - 1));
     // Against the closed form: the TI solver's own error on a sphere (a few tenths of a percent).
-    worst_geodesic = std::max(worst_geodesic, std::abs(curved.distance[v] / (scale * great_circle) - 1));
+    worst_geodesic =
+        std::max(worst_geodesic, std::abs(curved.distance[v] / (scale * great_circle) - 1));
     ++compared;
   }
-  INFO("worst relative deviation of the ratio " << worst_ratio << ", of the map from the closed form "
-                                                << worst_geodesic << " over " << compared << " vertices");
+  INFO("worst relative deviation of the ratio "
+       << worst_ratio << ", of the map from the closed form " << worst_geodesic << " over "
+       << compared << " vertices");
   REQUIRE(compared > 2400);
-  CHECK(worst_ratio < 5e-3);      // measured 2.5e-3; a B off by the length scale would give 41%
+  CHECK(worst_ratio < 5e-3);       // measured 2.5e-3; a B off by the length scale would give 41%
   CHECK(worst_geodesic < 1.5e-2);  // measured 5.1e-3
 }
 
 TEST_CASE("curvature_maps: f1 on a sphere scales with B as exp(B_absolute / R), not with B alone") {
-  // Two radii, one dimensionless B: B_absolute / R = B * L / R is the same on both (L = 2 sqrt(3) R),
-  // so the maps divided by R agree, and the antipode lies at pi R exp(B L / R).
+  // Two radii, one dimensionless B: B_absolute / R = B * L / R is the same on both (L = 2 sqrt(3)
+  // R), so the maps divided by R agree, and the antipode lies at pi R exp(B L / R).
   for (double R : {0.01, 50.0}) {
     INFO("R = " << R);
     const Surface s = icosphere(3, R);
@@ -61,11 +66,13 @@ TEST_CASE("curvature_maps: f1 on a sphere scales with B as exp(B_absolute / R), 
     const Eigen::Vector3d p0 = s.V.row(0);
     int antipode = 0;
     for (int v = 1; v < s.V.rows(); ++v)
-      if ((s.V.row(v).transpose() - p0).norm() > (s.V.row(antipode).transpose() - p0).norm()) antipode = v;
+      if ((s.V.row(v).transpose() - p0).norm() > (s.V.row(antipode).transpose() - p0).norm())
+        antipode = v;
     const double scale = std::exp(0.2 * 2 * std::sqrt(3.0));  // 2.0: the same for both radii
     REQUIRE(f1.B_absolute / R == Approx(0.2 * 2 * std::sqrt(3.0)));
-    INFO("f1 / (pi R scale) " << m.distance[antipode] / (3.14159265358979323846 * R * scale) << ", euclidean / (pi R) "
-                                << flat.distance[antipode] / (3.14159265358979323846 * R));
+    INFO("f1 / (pi R scale) " << m.distance[antipode] / (3.14159265358979323846 * R * scale)
+                              << ", euclidean / (pi R) "
+                              << flat.distance[antipode] / (3.14159265358979323846 * R));
     // The two maps see different normals (jet fitting against angle-weighted), and the rows
     // follow the normals (neighbourhood.h), so they agree to 1%, not exactly (measured 0.5%).
     REQUIRE(m.distance[antipode] / flat.distance[antipode] == Approx(scale).epsilon(1e-2));
@@ -81,7 +88,9 @@ namespace {
 int spurious_minima(const Surface& s, const std::vector<double>& u, int source) {
   std::vector<std::vector<int>> nbrs(s.V.rows());
   for (int f = 0; f < s.F.rows(); ++f)
-    for (int c = 0; c < 3; ++c) nbrs[s.F(f, c)].push_back(s.F(f, (c + 1) % 3)), nbrs[s.F(f, (c + 1) % 3)].push_back(s.F(f, c));
+    for (int c = 0; c < 3; ++c)
+      nbrs[s.F(f, c)].push_back(s.F(f, (c + 1) % 3)),
+          nbrs[s.F(f, (c + 1) % 3)].push_back(s.F(f, c));
   int count = 0;
   for (int v = 0; v < s.V.rows(); ++v) {
     if (v == source || nbrs[v].empty() || !std::isfinite(u[v])) continue;
@@ -94,7 +103,9 @@ int spurious_minima(const Surface& s, const std::vector<double>& u, int source) 
 
 }  // namespace
 
-TEST_CASE("curvature_maps: the default f1 map on a torus has no more spurious minima than the euclidean one") {
+TEST_CASE(
+    "curvature_maps: the default f1 map on a torus has no more spurious minima than the euclidean "
+    "one") {
   // Issue 14: with eq. (4)'s balls and a near front walked to gamma h through the solid, this
   // map had 73 vertices below all their neighbours (euclidean: 0); with the near front kept on
   // the surface (solver/ti.cpp collect_region) it has 0 (bench curvature, torus 120x40).
@@ -105,7 +116,8 @@ TEST_CASE("curvature_maps: the default f1 map on a torus has no more spurious mi
   const AGMap curved = ag_map(s, f1, {0});
   const AGMap flat = ag_map(s, euclidean_speed(s), {0});
   const int m1 = spurious_minima(s, curved.distance, 0), me = spurious_minima(s, flat.distance, 0);
-  INFO("f1 minima " << m1 << ", euclidean " << me << ", f1 mean near front " << curved.stats.mean_near_front);
+  INFO("f1 minima " << m1 << ", euclidean " << me << ", f1 mean near front "
+                    << curved.stats.mean_near_front);
   CHECK(me == 0);
   // euclidean + 0.1% of the vertices (issue 14's target) is 4; measured 0.
   CHECK(m1 <= me + 4);

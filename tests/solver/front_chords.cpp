@@ -1,17 +1,18 @@
 // Front chords (solver/front_chords.h): the extra eq. (5) segments of the TI march, chosen from the
 // points and rows alone.
-#include <catch2/catch.hpp>
-#include <algorithm>
-#include <set>
-#include <utility>
+#include "agmap/solver/front_chords.h"
 
 #include <tbb/global_control.h>
+
+#include <algorithm>
+#include <catch2/catch.hpp>
+#include <set>
+#include <utility>
 
 #include "agmap/geometry/sampled_surfaces.h"
 #include "agmap/mesh/adjacency.h"
 #include "agmap/mesh/neighbourhood.h"
 #include "agmap/solver/ag_map.h"
-#include "agmap/solver/front_chords.h"
 #include "agmap/speed/basic.h"
 #include "support/accuracy.h"
 
@@ -39,7 +40,9 @@ std::set<std::pair<int, int>> edge_set(const Surface& s) {
 
 }  // namespace
 
-TEST_CASE("front_chords: with clearance 1 and no length limit they are Gabriel edges, hence Delaunay edges") {
+TEST_CASE(
+    "front_chords: with clearance 1 and no length limit they are Gabriel edges, hence Delaunay "
+    "edges") {
   const Surface s = agmap::test::random_plane(3000);
   const Neighbourhoods nb = geodesic_neighbourhoods(s, vertex_adjacency(s));
   FrontChordOptions o;
@@ -59,7 +62,8 @@ TEST_CASE("front_chords: with clearance 1 and no length limit they are Gabriel e
   CHECK(double(chords.size()) / double(s.V.rows()) < 4.5);
 }
 
-TEST_CASE("front_chords: the default keeps more chords, all row members, none longer than the limit") {
+TEST_CASE(
+    "front_chords: the default keeps more chords, all row members, none longer than the limit") {
   const Surface s = agmap::test::random_plane(3000);
   const Neighbourhoods nb = geodesic_neighbourhoods(s, vertex_adjacency(s));
   FrontChordOptions gabriel;
@@ -78,7 +82,8 @@ TEST_CASE("front_chords: the default keeps more chords, all row members, none lo
   CHECK(front_chords(s, nb, none).empty());
 }
 
-TEST_CASE("front_chords: the same on two triangulations of one point set, and for any thread count") {
+TEST_CASE(
+    "front_chords: the same on two triangulations of one point set, and for any thread count") {
   const Surface d = agmap::test::random_plane(3000);
   const Surface k = skinny_retriangulation(d).surface;
   const Neighbourhoods nd = geodesic_neighbourhoods(d, vertex_adjacency(d));
@@ -101,7 +106,8 @@ TEST_CASE("front_chords: the same on two triangulations of one point set, and fo
   CHECK(one.index == two.index);
 }
 
-TEST_CASE("front_chords: with normals, no chord joins vertices whose normals turn more than the limit") {
+TEST_CASE(
+    "front_chords: with normals, no chord joins vertices whose normals turn more than the limit") {
   // All normals equal: the same chords as without normals.
   const Surface plane_mesh = agmap::test::random_plane(3000);
   const Neighbourhoods nb = geodesic_neighbourhoods(plane_mesh, vertex_adjacency(plane_mesh));
@@ -119,7 +125,9 @@ TEST_CASE("front_chords: with normals, no chord joins vertices whose normals tur
     for (const int* p = c.begin(v); p != c.end(v); ++p) REQUIRE((v % 2) == (*p % 2));
 }
 
-TEST_CASE("front_chords: on a random plane they lower TI's euclidean error and keep the map within TS's") {
+TEST_CASE(
+    "front_chords: on a random plane they lower TI's euclidean error and keep the map within "
+    "TS's") {
   // The point of the chords: strands of the accepted front that no segment bridged left vertices
   // with point updates off their characteristic (front_chords.h). At 3000 points the mean relative
   // error was 1.8e-3 without chords and 1.0e-3 with them (TS 9.2e-4).
@@ -135,7 +143,8 @@ TEST_CASE("front_chords: on a random plane they lower TI's euclidean error and k
   ts.kind = SolverKind::ts;
   const double e_with = agmap::test::mean_relative_error(with.distance, exact);
   const double e_without = agmap::test::mean_relative_error(without.distance, exact);
-  const double e_ts = agmap::test::mean_relative_error(ag_map(s, speed, {source}, ts).distance, exact);
+  const double e_ts =
+      agmap::test::mean_relative_error(ag_map(s, speed, {source}, ts).distance, exact);
   INFO("TI MRE with chords " << e_with << ", without " << e_without << ", TS " << e_ts);
   CHECK(with.stats.mean_chords > 1);
   CHECK(without.stats.mean_chords == 0);

@@ -34,7 +34,8 @@ SpeedField one_vertex_curvature(double n11, double n12, double n22, double B) {
 }
 
 // Same map, bit for bit, with and without pruning; and pruning did prune.
-void check_same_maps(const Surface& s, const SpeedField& f, SolverKind kind, const std::vector<int>& sources) {
+void check_same_maps(const Surface& s, const SpeedField& f, SolverKind kind,
+                     const std::vector<int>& sources) {
   SolverOptions on, off;
   on.kind = off.kind = kind;
   off.prune = false;
@@ -54,7 +55,8 @@ void check_same_maps(const Surface& s, const SpeedField& f, SolverKind kind, con
 
 TEST_CASE("speed_max: the maximum over directions of the curvature speed") {
   // definite (both signs), indefinite, degenerate and zero tensors
-  const double tensors[][3] = {{2, 0.5, 3}, {-2, 0.3, -0.7}, {1, 0, -1}, {1, 2, 4}, {0, 0, 0}, {0.5, 0.1, 0.02}};
+  const double tensors[][3] = {{2, 0.5, 3}, {-2, 0.3, -0.7}, {1, 0, -1},
+                               {1, 2, 4},   {0, 0, 0},       {0.5, 0.1, 0.02}};
   for (const auto& n : tensors) {
     const SpeedField f = one_vertex_curvature(n[0], n[1], n[2], 0.8);
     double scan = 0;

@@ -38,8 +38,9 @@ double brute(const SpeedField& f, const double A[2], const double B[2], double u
 
 TEST_CASE("segment_update: euclidean closed form matches a scan of t") {
   SpeedField f = one_vertex(Metric::euclidean);
-  const double cases[][6] = {{-1, 1, 1, 1, 0.3, 0.1},  {-1, 1, 1, 1, 0, 0},      {0.2, 2, 0.4, 1, 1, 0},
-                             {-3, 0.5, 2, 0.7, 0.9, 1.4}, {1, -1, -1, -1, 0.5, 0.5}, {-1, 1, 1, 1, 5, 0}};
+  const double cases[][6] = {{-1, 1, 1, 1, 0.3, 0.1},   {-1, 1, 1, 1, 0, 0},
+                             {0.2, 2, 0.4, 1, 1, 0},    {-3, 0.5, 2, 0.7, 0.9, 1.4},
+                             {1, -1, -1, -1, 0.5, 0.5}, {-1, 1, 1, 1, 5, 0}};
   for (const auto& c : cases) {
     const double A[2] = {c[0], c[1]}, B[2] = {c[2], c[3]};
     const SegmentUpdate r = segment_update(f, 0, A, B, c[4], c[5]);
@@ -58,10 +59,13 @@ TEST_CASE("segment_update: euclidean closed form matches a scan of t") {
 
 TEST_CASE("segment_update: l1 kinks match a scan of t") {
   SpeedField f = one_vertex(Metric::l1);
-  const double cases[][6] = {{-1, 1, 1, 1, 0.3, 0.1}, {-1, 2, 2, -1, 0, 0}, {0.5, 2, 0.4, -1, 1, 0.2}};
+  const double cases[][6] = {
+      {-1, 1, 1, 1, 0.3, 0.1}, {-1, 2, 2, -1, 0, 0}, {0.5, 2, 0.4, -1, 1, 0.2}};
   for (const auto& c : cases) {
     const double A[2] = {c[0], c[1]}, B[2] = {c[2], c[3]};
-    REQUIRE(segment_update(f, 0, A, B, c[4], c[5]).value == Approx(brute(f, A, B, c[4], c[5])).epsilon(1e-5));  // the scan misses kinks by 5e-6 in t
+    REQUIRE(
+        segment_update(f, 0, A, B, c[4], c[5]).value ==
+        Approx(brute(f, A, B, c[4], c[5])).epsilon(1e-5));  // the scan misses kinks by 5e-6 in t
   }
   // Through the segment's crossing of the e2 axis: tau / f = |0| + |1| = 1.
   const double A[2] = {-1, 1}, B[2] = {1, 1};
@@ -75,10 +79,12 @@ TEST_CASE("segment_update: the bounded minimiser handles a non-convex speed") {
   f.N = Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>(1, 3);
   f.N << 4, 0, -4;
   f.B_absolute = 0.6;
-  const double cases[][6] = {{-2, 1, 2, 1, 0, 0}, {-2, 1, 2, 1, 0.3, 0}, {-1, 1.5, 3, 0.5, 0.2, 0.1}};
+  const double cases[][6] = {
+      {-2, 1, 2, 1, 0, 0}, {-2, 1, 2, 1, 0.3, 0}, {-1, 1.5, 3, 0.5, 0.2, 0.1}};
   for (const auto& c : cases) {
     const double A[2] = {c[0], c[1]}, B[2] = {c[2], c[3]};
-    REQUIRE(segment_update(f, 0, A, B, c[4], c[5]).value == Approx(brute(f, A, B, c[4], c[5])).epsilon(1e-7));
+    REQUIRE(segment_update(f, 0, A, B, c[4], c[5]).value ==
+            Approx(brute(f, A, B, c[4], c[5])).epsilon(1e-7));
   }
 }
 
@@ -129,7 +135,8 @@ RandomCase random_case(Metric metric, std::mt19937& rng) {
   if (metric == Metric::curvature) {
     c.f.N = Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>(1, 3);
     c.f.N << 5 * U(rng), 5 * U(rng), 5 * U(rng);
-    if (P(rng) < 0.2) c.f.N(0, 2) = c.f.N(0, 1) * c.f.N(0, 1) / (c.f.N(0, 0) + 1e-9 * U(rng));  // parabolic
+    if (P(rng) < 0.2)
+      c.f.N(0, 2) = c.f.N(0, 1) * c.f.N(0, 1) / (c.f.N(0, 0) + 1e-9 * U(rng));  // parabolic
   } else {
     c.f.C = Eigen::Matrix<double, Eigen::Dynamic, 4, Eigen::RowMajor>(1, 4);
     c.f.C << 5 * U(rng), 5 * U(rng), 5 * U(rng), 5 * U(rng);
@@ -140,7 +147,7 @@ RandomCase random_case(Metric metric, std::mt19937& rng) {
   const double th = 3.14159265358979323846 * U(rng);
   c.A[0] = cx + len * std::cos(th), c.A[1] = cy + len * std::sin(th);
   c.B[0] = cx - len * std::cos(th), c.B[1] = cy - len * std::sin(th);
-  if (kind > 0.9) c.A[0] = -c.B[0], c.A[1] = -c.B[1];  // x on the segment
+  if (kind > 0.9) c.A[0] = -c.B[0], c.A[1] = -c.B[1];               // x on the segment
   if (kind > 0.97) c.A[0] = c.B[0] * 1e-9, c.A[1] = c.B[1] * 1e-9;  // x at an end
   const double dist = std::hypot(c.A[0] - c.B[0], c.A[1] - c.B[1]);
   c.uk = 1 + P(rng);
@@ -150,7 +157,8 @@ RandomCase random_case(Metric metric, std::mt19937& rng) {
 
 }  // namespace
 
-TEST_CASE("segment_update: curvature minimiser matches a dense scan on random segments and tensors") {
+TEST_CASE(
+    "segment_update: curvature minimiser matches a dense scan on random segments and tensors") {
   std::mt19937 rng(11);
   for (Metric metric : {Metric::curvature, Metric::curvature_variation}) {
     int old_worse = 0;
@@ -160,12 +168,14 @@ TEST_CASE("segment_update: curvature minimiser matches a dense scan on random se
       const RandomCase c = random_case(metric, rng);
       const double ref = dense(c.f, c.A, c.B, c.uj, c.uk);
       const SegmentUpdate r = segment_update(c.f, 0, c.A, c.B, c.uj, c.uk);
-      const SegmentUpdate old = segment_update(c.f, 0, c.A, c.B, c.uj, c.uk, std::numeric_limits<double>::infinity(), 1.0, true);
-      INFO(metric_name(metric) << " trial " << trial << ": A " << c.A[0] << "," << c.A[1] << " B " << c.B[0] << ","
-                               << c.B[1] << " uj " << c.uj << " uk " << c.uk << " new " << r.value << " ref " << ref
-                               << " old " << old.value);
+      const SegmentUpdate old = segment_update(c.f, 0, c.A, c.B, c.uj, c.uk,
+                                               std::numeric_limits<double>::infinity(), 1.0, true);
+      INFO(metric_name(metric) << " trial " << trial << ": A " << c.A[0] << "," << c.A[1] << " B "
+                               << c.B[0] << "," << c.B[1] << " uj " << c.uj << " uk " << c.uk
+                               << " new " << r.value << " ref " << ref << " old " << old.value);
       // The value is g at the t returned, so it cannot be below the true minimum; the reference is
-      // that minimum to ~1e-12 except at a kink (x on the segment), where the minimiser may be lower.
+      // that minimum to ~1e-12 except at a kink (x on the segment), where the minimiser may be
+      // lower.
       SegmentUpdate at;
       evaluate_at(c.f, 0, c.A, c.B, c.uj, c.uk, r.t, at);
       REQUIRE(r.value == Approx(at.value).epsilon(1e-12).margin(1e-12));
@@ -177,7 +187,8 @@ TEST_CASE("segment_update: curvature minimiser matches a dense scan on random se
       old_worst = std::max(old_worst, old.value / ref - 1);
       old_worse += old.value > ref * (1 + 1e-6);
     }
-    WARN(metric_name(metric) << ": new minimiser worst excess " << worst << "; old: worst " << old_worst << ", "
-                             << old_worse << " of " << trials << " above 1e-6");
+    WARN(metric_name(metric) << ": new minimiser worst excess " << worst << "; old: worst "
+                             << old_worst << ", " << old_worse << " of " << trials
+                             << " above 1e-6");
   }
 }

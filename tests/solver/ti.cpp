@@ -189,7 +189,8 @@ TEST_CASE("ag_map ti: a general speed through the bounded 1-D minimiser") {
   f.f_min = f.f_max = std::exp(-1.0);
   AGMap me = ag_map(s, e, {0});
   AGMap mf = ag_map(s, f, {0});
-  for (int v = 0; v < s.V.rows(); ++v) REQUIRE(mf.distance[v] == Approx(me.distance[v] * std::exp(1.0)).epsilon(1e-6));
+  for (int v = 0; v < s.V.rows(); ++v)
+    REQUIRE(mf.distance[v] == Approx(me.distance[v] * std::exp(1.0)).epsilon(1e-6));
 }
 
 TEST_CASE("ag_map ti: bad input throws agmap::Error") {
@@ -209,7 +210,9 @@ TEST_CASE("ag_map ti: bad input throws agmap::Error") {
   CHECK(m.source_label[3] == 0);
 }
 
-TEST_CASE("ag_map ti: the centre of a coarse fan cap is reached (a vertex in no row joins its neighbours' rows)") {
+TEST_CASE(
+    "ag_map ti: the centre of a coarse fan cap is reached (a vertex in no row joins its "
+    "neighbours' rows)") {
   // A finely divided tube (48 around, 40 rows) closed at z = 1 by a fan from one centre vertex,
   // like the CesiumMilkTruck's wheel hubs: the centre's edges (the radius, 1) are longer than the
   // rim vertices' eq. (4) radii (about 4 rim spacings, 0.5), so no accepted vertex's row held the
@@ -230,7 +233,8 @@ TEST_CASE("ag_map ti: the centre of a coarse fan cap is reached (a vertex in no 
   for (int v = 0; v < centre; ++v) REQUIRE(std::isfinite(m.distance[v]));
 }
 
-TEST_CASE("ag_map ti: candidate sets from the band beyond the segment give the map of the whole rows") {
+TEST_CASE(
+    "ag_map ti: candidate sets from the band beyond the segment give the map of the whole rows") {
   // SolverOptions::candidate_reach: on meshes, for isotropic speeds, C_jk skips vertices more than
   // 2 spacings beyond the segment. They would need empty triangles several spacings tall; the map
   // must not notice, and no vertex may be left to the fallback. On these two it is bit-identical;
@@ -248,8 +252,8 @@ TEST_CASE("ag_map ti: candidate sets from the band beyond the segment give the m
       mean += r;
     }
     mean /= double(s.V.rows() - 1);
-    INFO("mean change " << mean << ", largest " << worst << "; candidates per set " << band.stats.mean_candidates
-                        << " against " << rows.stats.mean_candidates);
+    INFO("mean change " << mean << ", largest " << worst << "; candidates per set "
+                        << band.stats.mean_candidates << " against " << rows.stats.mean_candidates);
     CHECK(band.stats.fallback_accepts == 0);
     CHECK(band.stats.mean_candidates < rows.stats.mean_candidates);
     CHECK(mean < 1e-4);

@@ -1,6 +1,6 @@
 // The TI solver on precomputed neighbourhoods: point clouds (no faces) and shared rows.
-#include <catch2/catch.hpp>
 #include <algorithm>
+#include <catch2/catch.hpp>
 #include <cmath>
 #include <utility>
 #include <vector>
@@ -83,7 +83,8 @@ TEST_CASE("ag_map ti: a grid plane as a point cloud gives the mesh's euclidean m
   }
 }
 
-TEST_CASE("ag_map ti: the mesh's own neighbourhoods through the precomputed entry give the same map") {
+TEST_CASE(
+    "ag_map ti: the mesh's own neighbourhoods through the precomputed entry give the same map") {
   // Sharing rows between stages must not change the answer: identical rows, identical map.
   const Surface s = icosphere(3);
   const SpeedField f = euclidean_speed(s);

@@ -25,7 +25,8 @@ TEST_CASE("ag_map ts: euclidean on a flat grid is the straight-line distance") {
   const int src = 30 * 61 + 30;
   AGMap m = ag_map(s, f, {src}, ts_options());
   double max_err = 0;
-  for (int v = 0; v < s.V.rows(); ++v) max_err = std::max(max_err, std::abs(m.distance[v] - (s.V.row(v) - s.V.row(src)).norm()));
+  for (int v = 0; v < s.V.rows(); ++v)
+    max_err = std::max(max_err, std::abs(m.distance[v] - (s.V.row(v) - s.V.row(src)).norm()));
   CHECK(max_err < 0.5 / 60);
   // h is the longest edge: the diagonal of a grid cell.
   CHECK(m.stats.h_max == Approx(std::sqrt(2.0) / 60));

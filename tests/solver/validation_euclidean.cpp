@@ -16,13 +16,15 @@
 using namespace agmap;
 using agmap::test::mean_relative_error;
 
-TEST_CASE("validation: euclidean TI on spot is no worse than the heat method against exact geodesics") {
+TEST_CASE(
+    "validation: euclidean TI on spot is no worse than the heat method against exact geodesics") {
   const Surface spot = test::read_obj_positions(test::shared_data("meshes/spot/spot.obj"));
   REQUIRE(spot.V.rows() == 2930);
   const int source = 0;
   const std::vector<double> exact = exact_geodesic_distance(spot, {source});
   const double heat = mean_relative_error(heat_method_distance(spot, {source}), exact);
-  const double ti = mean_relative_error(ag_map(spot, euclidean_speed(spot), {source}).distance, exact);
+  const double ti =
+      mean_relative_error(ag_map(spot, euclidean_speed(spot), {source}).distance, exact);
   INFO("MRE: TI " << ti << ", heat method " << heat);
   REQUIRE(heat < 0.05);  // the reference itself is sane
   REQUIRE(ti <= heat);
@@ -53,7 +55,8 @@ Surface l_shaped_domain() {
   const Surface grid = grid_plane(40, 40);
   std::vector<int> keep_face, remap(grid.V.rows(), -1);
   for (int f = 0; f < grid.F.rows(); ++f) {
-    Eigen::RowVector3d c = (grid.V.row(grid.F(f, 0)) + grid.V.row(grid.F(f, 1)) + grid.V.row(grid.F(f, 2))) / 3;
+    Eigen::RowVector3d c =
+        (grid.V.row(grid.F(f, 0)) + grid.V.row(grid.F(f, 1)) + grid.V.row(grid.F(f, 2))) / 3;
     if (!(c.x() > 0.5 && c.y() > 0.5)) keep_face.push_back(f);
   }
   Surface s;
@@ -84,8 +87,10 @@ double l_shaped_distance(const Eigen::RowVector3d& s, const Eigen::RowVector3d& 
       continue;
     }
     const double t = (0.5 - p) / d;
-    if (d > 0) lo = std::max(lo, t);
-    else hi = std::min(hi, t);
+    if (d > 0)
+      lo = std::max(lo, t);
+    else
+      hi = std::min(hi, t);
   }
   const bool blocked = hi - lo > 1e-9;
   return blocked ? (c - s).norm() + (x - c).norm() : (x - s).norm();
@@ -93,7 +98,8 @@ double l_shaped_distance(const Eigen::RowVector3d& s, const Eigen::RowVector3d& 
 
 }  // namespace
 
-TEST_CASE("validation: euclidean TI round a reflex boundary corner (no shortcut outside the surface)") {
+TEST_CASE(
+    "validation: euclidean TI round a reflex boundary corner (no shortcut outside the surface)") {
   // Source in the lower-right arm; the upper-left arm lies in the corner's shadow. A chord across
   // the missing quarter shortcuts the geodesic there, which is what the rows' boundary visibility
   // (mesh/neighbourhood.h) prevents.
@@ -111,7 +117,8 @@ TEST_CASE("validation: euclidean TI round a reflex boundary corner (no shortcut 
     shortcuts += r < -0.01;
   }
   const double mre = mean_relative_error(map.distance, exact);
-  INFO("MRE " << mre << ", worst underestimate " << worst << ", vertices more than 1% short: " << shortcuts);
+  INFO("MRE " << mre << ", worst underestimate " << worst
+              << ", vertices more than 1% short: " << shortcuts);
   CHECK(mre < 0.005);
   CHECK(shortcuts == 0);
   // The same rows without the boundary test (normals withheld: plain eq. (4) balls) do shortcut:

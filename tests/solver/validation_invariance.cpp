@@ -13,7 +13,8 @@ using namespace agmap;
 namespace {
 
 // Mean over vertices of |a - b| / exact (exact > 0); every vertex must be reached in both.
-double mean_change(const std::vector<double>& a, const std::vector<double>& b, const std::vector<double>& exact) {
+double mean_change(const std::vector<double>& a, const std::vector<double>& b,
+                   const std::vector<double>& exact) {
   double sum = 0;
   long n = 0;
   for (size_t i = 0; i < a.size(); ++i) {
@@ -54,10 +55,12 @@ double change(const Pair& p, SolverKind kind, bool euclidean, const std::vector<
 
 }  // namespace
 
-TEST_CASE("validation: euclidean TI map changes less than half as much as TS's between triangulations") {
+TEST_CASE(
+    "validation: euclidean TI map changes less than half as much as TS's between triangulations") {
   const Pair p = surfaces();
   std::vector<double> exact(p.delaunay.V.rows());
-  for (int v = 0; v < p.delaunay.V.rows(); ++v) exact[v] = (p.delaunay.V.row(v) - p.delaunay.V.row(p.source)).norm();
+  for (int v = 0; v < p.delaunay.V.rows(); ++v)
+    exact[v] = (p.delaunay.V.row(v) - p.delaunay.V.row(p.source)).norm();
   const double ti = change(p, SolverKind::ti, true, exact);
   const double ts = change(p, SolverKind::ts, true, exact);
   INFO("mean relative change: TI " << ti << ", TS " << ts);

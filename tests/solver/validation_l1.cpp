@@ -29,18 +29,23 @@ SolverOptions with_kind(SolverKind kind) {
 // asks the same of agmap's default per-vertex h_i, whose interior rows are smaller than the paper's
 // max (boundary vertices set the max). Without front chords (solver/front_chords.h) the default
 // was 1.3x TS's error here (2.6e-4 against 2.0e-4); with them 1.93e-4 (global h 4.3e-5).
-TEST_CASE("validation: l1 on a random plane is |dx| + |dy|, TI within 0.5% and no worse than TS, with global and per-vertex h") {
+TEST_CASE(
+    "validation: l1 on a random plane is |dx| + |dy|, TI within 0.5% and no worse than TS, with "
+    "global and per-vertex h") {
   const Surface plane = random_plane();
   const int source = agmap::test::nearest_vertex(plane.V, 0.5, 0.5, 0);
   std::vector<double> exact(plane.V.rows());
   for (int v = 0; v < plane.V.rows(); ++v)
-    exact[v] = std::abs(plane.V(v, 0) - plane.V(source, 0)) + std::abs(plane.V(v, 1) - plane.V(source, 1));
+    exact[v] =
+        std::abs(plane.V(v, 0) - plane.V(source, 0)) + std::abs(plane.V(v, 1) - plane.V(source, 1));
   const SpeedField speed = l1_speed(plane, 0);
   SolverOptions paper = with_kind(SolverKind::ti);
   paper.neighbourhood.per_vertex = false;
   const double ti = mean_relative_error(ag_map(plane, speed, {source}, paper).distance, exact);
-  const double ti_local = mean_relative_error(ag_map(plane, speed, {source}, with_kind(SolverKind::ti)).distance, exact);
-  const double ts = mean_relative_error(ag_map(plane, speed, {source}, with_kind(SolverKind::ts)).distance, exact);
+  const double ti_local = mean_relative_error(
+      ag_map(plane, speed, {source}, with_kind(SolverKind::ti)).distance, exact);
+  const double ts = mean_relative_error(
+      ag_map(plane, speed, {source}, with_kind(SolverKind::ts)).distance, exact);
   INFO("TI (global h) MRE " << ti << ", TI (per-vertex h) MRE " << ti_local << ", TS MRE " << ts);
   REQUIRE(ti < 0.005);
   REQUIRE(ti <= ts);

@@ -1,10 +1,9 @@
 // euclidean and l1 speed fields: frames, bounds, metric names.
 #include "agmap/speed/basic.h"
 
+#include <Eigen/Geometry>
 #include <catch2/catch.hpp>
 #include <cmath>
-
-#include <Eigen/Geometry>
 
 #include "agmap/error.h"
 #include "agmap/mesh/shapes.h"

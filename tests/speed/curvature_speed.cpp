@@ -60,7 +60,8 @@ TEST_CASE("curvature_speed: f1 on a sphere is isotropic, exp(-B_absolute / R)") 
     for (int i = 0; i < 16; ++i) {
       const double t = kPi * i / 16;
       // k is within 2e-3 of 1/R, so the exponent within B_absolute * 2e-3
-      REQUIRE(speed(f, v, std::cos(t), std::sin(t)) == Approx(expected).epsilon(f.B_absolute * 2.5e-3));
+      REQUIRE(speed(f, v, std::cos(t), std::sin(t)) ==
+              Approx(expected).epsilon(f.B_absolute * 2.5e-3));
     }
   REQUIRE(f.anisotropy() < 1 + f.B_absolute * 5e-3);
   // Asked for gamma = 4, a sphere cannot give it: B = ln 4 / K and the achieved gamma is ~1.
@@ -102,7 +103,8 @@ TEST_CASE("curvature_speed: anisotropy reaches gamma and f_min, f_max bound the 
     opt.anisotropy = gamma;
     CurvatureSpeedStats st;
     for (int which = 0; which < 2; ++which) {
-      const SpeedField f = which == 0 ? curvature_speed(s, k, opt, &st) : curvature_variation_speed(s, k, opt, &st);
+      const SpeedField f =
+          which == 0 ? curvature_speed(s, k, opt, &st) : curvature_variation_speed(s, k, opt, &st);
       REQUIRE(f.anisotropy() == Approx(gamma).epsilon(1e-12));
       REQUIRE(st.gamma == Approx(gamma).epsilon(1e-12));
       REQUIRE(f.f_max == Approx(1.0));
@@ -152,8 +154,8 @@ TEST_CASE("curvature_speed: a few wild vertices cannot blow gamma up") {
 }
 
 TEST_CASE("curvature_variation_speed: f2 on the torus follows C's closed form") {
-  // On a torus the only non-zero entry of C is b = D_(around tube) k_min, so C(a, a, a) = 3 b x^2 y:
-  // zero along either principal direction and largest, 2 |b| / sqrt(3), where x^2 = 2/3.
+  // On a torus the only non-zero entry of C is b = D_(around tube) k_min, so C(a, a, a) = 3 b x^2
+  // y: zero along either principal direction and largest, 2 |b| / sqrt(3), where x^2 = 2/3.
   const double R = 1.0, r = 0.25;
   const Surface s = torus(192, 48, R, r);
   const Curvature k = curvature(s);
@@ -169,7 +171,8 @@ TEST_CASE("curvature_variation_speed: f2 on the torus follows C's closed form") 
     const double w = std::atan2(p.z(), std::hypot(p.x(), p.y()) - R);
     const double b = R * std::abs(std::sin(w)) / (r * std::pow(R + r * std::cos(w), 2));
     REQUIRE(speed(f, v, 1, 0) == Approx(1).margin(f.B_absolute * 0.25));  // |a| < 0.25 (b ~ 4)
-    REQUIRE(speed(f, v, 0, 1) == Approx(1).margin(f.B_absolute * 0.25));  // |d| < 0.25: measured 0.19
+    REQUIRE(speed(f, v, 0, 1) ==
+            Approx(1).margin(f.B_absolute * 0.25));  // |d| < 0.25: measured 0.19
     const double x = std::sqrt(2.0 / 3), y = std::sqrt(1.0 / 3);
     const double s1 = std::max(speed(f, v, x, y), speed(f, v, x, -y));  // the sign of e2 is free
     REQUIRE(-std::log(s1) / f.B_absolute == Approx(2 * b / std::sqrt(3.0)).margin(0.3));
@@ -181,7 +184,7 @@ TEST_CASE("curvature_variation_speed: f2 on the torus follows C's closed form") 
   REQUIRE(st.C.p90 <= st.C.p95);
   REQUIRE(st.C.p95 <= st.C.p99);
   REQUIRE(st.C.p99 <= st.C.max);
-  REQUIRE(st.k_max.p50 == Approx(1 / r).epsilon(0.01));  // around the tube everywhere
+  REQUIRE(st.k_max.p50 == Approx(1 / r).epsilon(0.01));        // around the tube everywhere
   REQUIRE(st.k_min.max == Approx(1 / (R - r)).epsilon(0.01));  // the inner equator
 }
 

@@ -1,7 +1,6 @@
 #include "support/accuracy.h"
 
 #include <catch2/catch.hpp>
-
 #include <cmath>
 #include <random>
 
@@ -34,7 +33,8 @@ RowMatrixX3d sphere_points(int n, double r, unsigned seed) {
   std::mt19937_64 rng(seed);
   std::normal_distribution<double> g;
   RowMatrixX3d P(n, 3);
-  for (int i = 0; i < n; ++i) P.row(i) = r * Eigen::RowVector3d(g(rng), g(rng), g(rng)).normalized();
+  for (int i = 0; i < n; ++i)
+    P.row(i) = r * Eigen::RowVector3d(g(rng), g(rng), g(rng)).normalized();
   return P;
 }
 

@@ -1,7 +1,6 @@
 #include "support/obj_positions.h"
 
 #include <catch2/catch.hpp>
-
 #include <fstream>
 #include <sstream>
 #include <vector>

@@ -13,7 +13,9 @@ std::string shared_data(const std::string& relative) {
   return p.string();
 }
 
-std::string source_dir(const std::string& relative) { return (fs::path(AGMAP_SOURCE_DIR) / relative).string(); }
+std::string source_dir(const std::string& relative) {
+  return (fs::path(AGMAP_SOURCE_DIR) / relative).string();
+}
 
 std::string agmap_binary() { return AGMAP_BINARY; }
 

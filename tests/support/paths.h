@@ -4,8 +4,9 @@
 
 namespace agmap::test {
 
-std::string shared_data(const std::string& relative);  // ../shared/data/<relative>, checked to exist
-std::string source_dir(const std::string& relative);   // the repository: samples/, tests/, ...
+std::string shared_data(
+    const std::string& relative);                     // ../shared/data/<relative>, checked to exist
+std::string source_dir(const std::string& relative);  // the repository: samples/, tests/, ...
 std::string agmap_binary();
 // A fresh empty folder under build/test-output/<name>, removed and re-made on each call.
 std::string scratch_dir(const std::string& name);

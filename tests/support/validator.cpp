@@ -1,11 +1,12 @@
 #include "support/validator.h"
 
+#include <sys/wait.h>
+
 #include <array>
 #include <cstdio>
 #include <filesystem>
 #include <map>
 #include <stdexcept>
-#include <sys/wait.h>
 
 namespace agmap::test {
 
@@ -22,7 +23,8 @@ std::string quote(const std::string& s) {
 std::vector<ValidatorIssue> issues(const nlohmann::json& a) {
   std::vector<ValidatorIssue> out;
   if (a.is_array())
-    for (const auto& m : a) out.push_back({m.value("code", ""), m.value("message", ""), m.value("pointer", "")});
+    for (const auto& m : a)
+      out.push_back({m.value("code", ""), m.value("message", ""), m.value("pointer", "")});
   return out;
 }
 
@@ -46,11 +48,14 @@ std::string ValidatorReport::summary() const {
 
 ValidatorReport validate_gltf(const std::string& path) {
   const fs::path script = fs::path(AGMAP_SOURCE_DIR) / "tests" / "validator" / "validate.js";
-  const fs::path module = fs::path(AGMAP_SOURCE_DIR) / "tests" / "validator" / "node_modules" / "gltf-validator";
-  if (!fs::exists("/usr/bin/node")) throw std::runtime_error("validate_gltf: /usr/bin/node is not installed");
+  const fs::path module =
+      fs::path(AGMAP_SOURCE_DIR) / "tests" / "validator" / "node_modules" / "gltf-validator";
+  if (!fs::exists("/usr/bin/node"))
+    throw std::runtime_error("validate_gltf: /usr/bin/node is not installed");
   if (!fs::exists(module))
-    throw std::runtime_error("validate_gltf: gltf-validator is not installed; run: npm ci --prefix " +
-                             (fs::path(AGMAP_SOURCE_DIR) / "tests" / "validator").string());
+    throw std::runtime_error(
+        "validate_gltf: gltf-validator is not installed; run: npm ci --prefix " +
+        (fs::path(AGMAP_SOURCE_DIR) / "tests" / "validator").string());
   const std::string cmd = "/usr/bin/node " + quote(script.string()) + " " + quote(path) + " 2>&1";
   FILE* pipe = popen(cmd.c_str(), "r");
   if (!pipe) throw std::runtime_error("validate_gltf: cannot run node");
@@ -60,8 +65,8 @@ ValidatorReport validate_gltf(const std::string& path) {
   while ((n = fread(buf.data(), 1, buf.size(), pipe)) > 0) out.append(buf.data(), n);
   const int status = pclose(pipe);
   if (status != 0 || out.empty())
-    throw std::runtime_error("validate_gltf: " + path + ": validator exit status " + std::to_string(WEXITSTATUS(status)) +
-                             ": " + out);
+    throw std::runtime_error("validate_gltf: " + path + ": validator exit status " +
+                             std::to_string(WEXITSTATUS(status)) + ": " + out);
   ValidatorReport r;
   try {
     r.raw = nlohmann::json::parse(out);
@@ -76,7 +81,8 @@ ValidatorReport validate_gltf(const std::string& path) {
   return r;
 }
 
-std::vector<std::string> new_validator_errors(const ValidatorReport& input, const ValidatorReport& output) {
+std::vector<std::string> new_validator_errors(const ValidatorReport& input,
+                                              const ValidatorReport& output) {
   std::map<std::string, int> before;
   for (const auto& [code, count] : input.error_codes()) before[code] = count;
   std::vector<std::string> added;

@@ -1,15 +1,13 @@
 // End to end: `agmap bake` on real assets with curves and side files; everything it writes is
 // read back by independent clients (tinygltf, the Khronos validator, a JSON parser).
-#include <catch2/catch.hpp>
-
 #include <tiny_gltf.h>
 
+#include <catch2/catch.hpp>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
-#include <sstream>
-
 #include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "support/paths.h"
 #include "support/run.h"
@@ -54,10 +52,28 @@ TEST_CASE("agmap bake: Duck with curves, dump, report and curve JSON") {
   const std::string dir = scratch_dir("bake_outputs_duck");
   const std::string in = shared_data("gltf/Duck/glTF-Binary/Duck.glb");
   const std::string out = dir + "/duck.glb";
-  const RunResult r = run_agmap({"bake", in, "-o", out, "--source-vertex", "0", "--source-vertex", "1500",
-                                 "--metric", "euclidean", "--isocontours", "8", "--paths", "4",
-                                 "--dump-values", dir + "/d.txt", "--report", dir + "/r.json",
-                                 "--curves-json", dir + "/c.json", "--direction-attribute", "--quiet"});
+  const RunResult r = run_agmap({"bake",
+                                 in,
+                                 "-o",
+                                 out,
+                                 "--source-vertex",
+                                 "0",
+                                 "--source-vertex",
+                                 "1500",
+                                 "--metric",
+                                 "euclidean",
+                                 "--isocontours",
+                                 "8",
+                                 "--paths",
+                                 "4",
+                                 "--dump-values",
+                                 dir + "/d.txt",
+                                 "--report",
+                                 dir + "/r.json",
+                                 "--curves-json",
+                                 dir + "/c.json",
+                                 "--direction-attribute",
+                                 "--quiet"});
   INFO(r.err);
   REQUIRE(r.exit_code == 0);
   CHECK(r.out.empty());  // --quiet
@@ -65,7 +81,8 @@ TEST_CASE("agmap bake: Duck with curves, dump, report and curve JSON") {
 
   const tinygltf::Model model = load_glb(out);
   const tinygltf::Model input = load_glb(in);
-  CHECK(model.nodes.size() == input.nodes.size() + 2);  // AG_isocontours and AG_paths under the mesh's node
+  CHECK(model.nodes.size() ==
+        input.nodes.size() + 2);  // AG_isocontours and AG_paths under the mesh's node
   const auto& prim = model.meshes[0].primitives[0];
   REQUIRE(prim.attributes.count("_AG_DISTANCE") == 1);
   REQUIRE(prim.attributes.count("_AG_REACHED") == 1);
@@ -114,7 +131,8 @@ TEST_CASE("agmap bake: Duck with curves, dump, report and curve JSON") {
       CHECK(c["values"].back().get<double>() == Approx(0).margin(1e-9));
     } else if (c["kind"] == "isocontour") {
       ++contours;
-      for (const auto& v : c["values"]) CHECK(v.get<double>() == Approx(c["level"].get<double>()).epsilon(1e-6));
+      for (const auto& v : c["values"])
+        CHECK(v.get<double>() == Approx(c["level"].get<double>()).epsilon(1e-6));
     }
   }
   CHECK(paths == 4);
@@ -124,9 +142,9 @@ TEST_CASE("agmap bake: Duck with curves, dump, report and curve JSON") {
 TEST_CASE("agmap bake: OBJ input to .gltf output, boundary sources and the medial axis") {
   const std::string dir = scratch_dir("bake_outputs_woody");
   const std::string out = dir + "/woody.gltf";
-  const RunResult r = run_agmap({"bake", shared_data("meshes/woody.obj"), "-o", out, "--source-boundary",
-                                 "--metric", "euclidean", "--medial-axis", "--offsets", "3", "--quiet",
-                                 "--curves-json", dir + "/c.json"});
+  const RunResult r = run_agmap({"bake", shared_data("meshes/woody.obj"), "-o", out,
+                                 "--source-boundary", "--metric", "euclidean", "--medial-axis",
+                                 "--offsets", "3", "--quiet", "--curves-json", dir + "/c.json"});
   INFO(r.err);
   REQUIRE(r.exit_code == 0);
   CHECK(fs::exists(dir + "/woody.bin"));
@@ -145,8 +163,8 @@ TEST_CASE("agmap bake: a multi-mesh asset with unreached meshes stays honest") {
   const std::string dir = scratch_dir("bake_outputs_truck");
   const std::string in = shared_data("gltf/CesiumMilkTruck/glTF/CesiumMilkTruck.gltf");
   const std::string out = dir + "/truck.glb";
-  const RunResult r = run_agmap({"bake", in, "-o", out, "--source-vertex", "0", "--metric", "euclidean",
-                                 "--dump-values", dir + "/d.txt", "--quiet"});
+  const RunResult r = run_agmap({"bake", in, "-o", out, "--source-vertex", "0", "--metric",
+                                 "euclidean", "--dump-values", dir + "/d.txt", "--quiet"});
   INFO(r.err);
   REQUIRE(r.exit_code == 0);
   const std::vector<double> dump = read_dump(dir + "/d.txt");
@@ -174,7 +192,8 @@ TEST_CASE("agmap bake: a multi-mesh asset with unreached meshes stays honest") {
       const tinygltf::BufferView& rv = m.bufferViews[ra.bufferView];
       const size_t stride = rv.byteStride ? rv.byteStride : 1;
       for (size_t i = 0; i < ra.count; ++i) {
-        const unsigned char reached = m.buffers[rv.buffer].data[rv.byteOffset + ra.byteOffset + i * stride];
+        const unsigned char reached =
+            m.buffers[rv.buffer].data[rv.byteOffset + ra.byteOffset + i * stride];
         REQUIRE((reached == 0) == (u[i] == -1.0f));
         marked += reached == 0;
         minus_one += u[i] == -1.0f;
@@ -184,15 +203,17 @@ TEST_CASE("agmap bake: a multi-mesh asset with unreached meshes stays honest") {
   CHECK(marked > 0);
   CHECK(minus_one == marked);
   // --unreached-value nan: the only errors are exactly those NaNs, one per unreached vertex stored.
-  const RunResult r2 = run_agmap({"bake", in, "-o", dir + "/truck_nan.glb", "--source-vertex", "0", "--metric",
-                                  "euclidean", "--unreached-value", "nan", "--quiet"});
+  const RunResult r2 = run_agmap({"bake", in, "-o", dir + "/truck_nan.glb", "--source-vertex", "0",
+                                  "--metric", "euclidean", "--unreached-value", "nan", "--quiet"});
   INFO(r2.err);
   REQUIRE(r2.exit_code == 0);
   const ValidatorReport vn = validate_gltf(dir + "/truck_nan.glb");
-  CHECK(vn.error_codes() == std::vector<std::pair<std::string, int>>{{"ACCESSOR_INVALID_FLOAT", minus_one}});
+  CHECK(vn.error_codes() ==
+        std::vector<std::pair<std::string, int>>{{"ACCESSOR_INVALID_FLOAT", minus_one}});
 }
 
-TEST_CASE("agmap bake: --no-front-chords solves with the paper's near front, and the report says so") {
+TEST_CASE(
+    "agmap bake: --no-front-chords solves with the paper's near front, and the report says so") {
   // spot against exact polyhedral geodesics (tools/bench/README.md): 0.56% with chords, 0.74%
   // without; here only that the flag reaches the solver and changes the map, not the accuracy.
   const std::string dir = scratch_dir("bake_outputs_chords");
@@ -201,14 +222,23 @@ TEST_CASE("agmap bake: --no-front-chords solves with the paper's near front, and
   double chords[2] = {-1, -1};
   for (int k = 0; k < 2; ++k) {
     const std::string tag = k == 0 ? "on" : "off";
-    std::vector<std::string> args = {"bake", in, "-o", dir + "/" + tag + ".glb", "--source-vertex", "0",
-                                     "--dump-values", dir + "/" + tag + ".txt", "--report", dir + "/" + tag + ".json",
+    std::vector<std::string> args = {"bake",
+                                     in,
+                                     "-o",
+                                     dir + "/" + tag + ".glb",
+                                     "--source-vertex",
+                                     "0",
+                                     "--dump-values",
+                                     dir + "/" + tag + ".txt",
+                                     "--report",
+                                     dir + "/" + tag + ".json",
                                      "--quiet"};
     if (k == 1) args.push_back("--no-front-chords");
     const RunResult r = run_agmap(args);
     REQUIRE(r.exit_code == 0);
     maps[k] = read_dump(dir + "/" + tag + ".txt");
-    chords[k] = json::parse(read_text(dir + "/" + tag + ".json"))["meshes"][0]["mean_front_chords"].get<double>();
+    chords[k] = json::parse(read_text(dir + "/" + tag + ".json"))["meshes"][0]["mean_front_chords"]
+                    .get<double>();
   }
   CHECK(chords[0] > 0.1);
   CHECK(chords[1] == 0);

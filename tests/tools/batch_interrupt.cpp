@@ -2,12 +2,10 @@
 // with outputs byte-identical to an uninterrupted run's, and no stray temporary file (glTF,
 // texture and preview side files, dumps) is left in the output folder.
 #include <catch2/catch.hpp>
-
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <map>
-
 #include <nlohmann/json.hpp>
 
 #include "support/paths.h"
@@ -23,15 +21,32 @@ std::string write_manifest(const std::string& dir) {
   nlohmann::json m;
   m["defaults"] = {{"isocontours", 4}};
   m["jobs"] = nlohmann::json::array({
-      {{"input", shared_data("gltf/Duck/glTF-Binary/Duck.glb")}, {"output", "out/duck.glb"}, {"source-vertex", {0}},
-       {"texture", "out/duck.png"}, {"preview", "out/duck_preview.png"}, {"texture-size", 256}},
-      {{"input", shared_data("meshes/woody.obj")}, {"output", "out/woody.glb"}, {"source-vertex", {0}},
-       {"dump-values", "out/woody.csv"}, {"curves-json", "out/woody_curves.json"}, {"paths", 4}},
-      {{"input", shared_data("gltf/BoxTextured/glTF-Binary/BoxTextured.glb")}, {"output", "out/box.glb"},
-       {"source-vertex", {0}}, {"metric", "euclidean"}, {"embed-texture", true}, {"texture-size", 128}},
-      {{"input", shared_data("meshes/spot/spot.obj")}, {"output", "out/spot.glb"}, {"source-vertex", {0, 100}},
-       {"texture", "out/spot.exr"}, {"texture-size", 256}},
-      {{"input", shared_data("meshes/fandisk.obj")}, {"output", "out/fandisk.glb"}, {"source-vertex", {0}},
+      {{"input", shared_data("gltf/Duck/glTF-Binary/Duck.glb")},
+       {"output", "out/duck.glb"},
+       {"source-vertex", {0}},
+       {"texture", "out/duck.png"},
+       {"preview", "out/duck_preview.png"},
+       {"texture-size", 256}},
+      {{"input", shared_data("meshes/woody.obj")},
+       {"output", "out/woody.glb"},
+       {"source-vertex", {0}},
+       {"dump-values", "out/woody.csv"},
+       {"curves-json", "out/woody_curves.json"},
+       {"paths", 4}},
+      {{"input", shared_data("gltf/BoxTextured/glTF-Binary/BoxTextured.glb")},
+       {"output", "out/box.glb"},
+       {"source-vertex", {0}},
+       {"metric", "euclidean"},
+       {"embed-texture", true},
+       {"texture-size", 128}},
+      {{"input", shared_data("meshes/spot/spot.obj")},
+       {"output", "out/spot.glb"},
+       {"source-vertex", {0, 100}},
+       {"texture", "out/spot.exr"},
+       {"texture-size", 256}},
+      {{"input", shared_data("meshes/fandisk.obj")},
+       {"output", "out/fandisk.glb"},
+       {"source-vertex", {0}},
        {"metric", "euclidean"}},
   });
   fs::create_directories(dir + "/out");
@@ -45,7 +60,8 @@ std::map<std::string, std::string> files_under(const std::string& dir) {
   std::map<std::string, std::string> out;
   if (!fs::exists(dir)) return out;
   for (const auto& e : fs::recursive_directory_iterator(dir))
-    if (e.is_regular_file()) out[fs::relative(e.path(), dir).string()] = read_text(e.path().string());
+    if (e.is_regular_file())
+      out[fs::relative(e.path(), dir).string()] = read_text(e.path().string());
   return out;
 }
 
@@ -67,7 +83,8 @@ void check_kills(const std::string& dir, const std::vector<std::string>& extra) 
   fresh_out();
   const auto t0 = std::chrono::steady_clock::now();
   const RunResult full = run_agmap(batch({"batch", manifest, "--force"}));
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   INFO(full.err);
   REQUIRE(full.exit_code == 0);
   const auto expected = files_under(dir + "/out");
@@ -82,8 +99,9 @@ void check_kills(const std::string& dir, const std::vector<std::string>& extra) 
     fresh_out();
     char delay[32];
     std::snprintf(delay, sizeof delay, "%.3f", fraction * seconds);
-    std::vector<std::string> killed_args{"sh", "-c", "\"$0\" \"$@\" & p=$!; sleep " + std::string(delay) +
-                                                         "; kill -9 $p 2>/dev/null; wait $p; echo $? >&2",
+    std::vector<std::string> killed_args{"sh", "-c",
+                                         "\"$0\" \"$@\" & p=$!; sleep " + std::string(delay) +
+                                             "; kill -9 $p 2>/dev/null; wait $p; echo $? >&2",
                                          agmap_binary()};
     const auto args = batch({"batch", manifest, "--force"});
     killed_args.insert(killed_args.end(), args.begin(), args.end());
@@ -105,11 +123,14 @@ void check_kills(const std::string& dir, const std::vector<std::string>& extra) 
 
 }  // namespace
 
-TEST_CASE("agmap batch: killed with SIGKILL at any moment, a rerun gives the uninterrupted outputs") {
+TEST_CASE(
+    "agmap batch: killed with SIGKILL at any moment, a rerun gives the uninterrupted outputs") {
   check_kills(scratch_dir("batch_interrupt"), {});
 }
 
-TEST_CASE("agmap batch --cache: killed at any moment, a rerun gives the uninterrupted outputs, the cache only whole entries") {
+TEST_CASE(
+    "agmap batch --cache: killed at any moment, a rerun gives the uninterrupted outputs, the cache "
+    "only whole entries") {
   const std::string dir = scratch_dir("batch_interrupt_cache");
   const std::string cache = dir + "/cache";
   check_kills(dir, {"--cache", cache});
@@ -118,8 +139,8 @@ TEST_CASE("agmap batch --cache: killed at any moment, a rerun gives the uninterr
   const auto baked = files_under(dir + "/out");
   fs::remove_all(dir + "/out");
   fs::create_directories(dir + "/out");
-  const RunResult restored = run_agmap({"batch", dir + "/jobs.json", "--jobs", "2", "--quiet", "--cache", cache,
-                                        "--report", dir + "/report.json"});
+  const RunResult restored = run_agmap({"batch", dir + "/jobs.json", "--jobs", "2", "--quiet",
+                                        "--cache", cache, "--report", dir + "/report.json"});
   INFO(restored.err);
   REQUIRE(restored.exit_code == 0);
   CHECK(read_text(dir + "/report.json").find("\"cached\": 5") != std::string::npos);

@@ -1,11 +1,10 @@
 // End to end (issue 20): a manifest of 1,000 small jobs runs, its report names every job in
 // manifest order with its status and outputs, and peak memory does not grow with the number of
 // jobs (the figures are in tools/bench/README.md; tools/bench/batch_load.sh measures them).
-#include <catch2/catch.hpp>
 #include <sys/resource.h>
 
+#include <catch2/catch.hpp>
 #include <filesystem>
-
 #include <nlohmann/json.hpp>
 
 #include "support/paths.h"
@@ -20,7 +19,9 @@ namespace {
 std::string grid_obj() {
   std::string s;
   for (int y = 0; y < 6; ++y)
-    for (int x = 0; x < 6; ++x) s += "v " + std::to_string(x) + " " + std::to_string(y) + " " + std::to_string((x * y) % 3 * 0.1) + "\n";
+    for (int x = 0; x < 6; ++x)
+      s += "v " + std::to_string(x) + " " + std::to_string(y) + " " +
+           std::to_string((x * y) % 3 * 0.1) + "\n";
   for (int y = 0; y < 5; ++y)
     for (int x = 0; x < 5; ++x) {
       const int a = 6 * y + x + 1, b = a + 1, c = a + 7, d = a + 6;
@@ -38,11 +39,14 @@ nlohmann::json run_jobs(const std::string& dir, int n, long* peak_kb) {
   nlohmann::json m;
   m["defaults"] = {{"metric", "euclidean"}, {"isocontours", 2}};
   for (int i = 0; i < n; ++i)
-    m["jobs"].push_back({{"input", "in/grid.obj"}, {"output", "out/grid_" + std::to_string(i) + ".glb"}, {"source-vertex", {i % 36}}});
+    m["jobs"].push_back({{"input", "in/grid.obj"},
+                         {"output", "out/grid_" + std::to_string(i) + ".glb"},
+                         {"source-vertex", {i % 36}}});
   write_text(dir + "/jobs.json", m.dump());
   rusage before{}, after{};
   getrusage(RUSAGE_CHILDREN, &before);
-  const RunResult r = run_agmap({"batch", dir + "/jobs.json", "--jobs", "2", "--quiet", "--report", dir + "/report.json"});
+  const RunResult r = run_agmap(
+      {"batch", dir + "/jobs.json", "--jobs", "2", "--quiet", "--report", dir + "/report.json"});
   getrusage(RUSAGE_CHILDREN, &after);
   INFO(r.err);
   REQUIRE(r.exit_code == 0);
@@ -67,7 +71,8 @@ TEST_CASE("agmap batch: 1,000 small jobs, a report naming every job, memory flat
     INFO("job " << i + 1 << ": " << j.dump());
     CHECK(j["name"] == "job " + std::to_string(i + 1) + " (in/grid.obj)");
     CHECK(j["status"] == "baked");
-    CHECK(fs::path(j["output"].get<std::string>()).filename() == "grid_" + std::to_string(i) + ".glb");
+    CHECK(fs::path(j["output"].get<std::string>()).filename() ==
+          "grid_" + std::to_string(i) + ".glb");
     CHECK(fs::exists(j["output"].get<std::string>()));
   }
 #if !defined(__SANITIZE_ADDRESS__)

@@ -2,13 +2,11 @@
 // and default from the option table; `-` sends --report, --curves-json or --dump-values to stdout
 // (progress then goes to stderr); --threads limits the parallel loops without changing a value;
 // inspect reads PLY.
-#include <catch2/catch.hpp>
-
 #include <algorithm>
+#include <catch2/catch.hpp>
 #include <cmath>
-#include <sstream>
-
 #include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "support/paths.h"
 #include "support/run.h"
@@ -51,7 +49,8 @@ TEST_CASE("agmap bake --help: types and defaults from the option table") {
 TEST_CASE("agmap bake: '-' writes --report, --curves-json or --dump-values to stdout") {
   const std::string dir = scratch_dir("cli_stdout");
   const std::string in = shared_data("gltf/Box/glTF-Binary/Box.glb");
-  const std::vector<std::string> base = {"bake", in, "-o", dir + "/box.glb", "--source-vertex", "0", "--metric", "euclidean"};
+  const std::vector<std::string> base = {
+      "bake", in, "-o", dir + "/box.glb", "--source-vertex", "0", "--metric", "euclidean"};
   auto with = [&](std::vector<std::string> extra) {
     std::vector<std::string> args = base;
     args.insert(args.end(), extra.begin(), extra.end());
@@ -60,8 +59,8 @@ TEST_CASE("agmap bake: '-' writes --report, --curves-json or --dump-values to st
   const RunResult report = with({"--report", "-"});
   INFO(report.err);
   REQUIRE(report.exit_code == 0);
-  const nlohmann::json j = nlohmann::json::parse(report.out);  // stdout is the report alone
-  CHECK(j["meshes"][0]["reached_vertices"] == 8);              // the box's 8 welded corners
+  const nlohmann::json j = nlohmann::json::parse(report.out);         // stdout is the report alone
+  CHECK(j["meshes"][0]["reached_vertices"] == 8);                     // the box's 8 welded corners
   CHECK(report.err.find("agmap: [100%] done") != std::string::npos);  // progress on stderr
   CHECK_FALSE(std::filesystem::exists("-"));
 
@@ -83,7 +82,8 @@ TEST_CASE("agmap bake: '-' writes --report, --curves-json or --dump-values to st
   CHECK(two.err.find("only one output can be '-'") != std::string::npos);
 
   // A failed bake prints nothing on stdout.
-  const RunResult failed = run_agmap({"bake", dir + "/missing.glb", "-o", dir + "/x.glb", "--source-vertex", "0", "--report", "-"});
+  const RunResult failed = run_agmap({"bake", dir + "/missing.glb", "-o", dir + "/x.glb",
+                                      "--source-vertex", "0", "--report", "-"});
   CHECK(failed.exit_code == 1);
   CHECK(failed.out.empty());
 }
@@ -91,7 +91,8 @@ TEST_CASE("agmap bake: '-' writes --report, --curves-json or --dump-values to st
 TEST_CASE("agmap bake --threads: the same values on one thread as on all") {
   const std::string dir = scratch_dir("cli_threads");
   const std::string in = shared_data("gltf/Duck/glTF-Binary/Duck.glb");
-  const std::vector<std::string> base = {"bake", in, "--source-vertex", "0", "-q", "--dump-values", "-"};
+  const std::vector<std::string> base = {"bake",          in, "--source-vertex", "0", "-q",
+                                         "--dump-values", "-"};
   std::vector<std::string> one = base, all = base;
   one.insert(one.end(), {"-o", dir + "/one.glb", "-t", "1"});
   all.insert(all.end(), {"-o", dir + "/all.glb"});
@@ -100,15 +101,18 @@ TEST_CASE("agmap bake --threads: the same values on one thread as on all") {
   REQUIRE(a.exit_code == 0);
   REQUIRE(b.exit_code == 0);
   CHECK(a.out == b.out);
-  CHECK(run_agmap({"bake", in, "-o", dir + "/x.glb", "--source-vertex", "0", "--threads", "0"}).exit_code == 2);
+  CHECK(run_agmap({"bake", in, "-o", dir + "/x.glb", "--source-vertex", "0", "--threads", "0"})
+            .exit_code == 2);
 }
 
 TEST_CASE("agmap inspect: PLY files, text and JSON") {
   const std::string dir = scratch_dir("cli_inspect_ply");
-  write_text(dir + "/tri.ply",
-             "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
-             "property float quality\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n"
-             "0 0 0 1\n1 0 0 2\n0 1 0 3\n3 0 1 2\n");
+  write_text(
+      dir + "/tri.ply",
+      "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float "
+      "z\n"
+      "property float quality\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n"
+      "0 0 0 1\n1 0 0 2\n0 1 0 3\n3 0 1 2\n");
   const RunResult j = run_agmap({"inspect", dir + "/tri.ply", "--json"});
   INFO(j.err);
   REQUIRE(j.exit_code == 0);
@@ -129,8 +133,9 @@ TEST_CASE("agmap inspect: PLY files, text and JSON") {
 
 TEST_CASE("agmap bake: progress inside the solve, a plain line per 10% accepted") {
   const std::string dir = scratch_dir("cli_solve_progress");
-  const RunResult r = run_agmap({"bake", shared_data("gltf/Duck/glTF-Binary/Duck.glb"), "-o", dir + "/duck.glb",
-                                 "--source-vertex", "0", "--metric", "euclidean"});
+  const RunResult r =
+      run_agmap({"bake", shared_data("gltf/Duck/glTF-Binary/Duck.glb"), "-o", dir + "/duck.glb",
+                 "--source-vertex", "0", "--metric", "euclidean"});
   INFO(r.out << r.err);
   REQUIRE(r.exit_code == 0);
   std::istringstream lines(r.out);
@@ -148,8 +153,8 @@ TEST_CASE("agmap bake: progress inside the solve, a plain line per 10% accepted"
     if (accepted == 50) middle = line.find(" s left") != std::string::npos;
     CHECK(line.rfind("agmap: [", 0) == 0);  // the form the Blender addon parses
   }
-  CHECK(middle);               // "solve: 50% accepted, ~N s left"
-  CHECK(solve_lines >= 10);    // 0%, 10%, ..., 90% (the Duck's one component is reached whole)
+  CHECK(middle);             // "solve: 50% accepted, ~N s left"
+  CHECK(solve_lines >= 10);  // 0%, 10%, ..., 90% (the Duck's one component is reached whole)
   CHECK(solve_lines <= 11);
 }
 
@@ -159,14 +164,16 @@ TEST_CASE("agmap bake: PLY output carries quality = ag_distance, which MeshLab s
   {
     std::ostringstream f;
     const int n = 800;
-    f << "ply\nformat ascii 1.0\nelement vertex " << n << "\nproperty float x\nproperty float y\nproperty float z\nend_header\n";
+    f << "ply\nformat ascii 1.0\nelement vertex " << n
+      << "\nproperty float x\nproperty float y\nproperty float z\nend_header\n";
     for (int i = 0; i < n; ++i) {  // a Fibonacci sphere: evenly spread, deterministic
       const double z = 1 - (2.0 * i + 1) / n, r = std::sqrt(1 - z * z), phi = i * 2.399963229728653;
       f << r * std::cos(phi) << ' ' << r * std::sin(phi) << ' ' << z << '\n';
     }
     write_text(in, f.str());
   }
-  const RunResult r = run_agmap({"bake", in, "-o", out, "--source-vertex", "0", "--metric", "euclidean", "-q"});
+  const RunResult r =
+      run_agmap({"bake", in, "-o", out, "--source-vertex", "0", "--metric", "euclidean", "-q"});
   INFO(r.err);
   REQUIRE(r.exit_code == 0);
   std::istringstream text(read_text(out));
@@ -174,7 +181,9 @@ TEST_CASE("agmap bake: PLY output carries quality = ag_distance, which MeshLab s
   std::vector<std::string> props;
   while (std::getline(text, line) && line != "end_header")
     if (line.rfind("property ", 0) == 0) props.push_back(line.substr(line.rfind(' ') + 1));
-  const auto column = [&](const std::string& name) { return std::find(props.begin(), props.end(), name) - props.begin(); };
+  const auto column = [&](const std::string& name) {
+    return std::find(props.begin(), props.end(), name) - props.begin();
+  };
   const size_t q = column("quality"), d = column("ag_distance");
   REQUIRE(q < props.size());
   REQUIRE(d < props.size());

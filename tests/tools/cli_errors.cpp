@@ -1,12 +1,10 @@
 // End to end: the agmap binary on broken input and bad usage. Each broken input must give exit
 // code 1, exactly one line on stderr naming the file, no output file, and an unchanged input.
 #include <catch2/catch.hpp>
-
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <limits>
-
 #include <nlohmann/json.hpp>
 
 #include "support/gltf_builder.h"
@@ -20,7 +18,7 @@ namespace {
 
 struct BrokenInput {
   std::string name;
-  std::string path;       // the input given to agmap
+  std::string path;  // the input given to agmap
 };
 
 // A quad of two triangles, valid, as the base the broken variants start from.
@@ -48,13 +46,15 @@ std::vector<BrokenInput> broken_inputs(const std::string& dir) {
     doc["accessors"][0]["count"] = 1000;
     add("an accessor past its buffer", "past_buffer.gltf", doc.dump());
   }
-  add("out-of-range indices", "bad_index.gltf", gltf_with_triangles(quad_positions(), {0, 1, 2, 0, 2, 99}));
+  add("out-of-range indices", "bad_index.gltf",
+      gltf_with_triangles(quad_positions(), {0, 1, 2, 0, 2, 99}));
   {
     auto p = quad_positions();
     p[4] = std::numeric_limits<float>::quiet_NaN();
     add("NaN positions", "nan.gltf", gltf_with_triangles(p, quad_indices()));
   }
-  add("only degenerate faces", "degenerate.gltf", gltf_with_triangles(quad_positions(), {0, 0, 1, 2, 2, 3}));
+  add("only degenerate faces", "degenerate.gltf",
+      gltf_with_triangles(quad_positions(), {0, 0, 1, 2, 2, 3}));
   add("no meshes", "no_meshes.gltf", R"({"asset": {"version": "2.0"}, "scenes": [{"nodes": []}]})");
   add("an OBJ with no faces", "no_faces.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\n");
   add("an OBJ with bad numbers", "bad_numbers.obj", "v 0 0 0\nv 1 zero 0\nv 0 1 0\nf 1 2 3\n");
@@ -75,7 +75,8 @@ TEST_CASE("agmap bake: every broken input fails with one line naming the file an
       const bool existed = fs::exists(c.path);
       const std::string before = existed && fs::is_regular_file(c.path) ? read_text(c.path) : "";
       std::vector<std::string> args{command, c.path};
-      if (std::string(command) == "bake") args.insert(args.end(), {"-o", out, "--source-vertex", "0", "--metric", "euclidean"});
+      if (std::string(command) == "bake")
+        args.insert(args.end(), {"-o", out, "--source-vertex", "0", "--metric", "euclidean"});
       const RunResult r = run_agmap(args);
       CHECK(r.exit_code == 1);
       const auto lines = r.err_lines();
@@ -96,7 +97,7 @@ TEST_CASE("agmap: bad usage exits with 2") {
   const std::vector<std::vector<std::string>> cases = {
       {},
       {"no-such-command"},
-      {"bake", in},                                             // no -o
+      {"bake", in},  // no -o
       {"bake", in, "-o", out, "--no-such-flag"},
       {"bake", in, "-o", out, "--source-vertex", "0", "--metric", "spherical"},
       {"bake", in, "-o", out, "--source-vertex", "0", "--sigma", "-1"},
@@ -123,10 +124,10 @@ TEST_CASE("agmap bake: job errors that depend on the input exit with 1") {
     std::string output;
     std::vector<std::string> extra;
   };
-  for (const Case& c : std::vector<Case>{
-           {out, {"--source-vertex", "24"}},  // Box has 24 vertices: 0..23
-           {out, {}},                         // no source at all
-           {dir + "/out.png", {"--source-vertex", "0"}}}) {
+  for (const Case& c :
+       std::vector<Case>{{out, {"--source-vertex", "24"}},  // Box has 24 vertices: 0..23
+                         {out, {}},                         // no source at all
+                         {dir + "/out.png", {"--source-vertex", "0"}}}) {
     std::vector<std::string> args{"bake", in, "-o", c.output, "--metric", "euclidean"};
     args.insert(args.end(), c.extra.begin(), c.extra.end());
     const RunResult r = run_agmap(args);

@@ -1,15 +1,13 @@
 // End to end: curves through point clouds with the built agmap. A real asset (Spot, an OBJ) baked
 // with --as-points writes AG_isocontours and AG_paths line nodes as a mesh bake does, clean for
 // the Khronos validator; a PLY cloud writes its curves to --curves-json (a PLY holds no lines).
-#include <catch2/catch.hpp>
-
 #include <tiny_gltf.h>
 
+#include <catch2/catch.hpp>
 #include <cmath>
 #include <fstream>
-#include <random>
-
 #include <nlohmann/json.hpp>
+#include <random>
 
 #include "support/paths.h"
 #include "support/run.h"
@@ -22,9 +20,26 @@ TEST_CASE("agmap bake --as-points: Spot with isocontours and paths as glTF line 
   const std::string dir = scratch_dir("cloud_curves_spot");
   const std::string in = shared_data("meshes/spot/spot.obj");
   const std::string out = dir + "/spot.glb";
-  const RunResult r = run_agmap({"bake", in, "-o", out, "--as-points", "--source-vertex", "0", "--metric",
-                                 "euclidean", "--isocontours", "6", "--paths", "3", "--path-from", "1500",
-                                 "--curves-json", dir + "/c.json", "--report", dir + "/r.json", "--quiet"});
+  const RunResult r = run_agmap({"bake",
+                                 in,
+                                 "-o",
+                                 out,
+                                 "--as-points",
+                                 "--source-vertex",
+                                 "0",
+                                 "--metric",
+                                 "euclidean",
+                                 "--isocontours",
+                                 "6",
+                                 "--paths",
+                                 "3",
+                                 "--path-from",
+                                 "1500",
+                                 "--curves-json",
+                                 dir + "/c.json",
+                                 "--report",
+                                 dir + "/r.json",
+                                 "--quiet"});
   INFO(r.err);
   REQUIRE(r.exit_code == 0);
   const ValidatorReport v = validate_gltf(out);
@@ -60,7 +75,8 @@ TEST_CASE("agmap bake --as-points: Spot with isocontours and paths as glTF line 
     ++paths;
     CHECK(c["source"] == 0);
     CHECK(c["values"].back().get<double>() == 0);
-    for (size_t i = 1; i < c["values"].size(); ++i) CHECK(c["values"][i].get<double>() < c["values"][i - 1].get<double>());
+    for (size_t i = 1; i < c["values"].size(); ++i)
+      CHECK(c["values"][i].get<double>() < c["values"][i - 1].get<double>());
   }
   CHECK(paths == 4);
   const json report = json::parse(read_text(dir + "/r.json"));
@@ -85,16 +101,17 @@ TEST_CASE("agmap bake: a PLY sphere cloud with --curves-json") {
     }
   }
   // Without --curves-json the curves would have nowhere to go: refused, nothing written.
-  RunResult r = run_agmap({"bake", in, "-o", out, "--source-vertex", "0", "--metric", "euclidean", "--levels", "1"});
+  RunResult r = run_agmap(
+      {"bake", in, "-o", out, "--source-vertex", "0", "--metric", "euclidean", "--levels", "1"});
   CHECK(r.exit_code == 1);
   CHECK(r.err.find("--curves-json") != std::string::npos);
-  r = run_agmap({"bake", in, "-o", out, "--source-vertex", "0", "--metric", "euclidean", "--ridges", "--curves-json",
-                 dir + "/c.json"});
+  r = run_agmap({"bake", in, "-o", out, "--source-vertex", "0", "--metric", "euclidean", "--ridges",
+                 "--curves-json", dir + "/c.json"});
   CHECK(r.exit_code == 1);
   CHECK(r.err.find("not made on point clouds") != std::string::npos);
 
-  r = run_agmap({"bake", in, "-o", out, "--source-vertex", "0", "--metric", "euclidean", "--levels", "0.5,1.5",
-                 "--path-from", "7", "--curves-json", dir + "/c.json", "--quiet"});
+  r = run_agmap({"bake", in, "-o", out, "--source-vertex", "0", "--metric", "euclidean", "--levels",
+                 "0.5,1.5", "--path-from", "7", "--curves-json", dir + "/c.json", "--quiet"});
   INFO(r.err);
   REQUIRE(r.exit_code == 0);
   CHECK(read_text(out).find(" ag_distance\n") != std::string::npos);

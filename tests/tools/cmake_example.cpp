@@ -1,7 +1,6 @@
 // The CMake module end to end: samples/cmake_project bakes its asset as a build step, a second
 // build does nothing, and touching the input rebakes it.
 #include <catch2/catch.hpp>
-
 #include <chrono>
 #include <filesystem>
 #include <thread>
@@ -19,7 +18,8 @@ TEST_CASE("cmake/AgmapBake.cmake: a project whose build step bakes assets") {
   fs::copy(source_dir("samples"), dir + "/samples", fs::copy_options::recursive);
   fs::copy(source_dir("cmake"), dir + "/cmake", fs::copy_options::recursive);
   const std::string build = dir + "/build";
-  RunResult conf = run({"cmake", "-S", dir + "/samples/cmake_project", "-B", build, "-DAGMAP_EXECUTABLE=" + agmap_binary()});
+  RunResult conf = run({"cmake", "-S", dir + "/samples/cmake_project", "-B", build,
+                        "-DAGMAP_EXECUTABLE=" + agmap_binary()});
   INFO(conf.out << conf.err);
   REQUIRE(conf.exit_code == 0);
   RunResult first = run({"cmake", "--build", build});

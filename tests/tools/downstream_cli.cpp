@@ -3,10 +3,9 @@
 // and the --map-texcoord set; gltfpack 1.3 drops the attributes ("ignoring custom attribute") and
 // keeps the set with -kv, exactly with -vtf. Values are compared vertex by vertex, matched by the
 // asset's own UVs where the tool reorders vertices. docs/outputs.md lists which flags keep what.
-#include <catch2/catch.hpp>
-
 #include <tiny_gltf.h>
 
+#include <catch2/catch.hpp>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -51,11 +50,29 @@ std::vector<double> values(const tinygltf::Model& m, int index) {
       const unsigned char* p = base + i * stride + c * size;
       double x = 0;
       switch (a.componentType) {
-        case TINYGLTF_COMPONENT_TYPE_FLOAT: { float f; std::memcpy(&f, p, 4); x = f; break; }
-        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: x = *p / (a.normalized ? 255.0 : 1.0); break;
-        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: { uint16_t s; std::memcpy(&s, p, 2); x = s / (a.normalized ? 65535.0 : 1.0); break; }
-        case TINYGLTF_COMPONENT_TYPE_SHORT: { int16_t s; std::memcpy(&s, p, 2); x = a.normalized ? std::max(s / 32767.0, -1.0) : s; break; }
-        default: FAIL("component type " << a.componentType);
+        case TINYGLTF_COMPONENT_TYPE_FLOAT: {
+          float f;
+          std::memcpy(&f, p, 4);
+          x = f;
+          break;
+        }
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE:
+          x = *p / (a.normalized ? 255.0 : 1.0);
+          break;
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: {
+          uint16_t s;
+          std::memcpy(&s, p, 2);
+          x = s / (a.normalized ? 65535.0 : 1.0);
+          break;
+        }
+        case TINYGLTF_COMPONENT_TYPE_SHORT: {
+          int16_t s;
+          std::memcpy(&s, p, 2);
+          x = a.normalized ? std::max(s / 32767.0, -1.0) : s;
+          break;
+        }
+        default:
+          FAIL("component type " << a.componentType);
       }
       out.push_back(x);
     }
@@ -99,8 +116,9 @@ Baked baked_duck(const std::string& path) {
 TEST_CASE("agmap bake --map-texcoord: u = _AG_DISTANCE, v = _AG_REACHED, on the next free set") {
   const std::string dir = scratch_dir("downstream_texcoord");
   const std::string out = dir + "/duck.glb";
-  const RunResult r = run_agmap({"bake", shared_data("gltf/Duck/glTF-Binary/Duck.glb"), "-o", out, "--source-vertex", "0",
-                                 "--metric", "euclidean", "--map-texcoord", "-q"});
+  const RunResult r =
+      run_agmap({"bake", shared_data("gltf/Duck/glTF-Binary/Duck.glb"), "-o", out,
+                 "--source-vertex", "0", "--metric", "euclidean", "--map-texcoord", "-q"});
   INFO(r.err);
   REQUIRE(r.exit_code == 0);
   const ValidatorReport v = validate_gltf(out);
@@ -127,8 +145,8 @@ TEST_CASE("agmap bake --map-texcoord: u = _AG_DISTANCE, v = _AG_REACHED, on the 
 TEST_CASE("downstream: glTF-Transform copy keeps _AG_DISTANCE, _AG_REACHED and the map set") {
   const std::string dir = scratch_dir("downstream_gltf_transform");
   const std::string out = dir + "/duck.glb", copied = dir + "/copied.glb";
-  REQUIRE(run_agmap({"bake", shared_data("gltf/Duck/glTF-Binary/Duck.glb"), "-o", out, "--source-vertex", "0", "--metric",
-                     "euclidean", "--map-texcoord", "-q"})
+  REQUIRE(run_agmap({"bake", shared_data("gltf/Duck/glTF-Binary/Duck.glb"), "-o", out,
+                     "--source-vertex", "0", "--metric", "euclidean", "--map-texcoord", "-q"})
               .exit_code == 0);
   const RunResult r = run({tool("gltf-transform"), "copy", out, copied});
   INFO(r.out << r.err);
@@ -143,17 +161,19 @@ TEST_CASE("downstream: glTF-Transform copy keeps _AG_DISTANCE, _AG_REACHED and t
   for (size_t i = 0; i < a.distance.size(); ++i) CHECK(uv[2 * i] == a.distance[i]);
 }
 
-TEST_CASE("downstream: gltfpack drops _AG_* attributes; with -kv -vtf it keeps the map set exactly") {
+TEST_CASE(
+    "downstream: gltfpack drops _AG_* attributes; with -kv -vtf it keeps the map set exactly") {
   const std::string dir = scratch_dir("downstream_gltfpack");
   const std::string out = dir + "/duck.glb";
-  REQUIRE(run_agmap({"bake", shared_data("gltf/Duck/glTF-Binary/Duck.glb"), "-o", out, "--source-vertex", "0", "--metric",
-                     "euclidean", "--map-texcoord", "-q"})
+  REQUIRE(run_agmap({"bake", shared_data("gltf/Duck/glTF-Binary/Duck.glb"), "-o", out,
+                     "--source-vertex", "0", "--metric", "euclidean", "--map-texcoord", "-q"})
               .exit_code == 0);
   // The map by the Duck's own UV (gltfpack bakes node transforms into positions and quantizes
   // them; with -vtf it keeps texture coordinates as floats, so TEXCOORD_0 finds each vertex).
   const tinygltf::Model in = load(out);
   const tinygltf::Primitive& ip = in.meshes[0].primitives[0];
-  const std::vector<double> in_uv = values(in, attribute(ip, "TEXCOORD_0")), in_u = values(in, attribute(ip, "_AG_DISTANCE"));
+  const std::vector<double> in_uv = values(in, attribute(ip, "TEXCOORD_0")),
+                            in_u = values(in, attribute(ip, "_AG_DISTANCE"));
   std::map<std::pair<double, double>, double> at;
   std::map<std::pair<double, double>, int> uses;
   for (size_t i = 0; i < in_u.size(); ++i) {
@@ -166,7 +186,8 @@ TEST_CASE("downstream: gltfpack drops _AG_* attributes; with -kv -vtf it keeps t
   const RunResult plain = run({tool("gltfpack"), "-i", out, "-o", dir + "/plain.glb"});
   INFO(plain.out << plain.err);
   REQUIRE(plain.exit_code == 0);
-  CHECK((plain.out + plain.err).find("ignoring custom attribute _AG_DISTANCE") != std::string::npos);
+  CHECK((plain.out + plain.err).find("ignoring custom attribute _AG_DISTANCE") !=
+        std::string::npos);
   CHECK(attribute(load(dir + "/plain.glb").meshes[0].primitives[0], "TEXCOORD_1") < 0);
 
   const std::string packed = dir + "/packed.glb";
@@ -180,7 +201,8 @@ TEST_CASE("downstream: gltfpack drops _AG_* attributes; with -kv -vtf it keeps t
     for (const tinygltf::Primitive& p : mesh.primitives) {
       CHECK(attribute(p, "_AG_DISTANCE") < 0);
       REQUIRE(attribute(p, "TEXCOORD_1") >= 0);
-      const std::vector<double> uv0 = values(m, attribute(p, "TEXCOORD_0")), uv = values(m, attribute(p, "TEXCOORD_1"));
+      const std::vector<double> uv0 = values(m, attribute(p, "TEXCOORD_0")),
+                                uv = values(m, attribute(p, "TEXCOORD_1"));
       for (size_t i = 0; i < uv.size() / 2; ++i) {
         ++total;
         const std::pair<double, double> key{uv0[2 * i], uv0[2 * i + 1]};

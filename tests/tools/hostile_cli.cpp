@@ -3,7 +3,6 @@
 // temporary file), and leave the input unchanged; none may crash (exit 139 was the deep glTF)
 // or end in "internal error" (std::bad_alloc was the huge counts).
 #include <catch2/catch.hpp>
-
 #include <filesystem>
 
 #include "io/broken_inputs.h"
@@ -13,7 +12,9 @@
 using namespace agmap::test;
 namespace fs = std::filesystem;
 
-TEST_CASE("agmap bake, inspect: hostile inputs exit 1 with one line naming the file and the field, no output") {
+TEST_CASE(
+    "agmap bake, inspect: hostile inputs exit 1 with one line naming the file and the field, no "
+    "output") {
   const std::string dir = scratch_dir("cli_hostile");
   for (const HostileInput& c : hostile_inputs()) {
     const std::string input = dir + "/" + c.file;
@@ -24,8 +25,10 @@ TEST_CASE("agmap bake, inspect: hostile inputs exit 1 with one line naming the f
       if (ply && std::string(command) == "inspect") continue;  // inspect reads meshes only
       INFO(c.file << " (" << command << ") should fail with '" << c.problem << "'");
       std::vector<std::string> args{command, input};
-      if (std::string(command) == "bake") args.insert(args.end(), {"-o", out, "--source-vertex", "0", "--metric", "euclidean"});
-      if (std::string(command) == "bake" && !ply) args.insert(args.end(), {"--texture", dir + "/out.png"});
+      if (std::string(command) == "bake")
+        args.insert(args.end(), {"-o", out, "--source-vertex", "0", "--metric", "euclidean"});
+      if (std::string(command) == "bake" && !ply)
+        args.insert(args.end(), {"--texture", dir + "/out.png"});
       const RunResult r = run_agmap(args);
       INFO(r.err);
       CHECK(r.exit_code == 1);
@@ -46,13 +49,15 @@ TEST_CASE("agmap bake, inspect: hostile inputs exit 1 with one line naming the f
 TEST_CASE("agmap batch: a manifest nesting 100,000 arrays exits 1 with one line, no crash") {
   const std::string dir = scratch_dir("cli_hostile_manifest");
   const std::string manifest = dir + "/jobs.json";
-  write_text(manifest, "{\"jobs\": [{\"input\": \"a.glb\", \"output\": \"o.glb\", \"levels\": " + nested_arrays(100000) + "}]}");
+  write_text(manifest, "{\"jobs\": [{\"input\": \"a.glb\", \"output\": \"o.glb\", \"levels\": " +
+                           nested_arrays(100000) + "}]}");
   const RunResult r = run_agmap({"batch", manifest});
   INFO(r.err);
   CHECK(r.exit_code == 1);
   const auto lines = r.err_lines();
   REQUIRE(lines.size() == 1);
   CHECK(lines[0] == "agmap: " + manifest +
-                        ": the manifest nests arrays and objects deeper than 256 levels at 'jobs[0].levels[0][0][0][0][0]...'");
+                        ": the manifest nests arrays and objects deeper than 256 levels at "
+                        "'jobs[0].levels[0][0][0][0][0]...'");
   CHECK(!fs::exists(dir + "/o.glb"));
 }

@@ -2,7 +2,6 @@
 // libOpenImageIO only when it writes an image, through the agmap_oiio module; a module that
 // cannot be loaded is one error line, exit 1 and no output.
 #include <catch2/catch.hpp>
-
 #include <filesystem>
 #include <fstream>
 
@@ -38,8 +37,9 @@ TEST_CASE("image module: --version and a bake without textures never map libOpen
   CHECK_FALSE(mapped(version, "libagmap_oiio"));
 
   const std::string dir = scratch_dir("image_module_plain");
-  const RunResult bake = run_traced({"bake", shared_data("gltf/Box/glTF-Binary/Box.glb"), "-o", dir + "/out.glb",
-                                     "--metric", "euclidean", "--source-vertex", "0", "--quiet"});
+  const RunResult bake =
+      run_traced({"bake", shared_data("gltf/Box/glTF-Binary/Box.glb"), "-o", dir + "/out.glb",
+                  "--metric", "euclidean", "--source-vertex", "0", "--quiet"});
   CHECK(bake.exit_code == 0);
   CHECK(fs::exists(dir + "/out.glb"));
   REQUIRE(mapped(bake, "libc.so"));
@@ -48,9 +48,10 @@ TEST_CASE("image module: --version and a bake without textures never map libOpen
 
 TEST_CASE("image module: a texture bake maps it and writes the images") {
   const std::string dir = scratch_dir("image_module_texture");
-  const RunResult r = run_traced({"bake", shared_data("gltf/Box/glTF-Binary/Box.glb"), "-o", dir + "/out.glb",
-                                  "--metric", "euclidean", "--source-vertex", "0", "--texture", dir + "/t.exr",
-                                  "--texture-size", "64", "--preview", dir + "/p.png", "--quiet"});
+  const RunResult r =
+      run_traced({"bake", shared_data("gltf/Box/glTF-Binary/Box.glb"), "-o", dir + "/out.glb",
+                  "--metric", "euclidean", "--source-vertex", "0", "--texture", dir + "/t.exr",
+                  "--texture-size", "64", "--preview", dir + "/p.png", "--quiet"});
   CHECK(r.exit_code == 0);
   CHECK(mapped(r, "libagmap_oiio.so"));
   CHECK(mapped(r, "libOpenImageIO"));
@@ -72,9 +73,9 @@ TEST_CASE("image module: when it cannot be loaded, one line, exit 1, no output")
   write_text(not_a_library, "not an ELF file\n");
   for (const std::string& module : {dir + "/nowhere/libagmap_oiio.so", not_a_library}) {
     const RunResult r = run({"env", "AGMAP_OIIO_MODULE=" + module, agmap_binary(), "bake",
-                             shared_data("gltf/Box/glTF-Binary/Box.glb"), "-o", dir + "/out.glb", "--metric",
-                             "euclidean", "--source-vertex", "0", "--texture", dir + "/t.png", "--texture-size", "64",
-                             "--quiet"});
+                             shared_data("gltf/Box/glTF-Binary/Box.glb"), "-o", dir + "/out.glb",
+                             "--metric", "euclidean", "--source-vertex", "0", "--texture",
+                             dir + "/t.png", "--texture-size", "64", "--quiet"});
     CHECK(r.exit_code == 1);
     REQUIRE(r.err_lines().size() == 1);
     const std::string line = r.err_lines()[0];

@@ -2,10 +2,8 @@
 // asset.extras.agmap) and re-bakes of agmap's own outputs, which replace what the earlier bake
 // wrote: bake(bake(x)) has the structure of bake(x). Every output goes through the validator.
 #include <catch2/catch.hpp>
-
 #include <fstream>
 #include <iterator>
-
 #include <nlohmann/json.hpp>
 
 #include "support/paths.h"
@@ -44,7 +42,8 @@ ojson structure(const ojson& j) {
     for (const ojson& m : j["meshes"])
       for (const ojson& p : m["primitives"]) {
         ojson names = ojson::array();
-        for (auto it = p["attributes"].begin(); it != p["attributes"].end(); ++it) names.push_back(it.key());
+        for (auto it = p["attributes"].begin(); it != p["attributes"].end(); ++it)
+          names.push_back(it.key());
         s["primitives"].push_back({names, p.value("mode", 4), p.value("material", -1)});
       }
   s["extensionsUsed"] = j.value("extensionsUsed", ojson::array());
@@ -93,29 +92,46 @@ TEST_CASE("agmap --version: the version and the build's identity, the git commit
 TEST_CASE("agmap bake: asset.generator is agmap's, the input's goes to extras with the build") {
   const std::string dir = scratch_dir("provenance_generator");
   const std::string in = shared_data("gltf/Duck/glTF-Binary/Duck.glb");
-  const RunResult r = run_agmap({"bake", in, "-o", dir + "/a.glb", "--source-vertex", "0", "--metric", "euclidean", "-q"});
+  const RunResult r = run_agmap(
+      {"bake", in, "-o", dir + "/a.glb", "--source-vertex", "0", "--metric", "euclidean", "-q"});
   INFO(r.err);
   REQUIRE(r.exit_code == 0);
   const ojson j = read_gltf_json(dir + "/a.glb");
   const std::string version = run_agmap({"--version"}).out;
   CHECK(j["asset"]["generator"] == version.substr(0, version.find('\n')));
-  CHECK(j["asset"]["extras"]["agmap"]["input_generator"] == read_gltf_json(in)["asset"]["generator"]);
+  CHECK(j["asset"]["extras"]["agmap"]["input_generator"] ==
+        read_gltf_json(in)["asset"]["generator"]);
   CHECK(j["asset"]["extras"]["agmap"]["build"] == build_id_of_version(version));
   CHECK(validate_gltf(dir + "/a.glb").errors == 0);
 
   // A re-bake keeps the first tool's name.
-  REQUIRE(run_agmap({"bake", dir + "/a.glb", "-o", dir + "/b.glb", "--source-vertex", "0", "--metric", "euclidean", "-q"})
+  REQUIRE(run_agmap({"bake", dir + "/a.glb", "-o", dir + "/b.glb", "--source-vertex", "0",
+                     "--metric", "euclidean", "-q"})
               .exit_code == 0);
-  CHECK(read_gltf_json(dir + "/b.glb")["asset"]["extras"]["agmap"]["input_generator"] == "COLLADA2GLTF");
+  CHECK(read_gltf_json(dir + "/b.glb")["asset"]["extras"]["agmap"]["input_generator"] ==
+        "COLLADA2GLTF");
 }
 
-TEST_CASE("agmap bake: a re-bake of an agmap output replaces its attributes, nodes, materials and images") {
+TEST_CASE(
+    "agmap bake: a re-bake of an agmap output replaces its attributes, nodes, materials and "
+    "images") {
   const std::string dir = scratch_dir("provenance_rebake");
   const std::string in = shared_data("gltf/Duck/glTF-Binary/Duck.glb");
-  const std::vector<std::string> full = {"--source-vertex", "0",   "--metric",          "euclidean", "--isocontours",
-                                         "5",               "--paths", "3", "--direction-attribute", "--embed-texture",
-                                         "--texture-size",  "256", "-q"};
-  auto bake = [&](const std::string& from, const std::string& to, const std::vector<std::string>& flags) {
+  const std::vector<std::string> full = {"--source-vertex",
+                                         "0",
+                                         "--metric",
+                                         "euclidean",
+                                         "--isocontours",
+                                         "5",
+                                         "--paths",
+                                         "3",
+                                         "--direction-attribute",
+                                         "--embed-texture",
+                                         "--texture-size",
+                                         "256",
+                                         "-q"};
+  auto bake = [&](const std::string& from, const std::string& to,
+                  const std::vector<std::string>& flags) {
     std::vector<std::string> args = {"bake", from, "-o", to};
     args.insert(args.end(), flags.begin(), flags.end());
     const RunResult r = run_agmap(args);
@@ -136,8 +152,15 @@ TEST_CASE("agmap bake: a re-bake of an agmap output replaces its attributes, nod
 
   // A re-bake with fewer outputs has the structure of that bake of the original. (Not after a
   // texture bake: its UV atlas copied vertices along the chart seams, and those copies stay.)
-  const std::vector<std::string> curves = {"--source-vertex", "0", "--metric", "euclidean", "--isocontours", "5",
-                                           "--direction-attribute", "--map-texcoord", "-q"};
+  const std::vector<std::string> curves = {"--source-vertex",
+                                           "0",
+                                           "--metric",
+                                           "euclidean",
+                                           "--isocontours",
+                                           "5",
+                                           "--direction-attribute",
+                                           "--map-texcoord",
+                                           "-q"};
   const std::vector<std::string> plain = {"--source-vertex", "0", "--metric", "euclidean", "-q"};
   bake(in, dir + "/curves.glb", curves);
   bake(in, dir + "/plain.glb", plain);
@@ -155,7 +178,8 @@ TEST_CASE("agmap bake: Draco input leaves no unused compressed buffer view") {
   const std::string in = shared_data("gltf/Box/glTF-Draco-Binary/Box_Draco.glb");
   const ojson input = read_gltf_json(in);
   REQUIRE(input["extensionsUsed"] == ojson::array({"KHR_draco_mesh_compression"}));
-  const RunResult r = run_agmap({"bake", in, "-o", dir + "/box.glb", "--source-vertex", "0", "--metric", "euclidean", "-q"});
+  const RunResult r = run_agmap(
+      {"bake", in, "-o", dir + "/box.glb", "--source-vertex", "0", "--metric", "euclidean", "-q"});
   INFO(r.err);
   REQUIRE(r.exit_code == 0);
   const ojson j = read_gltf_json(dir + "/box.glb");

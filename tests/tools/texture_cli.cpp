@@ -1,17 +1,16 @@
 // End to end: `agmap bake --texture/--preview/--embed-texture` on an asset with UVs (Duck) and one
 // without (Box, which gets an atlas), read back with OpenImageIO and the glTF-Validator.
-#include <catch2/catch.hpp>
+#include <OpenImageIO/imageio.h>
 
+#include <catch2/catch.hpp>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
-
-#include <OpenImageIO/imageio.h>
-#include <nlohmann/json.hpp>
 
 #include "agmap/io/accessor.h"
 #include "agmap/io/asset.h"
@@ -54,7 +53,9 @@ std::string without_agmap_marker(const std::string& glb, const std::string& copy
 struct Image {
   int width = 0, height = 0, channels = 0;
   std::vector<float> pixels;  // as floats: 16-bit values come as [0, 1]
-  float at(int x, int y, int c = 0) const { return pixels[(static_cast<size_t>(y) * width + x) * channels + c]; }
+  float at(int x, int y, int c = 0) const {
+    return pixels[(static_cast<size_t>(y) * width + x) * channels + c];
+  }
 };
 
 Image read_image(const std::string& path) {
@@ -86,18 +87,23 @@ struct Corners {
 };
 
 // The largest gradient (value per texel) of the linear interpolant over the triangles whose UV
-// bounding box comes within one texel of p: how far a texel centre near p can differ from p's value.
+// bounding box comes within one texel of p: how far a texel centre near p can differ from p's
+// value.
 double local_gradient(const Corners& c, const Eigen::Vector2d& p, int size) {
   double g = 0;
   for (Eigen::Index t = 0; t < c.uv.rows() / 3; ++t) {
-    Eigen::Vector2d a = c.uv.row(3 * t) * size, b = c.uv.row(3 * t + 1) * size, d = c.uv.row(3 * t + 2) * size;
-    const Eigen::Vector2d lo = a.cwiseMin(b).cwiseMin(d), hi = a.cwiseMax(b).cwiseMax(d), q = p * size;
-    if (q.x() < lo.x() - 1 || q.x() > hi.x() + 1 || q.y() < lo.y() - 1 || q.y() > hi.y() + 1) continue;
+    Eigen::Vector2d a = c.uv.row(3 * t) * size, b = c.uv.row(3 * t + 1) * size,
+                    d = c.uv.row(3 * t + 2) * size;
+    const Eigen::Vector2d lo = a.cwiseMin(b).cwiseMin(d), hi = a.cwiseMax(b).cwiseMax(d),
+                          q = p * size;
+    if (q.x() < lo.x() - 1 || q.x() > hi.x() + 1 || q.y() < lo.y() - 1 || q.y() > hi.y() + 1)
+      continue;
     const Eigen::Vector2d e1 = b - a, e2 = d - a;
     const double det = e1.x() * e2.y() - e1.y() * e2.x();
     if (std::abs(det) < 1e-12) continue;
     const double f1 = c.value[3 * t + 1] - c.value[3 * t], f2 = c.value[3 * t + 2] - c.value[3 * t];
-    const Eigen::Vector2d grad((f1 * e2.y() - f2 * e1.y()) / det, (f2 * e1.x() - f1 * e2.x()) / det);
+    const Eigen::Vector2d grad((f1 * e2.y() - f2 * e1.y()) / det,
+                               (f2 * e1.x() - f1 * e2.x()) / det);
     g = std::max(g, grad.norm());
   }
   return g;
@@ -110,11 +116,13 @@ double check_texels_at_corners(const Image& exr, const Corners& c) {
   int failed = 0;
   for (Eigen::Index k = 0; k < c.uv.rows(); ++k) {
     const Eigen::Vector2d p = c.uv.row(k);
-    // The texel whose closed square holds the UV (on a texel border: the best of the 2 or 4 that do).
+    // The texel whose closed square holds the UV (on a texel border: the best of the 2 or 4 that
+    // do).
     const double px = p.x() * exr.width, py = p.y() * exr.height;
     int x = std::min(exr.width - 1, static_cast<int>(std::floor(px)));
     int y = std::min(exr.height - 1, static_cast<int>(std::floor(py)));
-    const double tol = local_gradient(c, p, exr.width) * std::sqrt(0.5) + 1e-5 * (1 + std::abs(c.value[k]));
+    const double tol =
+        local_gradient(c, p, exr.width) * std::sqrt(0.5) + 1e-5 * (1 + std::abs(c.value[k]));
     double err = INFINITY;
     const int x0 = x, y0 = y;
     for (int cx : {x0, px == std::floor(px) ? x0 - 1 : x0})
@@ -122,8 +130,9 @@ double check_texels_at_corners(const Image& exr, const Corners& c) {
         if (cx >= 0 && cy >= 0 && std::abs(exr.at(cx, cy) - c.value[k]) < err)
           err = std::abs(exr.at(cx, cy) - c.value[k]), x = cx, y = cy;
     if (!(err <= tol) && failed++ == 0)
-      WARN("corner " << k << " uv (" << p.x() << ", " << p.y() << ") texel (" << x << ", " << y << ") holds "
-                     << exr.at(x, y) << ", the corner " << c.value[k] << ", tolerance " << tol);
+      WARN("corner " << k << " uv (" << p.x() << ", " << p.y() << ") texel (" << x << ", " << y
+                     << ") holds " << exr.at(x, y) << ", the corner " << c.value[k]
+                     << ", tolerance " << tol);
     worst = std::max(worst, err / tol);
   }
   CHECK(failed == 0);
@@ -155,7 +164,8 @@ void check_png_matches_exr(const Image& png, const Image& exr, double lo, double
       if (!finite) continue;
       ++filled;
       const double decoded = lo + png.at(x, y, 0) * (hi - lo);
-      if (std::abs(decoded - exr.at(x, y)) > (hi - lo) / 65535.0 + 1e-5 * std::abs(hi)) ++mismatched;
+      if (std::abs(decoded - exr.at(x, y)) > (hi - lo) / 65535.0 + 1e-5 * std::abs(hi))
+        ++mismatched;
     }
   CHECK(filled > 0);
   CHECK(mismatched == 0);
@@ -165,7 +175,8 @@ void check_png_matches_exr(const Image& png, const Image& exr, double lo, double
 json read_json(const std::string& path) { return json::parse(read_text(path)); }
 
 // Corners of the first mesh of an asset through set `uv_set`, with values per input vertex.
-Corners corners_of(const Asset& asset, int uv_set, const std::vector<double>& value_of_input_vertex) {
+Corners corners_of(const Asset& asset, int uv_set,
+                   const std::vector<double>& value_of_input_vertex) {
   const MeshUV muv = mesh_uv(asset, 0, uv_set);
   REQUIRE(muv.complete);
   Corners c;
@@ -178,7 +189,8 @@ Corners corners_of(const Asset& asset, int uv_set, const std::vector<double>& va
     c.uv.middleRows(rows, pu.corner_uv.rows()) = pu.corner_uv;
     rows += pu.corner_uv.rows();
     for (Eigen::Index k = 0; k < pu.corner_uv.rows(); ++k)
-      c.value.push_back(value_of_input_vertex[asset.meshes[0].primitives[p].first_input_vertex + pu.triangles(k / 3, k % 3)]);
+      c.value.push_back(value_of_input_vertex[asset.meshes[0].primitives[p].first_input_vertex +
+                                              pu.triangles(k / 3, k % 3)]);
   }
   return c;
 }
@@ -191,7 +203,8 @@ Corners output_corners(const std::string& output, int uv_set) {
   const auto& doc = *out.document;
   std::vector<double> d;
   for (const PrimitiveRange& pr : out.meshes[0].primitives) {
-    const std::vector<double> v = read_accessor(doc, doc.model.meshes[0].primitives[pr.primitive].attributes.at("_AG_DISTANCE"));
+    const std::vector<double> v = read_accessor(
+        doc, doc.model.meshes[0].primitives[pr.primitive].attributes.at("_AG_DISTANCE"));
     REQUIRE(static_cast<int>(v.size()) == pr.vertex_count);
     d.insert(d.end(), v.begin(), v.end());
   }
@@ -202,10 +215,11 @@ TEST_CASE("bake --texture: Fox's own UVs, EXR and PNG agree, texels equal vertex
   const std::string dir = scratch_dir("texture_fox");
   const std::string input = shared_data("gltf/Fox/glTF-Binary/Fox.glb");
   auto bake = [&](const std::string& texture, const std::string& tag) {
-    const RunResult r = run_agmap({"bake", input, "-o", dir + "/fox_" + tag + ".glb", "--metric", "euclidean",
-                                   "--source-vertex", "0", "--texture", texture, "--texture-size", "512",
-                                   "--report", dir + "/report_" + tag + ".json", "--dump-values",
-                                   dir + "/values_" + tag + ".txt", "--quiet"});
+    const RunResult r =
+        run_agmap({"bake", input, "-o", dir + "/fox_" + tag + ".glb", "--metric", "euclidean",
+                   "--source-vertex", "0", "--texture", texture, "--texture-size", "512",
+                   "--report", dir + "/report_" + tag + ".json", "--dump-values",
+                   dir + "/values_" + tag + ".txt", "--quiet"});
     INFO(r.err);
     REQUIRE(r.exit_code == 0);
   };
@@ -245,13 +259,16 @@ TEST_CASE("bake --texture: Fox's own UVs, EXR and PNG agree, texels equal vertex
   CHECK(ex["range"][1].get<double>() == Approx(hi));
 }
 
-TEST_CASE("bake --texture: Duck's mirrored UVs overlap, so an atlas becomes TEXCOORD_1; embedded, validator-clean") {
+TEST_CASE(
+    "bake --texture: Duck's mirrored UVs overlap, so an atlas becomes TEXCOORD_1; embedded, "
+    "validator-clean") {
   const std::string dir = scratch_dir("texture_duck");
   const std::string input = shared_data("gltf/Duck/glTF-Binary/Duck.glb");
   const std::string output = dir + "/duck.glb";
-  const RunResult r = run_agmap({"bake", input, "-o", output, "--metric", "euclidean", "--source-vertex", "0",
-                                 "--texture", dir + "/duck.exr", "--texture-size", "512", "--embed-texture",
-                                 "--report", dir + "/report.json", "--quiet"});
+  const RunResult r =
+      run_agmap({"bake", input, "-o", output, "--metric", "euclidean", "--source-vertex", "0",
+                 "--texture", dir + "/duck.exr", "--texture-size", "512", "--embed-texture",
+                 "--report", dir + "/report.json", "--quiet"});
   INFO(r.err);
   REQUIRE(r.exit_code == 0);
   const json t = read_json(dir + "/report.json")["textures"][0];
@@ -272,14 +289,33 @@ TEST_CASE("bake --texture: Duck's mirrored UVs overlap, so an atlas becomes TEXC
   CHECK(out.document->json["asset"]["extras"]["agmap"]["textures"][0]["uv_set"] == 1);
 }
 
-TEST_CASE("bake --texture: Box without UVs gets an atlas as TEXCOORD_0, embedded and validator-clean") {
+TEST_CASE(
+    "bake --texture: Box without UVs gets an atlas as TEXCOORD_0, embedded and validator-clean") {
   const std::string dir = scratch_dir("texture_box");
   const std::string input = shared_data("gltf/Box/glTF-Binary/Box.glb");
   const std::string output = dir + "/box.glb";
-  const RunResult r = run_agmap({"bake", input, "-o", output, "--metric", "euclidean", "--source-vertex", "0",
-                                 "--texture", dir + "/box.exr", "--texture-size", "256", "--padding", "4",
-                                 "--embed-texture", "--preview", dir + "/box_preview.png", "--isocontours", "4",
-                                 "--report", dir + "/report.json", "--quiet"});
+  const RunResult r = run_agmap({"bake",
+                                 input,
+                                 "-o",
+                                 output,
+                                 "--metric",
+                                 "euclidean",
+                                 "--source-vertex",
+                                 "0",
+                                 "--texture",
+                                 dir + "/box.exr",
+                                 "--texture-size",
+                                 "256",
+                                 "--padding",
+                                 "4",
+                                 "--embed-texture",
+                                 "--preview",
+                                 dir + "/box_preview.png",
+                                 "--isocontours",
+                                 "4",
+                                 "--report",
+                                 dir + "/report.json",
+                                 "--quiet"});
   INFO(r.err);
   REQUIRE(r.exit_code == 0);
   const json t = read_json(dir + "/report.json")["textures"][0];
@@ -293,11 +329,13 @@ TEST_CASE("bake --texture: Box without UVs gets an atlas as TEXCOORD_0, embedded
   CHECK(t["atlas"]["flipped"] == 0);
 
   // The new set exists, and has exactly the vertex copies its corners need.
-  const Asset in = load_asset(input), out = load_asset(without_agmap_marker(output, dir + "/box_plain.glb"));
+  const Asset in = load_asset(input),
+              out = load_asset(without_agmap_marker(output, dir + "/box_plain.glb"));
   REQUIRE(out.meshes[0].uv_sets == std::vector<int>{0});
   const MeshUV before = mesh_uv(in, 0, -1), after = mesh_uv(out, 0, 0);
   REQUIRE(after.complete);
-  const int v_in = in.meshes[0].primitives[0].vertex_count, v_out = out.meshes[0].primitives[0].vertex_count;
+  const int v_in = in.meshes[0].primitives[0].vertex_count,
+            v_out = out.meshes[0].primitives[0].vertex_count;
   const RowMatrixX3i& T0 = before.primitives[0].triangles;
   const RowMatrixX3i& T1 = after.primitives[0].triangles;
   REQUIRE(T0.rows() == T1.rows());
@@ -310,7 +348,8 @@ TEST_CASE("bake --texture: Box without UVs gets an atlas as TEXCOORD_0, embedded
     pairs.emplace(a, uv(k, 0), uv(k, 1));
     used.insert(a);
     CHECK((out.meshes[0].surface.V.row(out.meshes[0].welded_of_input[b]) -
-           in.meshes[0].surface.V.row(in.meshes[0].welded_of_input[a])).norm() < 1e-6);
+           in.meshes[0].surface.V.row(in.meshes[0].welded_of_input[a]))
+              .norm() < 1e-6);
   }
   CHECK(v_out == v_in + static_cast<int>(pairs.size() - used.size()));
   CHECK(t["atlas"]["vertex_copies"] == v_out - v_in);
@@ -331,7 +370,8 @@ TEST_CASE("bake --texture: Box without UVs gets an atlas as TEXCOORD_0, embedded
   CHECK(j["materials"].back()["extensions"].contains("KHR_materials_unlit"));
   CHECK(j["materials"].back()["pbrMetallicRoughness"]["baseColorTexture"]["texCoord"] == 0);
   bool preview_node = false;
-  for (const auto& n : j["nodes"]) preview_node = preview_node || n.value("name", std::string()) == "AG_distance_preview";
+  for (const auto& n : j["nodes"])
+    preview_node = preview_node || n.value("name", std::string()) == "AG_distance_preview";
   CHECK(preview_node);
   const ValidatorReport v = validate_gltf(output);
   INFO(v.summary());
@@ -343,7 +383,8 @@ TEST_CASE("bake --texture: Box without UVs gets an atlas as TEXCOORD_0, embedded
   int black = 0;
   for (int y = 0; y < prev.height; ++y)
     for (int x = 0; x < prev.width; ++x)
-      black += prev.at(x, y, 3) > 0.5f && prev.at(x, y, 0) == 0 && prev.at(x, y, 1) == 0 && prev.at(x, y, 2) == 0;
+      black += prev.at(x, y, 3) > 0.5f && prev.at(x, y, 0) == 0 && prev.at(x, y, 1) == 0 &&
+               prev.at(x, y, 2) == 0;
   CHECK(black > 0);
 }
 
@@ -362,7 +403,9 @@ TEST_CASE("bake --texture: bad flags and failed bakes leave no file") {
   };
   for (const Case& c : cases) {
     SECTION(c.name) {
-      std::vector<std::string> args = {"bake", input, "-o", dir + "/out.glb", "--metric", "euclidean", "--source-vertex", "0", "--quiet"};
+      std::vector<std::string> args = {
+          "bake", input,    "-o", dir + "/out.glb", "--metric", "euclidean", "--source-vertex",
+          "0",    "--quiet"};
       args.insert(args.end(), c.args.begin(), c.args.end());
       const RunResult r = run_agmap(args);
       CHECK(r.exit_code != 0);
@@ -374,10 +417,11 @@ TEST_CASE("bake --texture: bad flags and failed bakes leave no file") {
   SECTION("the glTF cannot be written after the texture was") {
     // A missing folder is made (issue 15), so the output's folder is one that cannot be: a file.
     write_text(dir + "/blocker", "");
-    const RunResult r = run_agmap({"bake", input, "-o", dir + "/blocker/out.glb", "--metric", "euclidean",
-                                   "--source-vertex", "0", "--texture", dir + "/t.exr", "--texture-size", "64",
-                                   "--preview", dir + "/p.png", "--quiet"});
+    const RunResult r = run_agmap({"bake", input, "-o", dir + "/blocker/out.glb", "--metric",
+                                   "euclidean", "--source-vertex", "0", "--texture", dir + "/t.exr",
+                                   "--texture-size", "64", "--preview", dir + "/p.png", "--quiet"});
     CHECK(r.exit_code == 1);
-    CHECK(std::distance(fs::directory_iterator(dir), fs::directory_iterator()) == 1);  // the blocker alone
+    CHECK(std::distance(fs::directory_iterator(dir), fs::directory_iterator()) ==
+          1);  // the blocker alone
   }
 }

@@ -7,11 +7,12 @@
 // method with intrinsic Delaunay on the same mesh.
 #include "curvature.h"
 
+#include <dirent.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <dirent.h>
 #include <functional>
 #include <limits>
 #include <string>
@@ -34,7 +35,9 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
 
 double median(std::vector<double> v) {
   if (v.empty()) return std::numeric_limits<double>::quiet_NaN();
@@ -52,8 +55,9 @@ struct Named {
 // then generated ones.
 std::vector<Named> surfaces(const CurvatureBenchArgs& a) {
   std::vector<std::string> files;
-  for (const char* rel : {"meshes/fandisk.obj", "meshes/spot/spot.obj", "meshes/stanford-bunny.obj", "meshes/woody.obj",
-                          "gltf/Duck/glTF-Binary/Duck.glb", "gltf/Fox/glTF-Binary/Fox.glb"})
+  for (const char* rel :
+       {"meshes/fandisk.obj", "meshes/spot/spot.obj", "meshes/stanford-bunny.obj",
+        "meshes/woody.obj", "gltf/Duck/glTF-Binary/Duck.glb", "gltf/Fox/glTF-Binary/Fox.glb"})
     files.push_back(a.data + "/" + rel);
   if (!a.extra.empty()) {
     std::vector<std::string> extra;
@@ -82,7 +86,8 @@ std::vector<Named> surfaces(const CurvatureBenchArgs& a) {
       // The largest mesh of the asset (the Fox and Duck have one).
       const MeshSurface* best = nullptr;
       for (const MeshSurface& m : asset.meshes)
-        if (m.surface.F.rows() > 0 && (!best || m.surface.V.rows() > best->surface.V.rows())) best = &m;
+        if (m.surface.F.rows() > 0 && (!best || m.surface.V.rows() > best->surface.V.rows()))
+          best = &m;
       if (best && best->surface.V.rows() <= a.max_vertices) out.push_back({base, best->surface});
     } catch (const std::exception& e) {
       std::printf("(skipped %s: %s)\n\n", f.c_str(), e.what());
@@ -91,7 +96,8 @@ std::vector<Named> surfaces(const CurvatureBenchArgs& a) {
   if (a.generated) {
     const std::vector<std::pair<std::string, std::function<Surface()>>> gen = {
         {"torus 120x40", [] { return torus(120, 40, 1.0, 0.3); }},
-        {"bumpy plane 10K", [] {
+        {"bumpy plane 10K",
+         [] {
            SquareSampleOptions so;
            so.count = 10000;
            so.seed = 3;
@@ -116,14 +122,16 @@ int first_referenced_vertex(const Surface& s) {
 
 }  // namespace
 
-int spurious_minima(const Adjacency& adjacency, const std::vector<double>& u, const std::vector<int>& sources) {
+int spurious_minima(const Adjacency& adjacency, const std::vector<double>& u,
+                    const std::vector<int>& sources) {
   std::vector<char> is_source(u.size(), 0);
   for (int s : sources) is_source[s] = 1;
   int count = 0;
   for (int v = 0; v < int(u.size()); ++v) {
     if (is_source[v] || !std::isfinite(u[v]) || adjacency.count(v) == 0) continue;
     bool lowest = true;
-    for (const int* w = adjacency.begin(v); w != adjacency.end(v) && lowest; ++w) lowest = u[v] < u[*w];
+    for (const int* w = adjacency.begin(v); w != adjacency.end(v) && lowest; ++w)
+      lowest = u[v] < u[*w];
     count += lowest;
   }
   return count;
@@ -143,8 +151,8 @@ struct MapRun {
   int minima = 0, pieces = 0;
 };
 
-MapRun run(const Surface& s, const Adjacency& adj, const SpeedField& f, int source, const SolverOptions& o,
-           int repeat) {
+MapRun run(const Surface& s, const Adjacency& adj, const SpeedField& f, int source,
+           const SolverOptions& o, int repeat) {
   MapRun r;
   std::vector<double> t;
   for (int i = 0; i < repeat; ++i) {
@@ -162,15 +170,20 @@ MapRun run(const Surface& s, const Adjacency& adj, const SpeedField& f, int sour
 
 void curvature_bench(const CurvatureBenchArgs& a) {
   const std::vector<Named> list = surfaces(a);
-  std::printf("## Curvature maps against the euclidean map, TI defaults, one source (the first referenced "
-              "vertex), medians of %d runs%s\n\n",
-              a.repeat, a.label.empty() ? "" : (" — " + a.label).c_str());
-  std::printf("min: spurious minima (below all mesh neighbours, not a source); pieces: curves of 10 evenly "
-              "spaced isocontours; NF: eq. (5) evaluations per reached vertex; upd: eq. (5) evaluations "
-              "(millions); solve: AGMapSolver construction + solve.%s\n\n",
-              a.heat ? " whole: curvature + speed + solve; heat: CGAL heat method (iDT) on the same mesh." : "");
-  std::printf("| mesh | V | metric | gamma | nbrs | NF | upd M | solve s | / euclidean | min | min eu | pieces | pieces eu |%s\n",
-              a.heat ? " whole s | heat s | whole / heat |" : "");
+  std::printf(
+      "## Curvature maps against the euclidean map, TI defaults, one source (the first referenced "
+      "vertex), medians of %d runs%s\n\n",
+      a.repeat, a.label.empty() ? "" : (" — " + a.label).c_str());
+  std::printf(
+      "min: spurious minima (below all mesh neighbours, not a source); pieces: curves of 10 evenly "
+      "spaced isocontours; NF: eq. (5) evaluations per reached vertex; upd: eq. (5) evaluations "
+      "(millions); solve: AGMapSolver construction + solve.%s\n\n",
+      a.heat ? " whole: curvature + speed + solve; heat: CGAL heat method (iDT) on the same mesh."
+             : "");
+  std::printf(
+      "| mesh | V | metric | gamma | nbrs | NF | upd M | solve s | / euclidean | min | min eu | "
+      "pieces | pieces eu |%s\n",
+      a.heat ? " whole s | heat s | whole / heat |" : "");
   std::printf("|---|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|%s\n",
               a.heat ? "---:|---:|---:|" : "");
   for (const Named& m : list) {
@@ -206,7 +219,8 @@ void curvature_bench(const CurvatureBenchArgs& a) {
         if (a.anisotropy > 0) copt.anisotropy = a.anisotropy;
         if (a.B >= 0) copt.B = a.B;
         const auto t0 = Clock::now();
-        const SpeedField f = metric == "f2" ? curvature_variation_speed(s, k, copt) : curvature_speed(s, k, copt);
+        const SpeedField f =
+            metric == "f2" ? curvature_variation_speed(s, k, copt) : curvature_speed(s, k, copt);
         const double t_speed = seconds_since(t0);
         const MapRun r = run(s, adj, f, source, a.solver, a.repeat);
         std::string extra;
@@ -217,14 +231,16 @@ void curvature_bench(const CurvatureBenchArgs& a) {
           extra += buf;
         }
         const SolveStats& st = r.map.stats;
-        std::printf("| %s | %ld | %s | %.3g | %.1f | %.0f | %.2f | %.3f | %.2f | %d | %d | %d | %d |%s\n", m.name.c_str(),
-                    long(s.V.rows()), metric.c_str(), st.gamma, st.mean_neighbours, st.mean_near_front,
-                    1e-6 * double(st.updates), r.seconds, r.seconds / eu.seconds, r.minima, eu.minima, r.pieces,
-                    eu.pieces, extra.c_str());
+        std::printf(
+            "| %s | %ld | %s | %.3g | %.1f | %.0f | %.2f | %.3f | %.2f | %d | %d | %d | %d |%s\n",
+            m.name.c_str(), long(s.V.rows()), metric.c_str(), st.gamma, st.mean_neighbours,
+            st.mean_near_front, 1e-6 * double(st.updates), r.seconds, r.seconds / eu.seconds,
+            r.minima, eu.minima, r.pieces, eu.pieces, extra.c_str());
         std::fflush(stdout);
       }
     } catch (const std::exception& e) {
-      std::printf("| %s | %ld | failed: %s |\n", m.name.c_str(), long(m.surface.V.rows()), e.what());
+      std::printf("| %s | %ld | failed: %s |\n", m.name.c_str(), long(m.surface.V.rows()),
+                  e.what());
     }
   }
   std::printf("\n");

@@ -10,22 +10,23 @@
 namespace agmap::bench {
 
 struct CurvatureBenchArgs {
-  std::string data;                   // the shared data folder
-  std::string extra;                  // a folder of further .obj meshes (not in the repository)
-  std::vector<std::string> only;      // keep meshes whose name contains one of these
+  std::string data;               // the shared data folder
+  std::string extra;              // a folder of further .obj meshes (not in the repository)
+  std::vector<std::string> only;  // keep meshes whose name contains one of these
   std::vector<std::string> metrics = {"f1"};  // f1 and / or f2
   int repeat = 3;
   int max_vertices = 200000;
-  bool generated = true;              // the torus, bumpy plane and icosphere
-  bool heat = false;                  // whole in-process bake against CGAL's heat method
-  double anisotropy = 0;              // > 0: --anisotropy (else the default, 4)
-  double B = -1;                      // >= 0: --B instead
-  std::string label;                  // printed in the title (which variant ran)
+  bool generated = true;  // the torus, bumpy plane and icosphere
+  bool heat = false;      // whole in-process bake against CGAL's heat method
+  double anisotropy = 0;  // > 0: --anisotropy (else the default, 4)
+  double B = -1;          // >= 0: --B instead
+  std::string label;      // printed in the title (which variant ran)
   SolverOptions solver;
 };
 
 // Vertices strictly below every mesh neighbour, sources and unreached vertices excepted.
-int spurious_minima(const Adjacency& adjacency, const std::vector<double>& u, const std::vector<int>& sources);
+int spurious_minima(const Adjacency& adjacency, const std::vector<double>& u,
+                    const std::vector<int>& sources);
 // Curves of `levels` evenly spaced isocontours (extract/isocontour.h), as --isocontours writes.
 int contour_pieces(const Surface& s, const std::vector<double>& u, int levels);
 

@@ -9,9 +9,9 @@
 //   speeds    the curvature preprocessing per vertex and the f1 / f2 solves against euclidean
 //   refinement the observed order of convergence on refined icospheres and random planes
 // Every table is markdown on stdout. Timings are medians of --repeat runs in this process.
-#include <CLI/CLI.hpp>
 #include <malloc.h>
 
+#include <CLI/CLI.hpp>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -24,9 +24,9 @@
 #include <vector>
 
 #include "agmap/error.h"
+#include "agmap/extract/surface_query.h"
 #include "agmap/geometry/curvature.h"
 #include "agmap/geometry/reference_geodesic.h"
-#include "agmap/extract/surface_query.h"
 #include "agmap/geometry/sampled_surfaces.h"
 #include "agmap/io/asset.h"
 #include "agmap/mesh/adjacency.h"
@@ -210,8 +210,8 @@ void accuracy(const AccuracyArgs& a) {
   // (axis, circumference) frame of l1_speed(axis z).
   std::vector<double> exact_plane(plane.V.rows()), exact_cyl(cyl.surface.V.rows());
   for (int v = 0; v < plane.V.rows(); ++v)
-    exact_plane[v] = std::abs(plane.V(v, 0) - plane.V(source, 0)) +
-                     std::abs(plane.V(v, 1) - plane.V(source, 1));
+    exact_plane[v] =
+        std::abs(plane.V(v, 0) - plane.V(source, 0)) + std::abs(plane.V(v, 1) - plane.V(source, 1));
   for (int v = 0; v < cyl.surface.V.rows(); ++v) {
     const Eigen::RowVector3d p = cyl.surface.V.row(v), q = cyl.surface.V.row(cyl_source);
     double dtheta = std::abs(std::atan2(p.y(), p.x()) - std::atan2(q.y(), q.x()));
@@ -222,12 +222,14 @@ void accuracy(const AccuracyArgs& a) {
   const SpeedField skinny_speed = l1_speed(skinny.surface, 0);
   const SpeedField cyl_speed = l1_speed(cyl.surface, 2);
 
-  std::printf("## Accuracy: l1 on %d random points (seed %lu), source vertex %d near (0.5, 0.5)\n\n",
-              a.points, a.seed, source);
-  std::printf("Plane: %ld vertices, %ld triangles; cylinder: %ld vertices (seam stitched), radius "
-              "1/(2 pi). Skinny: %d of the Delaunay edges flipped.\n\n",
-              static_cast<long>(plane.V.rows()), static_cast<long>(plane.F.rows()),
-              static_cast<long>(cyl.surface.V.rows()), skinny.flips);
+  std::printf(
+      "## Accuracy: l1 on %d random points (seed %lu), source vertex %d near (0.5, 0.5)\n\n",
+      a.points, a.seed, source);
+  std::printf(
+      "Plane: %ld vertices, %ld triangles; cylinder: %ld vertices (seam stitched), radius "
+      "1/(2 pi). Skinny: %d of the Delaunay edges flipped.\n\n",
+      static_cast<long>(plane.V.rows()), static_cast<long>(plane.F.rows()),
+      static_cast<long>(cyl.surface.V.rows()), skinny.flips);
 
   const Run ts_plane = run_solver(plane, plane_speed, source, ts_options());
   const Run ts_cyl = run_solver(cyl.surface, cyl_speed, cyl_source, ts_options());
@@ -237,18 +239,23 @@ void accuracy(const AccuracyArgs& a) {
   // The euclidean map on the plane is the cone |x - x_s|, which no triangulation represents
   // exactly, so it shows triangulation dependence that the piecewise-linear l1 map hides.
   std::vector<double> exact_euclid(plane.V.rows());
-  for (int v = 0; v < plane.V.rows(); ++v) exact_euclid[v] = (plane.V.row(v) - plane.V.row(source)).norm();
+  for (int v = 0; v < plane.V.rows(); ++v)
+    exact_euclid[v] = (plane.V.row(v) - plane.V.row(source)).norm();
   const SpeedField plane_euclid = euclidean_speed(plane);
   const SpeedField skinny_euclid = euclidean_speed(skinny.surface);
-  const RelativeError ts_ee = relative_error(run_solver(plane, plane_euclid, source, ts_options()).map.distance,
-                                             exact_euclid);
+  const RelativeError ts_ee = relative_error(
+      run_solver(plane, plane_euclid, source, ts_options()).map.distance, exact_euclid);
 
-  std::printf("### Sigma sweep (Fig. 7c, 7e): mean relative error (MRE); TS does not depend on sigma\n\n");
-  std::printf("| solver | sigma | mean neighbours | h_max | l1 plane MRE | l1 plane max | l1 cylinder MRE | euclidean plane MRE | unreached | l1 plane s | l1 cylinder s |\n");
+  std::printf(
+      "### Sigma sweep (Fig. 7c, 7e): mean relative error (MRE); TS does not depend on sigma\n\n");
+  std::printf(
+      "| solver | sigma | mean neighbours | h_max | l1 plane MRE | l1 plane max | l1 cylinder MRE "
+      "| euclidean plane MRE | unreached | l1 plane s | l1 cylinder s |\n");
   std::printf("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
   std::printf("| TS | - | %.1f | - | %.4f%% | %.2f%% | %.3f%% | %.4f%% | %ld | %.3f | %.3f |\n",
-              ts_plane.map.stats.mean_neighbours, 100 * ts_pe.mean, 100 * ts_pe.max, 100 * ts_ce.mean,
-              100 * ts_ee.mean, ts_pe.unreached + ts_ce.unreached + ts_ee.unreached, ts_plane.seconds,
+              ts_plane.map.stats.mean_neighbours, 100 * ts_pe.mean, 100 * ts_pe.max,
+              100 * ts_ce.mean, 100 * ts_ee.mean,
+              ts_pe.unreached + ts_ce.unreached + ts_ee.unreached, ts_plane.seconds,
               ts_cyl.seconds);
   for (double sigma : a.sigmas) {
     const Run tp = run_solver(plane, plane_speed, source, ti_options(sigma));
@@ -257,16 +264,19 @@ void accuracy(const AccuracyArgs& a) {
     const RelativeError pe = relative_error(tp.map.distance, exact_plane);
     const RelativeError ce = relative_error(tc.map.distance, exact_cyl);
     const RelativeError ee = relative_error(te.map.distance, exact_euclid);
-    std::printf("| TI | %.1f | %.1f | %.4f | %.4f%% | %.2f%% | %.3f%% | %.4f%% | %ld | %.3f | %.3f |\n", sigma,
-                tp.map.stats.mean_neighbours, tp.map.stats.h_max, 100 * pe.mean, 100 * pe.max,
-                100 * ce.mean, 100 * ee.mean, pe.unreached + ce.unreached + ee.unreached, tp.seconds,
-                tc.seconds);
+    std::printf(
+        "| TI | %.1f | %.1f | %.4f | %.4f%% | %.2f%% | %.3f%% | %.4f%% | %ld | %.3f | %.3f |\n",
+        sigma, tp.map.stats.mean_neighbours, tp.map.stats.h_max, 100 * pe.mean, 100 * pe.max,
+        100 * ce.mean, 100 * ee.mean, pe.unreached + ce.unreached + ee.unreached, tp.seconds,
+        tc.seconds);
     std::fflush(stdout);
   }
-  std::printf("\nunreached: vertices the exact map reaches but the solver left at +inf, summed over the "
-              "three maps of the row (should be 0; MRE is over the reached ones).\n\n");
+  std::printf(
+      "\nunreached: vertices the exact map reaches but the solver left at +inf, summed over the "
+      "three maps of the row (should be 0; MRE is over the reached ones).\n\n");
 
-  std::printf("### Table 1 analogue: seconds (construction + solve, one run), l1, TI at sigma = 4\n\n");
+  std::printf(
+      "### Table 1 analogue: seconds (construction + solve, one run), l1, TI at sigma = 4\n\n");
   const Run ti_plane4 = run_solver(plane, plane_speed, source, ti_options(4));
   const Run ti_cyl4 = run_solver(cyl.surface, cyl_speed, cyl_source, ti_options(4));
   std::printf("| model | TS s | TI s | TI / TS |\n|---|---:|---:|---:|\n");
@@ -279,7 +289,9 @@ void accuracy(const AccuracyArgs& a) {
   // exact value so that both solvers are judged on one scale.
   std::printf("### Triangulation invariance: Delaunay vs skinny on the same points (plane)\n\n");
   std::printf("Change: |u_Delaunay - u_skinny| / exact per vertex.\n\n");
-  std::printf("| metric | solver | MRE Delaunay | MRE skinny | mean change | max change |\n|---|---|---:|---:|---:|---:|\n");
+  std::printf(
+      "| metric | solver | MRE Delaunay | MRE skinny | mean change | max change "
+      "|\n|---|---|---:|---:|---:|---:|\n");
   for (int metric = 0; metric < 2; ++metric) {
     const SpeedField& fd = metric == 0 ? plane_speed : plane_euclid;
     const SpeedField& fs = metric == 0 ? skinny_speed : skinny_euclid;
@@ -296,8 +308,9 @@ void accuracy(const AccuracyArgs& a) {
         if (!std::isfinite(c)) continue;
         sum += c, mx = std::max(mx, c), ++n;
       }
-      std::printf("| %s | %s | %.4f%% | %.4f%% | %.4f%% | %.2f%% |\n", metric == 0 ? "l1" : "euclidean",
-                  k == 0 ? "TI (sigma 4)" : "TS", 100 * relative_error(d.map.distance, exact).mean,
+      std::printf("| %s | %s | %.4f%% | %.4f%% | %.4f%% | %.2f%% |\n",
+                  metric == 0 ? "l1" : "euclidean", k == 0 ? "TI (sigma 4)" : "TS",
+                  100 * relative_error(d.map.distance, exact).mean,
                   100 * relative_error(s.map.distance, exact).mean, 100 * sum / n, 100 * mx);
     }
   }
@@ -307,11 +320,14 @@ void accuracy(const AccuracyArgs& a) {
 // ---- meshes: euclidean vs exact and heat ------------------------------------------------------
 
 // The shared assets the tables cover, relative to the data folder.
-const std::vector<std::string> kSharedAssets = {
-    "meshes/spot/spot.obj",         "meshes/fandisk.obj",
-    "meshes/stanford-bunny.obj",    "meshes/woody.obj",
-    "gltf/Duck/glTF-Binary/Duck.glb", "gltf/Fox/glTF-Binary/Fox.glb",
-    "gltf/CesiumMilkTruck/glTF/CesiumMilkTruck.gltf", "gltf/Box/glTF-Binary/Box.glb"};
+const std::vector<std::string> kSharedAssets = {"meshes/spot/spot.obj",
+                                                "meshes/fandisk.obj",
+                                                "meshes/stanford-bunny.obj",
+                                                "meshes/woody.obj",
+                                                "gltf/Duck/glTF-Binary/Duck.glb",
+                                                "gltf/Fox/glTF-Binary/Fox.glb",
+                                                "gltf/CesiumMilkTruck/glTF/CesiumMilkTruck.gltf",
+                                                "gltf/Box/glTF-Binary/Box.glb"};
 
 struct NamedSurface {
   std::string name;
@@ -346,20 +362,26 @@ struct MeshesArgs {
 
 void meshes(const std::string& data, const MeshesArgs& args) {
   const int max_vertices = args.max_vertices;
-  std::printf("## Euclidean map vs exact polyhedral geodesics (CGAL Surface_mesh_shortest_path)\n\n");
+  std::printf(
+      "## Euclidean map vs exact polyhedral geodesics (CGAL Surface_mesh_shortest_path)\n\n");
   std::printf("TI: sigma %g, n_i %d, %s h, %s projection, ", args.ti.neighbourhood.sigma,
-              args.ti.neighbourhood.target_count, args.ti.neighbourhood.per_vertex ? "per-vertex" : "global",
-              args.projection.c_str());
+              args.ti.neighbourhood.target_count,
+              args.ti.neighbourhood.per_vertex ? "per-vertex" : "global", args.projection.c_str());
   if (args.ti.short_segments)
-    std::printf("rows cut where the normal turns %.0f degrees (floor %.1f spacings) and at the boundary, eq. (5) on "
-                "segments of row neighbours up to %.1f spacings.\n\n",
-                args.ti.neighbourhood.max_normal_angle * 180 / kPi, args.ti.neighbourhood.min_sigma,
-                args.ti.max_segment_spacings);
+    std::printf(
+        "rows cut where the normal turns %.0f degrees (floor %.1f spacings) and at the boundary, "
+        "eq. (5) on "
+        "segments of row neighbours up to %.1f spacings.\n\n",
+        args.ti.neighbourhood.max_normal_angle * 180 / kPi, args.ti.neighbourhood.min_sigma,
+        args.ti.max_segment_spacings);
   else
     std::printf("plain eq. (4) rows, every AF segment.\n\n");
-  std::printf("Source: the first referenced vertex. MRE over the vertices the exact distance reaches.\n\n");
+  std::printf(
+      "Source: the first referenced vertex. MRE over the vertices the exact distance reaches.\n\n");
   const std::vector<NamedSurface> list = shared_surfaces(data, max_vertices);
-  std::printf("| mesh | vertices | TI MRE | TI max | TS MRE | heat (iDT) MRE | heat max | TI s | TS s | heat s | exact s |\n");
+  std::printf(
+      "| mesh | vertices | TI MRE | TI max | TS MRE | heat (iDT) MRE | heat max | TI s | TS s | "
+      "heat s | exact s |\n");
   std::printf("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
   for (const NamedSurface& m : list) {
     try {
@@ -381,19 +403,23 @@ void meshes(const std::string& data, const MeshesArgs& args) {
         csv << "x,y,z,exact,ti,ts,heat\n";
         csv.precision(9);
         for (int v = 0; v < m.surface.V.rows(); ++v)
-          csv << m.surface.V(v, 0) << ',' << m.surface.V(v, 1) << ',' << m.surface.V(v, 2) << ',' << exact[v] << ','
-              << ti.map.distance[v] << ',' << ts.map.distance[v] << ',' << heat[v] << '\n';
+          csv << m.surface.V(v, 0) << ',' << m.surface.V(v, 1) << ',' << m.surface.V(v, 2) << ','
+              << exact[v] << ',' << ti.map.distance[v] << ',' << ts.map.distance[v] << ','
+              << heat[v] << '\n';
         std::ofstream obj(args.dump_dir + "/" + m.name + ".obj");  // the welded mesh the rows index
         obj.precision(9);
         for (int v = 0; v < m.surface.V.rows(); ++v)
-          obj << "v " << m.surface.V(v, 0) << ' ' << m.surface.V(v, 1) << ' ' << m.surface.V(v, 2) << '\n';
+          obj << "v " << m.surface.V(v, 0) << ' ' << m.surface.V(v, 1) << ' ' << m.surface.V(v, 2)
+              << '\n';
         for (int f = 0; f < m.surface.F.rows(); ++f)
-          obj << "f " << m.surface.F(f, 0) + 1 << ' ' << m.surface.F(f, 1) + 1 << ' ' << m.surface.F(f, 2) + 1 << '\n';
+          obj << "f " << m.surface.F(f, 0) + 1 << ' ' << m.surface.F(f, 1) + 1 << ' '
+              << m.surface.F(f, 2) + 1 << '\n';
       }
-      std::printf("| %s | %ld | %.3f%% | %.1f%% | %.3f%% | %.3f%% | %.1f%% | %.3f | %.3f | %.3f | %.2f |\n",
-                  m.name.c_str(), static_cast<long>(m.surface.V.rows()), 100 * ti_e.mean, 100 * ti_e.max,
-                  100 * ts_e.mean, 100 * heat_e.mean, 100 * heat_e.max, ti.seconds, ts.seconds, t_heat,
-                  t_exact);
+      std::printf(
+          "| %s | %ld | %.3f%% | %.1f%% | %.3f%% | %.3f%% | %.1f%% | %.3f | %.3f | %.3f | %.2f |\n",
+          m.name.c_str(), static_cast<long>(m.surface.V.rows()), 100 * ti_e.mean, 100 * ti_e.max,
+          100 * ts_e.mean, 100 * heat_e.mean, 100 * heat_e.max, ti.seconds, ts.seconds, t_heat,
+          t_exact);
       if (ti_e.unreached || ts_e.unreached)
         std::printf("| (%s: TI left %ld, TS %ld reachable vertices unreached) |||||||||||\n",
                     m.name.c_str(), ti_e.unreached, ts_e.unreached);
@@ -421,7 +447,8 @@ struct RefinementRow {
 double normalised_abs_error(const std::vector<double>& u, const std::vector<double>& exact) {
   double num = 0, den = 0;
   for (size_t i = 0; i < u.size(); ++i)
-    if (std::isfinite(u[i]) && std::isfinite(exact[i])) num += std::abs(u[i] - exact[i]), den += exact[i];
+    if (std::isfinite(u[i]) && std::isfinite(exact[i]))
+      num += std::abs(u[i] - exact[i]), den += exact[i];
   return den > 0 ? num / den : std::numeric_limits<double>::quiet_NaN();
 }
 
@@ -436,20 +463,24 @@ void fill_errors(RefinementRow& r, const std::vector<double>& ti, const std::vec
 // order_k = log(e_{k-1} / e_k) / log(h_{k-1} / h_k): the observed order between two levels.
 void print_refinement(const std::string& title, const std::vector<RefinementRow>& rows) {
   std::printf("### %s\n\n", title.c_str());
-  std::printf("| mesh | V | mean edge | TI MRE | order | TS MRE | order | TI abs | order | TS abs | order |\n"
-              "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+  std::printf(
+      "| mesh | V | mean edge | TI MRE | order | TS MRE | order | TI abs | order | TS abs | order "
+      "|\n"
+      "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
   for (size_t k = 0; k < rows.size(); ++k) {
     const RefinementRow& r = rows[k];
     auto order = [&](double RefinementRow::*e) {
       if (k == 0) return std::string("-");
       char buf[32];
-      std::snprintf(buf, sizeof buf, "%.2f", std::log(rows[k - 1].*e / r.*e) / std::log(rows[k - 1].h / r.h));
+      std::snprintf(buf, sizeof buf, "%.2f",
+                    std::log(rows[k - 1].*e / r.*e) / std::log(rows[k - 1].h / r.h));
       return std::string(buf);
     };
-    std::printf("| %s | %ld | %.4g | %.4f%% | %s | %.4f%% | %s | %.4f%% | %s | %.4f%% | %s |\n", r.name.c_str(),
-                r.vertices, r.h, 100 * r.ti, order(&RefinementRow::ti).c_str(), 100 * r.ts,
-                order(&RefinementRow::ts).c_str(), 100 * r.ti_abs, order(&RefinementRow::ti_abs).c_str(),
-                100 * r.ts_abs, order(&RefinementRow::ts_abs).c_str());
+    std::printf("| %s | %ld | %.4g | %.4f%% | %s | %.4f%% | %s | %.4f%% | %s | %.4f%% | %s |\n",
+                r.name.c_str(), r.vertices, r.h, 100 * r.ti, order(&RefinementRow::ti).c_str(),
+                100 * r.ts, order(&RefinementRow::ts).c_str(), 100 * r.ti_abs,
+                order(&RefinementRow::ti_abs).c_str(), 100 * r.ts_abs,
+                order(&RefinementRow::ts_abs).c_str());
     std::fflush(stdout);
   }
   std::printf("\n");
@@ -457,22 +488,26 @@ void print_refinement(const std::string& title, const std::vector<RefinementRow>
 
 void refinement(int max_level, int max_points) {
   std::printf("## Refinement: observed order of convergence (TI at default settings, TS)\n\n");
-  std::printf("order = log(e_coarse / e_fine) / log(h_coarse / h_fine), h the mean edge length (extract/"
-              "surface_query.h); MRE the mean "
-              "relative error, abs = mean |u - exact| / mean exact.\n\n");
+  std::printf(
+      "order = log(e_coarse / e_fine) / log(h_coarse / h_fine), h the mean edge length (extract/"
+      "surface_query.h); MRE the mean "
+      "relative error, abs = mean |u - exact| / mean exact.\n\n");
   {
     std::vector<RefinementRow> rows;
     for (int level = 2; level <= max_level; ++level) {
       const Surface s = icosphere(level);
       std::vector<double> exact(s.V.rows());
-      for (int v = 0; v < s.V.rows(); ++v) exact[v] = std::acos(std::clamp(s.V.row(v).dot(s.V.row(0)), -1.0, 1.0));
+      for (int v = 0; v < s.V.rows(); ++v)
+        exact[v] = std::acos(std::clamp(s.V.row(v).dot(s.V.row(0)), -1.0, 1.0));
       const SpeedField f = euclidean_speed(s);
-      RefinementRow r{"icosphere " + std::to_string(level), long(s.V.rows()), mean_edge_length(s, vertex_adjacency(s))};
-      fill_errors(r, run_solver(s, f, 0, ti_options(4)).map.distance, run_solver(s, f, 0, ts_options()).map.distance,
-                  exact);
+      RefinementRow r{"icosphere " + std::to_string(level), long(s.V.rows()),
+                      mean_edge_length(s, vertex_adjacency(s))};
+      fill_errors(r, run_solver(s, f, 0, ti_options(4)).map.distance,
+                  run_solver(s, f, 0, ts_options()).map.distance, exact);
       rows.push_back(r);
     }
-    print_refinement("Euclidean on the unit icosphere against great circles (source vertex 0)", rows);
+    print_refinement("Euclidean on the unit icosphere against great circles (source vertex 0)",
+                     rows);
   }
   for (int metric = 0; metric < 2; ++metric) {
     std::vector<RefinementRow> rows;
@@ -484,11 +519,13 @@ void refinement(int max_level, int max_points) {
       const int source = nearest_vertex(plane, Eigen::RowVector3d(0.5, 0.5, 0));
       std::vector<double> exact(plane.V.rows());
       for (int v = 0; v < plane.V.rows(); ++v) {
-        const double dx = plane.V(v, 0) - plane.V(source, 0), dy = plane.V(v, 1) - plane.V(source, 1);
+        const double dx = plane.V(v, 0) - plane.V(source, 0),
+                     dy = plane.V(v, 1) - plane.V(source, 1);
         exact[v] = metric == 0 ? std::abs(dx) + std::abs(dy) : std::sqrt(dx * dx + dy * dy);
       }
       const SpeedField f = metric == 0 ? l1_speed(plane, 0) : euclidean_speed(plane);
-      RefinementRow r{"random plane " + std::to_string(n), long(plane.V.rows()), mean_edge_length(plane, vertex_adjacency(plane))};
+      RefinementRow r{"random plane " + std::to_string(n), long(plane.V.rows()),
+                      mean_edge_length(plane, vertex_adjacency(plane))};
       fill_errors(r, run_solver(plane, f, source, ti_options(4)).map.distance,
                   run_solver(plane, f, source, ts_options()).map.distance, exact);
       rows.push_back(r);
@@ -538,23 +575,30 @@ void timing_row(const std::string& name, const Surface& s, const TimingArgs& a, 
   }
   const double n = static_cast<double>(s.V.rows());
   const double peak_bytes = 1024.0 * static_cast<double>(hwm - rss0);
-  std::printf("| %s%s | %ld | %.1f | %d | %.4g / %.4g | %.3g | %.3f | %.3f | %.3f | %.1f | %.4f | %.1f | %.0f%s |\n",
-              name.c_str(), per_vertex ? "" : " (global h)", static_cast<long>(s.V.rows()),
-              map.stats.mean_neighbours, map.stats.max_neighbours, map.stats.h_min, map.stats.h_max,
-              map.stats.gamma, median(pre), median(solve), 1e9 * median(solve) / (n * std::log2(n)),
-              map.stats.mean_near_front, median(dij), median(solve) / median(dij),
-              peak_bytes / n, reset ? "" : "*");
+  std::printf(
+      "| %s%s | %ld | %.1f | %d | %.4g / %.4g | %.3g | %.3f | %.3f | %.3f | %.1f | %.4f | %.1f | "
+      "%.0f%s |\n",
+      name.c_str(), per_vertex ? "" : " (global h)", static_cast<long>(s.V.rows()),
+      map.stats.mean_neighbours, map.stats.max_neighbours, map.stats.h_min, map.stats.h_max,
+      map.stats.gamma, median(pre), median(solve), 1e9 * median(solve) / (n * std::log2(n)),
+      map.stats.mean_near_front, median(dij), median(solve) / median(dij), peak_bytes / n,
+      reset ? "" : "*");
   std::fflush(stdout);
 }
 
 void timing(const std::string& data, const TimingArgs& a) {
-  std::printf("## Timing: euclidean TI (sigma 4, n_i 64, per-vertex h_i), single source, medians of %d runs\n\n",
-              a.repeat);
-  std::printf("pre: neighbourhoods and set-up (AGMapSolver construction); solve: AGMapSolver::solve; "
-              "ns/(V log2 V): solve time normalised by M log M; NF: mean near-front evaluations per "
-              "vertex; Dijkstra: a binary-heap Dijkstra over the same mesh's edges in the same run; "
-              "bytes/vertex: peak RSS growth (VmHWM after the runs minus VmRSS before) per vertex.\n\n");
-  std::printf("| mesh | V | mean nbrs | max nbrs | h_min / h_max | gamma | pre s | solve s | ns/(V log2 V) | NF | Dijkstra s | solve/Dijkstra | bytes/vertex |\n");
+  std::printf(
+      "## Timing: euclidean TI (sigma 4, n_i 64, per-vertex h_i), single source, medians of %d "
+      "runs\n\n",
+      a.repeat);
+  std::printf(
+      "pre: neighbourhoods and set-up (AGMapSolver construction); solve: AGMapSolver::solve; "
+      "ns/(V log2 V): solve time normalised by M log M; NF: mean near-front evaluations per "
+      "vertex; Dijkstra: a binary-heap Dijkstra over the same mesh's edges in the same run; "
+      "bytes/vertex: peak RSS growth (VmHWM after the runs minus VmRSS before) per vertex.\n\n");
+  std::printf(
+      "| mesh | V | mean nbrs | max nbrs | h_min / h_max | gamma | pre s | solve s | ns/(V log2 V) "
+      "| NF | Dijkstra s | solve/Dijkstra | bytes/vertex |\n");
   std::printf("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
   std::vector<NamedSurface> list = shared_surfaces(data, a.max_vertices);
   {
@@ -595,12 +639,19 @@ void timing(const std::string& data, const TimingArgs& a) {
 // Issue 4's row: what the curvature preprocessing costs beside the solve, and what the
 // anisotropic speeds cost against the euclidean one on the same mesh, medians of `repeat` runs.
 void speeds(const std::string& data, int max_vertices, int repeat) {
-  std::printf("## Curvature speeds: preprocessing and solve, TI sigma 4, default gamma 4, medians of %d runs\n\n",
-              repeat);
-  std::printf("curv: CGAL jet fitting of N and C over the geodesic neighbourhoods (incl. those neighbourhoods); "
-              "f1, f2: TI solve with the curvature and curvature-variation speeds (AGMapSolver construction "
-              "and solve); share: curv / (curv + f1).\n\n");
-  std::printf("| mesh | V | curv s | curv us/vertex | euclidean s | f1 s | f1 / euclidean | f2 s | f2 / euclidean | share |\n");
+  std::printf(
+      "## Curvature speeds: preprocessing and solve, TI sigma 4, default gamma 4, medians of %d "
+      "runs\n\n",
+      repeat);
+  std::printf(
+      "curv: CGAL jet fitting of N and C over the geodesic neighbourhoods (incl. those "
+      "neighbourhoods); "
+      "f1, f2: TI solve with the curvature and curvature-variation speeds (AGMapSolver "
+      "construction "
+      "and solve); share: curv / (curv + f1).\n\n");
+  std::printf(
+      "| mesh | V | curv s | curv us/vertex | euclidean s | f1 s | f1 / euclidean | f2 s | f2 / "
+      "euclidean | share |\n");
   std::printf("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
   for (const NamedSurface& m : shared_surfaces(data, max_vertices)) {
     try {
@@ -613,20 +664,21 @@ void speeds(const std::string& data, int max_vertices, int repeat) {
         const SpeedField fe = euclidean_speed(m.surface);
         const SpeedField f1 = curvature_speed(m.surface, curv);
         const SpeedField f2 = curvature_variation_speed(m.surface, curv);
-        for (auto [field, times] : {std::pair{&fe, &te}, std::pair{&f1, &t1}, std::pair{&f2, &t2}}) {
+        for (auto [field, times] :
+             {std::pair{&fe, &te}, std::pair{&f1, &t1}, std::pair{&f2, &t2}}) {
           t0 = Clock::now();
           const AGMap map = ag_map(m.surface, *field, {source}, ti_options(4));
           times->push_back(seconds_since(t0));
         }
       }
       const double n = static_cast<double>(m.surface.V.rows());
-      std::printf("| %s | %ld | %.3f | %.1f | %.3f | %.3f | %.1f | %.3f | %.1f | %.0f%% |\n", m.name.c_str(),
-                  static_cast<long>(n), median(tc), 1e6 * median(tc) / n, median(te), median(t1),
-                  median(t1) / median(te), median(t2), median(t2) / median(te),
-                  100 * median(tc) / (median(tc) + median(t1)));
+      std::printf("| %s | %ld | %.3f | %.1f | %.3f | %.3f | %.1f | %.3f | %.1f | %.0f%% |\n",
+                  m.name.c_str(), static_cast<long>(n), median(tc), 1e6 * median(tc) / n,
+                  median(te), median(t1), median(t1) / median(te), median(t2),
+                  median(t2) / median(te), 100 * median(tc) / (median(tc) + median(t1)));
     } catch (const std::exception& e) {
-      std::printf("| %s | %ld | failed: %s ||||||||\n", m.name.c_str(), static_cast<long>(m.surface.V.rows()),
-                  e.what());
+      std::printf("| %s | %ld | failed: %s ||||||||\n", m.name.c_str(),
+                  static_cast<long>(m.surface.V.rows()), e.what());
     }
     std::fflush(stdout);
   }
@@ -637,9 +689,10 @@ void speeds(const std::string& data, int max_vertices, int repeat) {
 
 namespace agmap {
 void point_normal_timing(const std::string& data, int repeat);  // normals.cpp
-void pipeline_tables(const std::string& data, const std::vector<std::string>& tables, int repeat, int max_vertices,
-                     int largest, bool f1_solve, const std::vector<std::string>& metrics);  // prep.cpp
-}
+void pipeline_tables(const std::string& data, const std::vector<std::string>& tables, int repeat,
+                     int max_vertices, int largest, bool f1_solve,
+                     const std::vector<std::string>& metrics);  // prep.cpp
+}  // namespace agmap
 
 int main(int argc, char** argv) {
   CLI::App app{"agmap bench: accuracy and timing tables for tools/bench/README.md"};
@@ -647,21 +700,27 @@ int main(int argc, char** argv) {
   // Default: CMake's AGMAP_SHARED_DIR (../shared beside the repository unless configured).
   std::string data = AGMAP_DEFAULT_DATA;
   app.add_option("--data", data, "the shared data folder")->check(CLI::ExistingDirectory);
-  app.add_option("--chord-clearance", g_chords.clearance, "TI's front chords: empty-ball radius over half the chord (0: none)")
+  app.add_option("--chord-clearance", g_chords.clearance,
+                 "TI's front chords: empty-ball radius over half the chord (0: none)")
       ->check(CLI::Range(0.0, 1.0));
-  app.add_option("--chord-spacings", g_chords.max_spacings, "TI's front chords: longest, in sample spacings (0: any)")
+  app.add_option("--chord-spacings", g_chords.max_spacings,
+                 "TI's front chords: longest, in sample spacings (0: any)")
       ->check(CLI::Range(0.0, 100.0));
-  app.add_option("--chord-normal-angle", g_chords.max_normal_angle, "TI's front chords: most normal turn, radians (0: any)");
+  app.add_option("--chord-normal-angle", g_chords.max_normal_angle,
+                 "TI's front chords: most normal turn, radians (0: any)");
 
   AccuracyArgs acc;
-  CLI::App* acc_cmd = app.add_subcommand("accuracy", "Section 6.1: l1 plane and cylinder, sigma sweep, invariance");
-  acc_cmd->add_option("--points", acc.points, "random points in the unit square")->check(CLI::Range(100, 5000000));
+  CLI::App* acc_cmd =
+      app.add_subcommand("accuracy", "Section 6.1: l1 plane and cylinder, sigma sweep, invariance");
+  acc_cmd->add_option("--points", acc.points, "random points in the unit square")
+      ->check(CLI::Range(100, 5000000));
   acc_cmd->add_option("--sigma", acc.sigmas, "sigma values of the sweep (eq. 4)");
   acc_cmd->add_option("--seed", acc.seed, "point-set seed");
 
   MeshesArgs mesh_args;
   bool mesh_global_h = false;
-  CLI::App* mesh_cmd = app.add_subcommand("meshes", "euclidean TI/TS vs exact geodesics and the heat method");
+  CLI::App* mesh_cmd =
+      app.add_subcommand("meshes", "euclidean TI/TS vs exact geodesics and the heat method");
   mesh_cmd->add_option("--max-vertices", mesh_args.max_vertices, "skip larger meshes");
   mesh_cmd->add_option("--sigma", mesh_args.ti.neighbourhood.sigma, "TI's sigma (eq. 4)");
   mesh_cmd->add_option("--neighbors", mesh_args.ti.neighbourhood.target_count, "TI's n_i (eq. 4)");
@@ -669,45 +728,65 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"arc", "chord", "orthogonal"}));
   mesh_cmd->add_flag("--global-h", mesh_global_h, "TI with the paper's single global h");
   double mesh_angle_deg = -1;
-  mesh_cmd->add_option("--max-normal-angle", mesh_angle_deg, "TI rows stop where the normal turns this many degrees");
-  mesh_cmd->add_option("--min-sigma", mesh_args.ti.neighbourhood.min_sigma, "floor of a cut row, in spacings");
-  mesh_cmd->add_option("--max-segment-spacings", mesh_args.ti.max_segment_spacings,
-                       "eq. (5) only on AF segments up to this many spacings (0: row membership only)");
+  mesh_cmd->add_option("--max-normal-angle", mesh_angle_deg,
+                       "TI rows stop where the normal turns this many degrees");
+  mesh_cmd->add_option("--min-sigma", mesh_args.ti.neighbourhood.min_sigma,
+                       "floor of a cut row, in spacings");
+  mesh_cmd->add_option(
+      "--max-segment-spacings", mesh_args.ti.max_segment_spacings,
+      "eq. (5) only on AF segments up to this many spacings (0: row membership only)");
   bool mesh_plain_rows = false;
   mesh_cmd->add_flag("--plain-rows", mesh_plain_rows,
-                     "TI with eq. (4) balls and every AF segment (no curvature cut, boundary visibility or short segments)");
-  mesh_cmd->add_option("--dump", mesh_args.dump_dir, "write per-vertex CSVs (x,y,z,exact,ti,ts,heat) here")
+                     "TI with eq. (4) balls and every AF segment (no curvature cut, boundary "
+                     "visibility or short segments)");
+  mesh_cmd
+      ->add_option("--dump", mesh_args.dump_dir,
+                   "write per-vertex CSVs (x,y,z,exact,ti,ts,heat) here")
       ->check(CLI::ExistingDirectory);
 
   int refine_level = 6, refine_points = 88000;
-  CLI::App* ref_cmd = app.add_subcommand("refinement", "observed order of convergence under refinement");
-  ref_cmd->add_option("--max-level", refine_level, "finest icosphere level")->check(CLI::Range(3, 8));
+  CLI::App* ref_cmd =
+      app.add_subcommand("refinement", "observed order of convergence under refinement");
+  ref_cmd->add_option("--max-level", refine_level, "finest icosphere level")
+      ->check(CLI::Range(3, 8));
   ref_cmd->add_option("--max-points", refine_points, "most random plane points (1375 x 4^k)");
 
   TimingArgs tim;
   CLI::App* tim_cmd = app.add_subcommand("timing", "preprocessing, solve, Dijkstra ratio, memory");
-  tim_cmd->add_option("--repeat", tim.repeat, "runs per mesh; the median is reported")->check(CLI::Range(1, 100));
-  tim_cmd->add_option("--max-vertices", tim.max_vertices, "skip larger meshes (the 1M rows are slow)");
+  tim_cmd->add_option("--repeat", tim.repeat, "runs per mesh; the median is reported")
+      ->check(CLI::Range(1, 100));
+  tim_cmd->add_option("--max-vertices", tim.max_vertices,
+                      "skip larger meshes (the 1M rows are slow)");
   tim_cmd->add_option("--min-vertices", tim.min_vertices, "skip smaller meshes");
   tim_cmd->add_flag("--global-h", tim.global_h, "also time the paper's single global h");
 
   int speeds_max = 100000, speeds_repeat = 3;
-  CLI::App* speeds_cmd = app.add_subcommand("speeds", "curvature preprocessing and f1/f2 solves against euclidean");
+  CLI::App* speeds_cmd =
+      app.add_subcommand("speeds", "curvature preprocessing and f1/f2 solves against euclidean");
   speeds_cmd->add_option("--max-vertices", speeds_max, "skip larger meshes");
-  speeds_cmd->add_option("--repeat", speeds_repeat, "runs per mesh; the median is reported")->check(CLI::Range(1, 100));
+  speeds_cmd->add_option("--repeat", speeds_repeat, "runs per mesh; the median is reported")
+      ->check(CLI::Range(1, 100));
 
   int normals_repeat = 3;
-  CLI::App* normals_cmd = app.add_subcommand("normals", "point-cloud normal estimation: sequential vs TBB (bunny)");
-  normals_cmd->add_option("--repeat", normals_repeat, "runs; the median is reported")->check(CLI::Range(1, 100));
+  CLI::App* normals_cmd =
+      app.add_subcommand("normals", "point-cloud normal estimation: sequential vs TBB (bunny)");
+  normals_cmd->add_option("--repeat", normals_repeat, "runs; the median is reported")
+      ->check(CLI::Range(1, 100));
 
   bench::CurvatureBenchArgs curv_args;
   std::string curv_solver = "ti";
-  CLI::App* curv_cmd = app.add_subcommand("curvature", "f1 / f2 maps against euclidean: minima, contour pieces, near front, solve time");
-  curv_cmd->add_option("--extra", curv_args.extra, "a folder of more .obj meshes (e.g. common-3d-test-models)")
+  CLI::App* curv_cmd = app.add_subcommand(
+      "curvature",
+      "f1 / f2 maps against euclidean: minima, contour pieces, near front, solve time");
+  curv_cmd
+      ->add_option("--extra", curv_args.extra,
+                   "a folder of more .obj meshes (e.g. common-3d-test-models)")
       ->check(CLI::ExistingDirectory);
   curv_cmd->add_option("--only", curv_args.only, "meshes whose name contains one of these");
-  curv_cmd->add_option("--metric", curv_args.metrics, "f1 and / or f2")->check(CLI::IsMember({"f1", "f2"}));
-  curv_cmd->add_option("--repeat", curv_args.repeat, "runs per map; the median is reported")->check(CLI::Range(1, 100));
+  curv_cmd->add_option("--metric", curv_args.metrics, "f1 and / or f2")
+      ->check(CLI::IsMember({"f1", "f2"}));
+  curv_cmd->add_option("--repeat", curv_args.repeat, "runs per map; the median is reported")
+      ->check(CLI::Range(1, 100));
   curv_cmd->add_option("--max-vertices", curv_args.max_vertices, "skip larger meshes");
   curv_cmd->add_flag("!--no-generated", curv_args.generated, "leave out the generated meshes");
   curv_cmd->add_flag("--heat", curv_args.heat, "whole in-process bake against CGAL's heat method");
@@ -717,19 +796,26 @@ int main(int argc, char** argv) {
   curv_cmd->add_option("--solver", curv_solver, "ti or ts")->check(CLI::IsMember({"ti", "ts"}));
   curv_cmd->add_option("--sigma", curv_args.solver.neighbourhood.sigma, "sigma of eq. (4)");
   double nf_normal_deg = -1;
-  curv_cmd->add_option("--near-front-normal-angle", nf_normal_deg, "TI near front: most normal turn from x*, degrees (0: any)");
-  curv_cmd->add_option("--gamma-override", curv_args.solver.gamma_override, "the solver's gamma instead of the speed's (experiments)");
+  curv_cmd->add_option("--near-front-normal-angle", nf_normal_deg,
+                       "TI near front: most normal turn from x*, degrees (0: any)");
+  curv_cmd->add_option("--gamma-override", curv_args.solver.gamma_override,
+                       "the solver's gamma instead of the speed's (experiments)");
 
   std::vector<std::string> pipeline_sections = {"startup", "curvature", "scale"};
   int pipeline_repeat = 3, pipeline_max = 200000, pipeline_largest = 1000000;
   bool pipeline_no_f1 = false;
   std::vector<std::string> pipeline_metrics = {"euclidean", "curvature"};
-  CLI::App* pipeline_cmd = app.add_subcommand("pipeline", "start-up, curvature stage vs solve, 100K-1M whole-process bakes (prep.cpp)");
-  pipeline_cmd->add_option("--tables", pipeline_sections, "which tables")->check(CLI::IsMember({"startup", "curvature", "scale"}));
-  pipeline_cmd->add_option("--repeat", pipeline_repeat, "runs per row; the median is reported")->check(CLI::Range(1, 100));
+  CLI::App* pipeline_cmd = app.add_subcommand(
+      "pipeline", "start-up, curvature stage vs solve, 100K-1M whole-process bakes (prep.cpp)");
+  pipeline_cmd->add_option("--tables", pipeline_sections, "which tables")
+      ->check(CLI::IsMember({"startup", "curvature", "scale"}));
+  pipeline_cmd->add_option("--repeat", pipeline_repeat, "runs per row; the median is reported")
+      ->check(CLI::Range(1, 100));
   pipeline_cmd->add_option("--max-vertices", pipeline_max, "curvature table: skip larger meshes");
-  pipeline_cmd->add_option("--largest", pipeline_largest, "scale table: 1000000 adds the 1M rows, less leaves them out");
-  pipeline_cmd->add_flag("--no-f1-solve", pipeline_no_f1, "curvature table: skip the (slow) f1 solves");
+  pipeline_cmd->add_option("--largest", pipeline_largest,
+                           "scale table: 1000000 adds the 1M rows, less leaves them out");
+  pipeline_cmd->add_flag("--no-f1-solve", pipeline_no_f1,
+                         "curvature table: skip the (slow) f1 solves");
   pipeline_cmd->add_option("--metrics", pipeline_metrics, "scale table: the bakes' metrics")
       ->check(CLI::IsMember({"euclidean", "curvature"}));
 
@@ -737,13 +823,14 @@ int main(int argc, char** argv) {
   try {
     if (*normals_cmd) agmap::point_normal_timing(data, normals_repeat);
     if (*pipeline_cmd)
-      agmap::pipeline_tables(data, pipeline_sections, pipeline_repeat, pipeline_max, pipeline_largest, !pipeline_no_f1,
-                              pipeline_metrics);
+      agmap::pipeline_tables(data, pipeline_sections, pipeline_repeat, pipeline_max,
+                             pipeline_largest, !pipeline_no_f1, pipeline_metrics);
     if (*acc_cmd) accuracy(acc);
     if (*mesh_cmd) {
       mesh_args.ti.neighbourhood.per_vertex = !mesh_global_h;
       mesh_args.ti.chords = g_chords;
-      if (mesh_angle_deg >= 0) mesh_args.ti.neighbourhood.max_normal_angle = mesh_angle_deg * kPi / 180;
+      if (mesh_angle_deg >= 0)
+        mesh_args.ti.neighbourhood.max_normal_angle = mesh_angle_deg * kPi / 180;
       if (mesh_plain_rows) {
         mesh_args.ti.neighbourhood.max_normal_angle = 0;
         mesh_args.ti.neighbourhood.boundary_visibility = false;

@@ -32,13 +32,16 @@ void point_normal_timing(const std::string& data, int repeat) {
     std::sort(t.begin(), t.end());
     return t[t.size() / 2];
   };
-  std::printf("bunny: %ld points, k = %d, %d TBB threads, median of %d\n\n", static_cast<long>(P.rows()),
-              PointNormalOptions().neighbors, tbb::info::default_concurrency(), repeat);
-  std::printf("| stage | sequential s | parallel s | sequential / parallel |\n|---|---:|---:|---:|\n");
+  std::printf("bunny: %ld points, k = %d, %d TBB threads, median of %d\n\n",
+              static_cast<long>(P.rows()), PointNormalOptions().neighbors,
+              tbb::info::default_concurrency(), repeat);
+  std::printf(
+      "| stage | sequential s | parallel s | sequential / parallel |\n|---|---:|---:|---:|\n");
   for (bool orient : {false, true}) {
     const double seq = median_seconds(false, orient), par = median_seconds(true, orient);
-    std::printf("| %s | %.3f | %.3f | %.2f |\n", orient ? "jet estimation + MST orientation" : "jet estimation",
-                seq, par, seq / par);
+    std::printf("| %s | %.3f | %.3f | %.2f |\n",
+                orient ? "jet estimation + MST orientation" : "jet estimation", seq, par,
+                seq / par);
     std::fflush(stdout);
   }
 }

@@ -6,15 +6,14 @@
 //   scale      whole-process euclidean and f1 bakes of random sphere meshes of 100K and 1M points
 //              (the binary, as a user runs it): seconds per stage, peak RSS, bytes per vertex
 // Timings are medians of --repeat runs; ratios are to a row of the same run.
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Surface_mesh.h>
+#include <CGAL/convex_hull_3.h>
 #include <fcntl.h>
 #include <spawn.h>
 #include <sys/wait.h>
 #include <tbb/global_control.h>
 #include <unistd.h>
-
-#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
-#include <CGAL/Surface_mesh.h>
-#include <CGAL/convex_hull_3.h>
 
 #include <algorithm>
 #include <chrono>
@@ -22,11 +21,10 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <random>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "agmap/error.h"
 #include "agmap/geometry/curvature.h"
@@ -47,7 +45,9 @@ namespace {
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 
-double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+double since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
 
 double median_of(std::vector<double> v) {
   if (v.empty()) return NAN;
@@ -71,7 +71,8 @@ struct ChildRun {
 // child's ru_maxrss at exec (the bench holds a generated 1M mesh: every later child "peaked" at
 // 784 MB). time(1) is small, so its children's peaks are their own.
 ChildRun run_child(const std::vector<std::string>& command, const std::string& log = "/dev/null") {
-  const std::string peak_file = (fs::temp_directory_path() / ("agmap-bench-peak-" + std::to_string(::getpid()))).string();
+  const std::string peak_file =
+      (fs::temp_directory_path() / ("agmap-bench-peak-" + std::to_string(::getpid()))).string();
   std::vector<std::string> args = {"/usr/bin/time", "-f", "%M", "-o", peak_file};
   args.insert(args.end(), command.begin(), command.end());
   std::vector<char*> argv;
@@ -104,7 +105,8 @@ ChildRun run_child(const std::vector<std::string>& command, const std::string& l
 std::string agmap_beside() {
   const fs::path self = fs::read_symlink("/proc/self/exe");
   const fs::path p = self.parent_path() / "agmap";
-  if (!fs::exists(p)) throw Error("bench: no agmap binary beside " + self.string() + " (build the agmap target)");
+  if (!fs::exists(p))
+    throw Error("bench: no agmap binary beside " + self.string() + " (build the agmap target)");
   return p.string();
 }
 
@@ -136,7 +138,8 @@ Surface random_sphere(int n, unsigned seed = 1) {
   int f = 0;
   for (auto face : mesh.faces()) {
     int k = 0;
-    for (auto v : vertices_around_face(mesh.halfedge(face), mesh)) s.F(f, k++) = static_cast<int>(v);
+    for (auto v : vertices_around_face(mesh.halfedge(face), mesh))
+      s.F(f, k++) = static_cast<int>(v);
     ++f;
   }
   return s;
@@ -145,8 +148,10 @@ Surface random_sphere(int n, unsigned seed = 1) {
 void write_obj(const Surface& s, const std::string& path) {
   std::FILE* out = std::fopen(path.c_str(), "w");
   if (!out) throw Error(path + ": cannot write");
-  for (Eigen::Index v = 0; v < s.V.rows(); ++v) std::fprintf(out, "v %.17g %.17g %.17g\n", s.V(v, 0), s.V(v, 1), s.V(v, 2));
-  for (Eigen::Index f = 0; f < s.F.rows(); ++f) std::fprintf(out, "f %d %d %d\n", s.F(f, 0) + 1, s.F(f, 1) + 1, s.F(f, 2) + 1);
+  for (Eigen::Index v = 0; v < s.V.rows(); ++v)
+    std::fprintf(out, "v %.17g %.17g %.17g\n", s.V(v, 0), s.V(v, 1), s.V(v, 2));
+  for (Eigen::Index f = 0; f < s.F.rows(); ++f)
+    std::fprintf(out, "f %d %d %d\n", s.F(f, 0) + 1, s.F(f, 1) + 1, s.F(f, 2) + 1);
   std::fclose(out);
 }
 
@@ -155,7 +160,8 @@ void write_obj(const Surface& s, const std::string& path) {
 void startup_table(const std::string& data, int repeat) {
   const std::string agmap = agmap_beside();
   const std::string fandisk = data + "/meshes/fandisk.obj";
-  const fs::path dir = fs::temp_directory_path() / ("agmap-bench-startup-" + std::to_string(::getpid()));
+  const fs::path dir =
+      fs::temp_directory_path() / ("agmap-bench-startup-" + std::to_string(::getpid()));
   fs::create_directories(dir);
   const int quick = std::max(20, 4 * repeat);
   std::vector<double> t_true, t_version, t_bake, t_heat;
@@ -164,8 +170,8 @@ void startup_table(const std::string& data, int repeat) {
     t_version.push_back(run_child({agmap, "--version"}).seconds);
   }
   for (int r = 0; r < repeat; ++r) {
-    const ChildRun b = run_child({agmap, "bake", fandisk, "-o", (dir / "f.glb").string(), "--metric", "euclidean",
-                                  "--source-vertex", "0", "--quiet"});
+    const ChildRun b = run_child({agmap, "bake", fandisk, "-o", (dir / "f.glb").string(),
+                                  "--metric", "euclidean", "--source-vertex", "0", "--quiet"});
     if (b.status != 0) throw Error("bench: the fandisk bake failed");
     t_bake.push_back(b.seconds);
   }
@@ -176,16 +182,20 @@ void startup_table(const std::string& data, int repeat) {
     t_heat.push_back(since(t0));
   }
   fs::remove_all(dir);
-  std::printf("## Start-up: the agmap binary through fork/exec, medians (%d runs of the first two, %d of the rest)\n\n",
-              quick, repeat);
+  std::printf(
+      "## Start-up: the agmap binary through fork/exec, medians (%d runs of the first two, %d of "
+      "the rest)\n\n",
+      quick, repeat);
   std::printf("| what | median s | / exec of /bin/true |\n|---|---:|---:|\n");
   const double base = median_of(t_true);
   std::printf("| exec of /bin/true (baseline) | %.4f | 1.0 |\n", base);
-  std::printf("| `agmap --version` | %.4f | %.1f |\n", median_of(t_version), median_of(t_version) / base);
-  std::printf("| `agmap bake fandisk.obj --metric euclidean` (whole process) | %.3f | %.0f |\n", median_of(t_bake),
-              median_of(t_bake) / base);
-  std::printf("| heat-idt on fandisk (CGAL, in this process: no load, no write) | %.3f | %.0f |\n\n",
-              median_of(t_heat), median_of(t_heat) / base);
+  std::printf("| `agmap --version` | %.4f | %.1f |\n", median_of(t_version),
+              median_of(t_version) / base);
+  std::printf("| `agmap bake fandisk.obj --metric euclidean` (whole process) | %.3f | %.0f |\n",
+              median_of(t_bake), median_of(t_bake) / base);
+  std::printf(
+      "| heat-idt on fandisk (CGAL, in this process: no load, no write) | %.3f | %.0f |\n\n",
+      median_of(t_heat), median_of(t_heat) / base);
   std::fflush(stdout);
 }
 
@@ -207,20 +217,25 @@ Neighbourhoods own_rows(const Surface& s, const Adjacency& adj) {
 
 void curvature_table(const std::string& data, int repeat, int max_vertices, bool f1_solve) {
   std::vector<NamedMesh> meshes;
-  for (const char* rel : {"meshes/fandisk.obj", "meshes/spot/spot.obj", "meshes/stanford-bunny.obj"}) {
+  for (const char* rel :
+       {"meshes/fandisk.obj", "meshes/spot/spot.obj", "meshes/stanford-bunny.obj"}) {
     const Asset a = load_asset(data + "/" + rel);
     const std::string name = fs::path(rel).stem().string();
     meshes.push_back({name, a.meshes.at(0).surface});
   }
   meshes.push_back({"torus 400x100", torus(400, 100)});
   meshes.push_back({"random sphere 100K", random_sphere(100000)});
-  std::printf("## Curvature stage against the solve, medians of %d runs (solves: one run)\n\n", repeat);
-  std::printf("rows: the geodesic neighbourhoods the stage reads; fit: jet fitting over them "
-              "(curvature()); stage: rows + fit, what the bake pays before the speed; 1 thread: the "
-              "stage on one thread; speed: curvature_speed (f1) from the tensors; euclidean solve, f1 "
-              "solve: AGMapSolver construction + solve from vertex 0, gamma 4; share: stage / f1 solve "
-              "(target <= 0.25).\n\n");
-  std::printf("| mesh | V | rows s | fit s | stage s | 1 thread s | speed s | euclidean solve s | f1 solve s | share |\n");
+  std::printf("## Curvature stage against the solve, medians of %d runs (solves: one run)\n\n",
+              repeat);
+  std::printf(
+      "rows: the geodesic neighbourhoods the stage reads; fit: jet fitting over them "
+      "(curvature()); stage: rows + fit, what the bake pays before the speed; 1 thread: the "
+      "stage on one thread; speed: curvature_speed (f1) from the tensors; euclidean solve, f1 "
+      "solve: AGMapSolver construction + solve from vertex 0, gamma 4; share: stage / f1 solve "
+      "(target <= 0.25).\n\n");
+  std::printf(
+      "| mesh | V | rows s | fit s | stage s | 1 thread s | speed s | euclidean solve s | f1 solve "
+      "s | share |\n");
   std::printf("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
   for (const NamedMesh& m : meshes) {
     if (m.surface.V.rows() > max_vertices) continue;
@@ -258,9 +273,9 @@ void curvature_table(const std::string& data, int repeat, int max_vertices, bool
       t_f1 = since(t0);
     }
     const double stage = median_of(t_rows) + median_of(t_fit);
-    std::printf("| %s | %ld | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.2f |\n", m.name.c_str(),
-                static_cast<long>(s.V.rows()), median_of(t_rows), median_of(t_fit), stage, median_of(t_one),
-                median_of(t_speed), t_euc, t_f1, stage / t_f1);
+    std::printf("| %s | %ld | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.2f |\n",
+                m.name.c_str(), static_cast<long>(s.V.rows()), median_of(t_rows), median_of(t_fit),
+                stage, median_of(t_one), median_of(t_speed), t_euc, t_f1, stage / t_f1);
     std::fflush(stdout);
   }
   std::printf("\n");
@@ -274,17 +289,20 @@ struct BakeRow {
   nlohmann::json seconds;
 };
 
-BakeRow bake_row(const std::string& agmap, const std::string& input, const fs::path& dir, const std::string& metric,
-                 int repeat) {
+BakeRow bake_row(const std::string& agmap, const std::string& input, const fs::path& dir,
+                 const std::string& metric, int repeat) {
   std::vector<double> wall;
   std::vector<long> peak;
   std::vector<nlohmann::json> reports;
   for (int r = 0; r < repeat; ++r) {
     const std::string report = (dir / "report.json").string();
-    const ChildRun c = run_child({agmap, "bake", input, "-o", (dir / "out.glb").string(), "--metric", metric,
-                                  "--source-vertex", "0", "--report", report, "--quiet"},
-                                 (dir / "stderr.txt").string());
-    if (c.status != 0) throw Error("bench: the " + metric + " bake of " + input + " failed (see " + (dir / "stderr.txt").string() + ")");
+    const ChildRun c =
+        run_child({agmap, "bake", input, "-o", (dir / "out.glb").string(), "--metric", metric,
+                   "--source-vertex", "0", "--report", report, "--quiet"},
+                  (dir / "stderr.txt").string());
+    if (c.status != 0)
+      throw Error("bench: the " + metric + " bake of " + input + " failed (see " +
+                  (dir / "stderr.txt").string() + ")");
     wall.push_back(c.seconds);
     peak.push_back(c.peak_kib);
     std::ifstream in(report);
@@ -304,14 +322,20 @@ BakeRow bake_row(const std::string& agmap, const std::string& input, const fs::p
 
 void scale_table(int repeat, int largest, const std::vector<std::string>& metrics) {
   const std::string agmap = agmap_beside();
-  const fs::path dir = fs::temp_directory_path() / ("agmap-bench-scale-" + std::to_string(::getpid()));
+  const fs::path dir =
+      fs::temp_directory_path() / ("agmap-bench-scale-" + std::to_string(::getpid()));
   fs::create_directories(dir);
-  std::printf("## Scale: whole-process bakes of random sphere meshes (the binary, one source), medians of %d runs\n\n",
-              repeat);
-  std::printf("wall: fork/exec to exit; load, preprocess (neighbourhoods and set-up), speed (curvature and "
-              "f1), solve, write: the report's seconds of the median run; peak: the process's maximum RSS; "
-              "bytes/vertex: peak / V; ratio: wall / the 100K row of the same metric.\n\n");
-  std::printf("| mesh | metric | V | wall s | load | preprocess | speed | solve | write | peak MB | bytes/vertex | ratio |\n");
+  std::printf(
+      "## Scale: whole-process bakes of random sphere meshes (the binary, one source), medians of "
+      "%d runs\n\n",
+      repeat);
+  std::printf(
+      "wall: fork/exec to exit; load, preprocess (neighbourhoods and set-up), speed (curvature and "
+      "f1), solve, write: the report's seconds of the median run; peak: the process's maximum RSS; "
+      "bytes/vertex: peak / V; ratio: wall / the 100K row of the same metric.\n\n");
+  std::printf(
+      "| mesh | metric | V | wall s | load | preprocess | speed | solve | write | peak MB | "
+      "bytes/vertex | ratio |\n");
   std::printf("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
   std::vector<int> sizes = {100000};
   if (largest >= 1000000) sizes.push_back(1000000);
@@ -323,10 +347,15 @@ void scale_table(int repeat, int largest, const std::vector<std::string>& metric
       const int reps = n >= 1000000 ? std::min(repeat, 2) : repeat;
       const BakeRow row = bake_row(agmap, input, dir, metric, reps);
       if (n == sizes.front()) base = row.wall;
-      auto sec = [&](const char* key) { return row.seconds.contains(key) ? row.seconds[key].get<double>() : 0.0; };
-      std::printf("| random sphere %dK | %s | %d | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f | %.0f | %.0f | %.1f |\n",
-                  n / 1000, metric.c_str(), n, row.wall, sec("load"), sec("preprocess"), sec("speed"), sec("solve"),
-                  sec("write"), row.peak_kib / 1024.0, 1024.0 * row.peak_kib / n, row.wall / base);
+      auto sec = [&](const char* key) {
+        return row.seconds.contains(key) ? row.seconds[key].get<double>() : 0.0;
+      };
+      std::printf(
+          "| random sphere %dK | %s | %d | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f | %.0f | %.0f | "
+          "%.1f |\n",
+          n / 1000, metric.c_str(), n, row.wall, sec("load"), sec("preprocess"), sec("speed"),
+          sec("solve"), sec("write"), row.peak_kib / 1024.0, 1024.0 * row.peak_kib / n,
+          row.wall / base);
       std::fflush(stdout);
     }
   }
@@ -336,8 +365,9 @@ void scale_table(int repeat, int largest, const std::vector<std::string>& metric
 
 }  // namespace
 
-void pipeline_tables(const std::string& data, const std::vector<std::string>& tables, int repeat, int max_vertices,
-                     int largest, bool f1_solve, const std::vector<std::string>& metrics) {
+void pipeline_tables(const std::string& data, const std::vector<std::string>& tables, int repeat,
+                     int max_vertices, int largest, bool f1_solve,
+                     const std::vector<std::string>& metrics) {
   for (const std::string& t : tables) {
     if (t == "startup") startup_table(data, repeat);
     if (t == "curvature") curvature_table(data, repeat, max_vertices, f1_solve);

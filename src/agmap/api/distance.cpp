@@ -17,7 +17,8 @@
 namespace agmap {
 namespace {
 
-// A surface welded as the CLI's loader welds it, with the maps between input rows and welded vertices.
+// A surface welded as the CLI's loader welds it, with the maps between input rows and welded
+// vertices.
 struct Welded {
   Surface surface;
   std::vector<int> welded_of_input;  // #V: -1 where no kept face uses the row
@@ -38,7 +39,8 @@ std::vector<int> welded_sources(const Welded& w, const std::vector<int>& sources
   api::check_sources(sources, static_cast<int>(w.welded_of_input.size()));
   std::vector<int> out;
   for (int s : sources) {
-    if (w.welded_of_input[s] < 0) throw Error("sources: vertex " + std::to_string(s) + " belongs to no triangle");
+    if (w.welded_of_input[s] < 0)
+      throw Error("sources: vertex " + std::to_string(s) + " belongs to no triangle");
     out.push_back(w.welded_of_input[s]);
   }
   return out;
@@ -48,7 +50,8 @@ std::vector<int> welded_sources(const Welded& w, const std::vector<int>& sources
 std::vector<double> per_row(const Welded& w, const std::vector<double>& welded) {
   std::vector<double> u(w.welded_of_input.size(), -1.0);
   for (size_t i = 0; i < u.size(); ++i)
-    if (w.welded_of_input[i] >= 0 && std::isfinite(welded[w.welded_of_input[i]])) u[i] = welded[w.welded_of_input[i]];
+    if (w.welded_of_input[i] >= 0 && std::isfinite(welded[w.welded_of_input[i]]))
+      u[i] = welded[w.welded_of_input[i]];
   return u;
 }
 
@@ -68,9 +71,11 @@ std::vector<double> per_welded(const Welded& w, const std::vector<double>& u, co
 RowMatrixX3d welded_directions(const Welded& w, const Eigen::MatrixXd& direction) {
   RowMatrixX3d out = RowMatrixX3d::Zero(static_cast<Eigen::Index>(w.input_of_welded.size()), 3);
   if (direction.size() == 0) return out;  // zero: the tracer descends along -grad u
-  if (direction.rows() != static_cast<Eigen::Index>(w.welded_of_input.size()) || direction.cols() != 3)
-    throw Error("direction: " + std::to_string(direction.rows()) + " x " + std::to_string(direction.cols()) +
-                ", expected " + std::to_string(w.welded_of_input.size()) + " x 3 (#V x 3)");
+  if (direction.rows() != static_cast<Eigen::Index>(w.welded_of_input.size()) ||
+      direction.cols() != 3)
+    throw Error("direction: " + std::to_string(direction.rows()) + " x " +
+                std::to_string(direction.cols()) + ", expected " +
+                std::to_string(w.welded_of_input.size()) + " x 3 (#V x 3)");
   for (size_t v = 0; v < w.input_of_welded.size(); ++v) {
     const Eigen::RowVector3d d = direction.row(w.input_of_welded[v]);
     if (d.allFinite()) out.row(v) = d;
@@ -89,12 +94,13 @@ SurfaceCurve public_curve(const Curve& c, const Welded* w) {
   return p;
 }
 
-SurfaceCurve trace(const Welded& w, const std::vector<double>& u, const RowMatrixX3d& direction, int start,
-               double upwind_reach) {
+SurfaceCurve trace(const Welded& w, const std::vector<double>& u, const RowMatrixX3d& direction,
+                   int start, double upwind_reach) {
   if (start < 0 || start >= static_cast<int>(w.welded_of_input.size()))
     throw Error("start: vertex " + std::to_string(start) + " is out of range (there are " +
                 std::to_string(w.welded_of_input.size()) + " rows, numbered from 0)");
-  if (w.welded_of_input[start] < 0) throw Error("start: vertex " + std::to_string(start) + " belongs to no triangle");
+  if (w.welded_of_input[start] < 0)
+    throw Error("start: vertex " + std::to_string(start) + " belongs to no triangle");
   PathOptions o;
   o.upwind_reach = upwind_reach;
   MapView view{&u, &direction};
@@ -102,7 +108,8 @@ SurfaceCurve trace(const Welded& w, const std::vector<double>& u, const RowMatri
   return public_curve(tracer.trace(w.welded_of_input[start]), &w);
 }
 
-std::vector<SurfaceCurve> contours(const Welded& w, const std::vector<double>& u, const std::vector<double>& levels) {
+std::vector<SurfaceCurve> contours(const Welded& w, const std::vector<double>& u,
+                                   const std::vector<double>& levels) {
   if (levels.empty()) throw Error("levels: no level given");
   for (double l : levels)
     if (!std::isfinite(l)) throw Error("levels: must be finite numbers");
@@ -122,7 +129,8 @@ struct DistanceSolver::Impl {
   double upwind_reach = 0;            // h_max * gamma, as the pipeline passes to the path tracer
 };
 
-DistanceSolver::DistanceSolver(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, const DistanceOptions& options)
+DistanceSolver::DistanceSolver(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F,
+                               const DistanceOptions& options)
     : impl_(std::make_unique<Impl>()) {
   const api::Setup s = api::setup(options);
   Impl& m = *impl_;
@@ -140,8 +148,9 @@ DistanceSolver::DistanceSolver(const Eigen::MatrixXd& V, const Eigen::MatrixXi& 
       CurvatureOptions copt;
       copt.neighbourhood = s.solver.neighbourhood;
       const Curvature curv = curvature(surface, copt);
-      m.speed = s.metric == Metric::curvature ? curvature_speed(surface, curv, s.curvature)
-                                              : curvature_variation_speed(surface, curv, s.curvature);
+      m.speed = s.metric == Metric::curvature
+                    ? curvature_speed(surface, curv, s.curvature)
+                    : curvature_variation_speed(surface, curv, s.curvature);
       break;
     }
   }
@@ -152,7 +161,8 @@ DistanceSolver::DistanceSolver(const Eigen::MatrixXd& V, const Eigen::MatrixXi& 
   } else {
     for (Eigen::Index f = 0; f < surface.F.rows(); ++f)
       for (int k = 0; k < 3; ++k)
-        h = std::max(h, (surface.V.row(surface.F(f, k)) - surface.V.row(surface.F(f, (k + 1) % 3))).norm());
+        h = std::max(
+            h, (surface.V.row(surface.F(f, k)) - surface.V.row(surface.F(f, (k + 1) % 3))).norm());
   }
   m.upwind_reach = h * m.speed.anisotropy();
 }
@@ -176,33 +186,36 @@ DistanceMap DistanceSolver::solve_map(const std::vector<int>& sources) const {
   out.direction = Eigen::MatrixXd::Zero(rows(), 3);
   for (int i = 0; i < rows(); ++i)
     if (w.welded_of_input[i] >= 0) out.direction.row(i) = map.direction.row(w.welded_of_input[i]);
-  out.reached = static_cast<int>(std::count_if(out.distance.begin(), out.distance.end(), [](double x) { return x >= 0; }));
+  out.reached = static_cast<int>(
+      std::count_if(out.distance.begin(), out.distance.end(), [](double x) { return x >= 0; }));
   return out;
 }
 
 SurfaceCurve DistanceSolver::trace_path(const DistanceMap& map, int start) const {
   const Welded& w = impl_->welded;
-  return trace(w, per_welded(w, map.distance, "map.distance"), welded_directions(w, map.direction), start,
-               impl_->upwind_reach);
+  return trace(w, per_welded(w, map.distance, "map.distance"), welded_directions(w, map.direction),
+               start, impl_->upwind_reach);
 }
 
-std::vector<SurfaceCurve> DistanceSolver::isocontours(const std::vector<double>& u, const std::vector<double>& levels) const {
+std::vector<SurfaceCurve> DistanceSolver::isocontours(const std::vector<double>& u,
+                                                      const std::vector<double>& levels) const {
   return contours(impl_->welded, per_welded(impl_->welded, u, "u"), levels);
 }
 
-std::vector<double> distance(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, const std::vector<int>& sources,
-                             const DistanceOptions& options) {
+std::vector<double> distance(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F,
+                             const std::vector<int>& sources, const DistanceOptions& options) {
   return DistanceSolver(V, F, options).solve(sources);
 }
 
-std::vector<SurfaceCurve> isocontours(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, const std::vector<double>& u,
-                                  const std::vector<double>& levels) {
+std::vector<SurfaceCurve> isocontours(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F,
+                                      const std::vector<double>& u,
+                                      const std::vector<double>& levels) {
   const Welded w = weld(V, F, DistanceOptions{}.weld_tolerance);
   return contours(w, per_welded(w, u, "u"), levels);
 }
 
-SurfaceCurve trace_path(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F, const std::vector<double>& u, int start,
-                    const Eigen::MatrixXd& direction) {
+SurfaceCurve trace_path(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F,
+                        const std::vector<double>& u, int start, const Eigen::MatrixXd& direction) {
   const Welded w = weld(V, F, DistanceOptions{}.weld_tolerance);
   return trace(w, per_welded(w, u, "u"), welded_directions(w, direction), start, 0);
 }

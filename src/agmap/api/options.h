@@ -19,7 +19,8 @@ struct Setup {
   CurvatureSpeedOptions curvature;
 };
 
-// Throws agmap::Error on an unknown metric, solver or frame axis, or a value out of the CLI's range.
+// Throws agmap::Error on an unknown metric, solver or frame axis, or a value out of the CLI's
+// range.
 Setup setup(const DistanceOptions& options);
 
 // #N x 3 finite positions (name: "V" or "P" in messages).

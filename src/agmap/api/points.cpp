@@ -1,5 +1,6 @@
 // <agmap/agmap.h> on point clouds: Euclidean neighbourhoods -> normals (given or estimated) ->
-// speed -> the TI solver on the points alone, as the CLI bakes a PLY cloud (pipeline/bake_points.cpp).
+// speed -> the TI solver on the points alone, as the CLI bakes a PLY cloud
+// (pipeline/bake_points.cpp).
 #include <algorithm>
 #include <optional>
 
@@ -21,7 +22,8 @@ PointDistanceSolver::PointDistanceSolver(const Eigen::MatrixXd& P, const Eigen::
                                          const DistanceOptions& options)
     : impl_(std::make_unique<Impl>()) {
   const api::Setup s = api::setup(options);
-  if (s.solver.kind == SolverKind::ts) throw Error("solver: ts needs triangles; a point cloud has none");
+  if (s.solver.kind == SolverKind::ts)
+    throw Error("solver: ts needs triangles; a point cloud has none");
   Impl& m = *impl_;
   m.cloud.V = api::positions(P, "P");
   const int np = static_cast<int>(P.rows());
@@ -29,8 +31,8 @@ PointDistanceSolver::PointDistanceSolver(const Eigen::MatrixXd& P, const Eigen::
   RowMatrixX3d normal;
   if (N.size() != 0) {
     if (N.rows() != np || N.cols() != 3)
-      throw Error("N: " + std::to_string(N.rows()) + " x " + std::to_string(N.cols()) + " normals for " +
-                  std::to_string(np) + " points (expected #P x 3, or none)");
+      throw Error("N: " + std::to_string(N.rows()) + " x " + std::to_string(N.cols()) +
+                  " normals for " + std::to_string(np) + " points (expected #P x 3, or none)");
     normal = api::positions(N, "N");
     for (int i = 0; i < np; ++i) {
       const double len = normal.row(i).norm();
@@ -61,7 +63,8 @@ DistanceMap PointDistanceSolver::solve_map(const std::vector<int>& sources) cons
   DistanceMap out;
   out.distance = api::public_values(map.distance);
   out.direction = map.direction;
-  out.reached = static_cast<int>(std::count_if(out.distance.begin(), out.distance.end(), [](double x) { return x >= 0; }));
+  out.reached = static_cast<int>(
+      std::count_if(out.distance.begin(), out.distance.end(), [](double x) { return x >= 0; }));
   return out;
 }
 
@@ -70,8 +73,8 @@ std::vector<double> PointDistanceSolver::solve(const std::vector<int>& sources) 
   return api::public_values(impl_->solver->solve(sources).distance);
 }
 
-std::vector<double> distance_points(const Eigen::MatrixXd& P, const std::vector<int>& sources, const Eigen::MatrixXd& N,
-                                    const DistanceOptions& options) {
+std::vector<double> distance_points(const Eigen::MatrixXd& P, const std::vector<int>& sources,
+                                    const Eigen::MatrixXd& N, const DistanceOptions& options) {
   return PointDistanceSolver(P, N, options).solve(sources);
 }
 

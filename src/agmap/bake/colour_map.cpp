@@ -11,14 +11,13 @@ Eigen::Vector3d colour_map(ColourMap map, double t) {
   Eigen::Vector3d rgb;
   if (map == ColourMap::viridis) {
     // Degree-6 fit, Horner form: c0 + t (c1 + t (c2 + ...)).
-    static const double c[7][3] = {
-        {0.2777273272234177, 0.005407344544966578, 0.3340998053353061},
-        {0.1050930431085774, 1.404613529898575, 1.384590162594685},
-        {-0.3308618287255563, 0.214847559468213, 0.09509516302823659},
-        {-4.634230498983486, -5.799100973351585, -19.33244095627987},
-        {6.228269936347081, 14.17993336680509, 56.69055260068105},
-        {4.776384997670288, -13.74514537774601, -65.35303263337234},
-        {-5.435455855934631, 4.645852612178535, 26.3124352495832}};
+    static const double c[7][3] = {{0.2777273272234177, 0.005407344544966578, 0.3340998053353061},
+                                   {0.1050930431085774, 1.404613529898575, 1.384590162594685},
+                                   {-0.3308618287255563, 0.214847559468213, 0.09509516302823659},
+                                   {-4.634230498983486, -5.799100973351585, -19.33244095627987},
+                                   {6.228269936347081, 14.17993336680509, 56.69055260068105},
+                                   {4.776384997670288, -13.74514537774601, -65.35303263337234},
+                                   {-5.435455855934631, 4.645852612178535, 26.3124352495832}};
     for (int ch = 0; ch < 3; ++ch) {
       double s = c[6][ch];
       for (int k = 5; k >= 0; --k) s = c[k][ch] + t * s;
@@ -55,11 +54,14 @@ std::vector<std::uint8_t> preview_pixels(const Texture& texture, const PreviewOp
       continue;
     }
     const Eigen::Vector3d c = colour_map(options.map, span > 0 ? (v - lo) / span : 0.0);
-    put(i, {static_cast<std::uint8_t>(std::lround(255 * c[0])), static_cast<std::uint8_t>(std::lround(255 * c[1])),
+    put(i, {static_cast<std::uint8_t>(std::lround(255 * c[0])),
+            static_cast<std::uint8_t>(std::lround(255 * c[1])),
             static_cast<std::uint8_t>(std::lround(255 * c[2]))});
   }
   if (options.isolines.empty()) return rgba;
-  auto filled = [&](size_t i) { return texture.state[i] != Texel::background && std::isfinite(texture.value[i]); };
+  auto filled = [&](size_t i) {
+    return texture.state[i] != Texel::background && std::isfinite(texture.value[i]);
+  };
   std::vector<char> on_line(texture.value.size(), 0);
   for (int y = 0; y < H; ++y)
     for (int x = 0; x < W; ++x) {
@@ -70,7 +72,8 @@ std::vector<std::uint8_t> preview_pixels(const Texture& texture, const PreviewOp
         if (j == i || !filled(j)) continue;
         for (double level : options.isolines) {
           const double a = texture.value[i] - level, b = texture.value[j] - level;
-          if (a * b > 0 || (a == 0 && b == 0)) continue;  // no crossing; a flat patch at L is no line
+          if (a * b > 0 || (a == 0 && b == 0))
+            continue;  // no crossing; a flat patch at L is no line
           on_line[std::abs(a) <= std::abs(b) ? i : j] = 1;
         }
       }

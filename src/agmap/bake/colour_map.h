@@ -1,10 +1,9 @@
 // Perceptual colour maps and the colour-mapped preview picture artists look at.
 #pragma once
+#include <Eigen/Core>
 #include <array>
 #include <cstdint>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "agmap/bake/texture.h"
 
@@ -19,15 +18,17 @@ Eigen::Vector3d colour_map(ColourMap map, double t);
 
 struct PreviewOptions {
   ColourMap map = ColourMap::viridis;
-  std::vector<double> isolines;                          // levels in the map's units; none: no lines
+  std::vector<double> isolines;  // levels in the map's units; none: no lines
   std::array<std::uint8_t, 3> isoline_colour = {0, 0, 0};
-  std::array<std::uint8_t, 3> unreached_colour = {128, 128, 128};  // NaN texels inside charts/gutters
+  std::array<std::uint8_t, 3> unreached_colour = {128, 128,
+                                                  128};  // NaN texels inside charts/gutters
 };
 
 // In: a texture (value_min/value_max give the colour range). Out: width*height*4 bytes RGBA8,
 // row-major in the texture's row order. Background texels are (0,0,0,0); the rest are opaque.
 // An isoline at level L passes between two 4-neighbour texels whose values lie on either side
 // of L (or one equals L); the texel of the pair nearer to L is painted, giving 1-texel lines.
-std::vector<std::uint8_t> preview_pixels(const Texture& texture, const PreviewOptions& options = {});
+std::vector<std::uint8_t> preview_pixels(const Texture& texture,
+                                         const PreviewOptions& options = {});
 
 }  // namespace agmap

@@ -12,7 +12,8 @@ namespace agmap {
 void add_gutters(Texture& texture, int padding) {
   if (padding < 0) throw Error("add_gutters: padding " + std::to_string(padding) + " is negative");
   const int W = texture.width, H = texture.height;
-  if (static_cast<size_t>(W) * H != texture.value.size() || texture.value.size() != texture.state.size())
+  if (static_cast<size_t>(W) * H != texture.value.size() ||
+      texture.value.size() != texture.state.size())
     throw Error("add_gutters: texture arrays do not match its size");
   // ring[i]: the ring that filled texel i (0 for chart texels); rings are read only from earlier
   // rings so the result does not depend on scan order.
@@ -50,7 +51,8 @@ void add_gutters(Texture& texture, int padding) {
           if (ring[k] >= r) continue;
           if (std::isfinite(texture.value[k])) sum += texture.value[k], ++count;
         }
-      texture.value[j] = count ? static_cast<float>(sum / count) : std::numeric_limits<float>::quiet_NaN();
+      texture.value[j] =
+          count ? static_cast<float>(sum / count) : std::numeric_limits<float>::quiet_NaN();
       texture.state[j] = Texel::gutter;
     }
     frontier.swap(next);

@@ -82,9 +82,11 @@ Texture rasterise(const UVTriangles& triangles, const RasteriseOptions& options)
   if (options.width <= 0 || options.height <= 0 || options.width > 65536 || options.height > 65536)
     throw Error("rasterise: texture size " + std::to_string(options.width) + " x " +
                 std::to_string(options.height) + " is out of range (1..65536)");
-  if (triangles.uv.rows() % 3 != 0 || static_cast<Eigen::Index>(triangles.value.size()) != triangles.uv.rows())
+  if (triangles.uv.rows() % 3 != 0 ||
+      static_cast<Eigen::Index>(triangles.value.size()) != triangles.uv.rows())
     throw Error("rasterise: " + std::to_string(triangles.uv.rows()) + " corner UVs and " +
-                std::to_string(triangles.value.size()) + " corner values (need 3 of each per triangle)");
+                std::to_string(triangles.value.size()) +
+                " corner values (need 3 of each per triangle)");
   const int W = options.width, H = options.height;
   Texture tex;
   tex.width = W;
@@ -105,9 +107,12 @@ Texture rasterise(const UVTriangles& triangles, const RasteriseOptions& options)
       finite_uv = finite_uv && p[k].allFinite();
       v[k] = triangles.value[3 * static_cast<size_t>(t) + k];
     }
-    const double area2 = finite_uv ? (p[1] - p[0]).x() * (p[2] - p[0]).y() - (p[1] - p[0]).y() * (p[2] - p[0]).x() : 0.0;
+    const double area2 =
+        finite_uv ? (p[1] - p[0]).x() * (p[2] - p[0]).y() - (p[1] - p[0]).y() * (p[2] - p[0]).x()
+                  : 0.0;
     // Relative threshold: a sliver below 1e-12 of its bounding box in area has no inside.
-    const double extent = finite_uv ? std::max((p[1] - p[0]).squaredNorm(), (p[2] - p[0]).squaredNorm()) : 0.0;
+    const double extent =
+        finite_uv ? std::max((p[1] - p[0]).squaredNorm(), (p[2] - p[0]).squaredNorm()) : 0.0;
     if (!(std::abs(area2) > 1e-12 * extent) || extent == 0.0) {
       ++tex.degenerate_triangles;
       continue;
@@ -115,11 +120,15 @@ Texture rasterise(const UVTriangles& triangles, const RasteriseOptions& options)
     for (int k = 0; k < 3; ++k)
       if (std::isfinite(v[k])) vmin = std::min(vmin, v[k]), vmax = std::max(vmax, v[k]);
 
-    const double xmin = std::min({p[0].x(), p[1].x(), p[2].x()}), xmax = std::max({p[0].x(), p[1].x(), p[2].x()});
-    const double ymin = std::min({p[0].y(), p[1].y(), p[2].y()}), ymax = std::max({p[0].y(), p[1].y(), p[2].y()});
+    const double xmin = std::min({p[0].x(), p[1].x(), p[2].x()}),
+                 xmax = std::max({p[0].x(), p[1].x(), p[2].x()});
+    const double ymin = std::min({p[0].y(), p[1].y(), p[2].y()}),
+                 ymax = std::max({p[0].y(), p[1].y(), p[2].y()});
     if (xmin < 0 || ymin < 0 || xmax > W || ymax > H) ++tex.clipped_triangles;
-    const int x0 = std::max(0, static_cast<int>(std::floor(xmin))), x1 = std::min(W - 1, static_cast<int>(std::floor(xmax)));
-    const int y0 = std::max(0, static_cast<int>(std::floor(ymin))), y1 = std::min(H - 1, static_cast<int>(std::floor(ymax)));
+    const int x0 = std::max(0, static_cast<int>(std::floor(xmin))),
+              x1 = std::min(W - 1, static_cast<int>(std::floor(xmax)));
+    const int y0 = std::max(0, static_cast<int>(std::floor(ymin))),
+              y1 = std::min(H - 1, static_cast<int>(std::floor(ymax)));
     for (int y = y0; y <= y1; ++y)
       for (int x = x0; x <= x1; ++x) {
         if (!overlaps_texel(p, x, y)) continue;

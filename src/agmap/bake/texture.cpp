@@ -19,8 +19,9 @@ UVTriangles uv_triangles(const RowMatrixX3i& F, const Eigen::MatrixX2d& corner_u
     for (int k = 0; k < 3; ++k) {
       const int v = F(f, k);
       if (v < 0 || static_cast<size_t>(v) >= vertex_value.size())
-        throw Error("uv_triangles: face " + std::to_string(f) + " names vertex " + std::to_string(v) +
-                    " but the map has " + std::to_string(vertex_value.size()) + " values");
+        throw Error("uv_triangles: face " + std::to_string(f) + " names vertex " +
+                    std::to_string(v) + " but the map has " + std::to_string(vertex_value.size()) +
+                    " values");
       out.value[3 * static_cast<size_t>(f) + k] = vertex_value[v];
     }
   return out;

@@ -5,11 +5,10 @@
 // (px, py) = (u * width, v * height), so texel column = floor(u * width) and texel row =
 // floor(v * height), row 0 being the first row of the file. Texel centres are at (x+0.5, y+0.5).
 #pragma once
+#include <Eigen/Core>
 #include <cstdint>
 #include <limits>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "agmap/mesh/surface.h"
 
@@ -41,7 +40,8 @@ enum class Texel : std::uint8_t {
 struct Texture {
   int width = 0;
   int height = 0;
-  std::vector<float> value;  // width*height, row-major (value[y*width + x]); NaN: unreached or background
+  std::vector<float>
+      value;  // width*height, row-major (value[y*width + x]); NaN: unreached or background
   std::vector<Texel> state;  // width*height
   // The finite range of the corner values that were baked; the PNG is normalised over it.
   double value_min = std::numeric_limits<double>::quiet_NaN();

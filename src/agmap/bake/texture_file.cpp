@@ -3,6 +3,9 @@
 // texture_file_module.h for why).
 #include "agmap/bake/texture_file.h"
 
+#include <dlfcn.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <cctype>
 #include <cmath>
@@ -12,9 +15,6 @@
 #include <functional>
 #include <system_error>
 #include <vector>
-
-#include <dlfcn.h>
-#include <unistd.h>
 
 #include "agmap/bake/texture_file_module.h"
 #include "agmap/error.h"
@@ -26,7 +26,8 @@ namespace fs = std::filesystem;
 
 std::string lower_extension(const std::string& path) {
   std::string ext = fs::path(path).extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return std::tolower(c); });
   return ext;
 }
 
@@ -54,7 +55,8 @@ OiioModule load_module() {
       fs::path self = fs::canonical(info.dli_fname, ec);
       if (ec) self = info.dli_fname;
       candidates.push_back((self.parent_path() / kModuleName).string());
-      candidates.push_back((self.parent_path().parent_path() / "lib" / "agmap" / kModuleName).string());
+      candidates.push_back(
+          (self.parent_path().parent_path() / "lib" / "agmap" / kModuleName).string());
     }
 #ifdef AGMAP_OIIO_MODULE_PATH
     candidates.push_back(AGMAP_OIIO_MODULE_PATH);
@@ -71,13 +73,15 @@ OiioModule load_module() {
     void* handle = ::dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
     if (!handle) {
       const char* why = ::dlerror();
-      m.error = "cannot load the OpenImageIO module " + path + " (" + (why ? why : "unknown dlopen error") + ")";
+      m.error = "cannot load the OpenImageIO module " + path + " (" +
+                (why ? why : "unknown dlopen error") + ")";
       return m;
     }
     auto version = reinterpret_cast<AgmapOiioAbiVersion>(::dlsym(handle, "agmap_oiio_abi_version"));
     auto write = reinterpret_cast<AgmapOiioWriteImage>(::dlsym(handle, "agmap_oiio_write_image"));
     if (!version || !write || version() != AGMAP_OIIO_ABI_VERSION) {
-      m.error = "the OpenImageIO module " + path + " is not one this agmap can use (another version?)";
+      m.error =
+          "the OpenImageIO module " + path + " is not one this agmap can use (another version?)";
       return m;
     }
     m.write = write;
@@ -106,7 +110,8 @@ void write_atomically(const std::string& path, AgmapImage image) {
   const fs::path temp = target.parent_path() /
                         ("." + target.stem().string() + ".agmap-tmp" + target.extension().string());
   char message[1024];
-  const int status = module.write(path.c_str(), temp.string().c_str(), &image, message, sizeof message);
+  const int status =
+      module.write(path.c_str(), temp.string().c_str(), &image, message, sizeof message);
   if (status != AGMAP_WRITE_OK) {
     std::error_code ec;
     fs::remove(temp, ec);
@@ -174,14 +179,17 @@ TextureRange write_texture(const Texture& texture, const std::string& path, floa
     image.unassociated_alpha = 1;  // grey is the value, not value * alpha
     write_atomically(path, image);
   } else {
-    throw Error(path + ": unsupported texture extension '" + ext + "' (use .exr, .png, .tif or .tiff)");
+    throw Error(path + ": unsupported texture extension '" + ext +
+                "' (use .exr, .png, .tif or .tiff)");
   }
   return {texture.value_min, texture.value_max};
 }
 
 void write_preview(const Texture& texture, const std::string& path, const PreviewOptions& options) {
-  if (lower_extension(path) != ".png") throw Error(path + ": the preview is a PNG; give a path ending in .png");
-  if (texture.width <= 0 || texture.height <= 0) throw Error(path + ": texture to preview is empty");
+  if (lower_extension(path) != ".png")
+    throw Error(path + ": the preview is a PNG; give a path ending in .png");
+  if (texture.width <= 0 || texture.height <= 0)
+    throw Error(path + ": texture to preview is empty");
   const std::vector<std::uint8_t> rgba = preview_pixels(texture, options);
   AgmapImage image = image_of(texture, 4, AGMAP_PIXEL_UINT8, rgba.data());
   image.alpha_channel = 3;

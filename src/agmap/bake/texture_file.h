@@ -25,10 +25,12 @@ struct TextureRange {
 // Every file carries the attributes "agmap:value_min" and "agmap:value_max" (float).
 // Atomic: written to a temporary file beside `path`, then renamed; on failure nothing is left.
 // Throws agmap::Error naming the file on an unknown extension or any write failure.
-TextureRange write_texture(const Texture& texture, const std::string& path, float unreached = -1.0f);
+TextureRange write_texture(const Texture& texture, const std::string& path,
+                           float unreached = -1.0f);
 
 // Writes preview_pixels(texture, options) as an 8-bit RGBA PNG (`path` must end in .png),
 // atomically as above. Throws agmap::Error naming the file on failure.
-void write_preview(const Texture& texture, const std::string& path, const PreviewOptions& options = {});
+void write_preview(const Texture& texture, const std::string& path,
+                   const PreviewOptions& options = {});
 
 }  // namespace agmap

@@ -18,13 +18,13 @@ struct AgmapImage {
   int width;
   int height;
   int channels;
-  int type;                           // an AgmapPixelType
+  int type;  // an AgmapPixelType
   const void* pixels;
-  const char* const* channel_names;   // `channels` names, or null for OpenImageIO's defaults
-  int alpha_channel;                  // -1: none
-  int unassociated_alpha;             // 1: colour is not premultiplied by alpha
-  const char* compression;            // the "compression" attribute, or null
-  float value_min, value_max;         // written as "agmap:value_min" / "agmap:value_max"
+  const char* const* channel_names;  // `channels` names, or null for OpenImageIO's defaults
+  int alpha_channel;                 // -1: none
+  int unassociated_alpha;            // 1: colour is not premultiplied by alpha
+  const char* compression;           // the "compression" attribute, or null
+  float value_min, value_max;        // written as "agmap:value_min" / "agmap:value_max"
 };
 
 // What failed, so that the caller can name it: the writer for the format of `format_path`
@@ -42,6 +42,7 @@ typedef int (*AgmapOiioAbiVersion)(void);
 // int agmap_oiio_write_image(format_path, temp_path, image, message, message_size): writes `image`
 // to temp_path in the format that format_path's extension names. On failure returns the status and
 // puts OpenImageIO's message (newlines replaced by spaces, possibly empty) into `message`.
-typedef int (*AgmapOiioWriteImage)(const char* format_path, const char* temp_path, const AgmapImage* image,
-                                   char* message, std::size_t message_size);
+typedef int (*AgmapOiioWriteImage)(const char* format_path, const char* temp_path,
+                                   const AgmapImage* image, char* message,
+                                   std::size_t message_size);
 }

@@ -1,10 +1,10 @@
 // The agmap_oiio module: the only code that links OpenImageIO. CMake builds it as a shared module
 // (not into agmap_bake); texture_file.cpp loads it on the first image written.
+#include <OpenImageIO/imageio.h>
+
 #include <algorithm>
 #include <cstring>
 #include <string>
-
-#include <OpenImageIO/imageio.h>
 
 #include "agmap/bake/texture_file_module.h"
 
@@ -21,27 +21,32 @@ void put_message(std::string msg, char* out, std::size_t size) {
 
 OIIO::TypeDesc pixel_type(int type) {
   switch (type) {
-    case AGMAP_PIXEL_UINT8: return OIIO::TypeDesc::UINT8;
-    case AGMAP_PIXEL_UINT16: return OIIO::TypeDesc::UINT16;
-    default: return OIIO::TypeDesc::FLOAT;
+    case AGMAP_PIXEL_UINT8:
+      return OIIO::TypeDesc::UINT8;
+    case AGMAP_PIXEL_UINT16:
+      return OIIO::TypeDesc::UINT16;
+    default:
+      return OIIO::TypeDesc::FLOAT;
   }
 }
 
 }  // namespace
 
-extern "C" __attribute__((visibility("default"))) int agmap_oiio_abi_version(void) { return AGMAP_OIIO_ABI_VERSION; }
+extern "C" __attribute__((visibility("default"))) int agmap_oiio_abi_version(void) {
+  return AGMAP_OIIO_ABI_VERSION;
+}
 
-extern "C" __attribute__((visibility("default"))) int agmap_oiio_write_image(const char* format_path,
-                                                                             const char* temp_path,
-                                                                             const AgmapImage* image, char* message,
-                                                                             std::size_t message_size) {
+extern "C" __attribute__((visibility("default"))) int agmap_oiio_write_image(
+    const char* format_path, const char* temp_path, const AgmapImage* image, char* message,
+    std::size_t message_size) {
   put_message("", message, message_size);
   try {
     const OIIO::TypeDesc type = pixel_type(image->type);
     OIIO::ImageSpec spec(image->width, image->height, image->channels, type);
     if (image->channel_names) {
       spec.channelnames.clear();
-      for (int c = 0; c < image->channels; ++c) spec.channelnames.emplace_back(image->channel_names[c]);
+      for (int c = 0; c < image->channels; ++c)
+        spec.channelnames.emplace_back(image->channel_names[c]);
     }
     if (image->alpha_channel >= 0) spec.alpha_channel = image->alpha_channel;
     // The attributes in the order the writer always set them, so that files stay byte for byte.

@@ -12,6 +12,7 @@
 #include <CGAL/Surface_mesh_parameterization/LSCM_parameterizer_3.h>
 #include <CGAL/Surface_mesh_parameterization/parameterize.h>
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -19,8 +20,6 @@
 #include <optional>
 #include <queue>
 #include <string>
-
-#include <Eigen/Geometry>
 
 #include "agmap/bake/uv_overlap.h"
 #include "agmap/error.h"
@@ -73,9 +72,10 @@ struct Atlas {
   const UVAtlasOptions& opt;
   std::vector<Eigen::Vector3d> normal;
   std::vector<double> area;
-  std::vector<std::array<int, 3>> adjacent;  // face across edge (k, k+1), -1: border or non-manifold
-  std::vector<int> chart_id;                 // per face: the chart growing or grown last
-  std::vector<int> vertex_stamp;             // per vertex: last chart id that holds it
+  std::vector<std::array<int, 3>>
+      adjacent;                   // face across edge (k, k+1), -1: border or non-manifold
+  std::vector<int> chart_id;      // per face: the chart growing or grown last
+  std::vector<int> vertex_stamp;  // per vertex: last chart id that holds it
   int next_id = 0;
   double typical_edge = 1;
   std::vector<FlatChart> done;
@@ -86,14 +86,19 @@ struct Atlas {
     area.resize(nf);
     double total = 0;
     for (int f = 0; f < nf; ++f) {
-      const Eigen::Vector3d n = (s.V.row(s.F(f, 1)) - s.V.row(s.F(f, 0))).cross(s.V.row(s.F(f, 2)) - s.V.row(s.F(f, 0)));
+      const Eigen::Vector3d n =
+          (s.V.row(s.F(f, 1)) - s.V.row(s.F(f, 0))).cross(s.V.row(s.F(f, 2)) - s.V.row(s.F(f, 0)));
       area[f] = 0.5 * n.norm();
       normal[f] = area[f] > 0 ? Eigen::Vector3d(n.normalized()) : Eigen::Vector3d::Zero();
       total += area[f];
     }
     typical_edge = std::sqrt(std::max(total / nf, 1e-300) * 2);
     // Edges by sorted key; two faces using it in opposite directions are neighbours.
-    struct HalfEdge { std::uint64_t key; int face, k; bool forward; };
+    struct HalfEdge {
+      std::uint64_t key;
+      int face, k;
+      bool forward;
+    };
     std::vector<HalfEdge> he;
     he.reserve(3 * static_cast<size_t>(nf));
     for (int f = 0; f < nf; ++f)
@@ -102,7 +107,8 @@ struct Atlas {
         const std::uint64_t lo = std::min(a, b), hi = std::max(a, b);
         he.push_back({lo << 32 | hi, f, k, a < b});
       }
-    std::sort(he.begin(), he.end(), [](const HalfEdge& x, const HalfEdge& y) { return x.key < y.key; });
+    std::sort(he.begin(), he.end(),
+              [](const HalfEdge& x, const HalfEdge& y) { return x.key < y.key; });
     adjacent.assign(nf, {-1, -1, -1});
     for (size_t i = 0; i < he.size();) {
       size_t j = i;
@@ -151,7 +157,8 @@ struct Atlas {
         const Eigen::Vector3d mean = sum.normalized();
         for (int k = 0; k < 3; ++k) {
           const int g = adjacent[f][k];
-          if (g >= 0 && member[g] && chart_id[g] < round) queue.push({1.0 - normal[g].dot(mean), g});
+          if (g >= 0 && member[g] && chart_id[g] < round)
+            queue.push({1.0 - normal[g].dot(mean), g});
         }
       };
       add(seed);
@@ -159,7 +166,8 @@ struct Atlas {
         const int f = queue.top().second;
         queue.pop();
         if (chart_id[f] >= round) continue;
-        if (area[f] <= 0 || normal[f].dot(sum.normalized()) < cos_limit || !keeps_disk(f, c)) continue;
+        if (area[f] <= 0 || normal[f].dot(sum.normalized()) < cos_limit || !keeps_disk(f, c))
+          continue;
         add(f);
       }
       std::sort(chart.begin(), chart.end());
@@ -189,18 +197,22 @@ struct Atlas {
     for (int f : faces)
       for (int k = 0; k < 3; ++k) {
         const int v = s.F(f, k);
-        if (!local.count(v)) local[v] = mesh.add_vertex(Kernel::Point_3(s.V(v, 0), s.V(v, 1), s.V(v, 2)));
+        if (!local.count(v))
+          local[v] = mesh.add_vertex(Kernel::Point_3(s.V(v, 0), s.V(v, 1), s.V(v, 2)));
       }
     for (int f : faces)
-      if (mesh.add_face(local[s.F(f, 0)], local[s.F(f, 1)], local[s.F(f, 2)]) == Mesh::null_face()) return {};
+      if (mesh.add_face(local[s.F(f, 0)], local[s.F(f, 1)], local[s.F(f, 2)]) == Mesh::null_face())
+        return {};
     std::vector<Mesh::Halfedge_index> cycles;
     CGAL::Polygon_mesh_processing::extract_boundary_cycles(mesh, std::back_inserter(cycles));
-    const long euler = static_cast<long>(mesh.number_of_vertices()) - static_cast<long>(mesh.number_of_edges()) +
+    const long euler = static_cast<long>(mesh.number_of_vertices()) -
+                       static_cast<long>(mesh.number_of_edges()) +
                        static_cast<long>(mesh.number_of_faces());
     if (cycles.size() != 1 || euler != 1) return {};
     auto uvmap = mesh.add_property_map<Mesh::Vertex_index, Kernel::Point_2>("v:uv").first;
     const auto border = CGAL::Polygon_mesh_processing::longest_border(mesh).first;
-    if (SMP::parameterize(mesh, SMP::LSCM_parameterizer_3<Mesh>(), border, uvmap) != SMP::OK) return {};
+    if (SMP::parameterize(mesh, SMP::LSCM_parameterizer_3<Mesh>(), border, uvmap) != SMP::OK)
+      return {};
 
     FlatChart chart{faces, {}};
     chart.corners.reserve(3 * faces.size());
@@ -211,7 +223,8 @@ struct Atlas {
       }
     double flat_area = 0, surface_area = 0;
     for (size_t i = 0; i < faces.size(); ++i) {
-      flat_area += 0.5 * cross2(chart.corners[3 * i + 1] - chart.corners[3 * i], chart.corners[3 * i + 2] - chart.corners[3 * i]);
+      flat_area += 0.5 * cross2(chart.corners[3 * i + 1] - chart.corners[3 * i],
+                                chart.corners[3 * i + 2] - chart.corners[3 * i]);
       surface_area += area[faces[i]];
     }
     if (!(std::abs(flat_area) > 0) || !std::isfinite(flat_area)) return {};
@@ -222,12 +235,13 @@ struct Atlas {
     Eigen::MatrixX2d uv(chart.corners.size(), 2);
     RowMatrixX3i F(faces.size(), 3);
     for (size_t i = 0; i < faces.size(); ++i) {
-      if (cross2(chart.corners[3 * i + 1] - chart.corners[3 * i], chart.corners[3 * i + 2] - chart.corners[3 * i]) <=
-          1e-12 * area[faces[i]])
+      if (cross2(chart.corners[3 * i + 1] - chart.corners[3 * i],
+                 chart.corners[3 * i + 2] - chart.corners[3 * i]) <= 1e-12 * area[faces[i]])
         return {};
       F.row(i) = s.F.row(faces[i]);
     }
-    for (size_t i = 0; i < chart.corners.size(); ++i) uv.row(i) << chart.corners[i].x(), 1.0 - chart.corners[i].y();
+    for (size_t i = 0; i < chart.corners.size(); ++i)
+      uv.row(i) << chart.corners[i].x(), 1.0 - chart.corners[i].y();
     if (uv_distortion(s_with(F), uv).stretch_l2 > opt.max_chart_stretch) return {};
     UVOverlapOptions overlap;
     overlap.min_area = 1e-9 * surface_area;
@@ -285,12 +299,15 @@ struct Atlas {
 // it), lying wide (width >= height), its lower-left corner at the origin. Returns (w, h).
 Vec2 orient(FlatChart& chart) {
   std::vector<Vec2> p = chart.corners;
-  std::sort(p.begin(), p.end(), [](const Vec2& a, const Vec2& b) { return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y()); });
+  std::sort(p.begin(), p.end(), [](const Vec2& a, const Vec2& b) {
+    return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
+  });
   std::vector<Vec2> hull;  // Andrew's monotone chain
   for (int pass = 0; pass < 2; ++pass) {
     const size_t start = hull.size();
     for (const Vec2& q : p) {
-      while (hull.size() >= start + 2 && cross2(hull.back() - hull[hull.size() - 2], q - hull[hull.size() - 2]) <= 0)
+      while (hull.size() >= start + 2 &&
+             cross2(hull.back() - hull[hull.size() - 2], q - hull[hull.size() - 2]) <= 0)
         hull.pop_back();
       hull.push_back(q);
     }
@@ -323,14 +340,18 @@ Vec2 orient(FlatChart& chart) {
 }
 
 // Skyline bottom-left packing of rectangles (sizes) into [0,1]^2, tallest first; each goes
-// where its top is lowest (then leftmost). Fills `at` with lower-left corners; false if not all fit.
+// where its top is lowest (then leftmost). Fills `at` with lower-left corners; false if not all
+// fit.
 bool skyline_pack(const std::vector<Vec2>& sizes, std::vector<Vec2>& at) {
-  struct Segment { double x, y, w; };
+  struct Segment {
+    double x, y, w;
+  };
   std::vector<Segment> sky{{0, 0, 1}};
   std::vector<int> order(sizes.size());
   for (size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);
   std::sort(order.begin(), order.end(), [&](int a, int b) {
-    return sizes[a].y() > sizes[b].y() || (sizes[a].y() == sizes[b].y() && sizes[a].x() > sizes[b].x());
+    return sizes[a].y() > sizes[b].y() ||
+           (sizes[a].y() == sizes[b].y() && sizes[a].x() > sizes[b].x());
   });
   at.assign(sizes.size(), Vec2::Zero());
   const double eps = 1e-12;
@@ -356,12 +377,15 @@ bool skyline_pack(const std::vector<Vec2>& sizes, std::vector<Vec2>& at) {
       if (seg.x < best_x) next.push_back({seg.x, seg.y, best_x - seg.x});
       if (end > best_x + w) next.push_back({best_x + w, seg.y, end - best_x - w});
     }
-    std::sort(next.begin(), next.end(), [](const Segment& a, const Segment& b) { return a.x < b.x; });
+    std::sort(next.begin(), next.end(),
+              [](const Segment& a, const Segment& b) { return a.x < b.x; });
     sky.clear();
     for (const Segment& seg : next) {
       if (seg.w <= eps) continue;
-      if (!sky.empty() && sky.back().y == seg.y) sky.back().w += seg.w;
-      else sky.push_back(seg);
+      if (!sky.empty() && sky.back().y == seg.y)
+        sky.back().w += seg.w;
+      else
+        sky.push_back(seg);
     }
   }
   return true;
@@ -399,8 +423,10 @@ UVAtlas uv_atlas(const Surface& surface, const UVAtlasOptions& options) {
   while (!fits(lo)) {
     lo *= 0.5;
     if (lo < hi * 1e-6)
-      throw Error("uv_atlas: " + std::to_string(charts.size()) + " charts do not fit the square with a margin of " +
-                  std::to_string(options.margin_texels) + " texels at " + std::to_string(options.texture_size));
+      throw Error("uv_atlas: " + std::to_string(charts.size()) +
+                  " charts do not fit the square with a margin of " +
+                  std::to_string(options.margin_texels) + " texels at " +
+                  std::to_string(options.texture_size));
   }
   for (int it = 0; it < 30; ++it) {
     const double mid = 0.5 * (lo + hi);

@@ -1,9 +1,8 @@
 // A UV atlas for meshes without UVs or with overlapping ones: charts by region growing within
 // normal cones, each flattened by CGAL's LSCM, packed without overlap into the unit square.
 #pragma once
-#include <vector>
-
 #include <Eigen/Core>
+#include <vector>
 
 #include "agmap/bake/uv_distortion.h"
 #include "agmap/mesh/surface.h"
@@ -27,16 +26,16 @@ struct UVAtlasOptions {
   double max_normal_deviation_degrees = 60;  // a chart's face normals stay within this of its mean
   double max_chart_stretch = 2.0;            // a chart flattened worse (L2 stretch) is cut smaller
   int texture_size = 2048;                   // the margin below is in texels of this size
-  int margin_texels = 8;                     // empty texels between charts (half of it at the border)
+  int margin_texels = 8;  // empty texels between charts (half of it at the border)
 };
 
 struct UVAtlas {
-  Eigen::MatrixX2d uv;                    // 3*#F x 2 per corner, glTF convention, inside [0,1]^2
-  std::vector<int> chart_of_face;         // #F
-  std::vector<std::vector<int>> charts;   // faces of each chart, ascending
-  UVSplit split;                          // the surface's vertices split at chart seams
-  UVDistortion distortion;                // of the whole atlas, with square_use
-  double uv_per_unit = 0;                 // UV length of one unit of surface length (texel density)
+  Eigen::MatrixX2d uv;                   // 3*#F x 2 per corner, glTF convention, inside [0,1]^2
+  std::vector<int> chart_of_face;        // #F
+  std::vector<std::vector<int>> charts;  // faces of each chart, ascending
+  UVSplit split;                         // the surface's vertices split at chart seams
+  UVDistortion distortion;               // of the whole atlas, with square_use
+  double uv_per_unit = 0;                // UV length of one unit of surface length (texel density)
 };
 
 // In: a welded surface (#V x 3, #F x 3, counter-clockwise outward). Out: an atlas in which

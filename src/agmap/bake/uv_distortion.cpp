@@ -1,14 +1,13 @@
 // Per-triangle Jacobians of the UV -> surface map and their singular values.
 #include "agmap/bake/uv_distortion.h"
 
+#include <Eigen/Geometry>
+#include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <string>
 #include <vector>
-
-#include <Eigen/Geometry>
-#include <Eigen/SVD>
 
 #include "agmap/error.h"
 
@@ -17,10 +16,12 @@ namespace agmap {
 UVDistortion uv_distortion(const Surface& surface, const Eigen::MatrixX2d& corner_uv) {
   const int nf = static_cast<int>(surface.F.rows());
   if (corner_uv.rows() != 3 * static_cast<Eigen::Index>(nf))
-    throw Error("uv_distortion: " + std::to_string(corner_uv.rows()) + " corner UVs for " + std::to_string(nf) +
-                " faces (need 3 per face)");
+    throw Error("uv_distortion: " + std::to_string(corner_uv.rows()) + " corner UVs for " +
+                std::to_string(nf) + " faces (need 3 per face)");
   UVDistortion d;
-  struct Face { double area3 = 0, area2 = 0, G = 0, g = 0; };
+  struct Face {
+    double area3 = 0, area2 = 0, G = 0, g = 0;
+  };
   std::vector<Face> faces(nf);
   double total3 = 0, total2 = 0;
   for (int f = 0; f < nf; ++f) {
@@ -28,7 +29,8 @@ UVDistortion uv_distortion(const Surface& surface, const Eigen::MatrixX2d& corne
                           c = surface.V.row(surface.F(f, 2));
     const Eigen::Vector3d e1 = b - a, e2 = c - a, n = e1.cross(e2);
     Eigen::Vector2d p[3];
-    for (int k = 0; k < 3; ++k) p[k] = Eigen::Vector2d(corner_uv(3 * f + k, 0), 1.0 - corner_uv(3 * f + k, 1));
+    for (int k = 0; k < 3; ++k)
+      p[k] = Eigen::Vector2d(corner_uv(3 * f + k, 0), 1.0 - corner_uv(3 * f + k, 1));
     Eigen::Matrix2d P;
     P << p[1] - p[0], p[2] - p[0];
     const double area2 = 0.5 * P.determinant(), area3 = 0.5 * n.norm();

@@ -2,11 +2,10 @@
 // clipping one triangle against the other's three half-planes (Sutherland-Hodgman).
 #include "agmap/bake/uv_overlap.h"
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <string>
-
-#include <Eigen/Geometry>
 
 #include "agmap/error.h"
 
@@ -45,7 +44,8 @@ double shared_area(const std::array<Vec2, 3>& a, const std::array<Vec2, 3>& b) {
 
 UVOverlap uv_overlap(const Eigen::MatrixX2d& corner_uv, const UVOverlapOptions& options) {
   if (corner_uv.rows() % 3 != 0)
-    throw Error("uv_overlap: " + std::to_string(corner_uv.rows()) + " corner UVs is not 3 per triangle");
+    throw Error("uv_overlap: " + std::to_string(corner_uv.rows()) +
+                " corner UVs is not 3 per triangle");
   const int n = static_cast<int>(corner_uv.rows() / 3);
   UVOverlap out;
   std::vector<std::array<Vec2, 3>> tri(n);
@@ -73,9 +73,11 @@ UVOverlap uv_overlap(const Eigen::MatrixX2d& corner_uv, const UVOverlapOptions& 
   for (int t = 0; t < n; ++t) {
     if (!usable[t]) continue;
     for (int k = 0; k < 3; ++k) box[t].extend(tri[t][k]);
-    const auto c0 = cell(box[t].min().x(), box[t].min().y()), c1 = cell(box[t].max().x(), box[t].max().y());
+    const auto c0 = cell(box[t].min().x(), box[t].min().y()),
+               c1 = cell(box[t].max().x(), box[t].max().y());
     for (int cy = c0[1]; cy <= c1[1]; ++cy)
-      for (int cx = c0[0]; cx <= c1[0]; ++cx) grid[static_cast<size_t>(cy) * cells + cx].push_back(t);
+      for (int cx = c0[0]; cx <= c1[0]; ++cx)
+        grid[static_cast<size_t>(cy) * cells + cx].push_back(t);
   }
   std::vector<char> involved(n, 0);
   for (int cy = 0; cy < cells; ++cy)

@@ -1,16 +1,16 @@
 // Detecting overlapping UVs: triangles that share texture area, so a baked map cannot hold one
 // value per surface point (mirrored or stacked charts), and the atlas must be rebuilt.
 #pragma once
+#include <Eigen/Core>
 #include <array>
 #include <vector>
-
-#include <Eigen/Core>
 
 namespace agmap {
 
 struct UVOverlapOptions {
-  double min_area = 1e-12;  // in UV units (the unit square has area 1); smaller overlaps are rounding
-  int max_pairs = 10000;    // pairs kept in the result; all are counted
+  double min_area =
+      1e-12;              // in UV units (the unit square has area 1); smaller overlaps are rounding
+  int max_pairs = 10000;  // pairs kept in the result; all are counted
 };
 
 struct UVOverlap {

@@ -1,12 +1,12 @@
 #include "agmap/extract/cloud_triangulation.h"
 
 #include <CGAL/Delaunay_triangulation_2.h>
-#include <Eigen/Geometry>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Triangulation_vertex_base_with_info_2.h>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -31,15 +31,17 @@ constexpr double kPi = 3.14159265358979323846;
 using Tri = std::array<int, 3>;
 
 void tangent_frame(const Eigen::Vector3d& n, Eigen::Vector3d& e1, Eigen::Vector3d& e2) {
-  const Eigen::Vector3d t = std::abs(n.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
+  const Eigen::Vector3d t =
+      std::abs(n.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
   e1 = (t - t.dot(n) * n).normalized();
   e2 = n.cross(e1);
 }
 
 // The umbrella of point i (step 1 of the header): triangles (i, a, b) of the local Delaunay
 // triangulation whose circumcircle stays inside the trusted disc.
-std::vector<Tri> umbrella(int i, const RowMatrixX3d& P, const RowMatrixX3d& N, const std::vector<int>& near,
-                          double cos_normal, double circle_reach, bool unfold) {
+std::vector<Tri> umbrella(int i, const RowMatrixX3d& P, const RowMatrixX3d& N,
+                          const std::vector<int>& near, double cos_normal, double circle_reach,
+                          bool unfold) {
   std::vector<Tri> out;
   if (near.size() < 2) return out;
   const Eigen::Vector3d p = P.row(i), n = N.row(i);
@@ -58,7 +60,8 @@ std::vector<Tri> umbrella(int i, const RowMatrixX3d& P, const RowMatrixX3d& N, c
     if (unfold && q.norm() > 0) q *= d.norm() / q.norm();
     const std::size_t before = dt.number_of_vertices();
     Delaunay::Vertex_handle v = dt.insert(K::Point_2(q.x(), q.y()));
-    if (dt.number_of_vertices() > before) v->info() = j;  // a point projected onto another is skipped
+    if (dt.number_of_vertices() > before)
+      v->info() = j;  // a point projected onto another is skipped
   }
   if (dt.dimension() < 2) return out;
   Delaunay::Face_circulator f = dt.incident_faces(centre), end = f;
@@ -85,7 +88,7 @@ double shape_quality(const RowMatrixX3d& P, const Tri& t) {
 }
 
 struct Candidate {
-  Tri sorted;      // ascending ids
+  Tri sorted;  // ascending ids
   int votes = 0;
   int orientation = 0;  // sum over votes of +1 (even permutation of `sorted`) / -1
   double quality = 0;
@@ -115,8 +118,8 @@ class EdgeSet {
 
 // Ear clipping of a hole (step 3) given in the order its triangles go round it (counter-clockwise
 // seen from the normals' side); empty when the loop does not project to a simple polygon.
-std::vector<Tri> fill_loop(const std::vector<int>& loop, const RowMatrixX3d& P, const RowMatrixX3d& N,
-                           const EdgeSet& edges) {
+std::vector<Tri> fill_loop(const std::vector<int>& loop, const RowMatrixX3d& P,
+                           const RowMatrixX3d& N, const EdgeSet& edges) {
   Eigen::Vector3d n = Eigen::Vector3d::Zero(), centre = Eigen::Vector3d::Zero();
   for (int v : loop) n += N.row(v).transpose(), centre += P.row(v).transpose();
   if (!(n.norm() > 1e-9)) return {};
@@ -145,7 +148,8 @@ std::vector<Tri> fill_loop(const std::vector<int>& loop, const RowMatrixX3d& P, 
       bool empty = true;
       for (int j = 0; j < m && empty; ++j) {
         if (j == a || j == k || j == c) continue;
-        empty = !(cross(q[a], q[k], q[j]) >= 0 && cross(q[k], q[c], q[j]) >= 0 && cross(q[c], q[a], q[j]) >= 0);
+        empty = !(cross(q[a], q[k], q[j]) >= 0 && cross(q[k], q[c], q[j]) >= 0 &&
+                  cross(q[c], q[a], q[j]) >= 0);
       }
       // The new diagonal c -> a must not be an edge already (it would become non-manifold).
       if (!empty || edges.has(poly[c], poly[a]) || edges.has(poly[a], poly[c])) continue;
@@ -173,9 +177,11 @@ CloudTriangulation cloud_triangulation(const RowMatrixX3d& P, const RowMatrixX3d
                                        const CloudTriangulationOptions& options) {
   const int np = static_cast<int>(P.rows());
   if (N.rows() != np)
-    throw Error("cloud_triangulation: " + std::to_string(N.rows()) + " normals for " + std::to_string(np) + " points");
+    throw Error("cloud_triangulation: " + std::to_string(N.rows()) + " normals for " +
+                std::to_string(np) + " points");
   if (options.neighbors < 3) throw Error("cloud_triangulation: neighbors must be at least 3");
-  if (options.min_votes < 1 || options.min_votes > 3) throw Error("cloud_triangulation: min_votes must be 1, 2 or 3");
+  if (options.min_votes < 1 || options.min_votes > 3)
+    throw Error("cloud_triangulation: min_votes must be 1, 2 or 3");
   CloudTriangulation result;
   result.surface.V = P;
   if (np < 3) {
@@ -187,7 +193,8 @@ CloudTriangulation cloud_triangulation(const RowMatrixX3d& P, const RowMatrixX3d
   const double cos_normal = std::cos(options.max_normal_angle_degrees * kPi / 180);
   std::vector<std::vector<Tri>> umbrellas(np);
   tbb::parallel_for(tbb::blocked_range<int>(0, np, 256), [&](const tbb::blocked_range<int>& r) {
-    for (int i = r.begin(); i != r.end(); ++i) umbrellas[i] = umbrella(i, P, N, near[i], cos_normal, options.circle_reach, options.unfold);
+    for (int i = r.begin(); i != r.end(); ++i)
+      umbrellas[i] = umbrella(i, P, N, near[i], cos_normal, options.circle_reach, options.unfold);
   });
 
   // Votes: one per corner whose umbrella holds the triangle (step 2).
@@ -206,13 +213,16 @@ CloudTriangulation cloud_triangulation(const RowMatrixX3d& P, const RowMatrixX3d
     }
   umbrellas.clear();
   umbrellas.shrink_to_fit();
-  std::sort(votes.begin(), votes.end(), [](const Vote& a, const Vote& b) { return a.sorted < b.sorted; });
+  std::sort(votes.begin(), votes.end(),
+            [](const Vote& a, const Vote& b) { return a.sorted < b.sorted; });
   std::vector<Candidate> candidates;
   for (size_t k = 0; k < votes.size();) {
     Candidate c;
     c.sorted = votes[k].sorted;
-    for (; k < votes.size() && votes[k].sorted == c.sorted; ++k) ++c.votes, c.orientation += votes[k].sign;
-    if (c.orientation == 0) c.orientation = 1;  // umbrellas disagree: rare, and the manifold rule decides
+    for (; k < votes.size() && votes[k].sorted == c.sorted; ++k)
+      ++c.votes, c.orientation += votes[k].sign;
+    if (c.orientation == 0)
+      c.orientation = 1;  // umbrellas disagree: rare, and the manifold rule decides
     c.quality = shape_quality(P, c.sorted);
     candidates.push_back(c);
   }
@@ -240,7 +250,8 @@ CloudTriangulation cloud_triangulation(const RowMatrixX3d& P, const RowMatrixX3d
   // right; the hole's own triangles go round it the other way, b -> a, so the loop is collected
   // by walking the twins backwards.
   if (options.max_hole_edges >= 3) {
-    std::unordered_map<int, std::vector<int>> boundary_from;  // b -> the a of every border edge a -> b
+    std::unordered_map<int, std::vector<int>>
+        boundary_from;  // b -> the a of every border edge a -> b
     for (const Tri& t : faces)
       for (int k = 0; k < 3; ++k) {
         const int a = t[k], b = t[(k + 1) % 3];

@@ -6,10 +6,11 @@
 // and Flototto's "lazy" local triangulations):
 //   1. For each point i: its k nearest points whose normals agree with n_i within
 //      max_normal_angle (points of another sheet are left out), laid on i's tangent plane (at
-//      their distance from i: see `unfold`), and their 2-D Delaunay triangulation (CGAL). The triangles incident to i form its umbrella;
-//      one is kept only if its circumcircle lies well inside the disc of the k-th neighbour (a
-//      point outside the k nearest could otherwise break the empty-circle property: hull
-//      triangles at the cloud's border and slivers across gaps are dropped this way).
+//      their distance from i: see `unfold`), and their 2-D Delaunay triangulation (CGAL). The
+//      triangles incident to i form its umbrella; one is kept only if its circumcircle lies well
+//      inside the disc of the k-th neighbour (a point outside the k nearest could otherwise break
+//      the empty-circle property: hull triangles at the cloud's border and slivers across gaps are
+//      dropped this way).
 //   2. A triangle votes once per corner whose umbrella holds it. Triangles with at least
 //      min_votes votes are taken greedily, most votes first (then the better shaped), so that
 //      triangles only one umbrella has just fill what the agreed ones leave open, as long as
@@ -35,7 +36,7 @@ struct CloudTriangulationOptions {
   // Umbrella triangles whose circumcircle reaches farther than this fraction of the k-th
   // neighbour's distance from i are not trusted (step 1).
   double circle_reach = 0.9;
-  int max_hole_edges = 12;               // boundary loops up to this long are filled (0: none)
+  int max_hole_edges = 12;  // boundary loops up to this long are filled (0: none)
   // Neighbours are laid on the tangent plane at their straight-line distance from i, in the
   // direction of their orthogonal projection (a first-order exponential map), rather than
   // projected orthogonally, which folds the far side of creases and tight bends onto i.
@@ -43,12 +44,12 @@ struct CloudTriangulationOptions {
 };
 
 struct CloudTriangulation {
-  Surface surface;              // V = the points (same order), F = the triangles
-  int candidates = 0;           // distinct umbrella triangles
-  int rejected = 0;             // candidates with enough votes refused by the manifold rule
-  int filled_holes = 0;         // loops closed in step 3
-  int boundary_edges = 0;       // edges on one triangle after step 3
-  int isolated_points = 0;      // points on no triangle
+  Surface surface;          // V = the points (same order), F = the triangles
+  int candidates = 0;       // distinct umbrella triangles
+  int rejected = 0;         // candidates with enough votes refused by the manifold rule
+  int filled_holes = 0;     // loops closed in step 3
+  int boundary_edges = 0;   // edges on one triangle after step 3
+  int isolated_points = 0;  // points on no triangle
 };
 
 // points: #P x 3; normals: #P x 3 unit normals, consistently oriented (the cloud bake's). Throws

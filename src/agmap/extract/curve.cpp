@@ -9,12 +9,18 @@ namespace agmap {
 
 const char* curve_kind_name(CurveKind kind) {
   switch (kind) {
-    case CurveKind::path: return "path";
-    case CurveKind::isocontour: return "isocontour";
-    case CurveKind::offset: return "offset";
-    case CurveKind::medial_axis: return "medial_axis";
-    case CurveKind::ridge: return "ridge";
-    case CurveKind::valley: return "valley";
+    case CurveKind::path:
+      return "path";
+    case CurveKind::isocontour:
+      return "isocontour";
+    case CurveKind::offset:
+      return "offset";
+    case CurveKind::medial_axis:
+      return "medial_axis";
+    case CurveKind::ridge:
+      return "ridge";
+    case CurveKind::valley:
+      return "valley";
   }
   return "unknown";
 }
@@ -32,21 +38,24 @@ namespace {
 // Curve ends 2c (start) and 2c + 1 (end) at one meeting point, found through a grid of cells of
 // the tolerance's size.
 struct EndPoints {
-  std::vector<int> point_of_end;  // per end: its meeting point
+  std::vector<int> point_of_end;          // per end: its meeting point
   std::vector<std::vector<int>> ends_at;  // per meeting point: the ends there
 };
 
-EndPoints meeting_points(const std::vector<Curve>& curves, const std::vector<char>& open, double tolerance) {
+EndPoints meeting_points(const std::vector<Curve>& curves, const std::vector<char>& open,
+                         double tolerance) {
   EndPoints e;
   e.point_of_end.assign(2 * curves.size(), -1);
   std::vector<Eigen::Vector3d> where;
-  std::map<std::tuple<long long, long long, long long>, std::vector<int>> grid;  // cell -> meeting points
+  std::map<std::tuple<long long, long long, long long>, std::vector<int>>
+      grid;  // cell -> meeting points
   const double cell = tolerance > 0 ? tolerance : 1e-300;
   for (size_t c = 0; c < curves.size(); ++c) {
     if (!open[c]) continue;
     for (int side = 0; side < 2; ++side) {
       const Eigen::Vector3d& p = side == 0 ? curves[c].points.front() : curves[c].points.back();
-      const long long x = std::llround(std::floor(p.x() / cell)), y = std::llround(std::floor(p.y() / cell)),
+      const long long x = std::llround(std::floor(p.x() / cell)),
+                      y = std::llround(std::floor(p.y() / cell)),
                       z = std::llround(std::floor(p.z() / cell));
       int found = -1;
       for (long long dx = -1; dx <= 1 && found < 0; ++dx)
@@ -99,9 +108,11 @@ std::vector<Curve> join_curves(std::vector<Curve> curves, double tolerance) {
     for (size_t a = 0; a < ends.size(); ++a)
       for (size_t b = a + 1; b < ends.size(); ++b) {
         const int ea = ends[a], eb = ends[b];
-        if (ea / 2 == eb / 2 && curves[ea / 2].points.size() <= 2) continue;  // a segment onto itself
+        if (ea / 2 == eb / 2 && curves[ea / 2].points.size() <= 2)
+          continue;  // a segment onto itself
         if (curves[ea / 2].kind != curves[eb / 2].kind) continue;
-        const double straightness = leaving(curves[ea / 2], ea % 2).dot(leaving(curves[eb / 2], eb % 2));
+        const double straightness =
+            leaving(curves[ea / 2], ea % 2).dot(leaving(curves[eb / 2], eb % 2));
         pairs.emplace_back(straightness, ea, eb);
       }
     std::sort(pairs.begin(), pairs.end());

@@ -2,10 +2,9 @@
 // map value u at each point. The pipeline converts these to io's Polyline / CurveSet; extract
 // itself never sees io.
 #pragma once
+#include <Eigen/Core>
 #include <limits>
 #include <vector>
-
-#include <Eigen/Core>
 
 namespace agmap {
 

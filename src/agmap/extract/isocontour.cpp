@@ -14,16 +14,14 @@ namespace {
 struct Node {
   Eigen::Vector3d position;
   int segments[2] = {-1, -1};
-  int degree = 0;      // segments at this node; > 2 only at non-manifold edges
+  int degree = 0;  // segments at this node; > 2 only at non-manifold edges
 };
 
 struct Segment {
-  int from, to;        // nodes, oriented so that larger u is to the left
+  int from, to;  // nodes, oriented so that larger u is to the left
 };
 
-long long edge_key(int a, int b, long long nv) {
-  return a < b ? a * nv + b : b * nv + a;
-}
+long long edge_key(int a, int b, long long nv) { return a < b ? a * nv + b : b * nv + a; }
 
 // Appends `p` unless it repeats the previous point: crossings at a vertex on the level coincide.
 void append_distinct(Curve& curve, const Eigen::Vector3d& p, double level) {
@@ -51,7 +49,8 @@ std::vector<Curve> isocontour(const Surface& surface, const std::vector<double>&
                               CurveKind kind) {
   const long long nv = surface.V.rows();
   if (static_cast<long long>(u.size()) != nv)
-    throw Error("isocontour: " + std::to_string(u.size()) + " values for " + std::to_string(nv) + " vertices");
+    throw Error("isocontour: " + std::to_string(u.size()) + " values for " + std::to_string(nv) +
+                " vertices");
   std::vector<Curve> curves;
   if (!std::isfinite(level)) return curves;
 
@@ -66,7 +65,8 @@ std::vector<Curve> isocontour(const Surface& surface, const std::vector<double>&
     if (it != node_of_edge.end()) return it->second;
     const double t = (level - u[a]) / (u[b] - u[a]);
     Node n;
-    n.position = surface.V.row(a).transpose() + t * (surface.V.row(b) - surface.V.row(a)).transpose();
+    n.position =
+        surface.V.row(a).transpose() + t * (surface.V.row(b) - surface.V.row(a)).transpose();
     nodes.push_back(n);
     node_of_edge.emplace(key, static_cast<int>(nodes.size()) - 1);
     return static_cast<int>(nodes.size()) - 1;
@@ -121,7 +121,8 @@ std::vector<Curve> isocontour(const Surface& surface, const std::vector<double>&
     }
     if (closed) chain.pop_back();
     // Orient the strip as most of its segments are (all of them on an oriented manifold).
-    if (2 * forward < static_cast<int>(chain.size()) - (closed ? 0 : 1)) std::reverse(chain.begin(), chain.end());
+    if (2 * forward < static_cast<int>(chain.size()) - (closed ? 0 : 1))
+      std::reverse(chain.begin(), chain.end());
     Curve curve;
     curve.kind = kind;
     curve.level = level;
@@ -132,8 +133,10 @@ std::vector<Curve> isocontour(const Surface& surface, const std::vector<double>&
       curve.values.pop_back();
     }
     if (curve.points.size() < 2 || (closed && curve.points.size() < 3)) {
-      if (curve.points.size() == 2) curve.closed = false;  // a closed strip collapsed to one segment
-      else return;
+      if (curve.points.size() == 2)
+        curve.closed = false;  // a closed strip collapsed to one segment
+      else
+        return;
     }
     curves.push_back(std::move(curve));
   };
@@ -152,9 +155,10 @@ std::vector<Curve> isocontour(const Surface& surface, const std::vector<double>&
 std::vector<Curve> isocontours(const Surface& surface, const std::vector<double>& u,
                                const IsocontourOptions& options) {
   if (static_cast<long long>(u.size()) != surface.V.rows())
-    throw Error("isocontours: " + std::to_string(u.size()) + " values for " + std::to_string(surface.V.rows()) +
-                " vertices");
-  const std::vector<double> levels = options.levels.empty() ? evenly_spaced_levels(u, options.count) : options.levels;
+    throw Error("isocontours: " + std::to_string(u.size()) + " values for " +
+                std::to_string(surface.V.rows()) + " vertices");
+  const std::vector<double> levels =
+      options.levels.empty() ? evenly_spaced_levels(u, options.count) : options.levels;
   std::vector<Curve> out;
   for (double level : levels)
     for (Curve& c : isocontour(surface, u, level, options.kind))

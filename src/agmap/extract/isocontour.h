@@ -20,8 +20,9 @@ namespace agmap {
 struct IsocontourOptions {
   int count = 10;              // N levels evenly spaced strictly inside the reached range (below)
   std::vector<double> levels;  // when not empty: these levels instead of `count`
-  double min_length = 0;       // curves shorter than this are dropped (0: keep every non-degenerate one)
-  CurveKind kind = CurveKind::isocontour;  // the kind stamped on the curves (offset_curves uses offset)
+  double min_length = 0;  // curves shorter than this are dropped (0: keep every non-degenerate one)
+  CurveKind kind =
+      CurveKind::isocontour;  // the kind stamped on the curves (offset_curves uses offset)
 };
 
 // The N levels lo + (hi - lo) * k / (N + 1), k = 1..N, where [lo, hi] is the range of the finite

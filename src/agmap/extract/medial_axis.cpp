@@ -91,8 +91,8 @@ std::vector<Branch> branches(const Graph& g) {
 
 // Shortest path over mesh edges between two source vertices through source vertices only, or
 // +inf if it is longer than `limit` (the search stops there: only "farther than" matters).
-double separation(const Surface& s, const Adjacency& adjacency, const std::vector<char>& is_source, int from, int to,
-                  double limit) {
+double separation(const Surface& s, const Adjacency& adjacency, const std::vector<char>& is_source,
+                  int from, int to, double limit) {
   if (from == to) return 0;
   using Item = std::pair<double, int>;
   std::priority_queue<Item, std::vector<Item>, std::greater<Item>> queue;
@@ -119,25 +119,29 @@ double separation(const Surface& s, const Adjacency& adjacency, const std::vecto
 
 }  // namespace
 
-std::vector<Curve> medial_axis(const Surface& surface, const std::vector<double>& u, const RowMatrixX3d& direction,
-                               const std::vector<int>& label, const std::vector<int>& sources,
-                               const MedialAxisOptions& options) {
+std::vector<Curve> medial_axis(const Surface& surface, const std::vector<double>& u,
+                               const RowMatrixX3d& direction, const std::vector<int>& label,
+                               const std::vector<int>& sources, const MedialAxisOptions& options) {
   const long long nv = surface.V.rows();
-  if (static_cast<long long>(u.size()) != nv || direction.rows() != nv || static_cast<long long>(label.size()) != nv)
+  if (static_cast<long long>(u.size()) != nv || direction.rows() != nv ||
+      static_cast<long long>(label.size()) != nv)
     throw Error("medial_axis: the map's arrays (" + std::to_string(u.size()) + " values, " +
                 std::to_string(direction.rows()) + " directions, " + std::to_string(label.size()) +
                 " labels) do not match " + std::to_string(nv) + " vertices");
   const int n_sources = static_cast<int>(sources.size());
   std::vector<char> is_source(nv, 0);
   for (int s : sources) {
-    if (s < 0 || s >= nv) throw Error("medial_axis: source vertex " + std::to_string(s) + " out of range");
+    if (s < 0 || s >= nv)
+      throw Error("medial_axis: source vertex " + std::to_string(s) + " out of range");
     is_source[s] = 1;
   }
   for (int l : label)
-    if (l < -1 || l >= n_sources) throw Error("medial_axis: label " + std::to_string(l) + " is not a source index");
+    if (l < -1 || l >= n_sources)
+      throw Error("medial_axis: label " + std::to_string(l) + " is not a source index");
 
   const Adjacency adjacency = vertex_adjacency(surface);
-  const double prune_length = options.prune_length >= 0 ? options.prune_length : 3 * mean_edge_length(surface, adjacency);
+  const double prune_length =
+      options.prune_length >= 0 ? options.prune_length : 3 * mean_edge_length(surface, adjacency);
   const double cos_min = std::cos(options.min_angle_degrees * kPi / 180);
   std::unordered_map<long long, double> separation_cache;  // keyed by the ordered source pair
 
@@ -153,7 +157,8 @@ std::vector<Curve> medial_axis(const Surface& surface, const std::vector<double>
     const long long key = a * nv + b;
     auto it = separation_cache.find(key);
     // A cached "farther than a smaller limit" is only reused when it answers this limit too.
-    if (it != separation_cache.end() && (std::isfinite(it->second) || it->second > limit)) return it->second > limit;
+    if (it != separation_cache.end() && (std::isfinite(it->second) || it->second > limit))
+      return it->second > limit;
     const double d = separation(surface, adjacency, is_source, a, b, limit);
     separation_cache[key] = d;
     return d > limit;
@@ -171,7 +176,8 @@ std::vector<Curve> medial_axis(const Surface& surface, const std::vector<double>
     const Eigen::Vector3d e = surface.V.row(j) - surface.V.row(i);
     const double wi = direction.row(i).dot(e), wj = direction.row(j).dot(e);
     double t = 0.5;
-    if (std::abs(wj - wi) > 1e-12 * e.norm()) t = std::clamp((u[j] - u[i] + wj) / (wj - wi), 0.0, 1.0);
+    if (std::abs(wj - wi) > 1e-12 * e.norm())
+      t = std::clamp((u[j] - u[i] + wj) / (wj - wi), 0.0, 1.0);
     const Eigen::Vector3d p = surface.V.row(i).transpose() + t * e;
     const int id = g.add_node(p, (1 - t) * u[i] + t * u[j]);
     node_of_edge.emplace(key, id);

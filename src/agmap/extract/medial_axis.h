@@ -2,7 +2,8 @@
 // a Hamilton-Jacobi skeleton, the place where the nearest source changes abruptly. Neighbouring
 // sources along the source set are not a change (every edge near a boundary has two labels on a
 // fine mesh); a change is abrupt when the two sources are far apart along the set compared with
-// the distance u (source_separation), or when the characteristic directions disagree (direction_angle).
+// the distance u (source_separation), or when the characteristic directions disagree
+// (direction_angle).
 //
 // An edge whose ends jump gets one point: where the two fronts meet, extrapolating each end's u
 // along its own direction W. A triangle with two jump edges joins their points; with one or three
@@ -48,8 +49,9 @@ struct MedialAxisOptions {
 // medial_axis, the branches joined into the longest polylines (through a junction, the
 // straightest continuation), with interpolated u per point.
 // Throws agmap::Error when the arrays do not match the surface or a label is out of range.
-std::vector<Curve> medial_axis(const Surface& surface, const std::vector<double>& u, const RowMatrixX3d& direction,
-                               const std::vector<int>& label, const std::vector<int>& sources,
+std::vector<Curve> medial_axis(const Surface& surface, const std::vector<double>& u,
+                               const RowMatrixX3d& direction, const std::vector<int>& label,
+                               const std::vector<int>& sources,
                                const MedialAxisOptions& options = {});
 
 }  // namespace agmap

@@ -12,7 +12,8 @@ namespace agmap {
 std::vector<double> offset_distances(const std::vector<double>& u, const OffsetOptions& options) {
   if (!options.distances.empty()) {
     for (double d : options.distances)
-      if (!(d > 0) || !std::isfinite(d)) throw Error("offset_curves: offset distance " + std::to_string(d) + " is not positive");
+      if (!(d > 0) || !std::isfinite(d))
+        throw Error("offset_curves: offset distance " + std::to_string(d) + " is not positive");
     return options.distances;
   }
   // From the source set (u = 0) outwards, not from min u: offsets are distances to the set.
@@ -25,7 +26,8 @@ std::vector<double> offset_distances(const std::vector<double>& u, const OffsetO
   return out;
 }
 
-std::vector<Curve> offset_curves(const Surface& surface, const std::vector<double>& u, const OffsetOptions& options) {
+std::vector<Curve> offset_curves(const Surface& surface, const std::vector<double>& u,
+                                 const OffsetOptions& options) {
   IsocontourOptions iso;
   iso.levels = offset_distances(u, options);
   iso.min_length = options.min_length;

@@ -49,7 +49,8 @@ struct PathTracer::Impl {
     for (int v : near)
       for (const int* f = faces.begin(v); f != faces.end(v); ++f) {
         if (!face_reached(*f)) continue;
-        const Eigen::Vector3d a = surface.V.row(surface.F(*f, 0)), b = surface.V.row(surface.F(*f, 1)),
+        const Eigen::Vector3d a = surface.V.row(surface.F(*f, 0)),
+                              b = surface.V.row(surface.F(*f, 1)),
                               c = surface.V.row(surface.F(*f, 2));
         const Eigen::Vector3d w = closest_point_on_triangle(p, a, b, c);
         const Eigen::Vector3d q = w[0] * a + w[1] * b + w[2] * c;
@@ -140,7 +141,8 @@ struct PathTracer::Impl {
     SurfacePoint cur = at_vertex(query);
     if (cur.face < 0) return curve;  // a vertex on no face
     double u_cur = u[query];
-    std::vector<Eigen::Vector3d> recent;  // positions of the last accepted steps, for stuck detection
+    std::vector<Eigen::Vector3d>
+        recent;  // positions of the last accepted steps, for stuck detection
     const int window = 32;
     auto accept = [&](const SurfacePoint& p, double value) {
       cur = p;
@@ -209,19 +211,23 @@ struct PathTracer::Impl {
 
 PathTracer::PathTracer(const Surface& surface, MapView map, const PathOptions& options) {
   const long long nv = surface.V.rows();
-  if (!map.distance || !map.direction) throw Error("ag_paths: the map has no distance or direction array");
+  if (!map.distance || !map.direction)
+    throw Error("ag_paths: the map has no distance or direction array");
   if (static_cast<long long>(map.distance->size()) != nv || map.direction->rows() != nv)
     throw Error("ag_paths: the map has " + std::to_string(map.distance->size()) + " values and " +
-                std::to_string(map.direction->rows()) + " directions for " + std::to_string(nv) + " vertices");
+                std::to_string(map.direction->rows()) + " directions for " + std::to_string(nv) +
+                " vertices");
   auto impl = std::make_shared<Impl>(surface, map, options);
   impl->adjacency = vertex_adjacency(surface);
   impl->faces = vertex_faces(surface);
   impl->is_source.assign(nv, 0);
   if (options.sources.empty()) {
-    for (long long v = 0; v < nv; ++v) impl->is_source[v] = (*map.distance)[v] <= options.source_tolerance;
+    for (long long v = 0; v < nv; ++v)
+      impl->is_source[v] = (*map.distance)[v] <= options.source_tolerance;
   } else {
     for (int s : options.sources) {
-      if (s < 0 || s >= nv) throw Error("ag_paths: source vertex " + std::to_string(s) + " out of range");
+      if (s < 0 || s >= nv)
+        throw Error("ag_paths: source vertex " + std::to_string(s) + " out of range");
       impl->is_source[s] = 1;
     }
   }
@@ -241,11 +247,12 @@ std::vector<Curve> ag_paths(const Surface& surface, MapView map, const std::vect
   return out;
 }
 
-std::vector<int> spread_query_vertices(const Surface& surface, const std::vector<double>& u, int count) {
+std::vector<int> spread_query_vertices(const Surface& surface, const std::vector<double>& u,
+                                       int count) {
   const int nv = static_cast<int>(surface.V.rows());
   if (static_cast<int>(u.size()) != nv)
-    throw Error("spread_query_vertices: " + std::to_string(u.size()) + " values for " + std::to_string(nv) +
-                " vertices");
+    throw Error("spread_query_vertices: " + std::to_string(u.size()) + " values for " +
+                std::to_string(nv) + " vertices");
   std::vector<int> chosen;
   if (count < 1) return chosen;
   std::vector<char> candidate(nv, 0);

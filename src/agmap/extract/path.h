@@ -26,7 +26,8 @@ enum class DirectionInterpolation {
 
 struct PathOptions {
   // Slide length. <= 0: half the mean edge length (the paper uses d = min_i h_i of eq. 4, which
-  // is about one sample spacing; half an edge keeps the projection inside the triangles it searches).
+  // is about one sample spacing; half an edge keeps the projection inside the triangles it
+  // searches).
   double step = 0;
   int max_steps = 100000;
   DirectionInterpolation interpolation = DirectionInterpolation::barycentric;
@@ -73,6 +74,7 @@ std::vector<Curve> ag_paths(const Surface& surface, MapView map, const std::vect
 // `count` vertices spread over the surface by farthest-point sampling in edge-path distance,
 // starting from the reached vertex with the largest u; only reached vertices with u > 0 are
 // chosen. surface: #V x 3, #F x 3; u: #V. Returns at most `count` distinct vertex ids.
-std::vector<int> spread_query_vertices(const Surface& surface, const std::vector<double>& u, int count);
+std::vector<int> spread_query_vertices(const Surface& surface, const std::vector<double>& u,
+                                       int count);
 
 }  // namespace agmap

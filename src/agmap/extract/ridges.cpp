@@ -34,8 +34,9 @@ FeatureSet feature_groups(const Surface& surface, const Curvature& curvature, Fe
   const int nv = static_cast<int>(surface.V.rows());
   if (curvature.k_min.size() != nv || curvature.k_max.size() != nv || curvature.e1.rows() != nv ||
       curvature.e2.rows() != nv || curvature.C.rows() != nv)
-    throw Error("feature_groups: the curvature fields have " + std::to_string(curvature.k_min.size()) +
-                " rows for " + std::to_string(nv) + " vertices");
+    throw Error("feature_groups: the curvature fields have " +
+                std::to_string(curvature.k_min.size()) + " rows for " + std::to_string(nv) +
+                " vertices");
   const bool ridge = kind == FeatureKind::ridge;
   // The principal curvature, its direction and its derivative along that direction (eq. 8).
   auto k = [&](int v) { return ridge ? curvature.k_max[v] : curvature.k_min[v]; };
@@ -50,8 +51,8 @@ FeatureSet feature_groups(const Surface& surface, const Curvature& curvature, Fe
   out.kind = kind;
   std::vector<double> abs_h(nv);
   for (int v = 0; v < nv; ++v) abs_h[v] = std::abs(mean(v));
-  out.mean_curvature_threshold =
-      std::max(options.mean_curvature_threshold, options.mean_curvature_fraction * percentile(abs_h, 0.95));
+  out.mean_curvature_threshold = std::max(
+      options.mean_curvature_threshold, options.mean_curvature_fraction * percentile(abs_h, 0.95));
   // A ridge sample is convex-dominated with H above the threshold; a valley sample the mirror.
   auto qualifies = [&](int v) {
     const double sign = ridge ? 1.0 : -1.0;
@@ -69,8 +70,10 @@ FeatureSet feature_groups(const Surface& surface, const Curvature& curvature, Fe
       const Eigen::Vector3d di = dir(i), dj = dir(j);
       const double agree = di.dot(dj);
       if (std::abs(agree) < cos_max) continue;
-      const double dk_i = dk(i), dk_j = agree > 0 ? dk(j) : -dk(j);  // j's derivative along di's sense
-      const double s = di.dot(surface.V.row(j) - surface.V.row(i)) > 0 ? 1.0 : -1.0;  // i -> j runs along +di?
+      const double dk_i = dk(i),
+                   dk_j = agree > 0 ? dk(j) : -dk(j);  // j's derivative along di's sense
+      const double s =
+          di.dot(surface.V.row(j) - surface.V.row(i)) > 0 ? 1.0 : -1.0;  // i -> j runs along +di?
       // Walking i -> j along the direction: a maximum (ridge) has the derivative going + to -, a
       // minimum (valley) - to +.
       const bool crossing = ridge ? (s * dk_i > 0 && s * dk_j < 0) : (s * dk_i < 0 && s * dk_j > 0);
@@ -81,8 +84,9 @@ FeatureSet feature_groups(const Surface& surface, const Curvature& curvature, Fe
   for (int v = 0; v < nv; ++v)
     if (sample[v]) out.samples.push_back(v);
 
-  const double separation =
-      options.min_query_separation >= 0 ? options.min_query_separation : 3 * mean_edge_length(surface, adjacency);
+  const double separation = options.min_query_separation >= 0
+                                ? options.min_query_separation
+                                : 3 * mean_edge_length(surface, adjacency);
   std::vector<int> group_of(nv, -1);
   const double unbounded = std::numeric_limits<double>::infinity();
   for (int start : out.samples) {
@@ -124,15 +128,16 @@ FeatureSet feature_groups(const Surface& surface, const Curvature& curvature, Fe
     const int second = farthest(first, nullptr).first;
     std::vector<double> from_seed(nv, unbounded);
     edge_dijkstra(surface, adjacency, {g.seed}, sample, unbounded, from_seed);
-    if (second != first && second != g.seed && from_seed[second] >= separation) g.queries.push_back(second);
+    if (second != first && second != g.seed && from_seed[second] >= separation)
+      g.queries.push_back(second);
     out.groups.push_back(std::move(g));
   }
   out.groups.shrink_to_fit();
   return out;
 }
 
-std::vector<Curve> feature_curves(const Surface& surface, const FeatureSet& features, MapView f2_map,
-                                  PathOptions path_options) {
+std::vector<Curve> feature_curves(const Surface& surface, const FeatureSet& features,
+                                  MapView f2_map, PathOptions path_options) {
   path_options.sources = features.seeds();
   path_options.kind = features.kind == FeatureKind::ridge ? CurveKind::ridge : CurveKind::valley;
   std::vector<Curve> out;

@@ -34,8 +34,9 @@ struct FeatureOptions {
   // Principal directions at an edge's two ends must be within this angle (up to sign) to compare
   // their derivatives; near umbilics and where k_min and k_max swap they are not.
   double max_direction_angle_degrees = 45;
-  int min_group_size = 5;            // groups with fewer samples are noise
-  double min_query_separation = -1;  // a second query only this far (along the group) from the seed; < 0: 3 mean edges
+  int min_group_size = 5;  // groups with fewer samples are noise
+  double min_query_separation =
+      -1;  // a second query only this far (along the group) from the seed; < 0: 3 mean edges
 };
 
 struct FeatureGroup {
@@ -49,7 +50,7 @@ struct FeatureSet {
   double mean_curvature_threshold = 0;  // the threshold actually applied
   std::vector<int> samples;             // every sample that passed the threshold, ascending
   std::vector<FeatureGroup> groups;
-  std::vector<int> seeds() const;       // the groups' seeds: the sources of the f2 map
+  std::vector<int> seeds() const;  // the groups' seeds: the sources of the f2 map
 };
 
 // surface: #V x 3, #F x 3; curvature: per-vertex fields of that surface (k_min, k_max, e1, e2, C;
@@ -60,7 +61,7 @@ FeatureSet feature_groups(const Surface& surface, const Curvature& curvature, Fe
 // The ridge or valley curves: one traced path per query vertex on `f2_map` (solved from
 // features.seeds(), or from a superset), of kind ridge or valley, each ending on a seed.
 // path_options.sources and .kind are set here.
-std::vector<Curve> feature_curves(const Surface& surface, const FeatureSet& features, MapView f2_map,
-                                  PathOptions path_options = {});
+std::vector<Curve> feature_curves(const Surface& surface, const FeatureSet& features,
+                                  MapView f2_map, PathOptions path_options = {});
 
 }  // namespace agmap

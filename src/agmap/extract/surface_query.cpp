@@ -1,12 +1,11 @@
 #include "agmap/extract/surface_query.h"
 
+#include <Eigen/Geometry>
 #include <cmath>
 #include <functional>
 #include <limits>
 #include <queue>
 #include <utility>
-
-#include <Eigen/Geometry>
 
 namespace agmap {
 
@@ -56,7 +55,8 @@ Eigen::Vector3d closest_point_on_triangle(const Eigen::Vector3d& p, const Eigen:
   return {1 - v - w, v, w};
 }
 
-double interpolate(const Surface& surface, const std::vector<double>& values, const SurfacePoint& point) {
+double interpolate(const Surface& surface, const std::vector<double>& values,
+                   const SurfacePoint& point) {
   const auto f = surface.F.row(point.face);
   return point.bary[0] * values[f[0]] + point.bary[1] * values[f[1]] + point.bary[2] * values[f[2]];
 }
@@ -76,7 +76,8 @@ Eigen::Vector3d face_gradient(const Surface& surface, const std::vector<double>&
   const double area2 = n.squaredNorm();
   if (!(area2 > 0)) return Eigen::Vector3d::Zero();
   // grad u = sum_i u_i (n x e_i) / |n|^2 with e_i the edge opposite corner i, counter-clockwise.
-  return (values[i] * n.cross(c - b) + values[j] * n.cross(a - c) + values[k] * n.cross(b - a)) / area2;
+  return (values[i] * n.cross(c - b) + values[j] * n.cross(a - c) + values[k] * n.cross(b - a)) /
+         area2;
 }
 
 double mean_edge_length(const Surface& surface, const Adjacency& adjacency) {
@@ -92,8 +93,9 @@ double mean_edge_length(const Surface& surface, const Adjacency& adjacency) {
   return count ? total / static_cast<double>(count) : 0.0;
 }
 
-void edge_dijkstra(const Surface& surface, const Adjacency& adjacency, const std::vector<int>& sources,
-                   const std::vector<char>& allowed, double max_distance, std::vector<double>& distance) {
+void edge_dijkstra(const Surface& surface, const Adjacency& adjacency,
+                   const std::vector<int>& sources, const std::vector<char>& allowed,
+                   double max_distance, std::vector<double>& distance) {
   using Item = std::pair<double, int>;
   std::priority_queue<Item, std::vector<Item>, std::greater<Item>> queue;
   for (int s : sources) {

@@ -2,9 +2,8 @@
 // triangles, barycentric interpolation of per-vertex data, per-face gradients, and Dijkstra over
 // mesh edges restricted to a vertex subset.
 #pragma once
-#include <vector>
-
 #include <Eigen/Core>
+#include <vector>
 
 #include "agmap/mesh/adjacency.h"
 #include "agmap/mesh/surface.h"
@@ -34,7 +33,8 @@ Eigen::Vector3d closest_point_on_triangle(const Eigen::Vector3d& p, const Eigen:
                                           const Eigen::Vector3d& b, const Eigen::Vector3d& c);
 
 // Barycentric interpolation of a per-vertex scalar at a surface point.
-double interpolate(const Surface& surface, const std::vector<double>& values, const SurfacePoint& point);
+double interpolate(const Surface& surface, const std::vector<double>& values,
+                   const SurfacePoint& point);
 
 // Unit normal of face f (zero for a degenerate face).
 Eigen::Vector3d face_normal(const Surface& surface, int f);
@@ -48,7 +48,8 @@ double mean_edge_length(const Surface& surface, const Adjacency& adjacency);
 // allowed[v] (all when `allowed` is empty) and stops expanding beyond `max_distance`.
 // distance: #V in/out: vertices whose value is already lower are not relaxed, so calling it again
 // with one more source updates a farthest-point sampling incrementally. Unvisited stay as given.
-void edge_dijkstra(const Surface& surface, const Adjacency& adjacency, const std::vector<int>& sources,
-                   const std::vector<char>& allowed, double max_distance, std::vector<double>& distance);
+void edge_dijkstra(const Surface& surface, const Adjacency& adjacency,
+                   const std::vector<int>& sources, const std::vector<char>& allowed,
+                   double max_distance, std::vector<double>& distance);
 
 }  // namespace agmap

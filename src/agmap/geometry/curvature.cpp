@@ -1,7 +1,8 @@
 // Curvature tensors by jet fitting. CGAL's Jet_fitting_3 headers are heavy, so they stay in this
 // one translation unit; the header exposes plain Eigen arrays only.
 #ifndef CGAL_EIGEN3_ENABLED
-#define CGAL_EIGEN3_ENABLED  // Monge_via_jet_fitting's default SVD is Eigen's; the mesh stage links Eigen
+#define CGAL_EIGEN3_ENABLED  // Monge_via_jet_fitting's default SVD is Eigen's; the mesh stage links
+                             // Eigen
 #endif
 #include "agmap/geometry/curvature.h"
 
@@ -53,7 +54,9 @@ class Qr_svd_traits {
    public:
     Matrix(std::size_t rows, std::size_t cols)
         : m_(static_cast<Eigen::Index>(rows), static_cast<Eigen::Index>(cols)) {}
-    void set(std::size_t i, std::size_t j, FT x) { m_(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) = x; }
+    void set(std::size_t i, std::size_t j, FT x) {
+      m_(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) = x;
+    }
     FT operator()(std::size_t i, std::size_t j) const {
       return m_(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j));
     }
@@ -72,7 +75,8 @@ class Qr_svd_traits {
     Eigen::HouseholderQR<Eigen::MatrixXd> qr(m);
     Small R = Small::Zero(cols, cols);
     R.triangularView<Eigen::Upper>() = qr.matrixQR().topRows(cols);
-    const double d_max = R.diagonal().cwiseAbs().maxCoeff(), d_min = R.diagonal().cwiseAbs().minCoeff();
+    const double d_max = R.diagonal().cwiseAbs().maxCoeff(),
+                 d_min = R.diagonal().cwiseAbs().minCoeff();
     if (!(d_min > d_max * 1e-14)) {  // singular to working precision (or NaN input)
       Eigen::JacobiSVD<Eigen::MatrixXd> full(m, Eigen::ComputeThinU | Eigen::ComputeThinV);
       b.head(cols) = full.solve(b);
@@ -101,10 +105,8 @@ using Kernel = CGAL::Simple_cartesian<double>;
 namespace CGAL {
 template <>
 template <class InputIterator>
-void Monge_via_jet_fitting<agmap::Kernel, agmap::Kernel, agmap::Qr_svd_traits>::fill_matrix(InputIterator begin,
-                                                                                          InputIterator end,
-                                                                                          std::size_t d, LAMatrix& M,
-                                                                                          LAVector& Z) {
+void Monge_via_jet_fitting<agmap::Kernel, agmap::Kernel, agmap::Qr_svd_traits>::fill_matrix(
+    InputIterator begin, InputIterator end, std::size_t d, LAMatrix& M, LAVector& Z) {
   // Origin at the first sample, coordinates in the PCA (fitting) basis: the same transformation
   // as CGAL's, stored in translate_p0 for compute_Monge_basis.
   const Point_3 point0 = D2L_converter(*begin);
@@ -156,8 +158,8 @@ Eigen::Vector3d to_eigen(const Kernel::Vector_3& v) { return {v.x(), v.y(), v.z(
 // The samples of vertex v: v first (CGAL puts the fitting origin at the first point), then the
 // nearest of its neighbourhood row up to `most` samples in all, then adjacency rings around v
 // until `wanted` samples or the component ends.
-std::vector<int> gather_samples(const Surface& s, const Adjacency& adj, const Neighbourhoods& nb, int v, int wanted,
-                                int most) {
+std::vector<int> gather_samples(const Surface& s, const Adjacency& adj, const Neighbourhoods& nb,
+                                int v, int wanted, int most) {
   std::vector<int> ids;
   ids.push_back(v);
   if (nb.offsets.size() > static_cast<size_t>(v + 1)) {
@@ -167,7 +169,9 @@ std::vector<int> gather_samples(const Surface& s, const Adjacency& adj, const Ne
     int take = std::min(nb.count(v), most - 1);
     if (take > 0) {
       const double last = (s.V.row(nb.begin(v)[take - 1]) - s.V.row(v)).norm();
-      while (take < nb.count(v) && (s.V.row(nb.begin(v)[take]) - s.V.row(v)).norm() <= last * (1 + 1e-6)) ++take;
+      while (take < nb.count(v) &&
+             (s.V.row(nb.begin(v)[take]) - s.V.row(v)).norm() <= last * (1 + 1e-6))
+        ++take;
     }
     ids.insert(ids.end(), nb.begin(v), nb.begin(v) + take);
   }
@@ -192,14 +196,14 @@ std::vector<int> gather_samples(const Surface& s, const Adjacency& adj, const Ne
 struct Fit {
   Eigen::Vector3d normal = Eigen::Vector3d::Zero();  // CGAL's jet normal n_c (not yet oriented)
   Eigen::Vector3d d_max = Eigen::Vector3d::Zero(), d_min = Eigen::Vector3d::Zero();
-  double k1 = 0, k2 = 0;          // CGAL's k_max, k_min for the height along n_c
-  double b[4] = {0, 0, 0, 0};     // CGAL's b0..b3 in (d_max, d_min)
+  double k1 = 0, k2 = 0;       // CGAL's k_max, k_min for the height along n_c
+  double b[4] = {0, 0, 0, 0};  // CGAL's b0..b3 in (d_max, d_min)
   int degree = 0;
 };
 
 bool finite(const Fit& f) {
-  bool ok = f.normal.allFinite() && f.d_max.allFinite() && f.d_min.allFinite() && std::isfinite(f.k1) &&
-            std::isfinite(f.k2);
+  bool ok = f.normal.allFinite() && f.d_max.allFinite() && f.d_min.allFinite() &&
+            std::isfinite(f.k1) && std::isfinite(f.k2);
   for (double x : f.b) ok = ok && std::isfinite(x);
   return ok && f.normal.norm() > 0.5;
 }
@@ -246,8 +250,8 @@ Fit fit_jet(const std::vector<Point>& all, int count, const CurvatureOptions& op
 // normal turns by |k| per unit length along a principal direction; the median of the turning
 // over all directions is at most the largest curvature, so this errs on the side of the full
 // fit). Orientation-blind (|cos|), so inconsistent faces do not fake a fold.
-double reach_times_curvature(const Surface& s, const std::vector<Eigen::Vector3d>& reference, const std::vector<int>& ids,
-                             std::vector<double>& scratch) {
+double reach_times_curvature(const Surface& s, const std::vector<Eigen::Vector3d>& reference,
+                             const std::vector<int>& ids, std::vector<double>& scratch) {
   const Eigen::Vector3d p0 = s.V.row(ids[0]);
   const double n0 = reference[ids[0]].norm();
   if (n0 == 0) return 0;
@@ -267,7 +271,8 @@ double reach_times_curvature(const Surface& s, const std::vector<Eigen::Vector3d
 
 // Any unit vector orthogonal to the unit vector n.
 Eigen::Vector3d orthogonal(const Eigen::Vector3d& n) {
-  const Eigen::Vector3d axis = std::abs(n.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
+  const Eigen::Vector3d axis =
+      std::abs(n.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
   return (axis - axis.dot(n) * n).normalized();
 }
 
@@ -279,8 +284,8 @@ Eigen::Vector3d orthogonal(const Eigen::Vector3d& n) {
 // from decided neighbours. A component with inconsistent faces is oriented by propagation from
 // its first vertex and then, as a whole, to agree with the majority of its face normals.
 std::vector<int> orient(const Adjacency& adj, const std::vector<Eigen::Vector3d>& jet,
-                        const std::vector<Eigen::Vector3d>& reference, const std::vector<int>& component,
-                        const std::vector<char>& consistent) {
+                        const std::vector<Eigen::Vector3d>& reference,
+                        const std::vector<int>& component, const std::vector<char>& consistent) {
   const int nv = static_cast<int>(jet.size());
   std::vector<int> sign(nv, 0);
   std::deque<int> queue;
@@ -336,7 +341,8 @@ std::vector<int> orient(const Adjacency& adj, const std::vector<Eigen::Vector3d>
 
 // Vertex components over the adjacency (-1 for a vertex no face uses) and, per component,
 // whether its faces are consistently oriented.
-void components(const Surface& s, const Adjacency& adj, std::vector<int>& component, std::vector<char>& consistent) {
+void components(const Surface& s, const Adjacency& adj, std::vector<int>& component,
+                std::vector<char>& consistent) {
   const int nv = static_cast<int>(s.V.rows());
   component.assign(nv, -1);
   int count = 0;
@@ -402,10 +408,11 @@ double cubic_form_max(double a, double b, double c, double d) {
   return std::max({best, g1, g2});
 }
 
-Curvature curvature(const Surface& surface, const Adjacency& adjacency, const Neighbourhoods& neighbourhoods,
-                    const CurvatureOptions& options) {
+Curvature curvature(const Surface& surface, const Adjacency& adjacency,
+                    const Neighbourhoods& neighbourhoods, const CurvatureOptions& options) {
   if (options.jet_degree < 2 || options.jet_degree > 4)
-    throw Error("curvature: the jet degree must be 2, 3 or 4 (3 or more for curvature derivatives)");
+    throw Error(
+        "curvature: the jet degree must be 2, 3 or 4 (3 or more for curvature derivatives)");
   if (!(options.oversampling >= 1)) throw Error("curvature: oversampling must be at least 1");
   if (options.fit_samples < 1) throw Error("curvature: fit_samples must be at least 1");
   const int nv = static_cast<int>(surface.V.rows());
@@ -434,7 +441,8 @@ Curvature curvature(const Surface& surface, const Adjacency& adjacency, const Ne
     std::vector<double> scratch;
     for (int v = r.begin(); v < r.end(); ++v) {
       if (adjacency.count(v) == 0) continue;  // no face: nothing to fit
-      const std::vector<int> ids = gather_samples(surface, adjacency, neighbourhoods, v, wanted, most);
+      const std::vector<int> ids =
+          gather_samples(surface, adjacency, neighbourhoods, v, wanted, most);
       pts.clear();
       for (int id : ids) pts.emplace_back(surface.V(id, 0), surface.V(id, 1), surface.V(id, 2));
       // A jet is a height function over the tangent plane: once the samples reach a sizeable
@@ -444,7 +452,8 @@ Curvature curvature(const Surface& surface, const Adjacency& adjacency, const Ne
       // predicts that before any fit, which saves fitting twice; where it does not predict it,
       // the fitted curvature still decides afterwards.
       int used = static_cast<int>(pts.size());
-      const bool predicted = used > wanted && reach_times_curvature(surface, reference, ids, scratch) > options.max_reach;
+      const bool predicted = used > wanted && reach_times_curvature(surface, reference, ids,
+                                                                    scratch) > options.max_reach;
       if (predicted) used = wanted;
       fits[v] = fit_jet(pts, used, options);
       if (predicted && fits[v].degree < options.jet_degree) {
@@ -455,7 +464,8 @@ Curvature curvature(const Surface& surface, const Adjacency& adjacency, const Ne
       const Fit& f = fits[v];
       if (!predicted && f.degree >= 2 && used > wanted) {
         double reach = 0;
-        for (const Point& q : pts) reach = std::max(reach, std::sqrt(CGAL::squared_distance(q, pts[0])));
+        for (const Point& q : pts)
+          reach = std::max(reach, std::sqrt(CGAL::squared_distance(q, pts[0])));
         if (reach * std::max(std::abs(f.k1), std::abs(f.k2)) > options.max_reach) {
           const Fit near = fit_jet(pts, wanted, options);  // rows are nearest first
           if (near.degree >= f.degree) {
@@ -522,7 +532,8 @@ Curvature curvature(const Surface& surface, const Adjacency& adjacency, const Ne
     out.N(v, 1) = 0;  // (e1, e2) are the principal directions
     out.N(v, 2) = out.k_max[v];
     // R(p, i) = coordinate p (along d_max, d_min) of e_i; then C'_ijk = sum R_pi R_qj R_rk C_pqr
-    // with C_pqr the fully symmetric tensor of the cubic (C_000 = b0, C_001 = b1, C_011 = b2, C_111 = b3).
+    // with C_pqr the fully symmetric tensor of the cubic (C_000 = b0, C_001 = b1, C_011 = b2, C_111
+    // = b3).
     if (f.degree >= 3) {
       double T[2][2][2];
       for (int p = 0; p < 2; ++p)
@@ -554,8 +565,10 @@ Curvature curvature(const Surface& surface, const CurvatureOptions& options) {
   // the mesh connects to it inside their ball. Cheaper than the solver's rows (64 settled, then
   // out to h), of which the fit would read only the nearest anyway.
   NeighbourhoodOptions nb = options.neighbourhood;
-  nb.target_count = std::max(3, std::max(samples_needed(options.jet_degree, options.oversampling), options.fit_samples));
-  nb.sigma = std::sqrt(nb.target_count / 3.14159265358979323846) * (1 + 1e-6);  // keep the n_i-th and its ties
+  nb.target_count = std::max(
+      3, std::max(samples_needed(options.jet_degree, options.oversampling), options.fit_samples));
+  nb.sigma = std::sqrt(nb.target_count / 3.14159265358979323846) *
+             (1 + 1e-6);  // keep the n_i-th and its ties
   nb.per_vertex = true;
   nb.keep_distance = false;
   const Neighbourhoods neighbourhoods = geodesic_neighbourhoods(surface, adjacency, nb);

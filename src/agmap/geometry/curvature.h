@@ -1,10 +1,10 @@
 // Per-vertex curvature of a welded surface (paper Section 5): the normal, the principal curvatures
 // and directions, the second fundamental tensor N (eq. 6) and its derivative tensor C (eq. 8),
-// estimated by fitting a polynomial jet (CGAL Monge_via_jet_fitting) to each vertex's neighbourhood.
+// estimated by fitting a polynomial jet (CGAL Monge_via_jet_fitting) to each vertex's
+// neighbourhood.
 #pragma once
-#include <vector>
-
 #include <Eigen/Core>
+#include <vector>
 
 #include "agmap/mesh/adjacency.h"
 #include "agmap/mesh/neighbourhood.h"
@@ -48,14 +48,15 @@ struct CurvatureOptions {
 //   C(a, a, a)        = a x^3 + 3 b x^2 y + 3 c x y^2 + d y^3      for a = x e1 + y e2,
 // so that (eq. 8) a = D_e1 k_min, b = D_e2 k_min, c = D_e1 k_max, d = D_e2 k_max.
 struct Curvature {
-  RowMatrixX3d normal;  // #V x 3 unit normals, consistently oriented per component
-  RowMatrixX3d e1;      // #V x 3 unit direction of k_min (sign arbitrary)
-  RowMatrixX3d e2;      // #V x 3 normal x e1: the direction of k_max
-  Eigen::VectorXd k_min, k_max;                                // #V, k_min <= k_max
+  RowMatrixX3d normal;           // #V x 3 unit normals, consistently oriented per component
+  RowMatrixX3d e1;               // #V x 3 unit direction of k_min (sign arbitrary)
+  RowMatrixX3d e2;               // #V x 3 normal x e1: the direction of k_max
+  Eigen::VectorXd k_min, k_max;  // #V, k_min <= k_max
   Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor> N;  // #V x 3: N11 N12 N22 in (e1, e2)
   Eigen::Matrix<double, Eigen::Dynamic, 4, Eigen::RowMajor> C;  // #V x 4: a b c d in (e1, e2)
   // Per vertex: the jet degree actually fitted (4, 3, 2: curvature only, C = 0; 1: a plane, N = C
-  // = 0; 0: no fit at all, a vertex no face uses, normal from its faces or +z) and the samples used.
+  // = 0; 0: no fit at all, a vertex no face uses, normal from its faces or +z) and the samples
+  // used.
   std::vector<int> degree;
   std::vector<int> samples;
   // Jet normals turned round to agree with the component's orientation. CGAL's jet normal has an
@@ -65,10 +66,10 @@ struct Curvature {
 
 // surface: #V x 3 positions, #F x 3 triangles; adjacency and neighbourhoods of that surface (the
 // fitting samples of vertex v are v and the nearest of its neighbourhood row, fit_samples in all,
-// grown by adjacency rings when the row is too small). Every output is finite. Vertices are fitted in parallel; the result does not
-// depend on the number of threads.
-Curvature curvature(const Surface& surface, const Adjacency& adjacency, const Neighbourhoods& neighbourhoods,
-                    const CurvatureOptions& options = {});
+// grown by adjacency rings when the row is too small). Every output is finite. Vertices are fitted
+// in parallel; the result does not depend on the number of threads.
+Curvature curvature(const Surface& surface, const Adjacency& adjacency,
+                    const Neighbourhoods& neighbourhoods, const CurvatureOptions& options = {});
 // One-shot form: builds the adjacency and the geodesic neighbourhoods of options.neighbourhood.
 Curvature curvature(const Surface& surface, const CurvatureOptions& options = {});
 

@@ -40,24 +40,31 @@ Vector unit(const Vector& v) {
 PointNormals point_normals(const RowMatrixX3d& points, const PointNormalOptions& options) {
   const int np = static_cast<int>(points.rows());
   if (options.neighbors < 3) throw Error("point normals: the neighbour count k must be at least 3");
-  if (np < 3) throw Error("point normals: a cloud needs at least 3 points, got " + std::to_string(np));
+  if (np < 3)
+    throw Error("point normals: a cloud needs at least 3 points, got " + std::to_string(np));
   std::vector<Item> items;
   items.reserve(np);
   for (int i = 0; i < np; ++i) {
-    if (!points.row(i).allFinite()) throw Error("point normals: point " + std::to_string(i) + " is not finite");
+    if (!points.row(i).allFinite())
+      throw Error("point normals: point " + std::to_string(i) + " is not finite");
     items.emplace_back(i, Point(points(i, 0), points(i, 1), points(i, 2)), Vector(0, 0, 0));
   }
   const unsigned k = static_cast<unsigned>(std::min(options.neighbors, np - 1));
   const auto params = CGAL::parameters::point_map(PointMap()).normal_map(NormalMap());
   // Each point's fit reads only its k nearest points and writes only its own normal, so the
   // parallel estimation gives the same normals whatever the number of threads.
-  const bool jet = options.estimator == NormalEstimator::jet && k >= 6;  // a degree-2 jet needs 6 points
+  const bool jet =
+      options.estimator == NormalEstimator::jet && k >= 6;  // a degree-2 jet needs 6 points
   if (options.parallel) {
-    if (jet) CGAL::jet_estimate_normals<CGAL::Parallel_tag>(items, k, params);
-    else CGAL::pca_estimate_normals<CGAL::Parallel_tag>(items, k, params);
+    if (jet)
+      CGAL::jet_estimate_normals<CGAL::Parallel_tag>(items, k, params);
+    else
+      CGAL::pca_estimate_normals<CGAL::Parallel_tag>(items, k, params);
   } else {
-    if (jet) CGAL::jet_estimate_normals<CGAL::Sequential_tag>(items, k, params);
-    else CGAL::pca_estimate_normals<CGAL::Sequential_tag>(items, k, params);
+    if (jet)
+      CGAL::jet_estimate_normals<CGAL::Sequential_tag>(items, k, params);
+    else
+      CGAL::pca_estimate_normals<CGAL::Sequential_tag>(items, k, params);
   }
   for (Item& it : items) std::get<2>(it) = unit(std::get<2>(it));
 
@@ -96,8 +103,8 @@ PointNormals point_normals(const RowMatrixX3d& points, const PointNormalOptions&
 int align_curvature(Curvature& c, const RowMatrixX3d& normal) {
   const Eigen::Index nv = c.normal.rows();
   if (normal.rows() != nv)
-    throw Error("align curvature: " + std::to_string(normal.rows()) + " normals for " + std::to_string(nv) +
-                " vertices");
+    throw Error("align curvature: " + std::to_string(normal.rows()) + " normals for " +
+                std::to_string(nv) + " vertices");
   int turned = 0;
   for (Eigen::Index v = 0; v < nv; ++v) {
     if (c.normal.row(v).dot(normal.row(v)) >= 0) continue;

@@ -12,16 +12,17 @@ enum class NormalEstimator { jet, pca };
 
 struct PointNormalOptions {
   NormalEstimator estimator = NormalEstimator::jet;
-  int neighbors = 18;       // k of the estimation and of the orientation's Riemannian graph (>= 3)
-  bool orient = true;       // false: leave CGAL's arbitrary signs (for tests of the orientation)
-  bool parallel = true;     // estimation on TBB's threads (the same normals as sequential, any thread count);
-                            // the orientation is sequential either way
+  int neighbors = 18;    // k of the estimation and of the orientation's Riemannian graph (>= 3)
+  bool orient = true;    // false: leave CGAL's arbitrary signs (for tests of the orientation)
+  bool parallel = true;  // estimation on TBB's threads (the same normals as sequential, any thread
+                         // count); the orientation is sequential either way
 };
 
 struct PointNormals {
-  RowMatrixX3d normal;      // #P x 3 unit normals
-  int parts = 0;            // orientation passes: one per part the k-nearest graph splits into
-  int unoriented = 0;       // points in parts too small to orient (fewer than k + 1 points): kept as estimated
+  RowMatrixX3d normal;  // #P x 3 unit normals
+  int parts = 0;        // orientation passes: one per part the k-nearest graph splits into
+  int unoriented =
+      0;  // points in parts too small to orient (fewer than k + 1 points): kept as estimated
 };
 
 // points: #P x 3 (finite; at least 3 points). Throws agmap::Error on fewer points or k < 3.

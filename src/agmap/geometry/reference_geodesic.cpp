@@ -40,7 +40,8 @@ int find_root(std::vector<int>& parent, int v) {
 
 // Splits the faces into connected components (through shared vertices) and builds a CGAL mesh of
 // each component that holds a source. Throws on bad sources or a face CGAL cannot add.
-std::vector<Piece> source_pieces(const Surface& s, const std::vector<int>& sources, const char* who) {
+std::vector<Piece> source_pieces(const Surface& s, const std::vector<int>& sources,
+                                 const char* who) {
   const int n = static_cast<int>(s.V.rows());
   if (sources.empty()) throw Error(std::string(who) + ": no source vertices");
   for (int v : sources)
@@ -94,7 +95,8 @@ std::vector<Piece> source_pieces(const Surface& s, const std::vector<int>& sourc
 
 }  // namespace
 
-std::vector<double> exact_geodesic_distance(const Surface& surface, const std::vector<int>& sources) {
+std::vector<double> exact_geodesic_distance(const Surface& surface,
+                                            const std::vector<int>& sources) {
   using Traits = CGAL::Surface_mesh_shortest_path_traits<K, Mesh>;
   using ShortestPath = CGAL::Surface_mesh_shortest_path<Traits>;
   std::vector<double> d(surface.V.rows(), std::numeric_limits<double>::infinity());
@@ -114,7 +116,8 @@ std::vector<double> heat_method_distance(const Surface& surface, const std::vect
   for (Piece& piece : source_pieces(surface, sources, "heat_method_distance")) {
     auto dist = piece.mesh.add_property_map<VD, double>("v:agmap_distance", 0.0).first;
     if (options.intrinsic_delaunay) {
-      CGAL::Heat_method_3::Surface_mesh_geodesic_distances_3<Mesh, CGAL::Heat_method_3::Intrinsic_Delaunay>
+      CGAL::Heat_method_3::Surface_mesh_geodesic_distances_3<
+          Mesh, CGAL::Heat_method_3::Intrinsic_Delaunay>
           hm(piece.mesh);
       hm.add_sources(piece.sources);
       hm.estimate_geodesic_distances(dist);

@@ -13,7 +13,8 @@ namespace agmap {
 // Returns #V distances; +inf on vertices in components without a source and on vertices that no
 // face references. Throws agmap::Error on an empty or out-of-range source list or a non-manifold
 // mesh.
-std::vector<double> exact_geodesic_distance(const Surface& surface, const std::vector<int>& sources);
+std::vector<double> exact_geodesic_distance(const Surface& surface,
+                                            const std::vector<int>& sources);
 
 struct HeatMethodOptions {
   // Intrinsic Delaunay retriangulation before the Laplacian: robust on skinny triangles.

@@ -219,7 +219,8 @@ BentCylinder bent_cylinder(const Surface& plane) {
   out.surface.V.resize(kept, 3);
   for (int i = 0; i < kept; ++i) {
     const double x = plane.V(keep[i], 0), y = plane.V(keep[i], 1);
-    out.surface.V.row(i) << out.radius * std::cos(2 * kPi * x), out.radius * std::sin(2 * kPi * x), y;
+    out.surface.V.row(i) << out.radius * std::cos(2 * kPi * x), out.radius * std::sin(2 * kPi * x),
+        y;
   }
   out.surface.F.resize(plane.F.rows(), 3);
   for (int f = 0; f < plane.F.rows(); ++f)

@@ -1,11 +1,10 @@
 // The random-point test surfaces of the paper's Section 6.1: N random points of the unit square,
-// Delaunay-triangulated (CGAL); the same points bent into a cylinder with its seam stitched; and the
-// same points re-triangulated with many edges flipped into skinny triangles, so that a solver can be
-// checked for triangulation invariance on one vertex set.
+// Delaunay-triangulated (CGAL); the same points bent into a cylinder with its seam stitched; and
+// the same points re-triangulated with many edges flipped into skinny triangles, so that a solver
+// can be checked for triangulation invariance on one vertex set.
 #pragma once
-#include <vector>
-
 #include <Eigen/Core>
+#include <vector>
 
 #include "agmap/mesh/surface.h"
 
@@ -14,9 +13,9 @@ namespace agmap {
 using RowMatrixX2d = Eigen::Matrix<double, Eigen::Dynamic, 2, Eigen::RowMajor>;
 
 struct SquareSampleOptions {
-  int count = 22000;       // total points, corners and boundary samples included
-  int per_side = 0;        // jittered samples inside each side; 0: round(sqrt(count)), which matches
-                           // the interior spacing so the boundary has no thin triangles
+  int count = 22000;  // total points, corners and boundary samples included
+  int per_side = 0;   // jittered samples inside each side; 0: round(sqrt(count)), which matches
+                      // the interior spacing so the boundary has no thin triangles
   unsigned long seed = 1;  // same seed, same points (std::mt19937_64, portable bit mixing)
 };
 
@@ -31,9 +30,10 @@ RowMatrixX2d sample_unit_square(const SquareSampleOptions& options = {});
 Surface delaunay_plane(const RowMatrixX2d& points);
 
 struct SkinnyFlipOptions {
-  int passes = 2;                  // sweeps over the edges, each in a fresh random order
-  double min_area_fraction = 0.05; // a flip is refused if a new triangle's area falls below this
-                                   // fraction of the mean triangle area (keeps the mesh non-degenerate)
+  int passes = 2;  // sweeps over the edges, each in a fresh random order
+  double min_area_fraction =
+      0.05;  // a flip is refused if a new triangle's area falls below this
+             // fraction of the mean triangle area (keeps the mesh non-degenerate)
   unsigned long seed = 7;
 };
 
@@ -49,9 +49,9 @@ struct SkinnyResult {
 SkinnyResult skinny_retriangulation(const Surface& plane, const SkinnyFlipOptions& options = {});
 
 struct BentCylinder {
-  Surface surface;             // #plane V minus the seam duplicates
-  std::vector<int> of_plane;   // #plane V: the cylinder vertex of each plane vertex
-  double radius = 0;           // 1 / (2 pi): the circumference is the square's width
+  Surface surface;            // #plane V minus the seam duplicates
+  std::vector<int> of_plane;  // #plane V: the cylinder vertex of each plane vertex
+  double radius = 0;          // 1 / (2 pi): the circumference is the square's width
 };
 
 // Bends a unit-square plane (from delaunay_plane or skinny_retriangulation on sample_unit_square

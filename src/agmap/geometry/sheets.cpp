@@ -33,7 +33,8 @@ std::vector<std::vector<int>> surface_graph(const RowMatrixX3d& points, const Ro
         const Eigen::RowVector3d d = points.row(*w) - points.row(v);
         const double len = d.norm();
         if (!(len > 0)) continue;
-        if (std::abs(d.dot(normal.row(v))) <= in_plane * len && std::abs(d.dot(normal.row(*w))) <= in_plane * len)
+        if (std::abs(d.dot(normal.row(v))) <= in_plane * len &&
+            std::abs(d.dot(normal.row(*w))) <= in_plane * len)
           forward[v].push_back(*w);
       }
     }
@@ -53,8 +54,10 @@ SheetReport two_sheet_points(const RowMatrixX3d& points, const RowMatrixX3d& nor
                              const Neighbourhoods& neighbourhoods, const SheetOptions& options) {
   const int np = static_cast<int>(points.rows());
   if (normal.rows() != np)
-    throw Error("two-sheet check: " + std::to_string(normal.rows()) + " normals for " + std::to_string(np) + " points");
-  if (static_cast<int>(neighbourhoods.offsets.size()) != np + 1 || static_cast<int>(neighbourhoods.spacing.size()) != np)
+    throw Error("two-sheet check: " + std::to_string(normal.rows()) + " normals for " +
+                std::to_string(np) + " points");
+  if (static_cast<int>(neighbourhoods.offsets.size()) != np + 1 ||
+      static_cast<int>(neighbourhoods.spacing.size()) != np)
     throw Error("two-sheet check: the neighbourhoods do not belong to these points");
   SheetReport out;
   out.two_sheets.assign(np, 0);
@@ -70,22 +73,26 @@ SheetReport two_sheet_points(const RowMatrixX3d& points, const RowMatrixX3d& nor
         const Eigen::RowVector3d d = points.row(*w) - p;
         const double len = d.norm();
         if (!(len > near)) continue;
-        if (std::abs(d.dot(n)) > options.out_of_plane * len && std::abs(normal.row(*w).dot(n)) > options.parallel)
+        if (std::abs(d.dot(n)) > options.out_of_plane * len &&
+            std::abs(normal.row(*w).dot(n)) > options.parallel)
           candidates[v].push_back(*w);
       }
     }
   });
   bool any = false;
-  for (const auto& c : candidates) any = any || static_cast<int>(c.size()) >= options.min_neighbours;
+  for (const auto& c : candidates)
+    any = any || static_cast<int>(c.size()) >= options.min_neighbours;
   if (!any) return out;
 
   // A candidate is on another sheet only when the surface does not lead there within
   // options.detour times the straight distance: a crease or a thin but finely sampled part
   // bends away and back within a short walk, two sheets across a gap do not.
   const std::vector<std::vector<int>> graph =
-      options.detour > 0 ? surface_graph(points, normal, neighbourhoods, options.graph_neighbours, options.in_plane)
+      options.detour > 0 ? surface_graph(points, normal, neighbourhoods, options.graph_neighbours,
+                                         options.in_plane)
                          : std::vector<std::vector<int>>();
-  tbb::enumerable_thread_specific<std::vector<double>> scratch;  // per thread: distances, reset after use
+  tbb::enumerable_thread_specific<std::vector<double>>
+      scratch;  // per thread: distances, reset after use
   tbb::parallel_for(tbb::blocked_range<int>(0, np, 64), [&](const tbb::blocked_range<int>& r) {
     std::vector<double>& dist = scratch.local();
     std::vector<int> touched;
@@ -98,7 +105,8 @@ SheetReport two_sheet_points(const RowMatrixX3d& points, const RowMatrixX3d& nor
         continue;
       }
       double reach = 0;
-      for (int w : cand) reach = std::max(reach, options.detour * (points.row(w) - points.row(v)).norm());
+      for (int w : cand)
+        reach = std::max(reach, options.detour * (points.row(w) - points.row(v)).norm());
       // Dijkstra from v on the surface graph, cut at `reach`.
       if (dist.empty()) dist.assign(np, std::numeric_limits<double>::infinity());
       std::priority_queue<Item, std::vector<Item>, std::greater<Item>> heap;

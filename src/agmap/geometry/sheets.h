@@ -41,9 +41,11 @@ struct SheetReport {
   int count = 0;                 // points flagged
 };
 
-// points #P x 3, normal #P x 3 unit normals (any orientation; only the lines matter), neighbourhoods
-// of those points (point_neighbourhoods). Throws agmap::Error when the sizes disagree.
+// points #P x 3, normal #P x 3 unit normals (any orientation; only the lines matter),
+// neighbourhoods of those points (point_neighbourhoods). Throws agmap::Error when the sizes
+// disagree.
 SheetReport two_sheet_points(const RowMatrixX3d& points, const RowMatrixX3d& normal,
-                             const Neighbourhoods& neighbourhoods, const SheetOptions& options = {});
+                             const Neighbourhoods& neighbourhoods,
+                             const SheetOptions& options = {});
 
 }  // namespace agmap

@@ -15,7 +15,8 @@ int component_size(int component_type);  // TINYGLTF_COMPONENT_TYPE_* -> bytes, 
 // mapped to [0,1] or [-1,1] as glTF says; other integers keep their value. Sparse substitutions
 // are applied. Throws Error("<file>: accessor N ...") when any byte lies outside its buffer view
 // or buffer, or a sparse index is out of range.
-std::vector<double> read_accessor(const AssetDocument& doc, int accessor, bool apply_normalized = true);
+std::vector<double> read_accessor(const AssetDocument& doc, int accessor,
+                                  bool apply_normalized = true);
 
 // The raw bytes of one element as stored (after sparse substitution), for byte-exact checks.
 std::vector<unsigned char> accessor_bytes(const AssetDocument& doc, int accessor);

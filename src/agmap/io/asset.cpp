@@ -57,7 +57,8 @@ Asset load_asset(const std::string& path, const LoadOptions& options) {
     in.read(magic, 4);
   }
   std::string ext = fs::path(path).extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return std::tolower(c); });
   const bool glb_magic = std::string(magic, 4) == "glTF";
   Asset asset;
   if (glb_magic || ext == ".glb" || ext == ".gltf")

@@ -18,6 +18,7 @@ std::vector<std::vector<double>> vertex_attribute(const Asset& asset, const std:
 
 // The same for every Asset::point_primitives entry: the first component at each of its points,
 // NaN where the primitive lacks the attribute; `found` says whether any has it.
-std::vector<std::vector<double>> point_attribute(const Asset& asset, const std::string& name, bool& found);
+std::vector<std::vector<double>> point_attribute(const Asset& asset, const std::string& name,
+                                                 bool& found);
 
 }  // namespace agmap

@@ -7,29 +7,28 @@
 #include <array>
 #include <cstdint>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "agmap/io/asset.h"
 
 namespace agmap {
 
 struct ObjData {
-  RowMatrixX3d positions;                // the file's `v` lines in order
-  std::vector<double> normals;           // `vn`, 3 per entry
-  std::vector<double> texcoords;         // `vt`, 2 per entry
+  RowMatrixX3d positions;                   // the file's `v` lines in order
+  std::vector<double> normals;              // `vn`, 3 per entry
+  std::vector<double> texcoords;            // `vt`, 2 per entry
   std::vector<std::array<int, 3>> corners;  // 3 per triangle: (v, vt, vn), -1 where absent
 };
 
 struct AssetDocument {
   enum class Kind { gltf, obj } kind = Kind::gltf;
   std::string path;
-  std::string base_dir;                  // folder of the input, for external URIs
+  std::string base_dir;  // folder of the input, for external URIs
 
   // glTF
-  nlohmann::ordered_json json;           // the input's JSON, untouched
+  nlohmann::ordered_json json;  // the input's JSON, untouched
   tinygltf::Model model;
   std::vector<std::vector<unsigned char>> buffers;  // bytes of json["buffers"][i]
   // Accessors that the input stores Draco-compressed, decoded into the accessor's own
@@ -43,7 +42,12 @@ struct AssetDocument {
 
 // %XX escapes of a relative URI, as glTF allows them in file names.
 inline std::string url_decode(const std::string& s) {
-  auto hex = [](char c) { return c >= '0' && c <= '9' ? c - '0' : c >= 'a' && c <= 'f' ? c - 'a' + 10 : c >= 'A' && c <= 'F' ? c - 'A' + 10 : -1; };
+  auto hex = [](char c) {
+    return c >= '0' && c <= '9'   ? c - '0'
+           : c >= 'a' && c <= 'f' ? c - 'a' + 10
+           : c >= 'A' && c <= 'F' ? c - 'A' + 10
+                                  : -1;
+  };
   std::string out;
   for (size_t i = 0; i < s.size(); ++i) {
     if (s[i] == '%' && i + 2 < s.size() && hex(s[i + 1]) >= 0 && hex(s[i + 2]) >= 0) {

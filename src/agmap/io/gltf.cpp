@@ -6,6 +6,7 @@
 // TRIANGLE_STRIP, TRIANGLE_FAN) in order, its POSITION accessor's vertices as stored. Other
 // primitives (points, lines) are carried through untouched and take no numbers there; POINTS
 // primitives are also read into Asset::point_primitives, numbered after every triangle vertex.
+#include <Eigen/Geometry>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -15,13 +16,11 @@
 #include <limits>
 #include <tuple>
 
-#include <Eigen/Geometry>
-
 #include "agmap/error.h"
 #include "agmap/io/accessor.h"
 #include "agmap/io/document.h"
-#include "agmap/io/gltf_refs.h"
 #include "agmap/io/draco.h"
+#include "agmap/io/gltf_refs.h"
 #include "agmap/io/limits.h"
 
 namespace agmap {
@@ -45,8 +44,8 @@ std::string one_line(std::string s) {
 
 // tinygltf decodes no image: the bytes stay where they are (file, data: URI, buffer view) and
 // the writer copies them as they are.
-bool keep_image_undecoded(tinygltf::Image*, const int, std::string*, std::string*, int, int, const unsigned char*, int,
-                          void*) {
+bool keep_image_undecoded(tinygltf::Image*, const int, std::string*, std::string*, int, int,
+                          const unsigned char*, int, void*) {
   return true;
 }
 
@@ -58,12 +57,16 @@ Eigen::Matrix4d node_matrix(const tinygltf::Node& node) {
       for (int r = 0; r < 4; ++r) m(r, c) = node.matrix[4 * c + r];
     return m;
   }
-  if (node.scale.size() == 3) m.topLeftCorner<3, 3>() = Eigen::Vector3d(node.scale[0], node.scale[1], node.scale[2]).asDiagonal();
+  if (node.scale.size() == 3)
+    m.topLeftCorner<3, 3>() =
+        Eigen::Vector3d(node.scale[0], node.scale[1], node.scale[2]).asDiagonal();
   if (node.rotation.size() == 4) {
-    const Eigen::Quaterniond q(node.rotation[3], node.rotation[0], node.rotation[1], node.rotation[2]);
+    const Eigen::Quaterniond q(node.rotation[3], node.rotation[0], node.rotation[1],
+                               node.rotation[2]);
     m.topLeftCorner<3, 3>() = q.normalized().toRotationMatrix() * m.topLeftCorner<3, 3>();
   }
-  if (node.translation.size() == 3) m.topRightCorner<3, 1>() << node.translation[0], node.translation[1], node.translation[2];
+  if (node.translation.size() == 3)
+    m.topRightCorner<3, 1>() << node.translation[0], node.translation[1], node.translation[2];
   return m;
 }
 
@@ -72,14 +75,18 @@ Eigen::Matrix4d node_matrix(const tinygltf::Node& node) {
 // twice is not walked again.
 void place_point_primitives(const tinygltf::Model& model, std::vector<PointPrimitive>& points) {
   if (points.empty() || model.scenes.empty()) return;
-  const int scene = model.defaultScene >= 0 && model.defaultScene < static_cast<int>(model.scenes.size()) ? model.defaultScene : 0;
+  const int scene =
+      model.defaultScene >= 0 && model.defaultScene < static_cast<int>(model.scenes.size())
+          ? model.defaultScene
+          : 0;
   const int nn = static_cast<int>(model.nodes.size());
   std::vector<int> instances(model.meshes.size(), 0);
   std::vector<Eigen::Matrix4d> world(model.meshes.size(), Eigen::Matrix4d::Identity());
   std::vector<char> seen(nn, 0);
   std::vector<std::pair<int, Eigen::Matrix4d>> stack;
   const auto& roots = model.scenes[scene].nodes;
-  for (auto it = roots.rbegin(); it != roots.rend(); ++it) stack.emplace_back(*it, Eigen::Matrix4d::Identity());
+  for (auto it = roots.rbegin(); it != roots.rend(); ++it)
+    stack.emplace_back(*it, Eigen::Matrix4d::Identity());
   while (!stack.empty()) {
     auto [n, parent] = stack.back();
     stack.pop_back();
@@ -87,7 +94,8 @@ void place_point_primitives(const tinygltf::Model& model, std::vector<PointPrimi
     seen[n] = 1;
     const tinygltf::Node& node = model.nodes[n];
     const Eigen::Matrix4d m = parent * node_matrix(node);
-    if (node.mesh >= 0 && node.mesh < static_cast<int>(model.meshes.size()) && instances[node.mesh]++ == 0)
+    if (node.mesh >= 0 && node.mesh < static_cast<int>(model.meshes.size()) &&
+        instances[node.mesh]++ == 0)
       world[node.mesh] = m;
     for (auto c = node.children.rbegin(); c != node.children.rend(); ++c) stack.emplace_back(*c, m);
   }
@@ -106,19 +114,23 @@ uint32_t read_u32(const unsigned char* p) {
 // Checks the GLB container before tinygltf sees it, for messages that say what is wrong.
 std::string glb_json_chunk(const std::string& path, const std::vector<unsigned char>& bytes) {
   auto fail = [&](const std::string& problem) { return Error(path + ": " + problem); };
-  if (bytes.size() < 20) throw fail("truncated GLB: " + std::to_string(bytes.size()) + " bytes, too short for a header");
+  if (bytes.size() < 20)
+    throw fail("truncated GLB: " + std::to_string(bytes.size()) + " bytes, too short for a header");
   const uint32_t version = read_u32(&bytes[4]), length = read_u32(&bytes[8]);
-  if (version != 2) throw fail("GLB version " + std::to_string(version) + ", only glTF 2.0 is supported");
+  if (version != 2)
+    throw fail("GLB version " + std::to_string(version) + ", only glTF 2.0 is supported");
   if (length > bytes.size())
-    throw fail("truncated GLB: the header says " + std::to_string(length) + " bytes, the file has " +
-               std::to_string(bytes.size()));
+    throw fail("truncated GLB: the header says " + std::to_string(length) +
+               " bytes, the file has " + std::to_string(bytes.size()));
   const uint32_t json_len = read_u32(&bytes[12]), json_type = read_u32(&bytes[16]);
   if (json_type != 0x4E4F534Au) throw fail("bad GLB: the first chunk is not JSON");
-  if (static_cast<uint64_t>(json_len) + 20 > length) throw fail("truncated GLB: the JSON chunk runs past the end of the file");
+  if (static_cast<uint64_t>(json_len) + 20 > length)
+    throw fail("truncated GLB: the JSON chunk runs past the end of the file");
   uint64_t pos = 20 + static_cast<uint64_t>(json_len);
   if (pos + 8 <= length) {
     const uint32_t bin_len = read_u32(&bytes[pos]);
-    if (pos + 8 + bin_len > length) throw fail("truncated GLB: the BIN chunk runs past the end of the file");
+    if (pos + 8 + bin_len > length)
+      throw fail("truncated GLB: the BIN chunk runs past the end of the file");
   }
   return std::string(reinterpret_cast<const char*>(&bytes[20]), json_len);
 }
@@ -145,7 +157,8 @@ std::vector<unsigned char> rebuild_glb(const std::vector<unsigned char>& glb, st
 }
 
 bool is_triangle_mode(int mode) {
-  return mode == TINYGLTF_MODE_TRIANGLES || mode == TINYGLTF_MODE_TRIANGLE_STRIP || mode == TINYGLTF_MODE_TRIANGLE_FAN;
+  return mode == TINYGLTF_MODE_TRIANGLES || mode == TINYGLTF_MODE_TRIANGLE_STRIP ||
+         mode == TINYGLTF_MODE_TRIANGLE_FAN;
 }
 
 }  // namespace
@@ -162,7 +175,8 @@ Asset load_gltf(const std::string& path, const LoadOptions& options) {
   if (bytes.empty()) throw fail("empty file");
   const bool binary = bytes.size() >= 4 && std::memcmp(bytes.data(), "glTF", 4) == 0;
   const std::string json_text =
-      binary ? glb_json_chunk(path, bytes) : std::string(reinterpret_cast<const char*>(bytes.data()), bytes.size());
+      binary ? glb_json_chunk(path, bytes)
+             : std::string(reinterpret_cast<const char*>(bytes.data()), bytes.size());
 
   auto doc = std::make_shared<AssetDocument>();
   doc->kind = AssetDocument::Kind::gltf;
@@ -173,11 +187,13 @@ Asset load_gltf(const std::string& path, const LoadOptions& options) {
     doc->json = nlohmann::ordered_json::parse(json_text);
   } catch (const nlohmann::json::exception& e) {
     std::string what = one_line(e.what());
-    if (what.rfind("[json.exception.", 0) == 0 && what.find("] ") != std::string::npos) what = what.substr(what.find("] ") + 2);
+    if (what.rfind("[json.exception.", 0) == 0 && what.find("] ") != std::string::npos)
+      what = what.substr(what.find("] ") + 2);
     throw fail("bad JSON: " + what);
   }
   if (!doc->json.is_object()) throw fail("bad JSON: the top level is not an object");
-  if (!doc->json.contains("asset") || !doc->json["asset"].is_object()) throw fail("not glTF: no 'asset' object");
+  if (!doc->json.contains("asset") || !doc->json["asset"].is_object())
+    throw fail("not glTF: no 'asset' object");
   const auto& ver = doc->json["asset"].value("version", std::string());
   if (ver.rfind("2.", 0) != 0) throw fail("glTF version '" + ver + "' is not supported (only 2.x)");
 
@@ -190,7 +206,8 @@ Asset load_gltf(const std::string& path, const LoadOptions& options) {
       if (uri.rfind("data:", 0) == 0) continue;
       std::error_code ec;
       const fs::path file = fs::path(doc->base_dir) / url_decode(uri);
-      if (!fs::is_regular_file(file, ec)) throw fail("buffer " + std::to_string(b) + ": file '" + uri + "' not found");
+      if (!fs::is_regular_file(file, ec))
+        throw fail("buffer " + std::to_string(b) + ": file '" + uri + "' not found");
     }
   }
 
@@ -203,13 +220,15 @@ Asset load_gltf(const std::string& path, const LoadOptions& options) {
     nlohmann::ordered_json patched = doc->json;
     for (size_t mi = 0; mi < patched["meshes"].size(); ++mi) {
       auto& mesh = patched["meshes"][mi];
-      if (!mesh.is_object() || !mesh.contains("primitives") || !mesh["primitives"].is_array()) continue;
+      if (!mesh.is_object() || !mesh.contains("primitives") || !mesh["primitives"].is_array())
+        continue;
       for (size_t pi = 0; pi < mesh["primitives"].size(); ++pi) {
         auto& prim = mesh["primitives"][pi];
         if (prim.is_object() && prim.contains("extensions") && prim["extensions"].is_object() &&
             prim["extensions"].contains("KHR_draco_mesh_compression") && prim.contains("indices") &&
             prim["indices"].is_number_integer()) {
-          draco_indices.emplace_back(static_cast<int>(mi), static_cast<int>(pi), prim["indices"].get<int>());
+          draco_indices.emplace_back(static_cast<int>(mi), static_cast<int>(pi),
+                                     prim["indices"].get<int>());
           prim.erase("indices");
         }
       }
@@ -227,10 +246,11 @@ Asset load_gltf(const std::string& path, const LoadOptions& options) {
   bool ok;
   if (binary) {
     const std::vector<unsigned char>& b = tiny_bytes.empty() ? bytes : tiny_bytes;
-    ok = loader.LoadBinaryFromMemory(&doc->model, &err, &warn, b.data(), static_cast<unsigned>(b.size()), base);
+    ok = loader.LoadBinaryFromMemory(&doc->model, &err, &warn, b.data(),
+                                     static_cast<unsigned>(b.size()), base);
   } else {
-    ok = loader.LoadASCIIFromString(&doc->model, &err, &warn, tiny_json.data(), static_cast<unsigned>(tiny_json.size()),
-                                    base);
+    ok = loader.LoadASCIIFromString(&doc->model, &err, &warn, tiny_json.data(),
+                                    static_cast<unsigned>(tiny_json.size()), base);
   }
   if (!ok) throw fail(one_line(err.empty() ? "tinygltf could not load it" : err));
   for (const auto& [mi, pi, ai] : draco_indices) doc->model.meshes[mi].primitives[pi].indices = ai;
@@ -254,7 +274,8 @@ Asset load_gltf(const std::string& path, const LoadOptions& options) {
   for (size_t b = 0; b < model.buffers.size(); ++b) {
     const size_t declared = doc->json["buffers"][b].value("byteLength", size_t(0));
     if (model.buffers[b].data.size() < declared)
-      throw fail("buffer " + std::to_string(b) + " has " + std::to_string(model.buffers[b].data.size()) +
+      throw fail("buffer " + std::to_string(b) + " has " +
+                 std::to_string(model.buffers[b].data.size()) +
                  " bytes, fewer than its byteLength " + std::to_string(declared));
     doc->buffers.push_back(model.buffers[b].data);
   }
@@ -267,7 +288,8 @@ Asset load_gltf(const std::string& path, const LoadOptions& options) {
   for (int mi = 0; mi < static_cast<int>(model.meshes.size()); ++mi) {
     const tinygltf::Mesh& mesh = model.meshes[mi];
     if (agmap_output && mesh.name.rfind("AG_", 0) == 0) continue;
-    const std::string mesh_name = mesh.name.empty() ? "mesh " + std::to_string(mi) : "mesh '" + mesh.name + "'";
+    const std::string mesh_name =
+        mesh.name.empty() ? "mesh " + std::to_string(mi) : "mesh '" + mesh.name + "'";
     std::vector<double> pos;
     std::vector<int> tri;
     std::vector<PrimitiveRange> ranges;
@@ -287,8 +309,10 @@ Asset load_gltf(const std::string& path, const LoadOptions& options) {
         if (it == prim.attributes.end()) throw fail(who + " (POINTS) has no POSITION");
         const int pa = it->second;
         if (pa < 0 || pa >= static_cast<int>(model.accessors.size()))
-          throw fail(who + " POSITION names accessor " + std::to_string(pa) + ", which does not exist");
-        if (model.accessors[pa].type != TINYGLTF_TYPE_VEC3) throw fail(who + " POSITION is not VEC3");
+          throw fail(who + " POSITION names accessor " + std::to_string(pa) +
+                     ", which does not exist");
+        if (model.accessors[pa].type != TINYGLTF_TYPE_VEC3)
+          throw fail(who + " POSITION is not VEC3");
         const std::vector<double> p = read_accessor(*doc, pa);
         if (p.size() / 3 > static_cast<size_t>(std::numeric_limits<int>::max() - point_count))
           throw fail(who + " POSITION count: more than 2^31 - 1 points in the file");
@@ -301,7 +325,8 @@ Asset load_gltf(const std::string& path, const LoadOptions& options) {
             pp.positions(i, k) = p[3 * i + k];
           }
         auto nt = prim.attributes.find("NORMAL");
-        if (nt != prim.attributes.end() && nt->second >= 0 && nt->second < static_cast<int>(model.accessors.size()) &&
+        if (nt != prim.attributes.end() && nt->second >= 0 &&
+            nt->second < static_cast<int>(model.accessors.size()) &&
             model.accessors[nt->second].type == TINYGLTF_TYPE_VEC3) {
           const std::vector<double> n = read_accessor(*doc, nt->second);
           if (n.size() == p.size()) {
@@ -310,8 +335,10 @@ Asset load_gltf(const std::string& path, const LoadOptions& options) {
             for (int i = 0; i < np && ok_normals; ++i) {
               const Eigen::RowVector3d v(n[3 * i], n[3 * i + 1], n[3 * i + 2]);
               const double len = v.norm();
-              if (!(std::isfinite(len) && len > 0)) ok_normals = false;
-              else pp.normals.row(i) = v / len;
+              if (!(std::isfinite(len) && len > 0))
+                ok_normals = false;
+              else
+                pp.normals.row(i) = v / len;
             }
             if (!ok_normals) pp.normals.resize(0, 3);  // estimated instead
           }
@@ -325,7 +352,8 @@ Asset load_gltf(const std::string& path, const LoadOptions& options) {
       if (it == prim.attributes.end()) throw fail(who + " has no POSITION");
       const int pa = it->second;
       if (pa < 0 || pa >= static_cast<int>(model.accessors.size()))
-        throw fail(who + " POSITION names accessor " + std::to_string(pa) + ", which does not exist");
+        throw fail(who + " POSITION names accessor " + std::to_string(pa) +
+                   ", which does not exist");
       if (model.accessors[pa].type != TINYGLTF_TYPE_VEC3) throw fail(who + " POSITION is not VEC3");
       const std::vector<double> p = read_accessor(*doc, pa);
       if (p.size() / 3 > static_cast<size_t>(std::numeric_limits<int>::max()) - pos.size() / 3)
@@ -339,7 +367,8 @@ Asset load_gltf(const std::string& path, const LoadOptions& options) {
       std::vector<double> idx;
       if (prim.indices >= 0) {
         if (prim.indices >= static_cast<int>(model.accessors.size()))
-          throw fail(who + " indices name accessor " + std::to_string(prim.indices) + ", which does not exist");
+          throw fail(who + " indices name accessor " + std::to_string(prim.indices) +
+                     ", which does not exist");
         const tinygltf::Accessor& ia = model.accessors[prim.indices];
         if (ia.type != TINYGLTF_TYPE_SCALAR ||
             (ia.componentType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE &&
@@ -349,8 +378,9 @@ Asset load_gltf(const std::string& path, const LoadOptions& options) {
         idx = read_accessor(*doc, prim.indices, false);
         for (size_t k = 0; k < idx.size(); ++k)
           if (!(idx[k] >= 0 && idx[k] < nv))
-            throw fail(who + " index " + std::to_string(static_cast<long long>(idx[k])) + " (at " + std::to_string(k) +
-                       ") is out of range: POSITION has " + std::to_string(nv) + " vertices");
+            throw fail(who + " index " + std::to_string(static_cast<long long>(idx[k])) + " (at " +
+                       std::to_string(k) + ") is out of range: POSITION has " + std::to_string(nv) +
+                       " vertices");
       } else {
         idx.resize(nv);
         for (int i = 0; i < nv; ++i) idx[i] = i;
@@ -368,7 +398,8 @@ Asset load_gltf(const std::string& path, const LoadOptions& options) {
         uv_sets = sets;
       } else {
         std::vector<int> common;
-        std::set_intersection(uv_sets.begin(), uv_sets.end(), sets.begin(), sets.end(), std::back_inserter(common));
+        std::set_intersection(uv_sets.begin(), uv_sets.end(), sets.begin(), sets.end(),
+                              std::back_inserter(common));
         uv_sets = common;
       }
       first = false;
@@ -384,11 +415,13 @@ Asset load_gltf(const std::string& path, const LoadOptions& options) {
       for (int k = 0; k < 3; ++k) F(t, k) = tri[3 * t + k];
     if (nt == 0) throw fail(mesh_name + " has no triangles");
     MeshSurface m = make_mesh_surface(mesh.name, mi, V, F, std::move(ranges), options);
-    if (m.surface.F.rows() == 0) throw fail(mesh_name + ": every face is degenerate (zero area or repeated vertices)");
+    if (m.surface.F.rows() == 0)
+      throw fail(mesh_name + ": every face is degenerate (zero area or repeated vertices)");
     m.uv_sets = uv_sets;
     asset.meshes.push_back(std::move(m));
   }
-  if (asset.meshes.empty() && asset.point_primitives.empty()) throw fail("no triangle meshes (only lines)");
+  if (asset.meshes.empty() && asset.point_primitives.empty())
+    throw fail("no triangle meshes (only lines)");
   place_point_primitives(model, asset.point_primitives);
   asset.document = std::move(doc);
   return asset;

@@ -11,11 +11,24 @@ using ojson = nlohmann::ordered_json;
 namespace {
 
 // The object kinds that reference one another by index; the first eight can be removed.
-enum Kind { accessor, buffer_view, image, sampler, texture, material, mesh, node, scene, skin, animation, kind_count };
+enum Kind {
+  accessor,
+  buffer_view,
+  image,
+  sampler,
+  texture,
+  material,
+  mesh,
+  node,
+  scene,
+  skin,
+  animation,
+  kind_count
+};
 constexpr int kPrunable = node + 1;
-const std::array<const char*, kind_count> kArrays = {"accessors", "bufferViews", "images", "samplers", "textures",
-                                                     "materials", "meshes",      "nodes",  "scenes",   "skins",
-                                                     "animations"};
+const std::array<const char*, kind_count> kArrays = {
+    "accessors", "bufferViews", "images", "samplers", "textures",  "materials",
+    "meshes",    "nodes",       "scenes", "skins",    "animations"};
 
 // Gets each reference's target and index and returns its new index, or -1 to remove the reference.
 using Remap = std::function<int(Kind target, int index)>;
@@ -60,7 +73,8 @@ void ref_array(ojson& obj, const char* key, Kind target, const Remap& f) {
     if (now >= 0) kept.push_back(now);
   }
   // glTF allows no empty children or scene node list: a node whose children all went has none.
-  if (kept.empty() && obj[key].size() > 0 && (std::string(key) == "children" || std::string(key) == "nodes"))
+  if (kept.empty() && obj[key].size() > 0 &&
+      (std::string(key) == "children" || std::string(key) == "nodes"))
     obj.erase(key);
   else
     obj[key] = std::move(kept);
@@ -80,7 +94,9 @@ void material_textures(ojson& obj, const Remap& f) {
   }
 }
 
-ojson* member(ojson& obj, const char* key) { return obj.is_object() && obj.contains(key) ? &obj[key] : nullptr; }
+ojson* member(ojson& obj, const char* key) {
+  return obj.is_object() && obj.contains(key) ? &obj[key] : nullptr;
+}
 
 // Every reference held by object `o` of kind `kind`.
 void object_refs(ojson& o, Kind kind, const Remap& f) {
@@ -100,7 +116,8 @@ void object_refs(ojson& o, Kind kind, const Remap& f) {
       ref(o, "source", image, f);
       ref(o, "sampler", sampler, f);
       if (ext && ext->is_object())
-        for (auto it = ext->begin(); it != ext->end(); ++it) ref(it.value(), "source", image, f);  // basisu, webp, avif
+        for (auto it = ext->begin(); it != ext->end(); ++it)
+          ref(it.value(), "source", image, f);  // basisu, webp, avif
       break;
     case material:
       material_textures(o, f);
@@ -116,7 +133,8 @@ void object_refs(ojson& o, Kind kind, const Remap& f) {
               if (targets->is_array())
                 for (ojson& t : *targets) ref_values(t, accessor, f);
             if (ojson* pext = member(p, "extensions")) {
-              if (ojson* draco = member(*pext, "KHR_draco_mesh_compression")) ref(*draco, "bufferView", buffer_view, f);
+              if (ojson* draco = member(*pext, "KHR_draco_mesh_compression"))
+                ref(*draco, "bufferView", buffer_view, f);
               if (ojson* variants = member(*pext, "KHR_materials_variants"))
                 if (ojson* mappings = member(*variants, "mappings"))
                   if (mappings->is_array())
@@ -155,9 +173,10 @@ void object_refs(ojson& o, Kind kind, const Remap& f) {
 
 // Extensions whose index references object_refs knows, or that hold none into the arrays above.
 bool known_extension(const std::string& e) {
-  static const char* known[] = {"KHR_draco_mesh_compression", "KHR_mesh_quantization", "KHR_texture_transform",
-                                "KHR_texture_basisu",         "EXT_texture_webp",      "EXT_texture_avif",
-                                "KHR_lights_punctual",        "EXT_mesh_gpu_instancing", "KHR_xmp_json_ld"};
+  static const char* known[] = {
+      "KHR_draco_mesh_compression", "KHR_mesh_quantization",   "KHR_texture_transform",
+      "KHR_texture_basisu",         "EXT_texture_webp",        "EXT_texture_avif",
+      "KHR_lights_punctual",        "EXT_mesh_gpu_instancing", "KHR_xmp_json_ld"};
   for (const char* k : known)
     if (e == k) return true;
   return e.rfind("KHR_materials_", 0) == 0;
@@ -184,7 +203,8 @@ Flags referenced(ojson j, const Flags* live) {
 }
 
 bool named_agmap(const ojson& o) {
-  return o.is_object() && o.contains("name") && o["name"].is_string() && o["name"].get<std::string>().rfind("AG_", 0) == 0;
+  return o.is_object() && o.contains("name") && o["name"].is_string() &&
+         o["name"].get<std::string>().rfind("AG_", 0) == 0;
 }
 
 }  // namespace
@@ -198,7 +218,9 @@ bool written_by_agmap(const ojson& json) {
   return false;
 }
 
-bool agmap_texcoord_name(const std::string& name) { return name == "AG_atlas" || name == "AG_map_texcoord"; }
+bool agmap_texcoord_name(const std::string& name) {
+  return name == "AG_atlas" || name == "AG_map_texcoord";
+}
 
 GltfDrop strip_agmap_outputs(ojson& j) {
   GltfDrop drop;
@@ -209,9 +231,11 @@ GltfDrop strip_agmap_outputs(ojson& j) {
         if (!p.is_object() || !p.contains("attributes") || !p["attributes"].is_object()) continue;
         std::vector<std::string> ours;
         for (auto it = p["attributes"].begin(); it != p["attributes"].end(); ++it) {
-          const bool map_texcoord = it.key().rfind("TEXCOORD_", 0) == 0 && is_index(it.value()) && j.contains("accessors") &&
-                                    it.value().get<size_t>() < j["accessors"].size() &&
-                                    agmap_texcoord_name(j["accessors"][it.value().get<size_t>()].value("name", std::string()));
+          const bool map_texcoord =
+              it.key().rfind("TEXCOORD_", 0) == 0 && is_index(it.value()) &&
+              j.contains("accessors") && it.value().get<size_t>() < j["accessors"].size() &&
+              agmap_texcoord_name(
+                  j["accessors"][it.value().get<size_t>()].value("name", std::string()));
           if (it.key().rfind("_AG_", 0) == 0 || map_texcoord) ours.push_back(it.key());
         }
         for (const std::string& k : ours) p["attributes"].erase(k);
@@ -222,7 +246,8 @@ GltfDrop strip_agmap_outputs(ojson& j) {
     for (size_t i = 0; i < j[key].size(); ++i) {
       const ojson& o = j[key][i];
       if (!named_agmap(o)) continue;
-      if (leaf_only && o.contains("children") && o["children"].is_array() && !o["children"].empty()) continue;
+      if (leaf_only && o.contains("children") && o["children"].is_array() && !o["children"].empty())
+        continue;
       into.push_back(static_cast<int>(i));
     }
   };
@@ -234,7 +259,8 @@ GltfDrop strip_agmap_outputs(ojson& j) {
   return drop;
 }
 
-bool compact_gltf(ojson& j, std::vector<unsigned char>& bin, const ojson& input, const GltfDrop& drop) {
+bool compact_gltf(ojson& j, std::vector<unsigned char>& bin, const ojson& input,
+                  const GltfDrop& drop) {
   for (const char* key : {"extensionsUsed", "extensionsRequired"})
     if (j.contains(key) && j[key].is_array())
       for (const ojson& e : j[key])
@@ -283,7 +309,8 @@ bool compact_gltf(ojson& j, std::vector<unsigned char>& bin, const ojson& input,
     for (size_t i = 0; i < views.size(); ++i) {
       ojson& v = views[i];
       if (!live[buffer_view][i]) continue;
-      const size_t offset = v.value("byteOffset", size_t(0)), length = v.value("byteLength", size_t(0));
+      const size_t offset = v.value("byteOffset", size_t(0)),
+                   length = v.value("byteLength", size_t(0));
       while (packed.size() % 16 != offset % 16) packed.push_back(0);
       v["byteOffset"] = packed.size();
       packed.insert(packed.end(), bin.begin() + static_cast<std::ptrdiff_t>(offset),
@@ -311,7 +338,8 @@ bool compact_gltf(ojson& j, std::vector<unsigned char>& bin, const ojson& input,
   bool unlit = false;
   if (j.contains("materials"))
     for (const ojson& m : j["materials"])
-      unlit = unlit || (m.contains("extensions") && m["extensions"].is_object() && m["extensions"].contains("KHR_materials_unlit"));
+      unlit = unlit || (m.contains("extensions") && m["extensions"].is_object() &&
+                        m["extensions"].contains("KHR_materials_unlit"));
   if (!unlit) drop_extension_name(j, "KHR_materials_unlit");
   return true;
 }

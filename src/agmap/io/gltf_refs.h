@@ -6,10 +6,9 @@
 // repacked with the bytes of the views that stay.
 #pragma once
 #include <cstdint>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 namespace agmap {
 
@@ -21,10 +20,10 @@ bool written_by_agmap(const nlohmann::ordered_json& json);
 bool agmap_texcoord_name(const std::string& accessor_name);
 
 // Takes agmap's earlier outputs out of `json` (a copy of an agmap output): every primitive
-// attribute whose name starts with "_AG_" and agmap's TEXCOORD sets (agmap_texcoord_name), and (listed in `drop`, to be removed by
-// compact_gltf) the nodes, meshes, materials, textures and images whose names start with "AG_"
-// (curve nodes and meshes, the embedded texture, its preview mesh, node and material). A node
-// with children of its own is kept.
+// attribute whose name starts with "_AG_" and agmap's TEXCOORD sets (agmap_texcoord_name), and
+// (listed in `drop`, to be removed by compact_gltf) the nodes, meshes, materials, textures and
+// images whose names start with "AG_" (curve nodes and meshes, the embedded texture, its preview
+// mesh, node and material). A node with children of its own is kept.
 struct GltfDrop {
   std::vector<int> nodes, meshes, materials, textures, images;
 };
@@ -38,8 +37,8 @@ GltfDrop strip_agmap_outputs(nlohmann::ordered_json& json);
 // extensionsUsed when no material is unlit any more. Does nothing and returns false
 // when the document uses an extension whose references it does not know (they could point at a
 // renumbered object).
-bool compact_gltf(nlohmann::ordered_json& json, std::vector<unsigned char>& bin, const nlohmann::ordered_json& input,
-                  const GltfDrop& drop);
+bool compact_gltf(nlohmann::ordered_json& json, std::vector<unsigned char>& bin,
+                  const nlohmann::ordered_json& input, const GltfDrop& drop);
 
 // Takes `name` out of extensionsUsed and extensionsRequired (each removed when it empties).
 void drop_extension_name(nlohmann::ordered_json& json, const std::string& name);

@@ -12,13 +12,20 @@ namespace {
 
 const char* mode_name(int mode) {
   switch (mode) {
-    case 0: return "POINTS";
-    case 1: return "LINES";
-    case 2: return "LINE_LOOP";
-    case 3: return "LINE_STRIP";
-    case 4: return "TRIANGLES";
-    case 5: return "TRIANGLE_STRIP";
-    case 6: return "TRIANGLE_FAN";
+    case 0:
+      return "POINTS";
+    case 1:
+      return "LINES";
+    case 2:
+      return "LINE_LOOP";
+    case 3:
+      return "LINE_STRIP";
+    case 4:
+      return "TRIANGLES";
+    case 5:
+      return "TRIANGLE_STRIP";
+    case 6:
+      return "TRIANGLE_FAN";
   }
   return "UNKNOWN";
 }
@@ -48,8 +55,9 @@ nlohmann::json inspect_json(const Asset& asset) {
     const std::string ext = asset.path.size() >= 4 ? asset.path.substr(asset.path.size() - 4) : "";
     j["format"] = (ext == ".glb" || ext == ".GLB") ? "glb" : "gltf";
     const auto& m = doc->model;
-    j["counts"] = {{"nodes", m.nodes.size()},         {"meshes", m.meshes.size()},     {"materials", m.materials.size()},
-                   {"textures", m.textures.size()},   {"images", m.images.size()},     {"animations", m.animations.size()},
+    j["counts"] = {{"nodes", m.nodes.size()},         {"meshes", m.meshes.size()},
+                   {"materials", m.materials.size()}, {"textures", m.textures.size()},
+                   {"images", m.images.size()},       {"animations", m.animations.size()},
                    {"skins", m.skins.size()},         {"cameras", m.cameras.size()}};
     j["extensions_used"] = m.extensionsUsed;
     j["extensions_required"] = m.extensionsRequired;
@@ -102,7 +110,8 @@ nlohmann::json inspect_json(const Asset& asset) {
     for (size_t mi = 0; mi < doc->model.meshes.size(); ++mi)
       for (size_t pi = 0; pi < doc->model.meshes[mi].primitives.size(); ++pi) {
         const int mode = doc->model.meshes[mi].primitives[pi].mode;
-        if (mode >= 0 && mode < 4) other.push_back({{"mesh", mi}, {"primitive", pi}, {"mode", mode_name(mode)}});
+        if (mode >= 0 && mode < 4)
+          other.push_back({{"mesh", mi}, {"primitive", pi}, {"mode", mode_name(mode)}});
       }
   j["other_primitives"] = other;
   return j;
@@ -114,9 +123,9 @@ std::string inspect_text(const Asset& asset) {
   o << j["file"].get<std::string>() << " (" << j["format"].get<std::string>() << ")\n";
   if (j.contains("counts")) {
     const auto& c = j["counts"];
-    o << "  " << c["nodes"] << " nodes, " << c["meshes"] << " meshes, " << c["materials"] << " materials, "
-      << c["textures"] << " textures, " << c["images"] << " images, " << c["animations"] << " animations, "
-      << c["skins"] << " skins\n";
+    o << "  " << c["nodes"] << " nodes, " << c["meshes"] << " meshes, " << c["materials"]
+      << " materials, " << c["textures"] << " textures, " << c["images"] << " images, "
+      << c["animations"] << " animations, " << c["skins"] << " skins\n";
     if (!j["extensions_used"].empty()) {
       o << "  extensions:";
       for (const auto& e : j["extensions_used"]) o << " " << e.get<std::string>();
@@ -133,20 +142,22 @@ std::string inspect_text(const Asset& asset) {
   for (const auto& m : j["meshes"]) {
     o << "  mesh " << m["mesh"];
     if (!m["name"].get<std::string>().empty()) o << " '" << m["name"].get<std::string>() << "'";
-    o << ": " << m["primitives"].size() << " triangle primitive(s), " << m["input_vertices"] << " vertices, "
-      << m["input_triangles"] << " triangles\n";
+    o << ": " << m["primitives"].size() << " triangle primitive(s), " << m["input_vertices"]
+      << " vertices, " << m["input_triangles"] << " triangles\n";
     o << "    welded: " << m["welded_vertices"] << " vertices, " << m["welded_faces"] << " faces ("
-      << m["degenerate_faces"] << " degenerate dropped, " << m["unreferenced_vertices"] << " unreferenced vertices)\n";
-    o << "    " << m["components"] << " component(s), " << m["boundary_loops"] << " boundary loop(s) ("
-      << m["boundary_edges"] << " edges), " << m["nonmanifold_edges"] << " non-manifold edge(s), "
-      << m["nonmanifold_vertices"] << " non-manifold vertex(es)\n";
+      << m["degenerate_faces"] << " degenerate dropped, " << m["unreferenced_vertices"]
+      << " unreferenced vertices)\n";
+    o << "    " << m["components"] << " component(s), " << m["boundary_loops"]
+      << " boundary loop(s) (" << m["boundary_edges"] << " edges), " << m["nonmanifold_edges"]
+      << " non-manifold edge(s), " << m["nonmanifold_vertices"] << " non-manifold vertex(es)\n";
     o << "    UV sets:";
     if (m["uv_sets"].empty()) o << " none";
     for (const auto& u : m["uv_sets"]) o << " TEXCOORD_" << u.get<int>();
     o << "\n";
     for (const auto& p : m["primitives"])
-      o << "    primitive " << p["primitive"] << ": " << p["mode"].get<std::string>() << ", " << p["vertices"]
-        << " vertices" << (p["indexed"].get<bool>() ? ", indexed" : ", non-indexed") << "\n";
+      o << "    primitive " << p["primitive"] << ": " << p["mode"].get<std::string>() << ", "
+        << p["vertices"] << " vertices"
+        << (p["indexed"].get<bool>() ? ", indexed" : ", non-indexed") << "\n";
   }
   for (const auto& p : j["point_clouds"])
     o << "  mesh " << p["mesh"] << " primitive " << p["primitive"] << ": POINTS, " << p["points"]
@@ -156,8 +167,8 @@ std::string inspect_text(const Asset& asset) {
       << " (baked as a point cloud when the asset has no triangle mesh)\n";
   for (const auto& p : j["other_primitives"]) {
     if (p["mode"] == "POINTS" && !j["point_clouds"].empty()) continue;  // listed above
-    o << "  mesh " << p["mesh"] << " primitive " << p["primitive"] << ": " << p["mode"].get<std::string>()
-      << " (carried through)\n";
+    o << "  mesh " << p["mesh"] << " primitive " << p["primitive"] << ": "
+      << p["mode"].get<std::string>() << " (carried through)\n";
   }
   return o.str();
 }
@@ -196,12 +207,14 @@ nlohmann::json inspect_ply_json(const PlyAsset& ply) {
 std::string inspect_ply_text(const PlyAsset& ply) {
   const nlohmann::json j = inspect_ply_json(ply);
   std::ostringstream out;
-  out << ply.path << ": PLY (" << j["encoding"].get<std::string>() << "), " << j["points"].get<long long>() << " points, "
+  out << ply.path << ": PLY (" << j["encoding"].get<std::string>() << "), "
+      << j["points"].get<long long>() << " points, "
       << (j["normals"].get<bool>() ? "with" : "without") << " normals\n";
   for (const auto& e : j["elements"]) {
     out << "  element " << e["name"].get<std::string>() << ": " << e["count"].get<long long>();
     std::string props;
-    for (const auto& p : e["properties"]) props += (props.empty() ? "" : " ") + p.get<std::string>();
+    for (const auto& p : e["properties"])
+      props += (props.empty() ? "" : " ") + p.get<std::string>();
     out << " (" << props << ")\n";
   }
   return out.str();

@@ -1,9 +1,8 @@
 // What `agmap inspect` shows of a loaded asset: its meshes and primitives, vertex and face counts,
 // welded counts, components, boundary loops, non-manifold edges and vertices, UV sets.
 #pragma once
-#include <string>
-
 #include <nlohmann/json.hpp>
+#include <string>
 
 #include "agmap/io/asset.h"
 #include "agmap/io/point_cloud.h"

@@ -23,8 +23,10 @@ std::string json_path(const std::vector<Level>& stack) {
   const size_t shown = std::min<size_t>(stack.size(), 8);
   for (size_t i = 0; i < shown; ++i) {
     const Level& l = stack[i];
-    if (l.object) out += (out.empty() ? "" : ".") + l.key;
-    else out += "[" + std::to_string(l.index) + "]";
+    if (l.object)
+      out += (out.empty() ? "" : ".") + l.key;
+    else
+      out += "[" + std::to_string(l.index) + "]";
   }
   if (shown < stack.size()) out += "...";
   return out;
@@ -42,7 +44,8 @@ void check_json_depth(const std::string& path, std::string_view text, const std:
         const size_t start = ++i;
         while (i < text.size() && text[i] != '"') i += text[i] == '\\' ? 2 : 1;
         if (!stack.empty() && stack.back().object && stack.back().expect_key) {
-          stack.back().key = std::string(text.substr(start, std::min<size_t>(std::min(i, text.size()) - start, 40)));
+          stack.back().key = std::string(
+              text.substr(start, std::min<size_t>(std::min(i, text.size()) - start, 40)));
           stack.back().expect_key = false;
         }
         break;
@@ -50,8 +53,8 @@ void check_json_depth(const std::string& path, std::string_view text, const std:
       case '{':
       case '[':
         if (static_cast<int>(stack.size()) >= kMaxJsonDepth)
-          throw Error(path + ": " + what + " nests arrays and objects deeper than " + std::to_string(kMaxJsonDepth) +
-                      " levels at '" + json_path(stack) + "'");
+          throw Error(path + ": " + what + " nests arrays and objects deeper than " +
+                      std::to_string(kMaxJsonDepth) + " levels at '" + json_path(stack) + "'");
         stack.push_back(Level{c == '{', c == '{', 0, {}});
         break;
       case '}':
@@ -60,11 +63,14 @@ void check_json_depth(const std::string& path, std::string_view text, const std:
         break;
       case ',':
         if (!stack.empty()) {
-          if (stack.back().object) stack.back().expect_key = true;
-          else ++stack.back().index;
+          if (stack.back().object)
+            stack.back().expect_key = true;
+          else
+            ++stack.back().index;
         }
         break;
-      default: break;
+      default:
+        break;
     }
   }
 }

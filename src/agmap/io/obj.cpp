@@ -37,7 +37,9 @@ bool parse_numbers(const char* s, std::vector<double>& out) {
   }
 }
 
-std::string line_problem(size_t line, const std::string& what) { return "line " + std::to_string(line) + ": " + what; }
+std::string line_problem(size_t line, const std::string& what) {
+  return "line " + std::to_string(line) + ": " + what;
+}
 
 // One OBJ index (1-based, or negative: relative to the entries read so far) as written; false
 // when it is not an integer or has more digits than any real file needs.
@@ -82,20 +84,22 @@ std::string check_corners(const char* s, char keyword, size_t line_no, IndexChec
         while (*t == ' ' || *t == '\t' || *t == '\r') ++t;
         if (*t && *t != '#') ++total;
       }
-      return "has " + std::to_string(total) + " corners, more than the " + std::to_string(kMaxObjFaceCorners) +
-             " agmap reads in one polygon";
+      return "has " + std::to_string(total) + " corners, more than the " +
+             std::to_string(kMaxObjFaceCorners) + " agmap reads in one polygon";
     }
     const char* token = s;
     for (int part = 0; part < 3; ++part) {
       if (part > 0) {
         if (*s != '/') break;
         ++s;
-        if (*s == '/' || *s == ' ' || *s == '\t' || *s == '\r' || *s == '\0') continue;  // v//vn, v/
+        if (*s == '/' || *s == ' ' || *s == '\t' || *s == '\r' || *s == '\0')
+          continue;  // v//vn, v/
       }
       long long v = 0;
       const char* digits = s + (*s == '-');
       if (!parse_index(s, v)) {
-        const bool too_long = std::isdigit(static_cast<unsigned char>(*digits)) && std::isdigit(static_cast<unsigned char>(*s));
+        const bool too_long = std::isdigit(static_cast<unsigned char>(*digits)) &&
+                              std::isdigit(static_cast<unsigned char>(*s));
         while (*s && *s != ' ' && *s != '\t' && *s != '\r') ++s;
         const std::string text(token, std::min<size_t>(s - token, 40));
         return too_long ? std::string(kIndexKind[part]) + " index in '" + text + "' is out of range"
@@ -103,8 +107,9 @@ std::string check_corners(const char* s, char keyword, size_t line_no, IndexChec
       }
       if (v == 0) return std::string(kIndexKind[part]) + " index 0 (OBJ indices start at 1)";
       if (v < 0 && -v > ix.count[part])
-        return std::string(kIndexKind[part]) + " index " + std::to_string(v) + " reaches before the first of the " +
-               std::to_string(ix.count[part]) + " " + kIndexNoun[part] + " read so far";
+        return std::string(kIndexKind[part]) + " index " + std::to_string(v) +
+               " reaches before the first of the " + std::to_string(ix.count[part]) + " " +
+               kIndexNoun[part] + " read so far";
       if (v > ix.max_index[part]) ix.max_index[part] = v, ix.max_line[part] = line_no;
     }
     if (*s != '\0' && *s != ' ' && *s != '\t' && *s != '\r' && *s != '#') {
@@ -143,10 +148,12 @@ Asset load_obj(const std::string& path, const LoadOptions& options) {
     ++line_no;
     if (end - start > kMaxObjLineBytes)
       throw fail(line_problem(line_no, std::to_string(end - start) + " bytes long, more than the " +
-                                           std::to_string(kMaxObjLineBytes) + " agmap reads in one line"));
+                                           std::to_string(kMaxObjLineBytes) +
+                                           " agmap reads in one line"));
     line.assign(text, start, end - start);
     start = end + 1;
-    if (line.find('\0') != std::string::npos) throw fail(line_problem(line_no, "a NUL byte (not a text file)"));
+    if (line.find('\0') != std::string::npos)
+      throw fail(line_problem(line_no, "a NUL byte (not a text file)"));
     size_t p = line.find_first_not_of(" \t");
     if (p == std::string::npos) continue;
     const char* s = line.c_str() + p;
@@ -158,7 +165,8 @@ Asset load_obj(const std::string& path, const LoadOptions& options) {
       if (!parse_numbers(s + 1, nums) || nums.size() < 3 || nums.size() > 7)
         throw fail(line_problem(line_no, "bad vertex '" + line.substr(0, 80) + "'"));
       for (int k = 0; k < 3; ++k) {
-        if (!std::isfinite(nums[k])) throw fail(line_problem(line_no, "non-finite vertex position"));
+        if (!std::isfinite(nums[k]))
+          throw fail(line_problem(line_no, "non-finite vertex position"));
         positions.push_back(nums[k]);
       }
       ++ix.count[0];
@@ -176,16 +184,21 @@ Asset load_obj(const std::string& path, const LoadOptions& options) {
     } else if (keyword("f") || keyword("l") || keyword("p")) {
       if (*s == 'f') ++face_lines;
       const std::string problem = check_corners(s + 1, *s, line_no, ix);
-      if (!problem.empty()) throw fail(line_problem(line_no, std::string(*s == 'f' ? "face " : *s == 'l' ? "polyline " : "point ") + problem));
+      if (!problem.empty())
+        throw fail(line_problem(line_no, std::string(*s == 'f'   ? "face "
+                                                     : *s == 'l' ? "polyline "
+                                                                 : "point ") +
+                                             problem));
     }
   }
   if (positions.empty()) throw fail("no vertices");
   if (face_lines == 0) throw fail("no faces");
   for (int k = 0; k < 3; ++k)
     if (ix.max_index[k] > ix.count[k])
-      throw fail(line_problem(ix.max_line[k], std::string(kIndexKind[k]) + " index " + std::to_string(ix.max_index[k]) +
-                                                  " is out of range: the file has " + std::to_string(ix.count[k]) + " " +
-                                                  kIndexNoun[k]));
+      throw fail(line_problem(
+          ix.max_line[k], std::string(kIndexKind[k]) + " index " + std::to_string(ix.max_index[k]) +
+                              " is out of range: the file has " + std::to_string(ix.count[k]) +
+                              " " + kIndexNoun[k]));
   if (ix.count[0] > std::numeric_limits<int>::max() / 3) throw fail("more than 2^31 / 3 vertices");
 
   // Pass 2: faces, triangulated, through tinyobjloader.
@@ -207,7 +220,8 @@ Asset load_obj(const std::string& path, const LoadOptions& options) {
   if (static_cast<int>(attrib.vertices.size() / 3) != nv)
     throw fail("vertex count differs between readers (" + std::to_string(nv) + " vs " +
                std::to_string(attrib.vertices.size() / 3) + ")");
-  const int nvt = static_cast<int>(obj.texcoords.size() / 2), nvn = static_cast<int>(obj.normals.size() / 3);
+  const int nvt = static_cast<int>(obj.texcoords.size() / 2),
+            nvn = static_cast<int>(obj.normals.size() / 3);
 
   obj.positions.resize(nv, 3);
   for (int i = 0; i < nv; ++i)
@@ -244,9 +258,10 @@ Asset load_obj(const std::string& path, const LoadOptions& options) {
     for (int k = 0; k < 3; ++k) F(t, k) = obj.corners[3 * t + k][0];
 
   Asset asset;
-  MeshSurface m = make_mesh_surface(std::filesystem::path(path).stem().string(), 0, obj.positions, F,
-                                    {PrimitiveRange{0, 0, nv}}, options);
-  if (m.surface.F.rows() == 0) throw fail("every face is degenerate (zero area or repeated vertices)");
+  MeshSurface m = make_mesh_surface(std::filesystem::path(path).stem().string(), 0, obj.positions,
+                                    F, {PrimitiveRange{0, 0, nv}}, options);
+  if (m.surface.F.rows() == 0)
+    throw fail("every face is degenerate (zero area or repeated vertices)");
   if (all_uv && nvt > 0) m.uv_sets.push_back(0);
   asset.meshes.push_back(std::move(m));
   asset.document = std::move(doc);

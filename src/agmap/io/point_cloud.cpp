@@ -46,8 +46,8 @@ struct SilenceCerr {
 // stack held, so running out of data inside an entry is refused here too.
 struct PlyProp {
   std::string name;
-  int size = 0;             // bytes of a scalar, or of each list item
-  int count_size = 0;       // lists: bytes of the count; 0 for scalars
+  int size = 0;        // bytes of a scalar, or of each list item
+  int count_size = 0;  // lists: bytes of the count; 0 for scalars
   bool count_signed = false;
 };
 struct PlyElement {
@@ -63,11 +63,16 @@ struct PlyElement {
 
 // Bytes of a PLY scalar type, 0 if unknown; `is_int` for the integer types.
 int ply_type_size(const std::string& t, bool* is_int = nullptr, bool* is_signed = nullptr) {
-  struct T { const char *a, *b; int size; bool integer, sign; };
-  static const T types[] = {{"char", "int8", 1, true, true},      {"uchar", "uint8", 1, true, false},
-                            {"short", "int16", 2, true, true},    {"ushort", "uint16", 2, true, false},
-                            {"int", "int32", 4, true, true},      {"uint", "uint32", 4, true, false},
-                            {"float", "float32", 4, false, true}, {"double", "float64", 8, false, true}};
+  struct T {
+    const char *a, *b;
+    int size;
+    bool integer, sign;
+  };
+  static const T types[] = {
+      {"char", "int8", 1, true, true},      {"uchar", "uint8", 1, true, false},
+      {"short", "int16", 2, true, true},    {"ushort", "uint16", 2, true, false},
+      {"int", "int32", 4, true, true},      {"uint", "uint32", 4, true, false},
+      {"float", "float32", 4, false, true}, {"double", "float64", 8, false, true}};
   for (const T& x : types)
     if (t == x.a || t == x.b) {
       if (is_int) *is_int = x.integer;
@@ -143,7 +148,8 @@ void check_ply_layout(const std::string& path, std::istream& in) {
     line.clear();
     for (int c; (c = in.get()) != EOF && c != '\n';) {
       if (++header_bytes > kMaxPlyHeaderBytes)
-        throw fail("PLY header: more than " + std::to_string(kMaxPlyHeaderBytes) + " bytes without end_header");
+        throw fail("PLY header: more than " + std::to_string(kMaxPlyHeaderBytes) +
+                   " bytes without end_header");
       line += static_cast<char>(c);
     }
     if (!in) throw fail("PLY header: no end_header line");
@@ -156,13 +162,17 @@ void check_ply_layout(const std::string& path, std::istream& in) {
     if (line_no == 2) {
       std::string format;
       iss >> format;
-      if (format == "binary_little_endian" || format == "binary_big_endian") binary = true, big_endian = format == "binary_big_endian";
-      else if (format != "ascii") throw fail(where + "format '" + format.substr(0, 40) + "' is not ascii or binary");
+      if (format == "binary_little_endian" || format == "binary_big_endian")
+        binary = true, big_endian = format == "binary_big_endian";
+      else if (format != "ascii")
+        throw fail(where + "format '" + format.substr(0, 40) + "' is not ascii or binary");
     } else if (keyword == "element") {
       std::string name, count;
       iss >> name >> count;
-      if (count.empty() || count.size() > 19 || count.find_first_not_of("0123456789") != std::string::npos)
-        throw fail(where + "element '" + name.substr(0, 40) + "' count '" + count.substr(0, 40) + "' is not a whole number");
+      if (count.empty() || count.size() > 19 ||
+          count.find_first_not_of("0123456789") != std::string::npos)
+        throw fail(where + "element '" + name.substr(0, 40) + "' count '" + count.substr(0, 40) +
+                   "' is not a whole number");
       elements.push_back(PlyElement{name, std::stoull(count), {}});
     } else if (keyword == "property") {
       if (elements.empty()) throw fail(where + "a property before any element");
@@ -175,13 +185,18 @@ void check_ply_layout(const std::string& path, std::istream& in) {
         bool is_int = false;
         prop.count_size = ply_type_size(count_type, &is_int, &prop.count_signed);
         if (!prop.count_size || !is_int)
-          throw fail(where + "list '" + name.substr(0, 40) + "' count type '" + count_type.substr(0, 40) + "' is not an integer type");
+          throw fail(where + "list '" + name.substr(0, 40) + "' count type '" +
+                     count_type.substr(0, 40) + "' is not an integer type");
         prop.size = ply_type_size(item_type);
-        if (!prop.size) throw fail(where + "list '" + name.substr(0, 40) + "' has unknown item type '" + item_type.substr(0, 40) + "'");
+        if (!prop.size)
+          throw fail(where + "list '" + name.substr(0, 40) + "' has unknown item type '" +
+                     item_type.substr(0, 40) + "'");
       } else {
         iss >> name;
         prop.size = ply_type_size(type);
-        if (!prop.size) throw fail(where + "property '" + name.substr(0, 40) + "' has unknown type '" + type.substr(0, 40) + "'");
+        if (!prop.size)
+          throw fail(where + "property '" + name.substr(0, 40) + "' has unknown type '" +
+                     type.substr(0, 40) + "'");
       }
       prop.name = name.substr(0, 40);
       elements.back().props.push_back(prop);
@@ -202,8 +217,10 @@ void check_ply_layout(const std::string& path, std::istream& in) {
     // ASCII: the last value of the file needs no separator after it.
     const unsigned long long room = binary ? left : left + 1;
     if (e.count > room / entry)
-      throw fail("element '" + e.name.substr(0, 40) + "' count " + std::to_string(e.count) + " needs at least " +
-                 std::to_string(static_cast<unsigned long long>(std::min(1.8e19, double(e.count) * double(entry)))) +
+      throw fail("element '" + e.name.substr(0, 40) + "' count " + std::to_string(e.count) +
+                 " needs at least " +
+                 std::to_string(static_cast<unsigned long long>(
+                     std::min(1.8e19, double(e.count) * double(entry)))) +
                  " bytes, the file has " + std::to_string(left) + " left after its header" +
                  (left < body ? " and the elements before it" : ""));
     left -= std::min(left, e.count * entry);
@@ -228,7 +245,9 @@ void check_ply_layout(const std::string& path, std::istream& in) {
     }
     for (unsigned long long j = 0; j < e.count; ++j)
       for (const PlyProp& p : e.props) {
-        auto entry = [&]() { return "element '" + e.name.substr(0, 40) + "' entry " + std::to_string(j); };
+        auto entry = [&]() {
+          return "element '" + e.name.substr(0, 40) + "' entry " + std::to_string(j);
+        };
         if (!p.count_size) {
           if (binary ? !r.skip(static_cast<unsigned long long>(p.size)) : !r.token(tok))
             throw fail("truncated PLY: " + entry() + " runs past the end of the file");
@@ -238,7 +257,8 @@ void check_ply_layout(const std::string& path, std::istream& in) {
         long double n = 0;
         if (binary) {
           unsigned char b[4] = {0, 0, 0, 0};
-          if (!r.bytes(b, static_cast<size_t>(p.count_size))) throw fail("truncated PLY: " + who() + " count runs past the end of the file");
+          if (!r.bytes(b, static_cast<size_t>(p.count_size)))
+            throw fail("truncated PLY: " + who() + " count runs past the end of the file");
           if (big_endian) std::reverse(b, b + p.count_size);
           uint32_t u = 0;
           std::memcpy(&u, b, static_cast<size_t>(p.count_size));  // little-endian host
@@ -249,24 +269,32 @@ void check_ply_layout(const std::string& path, std::istream& in) {
             n = u;
           }
         } else {
-          if (!r.token(tok)) throw fail("truncated PLY: " + who() + " count runs past the end of the file");
+          if (!r.token(tok))
+            throw fail("truncated PLY: " + who() + " count runs past the end of the file");
           // As istream >> reads it: an optional sign and the digits that follow.
           size_t k = tok[0] == '-' || tok[0] == '+' ? 1 : 0;
-          for (; k < tok.size() && std::isdigit(static_cast<unsigned char>(tok[k])); ++k) n = n * 10 + (tok[k] - '0');
+          for (; k < tok.size() && std::isdigit(static_cast<unsigned char>(tok[k])); ++k)
+            n = n * 10 + (tok[k] - '0');
           if (tok[0] == '-') n = -n;
         }
-        if (n < 0) throw fail(who() + " count " + std::to_string(static_cast<long long>(n)) + " is negative");
+        if (n < 0)
+          throw fail(who() + " count " + std::to_string(static_cast<long long>(n)) +
+                     " is negative");
         const unsigned long long remaining = body - std::min(body, r.consumed());
         const unsigned long long item = binary ? static_cast<unsigned long long>(p.size) : 2;
         if (n > static_cast<long double>((remaining + (binary ? 0 : 1)) / item))
-          throw fail(who() + " count " + std::to_string(static_cast<unsigned long long>(std::min<long double>(n, 1.8e19L))) +
-                     " needs more bytes than the " + std::to_string(remaining) + " left in the file");
+          throw fail(
+              who() + " count " +
+              std::to_string(static_cast<unsigned long long>(std::min<long double>(n, 1.8e19L))) +
+              " needs more bytes than the " + std::to_string(remaining) + " left in the file");
         const unsigned long long items = static_cast<unsigned long long>(n);
         if (binary) {
-          if (!r.skip(items * item)) throw fail("truncated PLY: " + who() + " runs past the end of the file");
+          if (!r.skip(items * item))
+            throw fail("truncated PLY: " + who() + " runs past the end of the file");
         } else {
           for (unsigned long long i = 0; i < items; ++i)
-            if (!r.token(tok)) throw fail("truncated PLY: " + who() + " runs past the end of the file");
+            if (!r.token(tok))
+              throw fail("truncated PLY: " + who() + " runs past the end of the file");
         }
       }
   }
@@ -325,12 +353,13 @@ PlyAsset load_ply(const std::string& path) {
   return asset;
 }
 
-void write_ply(const PlyAsset& asset, const std::vector<PlyProperty>& properties, const std::string& path) {
+void write_ply(const PlyAsset& asset, const std::vector<PlyProperty>& properties,
+               const std::string& path) {
   PointSet points = asset.document->points;  // a copy: the loaded asset stays as it was read
   for (const auto& prop : properties) {
     if (prop.values.size() != points.size())
-      throw Error(path + ": property " + prop.name + " has " + std::to_string(prop.values.size()) + " values for " +
-                  std::to_string(points.size()) + " points");
+      throw Error(path + ": property " + prop.name + " has " + std::to_string(prop.values.size()) +
+                  " values for " + std::to_string(points.size()) + " points");
     auto added = points.add_property_map<float>(prop.name, 0.0f);
     auto map = added.first;
     if (!added.second) map = points.property_map<float>(prop.name).first;

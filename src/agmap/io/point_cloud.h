@@ -10,16 +10,16 @@
 namespace agmap {
 
 struct PointCloud {
-  RowMatrixX3d P;            // #P x 3 positions
-  RowMatrixX3d N;            // #P x 3 unit normals as stored; empty when the file has none
+  RowMatrixX3d P;  // #P x 3 positions
+  RowMatrixX3d N;  // #P x 3 unit normals as stored; empty when the file has none
 };
 
-struct PlyDocument;          // the Point_set_3 with all of the file's properties, opaque
+struct PlyDocument;  // the Point_set_3 with all of the file's properties, opaque
 
 struct PlyAsset {
   std::string path;
   PointCloud cloud;
-  bool binary = false;       // the input's encoding, kept for the output
+  bool binary = false;  // the input's encoding, kept for the output
   std::shared_ptr<const PlyDocument> document;
 };
 
@@ -34,6 +34,7 @@ struct PlyProperty {
   std::string name;
   std::vector<double> values;
 };
-void write_ply(const PlyAsset& asset, const std::vector<PlyProperty>& properties, const std::string& path);
+void write_ply(const PlyAsset& asset, const std::vector<PlyProperty>& properties,
+               const std::string& path);
 
 }  // namespace agmap

@@ -3,8 +3,8 @@
 // uv_copy_split: the vertex copies a new per-corner UV set needs.
 #include "agmap/io/uv.h"
 
-#include <cmath>
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <map>
@@ -19,10 +19,11 @@ namespace agmap {
 
 namespace {
 
-PrimitiveUV gltf_primitive_uv(const AssetDocument& doc, const MeshSurface& m, const PrimitiveRange& pr, int uv_set,
-                              bool& has_set) {
+PrimitiveUV gltf_primitive_uv(const AssetDocument& doc, const MeshSurface& m,
+                              const PrimitiveRange& pr, int uv_set, bool& has_set) {
   const tinygltf::Primitive& prim = doc.model.meshes[m.mesh].primitives[pr.primitive];
-  const std::string who = doc.path + ": mesh " + std::to_string(m.mesh) + " primitive " + std::to_string(pr.primitive);
+  const std::string who =
+      doc.path + ": mesh " + std::to_string(m.mesh) + " primitive " + std::to_string(pr.primitive);
   const int mode = prim.mode < 0 ? TINYGLTF_MODE_TRIANGLES : prim.mode;
   std::vector<int> idx;
   if (prim.indices >= 0) {
@@ -31,7 +32,8 @@ PrimitiveUV gltf_primitive_uv(const AssetDocument& doc, const MeshSurface& m, co
     for (int i = 0; i < pr.vertex_count; ++i) idx.push_back(i);
   }
   for (int i : idx)
-    if (i < 0 || i >= pr.vertex_count) throw Error(who + ": index " + std::to_string(i) + " is out of range");
+    if (i < 0 || i >= pr.vertex_count)
+      throw Error(who + ": index " + std::to_string(i) + " is out of range");
   const std::vector<int> tri = unroll_triangles(idx, mode);
   PrimitiveUV out;
   out.primitive = pr.primitive;
@@ -45,8 +47,10 @@ PrimitiveUV gltf_primitive_uv(const AssetDocument& doc, const MeshSurface& m, co
   if (it == prim.attributes.end()) return out;
   const int acc = it->second;
   if (acc < 0 || acc >= static_cast<int>(doc.model.accessors.size()) ||
-      doc.model.accessors[acc].type != TINYGLTF_TYPE_VEC2 || static_cast<int>(doc.model.accessors[acc].count) != pr.vertex_count)
-    throw Error(who + ": TEXCOORD_" + std::to_string(uv_set) + " is not a VEC2 accessor with one element per vertex");
+      doc.model.accessors[acc].type != TINYGLTF_TYPE_VEC2 ||
+      static_cast<int>(doc.model.accessors[acc].count) != pr.vertex_count)
+    throw Error(who + ": TEXCOORD_" + std::to_string(uv_set) +
+                " is not a VEC2 accessor with one element per vertex");
   const std::vector<double> uv = read_accessor(doc, acc);
   out.corner_uv.resize(3 * nt, 2);
   for (int c = 0; c < 3 * nt; ++c) {
@@ -80,7 +84,8 @@ MeshUV mesh_uv(const Asset& asset, int mesh, int uv_set) {
       p.corner_uv.resize(3 * nt, 2);
       for (int c = 0; c < 3 * nt; ++c) {
         p.corner_uv(c, 0) = obj.texcoords[2 * obj.corners[c][1]];
-        p.corner_uv(c, 1) = 1.0 - obj.texcoords[2 * obj.corners[c][1] + 1];  // OBJ's v points up, glTF's down
+        p.corner_uv(c, 1) =
+            1.0 - obj.texcoords[2 * obj.corners[c][1] + 1];  // OBJ's v points up, glTF's down
       }
     }
     out.complete = all;
@@ -96,17 +101,20 @@ MeshUV mesh_uv(const Asset& asset, int mesh, int uv_set) {
   return out;
 }
 
-UVCopySplit uv_copy_split(const RowMatrixX3i& triangles, const Eigen::MatrixX2d& corner_uv, int vertex_count) {
+UVCopySplit uv_copy_split(const RowMatrixX3i& triangles, const Eigen::MatrixX2d& corner_uv,
+                          int vertex_count) {
   const int nc = static_cast<int>(triangles.rows()) * 3;
   if (corner_uv.rows() != nc || corner_uv.cols() != 2)
-    throw Error("uv_copy_split: " + std::to_string(corner_uv.rows()) + " corner UVs for " + std::to_string(nc) + " corners");
+    throw Error("uv_copy_split: " + std::to_string(corner_uv.rows()) + " corner UVs for " +
+                std::to_string(nc) + " corners");
   UVCopySplit s;
   s.vertex_of_corner.resize(nc);
   s.original_vertex.resize(vertex_count);
   for (int v = 0; v < vertex_count; ++v) s.original_vertex[v] = v;
   std::vector<std::array<double, 2>> uv(vertex_count, {0.0, 0.0});
   std::vector<char> used(vertex_count, 0);
-  std::map<std::tuple<int, std::uint64_t, std::uint64_t>, int> copy_of;  // (vertex, u bits, v bits) -> output vertex
+  std::map<std::tuple<int, std::uint64_t, std::uint64_t>, int>
+      copy_of;  // (vertex, u bits, v bits) -> output vertex
   auto bits = [](double x) {
     std::uint64_t b;
     std::memcpy(&b, &x, 8);
@@ -114,7 +122,8 @@ UVCopySplit uv_copy_split(const RowMatrixX3i& triangles, const Eigen::MatrixX2d&
   };
   for (int c = 0; c < nc; ++c) {
     const int v = triangles(c / 3, c % 3);
-    if (v < 0 || v >= vertex_count) throw Error("uv_copy_split: vertex " + std::to_string(v) + " is out of range");
+    if (v < 0 || v >= vertex_count)
+      throw Error("uv_copy_split: vertex " + std::to_string(v) + " is out of range");
     const double cu = corner_uv(c, 0), cv = corner_uv(c, 1);
     const auto key = std::make_tuple(v, bits(cu), bits(cv));
     auto it = copy_of.find(key);

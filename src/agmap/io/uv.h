@@ -1,9 +1,8 @@
 // Reading a mesh's texture coordinates as the input stores them: each triangle primitive's
 // triangles (strips and fans unrolled) in the input-vertex numbering, with TEXCOORD_k per corner.
 #pragma once
-#include <vector>
-
 #include <Eigen/Core>
+#include <vector>
 
 #include "agmap/io/asset.h"
 
@@ -11,18 +10,18 @@ namespace agmap {
 
 // One triangle primitive of a mesh (parallel to MeshSurface::primitives).
 struct PrimitiveUV {
-  int primitive = 0;              // index in the glTF mesh's primitives (0 for OBJ)
-  RowMatrixX3i triangles;         // #T x 3, the primitive's own vertices (0 .. vertex_count-1), as
-                                  // the input lists them: TRIANGLES in order, strips with every other
-                                  // triangle's first two corners swapped, fans around vertex 0.
-                                  // OBJ: the file's `v` indices, faces in file order.
-  Eigen::MatrixX2d corner_uv;     // 3*#T x 2, glTF convention (v down; OBJ's vt is flipped);
-                                  // empty when the set is absent
+  int primitive = 0;           // index in the glTF mesh's primitives (0 for OBJ)
+  RowMatrixX3i triangles;      // #T x 3, the primitive's own vertices (0 .. vertex_count-1), as
+                               // the input lists them: TRIANGLES in order, strips with every other
+                               // triangle's first two corners swapped, fans around vertex 0.
+                               // OBJ: the file's `v` indices, faces in file order.
+  Eigen::MatrixX2d corner_uv;  // 3*#T x 2, glTF convention (v down; OBJ's vt is flipped);
+                               // empty when the set is absent
 };
 
 struct MeshUV {
   std::vector<PrimitiveUV> primitives;
-  bool complete = false;          // every primitive has the set (and every OBJ face a vt)
+  bool complete = false;  // every primitive has the set (and every OBJ face a vt)
 };
 
 // In: a loaded asset, a mesh (index into asset.meshes) and a set k (TEXCOORD_k; OBJ has only set
@@ -39,6 +38,7 @@ struct UVCopySplit {
   Eigen::MatrixX2d vertex_uv;         // #out x 2 (unused input vertices: 0, 0)
   int added = 0;                      // #out - vertex_count
 };
-UVCopySplit uv_copy_split(const RowMatrixX3i& triangles, const Eigen::MatrixX2d& corner_uv, int vertex_count);
+UVCopySplit uv_copy_split(const RowMatrixX3i& triangles, const Eigen::MatrixX2d& corner_uv,
+                          int vertex_count);
 
 }  // namespace agmap

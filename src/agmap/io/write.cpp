@@ -68,7 +68,8 @@ struct Out {
     return static_cast<int>(json["accessors"].size()) - 1;
   }
   // FLOAT vertex data, count x nc; min/max when asked (glTF requires them on POSITION).
-  int add_float_accessor(const std::vector<float>& v, int nc, bool min_max, int target = kArrayBuffer) {
+  int add_float_accessor(const std::vector<float>& v, int nc, bool min_max,
+                         int target = kArrayBuffer) {
     static const char* types[] = {"", "SCALAR", "VEC2", "VEC3", "VEC4"};
     const size_t count = v.size() / nc;
     ojson a = ojson::object();
@@ -80,7 +81,8 @@ struct Out {
       ojson mn = ojson::array(), mx = ojson::array();
       for (int k = 0; k < nc; ++k) {
         float lo = std::numeric_limits<float>::infinity(), hi = -lo;
-        for (size_t i = 0; i < count; ++i) lo = std::min(lo, v[i * nc + k]), hi = std::max(hi, v[i * nc + k]);
+        for (size_t i = 0; i < count; ++i)
+          lo = std::min(lo, v[i * nc + k]), hi = std::max(hi, v[i * nc + k]);
         mn.push_back(static_cast<double>(lo));
         mx.push_back(static_cast<double>(hi));
       }
@@ -96,7 +98,8 @@ struct Out {
     std::vector<uint8_t> padded(count * stride, 0);
     for (size_t i = 0; i < count; ++i) std::memcpy(&padded[i * stride], &v[i * nc], nc);
     ojson a = ojson::object();
-    a["bufferView"] = add_view(padded.data(), padded.size(), kArrayBuffer, stride == static_cast<size_t>(nc) ? 0 : stride);
+    a["bufferView"] = add_view(padded.data(), padded.size(), kArrayBuffer,
+                               stride == static_cast<size_t>(nc) ? 0 : stride);
     a["componentType"] = TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE;
     a["count"] = count;
     a["type"] = types[nc];
@@ -125,7 +128,9 @@ std::string lower_ext(const std::string& path) {
 }
 
 std::string image_mime(const std::vector<unsigned char>& b, const std::string& uri) {
-  auto starts = [&](const char* m, size_t n, size_t at = 0) { return b.size() >= at + n && std::memcmp(&b[at], m, n) == 0; };
+  auto starts = [&](const char* m, size_t n, size_t at = 0) {
+    return b.size() >= at + n && std::memcmp(&b[at], m, n) == 0;
+  };
   if (starts("\x89PNG", 4)) return "image/png";
   if (starts("\xFF\xD8\xFF", 3)) return "image/jpeg";
   if (starts("RIFF", 4) && starts("WEBP", 4, 8)) return "image/webp";
@@ -146,7 +151,8 @@ bool decode_data_uri(const std::string& uri, std::vector<unsigned char>& out, st
   const size_t semi = head.find(';');
   mime = head.substr(0, semi);
   if (head.size() < 7 || head.compare(head.size() - 7, 7, ";base64") != 0) return false;
-  static const std::string chars = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  static const std::string chars =
+      "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
   out.clear();
   uint32_t acc = 0;
   int bits = 0;
@@ -173,39 +179,47 @@ bool read_file(const fs::path& p, std::vector<unsigned char>& out) {
 }
 
 // One value per input vertex of a primitive from per-welded-vertex results.
-void attribute_values(const VertexAttribute& attr, const MeshSurface& m, const PrimitiveRange& pr, float missing,
-                      std::vector<float>* f, std::vector<uint8_t>* u) {
+void attribute_values(const VertexAttribute& attr, const MeshSurface& m, const PrimitiveRange& pr,
+                      float missing, std::vector<float>* f, std::vector<uint8_t>* u) {
   const int nc = attr.components;
   for (int k = 0; k < pr.vertex_count; ++k) {
     const int w = m.welded_of_input[pr.first_input_vertex + k];
     for (int j = 0; j < nc; ++j) {
-      const double v = w >= 0 ? attr.values[static_cast<size_t>(w) * nc + j] : std::numeric_limits<double>::quiet_NaN();
+      const double v = w >= 0 ? attr.values[static_cast<size_t>(w) * nc + j]
+                              : std::numeric_limits<double>::quiet_NaN();
       if (f) f->push_back(std::isfinite(v) ? static_cast<float>(v) : missing);
-      if (u) u->push_back(std::isfinite(v) ? static_cast<uint8_t>(std::lround(std::clamp(v, 0.0, 255.0))) : 0);
+      if (u)
+        u->push_back(std::isfinite(v) ? static_cast<uint8_t>(std::lround(std::clamp(v, 0.0, 255.0)))
+                                      : 0);
     }
   }
 }
 
-void check_outputs(const Asset& asset, const std::vector<MeshOutputs>& outputs, const std::string& path) {
+void check_outputs(const Asset& asset, const std::vector<MeshOutputs>& outputs,
+                   const std::string& path) {
   if (!outputs.empty() && outputs.size() != asset.meshes.size())
-    throw Error(path + ": " + std::to_string(outputs.size()) + " mesh outputs for " + std::to_string(asset.meshes.size()) +
-                " meshes");
+    throw Error(path + ": " + std::to_string(outputs.size()) + " mesh outputs for " +
+                std::to_string(asset.meshes.size()) + " meshes");
   for (size_t i = 0; i < outputs.size(); ++i) {
     const size_t welded = static_cast<size_t>(asset.meshes[i].surface.V.rows());
     for (const VertexAttribute& a : outputs[i].attributes) {
       if (a.name.empty() || a.name[0] != '_')
-        throw Error(path + ": attribute '" + a.name + "' must start with '_' (application-specific glTF attribute)");
-      if (a.components < 1 || a.components > 4) throw Error(path + ": attribute " + a.name + " must have 1 to 4 components");
+        throw Error(path + ": attribute '" + a.name +
+                    "' must start with '_' (application-specific glTF attribute)");
+      if (a.components < 1 || a.components > 4)
+        throw Error(path + ": attribute " + a.name + " must have 1 to 4 components");
       if (a.values.size() != welded * a.components)
-        throw Error(path + ": attribute " + a.name + " has " + std::to_string(a.values.size()) + " values for " +
-                    std::to_string(welded) + " welded vertices x " + std::to_string(a.components));
+        throw Error(path + ": attribute " + a.name + " has " + std::to_string(a.values.size()) +
+                    " values for " + std::to_string(welded) + " welded vertices x " +
+                    std::to_string(a.components));
     }
     for (const CurveSet& cs : outputs[i].curves) {
       if (cs.node_name.empty()) throw Error(path + ": a curve set needs a node name");
       for (const Polyline& pl : cs.curves)
         if (!pl.values.empty() && pl.values.size() != pl.points.size())
-          throw Error(path + ": a polyline of " + cs.node_name + " has " + std::to_string(pl.values.size()) +
-                      " values for " + std::to_string(pl.points.size()) + " points");
+          throw Error(path + ": a polyline of " + cs.node_name + " has " +
+                      std::to_string(pl.values.size()) + " values for " +
+                      std::to_string(pl.points.size()) + " points");
     }
   }
 }
@@ -221,9 +235,11 @@ int add_curve_mesh(Out& out, const CurveSet& cs, float missing) {
     }
   if (lines.empty()) return -1;
   ojson prims = ojson::array();
-  auto push_point = [&](const Polyline& pl, size_t i, std::vector<float>& p, std::vector<float>& d) {
+  auto push_point = [&](const Polyline& pl, size_t i, std::vector<float>& p,
+                        std::vector<float>& d) {
     for (int k = 0; k < 3; ++k) p.push_back(static_cast<float>(pl.points[i][k]));
-    if (with_values) d.push_back(std::isfinite(pl.values[i]) ? static_cast<float>(pl.values[i]) : missing);
+    if (with_values)
+      d.push_back(std::isfinite(pl.values[i]) ? static_cast<float>(pl.values[i]) : missing);
   };
   if (lines.size() <= kMaxLineStrips) {
     for (const Polyline* pl : lines) {
@@ -240,7 +256,8 @@ int add_curve_mesh(Out& out, const CurveSet& cs, float missing) {
     std::vector<float> p, d;
     std::vector<uint32_t> idx;
     for (const Polyline* pl : lines) {
-      const uint32_t base = static_cast<uint32_t>(p.size() / 3), n = static_cast<uint32_t>(pl->points.size());
+      const uint32_t base = static_cast<uint32_t>(p.size() / 3),
+                     n = static_cast<uint32_t>(pl->points.size());
       for (size_t i = 0; i < n; ++i) push_point(*pl, i, p, d);
       for (uint32_t i = 0; i + 1 < n; ++i) idx.push_back(base + i), idx.push_back(base + i + 1);
       if (pl->closed && n > 2) idx.push_back(base + n - 1), idx.push_back(base);
@@ -261,12 +278,15 @@ int add_curve_mesh(Out& out, const CurveSet& cs, float missing) {
 }
 
 // A child node named after the curve set under every node that instances `mesh`.
-void attach_curves(Out& out, int mesh, int curve_mesh, const std::string& name, const ojson& extras = ojson()) {
+void attach_curves(Out& out, int mesh, int curve_mesh, const std::string& name,
+                   const ojson& extras = ojson()) {
   if (!out.json.contains("nodes")) return;
   const size_t n = out.json["nodes"].size();
   for (size_t i = 0; i < n; ++i) {
     ojson& node = out.json["nodes"][i];
-    if (!node.contains("mesh") || !node["mesh"].is_number_integer() || node["mesh"].get<int>() != mesh) continue;
+    if (!node.contains("mesh") || !node["mesh"].is_number_integer() ||
+        node["mesh"].get<int>() != mesh)
+      continue;
     ojson child = ojson::object();
     child["name"] = name;
     child["mesh"] = curve_mesh;
@@ -283,13 +303,16 @@ void put_extras(ojson& json, const WriteOptions& options) {
   ojson extras = options.extras.is_null() ? ojson() : ojson::parse(options.extras.dump());
   if (!options.generator.empty()) {
     // A re-bake keeps the first tool's name, not agmap's own earlier one.
-    const ojson* earlier = asset.contains("extras") && asset["extras"].is_object() && asset["extras"].contains("agmap") &&
-                                   asset["extras"]["agmap"].is_object() && asset["extras"]["agmap"].contains("input_generator")
+    const ojson* earlier = asset.contains("extras") && asset["extras"].is_object() &&
+                                   asset["extras"].contains("agmap") &&
+                                   asset["extras"]["agmap"].is_object() &&
+                                   asset["extras"]["agmap"].contains("input_generator")
                                ? &asset["extras"]["agmap"]["input_generator"]
                                : nullptr;
     if (earlier)
       extras["input_generator"] = *earlier;
-    else if (asset.contains("generator") && asset["generator"].is_string() && asset["generator"] != options.generator &&
+    else if (asset.contains("generator") && asset["generator"].is_string() &&
+             asset["generator"] != options.generator &&
              asset["generator"].get<std::string>().rfind("agmap", 0) != 0)
       extras["input_generator"] = asset["generator"];
     asset["generator"] = options.generator;
@@ -309,7 +332,8 @@ GltfDrop copy_gltf(const AssetDocument& doc, Out& out, bool glb) {
   ojson& j = out.json;
   const GltfDrop drop = written_by_agmap(j) ? strip_agmap_outputs(j) : GltfDrop{};
   std::vector<size_t> base(doc.buffers.size());
-  for (size_t b = 0; b < doc.buffers.size(); ++b) base[b] = out.bin.append(doc.buffers[b].data(), doc.buffers[b].size(), 16);
+  for (size_t b = 0; b < doc.buffers.size(); ++b)
+    base[b] = out.bin.append(doc.buffers[b].data(), doc.buffers[b].size(), 16);
   ojson merged = ojson::object();
   if (j.contains("buffers") && j["buffers"].size() == 1 && j["buffers"][0].is_object())
     for (auto it = j["buffers"][0].begin(); it != j["buffers"][0].end(); ++it)
@@ -335,7 +359,8 @@ GltfDrop copy_gltf(const AssetDocument& doc, Out& out, bool glb) {
       } else if (!read_file(fs::path(doc.base_dir) / url_decode(uri), data)) {
         continue;  // missing in the input too: the URI is kept as it was
       }
-      if (img.contains("mimeType") && img["mimeType"].is_string()) mime = img["mimeType"].get<std::string>();
+      if (img.contains("mimeType") && img["mimeType"].is_string())
+        mime = img["mimeType"].get<std::string>();
       if (mime.empty()) mime = image_mime(data, uri);
       img.erase("uri");
       img["bufferView"] = out.add_view(data.data(), data.size());
@@ -346,12 +371,14 @@ GltfDrop copy_gltf(const AssetDocument& doc, Out& out, bool glb) {
   for (const auto& [ai, bytes] : doc.decoded_accessors) {
     ojson& acc = j["accessors"][ai];
     const tinygltf::Accessor& a = doc.model.accessors[ai];
-    const size_t elem = static_cast<size_t>(component_count(a.type)) * component_size(a.componentType);
+    const size_t elem =
+        static_cast<size_t>(component_count(a.type)) * component_size(a.componentType);
     bool is_index = false;
     for (const auto& [mi, pi] : doc.draco_primitives)
       if (doc.model.meshes[mi].primitives[pi].indices == ai) is_index = true;
     if (is_index || elem % 4 == 0) {
-      acc["bufferView"] = out.add_view(bytes.data(), bytes.size(), is_index ? kElementArrayBuffer : kArrayBuffer);
+      acc["bufferView"] =
+          out.add_view(bytes.data(), bytes.size(), is_index ? kElementArrayBuffer : kArrayBuffer);
     } else {
       const size_t stride = (elem + 3) / 4 * 4;
       std::vector<unsigned char> padded(a.count * stride, 0);
@@ -370,7 +397,9 @@ GltfDrop copy_gltf(const AssetDocument& doc, Out& out, bool glb) {
     for (const ojson& mesh : j["meshes"])
       if (mesh.contains("primitives"))
         for (const ojson& prim : mesh["primitives"])
-          if (prim.contains("extensions") && prim["extensions"].contains("KHR_draco_mesh_compression")) still_used = true;
+          if (prim.contains("extensions") &&
+              prim["extensions"].contains("KHR_draco_mesh_compression"))
+            still_used = true;
     if (!still_used) drop_extension_name(j, "KHR_draco_mesh_compression");
   }
   return drop;
@@ -380,8 +409,8 @@ GltfDrop copy_gltf(const AssetDocument& doc, Out& out, bool glb) {
 // Returns, for each output vertex, its input vertex (the OBJ `v`).
 // With `new_uv` (3*#corners x 2), corners with different new UVs are different vertices too, and
 // the new UVs become TEXCOORD_<new_set>.
-std::vector<int> build_obj_gltf(const AssetDocument& doc, Out& out, const Eigen::MatrixX2d* new_uv = nullptr,
-                                int new_set = -1) {
+std::vector<int> build_obj_gltf(const AssetDocument& doc, Out& out,
+                                const Eigen::MatrixX2d* new_uv = nullptr, int new_set = -1) {
   const ObjData& obj = doc.obj;
   bool uv = true, nrm = true;
   for (const auto& c : obj.corners) uv = uv && c[1] >= 0, nrm = nrm && c[2] >= 0;
@@ -392,8 +421,10 @@ std::vector<int> build_obj_gltf(const AssetDocument& doc, Out& out, const Eigen:
   for (size_t ci = 0; ci < obj.corners.size(); ++ci) {
     const auto& c0 = obj.corners[ci];
     const std::array<int, 3> c{c0[0], uv ? c0[1] : -1, nrm ? c0[2] : -1};
-    const float nu = new_uv ? static_cast<float>((*new_uv)(ci, 0)) : 0.f, nv = new_uv ? static_cast<float>((*new_uv)(ci, 1)) : 0.f;
-    auto it = vertex_of.emplace(std::make_tuple(c[0], c[1], c[2], nu, nv), static_cast<uint32_t>(input_of.size()));
+    const float nu = new_uv ? static_cast<float>((*new_uv)(ci, 0)) : 0.f,
+                nv = new_uv ? static_cast<float>((*new_uv)(ci, 1)) : 0.f;
+    auto it = vertex_of.emplace(std::make_tuple(c[0], c[1], c[2], nu, nv),
+                                static_cast<uint32_t>(input_of.size()));
     if (it.second) {
       if (new_uv) t_new.push_back(nu), t_new.push_back(nv);
       input_of.push_back(c[0]);
@@ -402,7 +433,8 @@ std::vector<int> build_obj_gltf(const AssetDocument& doc, Out& out, const Eigen:
         for (int k = 0; k < 3; ++k) n.push_back(static_cast<float>(obj.normals[3 * c[2] + k]));
       if (uv) {
         t.push_back(static_cast<float>(obj.texcoords[2 * c[1]]));
-        t.push_back(static_cast<float>(1.0 - obj.texcoords[2 * c[1] + 1]));  // OBJ's v points up, glTF's down
+        t.push_back(static_cast<float>(
+            1.0 - obj.texcoords[2 * c[1] + 1]));  // OBJ's v points up, glTF's down
       }
     }
     idx.push_back(it.first->second);
@@ -434,13 +466,16 @@ std::vector<int> build_obj_gltf(const AssetDocument& doc, Out& out, const Eigen:
 int gather_accessor(const AssetDocument& doc, Out& out, int acc, const std::vector<int>& original) {
   const std::vector<unsigned char> bytes = accessor_bytes(doc, acc);
   const tinygltf::Accessor& a = doc.model.accessors[acc];
-  const size_t elem = static_cast<size_t>(component_count(a.type)) * component_size(a.componentType);
+  const size_t elem =
+      static_cast<size_t>(component_count(a.type)) * component_size(a.componentType);
   const size_t stride = (elem + 3) / 4 * 4;
   std::vector<unsigned char> data(original.size() * stride, 0);
-  for (size_t i = 0; i < original.size(); ++i) std::memcpy(&data[i * stride], &bytes[original[i] * elem], elem);
+  for (size_t i = 0; i < original.size(); ++i)
+    std::memcpy(&data[i * stride], &bytes[original[i] * elem], elem);
   const ojson& in = out.json["accessors"][acc];
   ojson g = ojson::object();
-  g["bufferView"] = out.add_view(data.data(), data.size(), kArrayBuffer, stride == elem ? 0 : stride);
+  g["bufferView"] =
+      out.add_view(data.data(), data.size(), kArrayBuffer, stride == elem ? 0 : stride);
   for (const char* key : {"componentType", "normalized", "type", "min", "max", "name"})
     if (in.contains(key)) g[key] = in[key];
   g["count"] = original.size();
@@ -448,8 +483,8 @@ int gather_accessor(const AssetDocument& doc, Out& out, int acc, const std::vect
 }
 
 // --map-texcoord: u = distance, v = reached, as the next free TEXCOORD set of `prim`.
-void add_map_texcoord(Out& out, ojson& prim, const std::vector<float>& distance, const std::vector<uint8_t>& reached,
-                      float missing) {
+void add_map_texcoord(Out& out, ojson& prim, const std::vector<float>& distance,
+                      const std::vector<uint8_t>& reached, float missing) {
   if (distance.empty() || distance.size() != reached.size()) return;
   std::vector<float> t;
   t.reserve(2 * distance.size());
@@ -489,7 +524,8 @@ void add_root_curves(Out& out, int curve_mesh, const std::string& name, const oj
 // The image, a sampler, a texture and an unlit material showing it on a copy of the mesh.
 void embed_texture(Out& out, const Asset& asset, const EmbeddedTexture& et) {
   if (et.mesh < 0 || et.mesh >= static_cast<int>(asset.meshes.size()))
-    throw Error(asset.path + ": embedded texture '" + et.name + "' names mesh " + std::to_string(et.mesh));
+    throw Error(asset.path + ": embedded texture '" + et.name + "' names mesh " +
+                std::to_string(et.mesh));
   const MeshSurface& m = asset.meshes[et.mesh];
   ojson& j = out.json;
   ojson img = ojson::object();
@@ -498,13 +534,18 @@ void embed_texture(Out& out, const Asset& asset, const EmbeddedTexture& et) {
   img["bufferView"] = out.add_view(et.png.data(), et.png.size());
   const int image = push_to(j, "images", img);
   // Linear filtering, clamped: the gutters hold chart values for bilinear reads across seams.
-  const int sampler = push_to(j, "samplers", {{"magFilter", 9729}, {"minFilter", 9987}, {"wrapS", 33071}, {"wrapT", 33071}});
-  const int texture = push_to(j, "textures", {{"name", et.name}, {"source", image}, {"sampler", sampler}});
+  const int sampler =
+      push_to(j, "samplers",
+              {{"magFilter", 9729}, {"minFilter", 9987}, {"wrapS", 33071}, {"wrapT", 33071}});
+  const int texture =
+      push_to(j, "textures", {{"name", et.name}, {"source", image}, {"sampler", sampler}});
   if (!et.preview_copy) return;
   ojson mat = ojson::object();
   mat["name"] = et.name + "_preview";
-  mat["pbrMetallicRoughness"] = {{"baseColorTexture", {{"index", texture}, {"texCoord", et.uv_set}}},
-                                 {"metallicFactor", 0.0}, {"roughnessFactor", 1.0}};
+  mat["pbrMetallicRoughness"] = {
+      {"baseColorTexture", {{"index", texture}, {"texCoord", et.uv_set}}},
+      {"metallicFactor", 0.0},
+      {"roughnessFactor", 1.0}};
   mat["doubleSided"] = true;
   mat["extensions"]["KHR_materials_unlit"] = ojson::object();
   const int material = push_to(j, "materials", mat);
@@ -516,11 +557,13 @@ void embed_texture(Out& out, const Asset& asset, const EmbeddedTexture& et) {
   const std::string uv_name = "TEXCOORD_" + std::to_string(et.uv_set);
   for (const PrimitiveRange& pr : m.primitives) {
     const ojson& src = j["meshes"][m.mesh]["primitives"][pr.primitive];
-    if (!src["attributes"].contains(uv_name)) throw Error(asset.path + ": embedded texture: a primitive has no " + uv_name);
+    if (!src["attributes"].contains(uv_name))
+      throw Error(asset.path + ": embedded texture: a primitive has no " + uv_name);
     ojson p = ojson::object();
     for (const char* a : {"POSITION", "NORMAL"})
       if (src["attributes"].contains(a)) p["attributes"][a] = src["attributes"][a];
-    // TEXCOORD sets must run 0, 1, ... without a gap: the copy carries every set up to the one shown.
+    // TEXCOORD sets must run 0, 1, ... without a gap: the copy carries every set up to the one
+    // shown.
     for (int k = 0; k <= et.uv_set; ++k) {
       const std::string name = "TEXCOORD_" + std::to_string(k);
       if (src["attributes"].contains(name)) p["attributes"][name] = src["attributes"][name];
@@ -531,13 +574,18 @@ void embed_texture(Out& out, const Asset& asset, const EmbeddedTexture& et) {
     prims.push_back(p);
   }
   const int mesh = push_to(j, "meshes", {{"name", et.name + "_preview"}, {"primitives", prims}});
-  const double dx = m.surface.V.rows() ? m.surface.V.col(0).maxCoeff() - m.surface.V.col(0).minCoeff() : 0.0;
+  const double dx =
+      m.surface.V.rows() ? m.surface.V.col(0).maxCoeff() - m.surface.V.col(0).minCoeff() : 0.0;
   if (!j.contains("nodes")) return;
   const size_t n = j["nodes"].size();
   for (size_t i = 0; i < n; ++i) {
     const ojson& node = j["nodes"][i];
-    if (!node.contains("mesh") || !node["mesh"].is_number_integer() || node["mesh"].get<int>() != m.mesh) continue;
-    const int child = push_to(j, "nodes", {{"name", et.name + "_preview"}, {"mesh", mesh}, {"translation", {1.25 * dx, 0.0, 0.0}}});
+    if (!node.contains("mesh") || !node["mesh"].is_number_integer() ||
+        node["mesh"].get<int>() != m.mesh)
+      continue;
+    const int child = push_to(
+        j, "nodes",
+        {{"name", et.name + "_preview"}, {"mesh", mesh}, {"translation", {1.25 * dx, 0.0, 0.0}}});
     ojson& parent = j["nodes"][i];
     if (!parent.contains("children")) parent["children"] = ojson::array();
     parent["children"].push_back(child);
@@ -548,7 +596,8 @@ std::string serialize_glb(const ojson& json, const std::vector<unsigned char>& b
   std::string js = json.dump();
   while (js.size() % 4) js += ' ';
   const size_t bin_len = (bin.size() + 3) / 4 * 4;
-  const uint32_t total = static_cast<uint32_t>(12 + 8 + js.size() + (bin.empty() ? 0 : 8 + bin_len));
+  const uint32_t total =
+      static_cast<uint32_t>(12 + 8 + js.size() + (bin.empty() ? 0 : 8 + bin_len));
   std::string out;
   auto put = [&](uint32_t v) { out.append(reinterpret_cast<const char*>(&v), 4); };
   out += "glTF";
@@ -568,7 +617,8 @@ std::string serialize_glb(const ojson& json, const std::vector<unsigned char>& b
 
 // Writes `data` to a temporary file beside `target`; returns its path. The name is the same on
 // every run, so that a rerun after a killed one replaces and renames the temporary it left.
-fs::path write_temp(const fs::path& target, const std::string& data, const std::string& report_path) {
+fs::path write_temp(const fs::path& target, const std::string& data,
+                    const std::string& report_path) {
   const fs::path tmp = target.parent_path() / ("." + target.filename().string() + ".agmap-tmp");
   {
     std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
@@ -592,15 +642,16 @@ bool same_file(const fs::path& a, const fs::path& b) {
 
 }  // namespace
 
-void write_asset(const Asset& asset, const std::vector<MeshOutputs>& outputs, const std::string& path,
-                 const WriteOptions& options) {
+void write_asset(const Asset& asset, const std::vector<MeshOutputs>& outputs,
+                 const std::string& path, const WriteOptions& options) {
   if (!asset.document) throw Error(path + ": the asset has no loaded document");
   const AssetDocument& doc = *asset.document;
   const std::string ext = lower_ext(path);
   if (ext != ".glb" && ext != ".gltf") throw Error(path + ": the output must end in .glb or .gltf");
   fs::path target = fs::absolute(path);
   std::error_code ec;
-  if (!fs::is_directory(target.parent_path(), ec)) throw Error(path + ": folder " + target.parent_path().string() + " does not exist");
+  if (!fs::is_directory(target.parent_path(), ec))
+    throw Error(path + ": folder " + target.parent_path().string() + " does not exist");
   if (fs::is_directory(target, ec)) throw Error(path + ": is a directory");
   check_outputs(asset, outputs, path);
   const fs::path bin_path = target.parent_path() / (target.stem().string() + ".bin");
@@ -611,38 +662,44 @@ void write_asset(const Asset& asset, const std::vector<MeshOutputs>& outputs, co
     for (const char* key : {"buffers", "images"})
       if (doc.json.contains(key))
         for (const ojson& o : doc.json[key])
-          if (o.contains("uri") && o["uri"].is_string() && o["uri"].get<std::string>().rfind("data:", 0) != 0)
+          if (o.contains("uri") && o["uri"].is_string() &&
+              o["uri"].get<std::string>().rfind("data:", 0) != 0)
             inputs.push_back(fs::path(doc.base_dir) / url_decode(o["uri"].get<std::string>()));
   }
   for (const fs::path& in : inputs) {
     if (same_file(in, target)) throw Error(path + ": would overwrite the input " + in.string());
     if (ext == ".gltf" && same_file(in, bin_path))
-      throw Error(path + ": its buffer " + bin_path.string() + " would overwrite the input " + in.string());
+      throw Error(path + ": its buffer " + bin_path.string() + " would overwrite the input " +
+                  in.string());
   }
 
   Out out;
   GltfDrop drop;
   std::vector<int> obj_input_of;
-  const NewUVSet* obj_uv = !outputs.empty() && outputs[0].new_uv_set.set >= 0 ? &outputs[0].new_uv_set : nullptr;
+  const NewUVSet* obj_uv =
+      !outputs.empty() && outputs[0].new_uv_set.set >= 0 ? &outputs[0].new_uv_set : nullptr;
   if (doc.kind == AssetDocument::Kind::gltf)
     drop = copy_gltf(doc, out, ext == ".glb");
   else
-    obj_input_of = obj_uv ? build_obj_gltf(doc, out, &obj_uv->corner_uv.at(0), obj_uv->set) : build_obj_gltf(doc, out);
+    obj_input_of = obj_uv ? build_obj_gltf(doc, out, &obj_uv->corner_uv.at(0), obj_uv->set)
+                          : build_obj_gltf(doc, out);
 
   const float missing = static_cast<float>(options.non_finite_value);
   for (size_t i = 0; i < outputs.size(); ++i) {
     const MeshSurface& m = asset.meshes[i];
     // A new UV set on glTF primitives: vertex copies where corners of one vertex differ.
-    std::vector<std::vector<int>> copies(m.primitives.size());  // per primitive: original vertex of each output vertex
+    std::vector<std::vector<int>> copies(
+        m.primitives.size());  // per primitive: original vertex of each output vertex
     const NewUVSet& nuv = outputs[i].new_uv_set;
     if (nuv.set >= 0 && doc.kind == AssetDocument::Kind::gltf) {
       if (nuv.corner_uv.size() != m.primitives.size())
-        throw Error(path + ": new UV set: " + std::to_string(nuv.corner_uv.size()) + " primitives of UVs for " +
-                    std::to_string(m.primitives.size()));
+        throw Error(path + ": new UV set: " + std::to_string(nuv.corner_uv.size()) +
+                    " primitives of UVs for " + std::to_string(m.primitives.size()));
       const MeshUV tris = mesh_uv(asset, static_cast<int>(i), -1);
       for (size_t p = 0; p < m.primitives.size(); ++p) {
         const PrimitiveRange& pr = m.primitives[p];
-        const UVCopySplit split = uv_copy_split(tris.primitives[p].triangles, nuv.corner_uv[p], pr.vertex_count);
+        const UVCopySplit split =
+            uv_copy_split(tris.primitives[p].triangles, nuv.corner_uv[p], pr.vertex_count);
         ojson& prim = out.json["meshes"][m.mesh]["primitives"][pr.primitive];
         if (split.added > 0) {
           for (auto it = prim["attributes"].begin(); it != prim["attributes"].end(); ++it)
@@ -650,14 +707,17 @@ void write_asset(const Asset& asset, const std::vector<MeshOutputs>& outputs, co
           if (prim.contains("targets"))
             for (ojson& target : prim["targets"])
               for (auto it = target.begin(); it != target.end(); ++it)
-                it.value() = gather_accessor(doc, out, it.value().get<int>(), split.original_vertex);
+                it.value() =
+                    gather_accessor(doc, out, it.value().get<int>(), split.original_vertex);
           std::vector<uint32_t> idx(split.vertex_of_corner.begin(), split.vertex_of_corner.end());
-          prim["indices"] = out.add_index_accessor(idx, static_cast<uint32_t>(split.original_vertex.size()));
+          prim["indices"] =
+              out.add_index_accessor(idx, static_cast<uint32_t>(split.original_vertex.size()));
           prim["mode"] = TINYGLTF_MODE_TRIANGLES;
         }
         std::vector<float> t;
         for (Eigen::Index v = 0; v < split.vertex_uv.rows(); ++v)
-          t.push_back(static_cast<float>(split.vertex_uv(v, 0))), t.push_back(static_cast<float>(split.vertex_uv(v, 1)));
+          t.push_back(static_cast<float>(split.vertex_uv(v, 0))),
+              t.push_back(static_cast<float>(split.vertex_uv(v, 1)));
         const int atlas = out.add_float_accessor(t, 2, false);
         out.json["accessors"][atlas]["name"] = "AG_atlas";  // gltf_refs.h: a re-bake makes it again
         prim["attributes"]["TEXCOORD_" + std::to_string(nuv.set)] = atlas;
@@ -674,28 +734,33 @@ void write_asset(const Asset& asset, const std::vector<MeshOutputs>& outputs, co
         if (doc.kind == AssetDocument::Kind::gltf && !copies[p].empty()) {
           for (int v : copies[p]) {
             PrimitiveRange one{0, pr.first_input_vertex + v, 1};
-            attribute_values(attr, m, one, missing, attr.unsigned_byte ? nullptr : &f, attr.unsigned_byte ? &u : nullptr);
+            attribute_values(attr, m, one, missing, attr.unsigned_byte ? nullptr : &f,
+                             attr.unsigned_byte ? &u : nullptr);
           }
         } else if (doc.kind == AssetDocument::Kind::gltf) {
-          attribute_values(attr, m, pr, missing, attr.unsigned_byte ? nullptr : &f, attr.unsigned_byte ? &u : nullptr);
+          attribute_values(attr, m, pr, missing, attr.unsigned_byte ? nullptr : &f,
+                           attr.unsigned_byte ? &u : nullptr);
         } else {
           // OBJ: the output vertices are the distinct corners; each maps back to its `v`.
           for (int v : obj_input_of) {
             PrimitiveRange one{0, v, 1};
-            attribute_values(attr, m, one, missing, attr.unsigned_byte ? nullptr : &f, attr.unsigned_byte ? &u : nullptr);
+            attribute_values(attr, m, one, missing, attr.unsigned_byte ? nullptr : &f,
+                             attr.unsigned_byte ? &u : nullptr);
           }
         }
         const int acc = attr.unsigned_byte ? out.add_ubyte_accessor(u, attr.components)
                                            : out.add_float_accessor(f, attr.components, false);
         out.json["meshes"][m.mesh]["primitives"][pr.primitive]["attributes"][attr.name] = acc;
-        if (options.map_texcoord && attr.name == "_AG_DISTANCE" && attr.components == 1) map_distance[p] = f;
-        if (options.map_texcoord && attr.name == "_AG_REACHED" && attr.components == 1) map_reached[p] = u;
+        if (options.map_texcoord && attr.name == "_AG_DISTANCE" && attr.components == 1)
+          map_distance[p] = f;
+        if (options.map_texcoord && attr.name == "_AG_REACHED" && attr.components == 1)
+          map_reached[p] = u;
       }
     }
     if (options.map_texcoord)
       for (size_t p = 0; p < m.primitives.size(); ++p)
-        add_map_texcoord(out, out.json["meshes"][m.mesh]["primitives"][m.primitives[p].primitive], map_distance[p],
-                         map_reached[p], missing);
+        add_map_texcoord(out, out.json["meshes"][m.mesh]["primitives"][m.primitives[p].primitive],
+                         map_distance[p], map_reached[p], missing);
     for (const CurveSet& cs : outputs[i].curves) {
       const int cm = add_curve_mesh(out, cs, missing);
       if (cm >= 0) attach_curves(out, m.mesh, cm, cs.node_name);
@@ -703,23 +768,28 @@ void write_asset(const Asset& asset, const std::vector<MeshOutputs>& outputs, co
   }
   // Per-point attributes on POINTS primitives: new accessors, the primitive's others kept.
   for (const PointOutputs& po : options.points) {
-    if (doc.kind != AssetDocument::Kind::gltf) throw Error(path + ": point attributes need a glTF input");
-    if (po.point_primitive < 0 || po.point_primitive >= static_cast<int>(asset.point_primitives.size()))
-      throw Error(path + ": point outputs for primitive " + std::to_string(po.point_primitive) + ", which does not exist");
+    if (doc.kind != AssetDocument::Kind::gltf)
+      throw Error(path + ": point attributes need a glTF input");
+    if (po.point_primitive < 0 ||
+        po.point_primitive >= static_cast<int>(asset.point_primitives.size()))
+      throw Error(path + ": point outputs for primitive " + std::to_string(po.point_primitive) +
+                  ", which does not exist");
     const PointPrimitive& pp = asset.point_primitives[po.point_primitive];
     const size_t np = static_cast<size_t>(pp.positions.rows());
     std::vector<float> map_distance;
     std::vector<uint8_t> map_reached;
     for (const VertexAttribute& attr : po.attributes) {
       if (attr.components < 1 || attr.components > 4 || attr.values.size() != np * attr.components)
-        throw Error(path + ": attribute " + attr.name + " has " + std::to_string(attr.values.size()) + " values for " +
-                    std::to_string(np) + " points of " + pp.name);
+        throw Error(path + ": attribute " + attr.name + " has " +
+                    std::to_string(attr.values.size()) + " values for " + std::to_string(np) +
+                    " points of " + pp.name);
       int acc;
       if (attr.unsigned_byte) {
         std::vector<uint8_t> u(attr.values.size());
         for (size_t k = 0; k < u.size(); ++k) {
           const double x = attr.values[k];
-          u[k] = std::isfinite(x) ? static_cast<uint8_t>(std::lround(std::clamp(x, 0.0, 255.0))) : 0;
+          u[k] =
+              std::isfinite(x) ? static_cast<uint8_t>(std::lround(std::clamp(x, 0.0, 255.0))) : 0;
         }
         acc = out.add_ubyte_accessor(u, attr.components);
         if (attr.name == "_AG_REACHED" && attr.components == 1) map_reached = u;
@@ -733,21 +803,25 @@ void write_asset(const Asset& asset, const std::vector<MeshOutputs>& outputs, co
       out.json["meshes"][pp.mesh]["primitives"][pp.primitive]["attributes"][attr.name] = acc;
     }
     if (options.map_texcoord)
-      add_map_texcoord(out, out.json["meshes"][pp.mesh]["primitives"][pp.primitive], map_distance, map_reached, missing);
+      add_map_texcoord(out, out.json["meshes"][pp.mesh]["primitives"][pp.primitive], map_distance,
+                       map_reached, missing);
   }
   // Curves of POINTS clouds: in their mesh's frame under its nodes, or world curves at the root.
   for (const PointCurves& pc : options.point_curves) {
-    if (doc.kind != AssetDocument::Kind::gltf) throw Error(path + ": point-cloud curves need a glTF input");
+    if (doc.kind != AssetDocument::Kind::gltf)
+      throw Error(path + ": point-cloud curves need a glTF input");
     const int meshes = static_cast<int>(doc.model.meshes.size());
     if (pc.mesh < -1 || pc.mesh >= meshes)
-      throw Error(path + ": point-cloud curves for mesh " + std::to_string(pc.mesh) + ", which does not exist");
+      throw Error(path + ": point-cloud curves for mesh " + std::to_string(pc.mesh) +
+                  ", which does not exist");
     const ojson extras = pc.node_extras.is_null() ? ojson() : ojson::parse(pc.node_extras.dump());
     for (const CurveSet& cs : pc.curves) {
       if (cs.node_name.empty()) throw Error(path + ": a curve set needs a node name");
       for (const Polyline& pl : cs.curves)
         if (!pl.values.empty() && pl.values.size() != pl.points.size())
-          throw Error(path + ": a polyline of " + cs.node_name + " has " + std::to_string(pl.values.size()) +
-                      " values for " + std::to_string(pl.points.size()) + " points");
+          throw Error(path + ": a polyline of " + cs.node_name + " has " +
+                      std::to_string(pl.values.size()) + " values for " +
+                      std::to_string(pl.points.size()) + " points");
       const int cm = add_curve_mesh(out, cs, missing);
       if (cm < 0) continue;
       if (pc.mesh >= 0)

@@ -5,7 +5,6 @@
 #include <tbb/parallel_for.h>
 
 #include <Eigen/Geometry>
-
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -20,9 +19,9 @@ namespace {
 struct Scratch {
   std::vector<double> dist;
   std::vector<int> touched;
-  std::vector<int> mark;                    // refine_row's membership flags, all 0 between calls
-  std::vector<std::pair<int, int>> edges;   // refine_row's boundary edges
-  std::vector<double> edge_xy;              // and their ends in the centre's chart, 4 per edge
+  std::vector<int> mark;                   // refine_row's membership flags, all 0 between calls
+  std::vector<std::pair<int, int>> edges;  // refine_row's boundary edges
+  std::vector<double> edge_xy;             // and their ends in the centre's chart, 4 per edge
   explicit Scratch(size_t n) : dist(n, std::numeric_limits<double>::infinity()), mark(n, 0) {}
 };
 
@@ -35,7 +34,7 @@ struct Row {
 // boundary vertex the corners of its faces there, as pairs of the faces' other two vertices.
 struct BoundaryEdges {
   std::vector<int> offsets, other;
-  std::vector<int> corner_offsets;              // #V+1; empty rows for interior vertices
+  std::vector<int> corner_offsets;  // #V+1; empty rows for interior vertices
   std::vector<std::pair<int, int>> corners;
   bool empty() const { return other.empty(); }
   const int* begin(int v) const { return other.data() + offsets[v]; }
@@ -63,7 +62,8 @@ BoundaryEdges boundary_csr(const Surface& surface) {
   for (int f = 0; f < surface.F.rows(); ++f)
     for (int c = 0; c < 3; ++c) {
       const int v = surface.F(f, c);
-      if (out.on_boundary(v)) corners.push_back({v, {surface.F(f, (c + 1) % 3), surface.F(f, (c + 2) % 3)}});
+      if (out.on_boundary(v))
+        corners.push_back({v, {surface.F(f, (c + 1) % 3), surface.F(f, (c + 2) % 3)}});
     }
   std::sort(corners.begin(), corners.end());
   for (const auto& e : corners) ++out.corner_offsets[e.first + 1];
@@ -81,7 +81,8 @@ struct Refine {
 };
 
 // Whether the segments p0 p1 and q0 q1 (2-D) cross at a point interior to both.
-bool segments_cross(const double p0[2], const double p1[2], const double q0[2], const double q1[2]) {
+bool segments_cross(const double p0[2], const double p1[2], const double q0[2],
+                    const double q1[2]) {
   auto orient = [](const double a[2], const double b[2], const double c[2]) {
     return (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]);
   };
@@ -113,7 +114,8 @@ double refine_row(const Surface& surface, const Adjacency& adj, const Refine& re
     row.distance.pop_back();
     row.index.pop_back();
   }
-  if (!opt.boundary_visibility || refine.boundary == nullptr || refine.boundary->empty()) return radius;
+  if (!opt.boundary_visibility || refine.boundary == nullptr || refine.boundary->empty())
+    return radius;
   // Boundary edges with both ends in the ball (the centre included): an edge with an end outside
   // is at most partly inside, and a chord that it hides is hidden by the next edge in, too.
   const BoundaryEdges& be = *refine.boundary;
@@ -130,7 +132,8 @@ double refine_row(const Surface& surface, const Adjacency& adj, const Refine& re
   for (int v : row.index) mark[v] = 0;
   mark[source] = 0;
   if (edges.empty()) return radius;  // no boundary vertex in the ball either
-  Eigen::RowVector3d t1 = std::abs(n0.x()) < 0.9 ? Eigen::RowVector3d(1, 0, 0) : Eigen::RowVector3d(0, 1, 0);
+  Eigen::RowVector3d t1 =
+      std::abs(n0.x()) < 0.9 ? Eigen::RowVector3d(1, 0, 0) : Eigen::RowVector3d(0, 1, 0);
   t1 = (t1 - t1.dot(n0) * n0).normalized();
   const Eigen::RowVector3d t2 = n0.cross(t1);
   auto chart = [&](int v, double out[2]) {
@@ -159,7 +162,8 @@ double refine_row(const Surface& surface, const Adjacency& adj, const Refine& re
       chart(be.corners[c].second, b);
       const double a0 = a[0] - f0[0], a1 = a[1] - f0[1], b0 = b[0] - f0[0], b1 = b[1] - f0[1];
       const double ab = a0 * b1 - a1 * b0, ad = a0 * d[1] - a1 * d[0], db = d[0] * b1 - d[1] * b0;
-      const double tol = 1e-9 * (std::abs(a0 * d[1]) + std::abs(a1 * d[0]) + std::abs(d[0] * b1) + std::abs(d[1] * b0));
+      const double tol = 1e-9 * (std::abs(a0 * d[1]) + std::abs(a1 * d[0]) + std::abs(d[0] * b1) +
+                                 std::abs(d[1] * b0));
       if (ab > 0 ? (ad >= -tol && db >= -tol) : (ad <= tol && db <= tol)) return true;
     }
     return false;
@@ -170,7 +174,8 @@ double refine_row(const Surface& surface, const Adjacency& adj, const Refine& re
     const int p = row.index[k];
     double pp[2];
     chart(p, pp);
-    bool hidden = (source_on_boundary && !enters_surface(source, p)) || (be.on_boundary(p) && !enters_surface(p, source));
+    bool hidden = (source_on_boundary && !enters_surface(source, p)) ||
+                  (be.on_boundary(p) && !enters_surface(p, source));
     const double len2 = pp[0] * pp[0] + pp[1] * pp[1];
     for (size_t e = 0; e < edges.size() && !hidden; ++e) {
       const auto [a, b] = edges[e];
@@ -211,8 +216,9 @@ double refine_row(const Surface& surface, const Adjacency& adj, const Refine& re
 // the source inside the ball, so other sheets that pass close by stay out, and the rows do not
 // depend on how the points are triangulated; edge paths zigzag across skinny triangles and
 // overestimate distances there, which moves s_i, h_i and the rows with the triangulation.
-void gather(const Surface& surface, const Adjacency& adj, Refine refine, int source, const NeighbourhoodOptions& opt,
-            double fixed_radius, Scratch& scratch, Row& row, double& spacing, double& radius) {
+void gather(const Surface& surface, const Adjacency& adj, Refine refine, int source,
+            const NeighbourhoodOptions& opt, double fixed_radius, Scratch& scratch, Row& row,
+            double& spacing, double& radius) {
   using Item = std::pair<double, int>;
   std::priority_queue<Item, std::vector<Item>, std::greater<Item>> heap;
   scratch.dist[source] = 0.0;
@@ -248,7 +254,8 @@ void gather(const Surface& surface, const Adjacency& adj, Refine refine, int sou
       const double nd = opt.edge_paths ? d + (surface.V.row(v) - surface.V.row(*w)).norm()
                                        : (surface.V.row(source) - surface.V.row(*w)).norm();
       if (nd < scratch.dist[*w]) {
-        if (scratch.dist[*w] == std::numeric_limits<double>::infinity()) scratch.touched.push_back(*w);
+        if (scratch.dist[*w] == std::numeric_limits<double>::infinity())
+          scratch.touched.push_back(*w);
         scratch.dist[*w] = nd;
         heap.emplace(nd, *w);
       }
@@ -262,13 +269,15 @@ void gather(const Surface& surface, const Adjacency& adj, Refine refine, int sou
       limit = opt.sigma * spacing;
     }
   }
-  radius = fixed_radius > 0 ? fixed_radius : (have_spacing ? limit : std::max(last, opt.sigma * spacing));
+  radius = fixed_radius > 0 ? fixed_radius
+                            : (have_spacing ? limit : std::max(last, opt.sigma * spacing));
   if (!opt.edge_paths && !std::is_sorted(row.distance.begin(), row.distance.end())) {
     // A vertex reached round a hole or fold arrives after farther ones: restore nearest first.
     std::vector<std::pair<float, int>> order(row.index.size());
     for (size_t k = 0; k < order.size(); ++k) order[k] = {row.distance[k], row.index[k]};
     std::sort(order.begin(), order.end());
-    for (size_t k = 0; k < order.size(); ++k) row.distance[k] = order[k].first, row.index[k] = order[k].second;
+    for (size_t k = 0; k < order.size(); ++k)
+      row.distance[k] = order[k].first, row.index[k] = order[k].second;
   }
   if (refine.normals) {
     refine.edges = &scratch.edges;
@@ -312,10 +321,11 @@ void add_unlisted_vertices(const Surface& surface, const Adjacency& adjacency, N
     row.clear();
     const bool grows = e < extra.size() && extra[e].first == v;
     for (int k = nb.offsets[v]; k < nb.offsets[v + 1]; ++k)
-      row.emplace_back(keep_distance ? nb.distance[k]
-                       : grows      ? static_cast<float>((surface.V.row(v) - surface.V.row(nb.index[k])).norm())
-                                    : 0.0f,
-                       nb.index[k]);
+      row.emplace_back(
+          keep_distance ? nb.distance[k]
+          : grows       ? static_cast<float>((surface.V.row(v) - surface.V.row(nb.index[k])).norm())
+                        : 0.0f,
+          nb.index[k]);
     for (; e < extra.size() && extra[e].first == v; ++e) {
       const int w = extra[e].second;
       const double d = (surface.V.row(v) - surface.V.row(w)).norm();
@@ -337,7 +347,8 @@ void add_unlisted_vertices(const Surface& surface, const Adjacency& adjacency, N
 }  // namespace
 
 Neighbourhoods geodesic_neighbourhoods(const Surface& surface, const Adjacency& adjacency,
-                                       const NeighbourhoodOptions& options, const RowMatrixX3d* normals) {
+                                       const NeighbourhoodOptions& options,
+                                       const RowMatrixX3d* normals) {
   if (options.target_count < 3) throw Error("neighbourhoods: --neighbors must be at least 3");
   if (!(options.sigma > 0)) throw Error("neighbourhoods: --sigma must be positive");
   const int nv = static_cast<int>(surface.V.rows());
@@ -345,7 +356,8 @@ Neighbourhoods geodesic_neighbourhoods(const Surface& surface, const Adjacency& 
   out.radius.assign(nv, 0.0);
   out.spacing.assign(nv, 0.0);
   if (normals && normals->rows() != nv)
-    throw Error("neighbourhoods: " + std::to_string(normals->rows()) + " normals for " + std::to_string(nv) + " vertices");
+    throw Error("neighbourhoods: " + std::to_string(normals->rows()) + " normals for " +
+                std::to_string(nv) + " vertices");
   tbb::enumerable_thread_specific<Scratch> scratch([nv] { return Scratch(nv); });
   // The refinements apply to per-vertex radii only: the global-h mode is the paper's.
   BoundaryEdges boundary;
@@ -369,29 +381,33 @@ Neighbourhoods geodesic_neighbourhoods(const Surface& surface, const Adjacency& 
     }
     for (int b0 = 0; b0 < nv; b0 += batch) {
       const int b1 = std::min(nv, b0 + batch);
-      tbb::parallel_for(tbb::blocked_range<int>(b0, b1, 256), [&](const tbb::blocked_range<int>& r) {
-        Scratch& s = scratch.local();
-        for (int v = r.begin(); v < r.end(); ++v) {
-          double spacing = 0, radius = 0;
-          gather(surface, adjacency, fixed ? Refine{} : refine, v, options, fixed ? h : 0.0, s, rows[v - b0], spacing, radius);
-          if (!fixed) out.spacing[v] = spacing;
-          out.radius[v] = radius;
-        }
-      });
+      tbb::parallel_for(tbb::blocked_range<int>(b0, b1, 256),
+                        [&](const tbb::blocked_range<int>& r) {
+                          Scratch& s = scratch.local();
+                          for (int v = r.begin(); v < r.end(); ++v) {
+                            double spacing = 0, radius = 0;
+                            gather(surface, adjacency, fixed ? Refine{} : refine, v, options,
+                                   fixed ? h : 0.0, s, rows[v - b0], spacing, radius);
+                            if (!fixed) out.spacing[v] = spacing;
+                            out.radius[v] = radius;
+                          }
+                        });
       if (!store) continue;
       if (b0 == 0 && b1 < nv) {
         // Reserve from the first batch's mean row length with 15% slack, so the arrays do not
         // double past what they need.
         size_t first = 0;
         for (int v = b0; v < b1; ++v) first += rows[v - b0].index.size();
-        const size_t estimate = static_cast<size_t>(1.15 * double(first) / double(b1 - b0) * double(nv)) + 64;
+        const size_t estimate =
+            static_cast<size_t>(1.15 * double(first) / double(b1 - b0) * double(nv)) + 64;
         out.index.reserve(estimate);
         if (options.keep_distance) out.distance.reserve(estimate);
       }
       for (int v = b0; v < b1; ++v) {
         const Row& row = rows[v - b0];
         out.index.insert(out.index.end(), row.index.begin(), row.index.end());
-        if (options.keep_distance) out.distance.insert(out.distance.end(), row.distance.begin(), row.distance.end());
+        if (options.keep_distance)
+          out.distance.insert(out.distance.end(), row.distance.begin(), row.distance.end());
         out.offsets[v + 1] = static_cast<int>(out.index.size());
       }
     }

@@ -24,11 +24,11 @@
 namespace agmap {
 
 struct NeighbourhoodOptions {
-  int target_count = 64;    // n_i of eq. (4): vertices that define the local sample spacing s_i
-  double sigma = 4.0;       // sigma of eq. (4)
-  bool per_vertex = true;   // h_i per vertex; false: the paper's single h = max_i h_i
-  int max_count = 4096;     // a cap on neighbours per vertex so one bad region cannot exhaust memory
-  bool edge_paths = false;  // true: Dijkstra over edge lengths (triangulation-dependent)
+  int target_count = 64;   // n_i of eq. (4): vertices that define the local sample spacing s_i
+  double sigma = 4.0;      // sigma of eq. (4)
+  bool per_vertex = true;  // h_i per vertex; false: the paper's single h = max_i h_i
+  int max_count = 4096;    // a cap on neighbours per vertex so one bad region cannot exhaust memory
+  bool edge_paths = false;    // true: Dijkstra over edge lengths (triangulation-dependent)
   bool keep_distance = true;  // false: leave Neighbourhoods::distance empty (the solver does not
                               // read it; it is 4 bytes per neighbour, a third of the rows' memory)
   // The refinements above; they apply only when normals are passed. 0 turns the shrink off.
@@ -38,19 +38,19 @@ struct NeighbourhoodOptions {
 };
 
 struct Neighbourhoods {
-  std::vector<int> offsets;       // #V+1 compressed rows
-  std::vector<int> index;         // neighbour ids, nearest first, the vertex itself excluded
-  std::vector<float> distance;    // distance to each neighbour, as NeighbourhoodOptions says (empty when
-                                  // NeighbourhoodOptions::keep_distance is false)
-  std::vector<double> radius;     // h_i of eq. (4), the radius each row was gathered to (the rows'
-                                  // refinements may keep only part of that ball)
-  std::vector<double> spacing;    // s_i * sqrt(pi / n_i): the local sample spacing estimate
+  std::vector<int> offsets;     // #V+1 compressed rows
+  std::vector<int> index;       // neighbour ids, nearest first, the vertex itself excluded
+  std::vector<float> distance;  // distance to each neighbour, as NeighbourhoodOptions says (empty
+                                // when NeighbourhoodOptions::keep_distance is false)
+  std::vector<double> radius;   // h_i of eq. (4), the radius each row was gathered to (the rows'
+                                // refinements may keep only part of that ball)
+  std::vector<double> spacing;  // s_i * sqrt(pi / n_i): the local sample spacing estimate
   std::vector<unsigned char> near_boundary;  // #V when rows were cut at the boundary (boundary
                                              // visibility): 1 where the vertex or a row member lies
                                              // on the boundary, so rows there may lack hidden
                                              // neighbours; empty otherwise
-  double h_max = 0.0;             // eq. (4): max_i h_i
-  double h_min = 0.0;             // min_i h_i (the paper's path-tracing step d uses it)
+  double h_max = 0.0;                        // eq. (4): max_i h_i
+  double h_min = 0.0;                        // min_i h_i (the paper's path-tracing step d uses it)
   int count(int v) const { return offsets[v + 1] - offsets[v]; }
   const int* begin(int v) const { return index.data() + offsets[v]; }
   const int* end(int v) const { return index.data() + offsets[v + 1]; }

@@ -1,11 +1,10 @@
 // Angle-weighted vertex normals on consistently re-oriented faces (see normals.h).
 #include "agmap/mesh/normals.h"
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <vector>
-
-#include <Eigen/Geometry>
 
 #include "agmap/error.h"
 
@@ -44,7 +43,10 @@ RowMatrixX3d vertex_normals(const Surface& surface) {
   // Neighbour lists per face: (other face, same_direction) where same_direction means both
   // faces traverse the shared edge the same way, i.e. their windings disagree.
   std::vector<int> offsets(size_t(nf) + 1, 0);
-  struct Link { int face; bool disagree; };
+  struct Link {
+    int face;
+    bool disagree;
+  };
   std::vector<std::pair<int, Link>> links;
   for (size_t i = 0; i < edges.size();) {
     size_t j = i;
@@ -56,7 +58,8 @@ RowMatrixX3d vertex_normals(const Surface& surface) {
           links.push_back({edges[p].face, {edges[q].face, edges[p].forward == edges[q].forward}});
     i = j;
   }
-  std::sort(links.begin(), links.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
+  std::sort(links.begin(), links.end(),
+            [](const auto& x, const auto& y) { return x.first < y.first; });
   for (const auto& l : links) ++offsets[l.first + 1];
   for (int f = 0; f < nf; ++f) offsets[f + 1] += offsets[f];
 

@@ -1,12 +1,12 @@
 #include "agmap/mesh/point_neighbourhood.h"
 
-#include <nanoflann.hpp>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <nanoflann.hpp>
 #include <string>
 
 #include "agmap/error.h"
@@ -18,19 +18,22 @@ namespace {
 struct CloudAdaptor {
   const RowMatrixX3d& P;
   size_t kdtree_get_point_count() const { return static_cast<size_t>(P.rows()); }
-  double kdtree_get_pt(size_t i, size_t d) const { return P(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(d)); }
+  double kdtree_get_pt(size_t i, size_t d) const {
+    return P(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(d));
+  }
   template <class Box>
   bool kdtree_get_bbox(Box&) const {
     return false;
   }
 };
 
-using Tree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<double, CloudAdaptor>, CloudAdaptor, 3,
-                                                 unsigned>;
+using Tree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<double, CloudAdaptor>,
+                                                 CloudAdaptor, 3, unsigned>;
 
 void check_points(const RowMatrixX3d& P) {
   for (Eigen::Index i = 0; i < P.rows(); ++i)
-    if (!P.row(i).allFinite()) throw Error("point neighbourhoods: point " + std::to_string(i) + " is not finite");
+    if (!P.row(i).allFinite())
+      throw Error("point neighbourhoods: point " + std::to_string(i) + " is not finite");
 }
 
 struct Row {
@@ -50,15 +53,16 @@ void knn(const Tree& tree, const RowMatrixX3d& P, int v, size_t k, std::vector<u
 }
 
 // Every point within `radius` of v but v, nearest first, capped at max_count.
-void ball(const Tree& tree, const RowMatrixX3d& P, int v, double radius, int max_count, bool keep_distance,
-          std::vector<std::pair<unsigned, double>>& hits, Row& row) {
+void ball(const Tree& tree, const RowMatrixX3d& P, int v, double radius, int max_count,
+          bool keep_distance, std::vector<std::pair<unsigned, double>>& hits, Row& row) {
   hits.clear();
   const double q[3] = {P(v, 0), P(v, 1), P(v, 2)};
   nanoflann::SearchParams params;
   params.sorted = true;
   // nanoflann's L2 adaptor works in squared distances; the bound is strict, so pad it by an ulp
   // so that a point exactly at h_i (regular grids) is kept, as the geodesic version keeps it.
-  tree.radiusSearch(q, std::nextafter(radius * radius, std::numeric_limits<double>::infinity()), hits, params);
+  tree.radiusSearch(q, std::nextafter(radius * radius, std::numeric_limits<double>::infinity()),
+                    hits, params);
   row.index.clear();
   row.distance.clear();
   for (const auto& [id, d2] : hits) {
@@ -71,7 +75,8 @@ void ball(const Tree& tree, const RowMatrixX3d& P, int v, double radius, int max
 
 }  // namespace
 
-Neighbourhoods point_neighbourhoods(const RowMatrixX3d& points, const NeighbourhoodOptions& options) {
+Neighbourhoods point_neighbourhoods(const RowMatrixX3d& points,
+                                    const NeighbourhoodOptions& options) {
   if (options.target_count < 3) throw Error("point neighbourhoods: --neighbors must be at least 3");
   if (!(options.sigma > 0)) throw Error("point neighbourhoods: --sigma must be positive");
   if (options.max_count < 1) throw Error("point neighbourhoods: max_count must be at least 1");
@@ -87,7 +92,8 @@ Neighbourhoods point_neighbourhoods(const RowMatrixX3d& points, const Neighbourh
   tree.buildIndex();
   const double pi = 3.14159265358979323846;
 
-  // eq. (4) per point: s_i from the n_i nearest (i included), then h_i = sigma sqrt(pi s_i^2 / n_i).
+  // eq. (4) per point: s_i from the n_i nearest (i included), then h_i = sigma sqrt(pi s_i^2 /
+  // n_i).
   const size_t n = static_cast<size_t>(std::min(options.target_count, np));
   tbb::parallel_for(tbb::blocked_range<int>(0, np, 256), [&](const tbb::blocked_range<int>& r) {
     std::vector<unsigned> ids;
@@ -120,12 +126,14 @@ Neighbourhoods point_neighbourhoods(const RowMatrixX3d& points, const Neighbourh
     tbb::parallel_for(tbb::blocked_range<int>(b0, b1, 256), [&](const tbb::blocked_range<int>& r) {
       std::vector<std::pair<unsigned, double>> hits;
       for (int v = r.begin(); v < r.end(); ++v)
-        ball(tree, points, v, out.radius[v], options.max_count, options.keep_distance, hits, rows[v - b0]);
+        ball(tree, points, v, out.radius[v], options.max_count, options.keep_distance, hits,
+             rows[v - b0]);
     });
     for (int v = b0; v < b1; ++v) {
       const Row& row = rows[v - b0];
       out.index.insert(out.index.end(), row.index.begin(), row.index.end());
-      if (options.keep_distance) out.distance.insert(out.distance.end(), row.distance.begin(), row.distance.end());
+      if (options.keep_distance)
+        out.distance.insert(out.distance.end(), row.distance.begin(), row.distance.end());
       out.offsets[v + 1] = static_cast<int>(out.index.size());
     }
   }
@@ -148,7 +156,8 @@ std::vector<std::vector<int>> nearest_points(const RowMatrixX3d& points, int k) 
     for (int v = r.begin(); v < r.end(); ++v) {
       knn(tree, points, v, want, ids, d2);
       for (unsigned id : ids)
-        if (static_cast<int>(id) != v && static_cast<int>(out[v].size()) < k) out[v].push_back(static_cast<int>(id));
+        if (static_cast<int>(id) != v && static_cast<int>(out[v].size()) < k)
+          out[v].push_back(static_cast<int>(id));
     }
   });
   return out;
@@ -156,7 +165,8 @@ std::vector<std::vector<int>> nearest_points(const RowMatrixX3d& points, int k) 
 
 Adjacency neighbourhood_graph(const Neighbourhoods& neighbourhoods, int k) {
   if (k < 1) throw Error("neighbourhood graph: k must be at least 1");
-  const int np = neighbourhoods.offsets.empty() ? 0 : static_cast<int>(neighbourhoods.offsets.size()) - 1;
+  const int np =
+      neighbourhoods.offsets.empty() ? 0 : static_cast<int>(neighbourhoods.offsets.size()) - 1;
   std::vector<std::vector<int>> rows(np);
   for (int v = 0; v < np; ++v) {
     const int count = std::min(k, neighbourhoods.count(v));

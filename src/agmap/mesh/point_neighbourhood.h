@@ -19,7 +19,8 @@ namespace agmap {
 // as geodesic_neighbourhoods; a cloud of fewer than n_i points uses all of them for s_i. Rows are
 // computed in parallel; the result does not depend on the number of threads. Non-finite
 // coordinates or bad options throw agmap::Error.
-Neighbourhoods point_neighbourhoods(const RowMatrixX3d& points, const NeighbourhoodOptions& options = {});
+Neighbourhoods point_neighbourhoods(const RowMatrixX3d& points,
+                                    const NeighbourhoodOptions& options = {});
 
 // The k nearest other points of every point (#P rows of at most k ids, nearest first), by a k-d
 // tree; fewer where the cloud has fewer points.

@@ -49,9 +49,9 @@ Surface grid_plane(int nx, int ny, double width, double height) {
 
 Surface icosphere(int subdivisions, double radius) {
   const double t = (1.0 + std::sqrt(5.0)) / 2.0;
-  std::vector<Eigen::Vector3d> v = {{-1, t, 0}, {1, t, 0},  {-1, -t, 0}, {1, -t, 0},
-                                    {0, -1, t}, {0, 1, t},  {0, -1, -t}, {0, 1, -t},
-                                    {t, 0, -1}, {t, 0, 1},  {-t, 0, -1}, {-t, 0, 1}};
+  std::vector<Eigen::Vector3d> v = {{-1, t, 0}, {1, t, 0}, {-1, -t, 0}, {1, -t, 0},
+                                    {0, -1, t}, {0, 1, t}, {0, -1, -t}, {0, 1, -t},
+                                    {t, 0, -1}, {t, 0, 1}, {-t, 0, -1}, {-t, 0, 1}};
   std::vector<Eigen::Vector3i> f = {{0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11},
                                     {1, 5, 9},  {5, 11, 4}, {11, 10, 2}, {10, 7, 6}, {7, 1, 8},
                                     {3, 9, 4},  {3, 4, 2},  {3, 2, 6},   {3, 6, 8},  {3, 8, 9},
@@ -69,7 +69,8 @@ Surface icosphere(int subdivisions, double radius) {
     std::vector<Eigen::Vector3i> nf;
     nf.reserve(f.size() * 4);
     for (const auto& tri : f) {
-      const int a = midpoint(tri[0], tri[1]), b = midpoint(tri[1], tri[2]), c = midpoint(tri[2], tri[0]);
+      const int a = midpoint(tri[0], tri[1]), b = midpoint(tri[1], tri[2]),
+                c = midpoint(tri[2], tri[0]);
       nf.emplace_back(tri[0], a, c);
       nf.emplace_back(tri[1], b, a);
       nf.emplace_back(tri[2], c, b);
@@ -90,8 +91,8 @@ Surface uv_sphere(int rings, int segments, double radius) {
     const double theta = kPi * r / rings;
     for (int s = 0; s < segments; ++s) {
       const double phi = 2 * kPi * s / segments;
-      v.emplace_back(radius * std::sin(theta) * std::cos(phi), radius * std::sin(theta) * std::sin(phi),
-                     radius * std::cos(theta));
+      v.emplace_back(radius * std::sin(theta) * std::cos(phi),
+                     radius * std::sin(theta) * std::sin(phi), radius * std::cos(theta));
     }
   }
   v.emplace_back(0, 0, -radius);  // south pole
@@ -99,7 +100,8 @@ Surface uv_sphere(int rings, int segments, double radius) {
   auto id = [segments](int r, int s) { return 1 + (r - 1) * segments + (s % segments); };
   for (int s = 0; s < segments; ++s) f.emplace_back(0, id(1, s), id(1, s + 1));
   for (int r = 1; r < rings - 1; ++r)
-    for (int s = 0; s < segments; ++s) quad(f, id(r, s), id(r + 1, s), id(r + 1, s + 1), id(r, s + 1), false);
+    for (int s = 0; s < segments; ++s)
+      quad(f, id(r, s), id(r + 1, s), id(r + 1, s + 1), id(r, s + 1), false);
   for (int s = 0; s < segments; ++s) f.emplace_back(south, id(rings - 1, s + 1), id(rings - 1, s));
   return from_vectors(v, f);
 }
@@ -121,17 +123,21 @@ Surface cylinder(int segments, int rows, double radius, double length) {
 }
 
 Surface torus(int major_segments, int minor_segments, double R, double r) {
-  if (major_segments < 3 || minor_segments < 3) throw Error("torus: needs at least 3 segments each way");
+  if (major_segments < 3 || minor_segments < 3)
+    throw Error("torus: needs at least 3 segments each way");
   std::vector<Eigen::Vector3d> v;
   std::vector<Eigen::Vector3i> f;
   for (int i = 0; i < major_segments; ++i) {
     const double u = 2 * kPi * i / major_segments;
     for (int j = 0; j < minor_segments; ++j) {
       const double w = 2 * kPi * j / minor_segments;
-      v.emplace_back((R + r * std::cos(w)) * std::cos(u), (R + r * std::cos(w)) * std::sin(u), r * std::sin(w));
+      v.emplace_back((R + r * std::cos(w)) * std::cos(u), (R + r * std::cos(w)) * std::sin(u),
+                     r * std::sin(w));
     }
   }
-  auto id = [&](int i, int j) { return (i % major_segments) * minor_segments + (j % minor_segments); };
+  auto id = [&](int i, int j) {
+    return (i % major_segments) * minor_segments + (j % minor_segments);
+  };
   for (int i = 0; i < major_segments; ++i)
     for (int j = 0; j < minor_segments; ++j)
       quad(f, id(i, j), id(i + 1, j), id(i + 1, j + 1), id(i, j + 1), (i + j) % 2 == 1);

@@ -27,7 +27,9 @@ struct UnionFind {
 struct FaceEdge {
   int a, b;  // a < b
   int face;
-  bool operator<(const FaceEdge& o) const { return a != o.a ? a < o.a : b != o.b ? b < o.b : face < o.face; }
+  bool operator<(const FaceEdge& o) const {
+    return a != o.a ? a < o.a : b != o.b ? b < o.b : face < o.face;
+  }
 };
 
 std::vector<FaceEdge> sorted_edges(const RowMatrixX3i& F) {

@@ -21,7 +21,9 @@ struct Topology {
 // F: #F x 3 indices into #V vertices (vertex_count). Components count pieces of faces; isolated
 // vertices are counted separately, not as components.
 Topology surface_topology(const RowMatrixX3i& F, int vertex_count);
-inline Topology surface_topology(const Surface& s) { return surface_topology(s.F, static_cast<int>(s.V.rows())); }
+inline Topology surface_topology(const Surface& s) {
+  return surface_topology(s.F, static_cast<int>(s.V.rows()));
+}
 
 // Component id (0..count-1) of each face, numbered by first face; *count receives the count.
 std::vector<int> face_components(const RowMatrixX3i& F, int vertex_count, int* count);

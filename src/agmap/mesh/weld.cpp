@@ -49,7 +49,8 @@ double bbox_diagonal(const RowMatrixX3d& V) {
 
 }  // namespace
 
-std::vector<int> position_clusters(const RowMatrixX3d& positions, double tolerance, int* cluster_count) {
+std::vector<int> position_clusters(const RowMatrixX3d& positions, double tolerance,
+                                   int* cluster_count) {
   const int n = static_cast<int>(positions.rows());
   std::vector<int> cluster(n, -1);
   int count = 0;
@@ -70,7 +71,8 @@ std::vector<int> position_clusters(const RowMatrixX3d& positions, double toleran
     const double inv = 1.0 / tolerance;
     const double tol2 = tolerance * tolerance;
     // Cells counted from the box corner keep the integer keys small (about extent / tolerance).
-    const Eigen::RowVector3d lo = n > 0 ? Eigen::RowVector3d(positions.colwise().minCoeff()) : Eigen::RowVector3d::Zero();
+    const Eigen::RowVector3d lo =
+        n > 0 ? Eigen::RowVector3d(positions.colwise().minCoeff()) : Eigen::RowVector3d::Zero();
     auto cell_of = [&](double v, double l) {
       const double c = std::floor((v - l) * inv);
       return static_cast<int64_t>(std::min(c, 4.0e18));
@@ -105,7 +107,8 @@ std::vector<int> position_clusters(const RowMatrixX3d& positions, double toleran
   return cluster;
 }
 
-WeldResult weld_vertices(const RowMatrixX3d& positions, const RowMatrixX3i& triangles, const WeldOptions& options) {
+WeldResult weld_vertices(const RowMatrixX3d& positions, const RowMatrixX3i& triangles,
+                         const WeldOptions& options) {
   WeldResult result;
   const int n = static_cast<int>(positions.rows());
   if (!positions.allFinite()) throw std::invalid_argument("weld_vertices: non-finite position");
@@ -129,7 +132,8 @@ WeldResult weld_vertices(const RowMatrixX3d& positions, const RowMatrixX3i& tria
   std::vector<Eigen::Vector3i> kept;
   kept.reserve(triangles.rows());
   for (int f = 0; f < triangles.rows(); ++f) {
-    const int a = cluster[triangles(f, 0)], b = cluster[triangles(f, 1)], c = cluster[triangles(f, 2)];
+    const int a = cluster[triangles(f, 0)], b = cluster[triangles(f, 1)],
+              c = cluster[triangles(f, 2)];
     if (a == b || b == c || a == c) {
       ++result.degenerate_faces;
       continue;
@@ -162,7 +166,8 @@ WeldResult weld_vertices(const RowMatrixX3d& positions, const RowMatrixX3i& tria
   for (int v = 0; v < w; ++v) result.surface.V.row(v) = positions.row(result.input_of_welded[v]);
   result.surface.F.resize(static_cast<Eigen::Index>(kept.size()), 3);
   for (size_t f = 0; f < kept.size(); ++f)
-    for (int k = 0; k < 3; ++k) result.surface.F(static_cast<Eigen::Index>(f), k) = welded_of_cluster[kept[f][k]];
+    for (int k = 0; k < 3; ++k)
+      result.surface.F(static_cast<Eigen::Index>(f), k) = welded_of_cluster[kept[f][k]];
   result.welded_of_input.resize(n);
   for (int i = 0; i < n; ++i) {
     result.welded_of_input[i] = welded_of_cluster[cluster[i]];

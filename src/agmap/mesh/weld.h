@@ -18,12 +18,12 @@ struct WeldOptions {
 };
 
 struct WeldResult {
-  Surface surface;                    // #W x 3 welded positions, #F x 3 faces (degenerates dropped)
-  std::vector<int> welded_of_input;   // #N: input vertex -> welded vertex, -1 if no face uses it
-  std::vector<int> input_of_welded;   // #W: the first input vertex merged into each welded vertex
-  int degenerate_faces = 0;           // input faces dropped
-  int unreferenced_vertices = 0;      // input vertices mapped to -1
-  double tolerance = 0;               // the absolute weld distance used
+  Surface surface;                   // #W x 3 welded positions, #F x 3 faces (degenerates dropped)
+  std::vector<int> welded_of_input;  // #N: input vertex -> welded vertex, -1 if no face uses it
+  std::vector<int> input_of_welded;  // #W: the first input vertex merged into each welded vertex
+  int degenerate_faces = 0;          // input faces dropped
+  int unreferenced_vertices = 0;     // input vertices mapped to -1
+  double tolerance = 0;              // the absolute weld distance used
 };
 
 // positions: #N x 3 input vertices; triangles: #T x 3 indices into positions (each in [0, N)).
@@ -34,6 +34,7 @@ WeldResult weld_vertices(const RowMatrixX3d& positions, const RowMatrixX3i& tria
 
 // The same clustering alone: #N input positions -> cluster id per vertex (numbered by first
 // occurrence) and the number of clusters. Used by weld_vertices.
-std::vector<int> position_clusters(const RowMatrixX3d& positions, double tolerance, int* cluster_count);
+std::vector<int> position_clusters(const RowMatrixX3d& positions, double tolerance,
+                                   int* cluster_count);
 
 }  // namespace agmap

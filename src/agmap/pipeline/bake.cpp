@@ -4,6 +4,7 @@
 // glTF cloud, a PLY file) is its Origin.
 #include "agmap/pipeline/bake.h"
 
+#include <Eigen/LU>
 #include <algorithm>
 #include <cctype>
 #include <chrono>
@@ -13,8 +14,6 @@
 #include <fstream>
 #include <limits>
 #include <optional>
-
-#include <Eigen/LU>
 
 #include "agmap/error.h"
 #include "agmap/io/asset.h"
@@ -46,7 +45,9 @@ std::string ply_text_header(const std::string& path) {
 }
 
 using Clock = std::chrono::steady_clock;
-double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+double seconds_since(Clock::time_point t) {
+  return std::chrono::duration<double>(Clock::now() - t).count();
+}
 
 std::string lower_extension(const std::string& path) {
   std::string ext = std::filesystem::path(path).extension().string();
@@ -73,7 +74,8 @@ void check_settings(const BakeSettings& s) {
 
 // What a bake whose every part is a cloud (a PLY, --as-points, a points-only glTF) cannot do.
 void check_cloud_settings(const BakeSettings& s) {
-  if (s.solver == SolverKind::ts) throw Error(s.input + ": --solver ts needs triangles; a point cloud has none");
+  if (s.solver == SolverKind::ts)
+    throw Error(s.input + ": --solver ts needs triangles; a point cloud has none");
   check_cloud_curves(s);
   if (!s.texture.empty() || !s.preview.empty() || s.embed_texture)
     throw Error(s.input + ": textures need a mesh with UVs, not a point cloud");
@@ -87,7 +89,7 @@ struct Origin {
 
 // Every input kind as parts, with what the writers need to put the values back.
 struct Input {
-  std::optional<Asset> asset;     // glTF or OBJ
+  std::optional<Asset> asset;  // glTF or OBJ
   std::optional<PlyAsset> ply;
   std::vector<GltfCloud> clouds;  // the glTF's POINTS primitives (gltf_clouds.h)
   std::vector<Part> parts;        // the meshes (asset.meshes order), then the clouds; a PLY: one
@@ -111,7 +113,11 @@ Input load_input(const BakeSettings& settings) {
     p.surface.V = in.ply->cloud.P;
     p.N = in.ply->cloud.N;
     const int np = static_cast<int>(p.surface.V.rows());
-    in.identity.push_back({{"name", p.name}, {"mesh", 0}, {"vertices", np}, {"welded_vertices", np}, {"triangles", 0}});
+    in.identity.push_back({{"name", p.name},
+                           {"mesh", 0},
+                           {"vertices", np},
+                           {"welded_vertices", np},
+                           {"triangles", 0}});
     in.parts.push_back(std::move(p));
     in.origins.push_back({});
     return in;
@@ -120,8 +126,10 @@ Input load_input(const BakeSettings& settings) {
   load_options.weld_tolerance = settings.weld_tolerance;
   in.asset = load_asset(settings.input, load_options);
   const Asset& asset = *in.asset;
-  if (settings.as_points) in.input_kind = "mesh vertices";
-  else if (asset.meshes.empty() && !asset.point_primitives.empty()) in.input_kind = "gltf points";
+  if (settings.as_points)
+    in.input_kind = "mesh vertices";
+  else if (asset.meshes.empty() && !asset.point_primitives.empty())
+    in.input_kind = "gltf points";
   in.all_clouds = settings.as_points || (asset.meshes.empty() && !asset.point_primitives.empty());
   for (size_t m = 0; m < asset.meshes.size(); ++m) {
     const MeshSurface& mesh = asset.meshes[m];
@@ -132,17 +140,19 @@ Input load_input(const BakeSettings& settings) {
     p.context = settings.as_points ? settings.input + " (" + mesh.name + ")" : settings.input;
     p.surface.V = mesh.surface.V;
     if (!settings.as_points) p.surface.F = mesh.surface.F;
-    in.identity.push_back({{"name", mesh.name},
-                           {"mesh", mesh.mesh},
-                           {"vertices", mesh.stats.input_vertices},
-                           {"welded_vertices", mesh.stats.welded_vertices},
-                           {"triangles", p.surface.F.rows()}});  // 0 with --as-points: solved as a cloud
+    in.identity.push_back(
+        {{"name", mesh.name},
+         {"mesh", mesh.mesh},
+         {"vertices", mesh.stats.input_vertices},
+         {"welded_vertices", mesh.stats.welded_vertices},
+         {"triangles", p.surface.F.rows()}});  // 0 with --as-points: solved as a cloud
     in.parts.push_back(std::move(p));
     in.origins.push_back({static_cast<int>(m), -1});
   }
   // POINTS primitives are clouds of their own: no neighbourhood joins a cloud to a mesh, and a
   // source reaches only the surface it is on.
-  if (!asset.point_primitives.empty()) in.clouds = gltf_clouds(asset, settings.point_clouds, settings.input);
+  if (!asset.point_primitives.empty())
+    in.clouds = gltf_clouds(asset, settings.point_clouds, settings.input);
   const auto& prims = asset.point_primitives;
   for (size_t c = 0; c < in.clouds.size(); ++c) {
     const GltfCloud& cloud = in.clouds[c];
@@ -162,7 +172,8 @@ Input load_input(const BakeSettings& settings) {
                          {"vertices", cloud.P.rows()},
                          {"welded_vertices", cloud.P.rows()},
                          {"triangles", 0}};
-    for (int k : cloud.members) id["primitives"].push_back({{"mesh", prims[k].mesh}, {"primitive", prims[k].primitive}});
+    for (int k : cloud.members)
+      id["primitives"].push_back({{"mesh", prims[k].mesh}, {"primitive", prims[k].primitive}});
     if (cloud.members.size() == 1) id["primitive"] = prims[cloud.members.front()].primitive;
     in.identity.push_back(std::move(id));
     in.parts.push_back(std::move(p));
@@ -184,30 +195,36 @@ PartSources resolve_part_sources(const BakeSettings& settings, const Input& in) 
   if (in.ply) {
     const int np = static_cast<int>(in.ply->cloud.P.rows());
     if (!settings.source_attribute.empty())
-      throw Error(settings.input + ": --source-attribute is not read from PLY files; use --source-vertex or --source-point");
+      throw Error(
+          settings.input +
+          ": --source-attribute is not read from PLY files; use --source-vertex or --source-point");
     // A point number of --source-vertex or --path-from, checked against the cloud.
     auto point_number = [&](const char* flag, long long i) {
       if (i < 0 || i >= np)
-        throw Error(settings.input + ": " + flag + " " + std::to_string(i) + " is out of range (the cloud has " +
-                    std::to_string(np) + " points, numbered from 0)");
+        throw Error(settings.input + ": " + flag + " " + std::to_string(i) +
+                    " is out of range (the cloud has " + std::to_string(np) +
+                    " points, numbered from 0)");
       return static_cast<int>(i);
     };
     std::vector<int> sources, queries;
-    for (long long i : settings.source_vertex) sources.push_back(point_number("--source-vertex", i));
+    for (long long i : settings.source_vertex)
+      sources.push_back(point_number("--source-vertex", i));
     for (const Eigen::Vector3d& p : settings.source_point) {
       Eigen::Index best = 0;
       (in.ply->cloud.P.rowwise() - p.transpose()).rowwise().squaredNorm().minCoeff(&best);
       sources.push_back(static_cast<int>(best));
     }
     if (sources.empty() && !settings.source_per_part)
-      throw Error(settings.input + ": no source given (--source-vertex, --source-point or --source-per-part)");
+      throw Error(settings.input +
+                  ": no source given (--source-vertex, --source-point or --source-per-part)");
     for (long long i : settings.path_from) queries.push_back(point_number("--path-from", i));
     out.sources = {sources};
     out.path_queries = {queries};
     return out;
   }
   const Asset& asset = *in.asset;
-  const SourceSets sets = resolve_sources(asset, settings, in.clouds.empty() ? nullptr : &in.clouds);
+  const SourceSets sets =
+      resolve_sources(asset, settings, in.clouds.empty() ? nullptr : &in.clouds);
   const PathQueries queries = resolve_path_queries(asset, settings, sets, in.clouds);
   for (const Origin& o : in.origins) {
     out.sources.push_back(o.mesh >= 0 ? sets.per_mesh[o.mesh] : sets.per_cloud[o.cloud]);
@@ -220,8 +237,9 @@ PartSources resolve_part_sources(const BakeSettings& settings, const Input& in) 
 // the scene, mesh-local ones children of the mesh's nodes) and --curves-json entries naming the
 // cloud, its coordinates and primitives, with "source" and "start" in the input numbering
 // (triangle vertices, then points) as --source-vertex and --path-from take them.
-void collect_cloud_curves(const Asset& asset, const GltfCloud& cloud, int c, const std::vector<Curve>& curves,
-                          std::vector<PointCurves>& nodes, nlohmann::json& doc) {
+void collect_cloud_curves(const Asset& asset, const GltfCloud& cloud, int c,
+                          const std::vector<Curve>& curves, std::vector<PointCurves>& nodes,
+                          nlohmann::json& doc) {
   const auto& prims = asset.point_primitives;
   PointCurves pc;
   pc.mesh = cloud.world ? -1 : prims[cloud.members.front()].mesh;
@@ -229,12 +247,13 @@ void collect_cloud_curves(const Asset& asset, const GltfCloud& cloud, int c, con
   nlohmann::json own = {{"curves", nlohmann::json::array()}};
   collect_curves(curves, -1, cloud.name, pc.curves, own);
   nlohmann::json primitives = nlohmann::json::array();
-  for (int p : cloud.members) primitives.push_back({{"mesh", prims[p].mesh}, {"primitive", prims[p].primitive}});
+  for (int p : cloud.members)
+    primitives.push_back({{"mesh", prims[p].mesh}, {"primitive", prims[p].primitive}});
   auto input_number = [&](int row) {
     size_t k = 0;
     while (k + 1 < cloud.members.size() && cloud.first_row[k + 1] <= row) ++k;
-    return static_cast<long long>(asset.input_vertex_count) + prims[cloud.members[k]].first_point + row -
-           cloud.first_row[k];
+    return static_cast<long long>(asset.input_vertex_count) + prims[cloud.members[k]].first_point +
+           row - cloud.first_row[k];
   };
   for (nlohmann::json& j : own["curves"]) {
     for (const char* key : {"source", "start"})
@@ -258,8 +277,8 @@ PointOutputs primitive_outputs(const Asset& asset, const GltfCloud& cloud, size_
   const PointPrimitive& pp = asset.point_primitives[p];
   const size_t r0 = cloud.first_row[member], np = static_cast<size_t>(pp.positions.rows());
   const bool moved = cloud.world && pp.instances > 0;
-  const Eigen::Matrix3d back =
-      moved ? Eigen::Matrix3d(pp.world.topLeftCorner<3, 3>().inverse()) : Eigen::Matrix3d::Identity();
+  const Eigen::Matrix3d back = moved ? Eigen::Matrix3d(pp.world.topLeftCorner<3, 3>().inverse())
+                                     : Eigen::Matrix3d::Identity();
   PointOutputs po;
   po.point_primitive = p;
   for (const VertexAttribute& a : attributes) {
@@ -268,7 +287,8 @@ PointOutputs primitive_outputs(const Asset& asset, const GltfCloud& cloud, size_
     slice.values.assign(a.values.begin() + r0 * nc, a.values.begin() + (r0 + np) * nc);
     if (nc == 3 && !a.unsigned_byte)  // _AG_DIRECTION, _AG_KDIR_MAX
       for (size_t i = 0; i < np; ++i) {
-        Eigen::Vector3d d = back * Eigen::Vector3d(slice.values[3 * i], slice.values[3 * i + 1], slice.values[3 * i + 2]);
+        Eigen::Vector3d d = back * Eigen::Vector3d(slice.values[3 * i], slice.values[3 * i + 1],
+                                                   slice.values[3 * i + 2]);
         if (moved && d.norm() > 0) d.normalize();
         for (int k = 0; k < 3; ++k) slice.values[3 * i + k] = d[k];
       }
@@ -277,14 +297,16 @@ PointOutputs primitive_outputs(const Asset& asset, const GltfCloud& cloud, size_
   return po;
 }
 
-void write_ply_output(const BakeSettings& settings, const PlyAsset& ply, const PartBake& baked, OutputFiles& files) {
+void write_ply_output(const BakeSettings& settings, const PlyAsset& ply, const PartBake& baked,
+                      OutputFiles& files) {
   const std::vector<double>& u = baked.distance;
   std::vector<PlyProperty> props;
   props.push_back({"ag_distance", u});
   // ASCII PLY has no NaN that readers agree on (CGAL's, and so agmap's own, refuses "nan"): an
   // ASCII output stores -1 for unreached points even with --unreached-value nan; ag_reached = 0
   // marks them either way.
-  const double unreached = std::isfinite(settings.unreached_value) || ply.binary ? settings.unreached_value : -1.0;
+  const double unreached =
+      std::isfinite(settings.unreached_value) || ply.binary ? settings.unreached_value : -1.0;
   for (double& x : props.back().values)
     if (!std::isfinite(x)) x = unreached;
   std::vector<double> reached(u.size());
@@ -292,7 +314,8 @@ void write_ply_output(const BakeSettings& settings, const PlyAsset& ply, const P
   props.push_back({"ag_reached", reached});
   // MeshLab shows a vertex `quality` without set-up (issue 15); ag_distance stays the contract.
   // An input that has its own quality keeps it.
-  if (ply_text_header(settings.input).find(" quality\n") == std::string::npos) props.push_back({"quality", props.front().values});
+  if (ply_text_header(settings.input).find(" quality\n") == std::string::npos)
+    props.push_back({"quality", props.front().values});
   const Eigen::Index np = static_cast<Eigen::Index>(u.size());
   auto column = [&](const RowMatrixX3d& m, int c) {
     std::vector<double> v(np);
@@ -304,7 +327,8 @@ void write_ply_output(const BakeSettings& settings, const PlyAsset& ply, const P
     props.push_back({"ag_kmax", column(baked.curvature, 1)});
   }
   if (baked.direction.rows() > 0)
-    for (int d = 0; d < 3; ++d) props.push_back({std::string("ag_direction_") + "xyz"[d], column(baked.direction, d)});
+    for (int d = 0; d < 3; ++d)
+      props.push_back({std::string("ag_direction_") + "xyz"[d], column(baked.direction, d)});
   files.write_with(settings.output, [&](const std::string& path) { write_ply(ply, props, path); });
 }
 
@@ -344,8 +368,8 @@ BakeResult bake(const BakeSettings& settings, const ProgressCallback& progress) 
   report["meshes"] = nlohmann::json::array();
   for (size_t i = 0; i < n; ++i) {
     const Part& part = in.parts[i];
-    baked[i] = bake_part(settings, part, sources.sources[i], sources.path_queries[i], progress, 0.1 + 0.8 * i / n,
-                         0.1 + 0.8 * (i + 1) / n);
+    baked[i] = bake_part(settings, part, sources.sources[i], sources.path_queries[i], progress,
+                         0.1 + 0.8 * i / n, 0.1 + 0.8 * (i + 1) / n);
     const PartBake& b = baked[i];
     seconds += b.seconds;
     coverage.push_back(b.coverage);
@@ -365,7 +389,9 @@ BakeResult bake(const BakeSettings& settings, const ProgressCallback& progress) 
     report["two_sheet_points"] = two_sheets;
   }
   if (skipped_features)
-    std::fprintf(stderr, "agmap: warning: %s: --ridges and --valleys are made on the meshes only, not on POINTS clouds\n",
+    std::fprintf(stderr,
+                 "agmap: warning: %s: --ridges and --valleys are made on the meshes only, not on "
+                 "POINTS clouds\n",
                  settings.input.c_str());
   warn_unreached(settings.input, coverage, report);
   seconds.write(timing);
@@ -375,11 +401,14 @@ BakeResult bake(const BakeSettings& settings, const ProgressCallback& progress) 
   OutputFiles files;  // removes what it wrote unless committed
   nlohmann::json curves_doc = {{"curves", nlohmann::json::array()}};
   if (in.ply) {
-    std::vector<CurveSet> unused;  // a PLY holds no polylines: --curves-json only (check_cloud_curves)
+    std::vector<CurveSet>
+        unused;  // a PLY holds no polylines: --curves-json only (check_cloud_curves)
     collect_curves(baked[0].curves, 0, in.parts[0].name, unused, curves_doc);
     if (!settings.dump_values.empty())
-      files.write_text(settings.dump_values, dump_values_text(baked[0].distance, settings.unreached_value));
-    if (!settings.curves_json.empty()) files.write_text(settings.curves_json, curves_doc.dump(1) + "\n");
+      files.write_text(settings.dump_values,
+                       dump_values_text(baked[0].distance, settings.unreached_value));
+    if (!settings.curves_json.empty())
+      files.write_text(settings.curves_json, curves_doc.dump(1) + "\n");
     write_ply_output(settings, *in.ply, baked[0], files);
   } else {
     const Asset& asset = *in.asset;
@@ -388,31 +417,36 @@ BakeResult bake(const BakeSettings& settings, const ProgressCallback& progress) 
     WriteOptions write_options;
     const auto& prims = asset.point_primitives;
     std::vector<PointOutputs> point_outputs(prims.size());
-    for (size_t p = 0; p < prims.size(); ++p) point_outputs[p].point_primitive = static_cast<int>(p);
+    for (size_t p = 0; p < prims.size(); ++p)
+      point_outputs[p].point_primitive = static_cast<int>(p);
     for (size_t i = 0; i < n; ++i) {
       const Origin& o = in.origins[i];
       const std::vector<VertexAttribute> attributes = part_attributes(baked[i]);
       if (o.mesh >= 0) {
         distances[o.mesh] = baked[i].distance;
         outputs[o.mesh].attributes = attributes;
-        collect_curves(baked[i].curves, o.mesh, in.parts[i].name, outputs[o.mesh].curves, curves_doc);
+        collect_curves(baked[i].curves, o.mesh, in.parts[i].name, outputs[o.mesh].curves,
+                       curves_doc);
         continue;
       }
       const GltfCloud& cloud = in.clouds[o.cloud];
       for (size_t k = 0; k < cloud.members.size(); ++k)
         point_outputs[cloud.members[k]] = primitive_outputs(asset, cloud, k, attributes);
       if (baked[i].solved && wants_curves(settings))
-        collect_cloud_curves(asset, cloud, o.cloud, baked[i].curves, write_options.point_curves, curves_doc);
+        collect_cloud_curves(asset, cloud, o.cloud, baked[i].curves, write_options.point_curves,
+                             curves_doc);
     }
     if (!settings.dump_values.empty()) {
       // Triangle vertices, then points: the input numbering.
       std::vector<double> points;
       for (const PointOutputs& po : point_outputs)
         points.insert(points.end(), po.attributes[0].values.begin(), po.attributes[0].values.end());
-      files.write_text(settings.dump_values, dump_values_text(asset, distances, settings.unreached_value) +
-                                                 dump_values_text(points, settings.unreached_value));
+      files.write_text(settings.dump_values,
+                       dump_values_text(asset, distances, settings.unreached_value) +
+                           dump_values_text(points, settings.unreached_value));
     }
-    if (!settings.curves_json.empty()) files.write_text(settings.curves_json, curves_doc.dump(1) + "\n");
+    if (!settings.curves_json.empty())
+      files.write_text(settings.curves_json, curves_doc.dump(1) + "\n");
     set_provenance(write_options, settings);
     write_options.points = std::move(point_outputs);
     if (wants_texture(settings)) {
@@ -421,7 +455,9 @@ BakeResult bake(const BakeSettings& settings, const ProgressCallback& progress) 
       report["textures"] = bake_textures(settings, asset, distances, outputs, write_options, files);
       timing["texture"] = seconds_since(t_texture);
     }
-    files.write_with(settings.output, [&](const std::string& path) { write_asset(asset, outputs, path, write_options); });
+    files.write_with(settings.output, [&](const std::string& path) {
+      write_asset(asset, outputs, path, write_options);
+    });
   }
   result.written = finish_report(report, settings, seconds_since(t), seconds_since(t_total), files);
   say("done", 1.0);

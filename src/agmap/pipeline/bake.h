@@ -8,8 +8,8 @@
 namespace agmap {
 
 struct BakeResult {
-  nlohmann::json report;               // what --report writes: settings, measurements, timings
-  std::vector<std::string> written;    // the files the bake wrote
+  nlohmann::json report;             // what --report writes: settings, measurements, timings
+  std::vector<std::string> written;  // the files the bake wrote
 };
 
 // Throws agmap::Error on bad input or settings; then no output file of this bake is left behind

@@ -21,8 +21,8 @@
 #include "agmap/pipeline/curves.h"
 #include "agmap/pipeline/gltf_clouds.h"
 #include "agmap/pipeline/options.h"
-#include "agmap/pipeline/report.h"
 #include "agmap/pipeline/outputs.h"
+#include "agmap/pipeline/report.h"
 #include "agmap/pipeline/sources.h"
 #include "agmap/speed/basic.h"
 #include "agmap/speed/curvature_speed.h"
@@ -31,7 +31,9 @@ namespace agmap {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+double seconds_since(Clock::time_point t) {
+  return std::chrono::duration<double>(Clock::now() - t).count();
+}
 
 std::string lower_extension(const std::string& path) {
   std::string ext = std::filesystem::path(path).extension().string();
@@ -46,10 +48,13 @@ bool is_ply_path(const std::string& path) { return lower_extension(path) == ".pl
 CloudMap cloud_ag_map(const RowMatrixX3d& P, const RowMatrixX3d& N, const std::vector<int>& sources,
                       const BakeSettings& settings, const std::string& name) {
   const int np = static_cast<int>(P.rows());
-  if (np < 3) throw Error(name + ": a point cloud needs at least 3 points, got " + std::to_string(np));
+  if (np < 3)
+    throw Error(name + ": a point cloud needs at least 3 points, got " + std::to_string(np));
   if (N.rows() != 0 && N.rows() != np)
-    throw Error(name + ": " + std::to_string(N.rows()) + " normals for " + std::to_string(np) + " points");
-  if (settings.solver == SolverKind::ts) throw Error(name + ": --solver ts needs triangles; a point cloud has none");
+    throw Error(name + ": " + std::to_string(N.rows()) + " normals for " + std::to_string(np) +
+                " points");
+  if (settings.solver == SolverKind::ts)
+    throw Error(name + ": --solver ts needs triangles; a point cloud has none");
   CloudMap out;
   nlohmann::json& mj = out.report;
 
@@ -100,7 +105,8 @@ CloudMap cloud_ag_map(const RowMatrixX3d& P, const RowMatrixX3d& N, const std::v
   nlohmann::json speed_report;
   speed_report["metric"] = metric_name(settings.metric);
   SpeedField speed;
-  const bool curved = settings.metric == Metric::curvature || settings.metric == Metric::curvature_variation;
+  const bool curved =
+      settings.metric == Metric::curvature || settings.metric == Metric::curvature_variation;
   if (settings.metric == Metric::euclidean) {
     speed = euclidean_speed(out.normal);
   } else if (settings.metric == Metric::l1) {
@@ -128,8 +134,9 @@ CloudMap cloud_ag_map(const RowMatrixX3d& P, const RowMatrixX3d& N, const std::v
       copt.anisotropy = settings.anisotropy;
       CurvatureSpeedStats stats;
       try {
-        speed = settings.metric == Metric::curvature ? curvature_speed(curv, L, copt, &stats)
-                                                     : curvature_variation_speed(curv, L, copt, &stats);
+        speed = settings.metric == Metric::curvature
+                    ? curvature_speed(curv, L, copt, &stats)
+                    : curvature_variation_speed(curv, L, copt, &stats);
       } catch (const Error& e) {
         throw Error(name + ": " + e.what());
       }
@@ -140,8 +147,8 @@ CloudMap cloud_ag_map(const RowMatrixX3d& P, const RowMatrixX3d& N, const std::v
 
   for (int s : out.sources)
     if (s < 0 || s >= np)
-      throw Error(name + ": source point " + std::to_string(s) + " is out of range (the cloud has " +
-                  std::to_string(np) + " points)");
+      throw Error(name + ": source point " + std::to_string(s) +
+                  " is out of range (the cloud has " + std::to_string(np) + " points)");
   SolverOptions sopt;
   sopt.kind = SolverKind::ti;
   if (!settings.front_chords) sopt.chords.clearance = 0;

@@ -3,9 +3,8 @@
 // neighbourhoods -> normals (the file's, or estimated and oriented) -> speed on those normals and
 // frames -> the TI solver on the points alone.
 #pragma once
-#include <vector>
-
 #include <nlohmann/json.hpp>
+#include <vector>
 
 #include "agmap/mesh/surface.h"
 #include "agmap/pipeline/bake.h"
@@ -19,17 +18,17 @@ namespace agmap {
 bool is_ply_path(const std::string& path);  // ends in .ply, any case
 
 struct CloudMap {
-  AGMap map;                  // distance etc. per point
-  RowMatrixX3d normal;        // #P x 3: the normals the speed and the solver used
+  AGMap map;            // distance etc. per point
+  RowMatrixX3d normal;  // #P x 3: the normals the speed and the solver used
   bool normals_estimated = false;
-  int two_sheet_points = 0;   // points whose neighbourhood spans two sheets (geometry/sheets.h)
-  RowMatrixX3d curvature;     // #P x 3 k_min, k_max, 0 when the speed needed curvature (else empty)
+  int two_sheet_points = 0;  // points whose neighbourhood spans two sheets (geometry/sheets.h)
+  RowMatrixX3d curvature;    // #P x 3 k_min, k_max, 0 when the speed needed curvature (else empty)
   RowMatrixX3d curvature_direction;  // #P x 3 the direction of k_max, with `curvature`
-  nlohmann::json report;      // the per-mesh report fields (as bake's "meshes" entries)
-  StageSeconds seconds;       // neighbourhoods, normals, speed, preprocess, solve (clouds set)
-  std::vector<int> sources;   // the sources solved from: the given ones, and with --source-per-part
-                              // one on every part without
-  Parts parts;                // the cloud's parts (parts.h cloud_parts)
+  nlohmann::json report;             // the per-mesh report fields (as bake's "meshes" entries)
+  StageSeconds seconds;      // neighbourhoods, normals, speed, preprocess, solve (clouds set)
+  std::vector<int> sources;  // the sources solved from: the given ones, and with --source-per-part
+                             // one on every part without
+  Parts parts;               // the cloud's parts (parts.h cloud_parts)
 };
 
 // The AG map of a cloud of #P points (P #P x 3; N #P x 3 oriented unit normals or empty to

@@ -5,7 +5,6 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
-#include <set>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -14,6 +13,7 @@
 #include <map>
 #include <mutex>
 #include <optional>
+#include <set>
 #include <thread>
 
 #include "agmap/error.h"
@@ -32,7 +32,8 @@ using json = nlohmann::json;
 // Live progress of every running job, drawn on one terminal or printed as lines.
 class BatchProgress {
  public:
-  BatchProgress(size_t total, const BatchOptions& o) : total_(total), options_(o), start_(Clock::now()) {
+  BatchProgress(size_t total, const BatchOptions& o)
+      : total_(total), options_(o), start_(Clock::now()) {
     running_.resize(total);
   }
   void job_stage(size_t i, const std::string& name, const std::string& stage, double f) {
@@ -41,14 +42,15 @@ class BatchProgress {
     running_[i] = {name, stage, f, true};
     draw();
   }
-  void job_done(size_t i, const std::string& name, const std::string& status, const std::string& error,
-                const std::string& cache_warning) {
+  void job_done(size_t i, const std::string& name, const std::string& status,
+                const std::string& error, const std::string& cache_warning) {
     std::lock_guard<std::mutex> lock(mutex_);
     running_[i].active = false;
     ++done_;
     if (!cache_warning.empty()) {
       clear();
-      std::cerr << "agmap: warning: " << name << ": not added to the cache: " << cache_warning << "\n";
+      std::cerr << "agmap: warning: " << name << ": not added to the cache: " << cache_warning
+                << "\n";
     }
     if (status == "failed") {
       clear();
@@ -95,7 +97,8 @@ class BatchProgress {
     const double f = total_ ? progress / total_ : 1.0;
     const double elapsed = std::chrono::duration<double>(Clock::now() - start_).count();
     char eta[48] = "";
-    if (f > 0.02 && f < 1) std::snprintf(eta, sizeof eta, ", about %.0f s left", elapsed * (1 - f) / f);
+    if (f > 0.02 && f < 1)
+      std::snprintf(eta, sizeof eta, ", about %.0f s left", elapsed * (1 - f) / f);
     std::cout << bar(f) << " " << done_ << "/" << total_ << " jobs" << eta << "\n" << std::flush;
     ++drawn_;
   }
@@ -137,13 +140,14 @@ Shard parse_shard(const std::string& text) {
   if (index < 0 || count < 1 || count > 1000000)
     throw Error("--shard " + text + ": expected I/N (shard I of N, I from 0 to N-1) or auto");
   if (index >= count)
-    throw Error("--shard " + text + ": the index must be 0.." + std::to_string(count - 1) + " (shards are numbered from 0)");
+    throw Error("--shard " + text + ": the index must be 0.." + std::to_string(count - 1) +
+                " (shards are numbered from 0)");
   return {static_cast<int>(index), static_cast<int>(count)};
 }
 
 std::vector<std::string> shard_environment_names() {
-  return {"SLURM_ARRAY_TASK_ID", "SLURM_ARRAY_TASK_COUNT", "SLURM_ARRAY_TASK_MIN", "SLURM_ARRAY_TASK_STEP",
-          "JOB_COMPLETION_INDEX", "AGMAP_SHARD_COUNT"};
+  return {"SLURM_ARRAY_TASK_ID",   "SLURM_ARRAY_TASK_COUNT", "SLURM_ARRAY_TASK_MIN",
+          "SLURM_ARRAY_TASK_STEP", "JOB_COMPLETION_INDEX",   "AGMAP_SHARD_COUNT"};
 }
 
 Shard shard_from_environment(const std::map<std::string, std::string>& env, int shard_count) {
@@ -154,7 +158,8 @@ Shard shard_from_environment(const std::map<std::string, std::string>& env, int 
   auto number = [&](const char* name) {
     const std::string v = get(name);
     const long long n = parse_count(v);
-    if (n < 0) throw Error(std::string("--shard auto: ") + name + "=" + v + " is not a whole number");
+    if (n < 0)
+      throw Error(std::string("--shard auto: ") + name + "=" + v + " is not a whole number");
     return n;
   };
   if (!get("SLURM_ARRAY_TASK_ID").empty()) {
@@ -165,14 +170,16 @@ Shard shard_from_environment(const std::map<std::string, std::string>& env, int 
                     " is not (Slurm 19.05 or later sets both)");
     const long long id = number("SLURM_ARRAY_TASK_ID"), count = number("SLURM_ARRAY_TASK_COUNT"),
                     min = number("SLURM_ARRAY_TASK_MIN");
-    const long long step = get("SLURM_ARRAY_TASK_STEP").empty() ? 1 : number("SLURM_ARRAY_TASK_STEP");
+    const long long step =
+        get("SLURM_ARRAY_TASK_STEP").empty() ? 1 : number("SLURM_ARRAY_TASK_STEP");
     if (count < 1 || step < 1 || id < min || (id - min) % step != 0 || (id - min) / step >= count)
-      throw Error("--shard auto: Slurm array task " + std::to_string(id) + " is not one of " + std::to_string(count) +
-                  " tasks from " + std::to_string(min) + " in steps of " + std::to_string(step) +
-                  " (use a range such as --array=0-" + std::to_string(count - 1) + ")");
+      throw Error("--shard auto: Slurm array task " + std::to_string(id) + " is not one of " +
+                  std::to_string(count) + " tasks from " + std::to_string(min) + " in steps of " +
+                  std::to_string(step) + " (use a range such as --array=0-" +
+                  std::to_string(count - 1) + ")");
     if (shard_count > 0 && shard_count != count)
-      throw Error("--shard auto: --shard-count " + std::to_string(shard_count) + " but the Slurm array has " +
-                  std::to_string(count) + " tasks");
+      throw Error("--shard auto: --shard-count " + std::to_string(shard_count) +
+                  " but the Slurm array has " + std::to_string(count) + " tasks");
     return {static_cast<int>((id - min) / step), static_cast<int>(count)};
   }
   if (!get("JOB_COMPLETION_INDEX").empty()) {
@@ -181,17 +188,20 @@ Shard shard_from_environment(const std::map<std::string, std::string>& env, int 
     if (count <= 0) {
       if (get("AGMAP_SHARD_COUNT").empty())
         throw Error("--shard auto: JOB_COMPLETION_INDEX=" + get("JOB_COMPLETION_INDEX") +
-                    " (a Kubernetes Indexed Job) needs the shard count: --shard-count N or AGMAP_SHARD_COUNT=N, "
+                    " (a Kubernetes Indexed Job) needs the shard count: --shard-count N or "
+                    "AGMAP_SHARD_COUNT=N, "
                     "N the Job's completions");
       count = number("AGMAP_SHARD_COUNT");
     }
     if (count < 1 || index >= count)
-      throw Error("--shard auto: JOB_COMPLETION_INDEX=" + std::to_string(index) + " is not below the shard count " +
-                  std::to_string(count));
+      throw Error("--shard auto: JOB_COMPLETION_INDEX=" + std::to_string(index) +
+                  " is not below the shard count " + std::to_string(count));
     return {static_cast<int>(index), static_cast<int>(count)};
   }
-  throw Error("--shard auto: no shard in the environment: neither SLURM_ARRAY_TASK_ID (a Slurm job array) nor "
-              "JOB_COMPLETION_INDEX (a Kubernetes Indexed Job) is set; use --shard I/N elsewhere");
+  throw Error(
+      "--shard auto: no shard in the environment: neither SLURM_ARRAY_TASK_ID (a Slurm job array) "
+      "nor "
+      "JOB_COMPLETION_INDEX (a Kubernetes Indexed Job) is set; use --shard I/N elsewhere");
 }
 
 uint64_t shard_hash(const std::string& key) {
@@ -277,10 +287,12 @@ json BatchOutcome::report() const {
 
 BatchOutcome run_batch(const std::vector<BatchJob>& jobs, const BatchOptions& options) {
   const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  const int workers = std::max(1, std::min<int>(options.jobs > 0 ? options.jobs : cores, static_cast<int>(jobs.size())));
+  const int workers = std::max(
+      1, std::min<int>(options.jobs > 0 ? options.jobs : cores, static_cast<int>(jobs.size())));
   // The threads of each job's own parallel loops come out of the same budget.
-  tbb::global_control limit(tbb::global_control::max_allowed_parallelism,
-                            static_cast<size_t>(std::max(workers, options.jobs > 0 ? options.jobs : cores)));
+  tbb::global_control limit(
+      tbb::global_control::max_allowed_parallelism,
+      static_cast<size_t>(std::max(workers, options.jobs > 0 ? options.jobs : cores)));
   BatchOutcome outcome;
   outcome.jobs.resize(jobs.size());
   BatchProgress progress(jobs.size(), options);
@@ -298,7 +310,8 @@ BatchOutcome run_batch(const std::vector<BatchJob>& jobs, const BatchOptions& op
         const std::string fp = bake_fingerprint(job.settings);
         out.fingerprint = fp;
         std::optional<CacheRestore> restored;
-        if (!options.force && stored_fingerprint(job.settings.output) == fp && side_outputs_exist(job.settings)) {
+        if (!options.force && stored_fingerprint(job.settings.output) == fp &&
+            side_outputs_exist(job.settings)) {
           out.status = "skipped";
         } else if (!options.force && !options.cache.empty() &&
                    (restored = restore_from_cache(options.cache, fp, job.settings))) {
@@ -314,7 +327,8 @@ BatchOutcome run_batch(const std::vector<BatchJob>& jobs, const BatchOptions& op
             try {
               add_to_cache(options.cache, fp, job.settings, r.written, r.report);
             } catch (const std::exception& e) {
-              // The bake itself succeeded: the job does too, and the report says what the cache lacks.
+              // The bake itself succeeded: the job does too, and the report says what the cache
+              // lacks.
               out.cache_warning = e.what();
             }
           }
@@ -342,8 +356,8 @@ MergedReport merge_batch_reports(const std::vector<std::string>& report_paths) {
   MergedReport merged;
   json& out = merged.report;
   out["jobs"] = json::array();
-  std::map<int, std::string> shard_file;   // shard index -> the report that ran it
-  std::map<int, std::string> job_file;     // job number -> the report that names it
+  std::map<int, std::string> shard_file;  // shard index -> the report that ran it
+  std::map<int, std::string> job_file;    // job number -> the report that names it
   std::string first;
   int manifest_jobs = -1, shard_count = -1;
   std::string hash;
@@ -352,21 +366,22 @@ MergedReport merge_batch_reports(const std::vector<std::string>& report_paths) {
     if (!fs::is_regular_file(path, ec)) throw Error(path + ": no such report file");
     const json r = json::parse(read_bytes(path), nullptr, false);
     if (r.is_discarded()) throw Error(path + ": not valid JSON");
-    if (!r.is_object() || !r.contains("jobs") || !r["jobs"].is_array() || !r.contains("manifest_jobs") ||
-        !r["manifest_jobs"].is_number_integer())
+    if (!r.is_object() || !r.contains("jobs") || !r["jobs"].is_array() ||
+        !r.contains("manifest_jobs") || !r["manifest_jobs"].is_number_integer())
       throw Error(path + ": not an agmap batch report (no jobs and manifest_jobs)");
     int index = 0, count = 1;  // a report without "shard" is of a whole manifest
     if (r.contains("shard")) {
       const json& sh = r["shard"];
-      if (!sh.is_object() || !sh.contains("index") || !sh["index"].is_number_integer() || !sh.contains("count") ||
-          !sh["count"].is_number_integer() || sh["count"].get<int>() < 1 || sh["index"].get<int>() < 0 ||
-          sh["index"].get<int>() >= sh["count"].get<int>())
+      if (!sh.is_object() || !sh.contains("index") || !sh["index"].is_number_integer() ||
+          !sh.contains("count") || !sh["count"].is_number_integer() || sh["count"].get<int>() < 1 ||
+          sh["index"].get<int>() < 0 || sh["index"].get<int>() >= sh["count"].get<int>())
         throw Error(path + ": not an agmap batch report (shard is not {index, count})");
       index = sh["index"].get<int>();
       count = sh["count"].get<int>();
     }
     for (const char* key : {"manifest", "manifest_hash"})
-      if (r.contains(key) && !r[key].is_string()) throw Error(path + ": not an agmap batch report (" + key + " is not text)");
+      if (r.contains(key) && !r[key].is_string())
+        throw Error(path + ": not an agmap batch report (" + key + " is not text)");
     const std::string h = r.value("manifest_hash", "");
     if (first.empty()) {
       first = path;
@@ -376,24 +391,29 @@ MergedReport merge_batch_reports(const std::vector<std::string>& report_paths) {
       out["manifest"] = r.value("manifest", "");
       out["manifest_hash"] = h;
     } else if (h != hash || r["manifest_jobs"].get<int>() != manifest_jobs) {
-      throw Error(path + ": a report of another manifest than " + first + " (or of the manifest after an edit)");
+      throw Error(path + ": a report of another manifest than " + first +
+                  " (or of the manifest after an edit)");
     } else if (count != shard_count) {
-      throw Error(path + ": shard " + std::to_string(index) + "/" + std::to_string(count) + " but " + first +
-                  " is of " + std::to_string(shard_count) + " shards");
+      throw Error(path + ": shard " + std::to_string(index) + "/" + std::to_string(count) +
+                  " but " + first + " is of " + std::to_string(shard_count) + " shards");
     }
     const auto [seen, fresh] = shard_file.emplace(index, path);
     if (!fresh)
-      throw Error(path + ": shard " + std::to_string(index) + "/" + std::to_string(count) + " is also in " + seen->second);
+      throw Error(path + ": shard " + std::to_string(index) + "/" + std::to_string(count) +
+                  " is also in " + seen->second);
     for (const json& j : r["jobs"]) {
-      if (!j.is_object() || !j.contains("job") || !j["job"].is_number_integer() || !j.contains("status") ||
-          !j["status"].is_string() || (j.contains("error") && !j["error"].is_string()) ||
+      if (!j.is_object() || !j.contains("job") || !j["job"].is_number_integer() ||
+          !j.contains("status") || !j["status"].is_string() ||
+          (j.contains("error") && !j["error"].is_string()) ||
           (j.contains("name") && !j["name"].is_string()))
         throw Error(path + ": not an agmap batch report (a job without its number or status)");
       const int n = j["job"].get<int>();
       if (n < 1 || n > manifest_jobs)
-        throw Error(path + ": job " + std::to_string(n) + " is not in a manifest of " + std::to_string(manifest_jobs) + " jobs");
+        throw Error(path + ": job " + std::to_string(n) + " is not in a manifest of " +
+                    std::to_string(manifest_jobs) + " jobs");
       const auto [owner, first_time] = job_file.emplace(n, path);
-      if (!first_time) throw Error(path + ": job " + std::to_string(n) + " is also in " + owner->second);
+      if (!first_time)
+        throw Error(path + ": job " + std::to_string(n) + " is also in " + owner->second);
       out["jobs"].push_back(j);
     }
   }
@@ -404,7 +424,8 @@ MergedReport merge_batch_reports(const std::vector<std::string>& report_paths) {
   out["manifest_jobs"] = manifest_jobs;
   out["shard_count"] = shard_count;
   json shards = json::array();
-  for (const auto& [index, path] : shard_file) shards.push_back({{"index", index}, {"report", path}});
+  for (const auto& [index, path] : shard_file)
+    shards.push_back({{"index", index}, {"report", path}});
   out["shards"] = shards;
   json missing_shards = json::array();
   for (int i = 0; i < shard_count; ++i)
@@ -412,7 +433,8 @@ MergedReport merge_batch_reports(const std::vector<std::string>& report_paths) {
   out["missing_shards"] = missing_shards;
   out["missing"] = merged.missing;
   count_statuses(out);
-  out["all_succeeded"] = merged.all_succeeded = merged.missing.empty() && out["failed"].get<int>() == 0;
+  out["all_succeeded"] = merged.all_succeeded =
+      merged.missing.empty() && out["failed"].get<int>() == 0;
   return merged;
 }
 

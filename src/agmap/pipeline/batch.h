@@ -6,19 +6,19 @@
 #pragma once
 #include <cstdint>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "agmap/pipeline/settings.h"
 
 namespace agmap {
 
 struct BatchJob {
-  std::string name;        // "job 3 (assets/a.glb)" in messages
-  int number = 0;          // its place in the manifest, from 1
-  std::string shard_key;   // the output as the manifest writes it, lexically normal: what --shard hashes
+  std::string name;  // "job 3 (assets/a.glb)" in messages
+  int number = 0;    // its place in the manifest, from 1
+  std::string
+      shard_key;  // the output as the manifest writes it, lexically normal: what --shard hashes
   BakeSettings settings;
 };
 
@@ -55,10 +55,10 @@ int shard_of(const BatchJob& job, int count);
 std::vector<BatchJob> jobs_of_shard(const std::vector<BatchJob>& jobs, const Shard& shard);
 
 struct BatchOptions {
-  int jobs = 0;            // parallel jobs; 0: the number of cores
-  bool force = false;      // rebake even when the output's fingerprint matches
+  int jobs = 0;        // parallel jobs; 0: the number of cores
+  bool force = false;  // rebake even when the output's fingerprint matches
   bool quiet = false;
-  bool terminal = false;   // draw bars (stdout is a terminal) instead of plain lines
+  bool terminal = false;  // draw bars (stdout is a terminal) instead of plain lines
   // A content-addressed store of finished outputs keyed by the bake fingerprint (pipeline/cache.h);
   // "" for none.
   std::string cache;
@@ -66,23 +66,23 @@ struct BatchOptions {
 
 struct JobOutcome {
   std::string name;
-  int number = 0;          // place in the manifest, from 1
+  int number = 0;  // place in the manifest, from 1
   std::string input, output;
-  std::string status;      // "baked", "skipped" (up to date), "cached" (copied from --cache), "failed"
-  std::string error;       // the one-line error of a failed job
+  std::string status;  // "baked", "skipped" (up to date), "cached" (copied from --cache), "failed"
+  std::string error;   // the one-line error of a failed job
   std::string fingerprint;
   std::string cache_warning;  // a finished bake that could not be added to the cache
   double seconds = 0;
-  nlohmann::json report;   // the bake's report (settings, counts, timings)
+  nlohmann::json report;  // the bake's report (settings, counts, timings)
   std::vector<std::string> outputs;
 };
 
 struct BatchOutcome {
   std::vector<JobOutcome> jobs;  // in manifest order
   // What the report says about the run as a whole; batch-report checks them across shards.
-  std::string manifest;          // its path and a hash of its bytes
+  std::string manifest;  // its path and a hash of its bytes
   std::string manifest_hash;
-  int manifest_jobs = 0;         // jobs in the whole manifest (this shard runs some of them)
+  int manifest_jobs = 0;  // jobs in the whole manifest (this shard runs some of them)
   Shard shard;
   bool all_succeeded() const;
   nlohmann::json report() const;
@@ -101,8 +101,8 @@ std::string manifest_hash(const std::string& manifest_path);
 // leave their jobs in "missing".
 struct MergedReport {
   nlohmann::json report;
-  std::vector<int> missing;   // job numbers no report names
-  bool all_succeeded = false; // every job of the manifest ran and none failed
+  std::vector<int> missing;    // job numbers no report names
+  bool all_succeeded = false;  // every job of the manifest ran and none failed
 };
 MergedReport merge_batch_reports(const std::vector<std::string>& report_paths);
 

@@ -1,9 +1,8 @@
 #include "agmap/pipeline/cache.h"
 
 #include <fcntl.h>
-#include <unistd.h>
-
 #include <signal.h>
+#include <unistd.h>
 
 #include <atomic>
 #include <cerrno>
@@ -31,7 +30,9 @@ fs::path entry_dir(const std::string& cache_dir, const std::string& fingerprint)
   return fs::path(cache_dir) / fingerprint.substr(0, 2) / fingerprint;
 }
 
-fs::path output_folder(const BakeSettings& s) { return fs::absolute(s.output).lexically_normal().parent_path(); }
+fs::path output_folder(const BakeSettings& s) {
+  return fs::absolute(s.output).lexically_normal().parent_path();
+}
 
 // Copies src to dst with POSIX calls; fsync'd when `durable` (an entry must not be a renamed
 // directory of empty files after a power cut). Throws a plain message; callers name the file.
@@ -65,9 +66,11 @@ void copy_bytes(const fs::path& src, const fs::path& dst, bool durable) {
     }
     if (!problem.empty()) break;
   }
-  if (problem.empty() && durable && ::fsync(out) != 0) problem = dst.string() + ": fsync failed: " + std::strerror(errno);
+  if (problem.empty() && durable && ::fsync(out) != 0)
+    problem = dst.string() + ": fsync failed: " + std::strerror(errno);
   ::close(in);
-  if (::close(out) != 0 && problem.empty()) problem = dst.string() + ": writing failed: " + std::strerror(errno);
+  if (::close(out) != 0 && problem.empty())
+    problem = dst.string() + ": writing failed: " + std::strerror(errno);
   if (!problem.empty()) {
     std::error_code ec;
     fs::remove(dst, ec);
@@ -77,11 +80,13 @@ void copy_bytes(const fs::path& src, const fs::path& dst, bool durable) {
 
 std::string host_name();
 
-// A name no other thread or process on any machine sharing the cache picks: <host>-<pid>-<n>-<random>.
+// A name no other thread or process on any machine sharing the cache picks:
+// <host>-<pid>-<n>-<random>.
 std::string unique_suffix() {
   static std::atomic<unsigned> counter{0};
   std::random_device rd;
-  return host_name() + "-" + std::to_string(::getpid()) + "-" + std::to_string(counter++) + "-" + std::to_string(rd());
+  return host_name() + "-" + std::to_string(::getpid()) + "-" + std::to_string(counter++) + "-" +
+         std::to_string(rd());
 }
 
 std::string host_name() {
@@ -92,7 +97,8 @@ std::string host_name() {
 }
 
 // Staging folders of adders that died mid-add (SIGKILL, a lost node): on this host those whose
-// process is gone, from any host those a day old. Names are <fingerprint>-<tag>-<host>-<pid>-<n>-<random>.
+// process is gone, from any host those a day old. Names are
+// <fingerprint>-<tag>-<host>-<pid>-<n>-<random>.
 void remove_abandoned_staging(const fs::path& staging_root) {
   const std::string host = host_name();
   const auto day_ago = fs::file_time_type::clock::now() - std::chrono::hours(24);
@@ -102,7 +108,8 @@ void remove_abandoned_staging(const fs::path& staging_root) {
     std::vector<std::string> parts;
     for (size_t start = 0;;) {
       const size_t dash = name.find('-', start);
-      parts.push_back(name.substr(start, dash == std::string::npos ? std::string::npos : dash - start));
+      parts.push_back(
+          name.substr(start, dash == std::string::npos ? std::string::npos : dash - start));
       if (dash == std::string::npos) break;
       start = dash + 1;
     }
@@ -112,7 +119,8 @@ void remove_abandoned_staging(const fs::path& staging_root) {
       std::string owner = parts[2];
       for (size_t i = 3; i + 3 < parts.size(); ++i) owner += "-" + parts[i];
       const std::string& pid_text = parts[parts.size() - 3];
-      const bool numeric = !pid_text.empty() && pid_text.find_first_not_of("0123456789") == std::string::npos;
+      const bool numeric =
+          !pid_text.empty() && pid_text.find_first_not_of("0123456789") == std::string::npos;
       if (owner == host && numeric && pid_text.size() < 10) {
         const pid_t pid = static_cast<pid_t>(std::stol(pid_text));
         abandoned = ::kill(pid, 0) != 0 && errno == ESRCH;
@@ -134,7 +142,8 @@ json read_entry(const fs::path& dir) {
   if (!in) return nullptr;
   const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   json entry = json::parse(text, nullptr, false);
-  if (entry.is_discarded() || !entry.is_object() || !entry.contains("files") || !entry["files"].is_array())
+  if (entry.is_discarded() || !entry.is_object() || !entry.contains("files") ||
+      !entry["files"].is_array())
     return nullptr;
   for (const json& f : entry["files"]) {
     if (!f.is_object() || !f.contains("path") || !f["path"].is_string() || !f.contains("stored") ||
@@ -149,7 +158,8 @@ json read_entry(const fs::path& dir) {
 
 }  // namespace
 
-std::optional<CacheRestore> restore_from_cache(const std::string& cache_dir, const std::string& fingerprint,
+std::optional<CacheRestore> restore_from_cache(const std::string& cache_dir,
+                                               const std::string& fingerprint,
                                                const BakeSettings& settings) {
   const fs::path dir = entry_dir(cache_dir, fingerprint);
   const json entry = read_entry(dir);
@@ -174,21 +184,26 @@ std::optional<CacheRestore> restore_from_cache(const std::string& cache_dir, con
       // .<stem>.agmap-tmp<ext>; io/write.cpp: .<name>.agmap-tmp); a bake would replace them, a
       // restore does not, so they go now (tests/tools/batch_interrupt.cpp found one after a kill).
       const fs::path p(path);
-      fs::remove(p.parent_path() / ("." + p.stem().string() + ".agmap-tmp" + p.extension().string()), rename_ec);
+      fs::remove(
+          p.parent_path() / ("." + p.stem().string() + ".agmap-tmp" + p.extension().string()),
+          rename_ec);
       fs::remove(p.parent_path() / ("." + p.filename().string() + ".agmap-tmp"), rename_ec);
     });
   }
   CacheRestore r;
   r.report = entry.value("report", json::object());
   r.report["settings"] = settings_to_json(settings);
-  r.report["cache"] = {{"fingerprint", fingerprint}, {"from", fs::absolute(dir).lexically_normal().string()}};
-  if (!settings.report.empty() && settings.report != "-") files.write_text(settings.report, r.report.dump(2) + "\n");
+  r.report["cache"] = {{"fingerprint", fingerprint},
+                       {"from", fs::absolute(dir).lexically_normal().string()}};
+  if (!settings.report.empty() && settings.report != "-")
+    files.write_text(settings.report, r.report.dump(2) + "\n");
   r.written = files.commit();
   return r;
 }
 
-void add_to_cache(const std::string& cache_dir, const std::string& fingerprint, const BakeSettings& settings,
-                  const std::vector<std::string>& written, const json& report) {
+void add_to_cache(const std::string& cache_dir, const std::string& fingerprint,
+                  const BakeSettings& settings, const std::vector<std::string>& written,
+                  const json& report) {
   const fs::path dir = entry_dir(cache_dir, fingerprint);
   std::error_code ec;
   if (fs::exists(dir, ec) && !read_entry(dir).is_null()) return;  // another job or shard was first
@@ -198,7 +213,8 @@ void add_to_cache(const std::string& cache_dir, const std::string& fingerprint, 
   // after its .bin).
   const fs::path folder = output_folder(settings);
   const fs::path output = fs::absolute(settings.output).lexically_normal();
-  const fs::path report_path = settings.report.empty() ? fs::path() : fs::absolute(settings.report).lexically_normal();
+  const fs::path report_path =
+      settings.report.empty() ? fs::path() : fs::absolute(settings.report).lexically_normal();
   std::vector<fs::path> sources;
   auto add = [&](const fs::path& p) {
     if (p == "-") return;  // stdout, not a file
@@ -221,7 +237,8 @@ void add_to_cache(const std::string& cache_dir, const std::string& fingerprint, 
     throw Error(cache_dir + ": the cache folder cannot be created or written");
   remove_abandoned_staging(staging_root);
   const fs::path staging = staging_root / (fingerprint + "-add-" + unique_suffix());
-  if (!fs::create_directory(staging, ec)) throw Error(cache_dir + ": cannot make " + staging.string() + ": " + ec.message());
+  if (!fs::create_directory(staging, ec))
+    throw Error(cache_dir + ": cannot make " + staging.string() + ": " + ec.message());
   try {
     json files = json::array();
     for (size_t i = 0; i < sources.size(); ++i) {
@@ -231,7 +248,10 @@ void add_to_cache(const std::string& cache_dir, const std::string& fingerprint, 
                        {"stored", stored},
                        {"bytes", fs::file_size(staging / stored)}});
     }
-    json entry = {{"fingerprint", fingerprint}, {"agmap_version", AGMAP_VERSION}, {"files", files}, {"report", report}};
+    json entry = {{"fingerprint", fingerprint},
+                  {"agmap_version", AGMAP_VERSION},
+                  {"files", files},
+                  {"report", report}};
     {
       std::ofstream out(staging / "entry.json", std::ios::binary);
       out << entry.dump(1) << "\n";

@@ -11,14 +11,18 @@ namespace agmap {
 void check_cloud_curves(const BakeSettings& s) {
   if (!wants_curves(s)) return;
   if (s.ridges || s.valleys)
-    throw Error(s.input + ": --ridges and --valleys are not made on point clouds (their seeds need curvature derivatives along mesh edges); isocontours, offsets, paths and the medial axis are");
+    throw Error(
+        s.input +
+        ": --ridges and --valleys are not made on point clouds (their seeds need curvature "
+        "derivatives along mesh edges); isocontours, offsets, paths and the medial axis are");
   if (is_ply_path(s.output) && s.curves_json.empty())
-    throw Error(s.output + ": a PLY output holds only the points: add --curves-json PATH to get the curves");
+    throw Error(s.output +
+                ": a PLY output holds only the points: add --curves-json PATH to get the curves");
 }
 
-std::vector<Curve> cloud_curves(const BakeSettings& s, const RowMatrixX3d& points, const CloudMap& cloud,
-                                const std::vector<int>& sources, const std::vector<int>& path_queries,
-                                nlohmann::json& report) {
+std::vector<Curve> cloud_curves(const BakeSettings& s, const RowMatrixX3d& points,
+                                const CloudMap& cloud, const std::vector<int>& sources,
+                                const std::vector<int>& path_queries, nlohmann::json& report) {
   // The triangles exist only for extraction: the map was solved on the points, and the curves'
   // points are on these triangles, whose vertices are the cloud's points.
   const CloudTriangulation tri = cloud_triangulation(points, cloud.normal);

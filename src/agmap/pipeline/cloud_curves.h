@@ -3,10 +3,9 @@
 // isocontours, offsets, AG paths and the medial axis of a cloud come out as the same polylines a
 // mesh gives. Ridges and valleys are not made on clouds (check_cloud_curves refuses them).
 #pragma once
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "agmap/extract/curve.h"
 #include "agmap/io/asset.h"
@@ -22,9 +21,9 @@ void check_cloud_curves(const BakeSettings& settings);
 // points: #P x 3 (the cloud `cloud` was solved on); sources and path_queries: point ids. Returns
 // the curves in the points' coordinates; `report` gets the counts per kind (as bake_curves) and
 // "triangulation": {"triangles", "boundary_edges", "filled_holes", "isolated_points"}.
-std::vector<Curve> cloud_curves(const BakeSettings& settings, const RowMatrixX3d& points, const CloudMap& cloud,
-                                const std::vector<int>& sources, const std::vector<int>& path_queries,
-                                nlohmann::json& report);
+std::vector<Curve> cloud_curves(const BakeSettings& settings, const RowMatrixX3d& points,
+                                const CloudMap& cloud, const std::vector<int>& sources,
+                                const std::vector<int>& path_queries, nlohmann::json& report);
 
 // Appends `curves` to `sets` (one CurveSet per kind, named as curves.h's curve_node_name) and to
 // the --curves-json document `doc` ({"curves": [...]}) under mesh index `mesh` and `mesh_name`.

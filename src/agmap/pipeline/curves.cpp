@@ -13,18 +13,24 @@
 namespace agmap {
 
 bool wants_curves(const BakeSettings& s) {
-  return s.isocontours > 0 || !s.levels.empty() || s.paths > 0 || !s.path_from.empty() || s.offsets > 0 ||
-         !s.offset_distances.empty() || s.medial_axis || s.ridges || s.valleys;
+  return s.isocontours > 0 || !s.levels.empty() || s.paths > 0 || !s.path_from.empty() ||
+         s.offsets > 0 || !s.offset_distances.empty() || s.medial_axis || s.ridges || s.valleys;
 }
 
 const char* curve_node_name(CurveKind kind) {
   switch (kind) {
-    case CurveKind::path: return "AG_paths";
-    case CurveKind::isocontour: return "AG_isocontours";
-    case CurveKind::offset: return "AG_offsets";
-    case CurveKind::medial_axis: return "AG_medial_axis";
-    case CurveKind::ridge: return "AG_ridges";
-    case CurveKind::valley: return "AG_valleys";
+    case CurveKind::path:
+      return "AG_paths";
+    case CurveKind::isocontour:
+      return "AG_isocontours";
+    case CurveKind::offset:
+      return "AG_offsets";
+    case CurveKind::medial_axis:
+      return "AG_medial_axis";
+    case CurveKind::ridge:
+      return "AG_ridges";
+    case CurveKind::valley:
+      return "AG_valleys";
   }
   return "AG_curves";
 }
@@ -38,8 +44,9 @@ double bbox_diagonal(const Surface& s) {
 
 // Ridges or valleys (paper Algorithm 2): seeds from the curvature, an f2 map from the seeds with
 // the bake's B settings, and curves traced back from the queries agmap chose.
-std::vector<Curve> features(const BakeSettings& s, const Surface& surface, const Curvature& curv, FeatureKind kind,
-                            const SolverOptions& solver_options, nlohmann::json& report) {
+std::vector<Curve> features(const BakeSettings& s, const Surface& surface, const Curvature& curv,
+                            FeatureKind kind, const SolverOptions& solver_options,
+                            nlohmann::json& report) {
   const FeatureSet set = feature_groups(surface, curv, kind);
   nlohmann::json& r = report[kind == FeatureKind::ridge ? "ridges" : "valleys"];
   r["samples"] = set.samples.size();
@@ -60,7 +67,8 @@ std::vector<Curve> features(const BakeSettings& s, const Surface& surface, const
   PathOptions path_options;
   path_options.upwind_reach = map.stats.h_max * map.stats.gamma;
   // Traces from one group's queries meet at their seeds: joined there into the feature's lines.
-  std::vector<Curve> curves = join_curves(feature_curves(surface, set, view, path_options), 1e-9 * bbox_diagonal(surface));
+  std::vector<Curve> curves =
+      join_curves(feature_curves(surface, set, view, path_options), 1e-9 * bbox_diagonal(surface));
   r["curves"] = curves.size();
   return curves;
 }
@@ -68,9 +76,9 @@ std::vector<Curve> features(const BakeSettings& s, const Surface& surface, const
 }  // namespace
 
 std::vector<Curve> bake_curves(const BakeSettings& s, const Surface& surface, const AGMap& map,
-                               const std::vector<int>& sources, const std::vector<int>& path_queries,
-                               const Curvature* curvature, const SolverOptions& solver_options,
-                               nlohmann::json& report) {
+                               const std::vector<int>& sources,
+                               const std::vector<int>& path_queries, const Curvature* curvature,
+                               const SolverOptions& solver_options, nlohmann::json& report) {
   std::vector<Curve> all;
   // Per kind: its pieces (the polylines written) and their total length.
   auto take = [&](std::vector<Curve> curves, const char* name) {
@@ -107,12 +115,17 @@ std::vector<Curve> bake_curves(const BakeSettings& s, const Surface& surface, co
   if (s.medial_axis) {
     MedialAxisOptions o;
     if (s.medial_axis_prune) o.prune_length = *s.medial_axis_prune * bbox_diagonal(surface);
-    take(medial_axis(surface, map.distance, map.direction, map.source_label, sources, o), "medial_axis");
+    take(medial_axis(surface, map.distance, map.direction, map.source_label, sources, o),
+         "medial_axis");
   }
   if (s.ridges || s.valleys) {
     if (curvature == nullptr) throw Error(s.input + ": ridges and valleys need the curvature");
-    if (s.ridges) take(features(s, surface, *curvature, FeatureKind::ridge, solver_options, report), "ridge_curves");
-    if (s.valleys) take(features(s, surface, *curvature, FeatureKind::valley, solver_options, report), "valley_curves");
+    if (s.ridges)
+      take(features(s, surface, *curvature, FeatureKind::ridge, solver_options, report),
+           "ridge_curves");
+    if (s.valleys)
+      take(features(s, surface, *curvature, FeatureKind::valley, solver_options, report),
+           "valley_curves");
   }
   return all;
 }

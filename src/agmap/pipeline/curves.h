@@ -1,9 +1,8 @@
 // The bake's curve stage: which curves the settings ask for, extracted from a mesh's AG map
 // (and, for ridges and valleys, from f2 maps of their own), and their JSON form.
 #pragma once
-#include <vector>
-
 #include <nlohmann/json.hpp>
+#include <vector>
 
 #include "agmap/extract/curve.h"
 #include "agmap/geometry/curvature.h"
@@ -17,10 +16,10 @@ bool wants_curves(const BakeSettings& settings);
 // path_queries: welded vertices of this mesh to trace paths from (--path-from); sources: the
 // welded sources the map was solved from; curvature: needed for ridges and valleys (else null).
 // `report` receives counts per kind and the ridge/valley seeds.
-std::vector<Curve> bake_curves(const BakeSettings& settings, const Surface& surface, const AGMap& map,
-                               const std::vector<int>& sources, const std::vector<int>& path_queries,
-                               const Curvature* curvature, const SolverOptions& solver_options,
-                               nlohmann::json& report);
+std::vector<Curve> bake_curves(const BakeSettings& settings, const Surface& surface,
+                               const AGMap& map, const std::vector<int>& sources,
+                               const std::vector<int>& path_queries, const Curvature* curvature,
+                               const SolverOptions& solver_options, nlohmann::json& report);
 
 // The glTF node each kind goes into: AG_paths, AG_isocontours, AG_offsets, AG_medial_axis,
 // AG_ridges, AG_valleys.

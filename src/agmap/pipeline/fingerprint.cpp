@@ -6,14 +6,13 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <nlohmann/json.hpp>
 #include <set>
 #include <vector>
 
-#include <nlohmann/json.hpp>
-
+#include "agmap/build_id.h"
 #include "agmap/error.h"
 #include "agmap/pipeline/options.h"
-#include "agmap/build_id.h"
 #include "agmap/version.h"
 
 namespace agmap {
@@ -115,14 +114,18 @@ nlohmann::json location_free_settings(const BakeSettings& settings) {
   for (const OptionSpec& spec : bake_options())
     if (spec.kind == OptionKind::path && s.contains(spec.name) && s[spec.name].is_string()) {
       const std::string p = s[spec.name].get<std::string>();
-      if (p != "-") s[spec.name] = fs::absolute(p).lexically_normal().lexically_relative(folder).generic_string();
+      if (p != "-")
+        s[spec.name] =
+            fs::absolute(p).lexically_normal().lexically_relative(folder).generic_string();
     }
   return s;
 }
 
 const char* build_id() { return AGMAP_BUILD_ID; }
 
-std::string version_line() { return std::string("agmap ") + AGMAP_VERSION + " (" + AGMAP_BUILD_ID + ")"; }
+std::string version_line() {
+  return std::string("agmap ") + AGMAP_VERSION + " (" + AGMAP_BUILD_ID + ")";
+}
 
 std::string bake_fingerprint(const BakeSettings& settings) {
   Hasher h;

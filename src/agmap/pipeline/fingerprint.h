@@ -1,15 +1,14 @@
-// A bake's fingerprint: a hash of agmap's version and build identity, the bytes of every file of the input asset
-// (the .gltf and the buffers and images it names) and the settings. Each output records it in
-// its extras, so that a batch run can skip a job whose output is up to date, and `batch --cache`
-// stores finished outputs under it. It does not depend on where the input and the outputs are:
-// the same asset baked with the same settings into another folder (another shard's machine, a
-// second checkout) has the same fingerprint and the same output bytes, so a cache entry is valid
-// for it.
+// A bake's fingerprint: a hash of agmap's version and build identity, the bytes of every file of
+// the input asset (the .gltf and the buffers and images it names) and the settings. Each output
+// records it in its extras, so that a batch run can skip a job whose output is up to date, and
+// `batch --cache` stores finished outputs under it. It does not depend on where the input and the
+// outputs are: the same asset baked with the same settings into another folder (another shard's
+// machine, a second checkout) has the same fingerprint and the same output bytes, so a cache entry
+// is valid for it.
 #pragma once
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "agmap/pipeline/settings.h"
 

@@ -1,12 +1,11 @@
 #include "agmap/pipeline/gltf_clouds.h"
 
+#include <Eigen/LU>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <limits>
 #include <utility>
-
-#include <Eigen/LU>
 
 #include "agmap/error.h"
 #include "agmap/pipeline/bake_points.h"
@@ -24,13 +23,15 @@ std::string mesh_label(const PointPrimitive& pp) {
 
 }  // namespace
 
-std::vector<GltfCloud> gltf_clouds(const Asset& asset, PointCloudGrouping grouping, const std::string& file) {
+std::vector<GltfCloud> gltf_clouds(const Asset& asset, PointCloudGrouping grouping,
+                                   const std::string& file) {
   const auto& prims = asset.point_primitives;
   std::vector<GltfCloud> clouds;
   for (size_t p = 0; p < prims.size(); ++p) {
     const PointPrimitive& pp = prims[p];
     const bool new_cloud = clouds.empty() || grouping == PointCloudGrouping::primitive ||
-                           (grouping == PointCloudGrouping::mesh && prims[clouds.back().members.back()].mesh != pp.mesh);
+                           (grouping == PointCloudGrouping::mesh &&
+                            prims[clouds.back().members.back()].mesh != pp.mesh);
     if (new_cloud) {
       clouds.emplace_back();
       clouds.back().name = grouping == PointCloudGrouping::primitive ? pp.name
@@ -59,12 +60,15 @@ std::vector<GltfCloud> gltf_clouds(const Asset& asset, PointCloudGrouping groupi
         continue;
       }
       if (pp.instances > 1)
-        throw Error(file + ": " + mesh_label(pp) + " (POINTS) is instanced by " + std::to_string(pp.instances) +
-                    " nodes, so one cloud of the scene would hold its points twice: use --point-clouds mesh or primitive");
+        throw Error(file + ": " + mesh_label(pp) + " (POINTS) is instanced by " +
+                    std::to_string(pp.instances) +
+                    " nodes, so one cloud of the scene would hold its points twice: use "
+                    "--point-clouds mesh or primitive");
       const Eigen::Matrix3d A = pp.world.topLeftCorner<3, 3>();
       const Eigen::Vector3d t = pp.world.topRightCorner<3, 1>();
       if (!(std::abs(A.determinant()) > 1e-300) || !A.allFinite())
-        throw Error(file + ": the node instancing " + mesh_label(pp) + " (POINTS) has a singular transform");
+        throw Error(file + ": the node instancing " + mesh_label(pp) +
+                    " (POINTS) has a singular transform");
       c.P.middleRows(r0, np) = (pp.positions * A.transpose()).rowwise() + t.transpose();
       if (normals) {
         const Eigen::Matrix3d normal_matrix = A.inverse().transpose();

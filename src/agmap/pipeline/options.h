@@ -2,17 +2,16 @@
 // fields are read through it (a field is the flag without its dashes), so the two can never
 // disagree on a name, a type or a range; the manifest's JSON Schema is generated from it too.
 #pragma once
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "agmap/pipeline/settings.h"
 
 namespace agmap {
 
 enum class OptionKind {
-  flag,          // true/false; on the command line a flag without value
+  flag,  // true/false; on the command line a flag without value
   integer,
   number,
   text,
@@ -24,10 +23,11 @@ enum class OptionKind {
 };
 
 struct OptionSpec {
-  const char* name;                  // "source-vertex"
+  const char* name;  // "source-vertex"
   OptionKind kind;
   const char* help;
-  std::vector<std::string> choices;  // choice: the values; number: words allowed beside numbers ("nan")
+  std::vector<std::string>
+      choices;  // choice: the values; number: words allowed beside numbers ("nan")
   double min = -1e300, max = 1e300;  // integer, number, and list elements
 };
 
@@ -47,7 +47,8 @@ void apply_option(BakeSettings& settings, const OptionSpec& spec, const nlohmann
                   const std::string& base_dir = {});
 
 // The command line's text for an option (every occurrence) as the JSON value apply_option takes.
-nlohmann::json option_value_from_text(const OptionSpec& spec, const std::vector<std::string>& occurrences);
+nlohmann::json option_value_from_text(const OptionSpec& spec,
+                                      const std::vector<std::string>& occurrences);
 
 // Every setting as JSON, keyed by option name (plus input and output): for reports, the output's
 // extras and the fingerprint that lets batch runs skip unchanged jobs.

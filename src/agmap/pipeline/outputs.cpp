@@ -35,7 +35,8 @@ void OutputFiles::make_folders(const std::string& path) {
   }
   for (auto it = missing.rbegin(); it != missing.rend(); ++it) {
     if (!fs::create_directory(*it, ec) && !fs::is_directory(*it))
-      throw Error(path + ": cannot make the folder " + it->string() + (ec ? ": " + ec.message() : std::string()));
+      throw Error(path + ": cannot make the folder " + it->string() +
+                  (ec ? ": " + ec.message() : std::string()));
     made_folders_.push_back(it->string());
   }
 }
@@ -68,7 +69,8 @@ void OutputFiles::write_text(const std::string& path, const std::string& text) {
   written_.push_back(path);
 }
 
-void OutputFiles::write_with(const std::string& path, const std::function<void(const std::string&)>& writer) {
+void OutputFiles::write_with(const std::string& path,
+                             const std::function<void(const std::string&)>& writer) {
   make_folders(path);
   writer(path);
   written_.push_back(path);
@@ -76,7 +78,8 @@ void OutputFiles::write_with(const std::string& path, const std::function<void(c
 
 std::vector<std::string> OutputFiles::commit() {
   committed_ = true;
-  if (!stdout_text_.empty()) std::fwrite(stdout_text_.data(), 1, stdout_text_.size(), stdout), std::fflush(stdout);
+  if (!stdout_text_.empty())
+    std::fwrite(stdout_text_.data(), 1, stdout_text_.size(), stdout), std::fflush(stdout);
   return written_;
 }
 
@@ -95,7 +98,8 @@ std::string dump_values_text(const std::vector<double>& values, double unreached
   return out;
 }
 
-std::string dump_values_text(const Asset& asset, const std::vector<std::vector<double>>& welded_values,
+std::string dump_values_text(const Asset& asset,
+                             const std::vector<std::vector<double>>& welded_values,
                              double unreached) {
   std::string out;
   out.reserve(static_cast<size_t>(asset.input_vertex_count) * 12);

@@ -34,7 +34,8 @@ class OutputFiles {
 
 // `--dump-values`: one line per input vertex in the input numbering, %.9g, `unreached` (%.9g: -1,
 // or nan) where no source reaches (non-finite values, and vertices on no triangle).
-std::string dump_values_text(const Asset& asset, const std::vector<std::vector<double>>& welded_values,
+std::string dump_values_text(const Asset& asset,
+                             const std::vector<std::vector<double>>& welded_values,
                              double unreached);
 // The same for values already in input order (a point cloud's points).
 std::string dump_values_text(const std::vector<double>& values, double unreached);

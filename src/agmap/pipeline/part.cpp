@@ -1,8 +1,8 @@
 #include "agmap/pipeline/part.h"
 
 #include <chrono>
-#include <functional>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <optional>
 
@@ -21,11 +21,13 @@ namespace agmap {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+double seconds_since(Clock::time_point t) {
+  return std::chrono::duration<double>(Clock::now() - t).count();
+}
 
 bool needs_curvature(const BakeSettings& s) {
-  return s.metric == Metric::curvature || s.metric == Metric::curvature_variation || s.write_curvature || s.ridges ||
-         s.valleys;
+  return s.metric == Metric::curvature || s.metric == Metric::curvature_variation ||
+         s.write_curvature || s.ridges || s.valleys;
 }
 
 SolverOptions mesh_solver_options(const BakeSettings& s) {
@@ -39,7 +41,8 @@ SolverOptions mesh_solver_options(const BakeSettings& s) {
 }
 
 // The speed of eqs. (7) and (9) or an analytic one on a mesh.
-SpeedField mesh_speed(const BakeSettings& s, const Surface& surface, const Curvature* curv, nlohmann::json& report) {
+SpeedField mesh_speed(const BakeSettings& s, const Surface& surface, const Curvature* curv,
+                      nlohmann::json& report) {
   report["metric"] = metric_name(s.metric);
   switch (s.metric) {
     case Metric::euclidean:
@@ -55,8 +58,9 @@ SpeedField mesh_speed(const BakeSettings& s, const Surface& surface, const Curva
       CurvatureSpeedStats stats;
       SpeedField field;
       try {
-        field = s.metric == Metric::curvature ? curvature_speed(surface, *curv, options, &stats)
-                                              : curvature_variation_speed(surface, *curv, options, &stats);
+        field = s.metric == Metric::curvature
+                    ? curvature_speed(surface, *curv, options, &stats)
+                    : curvature_variation_speed(surface, *curv, options, &stats);
       } catch (const Error& e) {
         throw Error(s.input + ": " + e.what());
       }
@@ -94,8 +98,8 @@ void bake_mesh(const BakeSettings& settings, const Part& part, const std::vector
   // The accepted fraction as it grows ("solve: 40% accepted, ~12 s left"); the ridge and valley
   // maps of bake_curves report none of their own.
   SolverOptions solve_options = solver_options;
-  solve_options.progress =
-      solve_progress([&say](const std::string& stage, double f) { say(stage.c_str(), f); }, 0.1, 0.8);
+  solve_options.progress = solve_progress(
+      [&say](const std::string& stage, double f) { say(stage.c_str(), f); }, 0.1, 0.8);
   const AGMap map = ag_map(surface, speed, out.sources, solve_options);
   out.distance = map.distance;
   out.seconds.add_solve(map.stats);
@@ -104,8 +108,8 @@ void bake_mesh(const BakeSettings& settings, const Part& part, const std::vector
   if (wants_curves(settings)) {
     say("curves", 0.8);
     t = Clock::now();
-    out.curves = bake_curves(settings, surface, map, out.sources, path_queries, curv ? &*curv : nullptr, solver_options,
-                             out.report["curves"]);
+    out.curves = bake_curves(settings, surface, map, out.sources, path_queries,
+                             curv ? &*curv : nullptr, solver_options, out.report["curves"]);
     out.seconds.extract += seconds_since(t);
   }
   if (settings.direction_attribute) out.direction = map.direction;
@@ -115,8 +119,8 @@ void bake_mesh(const BakeSettings& settings, const Part& part, const std::vector
 
 // The cloud branch: Euclidean neighbourhoods and the cloud's normals (cloud_ag_map).
 void bake_cloud(const BakeSettings& settings, const Part& part, const std::vector<int>& sources,
-                const std::vector<int>& path_queries, const std::function<void(const char*, double)>& say,
-                PartBake& out) {
+                const std::vector<int>& path_queries,
+                const std::function<void(const char*, double)>& say, PartBake& out) {
   say("solve", 0.0);
   const CloudMap c = cloud_ag_map(part.surface.V, part.N, sources, settings, part.context);
   out.sources = c.sources;
@@ -136,7 +140,8 @@ void bake_cloud(const BakeSettings& settings, const Part& part, const std::vecto
   if (wants_curves(cloud_settings)) {
     say("curves", 0.8);
     const auto t = Clock::now();
-    out.curves = cloud_curves(cloud_settings, part.surface.V, c, c.sources, path_queries, out.report["curves"]);
+    out.curves = cloud_curves(cloud_settings, part.surface.V, c, c.sources, path_queries,
+                              out.report["curves"]);
     out.seconds.extract += seconds_since(t);
   }
   out.coverage = map_coverage(part.label, out.distance, &c.parts);
@@ -145,8 +150,8 @@ void bake_cloud(const BakeSettings& settings, const Part& part, const std::vecto
 }  // namespace
 
 PartBake bake_part(const BakeSettings& settings, const Part& part, const std::vector<int>& sources,
-                   const std::vector<int>& path_queries, const ProgressCallback& progress, double progress_from,
-                   double progress_to) {
+                   const std::vector<int>& path_queries, const ProgressCallback& progress,
+                   double progress_from, double progress_to) {
   auto say = [&](const char* stage, double f) {
     if (progress) progress(stage, progress_from + f * (progress_to - progress_from));
   };
@@ -161,7 +166,8 @@ PartBake bake_part(const BakeSettings& settings, const Part& part, const std::ve
       const Parts parts = mesh_parts(part.surface.F, static_cast<int>(part.surface.V.rows()));
       out.coverage = map_coverage(part.label, out.distance, &parts);
     } else {
-      out.coverage = map_coverage(part.label, out.distance, nullptr);  // no neighbourhoods, so no parts
+      out.coverage =
+          map_coverage(part.label, out.distance, nullptr);  // no neighbourhoods, so no parts
     }
   } else if (part.kind == PartKind::mesh) {
     out.solved = true;
@@ -186,7 +192,9 @@ std::vector<VertexAttribute> part_attributes(const PartBake& baked) {
     for (Eigen::Index i = 0; i < m.rows(); ++i) v[i] = m(i, c);
     return v;
   };
-  auto rows = [](const RowMatrixX3d& m) { return std::vector<double>(m.data(), m.data() + m.size()); };
+  auto rows = [](const RowMatrixX3d& m) {
+    return std::vector<double>(m.data(), m.data() + m.size());
+  };
   if (baked.curvature.rows() > 0) {
     out.push_back({"_AG_KMIN", 1, false, column(baked.curvature, 0)});
     out.push_back({"_AG_KMAX", 1, false, column(baked.curvature, 1)});

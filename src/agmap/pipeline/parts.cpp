@@ -35,12 +35,15 @@ Parts number_parts(std::vector<int>& parent, const std::vector<char>& member) {
   return p;
 }
 
-std::string plural(int n, const char* one, const char* many) { return std::to_string(n) + " " + (n == 1 ? one : many); }
+std::string plural(int n, const char* one, const char* many) {
+  return std::to_string(n) + " " + (n == 1 ? one : many);
+}
 
 // "2 of its 3 parts have no source", "it has no source", "its 3 parts all have a source".
 std::string parts_phrase(const Coverage& c) {
   if (c.unreached == c.vertices && (c.parts <= 1 || c.parts_without_source == c.parts))
-    return c.parts > 1 ? "its " + std::to_string(c.parts) + " parts have no source" : "it has no source";
+    return c.parts > 1 ? "its " + std::to_string(c.parts) + " parts have no source"
+                       : "it has no source";
   if (c.parts < 0) return "some of its parts have no source";
   if (c.parts_without_source == 0) return "no neighbourhood joins them to a source";
   return std::to_string(c.parts_without_source) + " of its " + plural(c.parts, "part", "parts") +
@@ -70,11 +73,12 @@ Parts cloud_parts(const Neighbourhoods& nb) {
   return number_parts(parent, std::vector<char>(parent.size(), 1));
 }
 
-int add_part_sources(const Parts& parts, const RowMatrixX3d& V, const std::optional<Eigen::Vector3d>& point,
-                     std::vector<int>& sources) {
+int add_part_sources(const Parts& parts, const RowMatrixX3d& V,
+                     const std::optional<Eigen::Vector3d>& point, std::vector<int>& sources) {
   std::vector<char> has(parts.count, 0);
   for (int s : sources)
-    if (s >= 0 && s < static_cast<int>(parts.of_vertex.size()) && parts.of_vertex[s] >= 0) has[parts.of_vertex[s]] = 1;
+    if (s >= 0 && s < static_cast<int>(parts.of_vertex.size()) && parts.of_vertex[s] >= 0)
+      has[parts.of_vertex[s]] = 1;
   std::vector<int> pick(parts.count, -1);
   std::vector<double> best(parts.count, std::numeric_limits<double>::infinity());
   for (int v = 0; v < static_cast<int>(parts.of_vertex.size()); ++v) {
@@ -89,7 +93,8 @@ int add_part_sources(const Parts& parts, const RowMatrixX3d& V, const std::optio
   return added;
 }
 
-Coverage map_coverage(const std::string& label, const std::vector<double>& distance, const Parts* parts) {
+Coverage map_coverage(const std::string& label, const std::vector<double>& distance,
+                      const Parts* parts) {
   Coverage c;
   c.label = label;
   c.vertices = static_cast<int>(distance.size());
@@ -123,19 +128,21 @@ std::string unreached_warning(const std::vector<Coverage>& surfaces) {
   const std::string hint = " (--source-per-part puts one on each)";
   if (partial.size() == 1 && surfaces.size() == 1) {
     const Coverage& c = *partial[0];
-    return std::to_string(c.unreached) + " of " + std::to_string(c.vertices) + " vertices of " + c.label +
-           " unreached: " + parts_phrase(c) + hint;
+    return std::to_string(c.unreached) + " of " + std::to_string(c.vertices) + " vertices of " +
+           c.label + " unreached: " + parts_phrase(c) + hint;
   }
-  std::string line = std::to_string(unreached) + " of " + std::to_string(vertices) + " vertices unreached:";
+  std::string line =
+      std::to_string(unreached) + " of " + std::to_string(vertices) + " vertices unreached:";
   for (size_t k = 0; k < partial.size(); ++k) {
     const Coverage& c = *partial[k];
-    line += (k ? "; " : " ") + c.label + " (" + std::to_string(c.unreached) + " of " + std::to_string(c.vertices) +
-            "): " + parts_phrase(c);
+    line += (k ? "; " : " ") + c.label + " (" + std::to_string(c.unreached) + " of " +
+            std::to_string(c.vertices) + "): " + parts_phrase(c);
   }
   return line + hint;
 }
 
-void warn_unreached(const std::string& file, const std::vector<Coverage>& surfaces, nlohmann::json& report) {
+void warn_unreached(const std::string& file, const std::vector<Coverage>& surfaces,
+                    nlohmann::json& report) {
   const std::string line = unreached_warning(surfaces);
   if (line.empty()) return;
   std::fprintf(stderr, "agmap: warning: %s: %s\n", file.c_str(), line.c_str());

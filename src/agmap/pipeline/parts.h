@@ -2,12 +2,11 @@
 // a cloud's neighbourhood-connected ones), the sources --source-per-part adds to those without,
 // and the warning that says how much of a map is unreached instead of leaving it silent.
 #pragma once
+#include <Eigen/Core>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
-#include <nlohmann/json.hpp>
 
 #include "agmap/mesh/neighbourhood.h"
 #include "agmap/mesh/surface.h"
@@ -26,8 +25,8 @@ Parts cloud_parts(const Neighbourhoods& neighbourhoods);
 
 // --source-per-part: appends one source to `sources` for every part that holds none: the part's
 // vertex nearest `point` (V: #V x 3) when given, else its lowest vertex id. Returns how many.
-int add_part_sources(const Parts& parts, const RowMatrixX3d& V, const std::optional<Eigen::Vector3d>& point,
-                     std::vector<int>& sources);
+int add_part_sources(const Parts& parts, const RowMatrixX3d& V,
+                     const std::optional<Eigen::Vector3d>& point, std::vector<int>& sources);
 
 // How far one surface's map reaches.
 struct Coverage {
@@ -39,9 +38,11 @@ struct Coverage {
 };
 
 // distance: #V values, non-finite where unreached; parts: null when not known.
-Coverage map_coverage(const std::string& label, const std::vector<double>& distance, const Parts* parts);
+Coverage map_coverage(const std::string& label, const std::vector<double>& distance,
+                      const Parts* parts);
 
-// The report's fields of one surface: unreached_vertices, and parts, parts_without_source when known.
+// The report's fields of one surface: unreached_vertices, and parts, parts_without_source when
+// known.
 void report_coverage(nlohmann::json& report, const Coverage& coverage);
 
 // One line for a whole bake, empty when every vertex is reached, e.g. "7746 of 7958 vertices of
@@ -51,6 +52,7 @@ std::string unreached_warning(const std::vector<Coverage>& surfaces);
 // Prints "agmap: warning: <file>: <unreached_warning>" on stderr whatever --quiet says (a partial
 // map is a result the user must know of) and stores the line in report["warnings"]. Nothing when
 // the map reaches everything.
-void warn_unreached(const std::string& file, const std::vector<Coverage>& surfaces, nlohmann::json& report);
+void warn_unreached(const std::string& file, const std::vector<Coverage>& surfaces,
+                    nlohmann::json& report);
 
 }  // namespace agmap

@@ -14,7 +14,8 @@ namespace agmap {
 // The solver's accepted fraction (SolverOptions::progress) as bake progress: the fraction
 // from + (to - from) * accepted, and the stage "solve: 40% accepted, ~12 s left", whose text
 // changes every 10% (so plain output gets about ten lines per solve, and a bar redraws each 1%).
-std::function<void(double)> solve_progress(const ProgressCallback& progress, double from, double to);
+std::function<void(double)> solve_progress(const ProgressCallback& progress, double from,
+                                           double to);
 
 class ProgressPrinter {
  public:

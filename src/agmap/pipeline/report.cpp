@@ -45,8 +45,9 @@ void StageSeconds::write(nlohmann::json& seconds) const {
   seconds["extract"] = extract;
 }
 
-std::vector<std::string> finish_report(nlohmann::json& report, const BakeSettings& settings, double write_seconds,
-                                       double total_seconds, OutputFiles& files) {
+std::vector<std::string> finish_report(nlohmann::json& report, const BakeSettings& settings,
+                                       double write_seconds, double total_seconds,
+                                       OutputFiles& files) {
   report["seconds"]["write"] = write_seconds;
   report["seconds"]["total"] = total_seconds;
   if (!settings.report.empty()) files.write_text(settings.report, report.dump(2) + "\n");
@@ -88,7 +89,8 @@ void report_solve(nlohmann::json& report, const AGMap& map) {
   report["mean_near_front"] = st.mean_near_front;
   report["max_near_front"] = st.max_near_front;
   report["updates"] = st.updates;
-  report["mean_front_chords"] = st.mean_chords;  // ti: chords applied per acceptance (front_chords.h)
+  report["mean_front_chords"] =
+      st.mean_chords;  // ti: chords applied per acceptance (front_chords.h)
   int reached = 0;
   double umax = 0;
   for (double u : map.distance)
@@ -103,7 +105,8 @@ void report_solve(nlohmann::json& report, const AGMap& map) {
 void warn_two_sheets(const std::string& file, int count, int points, double h) {
   if (count <= 0) return;
   std::fprintf(stderr,
-               "agmap: warning: %s: %d of %d points have neighbourhoods spanning two sheets (surfaces closer than "
+               "agmap: warning: %s: %d of %d points have neighbourhoods spanning two sheets "
+               "(surfaces closer than "
                "the neighbourhood radius h = %.4g): distances there may shortcut between sheets\n",
                file.c_str(), count, points, h);
 }

@@ -1,9 +1,8 @@
 // The pieces of a bake's --report that meshes and point clouds share, so both say the same
 // things under the same names.
 #pragma once
-#include <string>
-
 #include <nlohmann/json.hpp>
+#include <string>
 
 #include "agmap/io/asset.h"
 #include "agmap/pipeline/outputs.h"
@@ -32,8 +31,9 @@ void start_report(nlohmann::json& report, const BakeSettings& settings);
 
 // How every bake ends: seconds.write and seconds.total, then --report (last, so that it holds the
 // whole report), then the commit of every output file; returns the files written.
-std::vector<std::string> finish_report(nlohmann::json& report, const BakeSettings& settings, double write_seconds,
-                                       double total_seconds, OutputFiles& files);
+std::vector<std::string> finish_report(nlohmann::json& report, const BakeSettings& settings,
+                                       double write_seconds, double total_seconds,
+                                       OutputFiles& files);
 
 // What every glTF a bake writes records: the unreached stand-in, and under extras the version, the
 // fingerprint (input files + settings) that batch runs compare, and the portable settings.

@@ -25,7 +25,8 @@ WeldedVertex welded_vertex(const Asset& asset, long long input_vertex) {
   return w;
 }
 
-SourceSets resolve_sources(const Asset& asset, const BakeSettings& settings, const std::vector<GltfCloud>* clouds) {
+SourceSets resolve_sources(const Asset& asset, const BakeSettings& settings,
+                           const std::vector<GltfCloud>* clouds) {
   SourceSets sets;
   sets.per_mesh.resize(asset.meshes.size());
   if (clouds) sets.per_cloud.resize(clouds->size());
@@ -41,11 +42,13 @@ SourceSets resolve_sources(const Asset& asset, const BakeSettings& settings, con
     }
     if (i < 0 || i >= asset.input_vertex_count) {
       if (points > 0)
-        throw Error(file + ": --source-vertex " + std::to_string(i) + " is out of range (the asset has " +
-                    std::to_string(asset.input_vertex_count) + " triangle vertices, then " + std::to_string(points) +
+        throw Error(file + ": --source-vertex " + std::to_string(i) +
+                    " is out of range (the asset has " + std::to_string(asset.input_vertex_count) +
+                    " triangle vertices, then " + std::to_string(points) +
                     " points, numbered from 0)");
-      throw Error(file + ": --source-vertex " + std::to_string(i) + " is out of range (the asset has " +
-                  std::to_string(asset.input_vertex_count) + " vertices, numbered from 0)");
+      throw Error(file + ": --source-vertex " + std::to_string(i) +
+                  " is out of range (the asset has " + std::to_string(asset.input_vertex_count) +
+                  " vertices, numbered from 0)");
     }
     const WeldedVertex w = welded_vertex(asset, i);
     if (w.mesh < 0 || w.vertex < 0)
@@ -83,7 +86,8 @@ SourceSets resolve_sources(const Asset& asset, const BakeSettings& settings, con
       sets.per_cloud[best_cloud].push_back(best_row);
       continue;
     }
-    if (best_mesh < 0) throw Error(file + ": --source-point: the asset has no vertex on a triangle");
+    if (best_mesh < 0)
+      throw Error(file + ": --source-point: the asset has no vertex on a triangle");
     sets.per_mesh[best_mesh].push_back(best_vertex);
   }
   if (settings.source_boundary) {
@@ -93,7 +97,9 @@ SourceSets resolve_sources(const Asset& asset, const BakeSettings& settings, con
       sets.per_mesh[m].insert(sets.per_mesh[m].end(), b.begin(), b.end());
       boundary = boundary || !b.empty();
     }
-    if (!boundary) throw Error(file + ": --source-boundary: the surface is closed (it has no boundary vertices)");
+    if (!boundary)
+      throw Error(file +
+                  ": --source-boundary: the surface is closed (it has no boundary vertices)");
   }
   if (!settings.source_attribute.empty()) {
     // On triangle primitives and, with clouds, on POINTS primitives (a painted mask on a scan).
@@ -125,7 +131,8 @@ SourceSets resolve_sources(const Asset& asset, const BakeSettings& settings, con
       }
     }
     if (!marked)
-      throw Error(file + ": --source-attribute " + settings.source_attribute + ": no vertex has a value above 0.5");
+      throw Error(file + ": --source-attribute " + settings.source_attribute +
+                  ": no vertex has a value above 0.5");
   }
   if (settings.source_per_part && !settings.as_points) {
     // Clouds get theirs from their neighbourhoods (cloud_ag_map), which are not built yet.
@@ -148,13 +155,14 @@ SourceSets resolve_sources(const Asset& asset, const BakeSettings& settings, con
     any = any || !list.empty();
   }
   if (!any)
-    throw Error(file + ": no source vertex: give --source-vertex, --source-point, --source-boundary, "
-                       "--source-attribute or --source-per-part");
+    throw Error(file +
+                ": no source vertex: give --source-vertex, --source-point, --source-boundary, "
+                "--source-attribute or --source-per-part");
   return sets;
 }
 
-PathQueries resolve_path_queries(const Asset& asset, const BakeSettings& settings, const SourceSets& sources,
-                                 const std::vector<GltfCloud>& clouds) {
+PathQueries resolve_path_queries(const Asset& asset, const BakeSettings& settings,
+                                 const SourceSets& sources, const std::vector<GltfCloud>& clouds) {
   PathQueries q;
   q.per_mesh.resize(asset.meshes.size());
   q.per_cloud.resize(clouds.size());
@@ -164,8 +172,10 @@ PathQueries resolve_path_queries(const Asset& asset, const BakeSettings& setting
   for (long long i : settings.path_from) {
     if (i >= asset.input_vertex_count && i < asset.input_vertex_count + points) {
       const CloudRow r = cloud_row(asset, clouds, i - asset.input_vertex_count);
-      if (r.cloud < 0 || sources.per_cloud.size() != clouds.size() || sources.per_cloud[r.cloud].empty())
-        throw Error(file + ": --path-from " + std::to_string(i) + ": no source lies on its point cloud " +
+      if (r.cloud < 0 || sources.per_cloud.size() != clouds.size() ||
+          sources.per_cloud[r.cloud].empty())
+        throw Error(file + ": --path-from " + std::to_string(i) +
+                    ": no source lies on its point cloud " +
                     (r.cloud < 0 ? std::string("?") : clouds[r.cloud].name));
       q.per_cloud[r.cloud].push_back(r.row);
       continue;
@@ -173,14 +183,17 @@ PathQueries resolve_path_queries(const Asset& asset, const BakeSettings& setting
     const WeldedVertex w = welded_vertex(asset, i);
     if (w.mesh < 0 || w.vertex < 0) {
       if (points > 0)
-        throw Error(file + ": --path-from " + std::to_string(i) + " is neither a vertex on a triangle nor a point (the asset has " +
-                    std::to_string(asset.input_vertex_count) + " triangle vertices, then " + std::to_string(points) +
-                    " points, numbered from 0)");
-      throw Error(file + ": --path-from " + std::to_string(i) + " is not a vertex on a triangle (the asset has " +
+        throw Error(file + ": --path-from " + std::to_string(i) +
+                    " is neither a vertex on a triangle nor a point (the asset has " +
+                    std::to_string(asset.input_vertex_count) + " triangle vertices, then " +
+                    std::to_string(points) + " points, numbered from 0)");
+      throw Error(file + ": --path-from " + std::to_string(i) +
+                  " is not a vertex on a triangle (the asset has " +
                   std::to_string(asset.input_vertex_count) + " vertices)");
     }
     if (sources.per_mesh[w.mesh].empty())
-      throw Error(file + ": --path-from " + std::to_string(i) + ": no source lies on its mesh " + asset.meshes[w.mesh].name);
+      throw Error(file + ": --path-from " + std::to_string(i) + ": no source lies on its mesh " +
+                  asset.meshes[w.mesh].name);
     q.per_mesh[w.mesh].push_back(w.vertex);
   }
   return q;

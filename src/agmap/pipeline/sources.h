@@ -10,8 +10,10 @@
 namespace agmap {
 
 struct SourceSets {
-  std::vector<std::vector<int>> per_mesh;  // welded source vertices, one list per asset.meshes entry
-  std::vector<std::vector<int>> per_cloud; // rows of GltfCloud::P, one list per cloud (when clouds are given)
+  std::vector<std::vector<int>>
+      per_mesh;  // welded source vertices, one list per asset.meshes entry
+  std::vector<std::vector<int>>
+      per_cloud;  // rows of GltfCloud::P, one list per cloud (when clouds are given)
 };
 
 // Throws agmap::Error naming the input when no source is given or one is out of range. With
@@ -23,8 +25,9 @@ struct SourceSets {
 SourceSets resolve_sources(const Asset& asset, const BakeSettings& settings,
                            const std::vector<GltfCloud>* clouds = nullptr);
 
-// --path-from, by surface: welded vertices per asset.meshes entry and rows of GltfCloud::P per cloud.
-// Numbers are the input numbering (triangle vertices, then points, as --source-vertex and inspect).
+// --path-from, by surface: welded vertices per asset.meshes entry and rows of GltfCloud::P per
+// cloud. Numbers are the input numbering (triangle vertices, then points, as --source-vertex and
+// inspect).
 struct PathQueries {
   std::vector<std::vector<int>> per_mesh;
   std::vector<std::vector<int>> per_cloud;
@@ -32,8 +35,8 @@ struct PathQueries {
 
 // Throws agmap::Error naming the input for a number that is neither a vertex on a triangle nor a
 // point, and for one whose mesh or cloud has no source (its map is unreached there).
-PathQueries resolve_path_queries(const Asset& asset, const BakeSettings& settings, const SourceSets& sources,
-                                 const std::vector<GltfCloud>& clouds);
+PathQueries resolve_path_queries(const Asset& asset, const BakeSettings& settings,
+                                 const SourceSets& sources, const std::vector<GltfCloud>& clouds);
 
 // The mesh and welded vertex of an input vertex (the numbering --source-vertex uses).
 struct WeldedVertex {

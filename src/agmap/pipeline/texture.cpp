@@ -39,15 +39,20 @@ json number_or_null(double x) { return std::isfinite(x) ? json(x) : json(); }
 // The atlas's corner UVs for each input triangle of each primitive, found through the welded face
 // the triangle became (same welded corners, either orientation). Triangles the loader dropped as
 // degenerate take, per corner, a UV its welded vertex has elsewhere, so they add no vertex copies.
-std::vector<Eigen::MatrixX2d> atlas_corner_uvs(const MeshSurface& m, const MeshUV& tris, const UVAtlas& atlas) {
+std::vector<Eigen::MatrixX2d> atlas_corner_uvs(const MeshSurface& m, const MeshUV& tris,
+                                               const UVAtlas& atlas) {
   const RowMatrixX3i& F = m.surface.F;
-  std::map<std::array<int, 3>, std::pair<int, int>> face_of;  // rotated welded corners -> (face, rotation)
+  std::map<std::array<int, 3>, std::pair<int, int>>
+      face_of;  // rotated welded corners -> (face, rotation)
   for (int f = 0; f < F.rows(); ++f)
-    for (int r = 0; r < 3; ++r) face_of.emplace(std::array<int, 3>{F(f, r), F(f, (r + 1) % 3), F(f, (r + 2) % 3)}, std::make_pair(f, r));
+    for (int r = 0; r < 3; ++r)
+      face_of.emplace(std::array<int, 3>{F(f, r), F(f, (r + 1) % 3), F(f, (r + 2) % 3)},
+                      std::make_pair(f, r));
   Eigen::MatrixX2d vertex_uv = Eigen::MatrixX2d::Zero(m.surface.V.rows(), 2);
   std::vector<char> has(m.surface.V.rows(), 0);
   for (int c = 0; c < 3 * F.rows(); ++c)
-    if (!has[F(c / 3, c % 3)]) has[F(c / 3, c % 3)] = 1, vertex_uv.row(F(c / 3, c % 3)) = atlas.uv.row(c);
+    if (!has[F(c / 3, c % 3)])
+      has[F(c / 3, c % 3)] = 1, vertex_uv.row(F(c / 3, c % 3)) = atlas.uv.row(c);
   std::vector<Eigen::MatrixX2d> out;
   for (size_t p = 0; p < tris.primitives.size(); ++p) {
     const RowMatrixX3i& T = tris.primitives[p].triangles;
@@ -65,10 +70,12 @@ std::vector<Eigen::MatrixX2d> atlas_corner_uvs(const MeshSurface& m, const MeshU
       for (int k = 0; k < 3; ++k) {
         if (it != face_of.end()) {
           const auto [f, r] = it->second;
-          const int kk = reversed ? (k == 0 ? 0 : 3 - k) : k;  // position of corner k in {w0, w2, w1}
+          const int kk =
+              reversed ? (k == 0 ? 0 : 3 - k) : k;  // position of corner k in {w0, w2, w1}
           uv.row(3 * t + k) = atlas.uv.row(3 * f + (kk + r) % 3);
         } else {
-          uv.row(3 * t + k) = w[k] >= 0 ? Eigen::RowVector2d(vertex_uv.row(w[k])) : Eigen::RowVector2d(0, 0);
+          uv.row(3 * t + k) =
+              w[k] >= 0 ? Eigen::RowVector2d(vertex_uv.row(w[k])) : Eigen::RowVector2d(0, 0);
         }
       }
     }
@@ -86,7 +93,8 @@ std::vector<unsigned char> png_bytes(const Texture& texture, const std::string& 
     throw Error(near + ": cannot make the embedded PNG: " + e.what());
   }
   std::ifstream in(tmp, std::ios::binary);
-  std::vector<unsigned char> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::vector<unsigned char> bytes((std::istreambuf_iterator<char>(in)),
+                                   std::istreambuf_iterator<char>());
   in.close();
   std::error_code ec;
   fs::remove(tmp, ec);
@@ -102,24 +110,31 @@ void check_texture_settings(const BakeSettings& s) {
     if (e != ".exr" && e != ".png" && e != ".tif" && e != ".tiff")
       throw Error(s.texture + ": --texture must end in .exr, .png, .tif or .tiff");
   }
-  if (!s.preview.empty() && lower_extension(s.preview) != ".png") throw Error(s.preview + ": --preview must end in .png");
+  if (!s.preview.empty() && lower_extension(s.preview) != ".png")
+    throw Error(s.preview + ": --preview must end in .png");
   if (!wants_texture(s)) return;
   if (s.texture_size < 1 || s.texture_size > 16384)
-    throw Error(s.input + ": --texture-size " + std::to_string(s.texture_size) + " is out of range (1 to 16384)");
+    throw Error(s.input + ": --texture-size " + std::to_string(s.texture_size) +
+                " is out of range (1 to 16384)");
   if (s.padding < 0) throw Error(s.input + ": --padding must not be negative");
   if (s.uv_set < 0) throw Error(s.input + ": --uv-set must not be negative");
-  if (!s.texture.empty() && !s.preview.empty() && fs::path(s.texture).lexically_normal() == fs::path(s.preview).lexically_normal())
+  if (!s.texture.empty() && !s.preview.empty() &&
+      fs::path(s.texture).lexically_normal() == fs::path(s.preview).lexically_normal())
     throw Error(s.preview + ": --preview and --texture name the same file");
 }
 
 std::string texture_path(const std::string& path, int mesh) {
   if (mesh == 0) return path;
   const fs::path p(path);
-  return (p.parent_path() / (p.stem().string() + "_" + std::to_string(mesh) + p.extension().string())).string();
+  return (p.parent_path() /
+          (p.stem().string() + "_" + std::to_string(mesh) + p.extension().string()))
+      .string();
 }
 
-json bake_textures(const BakeSettings& settings, const Asset& asset, const std::vector<std::vector<double>>& distances,
-                   std::vector<MeshOutputs>& outputs, WriteOptions& write_options, OutputFiles& files) {
+json bake_textures(const BakeSettings& settings, const Asset& asset,
+                   const std::vector<std::vector<double>>& distances,
+                   std::vector<MeshOutputs>& outputs, WriteOptions& write_options,
+                   OutputFiles& files) {
   check_texture_settings(settings);
   if (distances.size() != asset.meshes.size() || outputs.size() != asset.meshes.size())
     throw Error(settings.input + ": bake_textures: one map and one output per mesh are needed");
@@ -144,15 +159,20 @@ json bake_textures(const BakeSettings& settings, const Asset& asset, const std::
       for (const PrimitiveUV& p : input.primitives) rows += p.corner_uv.rows();
       all_uv.resize(rows, 2);
       rows = 0;
-      for (const PrimitiveUV& p : input.primitives) all_uv.middleRows(rows, p.corner_uv.rows()) = p.corner_uv, rows += p.corner_uv.rows();
+      for (const PrimitiveUV& p : input.primitives)
+        all_uv.middleRows(rows, p.corner_uv.rows()) = p.corner_uv, rows += p.corner_uv.rows();
       const double tol = 1e-6;
-      const bool inside = all_uv.size() == 0 || (all_uv.minCoeff() >= -tol && all_uv.maxCoeff() <= 1 + tol);
+      const bool inside =
+          all_uv.size() == 0 || (all_uv.minCoeff() >= -tol && all_uv.maxCoeff() <= 1 + tol);
       const UVOverlap overlap = uv_overlap(all_uv);
-      r["overlap"] = {{"pairs", overlap.pair_count}, {"triangles", overlap.triangle_count}, {"area", overlap.area},
+      r["overlap"] = {{"pairs", overlap.pair_count},
+                      {"triangles", overlap.triangle_count},
+                      {"area", overlap.area},
                       {"ignored_below", kIgnoredUVOverlapArea}};
       if (overlap.area > kIgnoredUVOverlapArea)
-        reason = "TEXCOORD_" + std::to_string(settings.uv_set) + " overlaps itself (" + std::to_string(overlap.pair_count) +
-                 " triangle pairs, area " + std::to_string(overlap.area) + ")";
+        reason = "TEXCOORD_" + std::to_string(settings.uv_set) + " overlaps itself (" +
+                 std::to_string(overlap.pair_count) + " triangle pairs, area " +
+                 std::to_string(overlap.area) + ")";
       else if (!inside)
         reason = "TEXCOORD_" + std::to_string(settings.uv_set) + " reaches outside the unit square";
     }
@@ -167,7 +187,8 @@ json bake_textures(const BakeSettings& settings, const Asset& asset, const std::
         t.uv = pu.corner_uv;
         t.value.resize(pu.corner_uv.rows());
         for (Eigen::Index c = 0; c < pu.corner_uv.rows(); ++c) {
-          const int w = m.welded_of_input[m.primitives[p].first_input_vertex + pu.triangles(c / 3, c % 3)];
+          const int w =
+              m.welded_of_input[m.primitives[p].first_input_vertex + pu.triangles(c / 3, c % 3)];
           t.value[c] = w >= 0 ? u[w] : std::numeric_limits<double>::quiet_NaN();
         }
         append_uv_triangles(triangles, t);
@@ -182,7 +203,8 @@ json bake_textures(const BakeSettings& settings, const Asset& asset, const std::
       try {
         atlas = uv_atlas(m.surface, aopt);
       } catch (const Error& e) {
-        throw Error(settings.input + ": UV atlas of " + (m.name.empty() ? "mesh " + std::to_string(m.mesh) : m.name) + ": " + e.what());
+        throw Error(settings.input + ": UV atlas of " +
+                    (m.name.empty() ? "mesh " + std::to_string(m.mesh) : m.name) + ": " + e.what());
       }
       triangles = uv_triangles(m.surface.F, atlas.uv, u);
       // The new set: the first TEXCOORD index no primitive of the mesh uses.
@@ -190,7 +212,8 @@ json bake_textures(const BakeSettings& settings, const Asset& asset, const std::
       uv_set = 0;
       while (true) {
         bool free = true;
-        for (const PrimitiveUV& p : mesh_uv(asset, static_cast<int>(mi), uv_set).primitives) free = free && p.corner_uv.rows() == 0;
+        for (const PrimitiveUV& p : mesh_uv(asset, static_cast<int>(mi), uv_set).primitives)
+          free = free && p.corner_uv.rows() == 0;
         if (free) break;
         ++uv_set;
       }
@@ -199,7 +222,9 @@ json bake_textures(const BakeSettings& settings, const Asset& asset, const std::
       nuv.corner_uv = atlas_corner_uvs(m, tris, atlas);
       int added = 0;
       for (size_t p = 0; p < tris.primitives.size(); ++p)
-        added += uv_copy_split(tris.primitives[p].triangles, nuv.corner_uv[p], m.primitives[p].vertex_count).added;
+        added += uv_copy_split(tris.primitives[p].triangles, nuv.corner_uv[p],
+                               m.primitives[p].vertex_count)
+                     .added;
       const UVDistortion& d = atlas.distortion;
       r["atlas"] = {{"charts", atlas.charts.size()},
                     {"stretch_l2", d.stretch_l2},

@@ -2,10 +2,9 @@
 // UV atlas agmap makes when there is none or it overlaps), with gutters, written as a texture
 // file, a colour-mapped preview, and/or an image embedded in the output glTF.
 #pragma once
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "agmap/io/asset.h"
 #include "agmap/pipeline/outputs.h"
@@ -37,7 +36,8 @@ constexpr double kIgnoredUVOverlapArea = 1e-6;
 // Out: a JSON array, one object per mesh (uv_set, uv_source, overlap, atlas figures, range,
 // files), also stored (without folders) in write_options.extras["textures"].
 nlohmann::json bake_textures(const BakeSettings& settings, const Asset& asset,
-                             const std::vector<std::vector<double>>& distances, std::vector<MeshOutputs>& outputs,
-                             WriteOptions& write_options, OutputFiles& files);
+                             const std::vector<std::vector<double>>& distances,
+                             std::vector<MeshOutputs>& outputs, WriteOptions& write_options,
+                             OutputFiles& files);
 
 }  // namespace agmap

@@ -22,7 +22,7 @@ struct AGMapSolver::Impl {
   Adjacency adjacency;
   Neighbourhoods neighbourhoods;
   FrontChords chords;  // ti
-  double h_edge = 0;  // ts: the longest mesh edge
+  double h_edge = 0;   // ts: the longest mesh edge
   double gamma = 1;
   double preprocess_seconds = 0;
 };
@@ -35,8 +35,8 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 
 void check_rows(const char* what, long rows, long nv) {
   if (rows != nv)
-    throw Error(std::string("solver: speed field ") + what + " has " + std::to_string(rows) + " rows, the surface " +
-                std::to_string(nv) + " vertices");
+    throw Error(std::string("solver: speed field ") + what + " has " + std::to_string(rows) +
+                " rows, the surface " + std::to_string(nv) + " vertices");
 }
 
 }  // namespace
@@ -72,25 +72,28 @@ void check_neighbourhoods(const Surface& surface, Neighbourhoods& nb) {
       throw Error("solver: neighbourhood offsets decrease at row " + std::to_string(v));
     for (int k = nb.offsets[v]; k < nb.offsets[v + 1]; ++k)
       if (nb.index[k] < 0 || nb.index[k] >= nv || nb.index[k] == v)
-        throw Error("solver: neighbourhood row " + std::to_string(v) + " holds " + std::to_string(nb.index[k]) +
-                    " (out of range or the vertex itself)");
+        throw Error("solver: neighbourhood row " + std::to_string(v) + " holds " +
+                    std::to_string(nb.index[k]) + " (out of range or the vertex itself)");
   }
   if (nb.radius.empty()) {
     nb.radius.assign(nv, 0.0);
     for (long v = 0; v < nv; ++v)
       for (int k = nb.offsets[v]; k < nb.offsets[v + 1]; ++k)
-        nb.radius[v] = std::max(nb.radius[v], (surface.V.row(v) - surface.V.row(nb.index[k])).norm());
+        nb.radius[v] =
+            std::max(nb.radius[v], (surface.V.row(v) - surface.V.row(nb.index[k])).norm());
   }
   if (long(nb.radius.size()) != nv)
-    throw Error("solver: neighbourhood radius has " + std::to_string(nb.radius.size()) + " entries, the surface " +
-                std::to_string(nv) + " vertices");
-  if (!nb.near_boundary.empty() && long(nb.near_boundary.size()) != nv)
-    throw Error("solver: neighbourhood near_boundary has " + std::to_string(nb.near_boundary.size()) +
+    throw Error("solver: neighbourhood radius has " + std::to_string(nb.radius.size()) +
                 " entries, the surface " + std::to_string(nv) + " vertices");
+  if (!nb.near_boundary.empty() && long(nb.near_boundary.size()) != nv)
+    throw Error("solver: neighbourhood near_boundary has " +
+                std::to_string(nb.near_boundary.size()) + " entries, the surface " +
+                std::to_string(nv) + " vertices");
   double h_max = 0, h_min = std::numeric_limits<double>::infinity();
   for (long v = 0; v < nv; ++v) {
     if (!(nb.radius[v] >= 0) || !std::isfinite(nb.radius[v]))
-      throw Error("solver: neighbourhood radius of vertex " + std::to_string(v) + " is not a finite non-negative number");
+      throw Error("solver: neighbourhood radius of vertex " + std::to_string(v) +
+                  " is not a finite non-negative number");
     if (nb.count(int(v)) == 0) continue;
     h_max = std::max(h_max, nb.radius[v]);
     h_min = std::min(h_min, nb.radius[v]);
@@ -101,12 +104,13 @@ void check_neighbourhoods(const Surface& surface, Neighbourhoods& nb) {
 
 }  // namespace
 
-AGMapSolver::AGMapSolver(const Surface& surface, const SpeedField& speed, Neighbourhoods neighbourhoods,
-                         const SolverOptions& options)
+AGMapSolver::AGMapSolver(const Surface& surface, const SpeedField& speed,
+                         Neighbourhoods neighbourhoods, const SolverOptions& options)
     : impl_(std::make_unique<Impl>()) {
   const auto t0 = std::chrono::steady_clock::now();
   if (options.kind != SolverKind::ti)
-    throw Error("solver: precomputed neighbourhoods are for the TI solver; TS needs the mesh's triangles");
+    throw Error(
+        "solver: precomputed neighbourhoods are for the TI solver; TS needs the mesh's triangles");
   check_speed(surface, speed);
   check_neighbourhoods(surface, neighbourhoods);
   Impl& m = *impl_;
@@ -119,13 +123,15 @@ AGMapSolver::AGMapSolver(const Surface& surface, const SpeedField& speed, Neighb
   m.preprocess_seconds = seconds_since(t0);
 }
 
-AGMapSolver::AGMapSolver(const Surface& surface, const SpeedField& speed, const SolverOptions& options)
+AGMapSolver::AGMapSolver(const Surface& surface, const SpeedField& speed,
+                         const SolverOptions& options)
     : impl_(std::make_unique<Impl>()) {
   const auto t0 = std::chrono::steady_clock::now();
   const long nv = long(surface.V.rows());
   check_speed(surface, speed);
   if (options.kind == SolverKind::ts && surface.F.rows() == 0 && nv > 0)
-    throw Error("solver: the TS solver needs triangles; the surface has none (use ti for point clouds)");
+    throw Error(
+        "solver: the TS solver needs triangles; the surface has none (use ti for point clouds)");
   Impl& m = *impl_;
   m.surface = &surface;
   m.speed = &speed;
@@ -161,12 +167,13 @@ AGMap AGMapSolver::solve(const std::vector<int>& sources) const {
   if (sources.empty()) throw Error("solver: no source vertices given");
   for (int s : sources)
     if (s < 0 || s >= nv)
-      throw Error("solver: source vertex " + std::to_string(s) + " is out of range (the surface has " +
-                  std::to_string(nv) + " vertices)");
+      throw Error("solver: source vertex " + std::to_string(s) +
+                  " is out of range (the surface has " + std::to_string(nv) + " vertices)");
   const auto t0 = std::chrono::steady_clock::now();
   AGMap out;
   if (m.options.kind == SolverKind::ti)
-    detail::march_ti(*m.surface, *m.speed, m.neighbourhoods, m.chords, sources, m.gamma, m.options, out);
+    detail::march_ti(*m.surface, *m.speed, m.neighbourhoods, m.chords, sources, m.gamma, m.options,
+                     out);
   else
     detail::march_ts(*m.surface, *m.speed, m.adjacency, m.h_edge, sources, m.gamma, m.options, out);
   SolveStats& st = out.stats;

@@ -24,7 +24,12 @@ enum class SolverKind { ti, ts };
 //   arc_length (default): the chord lengthened to the circular arc between the two vertices'
 //     normals, (theta / 2) / sin(theta / 2) for the angle theta between them: exact on spheres
 //     and on a plane, where all three agree.
-enum class TangentProjection { arc_length, chord_length, orthogonal, length_preserving = chord_length };
+enum class TangentProjection {
+  arc_length,
+  chord_length,
+  orthogonal,
+  length_preserving = chord_length
+};
 
 struct SolverOptions {
   SolverKind kind = SolverKind::ti;
@@ -65,34 +70,34 @@ struct SolverOptions {
 };
 
 struct SolveStats {
-  double h_max = 0, h_min = 0;         // neighbourhood radii (eq. 4)
-  double gamma = 1;                    // anisotropy ratio f2 / f1 used for the near front
+  double h_max = 0, h_min = 0;  // neighbourhood radii (eq. 4)
+  double gamma = 1;             // anisotropy ratio f2 / f1 used for the near front
   double mean_neighbours = 0;
   int max_neighbours = 0;
-  double mean_near_front = 0;          // segments evaluated per update: eq. (5) evaluations a
-                                       // reached vertex received before acceptance (its |NF(x)|
-                                       // accumulated over the march), mean over vertices
-  int max_near_front = 0;              // the same, maximum over vertices
-  double preprocess_seconds = 0;       // neighbourhoods and other per-surface work
-  double solve_seconds = 0;            // the Dijkstra-shaped main loop
-  long long updates = 0;               // eq. (5) evaluations
-  long long pruned_updates = 0;        // of those, settled by the f2 lower bound (segment_update.h)
-                                       // without the full minimiser: they could not lower u
-  double mean_update_region = 0;       // non-accepted vertices re-evaluated per acceptance
-  double mean_candidates = 0;          // ti: vertices per candidate set C_jk
-  long front_segments = 0;             // ti: AF segments created; ts: AF edges used
-  double mean_chords = 0;              // ti: front chords applied per acceptance (front_chords.h)
-  long long fallback_accepts = 0;      // ti: vertices accepted with a tentative time that no
-                                       // live candidate set held (pockets where fronts met)
+  double mean_near_front = 0;      // segments evaluated per update: eq. (5) evaluations a
+                                   // reached vertex received before acceptance (its |NF(x)|
+                                   // accumulated over the march), mean over vertices
+  int max_near_front = 0;          // the same, maximum over vertices
+  double preprocess_seconds = 0;   // neighbourhoods and other per-surface work
+  double solve_seconds = 0;        // the Dijkstra-shaped main loop
+  long long updates = 0;           // eq. (5) evaluations
+  long long pruned_updates = 0;    // of those, settled by the f2 lower bound (segment_update.h)
+                                   // without the full minimiser: they could not lower u
+  double mean_update_region = 0;   // non-accepted vertices re-evaluated per acceptance
+  double mean_candidates = 0;      // ti: vertices per candidate set C_jk
+  long front_segments = 0;         // ti: AF segments created; ts: AF edges used
+  double mean_chords = 0;          // ti: front chords applied per acceptance (front_chords.h)
+  long long fallback_accepts = 0;  // ti: vertices accepted with a tentative time that no
+                                   // live candidate set held (pockets where fronts met)
 };
 
 struct AGMap {
-  std::vector<double> distance;        // #V arrival times; +inf where no source reaches
-  RowMatrixX3d direction;              // #V x 3 characteristic direction: the unit tangent a at x
-                                       // pointing back upwind (toward the source side); 0 at sources
-                                       // and unreached vertices
-  std::vector<int> source_label;       // #V index into `sources` of the source whose front reached
-                                       // the vertex (for the medial axis); -1 where unreached
+  std::vector<double> distance;   // #V arrival times; +inf where no source reaches
+  RowMatrixX3d direction;         // #V x 3 characteristic direction: the unit tangent a at x
+                                  // pointing back upwind (toward the source side); 0 at sources
+                                  // and unreached vertices
+  std::vector<int> source_label;  // #V index into `sources` of the source whose front reached
+                                  // the vertex (for the medial axis); -1 where unreached
   SolveStats stats;
 };
 

@@ -2,27 +2,30 @@
 // centre (only those can lie in the ball).
 #include "agmap/solver/front_chords.h"
 
-#include <algorithm>
-#include <cmath>
-
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
+#include <algorithm>
+#include <cmath>
+
 namespace agmap {
 
-FrontChords front_chords(const Surface& surface, const Neighbourhoods& nb, const FrontChordOptions& options,
-                         const RowMatrixX3d* normals) {
+FrontChords front_chords(const Surface& surface, const Neighbourhoods& nb,
+                         const FrontChordOptions& options, const RowMatrixX3d* normals) {
   FrontChords out;
   const int nv = int(surface.V.rows());
   if (!(options.clearance > 0) || nb.offsets.size() != size_t(nv) + 1) return out;
   const double* V = surface.V.data();
   const double c2 = std::min(1.0, options.clearance) * std::min(1.0, options.clearance);
-  const double max_spacings = surface.F.rows() > 0 ? options.max_spacings : options.cloud_max_spacings;
+  const double max_spacings =
+      surface.F.rows() > 0 ? options.max_spacings : options.cloud_max_spacings;
   const bool limit = max_spacings > 0 && nb.spacing.size() == size_t(nv);
-  const double* N = normals && normals->rows() == nv && options.max_normal_angle > 0 ? normals->data() : nullptr;
+  const double* N =
+      normals && normals->rows() == nv && options.max_normal_angle > 0 ? normals->data() : nullptr;
   const double min_cos = std::cos(options.max_normal_angle);
   auto d2 = [V](int a, int b) {
-    const double x = V[3 * a] - V[3 * b], y = V[3 * a + 1] - V[3 * b + 1], z = V[3 * a + 2] - V[3 * b + 2];
+    const double x = V[3 * a] - V[3 * b], y = V[3 * a + 1] - V[3 * b + 1],
+                 z = V[3 * a + 2] - V[3 * b + 2];
     return x * x + y * y + z * z;
   };
   // Two passes over the rows, count then fill, so the compressed rows need no merge and each row
@@ -31,7 +34,9 @@ FrontChords front_chords(const Surface& surface, const Neighbourhoods& nb, const
     for (const int* p = nb.begin(x); p != nb.end(x); ++p) {
       const int y = *p;
       const double l2 = d2(x, y);
-      if (N && N[3 * x] * N[3 * y] + N[3 * x + 1] * N[3 * y + 1] + N[3 * x + 2] * N[3 * y + 2] < min_cos) continue;
+      if (N &&
+          N[3 * x] * N[3 * y] + N[3 * x + 1] * N[3 * y + 1] + N[3 * x + 2] * N[3 * y + 2] < min_cos)
+        continue;
       if (limit) {
         // The smaller end's spacing: where density changes (the Duck) a chord measured by its
         // coarse end spans several of its fine end's faces (Duck 1.28% -> 1.20% at 2 spacings).

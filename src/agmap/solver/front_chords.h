@@ -24,7 +24,7 @@
 namespace agmap {
 
 struct FrontChordOptions {
-  double clearance = 0.75;        // the empty ball's radius over |x y| / 2, in (0, 1]; 0: no chords
+  double clearance = 0.75;  // the empty ball's radius over |x y| / 2, in (0, 1]; 0: no chords
   // chords no longer than this many local sample spacings (Neighbourhoods::spacing, the smaller
   // of the two ends'); 0 or no spacings: any length (the empty ball still bounds it)
   double max_spacings = 2.5;
@@ -50,6 +50,7 @@ struct FrontChords {
 // Computed in parallel; the result does not depend on the number of threads. Rows need not be
 // sorted. surface.V is read; faces are not.
 FrontChords front_chords(const Surface& surface, const Neighbourhoods& neighbourhoods,
-                         const FrontChordOptions& options = {}, const RowMatrixX3d* normals = nullptr);
+                         const FrontChordOptions& options = {},
+                         const RowMatrixX3d* normals = nullptr);
 
 }  // namespace agmap

@@ -32,24 +32,32 @@ struct March {
   // ti on meshes: Neighbourhoods::spacing, whose sqrt(2 / sqrt 3) multiple is the expected edge
   // length at each vertex (see project()); null: the plain arc factor, as on point clouds.
   const double* spacing = nullptr;
-  std::vector<double>& u;             // tentative, then final arrival times (the output's)
-  std::vector<unsigned char> state;   // kFar / kConsidered / kAccepted
-  std::vector<int>& label;            // source index or -1 (the output's)
-  double* dir;                        // 3 per vertex, world upwind direction (the output's)
-  std::vector<int> nf_count;          // segments evaluated for each vertex: its |NF(x)| over time
-  std::vector<double> f_top;          // speed_max per vertex: the bound eq. (5)'s pruning uses
-  long long pruned = 0;               // updates settled by that bound
-  bool prune = true;                  // SolverOptions::prune
-  bool scan_minimiser = false;        // SolverOptions::scan_minimiser
+  std::vector<double>& u;            // tentative, then final arrival times (the output's)
+  std::vector<unsigned char> state;  // kFar / kConsidered / kAccepted
+  std::vector<int>& label;           // source index or -1 (the output's)
+  double* dir;                       // 3 per vertex, world upwind direction (the output's)
+  std::vector<int> nf_count;         // segments evaluated for each vertex: its |NF(x)| over time
+  std::vector<double> f_top;         // speed_max per vertex: the bound eq. (5)'s pruning uses
+  long long pruned = 0;              // updates settled by that bound
+  bool prune = true;                 // SolverOptions::prune
+  bool scan_minimiser = false;       // SolverOptions::scan_minimiser
   std::vector<std::pair<double, int>> heap;  // min-heap by time; stale entries skipped on pop
   long long updates = 0;
 
   // Writes into out.distance, out.source_label and out.direction, sized here.
   March(const Surface& s, const SpeedField& f, TangentProjection projection, AGMap& out)
-      : V(s.V.data()), e1(f.e1.data()), e2(f.e2.data()), field(&f), n(int(s.V.rows())),
+      : V(s.V.data()),
+        e1(f.e1.data()),
+        e2(f.e2.data()),
+        field(&f),
+        n(int(s.V.rows())),
         keep_length(projection != TangentProjection::orthogonal),
         arc_length(projection == TangentProjection::arc_length),
-        u(out.distance), state(n, kFar), label(out.source_label), dir(nullptr), nf_count(n, 0) {
+        u(out.distance),
+        state(n, kFar),
+        label(out.source_label),
+        dir(nullptr),
+        nf_count(n, 0) {
     u.assign(n, std::numeric_limits<double>::infinity());
     label.assign(n, -1);
     out.direction.setZero(n, 3);
@@ -65,13 +73,15 @@ struct March {
   // spacings) away, so on curved surfaces that bias accumulates along the march.
   // The plain orthogonal projection of (p - x) onto x's tangent plane, in x's frame.
   void project_plane(int x, int p, double out[2]) const {
-    const double d0 = V[3 * p] - V[3 * x], d1 = V[3 * p + 1] - V[3 * x + 1], d2 = V[3 * p + 2] - V[3 * x + 2];
+    const double d0 = V[3 * p] - V[3 * x], d1 = V[3 * p + 1] - V[3 * x + 1],
+                 d2 = V[3 * p + 2] - V[3 * x + 2];
     out[0] = d0 * e1[3 * x] + d1 * e1[3 * x + 1] + d2 * e1[3 * x + 2];
     out[1] = d0 * e2[3 * x] + d1 * e2[3 * x + 1] + d2 * e2[3 * x + 2];
   }
 
   void project(int x, int p, double out[2]) const {
-    const double d0 = V[3 * p] - V[3 * x], d1 = V[3 * p + 1] - V[3 * x + 1], d2 = V[3 * p + 2] - V[3 * x + 2];
+    const double d0 = V[3 * p] - V[3 * x], d1 = V[3 * p + 1] - V[3 * x + 1],
+                 d2 = V[3 * p + 2] - V[3 * x + 2];
     out[0] = d0 * e1[3 * x] + d1 * e1[3 * x + 1] + d2 * e1[3 * x + 2];
     out[1] = d0 * e2[3 * x] + d1 * e2[3 * x + 1] + d2 * e2[3 * x + 2];
     if (keep_length) {
@@ -81,9 +91,9 @@ struct March {
         if (arc_length) {
           // On a mesh the surface is the polyhedron, whose geodesic between x and p runs over
           // chords of about one edge e, not along the arc: an inscribed polygon of edge e on
-          // curvature radius R is d (1 - e^2 / 24 R^2) long against the chord's d (1 - d^2 / 24 R^2)
-          // and the arc's d, so it lies the fraction 1 - (e / d)^2 of the way from chord to arc
-          // (0 for a one-ring neighbour, which the mesh joins by a straight edge). e comes from
+          // curvature radius R is d (1 - e^2 / 24 R^2) long against the chord's d (1 - d^2 / 24
+          // R^2) and the arc's d, so it lies the fraction 1 - (e / d)^2 of the way from chord to
+          // arc (0 for a one-ring neighbour, which the mesh joins by a straight edge). e comes from
           // the sample spacing (triangulation-invariant): an equilateral triangulation with s^2
           // per vertex has e = s sqrt(2 / sqrt 3).
           double w = 1;
@@ -104,7 +114,8 @@ struct March {
   // for great circles, 1 on a plane, and it does not depend on the triangulation.
   double arc_factor(int x, int p) const {
     const double* N = field->normal.data();
-    const double c = N[3 * x] * N[3 * p] + N[3 * x + 1] * N[3 * p + 1] + N[3 * x + 2] * N[3 * p + 2];
+    const double c =
+        N[3 * x] * N[3 * p] + N[3 * x + 1] * N[3 * p + 1] + N[3 * x + 2] * N[3 * p + 2];
     const double r2 = std::max(0.0, 0.5 * (1 - c));
     if (r2 < 0.0625)  // r < 1/4: the series to r^6 is within 1e-6 of asin(r) / r
       return 1 + r2 * (1.0 / 6 + r2 * (3.0 / 40 + r2 * (5.0 / 112)));
@@ -113,7 +124,8 @@ struct March {
   }
 
   double dist2(int a, int b) const {
-    const double d0 = V[3 * a] - V[3 * b], d1 = V[3 * a + 1] - V[3 * b + 1], d2 = V[3 * a + 2] - V[3 * b + 2];
+    const double d0 = V[3 * a] - V[3 * b], d1 = V[3 * a + 1] - V[3 * b + 1],
+                 d2 = V[3 * a + 2] - V[3 * b + 2];
     return d0 * d0 + d1 * d1 + d2 * d2;
   }
 
@@ -137,14 +149,16 @@ struct March {
     }
     // Only a value below u[x] is kept, so u[x] is the cutoff: identical maps, less work.
     const double cutoff = prune ? u[x] : std::numeric_limits<double>::infinity();
-    const SegmentUpdate r = segment_update(*field, x, A, B, u[j], u[k], cutoff, f_top[x], scan_minimiser);
+    const SegmentUpdate r =
+        segment_update(*field, x, A, B, u[j], u[k], cutoff, f_top[x], scan_minimiser);
     ++updates;
     pruned += r.pruned;
     ++nf_count[x];
     if (!(r.value < u[x])) return false;
     u[x] = r.value;
     label[x] = r.t >= 0.5 ? label[j] : label[k];
-    for (int c = 0; c < 3; ++c) dir[3 * size_t(x) + c] = r.a1 * e1[3 * x + c] + r.a2 * e2[3 * x + c];
+    for (int c = 0; c < 3; ++c)
+      dir[3 * size_t(x) + c] = r.a1 * e1[3 * x + c] + r.a2 * e2[3 * x + c];
     return true;
   }
 
@@ -152,7 +166,8 @@ struct March {
   const std::function<void(double)>* progress = nullptr;
   long long progress_count = 0, progress_step = 1;
   void accepted_one() {
-    if (progress && ++progress_count % progress_step == 0) (*progress)(double(progress_count) / double(n));
+    if (progress && ++progress_count % progress_step == 0)
+      (*progress)(double(progress_count) / double(n));
   }
   void watch_progress(const std::function<void(double)>& f) {
     if (!f) return;
@@ -208,9 +223,11 @@ struct March {
 };
 
 // The two marches (ti.cpp, ts.cpp). sources are validated by the caller.
-void march_ti(const Surface& surface, const SpeedField& field, const Neighbourhoods& nb, const FrontChords& chords,
-              const std::vector<int>& sources, double gamma, const SolverOptions& options, AGMap& out);
+void march_ti(const Surface& surface, const SpeedField& field, const Neighbourhoods& nb,
+              const FrontChords& chords, const std::vector<int>& sources, double gamma,
+              const SolverOptions& options, AGMap& out);
 void march_ts(const Surface& surface, const SpeedField& field, const Adjacency& adjacency, double h,
-              const std::vector<int>& sources, double gamma, const SolverOptions& options, AGMap& out);
+              const std::vector<int>& sources, double gamma, const SolverOptions& options,
+              AGMap& out);
 
 }  // namespace agmap::detail

@@ -25,7 +25,6 @@ inline int quadratic_roots(double a, double b, double c, double r[2]) {
   return n;
 }
 
-
 struct SegmentUpdate {
   double value;   // V_{x_j,x_k}(x) of eq. (5)
   double t;       // the minimising t in [0, 1]: the weight of x_j
@@ -65,8 +64,8 @@ inline void evaluate_at(const SpeedField& field, int x, const double A[2], const
 // the euclidean g scaled by s. Convex, so the stationary point clamped to [lo, hi]. g'(t) = 0
 // gives (t - t0) |d| = -delta q / sqrt(|d|^2 - delta^2) (t0 the foot of the perpendicular from
 // x, q its distance) when |delta| < |d|; otherwise g is monotone with the sign of delta.
-inline double euclidean_argmin(const double B[2], double d1, double d2, double dd, double delta, double lo,
-                               double hi) {
+inline double euclidean_argmin(const double B[2], double d1, double d2, double dd, double delta,
+                               double lo, double hi) {
   if (delta * delta < dd) {
     const double t0 = -(B[0] * d1 + B[1] * d2) / dd;
     const double q1 = B[0] + t0 * d1, q2 = B[1] + t0 * d2;
@@ -76,11 +75,11 @@ inline double euclidean_argmin(const double B[2], double d1, double d2, double d
   return delta > 0 ? lo : hi;
 }
 
-// A lower bound on g over [lo, hi] (d = A - B) from f <= f_top: g(t) >= tau(t) / f_top + interp(t), whose
-// minimum is euclidean_argmin's with s = f_top.
-// It is lowered by 1e-12 relative so that rounding never lets it pass a value g really reaches.
-inline double lower_bound_on(const double B[2], double d1, double d2, double dd, double uj, double uk,
-                             double f_top, double lo, double hi) {
+// A lower bound on g over [lo, hi] (d = A - B) from f <= f_top: g(t) >= tau(t) / f_top + interp(t),
+// whose minimum is euclidean_argmin's with s = f_top. It is lowered by 1e-12 relative so that
+// rounding never lets it pass a value g really reaches.
+inline double lower_bound_on(const double B[2], double d1, double d2, double dd, double uj,
+                             double uk, double f_top, double lo, double hi) {
   const double t = euclidean_argmin(B, d1, d2, dd, f_top * (uj - uk), lo, hi);
   const double p1 = B[0] + t * d1, p2 = B[1] + t * d2;
   const double g = std::sqrt(p1 * p1 + p2 * p2) / f_top + uk + t * (uj - uk);
@@ -99,9 +98,10 @@ inline double lower_bound_on(const double B[2], double d1, double d2, double dd,
 //   l1: tau / f = |p1| + |p2| is convex piecewise linear; its minimum is at t = 0, 1 or a kink.
 //   others: f may make g non-convex in t, so a coarse scan finds the best bracket and a golden
 //   section search refines it.
-inline SegmentUpdate segment_update_scan(const SpeedField& field, int x, const double A[2], const double B[2],
-                                    double uj, double uk,
-                                    double cutoff = std::numeric_limits<double>::infinity(), double f_top = 1.0) {
+inline SegmentUpdate segment_update_scan(const SpeedField& field, int x, const double A[2],
+                                         const double B[2], double uj, double uk,
+                                         double cutoff = std::numeric_limits<double>::infinity(),
+                                         double f_top = 1.0) {
   SegmentUpdate best, trial;
   const double d1 = A[0] - B[0], d2 = A[1] - B[1];
   const double dd = d1 * d1 + d2 * d2;
@@ -159,7 +159,8 @@ inline SegmentUpdate segment_update_scan(const SpeedField& field, int x, const d
       hi = double(std::min(best_i + 1, kScan)) / kScan;
       // The golden section only replaces best by a value below it; where the bound shows none
       // in [lo, hi] lies below min(best, cutoff) the outcome cannot change a caller's map.
-      if (prune && lower_bound_on(B, d1, d2, dd, uj, uk, f_top, lo, hi) >= std::min(best.value, cutoff)) {
+      if (prune &&
+          lower_bound_on(B, d1, d2, dd, uj, uk, f_top, lo, hi) >= std::min(best.value, cutoff)) {
         best.pruned = best.value >= cutoff;
         return best;
       }
@@ -192,7 +193,6 @@ inline SegmentUpdate segment_update_scan(const SpeedField& field, int x, const d
   }
 }
 
-
 // The curvature speeds at one vertex x, read once per segment: f = exp(-B_absolute |w(a)|) with
 // w the quadratic form k(a) = a^T N a (eq. 7) or the cubic C(a, a, a) (eq. 9). w is homogeneous
 // (degree 2 or 3), so along p(t) = B + t (A - B) the sign of w(a(t)) is that of the polynomial
@@ -208,7 +208,8 @@ struct CurvatureForm {
   // |dw / dphi| <= |(P1, Q1)| + 3 |(P3, Q3)|.
   double lipschitz = 0;
 
-  CurvatureForm(const SpeedField& field, int x) : cubic(field.metric == Metric::curvature_variation) {
+  CurvatureForm(const SpeedField& field, int x)
+      : cubic(field.metric == Metric::curvature_variation) {
     B = field.B_absolute;
     if (cubic) {
       for (int i = 0; i < 4; ++i) c[i] = field.C(x, i);
@@ -233,7 +234,9 @@ struct CurvatureForm {
   }
 
   double form(double a1, double a2) const {
-    if (cubic) return c[0] * a1 * a1 * a1 + 3 * c[1] * a1 * a1 * a2 + 3 * c[2] * a1 * a2 * a2 + c[3] * a2 * a2 * a2;
+    if (cubic)
+      return c[0] * a1 * a1 * a1 + 3 * c[1] * a1 * a1 * a2 + 3 * c[2] * a1 * a2 * a2 +
+             c[3] * a2 * a2 * a2;
     return c[0] * a1 * a1 + 2 * c[1] * a1 * a2 + c[2] * a2 * a2;
   }
 
@@ -245,7 +248,8 @@ struct CurvatureForm {
     if (cubic) {
       // |w| is lipschitz-Lipschitz in the angle; the arc is at most atan2 + a rounding margin.
       const double arc = std::atan2(std::abs(s), dot) * (1 + 1e-12) + 1e-15;
-      return std::clamp(0.5 * (std::abs(wu) + std::abs(wv) - lipschitz * arc), 0.0, std::min(std::abs(wu), std::abs(wv)));
+      return std::clamp(0.5 * (std::abs(wu) + std::abs(wv) - lipschitz * arc), 0.0,
+                        std::min(std::abs(wu), std::abs(wv)));
     }
     // k(phi) is a sinusoid in 2 phi, monotone between its extrema at the eigenvectors: its values
     // at the arc's ends and at the eigenvectors inside the arc bound it. +-e is inside the arc
@@ -270,7 +274,8 @@ struct CurvatureForm {
     if (!cubic) {
       // P(t) = p2 t^2 + p1 t + p0
       const double p0 = form(Bp[0], Bp[1]), p2 = form(d[0], d[1]);
-      const double p1 = 2 * (c[0] * Bp[0] * d[0] + c[1] * (Bp[0] * d[1] + Bp[1] * d[0]) + c[2] * Bp[1] * d[1]);
+      const double p1 =
+          2 * (c[0] * Bp[0] * d[0] + c[1] * (Bp[0] * d[1] + Bp[1] * d[0]) + c[2] * Bp[1] * d[1]);
       double r[2];
       const int n = quadratic_roots(p2, p1, p0, r);
       int m = 0;
@@ -285,7 +290,8 @@ struct CurvatureForm {
       return w[0] * (c[0] * v[0] * v[0] + 2 * c[1] * v[0] * v[1] + c[2] * v[1] * v[1]) +
              w[1] * (c[1] * v[0] * v[0] + 2 * c[2] * v[0] * v[1] + c[3] * v[1] * v[1]);
     };
-    const double k0 = form(Bp[0], Bp[1]), k1 = 3 * bilinear(Bp, d), k2 = 3 * bilinear(d, Bp), k3 = form(d[0], d[1]);
+    const double k0 = form(Bp[0], Bp[1]), k1 = 3 * bilinear(Bp, d), k2 = 3 * bilinear(d, Bp),
+                 k3 = form(d[0], d[1]);
     auto P = [&](double t) { return k0 + t * (k1 + t * (k2 + t * k3)); };
     double ends[4] = {0, 0, 0, 1};
     int ne = 1;
@@ -332,8 +338,8 @@ struct CurvatureForm {
 // g'(t) of eq. (5) at an evaluated point (unit a = at.a1, at.a2 with w = w(a)), with sign the sign
 // of w on the side of t that matters (at a kink g has two one-sided slopes):
 // g = tau exp(B |w(a)|) + interp, tau' = a.d, tau a' = d - a (a.d).
-inline double slope(const CurvatureForm& kf, const SegmentUpdate& at, double w, double sign, double d1, double d2,
-                    double uj, double uk) {
+inline double slope(const CurvatureForm& kf, const SegmentUpdate& at, double w, double sign,
+                    double d1, double d2, double uj, double uk) {
   const double a1 = at.a1, a2 = at.a2, ad = a1 * d1 + a2 * d2;
   double g1, g2;  // the gradient of w at a
   const double* c = kf.c;
@@ -349,8 +355,8 @@ inline double slope(const CurvatureForm& kf, const SegmentUpdate& at, double w, 
 }
 
 // g(t) of eq. (5) with the curvature speed read from kf; w_out = w(a), unit a in out.
-inline void evaluate_curvature(const CurvatureForm& kf, const double A[2], const double B[2], double uj, double uk,
-                               double t, SegmentUpdate& out, double& w_out) {
+inline void evaluate_curvature(const CurvatureForm& kf, const double A[2], const double B[2],
+                               double uj, double uk, double t, SegmentUpdate& out, double& w_out) {
   double tau, interp;
   if (front_point_is_x(A, B, uj, uk, t, out, tau, interp)) {
     w_out = std::numeric_limits<double>::quiet_NaN();
@@ -362,8 +368,8 @@ inline void evaluate_curvature(const CurvatureForm& kf, const double A[2], const
 
 // Brent's minimisation (golden section with parabolic steps) of g on [lo, hi]: to within
 // about 1e-7 in t. Returns the best point it evaluated.
-inline SegmentUpdate brent_on(const CurvatureForm& kf, const double A[2], const double B[2], double uj, double uk,
-                              double lo, double hi) {
+inline SegmentUpdate brent_on(const CurvatureForm& kf, const double A[2], const double B[2],
+                              double uj, double uk, double lo, double hi) {
   constexpr double golden = 0.3819660112501051, tol_abs = 1e-7, tol_rel = 1e-10;
   double a = lo, b = hi;
   SegmentUpdate bx, cur;
@@ -423,11 +429,13 @@ inline SegmentUpdate brent_on(const CurvatureForm& kf, const double A[2], const 
 // largest speed over its arc of directions (CurvatureForm::min_abs), and only cells whose bound
 // is below the best value so far (and the cutoff) are refined by Brent's method, lowest bound
 // first.
-inline SegmentUpdate segment_update_curvature(const SpeedField& field, int x, const double A[2], const double B[2],
-                                              double uj, double uk, double cutoff, double f_top, double d1,
-                                              double d2, double dd) {
+inline SegmentUpdate segment_update_curvature(const SpeedField& field, int x, const double A[2],
+                                              const double B[2], double uj, double uk,
+                                              double cutoff, double f_top, double d1, double d2,
+                                              double dd) {
   const bool prune = cutoff < std::numeric_limits<double>::infinity();
-  // Most updates are settled by the per-vertex bound alone (about 9 in 10 on spot): that test first.
+  // Most updates are settled by the per-vertex bound alone (about 9 in 10 on spot): that test
+  // first.
   if (prune) {
     const double bound = lower_bound_on(B, d1, d2, dd, uj, uk, f_top, 0.0, 1.0);
     if (bound >= cutoff) {
@@ -523,7 +531,8 @@ inline SegmentUpdate segment_update_curvature(const SpeedField& field, int x, co
     const double top = known ? cell_top(u0, u1, w[i], w[i + 1]) : f_top;
     bound[i] = lower_bound_on(B, d1, d2, dd, uj, uk, top, ts[i], ts[i + 1]);
   }
-  std::sort(order, order + cells, [&](int a, int b) { return bound[a] < bound[b] || (bound[a] == bound[b] && a < b); });
+  std::sort(order, order + cells,
+            [&](int a, int b) { return bound[a] < bound[b] || (bound[a] == bound[b] && a < b); });
   bool skipped = false;
   for (int k = 0; k < cells; ++k) {
     const int i = order[k];
@@ -535,8 +544,10 @@ inline SegmentUpdate segment_update_curvature(const SpeedField& field, int x, co
     // Slopes at the cell's ends of the same sign: g is taken as monotone on the cell, its
     // minimum the end already evaluated (the dense-scan tests check this guess).
     if (!std::isnan(w[i]) && !std::isnan(w[i + 1])) {
-      const double sign = std::abs(w[i]) > std::abs(w[i + 1]) ? (w[i] < 0 ? -1 : 1) : (w[i + 1] < 0 ? -1 : 1);
-      const double sl = slope(kf, at[i], w[i], sign, d1, d2, uj, uk), sh = slope(kf, at[i + 1], w[i + 1], sign, d1, d2, uj, uk);
+      const double sign =
+          std::abs(w[i]) > std::abs(w[i + 1]) ? (w[i] < 0 ? -1 : 1) : (w[i + 1] < 0 ? -1 : 1);
+      const double sl = slope(kf, at[i], w[i], sign, d1, d2, uj, uk),
+                   sh = slope(kf, at[i + 1], w[i + 1], sign, d1, d2, uj, uk);
       if ((sl >= 0 && sh >= 0) || (sl <= 0 && sh <= 0)) {
         // and at the middle, where a dip between two rising ends would show
         SegmentUpdate mid;
@@ -569,23 +580,26 @@ inline SegmentUpdate segment_update_curvature(const SpeedField& field, int x, co
 //   others: f may make g non-convex in t, so a coarse scan finds the best bracket and a golden
 //   section search refines it (segment_update_scan, the previous minimiser of the curvature
 //   speeds too; scan = true selects it for comparisons).
-inline SegmentUpdate segment_update(const SpeedField& field, int x, const double A[2], const double B[2],
-                                    double uj, double uk,
-                                    double cutoff = std::numeric_limits<double>::infinity(), double f_top = 1.0,
-                                    bool scan = false) {
+inline SegmentUpdate segment_update(const SpeedField& field, int x, const double A[2],
+                                    const double B[2], double uj, double uk,
+                                    double cutoff = std::numeric_limits<double>::infinity(),
+                                    double f_top = 1.0, bool scan = false) {
   const double d1 = A[0] - B[0], d2 = A[1] - B[1];
   const double dd = d1 * d1 + d2 * d2;
   const double scale = A[0] * A[0] + A[1] * A[1] + B[0] * B[0] + B[1] * B[1];
   if (field.metric == Metric::euclidean) {
     // The commonest case, inline: the closed form of segment_update_scan's euclidean branch.
     SegmentUpdate r;
-    const double t = dd > 1e-24 * scale ? euclidean_argmin(B, d1, d2, dd, uj - uk, 0.0, 1.0) : (uj < uk ? 1.0 : 0.0);
+    const double t = dd > 1e-24 * scale ? euclidean_argmin(B, d1, d2, dd, uj - uk, 0.0, 1.0)
+                                        : (uj < uk ? 1.0 : 0.0);
     double tau, interp;
     if (!front_point_is_x(A, B, uj, uk, t, r, tau, interp)) r.value = tau + interp;
     return r;
   }
-  const bool curved = field.metric == Metric::curvature || field.metric == Metric::curvature_variation;
-  if (scan || !curved || !(dd > 1e-24 * scale)) return segment_update_scan(field, x, A, B, uj, uk, cutoff, f_top);
+  const bool curved =
+      field.metric == Metric::curvature || field.metric == Metric::curvature_variation;
+  if (scan || !curved || !(dd > 1e-24 * scale))
+    return segment_update_scan(field, x, A, B, uj, uk, cutoff, f_top);
   return segment_update_curvature(field, x, A, B, uj, uk, cutoff, f_top, d1, d2, dd);
 }
 

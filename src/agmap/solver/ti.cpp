@@ -33,28 +33,35 @@ struct TiMarch : March {
   double gamma;
   std::vector<Segment> segments;
   std::vector<Entry> entries;
-  std::vector<int> head;        // first entry of each vertex, -1: none
+  std::vector<int> head;  // first entry of each vertex, -1: none
   long live_segments = 0, created_segments = 0;
-  size_t compact_at = 8192;  // compact() when entries grow past this
+  size_t compact_at = 8192;     // compact() when entries grow past this
   std::vector<int> cand_count;  // live candidate sets holding the vertex: Considered iff > 0
   std::vector<int> stamp;       // scratch marks, compared with `epoch`
   int epoch = 0;
   // scratch, reused so the inner loop allocates nothing once warm
   std::vector<int> region, gathered, new_cands, live_chords;
   std::vector<std::pair<double, int>> outer;
-  std::vector<double> xyz;      // positions of `outer`, contiguous
-  std::vector<int> touched;     // vertices with a finite u that are not yet accepted (fallback)
+  std::vector<double> xyz;   // positions of `outer`, contiguous
+  std::vector<int> touched;  // vertices with a finite u that are not yet accepted (fallback)
   long long fallback = 0, candidate_total = 0, region_total = 0, accepted = 0, chord_total = 0;
   bool short_segments = true;  // SolverOptions::short_segments
   double chord_min_cos = -1;   // cos of FrontChordOptions::max_normal_angle (-1: any v)
-  double candidate_reach = 0;  // SolverOptions::candidate_reach where it applies (0: the whole rows)
-  double chord_min_parallel = -1;  // cos of FrontChordOptions::max_characteristic_angle
+  double candidate_reach =
+      0;  // SolverOptions::candidate_reach where it applies (0: the whole rows)
+  double chord_min_parallel = -1;     // cos of FrontChordOptions::max_characteristic_angle
   double max_segment_spacings = 2.0;  // SolverOptions::max_segment_spacings
-  double near_front_min_cos = -2;      // cos of SolverOptions::near_front_normal_angle (-2: any)
+  double near_front_min_cos = -2;     // cos of SolverOptions::near_front_normal_angle (-2: any)
 
-  TiMarch(const Surface& s, const SpeedField& f, const Neighbourhoods& n, const FrontChords& c, double g,
-          TangentProjection projection, AGMap& out)
-      : March(s, f, projection, out), nb(n), chords(c), gamma(g), head(this->n, -1), cand_count(this->n, 0), stamp(this->n, 0) {
+  TiMarch(const Surface& s, const SpeedField& f, const Neighbourhoods& n, const FrontChords& c,
+          double g, TangentProjection projection, AGMap& out)
+      : March(s, f, projection, out),
+        nb(n),
+        chords(c),
+        gamma(g),
+        head(this->n, -1),
+        cand_count(this->n, 0),
+        stamp(this->n, 0) {
     // A mesh's geodesics run over its polyhedron, a cloud's over the smooth surface it samples.
     if (s.F.rows() > 0 && nb.spacing.size() == size_t(this->n)) spacing = nb.spacing.data();
   }
@@ -69,13 +76,15 @@ struct TiMarch : March {
 
   // Whether a and b are in each other's rows (either way: per-vertex rows are not symmetric).
   bool row_neighbours(int a, int b) const {
-    return std::find(nb.begin(a), nb.end(a), b) != nb.end(a) || std::find(nb.begin(b), nb.end(b), a) != nb.end(b);
+    return std::find(nb.begin(a), nb.end(a), b) != nb.end(a) ||
+           std::find(nb.begin(b), nb.end(b), a) != nb.end(b);
   }
 
   // Near the boundary rows may lack the neighbours it hides (Neighbourhoods::near_boundary);
   // elsewhere every pair within reach sees each other.
   bool sees(int a, int b) const {
-    return !short_segments || nb.near_boundary.empty() || !nb.near_boundary[a] || row_neighbours(a, b);
+    return !short_segments || nb.near_boundary.empty() || !nb.near_boundary[a] ||
+           row_neighbours(a, b);
   }
 
   void note_finite(int v, double before) {
@@ -131,7 +140,8 @@ struct TiMarch : March {
         for (const int* p = nb.begin(end); p != nb.end(end); ++p) {
           if (stamp[*p] == ep) continue;
           stamp[*p] = ep;
-          const double w = (V[3 * *p] - mid[0]) * outward[0] + (V[3 * *p + 1] - mid[1]) * outward[1] +
+          const double w = (V[3 * *p] - mid[0]) * outward[0] +
+                           (V[3 * *p + 1] - mid[1]) * outward[1] +
                            (V[3 * *p + 2] - mid[2]) * outward[2];
           if (w > eps && w <= wmax) outer.emplace_back(w, *p);
         }
@@ -194,7 +204,8 @@ struct TiMarch : March {
     for (const Segment& old : segments) {
       if (!old.live) continue;
       bool open = false;  // a non-accepted candidate remains, so it can still be split
-      for (int e = old.cand_begin; e < old.cand_end && !open; ++e) open = state[entries[e].vertex] != kAccepted;
+      for (int e = old.cand_begin; e < old.cand_end && !open; ++e)
+        open = state[entries[e].vertex] != kAccepted;
       if (!open) {
         --live_segments;
         continue;
@@ -219,8 +230,10 @@ struct TiMarch : March {
   // away from `away` (or either side when away < 0). Falls back to `fallback` when degenerate.
   void perpendicular(int a, int b, int away, const double* fallback, double out[3]) const {
     const double* N = field->normal.data();
-    const double n[3] = {N[3 * a] + N[3 * b], N[3 * a + 1] + N[3 * b + 1], N[3 * a + 2] + N[3 * b + 2]};
-    const double d[3] = {V[3 * b] - V[3 * a], V[3 * b + 1] - V[3 * a + 1], V[3 * b + 2] - V[3 * a + 2]};
+    const double n[3] = {N[3 * a] + N[3 * b], N[3 * a + 1] + N[3 * b + 1],
+                         N[3 * a + 2] + N[3 * b + 2]};
+    const double d[3] = {V[3 * b] - V[3 * a], V[3 * b + 1] - V[3 * a + 1],
+                         V[3 * b + 2] - V[3 * a + 2]};
     double p[3] = {n[1] * d[2] - n[2] * d[1], n[2] * d[0] - n[0] * d[2], n[0] * d[1] - n[1] * d[0]};
     const double len = std::sqrt(p[0] * p[0] + p[1] * p[1] + p[2] * p[2]);
     if (!(len > 0)) {
@@ -271,7 +284,8 @@ struct TiMarch : March {
           if (stamp[*p] == ep) continue;
           stamp[*p] = ep;
           if (dist2(*p, x) > r2) continue;
-          if (N[3 * *p] * N[3 * x] + N[3 * *p + 1] * N[3 * x + 1] + N[3 * *p + 2] * N[3 * x + 2] < near_front_min_cos)
+          if (N[3 * *p] * N[3 * x] + N[3 * *p + 1] * N[3 * x + 1] + N[3 * *p + 2] * N[3 * x + 2] <
+              near_front_min_cos)
             continue;
           gathered.push_back(*p);
           if (state[*p] != kAccepted) region.push_back(*p);
@@ -318,7 +332,8 @@ struct TiMarch : March {
     bool point = false;
     if (best >= 0) {
       const int j = segments[best].a, k = segments[best].b;
-      double old_out[3] = {segments[best].outward[0], segments[best].outward[1], segments[best].outward[2]};
+      double old_out[3] = {segments[best].outward[0], segments[best].outward[1],
+                           segments[best].outward[2]};
       kill(best);
       if (j == k) {
         // A point front becomes a two-sided segment: one candidate set on each side.
@@ -382,7 +397,8 @@ struct TiMarch : March {
         const double* ay = dir + 3 * size_t(y);
         const double cs = ax[0] * ay[0] + ax[1] * ay[1] + ax[2] * ay[2];
         const bool at_source = ax[0] == 0 && ax[1] == 0 && ax[2] == 0;
-        if (!at_source && !(ay[0] == 0 && ay[1] == 0 && ay[2] == 0) && cs < chord_min_parallel) continue;
+        if (!at_source && !(ay[0] == 0 && ay[1] == 0 && ay[2] == 0) && cs < chord_min_parallel)
+          continue;
         live_chords.push_back(y);
       }
     }
@@ -427,7 +443,8 @@ struct TiMarch : March {
     const double* N = field->normal.data();
     for (int v : region)
       evaluate(v, !live_chords.empty() && N[3 * v] * N[3 * x] + N[3 * v + 1] * N[3 * x + 1] +
-                                                  N[3 * v + 2] * N[3 * x + 2] >= chord_min_cos);
+                                                  N[3 * v + 2] * N[3 * x + 2] >=
+                                              chord_min_cos);
 
     new_cands.clear();
     if (point) {
@@ -487,8 +504,9 @@ struct TiMarch : March {
 
 }  // namespace
 
-void march_ti(const Surface& surface, const SpeedField& field, const Neighbourhoods& nb, const FrontChords& chords,
-              const std::vector<int>& sources, double gamma, const SolverOptions& options, AGMap& out) {
+void march_ti(const Surface& surface, const SpeedField& field, const Neighbourhoods& nb,
+              const FrontChords& chords, const std::vector<int>& sources, double gamma,
+              const SolverOptions& options, AGMap& out) {
   TiMarch m(surface, field, nb, chords, gamma, options.projection, out);
   m.prune = options.prune;
   m.scan_minimiser = options.scan_minimiser;
@@ -499,7 +517,8 @@ void march_ti(const Surface& surface, const SpeedField& field, const Neighbourho
   m.short_segments = options.short_segments && field.metric != Metric::l1;
   // Meshes only: on a 5000-point sphere cloud the band raised the map's MRE 0.077% -> 0.087%.
   m.candidate_reach = surface.F.rows() > 0 ? options.candidate_reach : 0.0;
-  if (options.near_front_normal_angle > 0) m.near_front_min_cos = std::cos(options.near_front_normal_angle);
+  if (options.near_front_normal_angle > 0)
+    m.near_front_min_cos = std::cos(options.near_front_normal_angle);
   // The near front of an isotropic speed is x's row, whose chords already passed the normal test.
   m.chord_min_parallel = std::cos(options.chords.max_characteristic_angle);
   if (options.chords.max_normal_angle > 0 && gamma > kNearlyIsotropic)
@@ -511,7 +530,8 @@ void march_ti(const Surface& surface, const SpeedField& field, const Neighbourho
   m.watch_progress(options.progress);
   m.run(sources);
   out.stats.fallback_accepts = m.fallback;
-  out.stats.mean_candidates = m.created_segments ? double(m.candidate_total) / double(m.created_segments) : 0.0;
+  out.stats.mean_candidates =
+      m.created_segments ? double(m.candidate_total) / double(m.created_segments) : 0.0;
   out.stats.mean_update_region = m.accepted ? double(m.region_total) / double(m.accepted) : 0.0;
   out.stats.mean_chords = m.accepted ? double(m.chord_total) / double(m.accepted) : 0.0;
   out.stats.front_segments = m.created_segments;

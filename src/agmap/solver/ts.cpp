@@ -17,7 +17,8 @@ struct TsMarch : March {
   int epoch = 0;
   long long region_total = 0, accepted = 0, segment_total = 0;
 
-  TsMarch(const Surface& s, const SpeedField& f, const Adjacency& a, double radius, TangentProjection projection, AGMap& out)
+  TsMarch(const Surface& s, const SpeedField& f, const Adjacency& a, double radius,
+          TangentProjection projection, AGMap& out)
       : March(s, f, projection, out), adj(a), radius2(radius * radius), stamp(this->n, 0) {}
 
   // Non-accepted vertices within the NF radius of x, by a walk over mesh edges.
@@ -81,7 +82,8 @@ struct TsMarch : March {
 }  // namespace
 
 void march_ts(const Surface& surface, const SpeedField& field, const Adjacency& adjacency, double h,
-              const std::vector<int>& sources, double gamma, const SolverOptions& options, AGMap& out) {
+              const std::vector<int>& sources, double gamma, const SolverOptions& options,
+              AGMap& out) {
   TsMarch m(surface, field, adjacency, h * gamma, options.projection, out);
   m.prune = options.prune;
   m.scan_minimiser = options.scan_minimiser;

@@ -1,10 +1,9 @@
 // euclidean and l1 speed fields (see basic.h).
 #include "agmap/speed/basic.h"
 
+#include <Eigen/Geometry>
 #include <cmath>
 #include <string>
-
-#include <Eigen/Geometry>
 
 #include "agmap/error.h"
 #include "agmap/mesh/normals.h"
@@ -12,7 +11,8 @@
 namespace agmap {
 
 void axis_tangent_frames(const RowMatrixX3d& normal, int axis, RowMatrixX3d& e1, RowMatrixX3d& e2) {
-  if (axis < 0 || axis > 2) throw Error("speed: frame axis must be 0, 1 or 2 (x, y, z), got " + std::to_string(axis));
+  if (axis < 0 || axis > 2)
+    throw Error("speed: frame axis must be 0, 1 or 2 (x, y, z), got " + std::to_string(axis));
   const int nv = static_cast<int>(normal.rows());
   e1.resize(nv, 3);
   e2.resize(nv, 3);
@@ -38,12 +38,17 @@ SpeedField euclidean_speed(const RowMatrixX3d& normal) {
   return field;
 }
 
-SpeedField euclidean_speed(const Surface& surface) { return euclidean_speed(vertex_normals(surface)); }
+SpeedField euclidean_speed(const Surface& surface) {
+  return euclidean_speed(vertex_normals(surface));
+}
 
-SpeedField l1_speed(const Surface& surface, int axis) { return l1_speed(vertex_normals(surface), axis); }
+SpeedField l1_speed(const Surface& surface, int axis) {
+  return l1_speed(vertex_normals(surface), axis);
+}
 
 SpeedField l1_speed(const RowMatrixX3d& normal, int axis) {
-  if (axis < 0 || axis > 2) throw Error("speed: frame axis must be 0, 1 or 2 (x, y, z), got " + std::to_string(axis));
+  if (axis < 0 || axis > 2)
+    throw Error("speed: frame axis must be 0, 1 or 2 (x, y, z), got " + std::to_string(axis));
   SpeedField field;
   field.metric = Metric::l1;
   field.normal = normal;

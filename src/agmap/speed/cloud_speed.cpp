@@ -9,15 +9,17 @@
 
 namespace agmap {
 
-CloudSpeed cloud_speed(const RowMatrixX3d& P, const RowMatrixX3d& normal, const Neighbourhoods& neighbourhoods,
-                       Metric metric, int frame_axis, const CurvatureSpeedOptions& options, bool fit_curvature) {
+CloudSpeed cloud_speed(const RowMatrixX3d& P, const RowMatrixX3d& normal,
+                       const Neighbourhoods& neighbourhoods, Metric metric, int frame_axis,
+                       const CurvatureSpeedOptions& options, bool fit_curvature) {
   const int np = static_cast<int>(P.rows());
   CloudSpeed out;
   SpeedField& speed = out.field;
   speed.metric = metric;
   speed.normal = normal;
   const bool curved = metric == Metric::curvature || metric == Metric::curvature_variation;
-  if (!curved) axis_tangent_frames(normal, metric == Metric::l1 ? frame_axis : 0, speed.e1, speed.e2);
+  if (!curved)
+    axis_tangent_frames(normal, metric == Metric::l1 ? frame_axis : 0, speed.e1, speed.e2);
   if (metric == Metric::euclidean) {
     speed.f_min = speed.f_max = 1.0;
   } else if (metric == Metric::l1) {
@@ -40,8 +42,9 @@ CloudSpeed cloud_speed(const RowMatrixX3d& P, const RowMatrixX3d& normal, const 
     scaled.V = P;
     scaled.F.resize(np, 3);
     for (int v = 0; v < np; ++v) scaled.F.row(v).setConstant(v);
-    speed = metric == Metric::curvature ? curvature_speed(scaled, curv, options, &out.stats)
-                                        : curvature_variation_speed(scaled, curv, options, &out.stats);
+    speed = metric == Metric::curvature
+                ? curvature_speed(scaled, curv, options, &out.stats)
+                : curvature_variation_speed(scaled, curv, options, &out.stats);
   }
   return out;
 }

@@ -11,17 +11,18 @@
 namespace agmap {
 
 struct CloudSpeed {
-  SpeedField field;            // #P rows
-  RowMatrixX3d curvature;      // #P x 3: k_min, k_max, 0 when fitted (curvature speeds or
-                               // fit_curvature), else empty
-  CurvatureSpeedStats stats;   // curvature speeds only
+  SpeedField field;           // #P rows
+  RowMatrixX3d curvature;     // #P x 3: k_min, k_max, 0 when fitted (curvature speeds or
+                              // fit_curvature), else empty
+  CurvatureSpeedStats stats;  // curvature speeds only
 };
 
 // P: #P x 3 points; normal: #P x 3 oriented unit normals; neighbourhoods: P's rows
 // (mesh/point_neighbourhood.h). frame_axis 0, 1, 2 (x, y, z) is the l1 frame; options are the
 // curvature speeds' (curvature_speed.h). Throws agmap::Error from curvature_speed on bad B or
 // anisotropy.
-CloudSpeed cloud_speed(const RowMatrixX3d& P, const RowMatrixX3d& normal, const Neighbourhoods& neighbourhoods,
-                       Metric metric, int frame_axis, const CurvatureSpeedOptions& options, bool fit_curvature = false);
+CloudSpeed cloud_speed(const RowMatrixX3d& P, const RowMatrixX3d& normal,
+                       const Neighbourhoods& neighbourhoods, Metric metric, int frame_axis,
+                       const CurvatureSpeedOptions& options, bool fit_curvature = false);
 
 }  // namespace agmap

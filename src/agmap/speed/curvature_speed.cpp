@@ -35,22 +35,25 @@ Percentiles percentiles(std::vector<double> values) {
 void check(const Surface& surface, const Curvature& k, const CurvatureSpeedOptions&) {
   const int nv = static_cast<int>(surface.V.rows());
   if (k.normal.rows() != nv)
-    throw Error("curvature speed: the curvature does not belong to this surface (" + std::to_string(k.normal.rows()) +
-                " rows for " + std::to_string(nv) + " vertices)");
+    throw Error("curvature speed: the curvature does not belong to this surface (" +
+                std::to_string(k.normal.rows()) + " rows for " + std::to_string(nv) + " vertices)");
 }
 
 // The curvature's own arrays agree in rows, and the options are sane.
 void check(const Curvature& k, const CurvatureSpeedOptions& opt) {
   const int nv = static_cast<int>(k.normal.rows());
   if (k.N.rows() != nv || k.C.rows() != nv || static_cast<int>(k.degree.size()) != nv)
-    throw Error("curvature speed: the curvature's arrays disagree (" + std::to_string(k.normal.rows()) + " normals, " +
-                std::to_string(k.N.rows()) + " tensors)");
+    throw Error("curvature speed: the curvature's arrays disagree (" +
+                std::to_string(k.normal.rows()) + " normals, " + std::to_string(k.N.rows()) +
+                " tensors)");
   if (opt.B && opt.anisotropy) throw Error("curvature speed: give --B or --anisotropy, not both");
   if (opt.B && !(*opt.B >= 0 && std::isfinite(*opt.B)))
     throw Error("curvature speed: --B must be a finite number >= 0, got " + std::to_string(*opt.B));
   if (opt.anisotropy && !(*opt.anisotropy >= 1 && std::isfinite(*opt.anisotropy)))
-    throw Error("curvature speed: --anisotropy must be a finite number >= 1, got " + std::to_string(*opt.anisotropy));
-  if (!(opt.default_anisotropy >= 1)) throw Error("curvature speed: the default anisotropy must be >= 1");
+    throw Error("curvature speed: --anisotropy must be a finite number >= 1, got " +
+                std::to_string(*opt.anisotropy));
+  if (!(opt.default_anisotropy >= 1))
+    throw Error("curvature speed: the default anisotropy must be >= 1");
   if (!(opt.percentile > 0 && opt.percentile <= 100))
     throw Error("curvature speed: the clamp percentile must be in (0, 100]");
 }
@@ -58,8 +61,8 @@ void check(const Curvature& k, const CurvatureSpeedOptions& opt) {
 // The shared B selection from K (the clamp: max_a of |k(a)| or |C(a,a,a)| over all vertices
 // after clamping), `flattest` (m: the smallest min_a of the same) and `power`, 1 for f1 and 2
 // for f2 (B_absolute has units length^power).
-void choose_B(const CurvatureSpeedOptions& opt, double L, int power, double K, double flattest, SpeedField& field,
-              CurvatureSpeedStats& st) {
+void choose_B(const CurvatureSpeedOptions& opt, double L, int power, double K, double flattest,
+              SpeedField& field, CurvatureSpeedStats& st) {
   const double unit = std::pow(L, power);
   double B_abs = 0;
   if (opt.B) {
@@ -134,8 +137,8 @@ double length_scale(const Surface& surface) {
   return any ? (hi - lo).norm() : 0.0;
 }
 
-SpeedField curvature_speed(const Surface& surface, const Curvature& k, const CurvatureSpeedOptions& options,
-                           CurvatureSpeedStats* stats) {
+SpeedField curvature_speed(const Surface& surface, const Curvature& k,
+                           const CurvatureSpeedOptions& options, CurvatureSpeedStats* stats) {
   check(surface, k, options);
   return curvature_speed(k, length_scale(surface), options, stats);
 }
@@ -187,13 +190,15 @@ SpeedField curvature_speed(const Curvature& k, double L, const CurvatureSpeedOpt
   return field;
 }
 
-SpeedField curvature_variation_speed(const Surface& surface, const Curvature& k, const CurvatureSpeedOptions& options,
+SpeedField curvature_variation_speed(const Surface& surface, const Curvature& k,
+                                     const CurvatureSpeedOptions& options,
                                      CurvatureSpeedStats* stats) {
   check(surface, k, options);
   return curvature_variation_speed(k, length_scale(surface), options, stats);
 }
 
-SpeedField curvature_variation_speed(const Curvature& k, double L, const CurvatureSpeedOptions& options,
+SpeedField curvature_variation_speed(const Curvature& k, double L,
+                                     const CurvatureSpeedOptions& options,
                                      CurvatureSpeedStats* stats) {
   check(k, options);
   const int nv = static_cast<int>(k.normal.rows());

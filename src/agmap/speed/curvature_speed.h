@@ -45,7 +45,8 @@ struct CurvatureSpeedOptions {
   std::optional<double> anisotropy;  // target gamma = f_max / f_min >= 1; exclusive with B
   double default_anisotropy = 4.0;   // used when neither is given
   double percentile = 95.0;          // of the per-vertex magnitudes: the clamp K, in (0, 100]
-  double max_anisotropy = 1e6;       // a B giving more than this is rejected (h * gamma would span the mesh)
+  double max_anisotropy =
+      1e6;  // a B giving more than this is rejected (h * gamma would span the mesh)
 };
 
 struct Percentiles {
@@ -64,8 +65,8 @@ struct CurvatureSpeedStats {
   double requested_gamma = 0;    // the gamma asked for (anisotropy and default modes), else 0
   double bound = 0;              // K: the clamp, |k| (f1) or |C| (f2) at `percentile`
   double percentile = 95;
-  int clamped_vertices = 0;      // vertices whose tensor the clamp reduced
-  Percentiles k_min, k_max, C;   // of |k_min|, |k_max| and |C|_max
+  int clamped_vertices = 0;     // vertices whose tensor the clamp reduced
+  Percentiles k_min, k_max, C;  // of |k_min|, |k_max| and |C|_max
 };
 
 // L: the diagonal of the axis-aligned bounding box of the vertices referenced by F (0 when none).
@@ -74,18 +75,22 @@ double length_scale(const Surface& surface);
 // f1 (eq. 7) from the curvature of `surface`: a #V-row SpeedField with metric curvature, the
 // curvature's normals and frames, N clamped as above, C zero, B_absolute, f_min and f_max.
 // Throws agmap::Error when both B and anisotropy are given, or on a negative B or gamma < 1.
-SpeedField curvature_speed(const Surface& surface, const Curvature& curvature, const CurvatureSpeedOptions& options = {},
+SpeedField curvature_speed(const Surface& surface, const Curvature& curvature,
+                           const CurvatureSpeedOptions& options = {},
                            CurvatureSpeedStats* stats = nullptr);
 // The same on any #V rows of curvature (a mesh's or a cloud's) with the length scale L given (the
 // B of options is relative to it; length_scale(surface) for a mesh, the points' bounding-box
 // diagonal for a cloud).
-SpeedField curvature_speed(const Curvature& curvature, double length_scale, const CurvatureSpeedOptions& options = {},
+SpeedField curvature_speed(const Curvature& curvature, double length_scale,
+                           const CurvatureSpeedOptions& options = {},
                            CurvatureSpeedStats* stats = nullptr);
 
 // f2 (eq. 9): as curvature_speed with metric curvature_variation, C clamped, N zero.
 SpeedField curvature_variation_speed(const Surface& surface, const Curvature& curvature,
-                                     const CurvatureSpeedOptions& options = {}, CurvatureSpeedStats* stats = nullptr);
+                                     const CurvatureSpeedOptions& options = {},
+                                     CurvatureSpeedStats* stats = nullptr);
 SpeedField curvature_variation_speed(const Curvature& curvature, double length_scale,
-                                     const CurvatureSpeedOptions& options = {}, CurvatureSpeedStats* stats = nullptr);
+                                     const CurvatureSpeedOptions& options = {},
+                                     CurvatureSpeedStats* stats = nullptr);
 
 }  // namespace agmap

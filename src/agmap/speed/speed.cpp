@@ -7,10 +7,14 @@ namespace agmap {
 
 const char* metric_name(Metric m) {
   switch (m) {
-    case Metric::euclidean: return "euclidean";
-    case Metric::l1: return "l1";
-    case Metric::curvature: return "curvature";
-    case Metric::curvature_variation: return "curvature-variation";
+    case Metric::euclidean:
+      return "euclidean";
+    case Metric::l1:
+      return "l1";
+    case Metric::curvature:
+      return "curvature";
+    case Metric::curvature_variation:
+      return "curvature-variation";
   }
   return "unknown";
 }

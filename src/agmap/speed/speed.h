@@ -3,10 +3,9 @@
 // (a1, a2) in that vertex's tangent frame (e1, e2); the frame and normal are part of the field so
 // that the solver projects onto exactly the planes the speed is defined on.
 #pragma once
+#include <Eigen/Core>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "agmap/mesh/surface.h"
 
@@ -27,7 +26,7 @@ struct SpeedField {
   // curvature_variation: the derivative tensor C (eq. 8) in (e1, e2): a, b, c, d so that
   // C(a,a,a) = a*x^3 + 3b*x^2*y + 3c*x*y^2 + d*y^3 for a = (x, y)
   Eigen::Matrix<double, Eigen::Dynamic, 4, Eigen::RowMajor> C;
-  double B_absolute = 0;  // the B of eqs. (7) and (9) in the mesh's own units
+  double B_absolute = 0;        // the B of eqs. (7) and (9) in the mesh's own units
   double f_min = 1, f_max = 1;  // eq. (3) bounds over the whole surface
   double anisotropy() const { return f_max / f_min; }  // gamma = f2 / f1
 };

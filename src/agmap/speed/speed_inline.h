@@ -13,7 +13,8 @@ inline double speed(const SpeedField& field, int v, double a1, double a2) {
       return 1.0 / (std::abs(a1) + std::abs(a2));
     case Metric::curvature: {
       // eq. (7): normal curvature k_a = a^T N a
-      const double k = field.N(v, 0) * a1 * a1 + 2 * field.N(v, 1) * a1 * a2 + field.N(v, 2) * a2 * a2;
+      const double k =
+          field.N(v, 0) * a1 * a1 + 2 * field.N(v, 1) * a1 * a2 + field.N(v, 2) * a2 * a2;
       return std::exp(-field.B_absolute * std::abs(k));
     }
     case Metric::curvature_variation: {
