@@ -145,7 +145,7 @@ AGMapSolver::AGMapSolver(const Surface& surface, const SpeedField& speed,
     // where the surface bends, for every speed. Anisotropic speeds used to keep eq. (4)'s plain
     // balls, because shrunken rows gave the f1 map local minima; the minima came from the near
     // front reaching through the surface instead (ti.cpp collect_region), and with the near front
-    // kept on the surface the cut rows took the f1 map on fandisk from 165 minima to 8.
+    // kept on the surface the cut rows are what the f1 map needs (tools/bench/README.md).
     m.neighbourhoods = geodesic_neighbourhoods(surface, m.adjacency, nopt, &speed.normal);
     m.chords = front_chords(surface, m.neighbourhoods, options.chords, &speed.normal);
   } else {

@@ -52,8 +52,8 @@ struct SolverOptions {
   // (Neighbourhoods::spacing; 0: row membership only). Point clouds use row membership only.
   double max_segment_spacings = 2.0;
   // ti on meshes: a candidate set C_jk holds only vertices at most this many local sample
-  // spacings beyond the segment's line (0: all of both rows, as the paper). On the 22K plane 2
-  // left the maps unchanged and took 19% off the solve; the coarse Fox moved 5.85% -> 6.15%.
+  // spacings beyond the segment's line (0: all of both rows, as the paper): most of the candidate
+  // sets' cost for almost no change in the maps (tools/bench/README.md).
   double candidate_reach = 2.0;
   // ti, gamma > 1: the near front of x* (the vertices its new segments update) reaches
   // gamma times x*'s row along the surface, over rows, and only vertices whose normal turns at

@@ -39,7 +39,7 @@ FrontChords front_chords(const Surface& surface, const Neighbourhoods& nb,
         continue;
       if (limit) {
         // The smaller end's spacing: where density changes (the Duck) a chord measured by its
-        // coarse end spans several of its fine end's faces (Duck 1.28% -> 1.20% at 2 spacings).
+        // coarse end spans several of its fine end's faces (tools/bench/README.md).
         const double r = max_spacings * std::min(nb.spacing[x], nb.spacing[y]);
         if (l2 > r * r) continue;
       }

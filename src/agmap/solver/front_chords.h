@@ -13,8 +13,8 @@
 // Gabriel graph of the row; smaller keeps more chords), y is at most max_spacings local spacings
 // from x, and their normals agree. The result depends on the points, normals and rows only, so it
 // is as triangulation-invariant as they are.
-// Meshes and point clouds alike (on a sphere cloud: MRE 0.081% -> 0.076% and 0.118% -> 0.088% on
-// two samples, and the medial axis of two poles' fronts 0.0009 r -> 0.0006 r off the equator).
+// Meshes and point clouds alike. The measurements behind these choices: tools/bench/README.md,
+// "Solver refinements: the measurements behind them".
 #pragma once
 #include <vector>
 
@@ -28,8 +28,7 @@ struct FrontChordOptions {
   // chords no longer than this many local sample spacings (Neighbourhoods::spacing, the smaller
   // of the two ends'); 0 or no spacings: any length (the empty ball still bounds it)
   double max_spacings = 2.5;
-  // the same on point clouds (surface.F empty): on a 5000-point sphere cloud 2.5 made the map
-  // undershoot (MRE 0.076% at 2, 0.087% at 2.5; no chords 0.081%)
+  // the same on point clouds (surface.F empty): 2.5 made a sphere cloud's map undershoot
   double cloud_max_spacings = 2.0;
   // with normals: nor between vertices whose normals differ by more than this (radians; 0: any)
   double max_normal_angle = 0.17;

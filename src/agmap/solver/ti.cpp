@@ -257,11 +257,9 @@ struct TiMarch : March {
   // stop where the normal turns max_normal_angle (neighbourhood.h) for that reason; the walk
   // keeps to vertices whose normal is within near_front_normal_angle of x's, and the radius is
   // gamma times the row's reach (its farthest member), not eq. (4)'s h_x, so that as gamma -> 1
-  // the region becomes the row, the euclidean march's region. Measured with the f1 map (gamma 4)
-  // on the shared meshes, eq. (4) balls and the walk to gamma h_x gave fandisk 165 spurious
-  // minima, spot 123, the Duck 92 (euclidean: 0, 0, 2); on the surface: 8, 2, 16
-  // (tools/bench/README.md, "curvature maps"). At gamma 1.0002 the old walk alone gave fandisk
-  // 53 minima with a speed constant to 2e-4: the chart, not the anisotropy, made them.
+  // the region becomes the row, the euclidean march's region. The walk through the surface made
+  // most of the f1 map's spurious minima, even with a speed constant to 2e-4: the chart, not the
+  // anisotropy, made them (tools/bench/README.md, "Curvature maps (issue 14)").
   // Beyond the normal limit a characteristic is relayed by the vertices in between, as it is on
   // any curved patch: the sphere and cylinder closed forms stay within their tolerances.
   void collect_region(int x) {
@@ -360,10 +358,9 @@ struct TiMarch : March {
     // is short against the curvature: a segment whose ends are not in each other's rows (AF
     // segments keep one end when they split, so they can stretch far past h) is not used for
     // eq. (5); x's point update stands in for it. Its candidate set still shapes Considered.
-    // Nor is one longer than max_segment_spacings local sample spacings (Neighbourhoods::spacing).
-    // On the shared meshes row membership alone halved the euclidean error on fandisk and the
-    // bunny; the length limit of 2 spacings then took the low-poly Fox from 13% to 6% and the
-    // truck's body from 7.7% to 2.3% (tools/bench/README.md: 1, 1.5, 2 and 2.5 were tried).
+    // Nor is one longer than max_segment_spacings local sample spacings (Neighbourhoods::spacing):
+    // both rules lowered the euclidean error of the shared meshes, most on the low-poly ones
+    // (tools/bench/README.md, "Solver refinements").
     collect_region(x);
     region_total += long(region.size());
     const int ep = epoch;  // x's row (and for gamma > 1 the walk beyond it) is stamped with it
@@ -438,8 +435,8 @@ struct TiMarch : March {
     // an anisotropic speed's near front reaches gamma h_x, and a chord projected to a far tangent
     // plane on a curved surface is a shortcut (with chords on every v, the f1 path on spot of
     // tests/pipeline/curvature_paths.cpp came out shorter than the euclidean one). Rows cut at
-    // the curvature (isotropic speeds) keep v near enough; there the test is off: it cost spot's
-    // euclidean map 0.56% -> 0.67%.
+    // the curvature (isotropic speeds) keep v near enough; there the test is off: it made spot's
+    // euclidean map worse (tools/bench/README.md).
     const double* N = field->normal.data();
     for (int v : region)
       evaluate(v, !live_chords.empty() && N[3 * v] * N[3 * x] + N[3 * v + 1] * N[3 * x + 1] +
@@ -512,10 +509,10 @@ void march_ti(const Surface& surface, const SpeedField& field, const Neighbourho
   m.scan_minimiser = options.scan_minimiser;
   // Not for l1: its map is piecewise linear on a plane, so eq. (5)'s interpolation is exact on a
   // segment of any length, and with the rule its TI error on the random plane of
-  // tests/solver/validation_l1.cpp rose from 1.9e-4 to 2.5e-4, past TS's 2.0e-4. On curved maps it
-  // is needed: without it the f1 map on fandisk had 17 spurious minima instead of 8.
+  // tests/solver/validation_l1.cpp rose past TS's. On curved maps it is needed: without it the f1
+  // map has twice the spurious minima (tools/bench/README.md, "Solver refinements").
   m.short_segments = options.short_segments && field.metric != Metric::l1;
-  // Meshes only: on a 5000-point sphere cloud the band raised the map's MRE 0.077% -> 0.087%.
+  // Meshes only: on a sphere cloud the band raised the map's error (tools/bench/README.md).
   m.candidate_reach = surface.F.rows() > 0 ? options.candidate_reach : 0.0;
   if (options.near_front_normal_angle > 0)
     m.near_front_min_cos = std::cos(options.near_front_normal_angle);
@@ -525,7 +522,7 @@ void march_ti(const Surface& surface, const SpeedField& field, const Neighbourho
     m.chord_min_cos = std::cos(options.chords.max_normal_angle);
   // Meshes only: on a random sphere cloud the limit made the map depend on acceptance order (the
   // f1 and euclidean maps of tests/pipeline/cloud_curvature.cpp, which must agree up to a
-  // constant, differed by 2% at one point instead of 2e-4).
+  // constant, did not; tools/bench/README.md).
   m.max_segment_spacings = surface.F.rows() > 0 ? options.max_segment_spacings : 0.0;
   m.watch_progress(options.progress);
   m.run(sources);
