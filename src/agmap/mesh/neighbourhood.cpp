@@ -7,8 +7,8 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <limits>
-#include <queue>
 
 #include "agmap/error.h"
 #include "agmap/mesh/topology.h"
@@ -19,9 +19,10 @@ namespace {
 struct Scratch {
   std::vector<double> dist;
   std::vector<int> touched;
-  std::vector<int> mark;                   // refine_row's membership flags, all 0 between calls
-  std::vector<std::pair<int, int>> edges;  // refine_row's boundary edges
-  std::vector<double> edge_xy;             // and their ends in the centre's chart, 4 per edge
+  std::vector<std::pair<double, int>> heap;  // gather's min-heap, kept so a row allocates nothing
+  std::vector<int> mark;                     // refine_row's membership flags, all 0 between calls
+  std::vector<std::pair<int, int>> edges;    // refine_row's boundary edges
+  std::vector<double> edge_xy;               // and their ends in the centre's chart, 4 per edge
   explicit Scratch(size_t n) : dist(n, std::numeric_limits<double>::infinity()), mark(n, 0) {}
 };
 
@@ -219,11 +220,21 @@ double refine_row(const Surface& surface, const Adjacency& adj, const Refine& re
 void gather(const Surface& surface, const Adjacency& adj, Refine refine, int source,
             const NeighbourhoodOptions& opt, double fixed_radius, Scratch& scratch, Row& row,
             double& spacing, double& radius) {
-  using Item = std::pair<double, int>;
-  std::priority_queue<Item, std::vector<Item>, std::greater<Item>> heap;
+  // A min-heap on (distance, vertex) in the scratch's storage: the same strict order as a
+  // std::priority_queue with std::greater, so the same rows, without an allocation per row.
+  std::vector<std::pair<double, int>>& heap = scratch.heap;
+  heap.clear();
+  const auto later = std::greater<std::pair<double, int>>();
+  const double* V = surface.V.data();  // row-major #V x 3
+  auto straight = [&](int w) {
+    const double x = V[3 * size_t(source)] - V[3 * size_t(w)],
+                 y = V[3 * size_t(source) + 1] - V[3 * size_t(w) + 1],
+                 z = V[3 * size_t(source) + 2] - V[3 * size_t(w) + 2];
+    return std::sqrt(x * x + y * y + z * z);
+  };
   scratch.dist[source] = 0.0;
   scratch.touched.push_back(source);
-  heap.emplace(0.0, source);
+  heap.emplace_back(0.0, source);
   row.index.clear();
   row.distance.clear();
   const double pi = 3.14159265358979323846;
@@ -233,8 +244,9 @@ void gather(const Surface& surface, const Adjacency& adj, Refine refine, int sou
   bool have_spacing = false;
 
   while (!heap.empty()) {
-    auto [d, v] = heap.top();
-    heap.pop();
+    std::pop_heap(heap.begin(), heap.end(), later);
+    const auto [d, v] = heap.back();
+    heap.pop_back();
     if (d > scratch.dist[v]) continue;
     if (d > limit) break;
     if (v != source) {
@@ -251,13 +263,17 @@ void gather(const Surface& surface, const Adjacency& adj, Refine refine, int sou
       if (fixed_radius <= 0) limit = opt.sigma * spacing;
     }
     for (const int* w = adj.begin(v); w != adj.end(v); ++w) {
-      const double nd = opt.edge_paths ? d + (surface.V.row(v) - surface.V.row(*w)).norm()
-                                       : (surface.V.row(source) - surface.V.row(*w)).norm();
+      const bool seen = scratch.dist[*w] != std::numeric_limits<double>::infinity();
+      // The straight-line key of a vertex is fixed, so once seen it cannot improve: skipping the
+      // distance there (most adjacency visits) took the sqrt that dominated the rows' cost.
+      if (seen && !opt.edge_paths) continue;
+      const double nd =
+          opt.edge_paths ? d + (surface.V.row(v) - surface.V.row(*w)).norm() : straight(*w);
       if (nd < scratch.dist[*w]) {
-        if (scratch.dist[*w] == std::numeric_limits<double>::infinity())
-          scratch.touched.push_back(*w);
+        if (!seen) scratch.touched.push_back(*w);
         scratch.dist[*w] = nd;
-        heap.emplace(nd, *w);
+        heap.emplace_back(nd, *w);
+        std::push_heap(heap.begin(), heap.end(), later);
       }
     }
   }
