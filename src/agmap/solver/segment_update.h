@@ -338,7 +338,8 @@ struct CurvatureForm {
 // g'(t) of eq. (5) at an evaluated point (unit a = at.a1, at.a2 with w = w(a)), with sign the sign
 // of w on the side of t that matters (at a kink g has two one-sided slopes):
 // g = tau exp(B |w(a)|) + interp, tau' = a.d, tau a' = d - a (a.d).
-inline double slope(const CurvatureForm& kf, const SegmentUpdate& at, double w, double sign,
+// E = exp(B |w|) = 1 / f(a), as the evaluation computed it.
+inline double slope(const CurvatureForm& kf, const SegmentUpdate& at, double E, double sign,
                     double d1, double d2, double uj, double uk) {
   const double a1 = at.a1, a2 = at.a2, ad = a1 * d1 + a2 * d2;
   double g1, g2;  // the gradient of w at a
@@ -350,20 +351,27 @@ inline double slope(const CurvatureForm& kf, const SegmentUpdate& at, double w, 
     g1 = 2 * (c[0] * a1 + c[1] * a2);
     g2 = 2 * (c[1] * a1 + c[2] * a2);
   }
-  const double E = std::exp(kf.B * std::abs(w));
   return E * (ad + kf.B * sign * (g1 * (d1 - a1 * ad) + g2 * (d2 - a2 * ad))) + (uj - uk);
 }
 
-// g(t) of eq. (5) with the curvature speed read from kf; w_out = w(a), unit a in out.
+// g(t) of eq. (5) with the curvature speed read from kf; w_out = w(a), E_out = 1 / f(a) (NaN
+// when p(t) is x), unit a in out.
 inline void evaluate_curvature(const CurvatureForm& kf, const double A[2], const double B[2],
-                               double uj, double uk, double t, SegmentUpdate& out, double& w_out) {
+                               double uj, double uk, double t, SegmentUpdate& out, double& w_out,
+                               double& E_out) {
   double tau, interp;
   if (front_point_is_x(A, B, uj, uk, t, out, tau, interp)) {
-    w_out = std::numeric_limits<double>::quiet_NaN();
+    w_out = E_out = std::numeric_limits<double>::quiet_NaN();
     return;
   }
   w_out = kf.form(out.a1, out.a2);
-  out.value = tau * std::exp(kf.B * std::abs(w_out)) + interp;  // tau / f
+  E_out = std::exp(kf.B * std::abs(w_out));
+  out.value = tau * E_out + interp;  // tau / f
+}
+inline void evaluate_curvature(const CurvatureForm& kf, const double A[2], const double B[2],
+                               double uj, double uk, double t, SegmentUpdate& out, double& w_out) {
+  double E_unused;
+  evaluate_curvature(kf, A, B, uj, uk, t, out, w_out, E_unused);
 }
 
 // Brent's minimisation (golden section with parabolic steps) of g on [lo, hi]: to within
@@ -501,17 +509,19 @@ inline SegmentUpdate segment_update_curvature(const SpeedField& field, int x, co
   ts[n++] = 1;
   std::sort(ts + 1, ts + n - 1);
   SegmentUpdate at[kMaxCells + 4];
-  double w[kMaxCells + 4];
+  double w[kMaxCells + 4], E[kMaxCells + 4];
   int best_i = 0;
   for (int i = 0; i < n; ++i) {
     if (i == 0 && directions) {  // the ends' directions are exactly ub and ua
-      at[i] = {tb * std::exp(kf.B * std::abs(wb)) + uk, 0.0, ub[0], ub[1]};
+      E[i] = std::exp(kf.B * std::abs(wb));
+      at[i] = {tb * E[i] + uk, 0.0, ub[0], ub[1]};
       w[i] = wb;
     } else if (i == n - 1 && directions) {
-      at[i] = {ta * std::exp(kf.B * std::abs(wa)) + uj, 1.0, ua[0], ua[1]};
+      E[i] = std::exp(kf.B * std::abs(wa));
+      at[i] = {ta * E[i] + uj, 1.0, ua[0], ua[1]};
       w[i] = wa;
     } else {
-      evaluate_curvature(kf, A, B, uj, uk, ts[i], at[i], w[i]);
+      evaluate_curvature(kf, A, B, uj, uk, ts[i], at[i], w[i], E[i]);
     }
     if (at[i].value < at[best_i].value) best_i = i;
   }
@@ -546,15 +556,15 @@ inline SegmentUpdate segment_update_curvature(const SpeedField& field, int x, co
     if (!std::isnan(w[i]) && !std::isnan(w[i + 1])) {
       const double sign =
           std::abs(w[i]) > std::abs(w[i + 1]) ? (w[i] < 0 ? -1 : 1) : (w[i + 1] < 0 ? -1 : 1);
-      const double sl = slope(kf, at[i], w[i], sign, d1, d2, uj, uk),
-                   sh = slope(kf, at[i + 1], w[i + 1], sign, d1, d2, uj, uk);
+      const double sl = slope(kf, at[i], E[i], sign, d1, d2, uj, uk),
+                   sh = slope(kf, at[i + 1], E[i + 1], sign, d1, d2, uj, uk);
       if ((sl >= 0 && sh >= 0) || (sl <= 0 && sh <= 0)) {
         // and at the middle, where a dip between two rising ends would show
         SegmentUpdate mid;
-        double wm;
-        evaluate_curvature(kf, A, B, uj, uk, 0.5 * (ts[i] + ts[i + 1]), mid, wm);
+        double wm, Em;
+        evaluate_curvature(kf, A, B, uj, uk, 0.5 * (ts[i] + ts[i + 1]), mid, wm, Em);
         if (mid.value < best.value) best = mid;
-        const double sm = slope(kf, mid, wm, sign, d1, d2, uj, uk);
+        const double sm = slope(kf, mid, Em, sign, d1, d2, uj, uk);
         if ((sl >= 0 && sm >= 0 && sh >= 0 && mid.value >= at[i].value) ||
             (sl <= 0 && sm <= 0 && sh <= 0 && mid.value >= at[i + 1].value))
           continue;
