@@ -177,15 +177,17 @@ void curvature_bench(const CurvatureBenchArgs& a) {
   std::printf(
       "min: spurious minima (below all mesh neighbours, not a source); pieces: curves of 10 evenly "
       "spaced isocontours; NF: eq. (5) evaluations per reached vertex; upd: eq. (5) evaluations "
-      "(millions); solve: AGMapSolver construction + solve.%s\n\n",
-      a.heat ? " whole: curvature + speed + solve; heat: CGAL heat method (iDT) on the same mesh."
+      "(millions); solve: AGMapSolver construction + solve; pruned: updates settled by the "
+      "speed_max lower bound.%s\n\n",
+      a.heat ? " curv: the curvature stage (jet fit, its own rows); whole: curvature + speed + "
+               "solve; heat: CGAL heat method (iDT) on the same mesh."
              : "");
   std::printf(
       "| mesh | V | metric | gamma | nbrs | NF | upd M | solve s | / euclidean | min | min eu | "
-      "pieces | pieces eu |%s\n",
-      a.heat ? " whole s | heat s | whole / heat |" : "");
-  std::printf("|---|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|%s\n",
-              a.heat ? "---:|---:|---:|" : "");
+      "pieces | pieces eu | pruned |%s\n",
+      a.heat ? " curv s | curv / solve | whole s | heat s | whole / heat |" : "");
+  std::printf("|---|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|%s\n",
+              a.heat ? "---:|---:|---:|---:|---:|" : "");
   for (const Named& m : list) {
     try {
       const Surface& s = m.surface;
@@ -227,15 +229,20 @@ void curvature_bench(const CurvatureBenchArgs& a) {
         char buf[128];
         if (a.heat) {
           const double whole = median(tcurv) + t_speed + r.seconds;
-          std::snprintf(buf, sizeof buf, " %.3f | %.3f | %.2f |", whole, heat_s, whole / heat_s);
+          std::snprintf(buf, sizeof buf, " %.3f | %.2f | %.3f | %.3f | %.2f |", median(tcurv),
+                        median(tcurv) / r.seconds, whole, heat_s, whole / heat_s);
           extra += buf;
         }
         const SolveStats& st = r.map.stats;
         std::printf(
-            "| %s | %ld | %s | %.3g | %.1f | %.0f | %.2f | %.3f | %.2f | %d | %d | %d | %d |%s\n",
+            "| %s | %ld | %s | %.3g | %.1f | %.0f | %.2f | %.3f | %.2f | %d | %d | %d | %d | "
+            "%.0f%% "
+            "|%s\n",
             m.name.c_str(), long(s.V.rows()), metric.c_str(), st.gamma, st.mean_neighbours,
             st.mean_near_front, 1e-6 * double(st.updates), r.seconds, r.seconds / eu.seconds,
-            r.minima, eu.minima, r.pieces, eu.pieces, extra.c_str());
+            r.minima, eu.minima, r.pieces, eu.pieces,
+            st.updates ? 100.0 * double(st.pruned_updates) / double(st.updates) : 0.0,
+            extra.c_str());
         std::fflush(stdout);
       }
     } catch (const std::exception& e) {
