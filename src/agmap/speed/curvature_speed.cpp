@@ -1,6 +1,9 @@
 // f1 and f2 speed fields with a dimensionless, robustly bounded B (see curvature_speed.h).
 #include "agmap/speed/curvature_speed.h"
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -97,8 +100,13 @@ void distribution(const Curvature& k, CurvatureSpeedStats& st, std::vector<doubl
   const int nv = static_cast<int>(k.degree.size());
   std::vector<double> kmin, kmax, cm;
   cmax.assign(nv, 0);
+  // cubic_form_max is a search over directions, the costliest per-vertex step of this stage;
+  // the vertices are independent, so it runs in parallel (the values do not depend on threads).
+  tbb::parallel_for(tbb::blocked_range<int>(0, nv, 1024), [&](const tbb::blocked_range<int>& r) {
+    for (int v = r.begin(); v < r.end(); ++v)
+      cmax[v] = cubic_form_max(k.C(v, 0), k.C(v, 1), k.C(v, 2), k.C(v, 3));
+  });
   for (int v = 0; v < nv; ++v) {
-    cmax[v] = cubic_form_max(k.C(v, 0), k.C(v, 1), k.C(v, 2), k.C(v, 3));
     if (k.degree[v] < 1) continue;
     kmin.push_back(std::abs(k.k_min[v]));
     kmax.push_back(std::abs(k.k_max[v]));
