@@ -2,13 +2,16 @@
 // read back by independent clients (tinygltf, the Khronos validator, a JSON parser).
 #include <tiny_gltf.h>
 
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "support/obj_positions.h"
 #include "support/paths.h"
 #include "support/run.h"
 #include "support/validator.h"
@@ -157,6 +160,66 @@ TEST_CASE("agmap bake: OBJ input to .gltf output, boundary sources and the media
   }
   CHECK(medial >= 1);
   CHECK(offsets >= 3);
+
+  // The axis is the boundary's Hamilton-Jacobi skeleton. woody is flat (z = 0), so a point's
+  // geodesic distance to the sources is its distance d to the boundary polygon, and a skeleton
+  // point has its nearest boundary points in two places: those within d + tol of it spread over
+  // at least d / 2 (a corner the 60-degree detector finds, at most 120 degrees, spreads them over
+  // d or more). A spur standing on the boundary has one such place.
+  const agmap::Surface s = read_obj_positions(shared_data("meshes/woody.obj"));
+  std::map<std::pair<int, int>, int> edge_faces;
+  for (int f = 0; f < s.F.rows(); ++f)
+    for (int k = 0; k < 3; ++k) {
+      const int a = s.F(f, k), b = s.F(f, (k + 1) % 3);
+      ++edge_faces[{std::min(a, b), std::max(a, b)}];
+    }
+  double edge = 0;
+  std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> rim;
+  for (const auto& [e, faces] : edge_faces) {
+    edge += (s.V.row(e.first) - s.V.row(e.second)).norm() / edge_faces.size();
+    if (faces == 1) rim.push_back({s.V.row(e.first), s.V.row(e.second)});
+  }
+  int points = 0, single = 0;
+  double worst_error = 0, length = 0;
+  for (const auto& c : curves["curves"]) {
+    if (c["kind"] != "medial_axis") continue;
+    for (size_t i = 0; i < c["points"].size(); ++i) {
+      const Eigen::Vector3d p(c["points"][i][0].get<double>(), c["points"][i][1].get<double>(),
+                              c["points"][i][2].get<double>());
+      if (i > 0)
+        length += (p - Eigen::Vector3d(c["points"][i - 1][0].get<double>(),
+                                       c["points"][i - 1][1].get<double>(),
+                                       c["points"][i - 1][2].get<double>()))
+                      .norm();
+      std::vector<std::pair<double, Eigen::Vector3d>> feet;
+      double d = INFINITY;
+      for (const auto& [a, b] : rim) {
+        const double t = std::clamp((p - a).dot(b - a) / (b - a).squaredNorm(), 0.0, 1.0);
+        const Eigen::Vector3d q = a + t * (b - a);
+        feet.push_back({(p - q).norm(), q});
+        d = std::min(d, (p - q).norm());
+      }
+      double spread = 0;
+      for (const auto& f : feet)
+        for (const auto& g : feet)
+          if (f.first <= 1.05 * d + 0.25 * edge && g.first <= 1.05 * d + 0.25 * edge)
+            spread = std::max(spread, (f.second - g.second).norm());
+      const double u = c["values"][i].get<double>();
+      ++points;
+      worst_error = std::max(worst_error, std::abs(u - d) / std::max(d, edge));
+      // Within one mean edge of the boundary (the tips) the rim's sampling decides.
+      single += spread < 0.5 * d && u > edge;
+    }
+  }
+  INFO(medial << " pieces, " << points << " points, length " << length << ", mean edge " << edge
+              << ", worst |u - d| / d " << worst_error);
+  // Measured (main before the shock vertices and junction contraction: 3 pieces, 803 long, no
+  // single-place points): 3 pieces, 894 long, 2 points with one place, both within an edge of the
+  // boundary; |u - d| at most 0.18 d.
+  CHECK(medial <= 4);
+  CHECK(single == 0);
+  CHECK(worst_error < 0.3);
+  CHECK(length > 850);
 }
 
 TEST_CASE("agmap bake: a multi-mesh asset with unreached meshes stays honest") {

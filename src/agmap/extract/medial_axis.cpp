@@ -117,6 +117,129 @@ double separation(const Surface& s, const Adjacency& adjacency, const std::vecto
   return std::numeric_limits<double>::infinity();
 }
 
+// The graph with every chain shorter than `length` between two junctions (and every closed chain
+// that short) contracted to one node at its nodes' mean, repeatedly: where three fronts meet, or
+// a branch breaks and restarts beside itself, the detector leaves a tangle of small loops, which
+// the skeleton has as one junction.
+Graph contract_short_chains(Graph g, double length) {
+  for (bool changed = true; changed;) {
+    changed = false;
+    const int n = static_cast<int>(g.position.size());
+    std::vector<int> root(n);
+    for (int v = 0; v < n; ++v) root[v] = v;
+    auto find = [&](int v) {
+      while (root[v] != v) v = root[v] = root[root[v]];
+      return v;
+    };
+    for (const Branch& b : branches(g)) {
+      if (b.length >= length) continue;
+      if (!b.closed && (g.degree(b.nodes.front()) < 3 || g.degree(b.nodes.back()) < 3)) continue;
+      for (int v : b.nodes) root[find(v)] = find(b.nodes.front());
+      changed = true;
+    }
+    if (!changed) break;
+    Graph out;
+    std::vector<int> id(n, -1), members(n, 0);
+    std::vector<Eigen::Vector3d> sum(n, Eigen::Vector3d::Zero());
+    std::vector<double> value(n, 0.0);
+    for (int v = 0; v < n; ++v) {
+      if (g.degree(v) == 0) continue;
+      const int r = find(v);
+      sum[r] += g.position[v];
+      value[r] += g.value[v];
+      ++members[r];
+    }
+    for (int v = 0; v < n; ++v)
+      if (members[v] > 0) id[v] = out.add_node(sum[v] / members[v], value[v] / members[v]);
+    std::unordered_map<long long, char> made;
+    for (size_t s = 0; s < g.ends.size(); ++s) {
+      if (!g.alive[s]) continue;
+      int a = id[find(g.ends[s].first)], b = id[find(g.ends[s].second)];
+      if (a == b) continue;
+      if (a > b) std::swap(a, b);
+      if (made.emplace(static_cast<long long>(a) * n + b, 1).second) out.add_segment(a, b);
+    }
+    g = std::move(out);
+  }
+  return g;
+}
+
+// Joins each free end of the graph (a node of degree 1) to the nearest node of another piece
+// within `reach` and within half the end's distance u that lies ahead of it (within 60 degrees of
+// the direction its branch ends in), the shortest gaps first. The detector leaves gaps of one or
+// two edges in a branch (measured on the TI maps of a rectangle); a gap is only bridged where it
+// is small against u, the scale at which the two fronts are resolved (on a coarse mesh near the
+// source set, woody.obj, wider bridges joined pieces that are not on the skeleton). Nodes of
+// one piece are never joined (no loops).
+void close_gaps(Graph& g, double reach) {
+  const int n = static_cast<int>(g.position.size());
+  std::vector<int> root(n);
+  for (int v = 0; v < n; ++v) root[v] = v;
+  auto find = [&](int v) {
+    while (root[v] != v) v = root[v] = root[root[v]];
+    return v;
+  };
+  for (size_t s = 0; s < g.ends.size(); ++s)
+    if (g.alive[s]) root[find(g.ends[s].first)] = find(g.ends[s].second);
+  // Nodes by cell of side `reach`: the candidates of a free end are in the 27 cells around it.
+  auto cell = [&](const Eigen::Vector3d& p, int dx, int dy, int dz) {
+    const long long x = static_cast<long long>(std::floor(p.x() / reach)) + dx;
+    const long long y = static_cast<long long>(std::floor(p.y() / reach)) + dy;
+    const long long z = static_cast<long long>(std::floor(p.z() / reach)) + dz;
+    return (x * 73856093) ^ (y * 19349663) ^ (z * 83492791);
+  };
+  std::unordered_map<long long, std::vector<int>> cells;
+  for (int v = 0; v < n; ++v)
+    if (g.degree(v) > 0) cells[cell(g.position[v], 0, 0, 0)].push_back(v);
+  struct Gap {
+    double length;
+    int from, to;
+  };
+  std::vector<Gap> gaps;
+  for (int a = 0; a < n; ++a) {
+    if (g.degree(a) != 1) continue;
+    // The direction the branch ends in: from a node about two edges back along it.
+    int at = a, seg = -1;
+    for (int s : g.segments[a])
+      if (g.alive[s]) seg = s;
+    for (int steps = 0; steps < 4 && seg >= 0; ++steps) {
+      at = g.other(seg, at);
+      if (g.degree(at) != 2) break;
+      int next = -1;
+      for (int s : g.segments[at])
+        if (g.alive[s] && s != seg) next = s;
+      seg = next;
+    }
+    const Eigen::Vector3d tangent = (g.position[a] - g.position[at]).normalized();
+    for (int dx = -1; dx <= 1; ++dx)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dz = -1; dz <= 1; ++dz) {
+          auto it = cells.find(cell(g.position[a], dx, dy, dz));
+          if (it == cells.end()) continue;
+          for (int b : it->second) {
+            if (find(b) == find(a)) continue;
+            const Eigen::Vector3d gap = g.position[b] - g.position[a];
+            const double length = gap.norm();
+            if (length > std::min(reach, 0.5 * g.value[a]) || gap.dot(tangent) < 0.5 * length)
+              continue;
+            gaps.push_back({length, a, b});
+          }
+        }
+  }
+  std::sort(gaps.begin(), gaps.end(), [](const Gap& x, const Gap& y) {
+    return x.length != y.length ? x.length < y.length
+                                : std::make_pair(x.from, x.to) < std::make_pair(y.from, y.to);
+  });
+  std::vector<char> joined(n, 0);
+  for (const Gap& gap : gaps) {
+    if (joined[gap.from] || find(gap.from) == find(gap.to)) continue;
+    g.add_segment(gap.from, gap.to);
+    joined[gap.from] = 1;
+    if (g.degree(gap.to) == 2) joined[gap.to] = 1;  // a free end joined by another's gap
+    root[find(gap.from)] = find(gap.to);
+  }
+}
+
 }  // namespace
 
 std::vector<Curve> medial_axis(const Surface& surface, const std::vector<double>& u,
@@ -140,8 +263,8 @@ std::vector<Curve> medial_axis(const Surface& surface, const std::vector<double>
       throw Error("medial_axis: label " + std::to_string(l) + " is not a source index");
 
   const Adjacency adjacency = vertex_adjacency(surface);
-  const double prune_length =
-      options.prune_length >= 0 ? options.prune_length : 3 * mean_edge_length(surface, adjacency);
+  const double edge_length = mean_edge_length(surface, adjacency);
+  const double prune_length = options.prune_length >= 0 ? options.prune_length : 3 * edge_length;
   const double cos_min = std::cos(options.min_angle_degrees * kPi / 180);
   std::unordered_map<long long, double> separation_cache;  // keyed by the ordered source pair
 
@@ -164,8 +287,40 @@ std::vector<Curve> medial_axis(const Surface& surface, const std::vector<double>
     return d > limit;
   };
 
+  // A vertex where the two fronts arrived at once: the TI solver's update there spans segments of
+  // both fronts, so its direction lies between theirs (on a right angle's bisector about 45 degrees
+  // from each), close enough to both neighbours that no edge at it jumps, while two of its
+  // neighbours' directions do jump. The axis passes through the vertex itself; without it the
+  // bisector breaks into pieces wherever such vertices lie (every second to fourth one there).
+  // Only neighbours within u / 2 count: nearer the source set than two ring widths the two
+  // directions are not resolved (on coarse meshes, woody.obj, such vertices were off the axis).
+  std::vector<char> shock(nv, 0);
+  if (options.criterion == MedialCriterion::direction_angle) {
+    std::vector<int> close;
+    for (int v = 0; v < nv; ++v) {
+      if (is_source[v] || !std::isfinite(u[v]) || label[v] < 0) continue;
+      close.clear();
+      for (const int* w = adjacency.begin(v); w != adjacency.end(v); ++w)
+        if (std::isfinite(u[*w]) && label[*w] >= 0 && !is_source[*w] &&
+            direction.row(v).dot(direction.row(*w)) >= cos_min &&
+            (surface.V.row(*w) - surface.V.row(v)).norm() <= 0.5 * u[v])
+          close.push_back(*w);
+      for (size_t a = 0; a < close.size() && !shock[v]; ++a)
+        for (size_t b = a + 1; b < close.size() && !shock[v]; ++b)
+          shock[v] = direction.row(close[a]).dot(direction.row(close[b])) < cos_min;
+    }
+  }
+
   Graph g;
   std::unordered_map<long long, int> node_of_edge;
+  std::unordered_map<int, int> node_of_vertex;
+  auto vertex_node = [&](int v) {
+    auto it = node_of_vertex.find(v);
+    if (it != node_of_vertex.end()) return it->second;
+    const int id = g.add_node(surface.V.row(v).transpose(), u[v]);
+    node_of_vertex.emplace(v, id);
+    return id;
+  };
   auto edge_node = [&](int i, int j) {
     const long long key = i < j ? i * nv + j : j * nv + i;
     auto it = node_of_edge.find(key);
@@ -184,15 +339,28 @@ std::vector<Curve> medial_axis(const Surface& surface, const std::vector<double>
     return id;
   };
   // Skeleton edges only where the map is known: a triangle with an unreached corner gives nothing.
+  // A triangle joins the places the axis crosses it: its jump edges and its shock corners. Two
+  // are joined straight (a shock corner's segment to a neighbouring one is made by both
+  // triangles of their edge, once); one jump edge alone is a branch end, joined to the centre;
+  // a shock corner alone says only that the axis passes through that corner.
+  std::unordered_map<long long, char> made;  // segments between two nodes, keyed by the pair
+  auto segment = [&](int a, int b) {
+    const long long key = a < b ? (long long)a * (1LL << 32) + b : (long long)b * (1LL << 32) + a;
+    if (made.emplace(key, 1).second) g.add_segment(a, b);
+  };
   for (int f = 0; f < surface.F.rows(); ++f) {
-    int jump_nodes[3], n = 0;
+    int jump_nodes[6], n = 0, edges = 0;
     for (int k = 0; k < 3; ++k) {
       const int i = surface.F(f, k), j = surface.F(f, (k + 1) % 3);
-      if (jumps(i, j)) jump_nodes[n++] = edge_node(i, j);
+      if (jumps(i, j)) jump_nodes[n++] = edge_node(i, j), ++edges;
     }
+    for (int k = 0; k < 3; ++k)
+      if (shock[surface.F(f, k)]) jump_nodes[n++] = vertex_node(surface.F(f, k));
     if (n == 2) {
-      g.add_segment(jump_nodes[0], jump_nodes[1]);
-    } else if (n == 1 || n == 3) {
+      segment(jump_nodes[0], jump_nodes[1]);
+    } else if (n == 1 && edges == 0) {
+      continue;
+    } else if (n >= 1) {
       Eigen::Vector3d centre = Eigen::Vector3d::Zero();
       double value = 0;
       for (int k = 0; k < 3; ++k) {
@@ -200,32 +368,39 @@ std::vector<Curve> medial_axis(const Surface& surface, const std::vector<double>
         value += u[surface.F(f, k)] / 3;
       }
       const int c = g.add_node(centre, value);
-      for (int k = 0; k < n; ++k) g.add_segment(jump_nodes[k], c);
+      for (int k = 0; k < n; ++k) segment(jump_nodes[k], c);
     }
   }
 
-  // Pruning: spurs first, repeatedly (removing one can turn its junction into a plain chain node
-  // and expose a spur of the spur), then short isolated pieces.
-  for (bool changed = true; changed;) {
-    changed = false;
-    // Decided on the degrees at the start of the pass: removing one of two spurs at a junction
-    // first would merge the other into a longer chain and save it.
-    std::vector<int> degree(g.position.size());
-    for (size_t n = 0; n < degree.size(); ++n) degree[n] = g.degree(static_cast<int>(n));
-    std::vector<int> remove;
-    for (const Branch& b : branches(g)) {
-      if (b.closed) continue;
-      const int d0 = degree[b.nodes.front()], d1 = degree[b.nodes.back()];
-      const bool spur = (d0 == 1 && d1 >= 3) || (d1 == 1 && d0 >= 3);
-      if (!spur) continue;
-      const double junction_u = g.value[d0 >= 3 ? b.nodes.front() : b.nodes.back()];
-      if (b.length < std::max(prune_length, options.prune_radius_ratio * junction_u)) {
-        remove.insert(remove.end(), b.segs.begin(), b.segs.end());
-        changed = true;
+  // Pruning: spurs, repeatedly (removing one can turn its junction into a plain chain node and
+  // expose a spur of the spur); then the gaps are closed (the stubs at a gap's end are gone by
+  // then), spurs pruned again (a joined junction may expose more), and short isolated pieces go.
+  auto prune_spurs = [&] {
+    for (bool changed = true; changed;) {
+      changed = false;
+      // Decided on the degrees at the start of the pass: removing one of two spurs at a junction
+      // first would merge the other into a longer chain and save it.
+      std::vector<int> degree(g.position.size());
+      for (size_t n = 0; n < degree.size(); ++n) degree[n] = g.degree(static_cast<int>(n));
+      std::vector<int> remove;
+      for (const Branch& b : branches(g)) {
+        if (b.closed) continue;
+        const int d0 = degree[b.nodes.front()], d1 = degree[b.nodes.back()];
+        const bool spur = (d0 == 1 && d1 >= 3) || (d1 == 1 && d0 >= 3);
+        if (!spur) continue;
+        const double junction_u = g.value[d0 >= 3 ? b.nodes.front() : b.nodes.back()];
+        if (b.length < std::max(prune_length, options.prune_radius_ratio * junction_u)) {
+          remove.insert(remove.end(), b.segs.begin(), b.segs.end());
+          changed = true;
+        }
       }
+      for (int seg : remove) g.alive[seg] = 0;
     }
-    for (int seg : remove) g.alive[seg] = 0;
-  }
+  };
+  g = contract_short_chains(std::move(g), prune_length);
+  prune_spurs();
+  close_gaps(g, 2.5 * edge_length);
+  prune_spurs();
   std::vector<Curve> out;
   for (const Branch& b : branches(g)) {
     if (b.length < prune_length || b.length <= 0) continue;

@@ -6,11 +6,16 @@
 // (direction_angle).
 //
 // An edge whose ends jump gets one point: where the two fronts meet, extrapolating each end's u
-// along its own direction W. A triangle with two jump edges joins their points; with one or three
-// it joins them at its centre (a branch end or a junction). The pieces are then pruned: a spur (a
-// branch from a junction to a free end) shorter than max(prune_length, prune_radius_ratio * u at
-// the junction) is removed, repeatedly, and any remaining piece shorter than prune_length too.
-// The branches left are joined into the longest polylines (join_curves).
+// along its own direction W. A vertex whose direction lies within the angle of two neighbours
+// whose directions jump (the TI solver blends the two fronts' directions where both arrive at
+// once, as on a corner's bisector) is a point of the axis itself (direction_angle only). A
+// triangle joins the points on its edges and corners: two straight, one jump edge or three
+// points at its centre (a branch end or a junction). Chains shorter than prune_length between
+// junctions (the tangle where three fronts meet) are contracted to one junction; a spur (a branch
+// from a junction to a free end) shorter than max(prune_length, prune_radius_ratio * u at the
+// junction) is removed, repeatedly; free ends are joined across gaps of up to 2.5 mean edges and
+// u / 2 to the piece ahead of them; spurs are pruned again, and any remaining piece shorter than
+// prune_length goes. The branches left are joined into the longest polylines (join_curves).
 #pragma once
 #include <vector>
 
