@@ -13,6 +13,7 @@
 #include "agmap/pipeline/cloud_curves.h"
 #include "agmap/pipeline/curves.h"
 #include "agmap/pipeline/progress.h"
+#include "agmap/pipeline/work_order.h"
 #include "agmap/solver/ag_map.h"
 #include "agmap/speed/basic.h"
 #include "agmap/speed/curvature_speed.h"
@@ -171,7 +172,20 @@ PartBake bake_part(const BakeSettings& settings, const Part& part, const std::ve
     }
   } else if (part.kind == PartKind::mesh) {
     out.solved = true;
-    bake_mesh(settings, part, path_queries, say, out);
+    // A large mesh in a scattered vertex order is solved in a spatial order (work_order.h).
+    const auto t = Clock::now();
+    const VertexOrder order = work_order(part.surface);
+    if (order.empty()) {
+      bake_mesh(settings, part, path_queries, say, out);
+    } else {
+      Part work = part;
+      work.surface = reorder(part.surface, order);
+      out.sources = to_work_ids(sources, order);
+      out.seconds.preprocess += seconds_since(t);
+      bake_mesh(settings, work, to_work_ids(path_queries, order), say, out);
+      to_input_order(out, order);
+      out.report["vertex_order"] = "morton";
+    }
   } else {
     out.solved = true;
     bake_cloud(settings, part, sources, path_queries, say, out);
