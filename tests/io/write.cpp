@@ -1,11 +1,13 @@
 // write_asset beyond the round trip: attributes only on triangle primitives, curves as LINE_STRIP
 // or LINES under every instancing node, Draco stored decoded, non-finite values, extras, atomic
 // writes that leave nothing on failure and never touch the input.
+#include <sys/resource.h>
 #include <tiny_gltf.h>
 #include <unistd.h>
 
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <csignal>
 #include <filesystem>
 #include <fstream>
 
@@ -14,26 +16,17 @@
 #include "agmap/io/asset.h"
 #include "agmap/io/document.h"
 #include "io/fixtures.h"
+#include "support/gltf_json.h"
 #include "support/paths.h"
 #include "support/validator.h"
 
 using namespace agmap;
 using agmap::test::GltfBuilder;
+using agmap::test::read_gltf_json;
 namespace fs = std::filesystem;
 using ojson = nlohmann::ordered_json;
 
 namespace {
-
-ojson read_json(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::string s((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (s.size() >= 20 && s.compare(0, 4, "glTF") == 0) {
-    uint32_t n;
-    std::memcpy(&n, &s[12], 4);
-    return ojson::parse(s.substr(20, n));
-  }
-  return ojson::parse(s);
-}
 
 MeshOutputs ramp(const MeshSurface& m, int curves, bool closed) {
   MeshOutputs o;
@@ -83,7 +76,7 @@ TEST_CASE(
     INFO(r.summary());
     REQUIRE(r.errors == 0);
 
-    const ojson j = read_json(out);
+    const ojson j = read_gltf_json(out);
     const ojson& sheet = j["meshes"][0]["primitives"];
     for (int p = 0; p < 3; ++p) {
       REQUIRE(sheet[p]["attributes"].contains("_AG_DISTANCE"));
@@ -91,7 +84,7 @@ TEST_CASE(
       REQUIRE(j["accessors"][sheet[p]["attributes"]["_AG_DIRECTION"].get<int>()]["type"] == "VEC3");
     }
     // The LINES primitive is carried through untouched.
-    const ojson in = read_json(input);
+    const ojson in = read_gltf_json(input);
     REQUIRE(sheet[3] == in["meshes"][0]["primitives"][3]);
     // Mesh 0 had 40 curves: one LINES primitive; mesh 1 two closed ones: LINE_STRIPs, closed by
     // repeating the first point.
@@ -136,7 +129,7 @@ TEST_CASE("write_asset: Draco input is written decoded and validates") {
   const Asset a = load_asset(test::shared_data("gltf/Box/glTF-Draco-Binary/Box_Draco.glb"));
   const std::string out = (fs::path(dir) / "box.glb").string();
   write_asset(a, {ramp(a.meshes[0], 1, false)}, out);
-  const ojson j = read_json(out);
+  const ojson j = read_gltf_json(out);
   REQUIRE_FALSE(j.contains("extensionsRequired"));
   REQUIRE_FALSE(j.contains("extensionsUsed"));
   REQUIRE_FALSE(j["meshes"][0]["primitives"][0].contains("extensions"));
@@ -165,7 +158,7 @@ TEST_CASE("write_asset: non-finite values are -1 by default, or the value asked 
   write_asset(a, {o}, clean_out);
   {
     const Asset c = load_asset(clean_out);
-    const ojson j = read_json(clean_out);
+    const ojson j = read_gltf_json(clean_out);
     const std::vector<double> v =
         read_accessor(*c.document, j["meshes"][0]["primitives"][0]["attributes"]["_AG_DISTANCE"]);
     int minus_one = 0;
@@ -183,7 +176,7 @@ TEST_CASE("write_asset: non-finite values are -1 by default, or the value asked 
   const std::string nan_out = (fs::path(dir) / "nan.glb").string();
   write_asset(a, {o}, nan_out, wo);
   const Asset b = load_asset(nan_out);
-  const ojson j = read_json(nan_out);
+  const ojson j = read_gltf_json(nan_out);
   const std::vector<double> v =
       read_accessor(*b.document, j["meshes"][0]["primitives"][0]["attributes"]["_AG_DISTANCE"]);
   const std::vector<double> u =
@@ -212,7 +205,7 @@ TEST_CASE("write_asset: extras go under asset.extras.agmap, the input's extras s
   wo.extras = {{"solver", "ti"}, {"seconds", 1.5}};
   const std::string out = (fs::path(dir) / "out.gltf").string();
   write_asset(a, {}, out, wo);
-  const ojson j = read_json(out);
+  const ojson j = read_gltf_json(out);
   REQUIRE(j["asset"]["extras"]["author"] == "someone");
   REQUIRE(j["asset"]["extras"]["agmap"]["solver"] == "ti");
   REQUIRE(j["asset"]["extras"]["agmap"]["seconds"] == 1.5);
@@ -250,13 +243,56 @@ TEST_CASE("write_asset: failures leave nothing behind and the input is never wri
   REQUIRE(files_in(dir) == before);
   REQUIRE(load_asset(input).meshes[0].stats.welded_vertices == 8);
 
-  // A write into a read-only folder fails cleanly too.
+  // A write into a read-only folder fails cleanly too (root writes anywhere: not checked then).
   if (geteuid() != 0) {
     const std::string ro = test::scratch_dir("io_write_readonly");
     fs::permissions(ro, fs::perms::owner_read | fs::perms::owner_exec);
     REQUIRE_THROWS_AS(write_asset(a, {}, (fs::path(ro) / "out.glb").string()), Error);
     fs::permissions(ro, fs::perms::owner_all);
     REQUIRE(files_in(ro).empty());
+  }
+
+  // The same failures for every user, root included (CI runs as root). The temporary cannot be
+  // created: its name is taken by a folder that is not empty.
+  {
+    const std::string busy = test::scratch_dir("io_write_busy");
+    fs::create_directories(fs::path(busy) / ".out.glb.agmap-tmp" / "keep");
+    REQUIRE_THROWS_WITH(write_asset(a, {}, (fs::path(busy) / "out.glb").string()),
+                        Catch::Contains("cannot create a file in"));
+    REQUIRE(files_in(busy) == std::vector<std::string>{".out.glb.agmap-tmp"});
+  }
+  // The disk fills up part way through the file: a file size limit of 64 bytes (RLIMIT_FSIZE
+  // binds root too; SIGXFSZ ignored, so write() fails with EFBIG). The Box GLB is 1.6 KB.
+  {
+    const std::string full = test::scratch_dir("io_write_full");
+    for (const char* name : {"out.glb", "out.gltf"}) {
+      INFO(name);
+      rlimit before_limit{};
+      REQUIRE(getrlimit(RLIMIT_FSIZE, &before_limit) == 0);
+      rlimit small = before_limit;
+      small.rlim_cur = 64;
+      const auto old_handler = std::signal(SIGXFSZ, SIG_IGN);
+      REQUIRE(setrlimit(RLIMIT_FSIZE, &small) == 0);
+      std::string message;
+      try {
+        write_asset(a, {}, (fs::path(full) / name).string());
+      } catch (const Error& e) {
+        message = e.what();
+      }
+      setrlimit(RLIMIT_FSIZE, &before_limit);
+      std::signal(SIGXFSZ, old_handler);
+      CHECK_THAT(message, Catch::Contains("write failed (disk full?)"));
+      CHECK(files_in(full).empty());
+    }
+  }
+  // The finished .bin cannot be moved into place (a folder that is not empty holds its name):
+  // neither the .gltf nor a temporary is left.
+  {
+    const std::string blocked = test::scratch_dir("io_write_blocked");
+    fs::create_directories(fs::path(blocked) / "out.bin" / "keep");
+    REQUIRE_THROWS_WITH(write_asset(a, {}, (fs::path(blocked) / "out.gltf").string()),
+                        Catch::Contains("cannot move the finished files into place"));
+    REQUIRE(files_in(blocked) == std::vector<std::string>{"out.bin"});
   }
 
   // Rewriting an existing output replaces it whole.
@@ -282,7 +318,7 @@ TEST_CASE("write_asset: OBJ input becomes a glTF with positions, normals and UVs
   o.attributes.push_back(VertexAttribute{"_AG_DISTANCE", 1, false, {0, 1, 2, 3}});
   write_asset(a, {o}, out);
   REQUIRE(test::validate_gltf(out).errors == 0);
-  const ojson j = read_json(out);
+  const ojson j = read_gltf_json(out);
   const ojson& attrs = j["meshes"][0]["primitives"][0]["attributes"];
   REQUIRE(attrs.contains("NORMAL"));
   REQUIRE(attrs.contains("TEXCOORD_0"));

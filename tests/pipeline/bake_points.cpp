@@ -109,8 +109,8 @@ TEST_CASE("cloud_ag_map: the bent cylinder cloud under l1 and euclidean, as good
   const double mesh_eu = mean_relative_error(ag_map(s, euclidean_speed(s), {source}).distance, eu);
   INFO("l1 MRE cloud " << cloud_l1 << " mesh " << mesh_l1 << "; euclidean cloud " << cloud_eu
                        << " mesh " << mesh_eu);
-  REQUIRE(cloud_l1 < 0.02);
-  REQUIRE(cloud_eu < 0.02);
+  REQUIRE(cloud_l1 < 0.006);  // measured 2.7e-3 (mesh 4.7e-3)
+  REQUIRE(cloud_eu < 0.005);  // measured 2.1e-3 (mesh 2.0e-3)
   REQUIRE(cloud_l1 <= 1.25 * mesh_l1 + 1e-3);
   REQUIRE(cloud_eu <= 1.25 * mesh_eu + 1e-3);
 }
@@ -131,7 +131,7 @@ TEST_CASE("cloud_ag_map: a sphere cloud without normals, euclidean against great
     exact[v] = std::acos(std::clamp(P.row(v).dot(P.row(source)), -1.0, 1.0));
   const double mre = mean_relative_error(c.map.distance, exact);
   INFO("MRE " << mre);
-  REQUIRE(mre < 0.02);
+  REQUIRE(mre < 0.0025);  // measured 9.5e-4
   REQUIRE(c.report["two_sheet_points"] == 0);
 }
 

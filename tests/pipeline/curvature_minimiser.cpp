@@ -1,6 +1,6 @@
 // The bounded eq. (5) minimiser of the curvature speeds (segment_update_curvature) against the
 // previous scan + golden-section one on a real asset: it only finds lower minima of eq. (5), so
-// the f1 and f2 maps on spot move down, and by little.
+// the f1 and f2 maps on spot move down, and by very little, and never up.
 #include <catch2/catch.hpp>
 #include <cmath>
 
@@ -35,13 +35,25 @@ TEST_CASE("segment_update_curvature: f1 and f2 maps on spot against the scan min
     }
     mean /= n;
     INFO("mean |change| " << mean << ", largest increase " << worst << "; " << lower << " lower, "
-                          << higher << " higher of " << n);
-    // Measured: f1 mean 5.5e-3, 2652 lower and 176 higher (up to 14.7% at one vertex, where the
-    // acceptance order changed: not understood yet); f2 mean 1.4e-4, 2726 lower, 45 higher (2.2%).
-    // With the polyhedral arc factor on meshes (march.h project()): f1 2487 lower, 277 higher.
+                          << higher << " higher of " << n << "; eq. (5) evaluations "
+                          << a.stats.updates << " and " << b.stats.updates);
+    // Measured (main after c5631cc): f1 mean 5.6e-8, 2083 lower, 0 higher, the largest drop
+    // 1e-4; f2 mean 5.3e-8, 1482 lower, 0 higher; both runs evaluate eq. (5) equally often (f1
+    // 161718, f2 162795 times). On the short segments in cut rows eq. (5) has one minimum, which
+    // both find: the march is the same, so values only move down. The 14.7% rise at one vertex
+    // (f1 mean 5.5e-3) measured before c5631cc (uncut rows for gamma > 1, a near front through
+    // the surface) was an acceptance-order change: on long segments the scan's 8 points and the
+    // bounded search find different local minima, vertices are accepted in another order, and the
+    // map downstream moves either way. Reproduced today with uncut rows, every AF segment and
+    // full candidate sets (max_normal_angle = 0, short_segments = false, candidate_reach = 0):
+    // f1 337704 vs 337677 evaluations, 66 vertices higher, by up to 1.19%, in patches far from
+    // the source (5 of the worst vertex's 6 neighbours higher too, its direction turned by 59
+    // degrees).
     CHECK(n > 2900);
-    CHECK(mean < 1e-2);
-    CHECK(lower > 5 * higher);
-    CHECK(worst < 0.2);
+    CHECK(a.stats.updates == b.stats.updates);
+    CHECK(higher == 0);
+    CHECK(worst <= 1e-12);
+    CHECK(mean < 1e-6);
+    CHECK(lower > 1000);
   }
 }

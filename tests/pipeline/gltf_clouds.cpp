@@ -144,8 +144,9 @@ TEST_CASE(
     REQUIRE(u_cloud.size() == static_cast<size_t>(np));
     CHECK(std::count(r_mesh.begin(), r_mesh.end(), 1.0) == nv);
     CHECK(std::count(r_cloud.begin(), r_cloud.end(), 1.0) == np);
-    CHECK(agmap::test::mean_relative_error(u_mesh, exact_mesh) < 0.02);
-    CHECK(agmap::test::mean_relative_error(u_cloud, exact_cloud) < 0.02);
+    // Measured MRE: mesh 3.1e-4 to 3.9e-4, cloud 1.01e-3 (the 0.02 of old let a 10x regression by).
+    CHECK(agmap::test::mean_relative_error(u_mesh, exact_mesh) < 1e-3);
+    CHECK(agmap::test::mean_relative_error(u_cloud, exact_cloud) < 2.5e-3);
 
     // --dump-values: every input vertex, triangle vertices then points.
     const std::vector<double> dump = read_dump(s.dump_values);
@@ -196,8 +197,9 @@ TEST_CASE(
                               u_cloud = attribute(a, 0, 1, "_AG_DISTANCE");
     REQUIRE(u_mesh.size() == static_cast<size_t>(nv));
     REQUIRE(u_cloud.size() == static_cast<size_t>(np));
-    CHECK(agmap::test::mean_relative_error(u_mesh, exact_mesh) < 0.02);
-    CHECK(agmap::test::mean_relative_error(u_cloud, exact_cloud) < 0.02);
+    // Measured MRE: mesh 3.1e-4 to 3.9e-4, cloud 1.01e-3 (the 0.02 of old let a 10x regression by).
+    CHECK(agmap::test::mean_relative_error(u_mesh, exact_mesh) < 1e-3);
+    CHECK(agmap::test::mean_relative_error(u_cloud, exact_cloud) < 2.5e-3);
     const std::vector<double> dump = read_dump(s.dump_values);
     REQUIRE(dump.size() == static_cast<size_t>(nv + np));
     for (int i = 0; i < np; ++i) REQUIRE(dump[nv + i] == Approx(u_cloud[i]).margin(1e-6));
@@ -230,8 +232,9 @@ TEST_CASE(
     CHECK(dump[nv] == 0.0);
     std::vector<double> u_mesh(dump.begin(), dump.begin() + nv),
         u_cloud(dump.begin() + nv, dump.end());
-    CHECK(agmap::test::mean_relative_error(u_mesh, exact_mesh) < 0.02);
-    CHECK(agmap::test::mean_relative_error(u_cloud, exact_cloud) < 0.02);
+    // Measured MRE: mesh 3.1e-4 to 3.9e-4, cloud 1.01e-3 (the 0.02 of old let a 10x regression by).
+    CHECK(agmap::test::mean_relative_error(u_mesh, exact_mesh) < 1e-3);
+    CHECK(agmap::test::mean_relative_error(u_cloud, exact_cloud) < 2.5e-3);
 
     // An attribute no primitive has: one line naming the file, no output.
     BakeSettings missing = euclidean(pin, dir + "/missing_out.glb");
@@ -276,7 +279,7 @@ TEST_CASE(
   const std::vector<double> u1 = bake_u(one, "one", PointCloudGrouping::scene);
   std::vector<double> exact(np);
   for (int i = 0; i < np; ++i) exact[i] = std::acos(std::clamp(S[i].dot(S[0]), -1.0, 1.0));
-  REQUIRE(agmap::test::mean_relative_error(u1, exact) < 0.02);
+  REQUIRE(agmap::test::mean_relative_error(u1, exact) < 2.5e-3);  // measured 9.9e-4
 
   GltfBuilder three;  // one mesh, three primitives
   three.meshes = {{points_prim(S, 0, cut1, zero, false), points_prim(S, cut1, cut2, zero, false),
@@ -334,7 +337,7 @@ TEST_CASE(
     double worst = 0;
     for (int i = 0; i < np; ++i) worst = std::max(worst, std::abs(um[i] - u1n[i]));
     CHECK(worst < 1e-3);  // float storage of the moved points: world positions agree to ~1e-7
-    CHECK(agmap::test::mean_relative_error(um, exact) < 0.02);
+    CHECK(agmap::test::mean_relative_error(um, exact) < 2.5e-3);  // measured 9.9e-4
   }
   SECTION(
       "a mesh instanced twice cannot join a scene cloud: a one-line error naming the file; mesh "

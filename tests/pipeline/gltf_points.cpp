@@ -84,7 +84,7 @@ TEST_CASE("bake: a glTF POINTS sphere is baked as a cloud, _AG_DISTANCE against 
     }
   }
   CHECK(unreached == 0);
-  CHECK(agmap::test::mean_relative_error(u, exact) < 0.02);
+  CHECK(agmap::test::mean_relative_error(u, exact) < 3e-3);  // measured 1.28e-3
 
   // The original POSITION bytes are kept.
   const std::vector<double> p = read_accessor(*a.document, attrs["POSITION"].get<int>());

@@ -26,8 +26,10 @@ TEST_CASE(
   const double ti =
       mean_relative_error(ag_map(spot, euclidean_speed(spot), {source}).distance, exact);
   INFO("MRE: TI " << ti << ", heat method " << heat);
-  REQUIRE(heat < 0.05);  // the reference itself is sane
+  // Measured: TI 5.6e-3, heat method 1.69e-2.
+  REQUIRE(heat < 0.025);  // the reference itself is sane
   REQUIRE(ti <= heat);
+  REQUIRE(ti < 8e-3);
 }
 
 TEST_CASE("validation: euclidean TI converges to great circles as the icosphere is refined") {
@@ -45,6 +47,10 @@ TEST_CASE("validation: euclidean TI converges to great circles as the icosphere 
   REQUIRE(errors[2] < errors[1]);
   // Each level halves the edge length; a first-order method would cut the error by 2 per level.
   REQUIRE(errors[2] < 0.7 * errors[0]);
+  // Measured: 2.25e-3, 8.2e-4, 4.9e-4 (about 1.5x above each of these fails).
+  REQUIRE(errors[0] < 3.4e-3);
+  REQUIRE(errors[1] < 1.25e-3);
+  REQUIRE(errors[2] < 7.5e-4);
 }
 
 namespace {
@@ -119,7 +125,7 @@ TEST_CASE(
   const double mre = mean_relative_error(map.distance, exact);
   INFO("MRE " << mre << ", worst underestimate " << worst
               << ", vertices more than 1% short: " << shortcuts);
-  CHECK(mre < 0.005);
+  CHECK(mre < 1.2e-3);  // measured 6.9e-4
   CHECK(shortcuts == 0);
   // The same rows without the boundary test (normals withheld: plain eq. (4) balls) do shortcut:
   // the test above can fail.

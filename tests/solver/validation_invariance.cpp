@@ -65,6 +65,10 @@ TEST_CASE(
   const double ts = change(p, SolverKind::ts, true, exact);
   INFO("mean relative change: TI " << ti << ", TS " << ts);
   REQUIRE(ti < 0.5 * ts);
+  // Measured: TI 1.1e-7 (its rows and candidate sets are the vertex set's, not the faces'), TS
+  // 7.9e-4: the flips do change TS's map, so the test can fail.
+  REQUIRE(ti < 1e-6);
+  REQUIRE(ts > 3e-4);
 }
 
 TEST_CASE("validation: l1 TI map changes less than half as much as TS's between triangulations") {
@@ -77,4 +81,7 @@ TEST_CASE("validation: l1 TI map changes less than half as much as TS's between 
   const double ts = change(p, SolverKind::ts, false, exact);
   INFO("mean relative change: TI " << ti << ", TS " << ts);
   REQUIRE(ti < 0.5 * ts);
+  // Measured: TI 0 (identical maps), TS 1.6e-4.
+  REQUIRE(ti < 1e-6);
+  REQUIRE(ts > 6e-5);
 }

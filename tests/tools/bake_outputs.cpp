@@ -125,13 +125,34 @@ TEST_CASE("agmap bake: Duck with curves, dump, report and curve JSON") {
   CHECK(report["meshes"][0]["mean_neighbours"].get<double>() > 10);
   CHECK(report["seconds"]["solve"].get<double>() > 0);
   const json curves = json::parse(read_text(dir + "/c.json"));
+  const std::vector<float> position = float_accessor(model, prim.attributes.at("POSITION"));
+  auto distance_to_vertex = [&](const json& p, int v) {
+    return std::hypot(p[0].get<double>() - position[3 * v],
+                      p[1].get<double>() - position[3 * v + 1],
+                      p[2].get<double>() - position[3 * v + 2]);
+  };
   int paths = 0, contours = 0;
   for (const auto& c : curves["curves"]) {
     REQUIRE(c["points"].size() == c["values"].size());
     if (c["kind"] == "path") {
       ++paths;
-      // A path ends on a source: its last value is 0 and values never increase along it.
-      CHECK(c["values"].back().get<double>() == Approx(0).margin(1e-9));
+      // A path ends on a source (vertex 0 or 1500, exactly: measured 0), its last value is 0 and
+      // its values never increase along it (measured: no step up on any of the 4 paths).
+      const json& p = c["points"];
+      const json& values = c["values"];
+      CHECK(std::min(distance_to_vertex(p.back(), 0), distance_to_vertex(p.back(), 1500)) < 1e-4);
+      CHECK(values.back().get<double>() == Approx(0).margin(1e-9));
+      double length = 0;
+      for (size_t i = 0; i + 1 < values.size(); ++i) {
+        CHECK(values[i + 1].get<double>() <= values[i].get<double>() + 1e-9);
+        length += std::hypot(p[i + 1][0].get<double>() - p[i][0].get<double>(),
+                             p[i + 1][1].get<double>() - p[i][1].get<double>(),
+                             p[i + 1][2].get<double>() - p[i][2].get<double>());
+      }
+      // A Euclidean AG path is a geodesic: its length is the distance it starts at. Measured
+      // length / start value 0.971, 0.997, 1.002 and 1.252 (the 5-point path of 8.5 units).
+      CHECK(length >= 0.9 * values.front().get<double>());
+      CHECK(length <= 1.35 * values.front().get<double>());
     } else if (c["kind"] == "isocontour") {
       ++contours;
       for (const auto& v : c["values"])

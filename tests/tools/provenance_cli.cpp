@@ -6,6 +6,7 @@
 #include <iterator>
 #include <nlohmann/json.hpp>
 
+#include "support/gltf_json.h"
 #include "support/paths.h"
 #include "support/run.h"
 #include "support/validator.h"
@@ -14,17 +15,6 @@ using namespace agmap::test;
 using ojson = nlohmann::ordered_json;
 
 namespace {
-
-ojson read_gltf_json(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::string s((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (s.size() >= 20 && s.compare(0, 4, "glTF") == 0) {
-    uint32_t n;
-    std::memcpy(&n, &s[12], 4);
-    return ojson::parse(s.substr(20, n));
-  }
-  return ojson::parse(s);
-}
 
 // What "the same structure" means: the count of every top-level array, every node's, mesh's,
 // material's, texture's and image's name in order, every primitive's attribute names, mode and

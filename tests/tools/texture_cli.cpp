@@ -16,6 +16,7 @@
 #include "agmap/io/asset.h"
 #include "agmap/io/document.h"
 #include "agmap/io/uv.h"
+#include "support/gltf_json.h"
 #include "support/paths.h"
 #include "support/run.h"
 #include "support/validator.h"
@@ -31,23 +32,9 @@ namespace {
 // the asset was before agmap (it hides agmap's own UV atlas so that a re-bake replaces it, issue
 // 15); without the marker it reads the atlas as the plain TEXCOORD set a viewer sees.
 std::string without_agmap_marker(const std::string& glb, const std::string& copy) {
-  const std::string bytes = read_text(glb);
-  uint32_t json_length = 0;
-  std::memcpy(&json_length, bytes.data() + 12, 4);
-  json doc = json::parse(bytes.substr(20, json_length));
+  nlohmann::ordered_json doc = read_gltf_json(glb);
   doc["asset"]["extras"].erase("agmap");
-  std::string text = doc.dump();
-  text.append((4 - text.size() % 4) % 4, ' ');
-  const std::string rest = bytes.substr(20 + json_length);  // the BIN chunk, as it was
-  const uint32_t total = static_cast<uint32_t>(12 + 8 + text.size() + rest.size());
-  const uint32_t length = static_cast<uint32_t>(text.size()), type = 0x4E4F534Au;
-  std::string out = bytes.substr(0, 8);
-  out.append(reinterpret_cast<const char*>(&total), 4);
-  out.append(reinterpret_cast<const char*>(&length), 4);
-  out.append(reinterpret_cast<const char*>(&type), 4);
-  out += text + rest;
-  std::ofstream(copy, std::ios::binary) << out;
-  return copy;
+  return write_glb_with_json(glb, doc, copy);
 }
 
 struct Image {
@@ -277,16 +264,18 @@ TEST_CASE(
   CHECK(t["overlap"]["area"].get<double>() > 0.1);  // the two mirrored halves share the texture
   CHECK(t["atlas"]["stretch_l2"].get<double>() < 2.0);
   CHECK(t["atlas"]["square_use"].get<double>() > 0.2);
-  const Asset out = load_asset(output);
+  // Read through a copy without agmap's marker: the loader hides agmap's own atlas otherwise.
+  const std::string plain = without_agmap_marker(output, dir + "/duck_plain.glb");
+  const Asset out = load_asset(plain);
   CHECK(out.meshes[0].uv_sets == std::vector<int>{0, 1});
   const Image exr = read_image(dir + "/duck.exr");
-  const Corners c = output_corners(output, 1);
+  const Corners c = output_corners(plain, 1);
   const double worst = check_texels_at_corners(exr, c);
   INFO("worst error / tolerance " << worst);
   const ValidatorReport v = validate_gltf(output);
   INFO(v.summary());
   CHECK(v.errors == 0);
-  CHECK(out.document->json["asset"]["extras"]["agmap"]["textures"][0]["uv_set"] == 1);
+  CHECK(read_gltf_json(output)["asset"]["extras"]["agmap"]["textures"][0]["uv_set"] == 1);
 }
 
 TEST_CASE(
