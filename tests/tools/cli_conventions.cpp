@@ -131,14 +131,12 @@ TEST_CASE("agmap inspect: PLY files, text and JSON") {
   CHECK(bad.err.find("none.ply") != std::string::npos);
 }
 
-TEST_CASE("agmap bake: progress inside the solve, a plain line per 10% accepted") {
-  const std::string dir = scratch_dir("cli_solve_progress");
-  const RunResult r =
-      run_agmap({"bake", shared_data("gltf/Duck/glTF-Binary/Duck.glb"), "-o", dir + "/duck.glb",
-                 "--source-vertex", "0", "--metric", "euclidean"});
-  INFO(r.out << r.err);
-  REQUIRE(r.exit_code == 0);
-  std::istringstream lines(r.out);
+namespace {
+
+// The "solve: N% accepted" lines of a bake's plain progress: never backwards, one per 10%, the
+// middle one with an estimate of the time left.
+void check_solve_lines(const std::string& out) {
+  std::istringstream lines(out);
   std::string line;
   int solve_lines = 0;
   double last = -1;
@@ -154,8 +152,31 @@ TEST_CASE("agmap bake: progress inside the solve, a plain line per 10% accepted"
     CHECK(line.rfind("agmap: [", 0) == 0);  // the form the Blender addon parses
   }
   CHECK(middle);             // "solve: 50% accepted, ~N s left"
-  CHECK(solve_lines >= 10);  // 0%, 10%, ..., 90% (the Duck's one component is reached whole)
+  CHECK(solve_lines >= 10);  // 0%, 10%, ..., 90% (one component, reached whole)
   CHECK(solve_lines <= 11);
+}
+
+}  // namespace
+
+TEST_CASE("agmap bake: progress inside the solve, a plain line per 10% accepted") {
+  const std::string dir = scratch_dir("cli_solve_progress");
+  const RunResult r =
+      run_agmap({"bake", shared_data("gltf/Duck/glTF-Binary/Duck.glb"), "-o", dir + "/duck.glb",
+                 "--source-vertex", "0", "--metric", "euclidean"});
+  INFO(r.out << r.err);
+  REQUIRE(r.exit_code == 0);
+  check_solve_lines(r.out);
+}
+
+TEST_CASE("agmap bake: a point cloud's solve reports its progress as a mesh's does") {
+  // The Duck's welded vertices as a cloud (issue 15: clouds said nothing inside the solve).
+  const std::string dir = scratch_dir("cli_cloud_solve_progress");
+  const RunResult r =
+      run_agmap({"bake", shared_data("gltf/Duck/glTF-Binary/Duck.glb"), "-o", dir + "/duck.glb",
+                 "--as-points", "--source-vertex", "0", "--metric", "euclidean"});
+  INFO(r.out << r.err);
+  REQUIRE(r.exit_code == 0);
+  check_solve_lines(r.out);
 }
 
 TEST_CASE("agmap bake: PLY output carries quality = ag_distance, which MeshLab shows") {

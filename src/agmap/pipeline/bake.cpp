@@ -44,17 +44,6 @@ std::string ply_text_header(const std::string& path) {
   return header;
 }
 
-using Clock = std::chrono::steady_clock;
-double seconds_since(Clock::time_point t) {
-  return std::chrono::duration<double>(Clock::now() - t).count();
-}
-
-std::string lower_extension(const std::string& path) {
-  std::string ext = std::filesystem::path(path).extension().string();
-  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return ext;
-}
-
 // The checks every bake makes before it reads anything (extensions in any case).
 void check_settings(const BakeSettings& s) {
   if (s.input.empty()) throw Error("bake: no input file given");

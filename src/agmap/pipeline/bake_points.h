@@ -3,7 +3,9 @@
 // neighbourhoods -> normals (the file's, or estimated and oriented) -> speed on those normals and
 // frames -> the TI solver on the points alone.
 #pragma once
+#include <functional>
 #include <nlohmann/json.hpp>
+#include <string>
 #include <vector>
 
 #include "agmap/mesh/surface.h"
@@ -12,10 +14,12 @@
 #include "agmap/pipeline/report.h"
 #include "agmap/pipeline/settings.h"
 #include "agmap/solver/ag_map.h"
+#include "agmap/solver/cloud_ag_map.h"
 
 namespace agmap {
 
-bool is_ply_path(const std::string& path);  // ends in .ply, any case
+bool is_ply_path(const std::string& path);             // ends in .ply, any case
+std::string lower_extension(const std::string& path);  // "a/B.GLB" -> ".glb"
 
 struct CloudMap {
   AGMap map;            // distance etc. per point
@@ -31,12 +35,17 @@ struct CloudMap {
   Parts parts;               // the cloud's parts (parts.h cloud_parts)
 };
 
+// The cloud solve's options from a bake's settings: metric, frame_axis, B, anisotropy,
+// write_curvature, sigma, neighbors, global_h, front_chords.
+CloudSolveOptions cloud_solve_options(const BakeSettings& settings);
+
 // The AG map of a cloud of #P points (P #P x 3; N #P x 3 oriented unit normals or empty to
-// estimate them) from `sources` (point ids) under settings.metric, frame_axis, B, anisotropy,
-// sigma, neighbors and global_h; with settings.source_per_part a source on every part without one.
-// Throws agmap::Error naming `name` on bad input (too few points,
-// --solver ts, a source out of range).
+// estimate them) from `sources` (point ids) by solver/cloud_ag_map.h under
+// cloud_solve_options(settings); with settings.source_per_part a source on every part without one.
+// solve_progress gets the accepted fraction as the solve runs (SolverOptions::progress). Throws
+// agmap::Error naming `name` on bad input (too few points, --solver ts, a source out of range).
 CloudMap cloud_ag_map(const RowMatrixX3d& P, const RowMatrixX3d& N, const std::vector<int>& sources,
-                      const BakeSettings& settings, const std::string& name);
+                      const BakeSettings& settings, const std::string& name,
+                      const std::function<void(double)>& solve_progress = {});
 
 }  // namespace agmap

@@ -21,11 +21,6 @@
 namespace agmap {
 namespace {
 
-using Clock = std::chrono::steady_clock;
-double seconds_since(Clock::time_point t) {
-  return std::chrono::duration<double>(Clock::now() - t).count();
-}
-
 bool needs_curvature(const BakeSettings& s) {
   return s.metric == Metric::curvature || s.metric == Metric::curvature_variation ||
          s.write_curvature || s.ridges || s.valleys;
@@ -118,12 +113,16 @@ void bake_mesh(const BakeSettings& settings, const Part& part, const std::vector
   out.coverage = map_coverage(part.label, out.distance, &parts);
 }
 
-// The cloud branch: Euclidean neighbourhoods and the cloud's normals (cloud_ag_map).
+// The cloud branch: Euclidean neighbourhoods and the cloud's normals (solver/cloud_ag_map.h).
 void bake_cloud(const BakeSettings& settings, const Part& part, const std::vector<int>& sources,
                 const std::vector<int>& path_queries,
                 const std::function<void(const char*, double)>& say, PartBake& out) {
-  say("solve", 0.0);
-  const CloudMap c = cloud_ag_map(part.surface.V, part.N, sources, settings, part.context);
+  // Neighbourhoods, normals and speed, then the solve's accepted fraction, as meshes report it.
+  say("speed", 0.0);
+  const CloudMap c = cloud_ag_map(
+      part.surface.V, part.N, sources, settings, part.context,
+      solve_progress([&say](const std::string& stage, double f) { say(stage.c_str(), f); }, 0.1,
+                     0.8));
   out.sources = c.sources;
   out.distance = c.map.distance;
   out.seconds += c.seconds;

@@ -1,6 +1,7 @@
 // The pieces of a bake's --report that meshes and point clouds share, so both say the same
 // things under the same names.
 #pragma once
+#include <chrono>
 #include <nlohmann/json.hpp>
 #include <string>
 
@@ -11,6 +12,12 @@
 #include "agmap/speed/curvature_speed.h"
 
 namespace agmap {
+
+// The stage clock of the report's "seconds".
+using Clock = std::chrono::steady_clock;
+inline double seconds_since(Clock::time_point t) {
+  return std::chrono::duration<double>(Clock::now() - t).count();
+}
 
 // Seconds per stage of one bake, summed over its meshes and clouds, for the report's "seconds".
 // neighbourhoods and normals are cloud stages, written only when `clouds` is set (a bake that

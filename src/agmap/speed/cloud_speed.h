@@ -11,10 +11,11 @@
 namespace agmap {
 
 struct CloudSpeed {
-  SpeedField field;           // #P rows
-  RowMatrixX3d curvature;     // #P x 3: k_min, k_max, 0 when fitted (curvature speeds or
-                              // fit_curvature), else empty
-  CurvatureSpeedStats stats;  // curvature speeds only
+  SpeedField field;                  // #P rows
+  RowMatrixX3d curvature;            // #P x 3: k_min, k_max, 0 when fitted (curvature speeds or
+                                     // fit_curvature), else empty
+  RowMatrixX3d curvature_direction;  // #P x 3: the direction of k_max, with `curvature`
+  CurvatureSpeedStats stats;         // curvature speeds only
 };
 
 // P: #P x 3 points; normal: #P x 3 oriented unit normals; neighbourhoods: P's rows
