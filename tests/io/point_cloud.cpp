@@ -136,3 +136,74 @@ TEST_CASE("load_ply: no normals, malformed and missing files") {
   }
   REQUIRE_THROWS_AS(load_ply(dir + "/empty.ply"), Error);
 }
+
+TEST_CASE("load_ply / write_ply: a PLY mesh keeps its faces, polygons as fans for the solve") {
+  const std::string dir = test::scratch_dir("io_point_cloud_faces");
+  // A unit square as one quad plus a triangle on its top edge, 5 vertices with a colour each.
+  const std::string vertices = "0 0 0 10\n1 0 0 20\n1 1 0 30\n0 1 0 40\n0.5 2 0 50\n";
+  const std::string header =
+      "element vertex 5\nproperty float x\nproperty float y\nproperty float z\nproperty uchar "
+      "red\nelement face 2\nproperty list uchar int vertex_indices\nend_header\n";
+  for (bool binary : {false, true}) {
+    INFO((binary ? "binary" : "ascii"));
+    const std::string in = dir + (binary ? "/bin.ply" : "/ascii.ply");
+    {
+      std::ofstream out(in, std::ios::binary);
+      out << "ply\nformat " << (binary ? "binary_little_endian" : "ascii") << " 1.0\n" << header;
+      if (!binary) {
+        out << vertices << "4 0 1 2 3\n3 3 2 4\n";
+      } else {
+        const float p[5][3] = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}, {0.5f, 2, 0}};
+        for (int i = 0; i < 5; ++i) {
+          out.write(reinterpret_cast<const char*>(p[i]), sizeof p[i]);
+          out.put(static_cast<char>(10 * (i + 1)));
+        }
+        const std::vector<std::vector<int32_t>> faces = {{0, 1, 2, 3}, {3, 2, 4}};
+        for (const auto& f : faces) {
+          out.put(static_cast<char>(f.size()));
+          out.write(reinterpret_cast<const char*>(f.data()), 4 * f.size());
+        }
+      }
+    }
+    const PlyAsset a = load_ply(in);
+    REQUIRE(a.cloud.P.rows() == 5);
+    REQUIRE(a.faces == std::vector<std::vector<int>>{{0, 1, 2, 3}, {3, 2, 4}});
+    REQUIRE(a.triangles.rows() == 3);  // the quad as the fan (0 1 2) (0 2 3)
+    CHECK(a.triangles.row(0) == Eigen::RowVector3i(0, 1, 2));
+    CHECK(a.triangles.row(1) == Eigen::RowVector3i(0, 2, 3));
+    CHECK(a.triangles.row(2) == Eigen::RowVector3i(3, 2, 4));
+
+    // Written back: the faces as they were, the colours, the new property, the same encoding;
+    // CGAL's polygon-soup reader (another reader than the Point_set_3 one) reads them too.
+    const std::string out = dir + (binary ? "/bin_out.ply" : "/ascii_out.ply");
+    write_ply(a, {{"ag_distance", {0, 1, 2, 3, 4}}}, out);
+    const PlyAsset b = load_ply(out);
+    CHECK(b.binary == binary);
+    CHECK(b.faces == a.faces);
+    CHECK(b.cloud.P == a.cloud.P);
+    CHECK(header_of(out).find("element face 2\nproperty list uchar int vertex_indices\n") !=
+          std::string::npos);
+    PointSet ps;
+    std::ifstream back(out, std::ios::binary);
+    REQUIRE(CGAL::IO::read_PLY(back, ps));
+    auto red = ps.property_map<unsigned char>("red");
+    auto dist = ps.property_map<float>("ag_distance");
+    REQUIRE(red.second);
+    REQUIRE(dist.second);
+    int i = 0;
+    for (auto it = ps.begin(); it != ps.end(); ++it, ++i) {
+      CHECK(int(red.first[*it]) == 10 * (i + 1));
+      CHECK(dist.first[*it] == float(i));
+    }
+  }
+
+  // Faces that name no vertex, or fewer than three, are refused with the face's number.
+  std::ofstream(dir + "/far.ply") << "ply\nformat ascii 1.0\n"
+                                  << header << vertices << "4 0 1 2 3\n3 3 2 5\n";
+  REQUIRE_THROWS_WITH(load_ply(dir + "/far.ply"),
+                      dir + "/far.ply: face 1 uses vertex 5, the file has 5");
+  std::ofstream(dir + "/two.ply") << "ply\nformat ascii 1.0\n"
+                                  << header << vertices << "4 0 1 2 3\n2 3 2\n";
+  REQUIRE_THROWS_WITH(load_ply(dir + "/two.ply"),
+                      dir + "/two.ply: face 1 has 2 vertices (a face needs 3 or more)");
+}

@@ -2,6 +2,7 @@
 // its writer writes them all back, so colours, intensities and the like survive a bake.
 #include "agmap/io/point_cloud.h"
 
+#include <CGAL/IO/PLY.h>
 #include <CGAL/Point_set_3.h>
 #include <CGAL/Point_set_3/IO/PLY.h>
 #include <CGAL/Simple_cartesian.h>
@@ -134,7 +135,8 @@ class BodyReader {
   unsigned long long consumed_ = 0;
 };
 
-void check_ply_layout(const std::string& path, std::istream& in) {
+// Returns the number of entries of the file's "face" element (0 when it has none).
+unsigned long long check_ply_layout(const std::string& path, std::istream& in) {
   auto fail = [&](const std::string& problem) { return Error(path + ": " + problem); };
   in.seekg(0, std::ios::end);
   const unsigned long long file_size = static_cast<unsigned long long>(in.tellg());
@@ -226,9 +228,12 @@ void check_ply_layout(const std::string& path, std::istream& in) {
     left -= std::min(left, e.count * entry);
     lists = lists || e.has_list();
   }
+  unsigned long long faces = 0;
+  for (const PlyElement& e : elements)
+    if (e.name == "face") faces = e.count;
   if (!lists) {
     in.clear();
-    return;
+    return faces;
   }
 
   // Lists: walk the body as CGAL will, checking each list's length against what is left.
@@ -299,6 +304,77 @@ void check_ply_layout(const std::string& path, std::istream& in) {
       }
   }
   in.clear();
+  return faces;
+}
+
+// The face element of a PLY mesh, a second pass over the file with CGAL's polygon-soup reader
+// (Point_set_3's reads the vertices alone); polygons become fans of triangles for the solve.
+void read_ply_faces(const std::string& path, std::istream& in, PlyAsset& asset) {
+  in.clear();
+  in.seekg(0);
+  std::vector<Kernel::Point_3> points;
+  std::vector<std::vector<std::size_t>> polygons;
+  bool ok = false;
+  {
+    SilenceCerr quiet;
+    ok = CGAL::IO::read_PLY(in, points, polygons);
+  }
+  if (!ok) throw Error(path + ": malformed PLY face element");
+  const size_t n = static_cast<size_t>(asset.cloud.P.rows());
+  size_t triangles = 0;
+  for (size_t f = 0; f < polygons.size(); ++f) {
+    if (polygons[f].size() < 3)
+      throw Error(path + ": face " + std::to_string(f) + " has " +
+                  std::to_string(polygons[f].size()) + " vertices (a face needs 3 or more)");
+    for (std::size_t v : polygons[f])
+      if (v >= n)
+        throw Error(path + ": face " + std::to_string(f) + " uses vertex " + std::to_string(v) +
+                    ", the file has " + std::to_string(n));
+    triangles += polygons[f].size() - 2;
+  }
+  asset.faces.resize(polygons.size());
+  asset.triangles.resize(static_cast<Eigen::Index>(triangles), 3);
+  Eigen::Index t = 0;
+  for (size_t f = 0; f < polygons.size(); ++f) {
+    const std::vector<std::size_t>& poly = polygons[f];
+    asset.faces[f].assign(poly.begin(), poly.end());
+    for (size_t k = 1; k + 1 < poly.size(); ++k)
+      asset.triangles.row(t++) << static_cast<int>(poly[0]), static_cast<int>(poly[k]),
+          static_cast<int>(poly[k + 1]);
+  }
+}
+
+// A PLY's face element after the vertices CGAL's Point_set_3 writer wrote (`text`, a whole file),
+// in the same encoding: the header gains the element, the body its lists.
+std::string with_faces(std::string text, const std::vector<std::vector<int>>& faces, bool binary) {
+  const std::string end = "end_header\n";
+  const size_t at = text.find(end);
+  if (at == std::string::npos) return text;
+  size_t longest = 0;
+  for (const std::vector<int>& f : faces) longest = std::max(longest, f.size());
+  const bool wide = longest > 255;  // a count that does not fit uchar: int counts
+  text.insert(at, "element face " + std::to_string(faces.size()) + "\nproperty list " +
+                      (wide ? "int" : "uchar") + " int vertex_indices\n");
+  std::string body;
+  for (const std::vector<int>& f : faces) {
+    if (binary) {
+      if (wide) {
+        const int32_t count = static_cast<int32_t>(f.size());
+        body.append(reinterpret_cast<const char*>(&count), 4);
+      } else {
+        body += static_cast<char>(static_cast<unsigned char>(f.size()));
+      }
+      for (int v : f) {
+        const int32_t x = v;  // little-endian host, as CGAL writes binary_little_endian
+        body.append(reinterpret_cast<const char*>(&x), 4);
+      }
+    } else {
+      body += std::to_string(f.size());
+      for (int v : f) body += " " + std::to_string(v);
+      body += "\n";
+    }
+  }
+  return text + body;
 }
 
 }  // namespace
@@ -317,7 +393,7 @@ PlyAsset load_ply(const std::string& path) {
   asset.path = path;
   asset.binary = format_line.find("binary") != std::string::npos;
   in.clear();
-  check_ply_layout(path, in);
+  const unsigned long long face_count = check_ply_layout(path, in);
   in.clear();
   in.seekg(0);
   auto doc = std::make_shared<PlyDocument>();
@@ -349,6 +425,7 @@ PlyAsset load_ply(const std::string& path) {
       asset.cloud.N.row(i) = (nv / len).transpose();
     }
   }
+  if (face_count > 0) read_ply_faces(path, in, asset);
   asset.document = doc;
   return asset;
 }
@@ -374,9 +451,18 @@ void write_ply(const PlyAsset& asset, const std::vector<PlyProperty>& properties
   {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
     if (!out) throw Error(path + ": cannot be written");
-    CGAL::IO::set_mode(out, asset.binary ? CGAL::IO::BINARY : CGAL::IO::ASCII);
-    if (!asset.binary) out.precision(9);
-    ok = CGAL::IO::write_PLY(out, points, asset.document->comments) && out.good();
+    if (asset.faces.empty()) {
+      CGAL::IO::set_mode(out, asset.binary ? CGAL::IO::BINARY : CGAL::IO::ASCII);
+      if (!asset.binary) out.precision(9);
+      ok = CGAL::IO::write_PLY(out, points, asset.document->comments) && out.good();
+    } else {  // a mesh: the vertices as CGAL writes them, then the faces as they were read
+      std::ostringstream vertices(std::ios::binary);
+      CGAL::IO::set_mode(vertices, asset.binary ? CGAL::IO::BINARY : CGAL::IO::ASCII);
+      if (!asset.binary) vertices.precision(9);
+      ok = CGAL::IO::write_PLY(vertices, points, asset.document->comments);
+      if (ok) out << with_faces(vertices.str(), asset.faces, asset.binary);
+      ok = ok && out.good();
+    }
   }
   std::error_code ec;
   if (ok) fs::rename(tmp, path, ec);

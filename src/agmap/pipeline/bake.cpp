@@ -14,10 +14,13 @@
 #include <fstream>
 #include <limits>
 #include <optional>
+#include <sstream>
 
 #include "agmap/error.h"
+#include "agmap/extract/sources.h"
 #include "agmap/io/asset.h"
 #include "agmap/io/point_cloud.h"
+#include "agmap/mesh/weld.h"
 #include "agmap/pipeline/bake_points.h"
 #include "agmap/pipeline/cloud_curves.h"
 #include "agmap/pipeline/curves.h"
@@ -42,6 +45,20 @@ std::string ply_text_header(const std::string& path) {
     if (line == "end_header") break;
   }
   return header;
+}
+
+// A PLY with a non-empty face element is a mesh (unless --as-points); known from its header, so
+// the settings are checked before the file is read.
+bool ply_has_faces(const std::string& path) {
+  std::istringstream header(ply_text_header(path));
+  std::string line;
+  while (std::getline(header, line)) {
+    std::istringstream words(line);
+    std::string keyword, name, count;
+    words >> keyword >> name >> count;
+    if (keyword == "element" && name == "face") return !count.empty() && count != "0";
+  }
+  return false;
 }
 
 // The checks every bake makes before it reads anything (extensions in any case).
@@ -70,6 +87,16 @@ void check_cloud_settings(const BakeSettings& s) {
     throw Error(s.input + ": textures need a mesh with UVs, not a point cloud");
 }
 
+// What a bake of a PLY mesh cannot do: its output is a PLY too, which holds no UVs, textures or
+// polylines.
+void check_ply_mesh_settings(const BakeSettings& s) {
+  if (!s.texture.empty() || !s.preview.empty() || s.embed_texture)
+    throw Error(s.input + ": textures need a mesh with UVs; a PLY mesh has none");
+  if (wants_curves(s) && s.curves_json.empty())
+    throw Error(s.output +
+                ": a PLY output holds only the mesh: add --curves-json PATH to get the curves");
+}
+
 // Where a part's values go back to.
 struct Origin {
   int mesh = -1;   // asset.meshes index
@@ -80,6 +107,7 @@ struct Origin {
 struct Input {
   std::optional<Asset> asset;  // glTF or OBJ
   std::optional<PlyAsset> ply;
+  std::vector<int> ply_welded;    // a PLY mesh: its vertex -> welded row (-1: no face uses it)
   std::vector<GltfCloud> clouds;  // the glTF's POINTS primitives (gltf_clouds.h)
   std::vector<Part> parts;        // the meshes (asset.meshes order), then the clouds; a PLY: one
   std::vector<Origin> origins;    // one per part
@@ -93,6 +121,27 @@ Input load_input(const BakeSettings& settings) {
   if (is_ply_path(settings.input)) {
     in.ply = load_ply(settings.input);
     in.input_kind = "ply";
+    if (in.ply->triangles.rows() > 0 && !settings.as_points) {
+      // A PLY mesh, welded as glTF and OBJ meshes are (its faces then go back out as they came).
+      WeldOptions weld;
+      weld.relative_tolerance = settings.weld_tolerance;
+      WeldResult w = weld_vertices(in.ply->cloud.P, in.ply->triangles, weld);
+      Part p;
+      p.kind = PartKind::mesh;
+      p.name = std::filesystem::path(settings.input).stem().string();
+      p.label = "mesh '" + p.name + "'";
+      p.context = settings.input;
+      p.surface = std::move(w.surface);
+      in.ply_welded = std::move(w.welded_of_input);
+      in.identity.push_back({{"name", p.name},
+                             {"mesh", 0},
+                             {"vertices", in.ply->cloud.P.rows()},
+                             {"welded_vertices", p.surface.V.rows()},
+                             {"triangles", p.surface.F.rows()}});
+      in.parts.push_back(std::move(p));
+      in.origins.push_back({});
+      return in;
+    }
     in.all_clouds = true;
     Part p;
     p.kind = PartKind::cloud;
@@ -179,29 +228,49 @@ struct PartSources {
 PartSources resolve_part_sources(const BakeSettings& settings, const Input& in) {
   PartSources out;
   const bool points_only = in.asset && in.asset->meshes.empty() && !in.clouds.empty();
-  if ((in.ply || points_only) && settings.source_boundary)
+  const bool ply_mesh = in.ply && !in.ply_welded.empty();
+  if (((in.ply && !ply_mesh) || points_only) && settings.source_boundary)
     throw Error(settings.input + ": --source-boundary: a point cloud has no boundary");
   if (in.ply) {
     const int np = static_cast<int>(in.ply->cloud.P.rows());
+    const Surface& rows = in.parts[0].surface;  // a mesh's welded vertices, or the points
     if (!settings.source_attribute.empty())
       throw Error(
           settings.input +
           ": --source-attribute is not read from PLY files; use --source-vertex or --source-point");
-    // A point number of --source-vertex or --path-from, checked against the cloud.
+    // A point number of --source-vertex or --path-from, checked against the file, as a row.
     auto point_number = [&](const char* flag, long long i) {
       if (i < 0 || i >= np)
         throw Error(settings.input + ": " + flag + " " + std::to_string(i) +
-                    " is out of range (the cloud has " + std::to_string(np) +
-                    " points, numbered from 0)");
-      return static_cast<int>(i);
+                    " is out of range (the " + (ply_mesh ? "mesh has " : "cloud has ") +
+                    std::to_string(np) + (ply_mesh ? " vertices" : " points") +
+                    ", numbered from 0)");
+      if (!ply_mesh) return static_cast<int>(i);
+      const int row = in.ply_welded[static_cast<size_t>(i)];
+      if (row < 0)
+        throw Error(settings.input + ": " + flag + " " + std::to_string(i) +
+                    ": the vertex is on no face");
+      return row;
     };
     std::vector<int> sources, queries;
     for (long long i : settings.source_vertex)
       sources.push_back(point_number("--source-vertex", i));
     for (const Eigen::Vector3d& p : settings.source_point) {
       Eigen::Index best = 0;
-      (in.ply->cloud.P.rowwise() - p.transpose()).rowwise().squaredNorm().minCoeff(&best);
+      (rows.V.rowwise() - p.transpose()).rowwise().squaredNorm().minCoeff(&best);
       sources.push_back(static_cast<int>(best));
+    }
+    if (settings.source_boundary) {
+      const std::vector<int> b = boundary_vertices(rows);
+      if (b.empty())
+        throw Error(settings.input +
+                    ": --source-boundary: the surface is closed (it has no boundary vertices)");
+      sources.insert(sources.end(), b.begin(), b.end());
+    }
+    if (ply_mesh && settings.source_per_part) {
+      std::optional<Eigen::Vector3d> point;
+      if (!settings.source_point.empty()) point = settings.source_point.front();
+      add_part_sources(mesh_parts(rows.F, static_cast<int>(rows.V.rows())), rows.V, point, sources);
     }
     if (sources.empty() && !settings.source_per_part)
       throw Error(settings.input +
@@ -286,9 +355,19 @@ PointOutputs primitive_outputs(const Asset& asset, const GltfCloud& cloud, size_
   return po;
 }
 
+// The file's values per vertex: a cloud's rows are its points; a PLY mesh's vertex i is welded
+// row welded[i] (-1: on no face, unreached).
+std::vector<double> ply_distance(const PartBake& baked, const std::vector<int>& welded) {
+  if (welded.empty()) return baked.distance;
+  std::vector<double> u(welded.size(), std::numeric_limits<double>::infinity());
+  for (size_t i = 0; i < welded.size(); ++i)
+    if (welded[i] >= 0) u[i] = baked.distance[welded[i]];
+  return u;
+}
+
 void write_ply_output(const BakeSettings& settings, const PlyAsset& ply, const PartBake& baked,
-                      OutputFiles& files) {
-  const std::vector<double>& u = baked.distance;
+                      const std::vector<int>& welded, OutputFiles& files) {
+  const std::vector<double> u = ply_distance(baked, welded);
   std::vector<PlyProperty> props;
   props.push_back({"ag_distance", u});
   // ASCII PLY has no NaN that readers agree on (CGAL's, and so agmap's own, refuses "nan"): an
@@ -307,8 +386,11 @@ void write_ply_output(const BakeSettings& settings, const PlyAsset& ply, const P
     props.push_back({"quality", props.front().values});
   const Eigen::Index np = static_cast<Eigen::Index>(u.size());
   auto column = [&](const RowMatrixX3d& m, int c) {
-    std::vector<double> v(np);
-    for (Eigen::Index i = 0; i < np; ++i) v[i] = m(i, c);
+    std::vector<double> v(np, 0.0);
+    for (Eigen::Index i = 0; i < np; ++i) {
+      const Eigen::Index row = welded.empty() ? i : welded[i];
+      if (row >= 0) v[i] = m(row, c);
+    }
     return v;
   };
   if (baked.curvature.rows() > 0) {
@@ -328,7 +410,10 @@ BakeResult bake(const BakeSettings& settings, const ProgressCallback& progress) 
     if (progress) progress(stage, f);
   };
   check_settings(settings);
-  if (settings.as_points || is_ply_path(settings.input))
+  const bool ply = is_ply_path(settings.input);
+  if (ply && !settings.as_points && ply_has_faces(settings.input))
+    check_ply_mesh_settings(settings);
+  else if (settings.as_points || ply)
     check_cloud_settings(settings);
   else
     check_texture_settings(settings);
@@ -394,11 +479,11 @@ BakeResult bake(const BakeSettings& settings, const ProgressCallback& progress) 
         unused;  // a PLY holds no polylines: --curves-json only (check_cloud_curves)
     collect_curves(baked[0].curves, 0, in.parts[0].name, unused, curves_doc);
     if (!settings.dump_values.empty())
-      files.write_text(settings.dump_values,
-                       dump_values_text(baked[0].distance, settings.unreached_value));
+      files.write_text(settings.dump_values, dump_values_text(ply_distance(baked[0], in.ply_welded),
+                                                              settings.unreached_value));
     if (!settings.curves_json.empty())
       files.write_text(settings.curves_json, curves_doc.dump(1) + "\n");
-    write_ply_output(settings, *in.ply, baked[0], files);
+    write_ply_output(settings, *in.ply, baked[0], in.ply_welded, files);
   } else {
     const Asset& asset = *in.asset;
     std::vector<MeshOutputs> outputs(asset.meshes.size());
