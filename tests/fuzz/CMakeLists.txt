@@ -7,11 +7,6 @@
 #   `cmake --build B --target fuzz` builds them and tests/fuzz/run runs each for a bounded time.
 set(fuzz_targets gltf obj ply draco manifest)
 if(AGMAP_FUZZ)
-  # The manifest target's clang build (manifest.cpp, options.cpp, speed.cpp) is not yet verified:
-  # only its gcc replay runs for now.
-  list(REMOVE_ITEM fuzz_targets manifest)
-endif()
-if(AGMAP_FUZZ)
   add_library(agmap_fuzz_third_party OBJECT third_party.cpp)
   target_compile_options(agmap_fuzz_third_party PRIVATE -w)  # their code, their warnings
   target_link_libraries(agmap_fuzz_third_party PRIVATE TinyGLTF::TinyGLTF tinyobjloader::tinyobjloader nlohmann_json::nlohmann_json)
