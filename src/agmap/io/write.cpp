@@ -640,13 +640,11 @@ bool same_file(const fs::path& a, const fs::path& b) {
   return fs::weakly_canonical(a, ec1) == fs::weakly_canonical(b, ec2) && !ec1 && !ec2;
 }
 
-}  // namespace
-
-void write_asset(const Asset& asset, const std::vector<MeshOutputs>& outputs,
-                 const std::string& path, const WriteOptions& options) {
-  if (!asset.document) throw Error(path + ": the asset has no loaded document");
+// The output path's checks: a .glb or .gltf in an existing folder, not a folder, never a file the
+// input is read from. Returns the absolute target; `bin_path` is a .gltf's buffer beside it.
+fs::path check_target(const Asset& asset, const std::vector<MeshOutputs>& outputs,
+                      const std::string& path, const std::string& ext, fs::path& bin_path) {
   const AssetDocument& doc = *asset.document;
-  const std::string ext = lower_ext(path);
   if (ext != ".glb" && ext != ".gltf") throw Error(path + ": the output must end in .glb or .gltf");
   fs::path target = fs::absolute(path);
   std::error_code ec;
@@ -654,7 +652,7 @@ void write_asset(const Asset& asset, const std::vector<MeshOutputs>& outputs,
     throw Error(path + ": folder " + target.parent_path().string() + " does not exist");
   if (fs::is_directory(target, ec)) throw Error(path + ": is a directory");
   check_outputs(asset, outputs, path);
-  const fs::path bin_path = target.parent_path() / (target.stem().string() + ".bin");
+  bin_path = target.parent_path() / (target.stem().string() + ".bin");
 
   // Never overwrite what the input is read from.
   std::vector<fs::path> inputs{doc.path};
@@ -673,173 +671,175 @@ void write_asset(const Asset& asset, const std::vector<MeshOutputs>& outputs,
                   in.string());
   }
 
-  Out out;
-  GltfDrop drop;
-  std::vector<int> obj_input_of;
-  const NewUVSet* obj_uv =
-      !outputs.empty() && outputs[0].new_uv_set.set >= 0 ? &outputs[0].new_uv_set : nullptr;
-  if (doc.kind == AssetDocument::Kind::gltf)
-    drop = copy_gltf(doc, out, ext == ".glb");
-  else
-    obj_input_of = obj_uv ? build_obj_gltf(doc, out, &obj_uv->corner_uv.at(0), obj_uv->set)
-                          : build_obj_gltf(doc, out);
+  return target;
+}
 
-  const float missing = static_cast<float>(options.non_finite_value);
-  for (size_t i = 0; i < outputs.size(); ++i) {
-    const MeshSurface& m = asset.meshes[i];
-    // A new UV set on glTF primitives: vertex copies where corners of one vertex differ.
-    std::vector<std::vector<int>> copies(
-        m.primitives.size());  // per primitive: original vertex of each output vertex
-    const NewUVSet& nuv = outputs[i].new_uv_set;
-    if (nuv.set >= 0 && doc.kind == AssetDocument::Kind::gltf) {
-      if (nuv.corner_uv.size() != m.primitives.size())
-        throw Error(path + ": new UV set: " + std::to_string(nuv.corner_uv.size()) +
-                    " primitives of UVs for " + std::to_string(m.primitives.size()));
-      const MeshUV tris = mesh_uv(asset, static_cast<int>(i), -1);
-      for (size_t p = 0; p < m.primitives.size(); ++p) {
-        const PrimitiveRange& pr = m.primitives[p];
-        const UVCopySplit split =
-            uv_copy_split(tris.primitives[p].triangles, nuv.corner_uv[p], pr.vertex_count);
-        ojson& prim = out.json["meshes"][m.mesh]["primitives"][pr.primitive];
-        if (split.added > 0) {
-          for (auto it = prim["attributes"].begin(); it != prim["attributes"].end(); ++it)
-            it.value() = gather_accessor(doc, out, it.value().get<int>(), split.original_vertex);
-          if (prim.contains("targets"))
-            for (ojson& target : prim["targets"])
-              for (auto it = target.begin(); it != target.end(); ++it)
-                it.value() =
-                    gather_accessor(doc, out, it.value().get<int>(), split.original_vertex);
-          std::vector<uint32_t> idx(split.vertex_of_corner.begin(), split.vertex_of_corner.end());
-          prim["indices"] =
-              out.add_index_accessor(idx, static_cast<uint32_t>(split.original_vertex.size()));
-          prim["mode"] = TINYGLTF_MODE_TRIANGLES;
-        }
-        std::vector<float> t;
-        for (Eigen::Index v = 0; v < split.vertex_uv.rows(); ++v)
-          t.push_back(static_cast<float>(split.vertex_uv(v, 0))),
-              t.push_back(static_cast<float>(split.vertex_uv(v, 1)));
-        const int atlas = out.add_float_accessor(t, 2, false);
-        out.json["accessors"][atlas]["name"] = "AG_atlas";  // gltf_refs.h: a re-bake makes it again
-        prim["attributes"]["TEXCOORD_" + std::to_string(nuv.set)] = atlas;
-        copies[p] = split.original_vertex;
+// A new UV set on mesh i's glTF primitives (its TEXCOORD_<set>, accessor "AG_atlas"), with vertex
+// copies where the corners of one vertex differ. Returns, per primitive, the original vertex of
+// each output vertex (empty when the set is not written).
+std::vector<std::vector<int>> add_new_uv_set(const Asset& asset, size_t i, const NewUVSet& nuv,
+                                             Out& out, const std::string& path) {
+  const AssetDocument& doc = *asset.document;
+  const MeshSurface& m = asset.meshes[i];
+  std::vector<std::vector<int>> copies(
+      m.primitives.size());  // per primitive: original vertex of each output vertex
+  if (nuv.set >= 0 && doc.kind == AssetDocument::Kind::gltf) {
+    if (nuv.corner_uv.size() != m.primitives.size())
+      throw Error(path + ": new UV set: " + std::to_string(nuv.corner_uv.size()) +
+                  " primitives of UVs for " + std::to_string(m.primitives.size()));
+    const MeshUV tris = mesh_uv(asset, static_cast<int>(i), -1);
+    for (size_t p = 0; p < m.primitives.size(); ++p) {
+      const PrimitiveRange& pr = m.primitives[p];
+      const UVCopySplit split =
+          uv_copy_split(tris.primitives[p].triangles, nuv.corner_uv[p], pr.vertex_count);
+      ojson& prim = out.json["meshes"][m.mesh]["primitives"][pr.primitive];
+      if (split.added > 0) {
+        for (auto it = prim["attributes"].begin(); it != prim["attributes"].end(); ++it)
+          it.value() = gather_accessor(doc, out, it.value().get<int>(), split.original_vertex);
+        if (prim.contains("targets"))
+          for (ojson& target : prim["targets"])
+            for (auto it = target.begin(); it != target.end(); ++it)
+              it.value() = gather_accessor(doc, out, it.value().get<int>(), split.original_vertex);
+        std::vector<uint32_t> idx(split.vertex_of_corner.begin(), split.vertex_of_corner.end());
+        prim["indices"] =
+            out.add_index_accessor(idx, static_cast<uint32_t>(split.original_vertex.size()));
+        prim["mode"] = TINYGLTF_MODE_TRIANGLES;
       }
+      std::vector<float> t;
+      for (Eigen::Index v = 0; v < split.vertex_uv.rows(); ++v)
+        t.push_back(static_cast<float>(split.vertex_uv(v, 0))),
+            t.push_back(static_cast<float>(split.vertex_uv(v, 1)));
+      const int atlas = out.add_float_accessor(t, 2, false);
+      out.json["accessors"][atlas]["name"] = "AG_atlas";  // gltf_refs.h: a re-bake makes it again
+      prim["attributes"]["TEXCOORD_" + std::to_string(nuv.set)] = atlas;
+      copies[p] = split.original_vertex;
     }
-    std::vector<std::vector<float>> map_distance(m.primitives.size());  // --map-texcoord's u and v
-    std::vector<std::vector<uint8_t>> map_reached(m.primitives.size());
-    for (const VertexAttribute& attr : outputs[i].attributes) {
-      for (size_t p = 0; p < m.primitives.size(); ++p) {
-        const PrimitiveRange& pr = m.primitives[p];
-        std::vector<float> f;
-        std::vector<uint8_t> u;
-        if (doc.kind == AssetDocument::Kind::gltf && !copies[p].empty()) {
-          for (int v : copies[p]) {
-            PrimitiveRange one{0, pr.first_input_vertex + v, 1};
-            attribute_values(attr, m, one, missing, attr.unsigned_byte ? nullptr : &f,
-                             attr.unsigned_byte ? &u : nullptr);
-          }
-        } else if (doc.kind == AssetDocument::Kind::gltf) {
-          attribute_values(attr, m, pr, missing, attr.unsigned_byte ? nullptr : &f,
+  }
+  return copies;
+}
+
+// Mesh m's attributes as new accessors on each of its primitives (through the vertex copies of a
+// new UV set, or an OBJ's corners), and --map-texcoord's set from _AG_DISTANCE and _AG_REACHED.
+void add_mesh_attributes(const AssetDocument& doc, const MeshSurface& m,
+                         const std::vector<VertexAttribute>& attributes,
+                         const std::vector<std::vector<int>>& copies,
+                         const std::vector<int>& obj_input_of, float missing, bool map_texcoord,
+                         Out& out) {
+  std::vector<std::vector<float>> map_distance(m.primitives.size());  // --map-texcoord's u and v
+  std::vector<std::vector<uint8_t>> map_reached(m.primitives.size());
+  for (const VertexAttribute& attr : attributes) {
+    for (size_t p = 0; p < m.primitives.size(); ++p) {
+      const PrimitiveRange& pr = m.primitives[p];
+      std::vector<float> f;
+      std::vector<uint8_t> u;
+      if (doc.kind == AssetDocument::Kind::gltf && !copies[p].empty()) {
+        for (int v : copies[p]) {
+          PrimitiveRange one{0, pr.first_input_vertex + v, 1};
+          attribute_values(attr, m, one, missing, attr.unsigned_byte ? nullptr : &f,
                            attr.unsigned_byte ? &u : nullptr);
-        } else {
-          // OBJ: the output vertices are the distinct corners; each maps back to its `v`.
-          for (int v : obj_input_of) {
-            PrimitiveRange one{0, v, 1};
-            attribute_values(attr, m, one, missing, attr.unsigned_byte ? nullptr : &f,
-                             attr.unsigned_byte ? &u : nullptr);
-          }
         }
-        const int acc = attr.unsigned_byte ? out.add_ubyte_accessor(u, attr.components)
-                                           : out.add_float_accessor(f, attr.components, false);
-        out.json["meshes"][m.mesh]["primitives"][pr.primitive]["attributes"][attr.name] = acc;
-        if (options.map_texcoord && attr.name == "_AG_DISTANCE" && attr.components == 1)
-          map_distance[p] = f;
-        if (options.map_texcoord && attr.name == "_AG_REACHED" && attr.components == 1)
-          map_reached[p] = u;
-      }
-    }
-    if (options.map_texcoord)
-      for (size_t p = 0; p < m.primitives.size(); ++p)
-        add_map_texcoord(out, out.json["meshes"][m.mesh]["primitives"][m.primitives[p].primitive],
-                         map_distance[p], map_reached[p], missing);
-    for (const CurveSet& cs : outputs[i].curves) {
-      const int cm = add_curve_mesh(out, cs, missing);
-      if (cm >= 0) attach_curves(out, m.mesh, cm, cs.node_name);
-    }
-  }
-  // Per-point attributes on POINTS primitives: new accessors, the primitive's others kept.
-  for (const PointOutputs& po : options.points) {
-    if (doc.kind != AssetDocument::Kind::gltf)
-      throw Error(path + ": point attributes need a glTF input");
-    if (po.point_primitive < 0 ||
-        po.point_primitive >= static_cast<int>(asset.point_primitives.size()))
-      throw Error(path + ": point outputs for primitive " + std::to_string(po.point_primitive) +
-                  ", which does not exist");
-    const PointPrimitive& pp = asset.point_primitives[po.point_primitive];
-    const size_t np = static_cast<size_t>(pp.positions.rows());
-    std::vector<float> map_distance;
-    std::vector<uint8_t> map_reached;
-    for (const VertexAttribute& attr : po.attributes) {
-      if (attr.components < 1 || attr.components > 4 || attr.values.size() != np * attr.components)
-        throw Error(path + ": attribute " + attr.name + " has " +
-                    std::to_string(attr.values.size()) + " values for " + std::to_string(np) +
-                    " points of " + pp.name);
-      int acc;
-      if (attr.unsigned_byte) {
-        std::vector<uint8_t> u(attr.values.size());
-        for (size_t k = 0; k < u.size(); ++k) {
-          const double x = attr.values[k];
-          u[k] =
-              std::isfinite(x) ? static_cast<uint8_t>(std::lround(std::clamp(x, 0.0, 255.0))) : 0;
-        }
-        acc = out.add_ubyte_accessor(u, attr.components);
-        if (attr.name == "_AG_REACHED" && attr.components == 1) map_reached = u;
+      } else if (doc.kind == AssetDocument::Kind::gltf) {
+        attribute_values(attr, m, pr, missing, attr.unsigned_byte ? nullptr : &f,
+                         attr.unsigned_byte ? &u : nullptr);
       } else {
-        std::vector<float> f(attr.values.size());
-        for (size_t k = 0; k < f.size(); ++k)
-          f[k] = std::isfinite(attr.values[k]) ? static_cast<float>(attr.values[k]) : missing;
-        acc = out.add_float_accessor(f, attr.components, false);
-        if (attr.name == "_AG_DISTANCE" && attr.components == 1) map_distance = f;
+        // OBJ: the output vertices are the distinct corners; each maps back to its `v`.
+        for (int v : obj_input_of) {
+          PrimitiveRange one{0, v, 1};
+          attribute_values(attr, m, one, missing, attr.unsigned_byte ? nullptr : &f,
+                           attr.unsigned_byte ? &u : nullptr);
+        }
       }
-      out.json["meshes"][pp.mesh]["primitives"][pp.primitive]["attributes"][attr.name] = acc;
-    }
-    if (options.map_texcoord)
-      add_map_texcoord(out, out.json["meshes"][pp.mesh]["primitives"][pp.primitive], map_distance,
-                       map_reached, missing);
-  }
-  // Curves of POINTS clouds: in their mesh's frame under its nodes, or world curves at the root.
-  for (const PointCurves& pc : options.point_curves) {
-    if (doc.kind != AssetDocument::Kind::gltf)
-      throw Error(path + ": point-cloud curves need a glTF input");
-    const int meshes = static_cast<int>(doc.model.meshes.size());
-    if (pc.mesh < -1 || pc.mesh >= meshes)
-      throw Error(path + ": point-cloud curves for mesh " + std::to_string(pc.mesh) +
-                  ", which does not exist");
-    const ojson extras = pc.node_extras.is_null() ? ojson() : ojson::parse(pc.node_extras.dump());
-    for (const CurveSet& cs : pc.curves) {
-      if (cs.node_name.empty()) throw Error(path + ": a curve set needs a node name");
-      for (const Polyline& pl : cs.curves)
-        if (!pl.values.empty() && pl.values.size() != pl.points.size())
-          throw Error(path + ": a polyline of " + cs.node_name + " has " +
-                      std::to_string(pl.values.size()) + " values for " +
-                      std::to_string(pl.points.size()) + " points");
-      const int cm = add_curve_mesh(out, cs, missing);
-      if (cm < 0) continue;
-      if (pc.mesh >= 0)
-        attach_curves(out, pc.mesh, cm, cs.node_name, extras);
-      else
-        add_root_curves(out, cm, cs.node_name, extras);
+      const int acc = attr.unsigned_byte ? out.add_ubyte_accessor(u, attr.components)
+                                         : out.add_float_accessor(f, attr.components, false);
+      out.json["meshes"][m.mesh]["primitives"][pr.primitive]["attributes"][attr.name] = acc;
+      if (map_texcoord && attr.name == "_AG_DISTANCE" && attr.components == 1) map_distance[p] = f;
+      if (map_texcoord && attr.name == "_AG_REACHED" && attr.components == 1) map_reached[p] = u;
     }
   }
-  for (const EmbeddedTexture& et : options.textures) embed_texture(out, asset, et);
-  put_extras(out.json, options);
-  // A re-bake replaces agmap's earlier outputs; a decoded Draco primitive's compressed view goes.
-  if (doc.kind == AssetDocument::Kind::gltf) compact_gltf(out.json, out.bin.bytes, doc.json, drop);
+  if (map_texcoord)
+    for (size_t p = 0; p < m.primitives.size(); ++p)
+      add_map_texcoord(out, out.json["meshes"][m.mesh]["primitives"][m.primitives[p].primitive],
+                       map_distance[p], map_reached[p], missing);
+}
 
+// Per-point attributes on a POINTS primitive: new accessors, the primitive's others kept.
+void add_point_attributes(const Asset& asset, const PointOutputs& po, float missing,
+                          bool map_texcoord, Out& out, const std::string& path) {
+  const AssetDocument& doc = *asset.document;
+  if (doc.kind != AssetDocument::Kind::gltf)
+    throw Error(path + ": point attributes need a glTF input");
+  if (po.point_primitive < 0 ||
+      po.point_primitive >= static_cast<int>(asset.point_primitives.size()))
+    throw Error(path + ": point outputs for primitive " + std::to_string(po.point_primitive) +
+                ", which does not exist");
+  const PointPrimitive& pp = asset.point_primitives[po.point_primitive];
+  const size_t np = static_cast<size_t>(pp.positions.rows());
+  std::vector<float> map_distance;
+  std::vector<uint8_t> map_reached;
+  for (const VertexAttribute& attr : po.attributes) {
+    if (attr.components < 1 || attr.components > 4 || attr.values.size() != np * attr.components)
+      throw Error(path + ": attribute " + attr.name + " has " + std::to_string(attr.values.size()) +
+                  " values for " + std::to_string(np) + " points of " + pp.name);
+    int acc;
+    if (attr.unsigned_byte) {
+      std::vector<uint8_t> u(attr.values.size());
+      for (size_t k = 0; k < u.size(); ++k) {
+        const double x = attr.values[k];
+        u[k] = std::isfinite(x) ? static_cast<uint8_t>(std::lround(std::clamp(x, 0.0, 255.0))) : 0;
+      }
+      acc = out.add_ubyte_accessor(u, attr.components);
+      if (attr.name == "_AG_REACHED" && attr.components == 1) map_reached = u;
+    } else {
+      std::vector<float> f(attr.values.size());
+      for (size_t k = 0; k < f.size(); ++k)
+        f[k] = std::isfinite(attr.values[k]) ? static_cast<float>(attr.values[k]) : missing;
+      acc = out.add_float_accessor(f, attr.components, false);
+      if (attr.name == "_AG_DISTANCE" && attr.components == 1) map_distance = f;
+    }
+    out.json["meshes"][pp.mesh]["primitives"][pp.primitive]["attributes"][attr.name] = acc;
+  }
+  if (map_texcoord)
+    add_map_texcoord(out, out.json["meshes"][pp.mesh]["primitives"][pp.primitive], map_distance,
+                     map_reached, missing);
+}
+
+// Curves of a POINTS cloud: in its mesh's frame under the mesh's nodes, or world curves at the
+// root.
+void add_point_curves(const AssetDocument& doc, const PointCurves& pc, float missing, Out& out,
+                      const std::string& path) {
+  if (doc.kind != AssetDocument::Kind::gltf)
+    throw Error(path + ": point-cloud curves need a glTF input");
+  const int meshes = static_cast<int>(doc.model.meshes.size());
+  if (pc.mesh < -1 || pc.mesh >= meshes)
+    throw Error(path + ": point-cloud curves for mesh " + std::to_string(pc.mesh) +
+                ", which does not exist");
+  const ojson extras = pc.node_extras.is_null() ? ojson() : ojson::parse(pc.node_extras.dump());
+  for (const CurveSet& cs : pc.curves) {
+    if (cs.node_name.empty()) throw Error(path + ": a curve set needs a node name");
+    for (const Polyline& pl : cs.curves)
+      if (!pl.values.empty() && pl.values.size() != pl.points.size())
+        throw Error(path + ": a polyline of " + cs.node_name + " has " +
+                    std::to_string(pl.values.size()) + " values for " +
+                    std::to_string(pl.points.size()) + " points");
+    const int cm = add_curve_mesh(out, cs, missing);
+    if (cm < 0) continue;
+    if (pc.mesh >= 0)
+      attach_curves(out, pc.mesh, cm, cs.node_name, extras);
+    else
+      add_root_curves(out, cm, cs.node_name, extras);
+  }
+}
+
+// The finished document into place: a .glb alone, or a .gltf with its buffer as <name>.bin beside
+// it. The .bin goes into place first so that a .gltf that exists is always complete; on failure
+// neither is left.
+void commit_file(Out& out, const fs::path& target, const fs::path& bin_path, const std::string& ext,
+                 const std::string& path) {
+  std::error_code ec;
   while (out.bin.bytes.size() % 4) out.bin.bytes.push_back(0);
   ojson& buffer = out.json["buffers"];
   if (!buffer.is_array() || buffer.empty()) buffer = ojson::array({ojson::object()});
   buffer[0]["byteLength"] = out.bin.bytes.size();
-
   if (ext == ".glb") {
     buffer[0].erase("uri");
     const fs::path tmp = write_temp(target, serialize_glb(out.json, out.bin.bytes), path);
@@ -850,8 +850,6 @@ void write_asset(const Asset& asset, const std::vector<MeshOutputs>& outputs,
     }
     return;
   }
-  // .gltf: the buffer beside it as <name>.bin. The .bin goes into place first so that a .gltf
-  // that exists is always complete; on failure neither is left.
   buffer[0]["uri"] = bin_path.filename().string();
   const std::string bin(out.bin.bytes.begin(), out.bin.bytes.end());
   const fs::path tmp_bin = write_temp(bin_path, bin, path);
@@ -871,6 +869,49 @@ void write_asset(const Asset& asset, const std::vector<MeshOutputs>& outputs,
     fs::remove(bin_path, ignore);
     throw Error(path + ": cannot move the finished files into place");
   }
+}
+
+}  // namespace
+
+void write_asset(const Asset& asset, const std::vector<MeshOutputs>& outputs,
+                 const std::string& path, const WriteOptions& options) {
+  if (!asset.document) throw Error(path + ": the asset has no loaded document");
+  const AssetDocument& doc = *asset.document;
+  const std::string ext = lower_ext(path);
+  fs::path bin_path;
+  const fs::path target = check_target(asset, outputs, path, ext, bin_path);
+
+  Out out;
+  GltfDrop drop;
+  std::vector<int> obj_input_of;
+  const NewUVSet* obj_uv =
+      !outputs.empty() && outputs[0].new_uv_set.set >= 0 ? &outputs[0].new_uv_set : nullptr;
+  if (doc.kind == AssetDocument::Kind::gltf)
+    drop = copy_gltf(doc, out, ext == ".glb");
+  else
+    obj_input_of = obj_uv ? build_obj_gltf(doc, out, &obj_uv->corner_uv.at(0), obj_uv->set)
+                          : build_obj_gltf(doc, out);
+
+  const float missing = static_cast<float>(options.non_finite_value);
+  for (size_t i = 0; i < outputs.size(); ++i) {
+    const MeshSurface& m = asset.meshes[i];
+    const std::vector<std::vector<int>> copies =
+        add_new_uv_set(asset, i, outputs[i].new_uv_set, out, path);
+    add_mesh_attributes(doc, m, outputs[i].attributes, copies, obj_input_of, missing,
+                        options.map_texcoord, out);
+    for (const CurveSet& cs : outputs[i].curves) {
+      const int cm = add_curve_mesh(out, cs, missing);
+      if (cm >= 0) attach_curves(out, m.mesh, cm, cs.node_name);
+    }
+  }
+  for (const PointOutputs& po : options.points)
+    add_point_attributes(asset, po, missing, options.map_texcoord, out, path);
+  for (const PointCurves& pc : options.point_curves) add_point_curves(doc, pc, missing, out, path);
+  for (const EmbeddedTexture& et : options.textures) embed_texture(out, asset, et);
+  put_extras(out.json, options);
+  // A re-bake replaces agmap's earlier outputs; a decoded Draco primitive's compressed view goes.
+  if (doc.kind == AssetDocument::Kind::gltf) compact_gltf(out.json, out.bin.bytes, doc.json, drop);
+  commit_file(out, target, bin_path, ext, path);
 }
 
 }  // namespace agmap
