@@ -13,6 +13,8 @@
 #include "agmap/solver/ag_map.h"
 #include "agmap/speed/basic.h"
 #include "analytic.h"
+#include "support/obj_positions.h"
+#include "support/paths.h"
 
 using namespace agmap;
 using namespace agmap::test;
@@ -235,4 +237,13 @@ TEST_CASE("medial_axis: the TI map of a disc's boundary has no axis but its cent
       CHECK(length < 6 * h);
     }
   }
+}
+
+TEST_CASE("medial_axis: one source on a closed surface has no axis on the TI map either") {
+  // One label everywhere: no edge jumps, and neither may a vertex between two neighbours whose
+  // directions differ (they do across the cut locus opposite the source). Before shock vertices
+  // took the labels into account, spot from vertex 0 gave 5 pieces this way (measured).
+  const Surface s = read_obj_positions(shared_data("meshes/spot/spot.obj"));
+  const AGMap map = ag_map(s, euclidean_speed(s), {0});
+  CHECK(medial_axis(s, map.distance, map.direction, map.source_label, {0}).empty());
 }

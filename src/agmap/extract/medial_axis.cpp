@@ -307,7 +307,7 @@ std::vector<Curve> medial_axis(const Surface& surface, const std::vector<double>
           close.push_back(*w);
       for (size_t a = 0; a < close.size() && !shock[v]; ++a)
         for (size_t b = a + 1; b < close.size() && !shock[v]; ++b)
-          shock[v] = direction.row(close[a]).dot(direction.row(close[b])) < cos_min;
+          shock[v] = jumps(close[a], close[b]);  // as an edge would: labels and angle
     }
   }
 
