@@ -210,7 +210,9 @@ void close_gaps(Graph& g, double reach) {
         if (g.alive[s] && s != seg) next = s;
       seg = next;
     }
-    const Eigen::Vector3d tangent = (g.position[a] - g.position[at]).normalized();
+    const Eigen::Vector3d back = g.position[a] - g.position[at];
+    if (!(back.norm() > 0)) continue;  // no direction to continue in
+    const Eigen::Vector3d tangent = back / back.norm();
     for (int dx = -1; dx <= 1; ++dx)
       for (int dy = -1; dy <= 1; ++dy)
         for (int dz = -1; dz <= 1; ++dz) {
