@@ -140,7 +140,8 @@ TEST_CASE("curvature_speed: a few wild vertices cannot blow gamma up") {
   REQUIRE(fn.anisotropy() == Approx(4));
   REQUIRE(sn.B_absolute == Approx(sc.B_absolute).epsilon(0.02));
   REQUIRE(sn.clamped_vertices >= wild);
-  REQUIRE(sn.k_max.max == 1e6);  // the statistics still show them
+  // The statistics still show them (carried into the vertex normals' frames: 1e6 to rounding).
+  REQUIRE(sn.k_max.max == Approx(1e6).epsilon(1e-9));
   REQUIRE(sampled_range(fn).first >= fn.f_min * (1 - 1e-12));
   const SpeedField gc = curvature_variation_speed(s, clean, opt, &sc);
   const SpeedField gn = curvature_variation_speed(s, noisy, opt, &sn);

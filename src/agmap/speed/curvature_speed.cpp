@@ -4,6 +4,7 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -11,6 +12,7 @@
 #include <vector>
 
 #include "agmap/error.h"
+#include "agmap/mesh/normals.h"
 
 namespace agmap {
 namespace {
@@ -145,10 +147,72 @@ double length_scale(const Surface& surface) {
   return any ? (hi - lo).norm() : 0.0;
 }
 
+Curvature in_vertex_frames(const Surface& surface, const Curvature& k) {
+  const int nv = static_cast<int>(surface.V.rows());
+  if (k.normal.rows() != nv || k.N.rows() != nv || k.C.rows() != nv)
+    throw Error("curvature speed: the curvature does not belong to this surface");
+  // Only vertices of a face with an area have a mesh normal (vertex_normals gives the others
+  // +z): a point cloud's degenerate faces (v, v, v) keep the fit's frames.
+  std::vector<char> meshed(nv, 0);
+  for (int f = 0; f < surface.F.rows(); ++f) {
+    const Eigen::Vector3d a = surface.V.row(surface.F(f, 0)), b = surface.V.row(surface.F(f, 1)),
+                          c = surface.V.row(surface.F(f, 2));
+    if ((b - a).cross(c - a).squaredNorm() > 0)
+      for (int j = 0; j < 3; ++j) meshed[surface.F(f, j)] = 1;
+  }
+  const RowMatrixX3d vn = vertex_normals(surface);
+  Curvature out = k;
+  for (int v = 0; v < nv; ++v) {
+    if (!meshed[v]) continue;
+    const Eigen::Vector3d n = vn.row(v), n0 = k.normal.row(v), a0 = k.e1.row(v), b0 = k.e2.row(v);
+    Eigen::Vector3d e1 = a0 - a0.dot(n) * n;
+    if (e1.norm() < 1e-6) e1 = b0 - b0.dot(n) * n;
+    if (!(e1.norm() >= 1e-6)) continue;
+    e1.normalize();
+    const Eigen::Vector3d e2 = n.cross(e1);
+    // N and C are derivatives of the height along -normal: they change sign with the normal.
+    const double sign = n.dot(n0) < 0 ? -1.0 : 1.0;
+    // N as the ambient form a^T T a, restricted to the new plane.
+    auto kform = [&](const Eigen::Vector3d& p, const Eigen::Vector3d& q) {
+      return k.N(v, 0) * p.dot(a0) * q.dot(a0) +
+             k.N(v, 1) * (p.dot(a0) * q.dot(b0) + p.dot(b0) * q.dot(a0)) +
+             k.N(v, 2) * p.dot(b0) * q.dot(b0);
+    };
+    const double n11 = sign * kform(e1, e1), n12 = sign * kform(e1, e2), n22 = sign * kform(e2, e2);
+    // C(p, p, p) for p in the new plane, read back from four directions (a cubic in (x, y) is
+    // fixed by its values at (1, 0), (0, 1), (1, 1) and (1, -1)).
+    auto cform = [&](const Eigen::Vector3d& p) {
+      const double x = p.dot(a0), y = p.dot(b0);
+      return sign * (k.C(v, 0) * x * x * x + 3 * k.C(v, 1) * x * x * y + 3 * k.C(v, 2) * x * y * y +
+                     k.C(v, 3) * y * y * y);
+    };
+    out.normal.row(v) = n;
+    // Principal curvatures and axes in the new plane, so that N stays diagonal in (e1, e2).
+    const double p = 0.5 * (n11 + n22), q = std::hypot(0.5 * (n11 - n22), n12);
+    const double t = 0.5 * std::atan2(2 * n12, n11 - n22);  // the axis of p + q from e1
+    const Eigen::Vector3d u_max = std::cos(t) * e1 + std::sin(t) * e2;
+    const Eigen::Vector3d u_min = n.cross(u_max);  // 90 degrees on: the axis of p - q
+    out.e1.row(v) = u_min;
+    out.e2.row(v) = n.cross(u_min);
+    out.k_min[v] = p - q;
+    out.k_max[v] = p + q;
+    out.N(v, 0) = p - q;
+    out.N(v, 1) = 0;
+    out.N(v, 2) = p + q;
+    const Eigen::Vector3d f1 = out.e1.row(v), f2 = out.e2.row(v);
+    const double a = cform(f1), d = cform(f2), h11 = cform(f1 + f2), h1m = cform(f1 - f2);
+    out.C(v, 0) = a;
+    out.C(v, 1) = (h11 - h1m - 2 * d) / 6;
+    out.C(v, 2) = (h11 + h1m - 2 * a) / 6;
+    out.C(v, 3) = d;
+  }
+  return out;
+}
+
 SpeedField curvature_speed(const Surface& surface, const Curvature& k,
                            const CurvatureSpeedOptions& options, CurvatureSpeedStats* stats) {
   check(surface, k, options);
-  return curvature_speed(k, length_scale(surface), options, stats);
+  return curvature_speed(in_vertex_frames(surface, k), length_scale(surface), options, stats);
 }
 
 SpeedField curvature_speed(const Curvature& k, double L, const CurvatureSpeedOptions& options,
@@ -202,7 +266,8 @@ SpeedField curvature_variation_speed(const Surface& surface, const Curvature& k,
                                      const CurvatureSpeedOptions& options,
                                      CurvatureSpeedStats* stats) {
   check(surface, k, options);
-  return curvature_variation_speed(k, length_scale(surface), options, stats);
+  return curvature_variation_speed(in_vertex_frames(surface, k), length_scale(surface), options,
+                                   stats);
 }
 
 SpeedField curvature_variation_speed(const Curvature& k, double L,

@@ -72,15 +72,27 @@ struct CurvatureSpeedStats {
 // L: the diagonal of the axis-aligned bounding box of the vertices referenced by F (0 when none).
 double length_scale(const Surface& surface);
 
+// The curvature's N and C carried into the tangent planes of the mesh's own vertex normals
+// (mesh/normals.h): each vertex's tensors are restricted to the plane of its vertex normal and
+// re-diagonalised there (e1, e2 its principal axes; N and C change sign where the two normals
+// point apart). Vertices in no face of non-zero area keep the fit's normal and frame.
+//
+// Why: the euclidean speed's frames are the vertex normals, and the solver builds rows, near
+// fronts and eq. (5)'s projections on the speed's normals. With the jet fit's normals an f1 map
+// at gamma -> 1 (a nearly constant speed) kept about 1.5x the euclidean map's spurious minima; in
+// the vertex normals' planes it has the euclidean count (tools/bench/README.md, "Curvature maps").
+Curvature in_vertex_frames(const Surface& surface, const Curvature& curvature);
+
 // f1 (eq. 7) from the curvature of `surface`: a #V-row SpeedField with metric curvature, the
-// curvature's normals and frames, N clamped as above, C zero, B_absolute, f_min and f_max.
+// mesh's vertex normals with the curvature carried into their frames (in_vertex_frames), N
+// clamped as above, C zero, B_absolute, f_min and f_max.
 // Throws agmap::Error when both B and anisotropy are given, or on a negative B or gamma < 1.
 SpeedField curvature_speed(const Surface& surface, const Curvature& curvature,
                            const CurvatureSpeedOptions& options = {},
                            CurvatureSpeedStats* stats = nullptr);
 // The same on any #V rows of curvature (a mesh's or a cloud's) with the length scale L given (the
 // B of options is relative to it; length_scale(surface) for a mesh, the points' bounding-box
-// diagonal for a cloud).
+// diagonal for a cloud), in the curvature's own normals and frames.
 SpeedField curvature_speed(const Curvature& curvature, double length_scale,
                            const CurvatureSpeedOptions& options = {},
                            CurvatureSpeedStats* stats = nullptr);
