@@ -221,8 +221,14 @@ void curvature_bench(const CurvatureBenchArgs& a) {
         if (a.anisotropy > 0) copt.anisotropy = a.anisotropy;
         if (a.B >= 0) copt.B = a.B;
         const auto t0 = Clock::now();
-        const SpeedField f =
-            metric == "f2" ? curvature_variation_speed(s, k, copt) : curvature_speed(s, k, copt);
+        // The Surface overloads work in the vertex normals' frames; the (curvature, L) ones in
+        // the jet fit's.
+        const double L = length_scale(s);
+        const SpeedField f = a.vertex_frames
+                                 ? (metric == "f2" ? curvature_variation_speed(s, k, copt)
+                                                   : curvature_speed(s, k, copt))
+                                 : (metric == "f2" ? curvature_variation_speed(k, L, copt)
+                                                   : curvature_speed(k, L, copt));
         const double t_speed = seconds_since(t0);
         const MapRun r = run(s, adj, f, source, a.solver, a.repeat);
         std::string extra;

@@ -16,11 +16,12 @@ struct CurvatureBenchArgs {
   std::vector<std::string> metrics = {"f1"};  // f1 and / or f2
   int repeat = 3;
   int max_vertices = 200000;
-  bool generated = true;  // the torus, bumpy plane and icosphere
-  bool heat = false;      // whole in-process bake against CGAL's heat method
-  double anisotropy = 0;  // > 0: --anisotropy (else the default, 4)
-  double B = -1;          // >= 0: --B instead
-  std::string label;      // printed in the title (which variant ran)
+  bool generated = true;      // the torus, bumpy plane and icosphere
+  bool heat = false;          // whole in-process bake against CGAL's heat method
+  double anisotropy = 0;      // > 0: --anisotropy (else the default, 4)
+  double B = -1;              // >= 0: --B instead
+  std::string label;          // printed in the title (which variant ran)
+  bool vertex_frames = true;  // false: the speeds in the jet fit's frames (before issue 14's fix)
   SolverOptions solver;
 };
 

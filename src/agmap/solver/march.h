@@ -149,17 +149,84 @@ struct March {
     }
     // Only a value below u[x] is kept, so u[x] is the cutoff: identical maps, less work.
     const double cutoff = prune ? u[x] : std::numeric_limits<double>::infinity();
-    const SegmentUpdate r =
-        segment_update(*field, x, A, B, u[j], u[k], cutoff, f_top[x], scan_minimiser);
+    SegmentUpdate r = segment_update(*field, x, A, B, u[j], u[k], cutoff, f_top[x], scan_minimiser);
     ++updates;
     pruned += r.pruned;
     ++nf_count[x];
     if (!(r.value < u[x])) return false;
+    // Below the cutoff r is exact with or without pruning, so the quadrature sees the same r.
+    if (path_rows && !(r.a1 == 0 && r.a2 == 0)) {
+      r.value = path_time(x, j, k, A, B, r);
+      if (!(r.value < u[x])) return false;
+    }
     u[x] = r.value;
     label[x] = r.t >= 0.5 ? label[j] : label[k];
     for (int c = 0; c < 3; ++c)
       dir[3 * size_t(x) + c] = r.a1 * e1[3 * x + c] + r.a2 * e2[3 * x + c];
     return true;
+  }
+
+  // SolverOptions::path_quadrature: the rows the interior nodes come from (null: off).
+  const Neighbourhoods* path_rows = nullptr;
+
+  // f(w, a) for a unit direction given in 3-D (a tangent at another vertex): a projected to w's
+  // tangent plane and normalised.
+  double speed_toward(int w, const double a[3]) const {
+    const double p = a[0] * e1[3 * w] + a[1] * e1[3 * w + 1] + a[2] * e1[3 * w + 2];
+    const double q = a[0] * e2[3 * w] + a[1] * e2[3 * w + 1] + a[2] * e2[3 * w + 2];
+    const double l = std::sqrt(p * p + q * q);
+    return l > 0 ? speed(*field, w, p / l, q / l) : speed(*field, w, 1.0, 0.0);
+  }
+
+  // eq. (5) with its travel time tau / f(x, a) replaced by tau times the mean of 1 / f along the
+  // path from x to the front point p(t) (r: the minimiser's t and a), by the composite trapezoid
+  // rule on 4 intervals. End nodes: f(x, a) and t f(x_j, a) + (1 - t) f(x_k, a); each interior
+  // node takes the speed of the vertex of the rows of x, x_j and x_k whose projection to x's
+  // tangent plane is nearest to it, if one lies within a quarter of the path (else the node is
+  // left out and the weights renormalised).
+  //
+  // Why: eq. (5) charges the whole path, up to gamma times a row, with the speed at x alone. Where
+  // the speed changes from one vertex to the next, a vertex x that is fast along a but lies behind
+  // a slower neighbour z on the same line is reached "through" z at x's own speed and comes out
+  // below z and below all its neighbours, a spurious minimum (the f1 maps' minima sat at vertices
+  // much faster along their characteristic than their neighbours). A quadrature at the two ends
+  // only helped a little, since z lies between them; the interior nodes see z
+  // (tools/bench/README.md, "Curvature maps (issue 14)"). Consistent: as the rows shrink, every
+  // node tends to x and the time to eq. (5)'s.
+  double path_time(int x, int j, int k, const double A[2], const double B[2],
+                   const SegmentUpdate& r) const {
+    const double p1 = B[0] + r.t * (A[0] - B[0]), p2 = B[1] + r.t * (A[1] - B[1]);
+    const double tau = std::sqrt(p1 * p1 + p2 * p2);
+    const double interp = u[k] + r.t * (u[j] - u[k]);
+    double a[3];
+    for (int c = 0; c < 3; ++c) a[c] = r.a1 * e1[3 * x + c] + r.a2 * e2[3 * x + c];
+    constexpr int kNodes = 3;  // interior nodes at 1/4, 1/2 and 3/4 of the path
+    double best_d2[kNodes];
+    int best[kNodes];
+    for (int i = 0; i < kNodes; ++i) {
+      const double quarter = tau / (kNodes + 1);
+      best_d2[i] = quarter * quarter;
+      best[i] = -1;
+    }
+    for (const int row : {x, j, k}) {
+      if (row == k && k == j) continue;
+      for (const int* q = path_rows->begin(row); q != path_rows->end(row); ++q) {
+        double Q[2];
+        project(x, *q, Q);
+        for (int i = 0; i < kNodes; ++i) {
+          const double s = double(i + 1) / (kNodes + 1);
+          const double d0 = Q[0] - s * p1, d1 = Q[1] - s * p2;
+          const double d2 = d0 * d0 + d1 * d1;
+          if (d2 < best_d2[i]) best_d2[i] = d2, best[i] = *q;
+        }
+      }
+    }
+    const double fx = speed(*field, x, r.a1, r.a2);
+    const double fp = r.t * speed_toward(j, a) + (1 - r.t) * speed_toward(k, a);
+    double sum = 0.5 / fx + 0.5 / fp, weight = 1;
+    for (int i = 0; i < kNodes; ++i)
+      if (best[i] >= 0) sum += 1 / speed_toward(best[i], a), weight += 1;
+    return interp + tau * sum / weight;
   }
 
   // SolverOptions::progress, called every `progress_step` acceptances.

@@ -524,6 +524,11 @@ void march_ti(const Surface& surface, const SpeedField& field, const Neighbourho
   // f1 and euclidean maps of tests/pipeline/cloud_curvature.cpp, which must agree up to a
   // constant, did not; tools/bench/README.md).
   m.max_segment_spacings = surface.F.rows() > 0 ? options.max_segment_spacings : 0.0;
+  // The curvature speeds change from vertex to vertex; the other speeds are the same at every
+  // vertex in a given direction (euclidean, l1 on a plane), where the quadrature would only cost.
+  if (options.path_quadrature &&
+      (field.metric == Metric::curvature || field.metric == Metric::curvature_variation))
+    m.path_rows = &nb;
   m.watch_progress(options.progress);
   m.run(sources);
   out.stats.fallback_accepts = m.fallback;

@@ -1,0 +1,76 @@
+// Spurious minima of the curvature maps on a shared asset (issue 14): a true AG map falls along
+// every optimal path, so no vertex but a source lies below all its mesh neighbours. The f1 map
+// must approach the euclidean map's count as its anisotropy goes to 1.
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <string>
+
+#include "agmap/geometry/curvature.h"
+#include "agmap/io/asset.h"
+#include "agmap/mesh/adjacency.h"
+#include "agmap/solver/ag_map.h"
+#include "agmap/speed/basic.h"
+#include "agmap/speed/curvature_speed.h"
+
+using namespace agmap;
+
+namespace {
+
+// Vertices strictly below every mesh neighbour, the source and unreached vertices excepted.
+int spurious_minima(const Surface& s, const std::vector<double>& u, int source) {
+  const Adjacency adj = vertex_adjacency(s);
+  int count = 0;
+  for (int v = 0; v < int(u.size()); ++v) {
+    if (v == source || !std::isfinite(u[v]) || adj.count(v) == 0) continue;
+    bool lowest = true;
+    for (const int* w = adj.begin(v); w != adj.end(v) && lowest; ++w) lowest = u[v] < u[*w];
+    count += lowest;
+  }
+  return count;
+}
+
+Surface duck() {
+  const Asset asset =
+      load_asset(std::string(AGMAP_SHARED_DIR) + "/data/gltf/Duck/glTF-Binary/Duck.glb");
+  REQUIRE(asset.meshes.size() == 1);
+  return asset.meshes[0].surface;
+}
+
+}  // namespace
+
+TEST_CASE(
+    "curvature_minima: on the Duck an f1 map with gamma 1.0002 has the euclidean map's minima "
+    "(+0.1% of the vertices)") {
+  const Surface s = duck();  // 2108 welded vertices
+  REQUIRE(s.V.rows() == 2108);
+  const Curvature k = curvature(s);
+  CurvatureSpeedOptions opt;
+  opt.anisotropy = 1.0002;  // a speed constant to 2e-4: the map should be the euclidean one
+  const SpeedField f1 = curvature_speed(s, k, opt);
+  const AGMap curved = ag_map(s, f1, {0});
+  const AGMap flat = ag_map(s, euclidean_speed(s), {0});
+  const int m1 = spurious_minima(s, curved.distance, 0), me = spurious_minima(s, flat.distance, 0);
+  INFO("f1 minima " << m1 << ", euclidean " << me);
+  CHECK(me <= 3);  // measured 2
+  // Issue 14's bound: euclidean + 0.1% of 2108 vertices = euclidean + 2. Measured 3; with the
+  // jet fit's normals and frames instead of the mesh's vertex normals (in_vertex_frames) it was 6.
+  CHECK(m1 <= me + 2);
+}
+
+TEST_CASE(
+    "curvature_minima: the default f1 and f2 maps on the Duck stay below their measured "
+    "minima counts") {
+  const Surface s = duck();
+  const Curvature k = curvature(s);
+  const SpeedField f1 = curvature_speed(s, k), f2 = curvature_variation_speed(s, k);
+  REQUIRE(f1.anisotropy() == Approx(4).epsilon(1e-6));
+  const int m1 = spurious_minima(s, ag_map(s, f1, {0}).distance, 0);
+  const int m2 = spurious_minima(s, ag_map(s, f2, {0}).distance, 0);
+  INFO("f1 minima " << m1 << ", f2 minima " << m2);
+  // Issue 14's target is euclidean 2 + 2. Measured f1 6 and f2 8 with eq. (5)'s travel time
+  // integrated along the path (SolverOptions::path_quadrature) in the vertex normals' frames;
+  // with the speed at x alone in the jet fit's frames (before) f1 16 and f2 8. f1's bound
+  // catches a return halfway to before; f2 did not change.
+  CHECK(m1 <= 10);
+  CHECK(m2 <= 10);
+}
