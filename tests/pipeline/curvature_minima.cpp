@@ -58,19 +58,25 @@ TEST_CASE(
 }
 
 TEST_CASE(
-    "curvature_minima: the default f1 and f2 maps on the Duck stay below their measured "
-    "minima counts") {
+    "curvature_minima: the default f1 and f2 maps on the Duck, and with eq. (5)'s path "
+    "quadrature") {
   const Surface s = duck();
   const Curvature k = curvature(s);
   const SpeedField f1 = curvature_speed(s, k), f2 = curvature_variation_speed(s, k);
   REQUIRE(f1.anisotropy() == Approx(4).epsilon(1e-6));
+  SolverOptions quadrature;
+  quadrature.path_quadrature = true;
   const int m1 = spurious_minima(s, ag_map(s, f1, {0}).distance, 0);
   const int m2 = spurious_minima(s, ag_map(s, f2, {0}).distance, 0);
-  INFO("f1 minima " << m1 << ", f2 minima " << m2);
-  // Issue 14's target is euclidean 2 + 2. Measured f1 6 and f2 8 with eq. (5)'s travel time
-  // integrated along the path (SolverOptions::path_quadrature) in the vertex normals' frames;
-  // with the speed at x alone in the jet fit's frames (before) f1 16 and f2 8. f1's bound
-  // catches a return halfway to before; f2 did not change.
-  CHECK(m1 <= 10);
-  CHECK(m2 <= 10);
+  const int q1 = spurious_minima(s, ag_map(s, f1, {0}, quadrature).distance, 0);
+  const int q2 = spurious_minima(s, ag_map(s, f2, {0}, quadrature).distance, 0);
+  INFO("default f1 minima " << m1 << ", f2 " << m2 << "; with the quadrature f1 " << q1 << ", f2 "
+                            << q2);
+  // Issue 14's target is euclidean 2 + 2. Measured by default (the vertex normals' frames) f1 14
+  // and f2 6 (in the jet fit's frames 16 and 8); with the path quadrature f1 6 and f2 8. The
+  // bounds catch a return to the jet frames' f1, and the quadrature's f1 losing half its gain.
+  CHECK(m1 <= 15);
+  CHECK(m2 <= 8);
+  CHECK(q1 <= 10);
+  CHECK(q2 <= 10);
 }

@@ -18,13 +18,9 @@ TEST_CASE("segment_update_curvature: f1 and f2 maps on spot against the scan min
   const Curvature k = curvature(s);
   for (const SpeedField& f : {curvature_speed(s, k), curvature_variation_speed(s, k)}) {
     INFO(metric_name(f.metric));
-    // The minimisers alone: eq. (5)'s path quadrature (march.h path_time) re-weighs the travel
-    // time at the minimiser's t, which would mix its own changes into the comparison.
-    SolverOptions plain;
-    plain.path_quadrature = false;
-    SolverOptions scan = plain;
+    SolverOptions scan;
     scan.scan_minimiser = true;
-    const AGMap a = ag_map(s, f, {0}, plain), b = ag_map(s, f, {0}, scan);
+    const AGMap a = ag_map(s, f, {0}), b = ag_map(s, f, {0}, scan);
     double mean = 0, worst = 0;
     int n = 0, lower = 0, higher = 0;
     for (size_t v = 0; v < a.distance.size(); ++v) {

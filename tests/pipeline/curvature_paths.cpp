@@ -93,9 +93,8 @@ TEST_CASE("curvature_paths: an f1 path on spot avoids the curvature the euclidea
                           << "; euclidean path: length " << curve_length(b) << ", mean |k| "
                           << k_flat);
   REQUIRE(a.source == source);
-  // Measured: mean |k| 5.73 against 8.15, length 0.964 against 0.948 (1.6% longer). Before eq.
-  // (5)'s path quadrature and the vertex normals' frames (issue 14): 5.81 on a 3.0% longer path,
-  // so the detour now crosses less curvature on a shorter way; the length bound was 2%.
+  // Measured in the vertex normals' frames: mean |k| 5.87 against 8.15, 2.6% longer (in the jet
+  // fit's frames 5.81, 3.0%; with SolverOptions::path_quadrature 5.73, 1.6%).
   CHECK(k_curved < 0.8 * k_flat);
-  CHECK(curve_length(a) > 1.01 * curve_length(b));
+  CHECK(curve_length(a) > 1.02 * curve_length(b));
 }

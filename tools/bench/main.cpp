@@ -800,8 +800,8 @@ int main(int argc, char** argv) {
                        "TI near front: most normal turn from x*, degrees (0: any)");
   curv_cmd->add_option("--gamma-override", curv_args.solver.gamma_override,
                        "the solver's gamma instead of the speed's (experiments)");
-  curv_cmd->add_flag("!--no-path-quadrature", curv_args.solver.path_quadrature,
-                     "eq. (5) with the speed at x alone (the paper's), not the path's mean of 1/f");
+  curv_cmd->add_flag("--path-quadrature", curv_args.solver.path_quadrature,
+                     "eq. (5) with the path's mean of 1/f, not the speed at x alone (the paper's)");
   curv_cmd->add_flag("!--jet-frames", curv_args.vertex_frames,
                      "the curvature speeds in the jet fit's frames, not the vertex normals'");
 

@@ -60,10 +60,12 @@ struct SolverOptions {
   // most this many radians from x*'s (0: any; ti.cpp says why: through the surface, eq. (5)'s
   // tangent-plane chart shortcuts the geodesic and makes the f1 map's local minima).
   double near_front_normal_angle = 0.35;
-  // ti, curvature speeds: eq. (5)'s travel time is the mean of 1 / f along the path to the front
-  // point (interior nodes from the rows; march.h path_time says why) instead of 1 / f at x
-  // alone; false: the paper's eq. (5), for comparisons.
-  bool path_quadrature = true;
+  // ti, curvature speeds: eq. (5)'s travel time as the mean of 1 / f along the path to the front
+  // point (interior nodes from the rows; march.h path_time says why) instead of 1 / f at x alone
+  // (false, the paper's eq. (5)). It removes most of the f1 and f2 maps' spurious minima but
+  // costs about 1.5x the solve, which puts it over issue 14's budget of 3x the euclidean solve
+  // on the rocker arm (tools/bench/README.md), so it is off by default until it is cheaper.
+  bool path_quadrature = false;
   // ti: eq. (5) also runs on chords x y from each newly accepted x to the accepted ends y of its
   // front chords (front_chords.h says why), for every speed. clearance = 0 turns them off: the
   // paper's NF, the AF segments alone.

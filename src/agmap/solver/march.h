@@ -208,10 +208,22 @@ struct March {
       best_d2[i] = quarter * quarter;
       best[i] = -1;
     }
+    // Rows hold the nearest first (straight-line distance), so a row is read only as far as a
+    // member could still be within a quarter path of a node: from x, tau; from x_j (x_k), tau
+    // plus p's distance from it along the segment; a quarter more for the chart's stretch.
+    const double seg = std::sqrt((A[0] - B[0]) * (A[0] - B[0]) + (A[1] - B[1]) * (A[1] - B[1]));
+    // x's row alone covers the nodes of a path shorter than its reach (its last member).
+    const int nx = path_rows->count(x);
+    const bool short_path =
+        nx > 0 && 1.25 * tau * 1.25 * tau <= dist2(x, path_rows->begin(x)[nx - 1]);
     for (const int row : {x, j, k}) {
+      if (row != x && short_path) break;
       if (row == k && k == j) continue;
+      const double along = row == x ? 0.0 : row == j ? (1 - r.t) * seg : r.t * seg;
+      const double reach = 1.25 * (tau + along), reach2 = reach * reach;
       for (const int* q = path_rows->begin(row); q != path_rows->end(row); ++q) {
-        double Q[2];
+        if (dist2(row, *q) > reach2) break;
+        double Q[2];  // as A and B: the plain projection shortens across bends and misplaces
         project(x, *q, Q);
         for (int i = 0; i < kNodes; ++i) {
           const double s = double(i + 1) / (kNodes + 1);

@@ -526,7 +526,9 @@ void march_ti(const Surface& surface, const SpeedField& field, const Neighbourho
   m.max_segment_spacings = surface.F.rows() > 0 ? options.max_segment_spacings : 0.0;
   // The curvature speeds change from vertex to vertex; the other speeds are the same at every
   // vertex in a given direction (euclidean, l1 on a plane), where the quadrature would only cost.
-  if (options.path_quadrature &&
+  // Nor for a nearly isotropic one (f1 on a sphere): a vertex can only undercut a neighbour
+  // upwind of it on its own path if it is faster by more than their distances' ratio.
+  if (options.path_quadrature && gamma > kNearlyIsotropic &&
       (field.metric == Metric::curvature || field.metric == Metric::curvature_variation))
     m.path_rows = &nb;
   m.watch_progress(options.progress);
