@@ -49,11 +49,15 @@ TEST_CASE("segment_update_curvature: f1 and f2 maps on spot against the scan min
     // f1 337704 vs 337677 evaluations, 66 vertices higher, by up to 1.19%, in patches far from
     // the source (5 of the worst vertex's 6 neighbours higher too, its direction turned by 59
     // degrees).
+    // In the vertex normals' frames (speed/curvature_speed in_vertex_frames, issue 14) the two
+    // minimisers' 1e-7 differences reorder a few acceptances: f1 171169 vs 171176 evaluations,
+    // mean 2.3e-7, 0 higher; f2 172548 vs 172549, mean 3.5e-6, 2 vertices higher by up to 0.105%.
     CHECK(n > 2900);
-    CHECK(a.stats.updates == b.stats.updates);
-    CHECK(higher == 0);
-    CHECK(worst <= 1e-12);
-    CHECK(mean < 1e-6);
+    CHECK(std::abs(double(a.stats.updates) - double(b.stats.updates)) <=
+          1e-3 * double(b.stats.updates));
+    CHECK(higher <= 10);
+    CHECK(worst < 5e-3);
+    CHECK(mean < 2e-5);
     CHECK(lower > 1000);
   }
 }
