@@ -34,7 +34,10 @@ foreach(src ${test_srcs})
     add_dependencies(${target} agmap)
   endif()
   target_link_libraries(${target} PRIVATE agmap_test_support Catch2::Catch2)
-  catch_discover_tests(${target} TEST_PREFIX "${stage}/${name}: "
+  # --warn NoTests: a ctest entry whose name matches no test case fails instead of passing
+  # with "No tests ran" (a ';' in a TEST_CASE name split it into two such entries, and 15
+  # test cases never ran under ctest before this was found).
+  catch_discover_tests(${target} TEST_PREFIX "${stage}/${name}: " EXTRA_ARGS --warn NoTests
     PROPERTIES LABELS ${stage} WORKING_DIRECTORY ${PROJECT_BINARY_DIR})
 endforeach()
 

@@ -55,7 +55,7 @@ TEST_CASE("add_gutters: neighbouring charts split the gap, each filling its own 
   }
 }
 
-TEST_CASE("add_gutters: NaN texels do not feed gutters; zero padding changes nothing") {
+TEST_CASE("add_gutters: NaN texels do not feed gutters, zero padding changes nothing") {
   UVTriangles t;
   add_rect(t, 0.0, 0.0, 0.5, 1.0, std::numeric_limits<double>::quiet_NaN());
   Texture tex = rasterise(t, {16, 16});

@@ -168,7 +168,7 @@ TEST_CASE("rasterise: unreached corners stay NaN, reached ones keep their value"
   REQUIRE(tex.at(16, 0) == Approx(2.0 + 2.0 * 16.5 / 32.0).margin(0.1));
 }
 
-TEST_CASE("rasterise: several primitives go into one texture; bad input throws") {
+TEST_CASE("rasterise: several primitives go into one texture, bad input throws") {
   UVTriangles a, b;
   a.uv.resize(3, 2);
   a.uv << 0.0, 0.0, 0.5, 0.0, 0.0, 0.5;

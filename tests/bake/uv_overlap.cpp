@@ -8,7 +8,7 @@
 
 using namespace agmap;
 
-TEST_CASE("uv_overlap: a chart laid out once has none; duplicated it overlaps itself exactly") {
+TEST_CASE("uv_overlap: a chart laid out once has none, duplicated it overlaps itself exactly") {
   const Surface s = grid_plane(6, 4);
   Eigen::MatrixX2d uv(3 * s.F.rows(), 2);
   for (int f = 0; f < s.F.rows(); ++f)
@@ -50,7 +50,7 @@ TEST_CASE("uv_overlap: a mirrored triangle over a plain one shares a known area"
   REQUIRE(uv_overlap(uv).pair_count == 0);
 }
 
-TEST_CASE("uv_overlap: spot's own UVs fold once, slightly; a copied patch overlaps") {
+TEST_CASE("uv_overlap: spot's own UVs fold once, slightly, a copied patch overlaps") {
   const test::ObjMesh spot = test::load_obj_mesh(test::shared_data("meshes/spot/spot.obj"));
   const UVOverlap o = uv_overlap(spot.corner_uv);
   // spot's UVs have one small fold: triangle 4413 lies flipped over its neighbours 1486, 4405

@@ -87,7 +87,7 @@ TEST_CASE("medial_axis: the prune threshold removes the corner branches") {
   CHECK(curve_length(axis[0]) == Approx(1.0).margin(0.15));
 }
 
-TEST_CASE("medial_axis: a single source has no axis; bad labels are errors") {
+TEST_CASE("medial_axis: a single source has no axis, bad labels are errors") {
   const Surface s = grid_plane(10, 10);
   const AnalyticMap m = nearest_source_map(s, {60});
   CHECK(medial_axis(s, m.distance, m.direction, m.label, {60}).empty());

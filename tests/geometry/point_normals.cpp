@@ -39,7 +39,7 @@ TEST_CASE("point_normals: a sphere cloud gets radial normals, all outward") {
   REQUIRE(inward > 100);
 }
 
-TEST_CASE("point_normals: two separate parts are each oriented; bad input throws") {
+TEST_CASE("point_normals: two separate parts are each oriented, bad input throws") {
   // Two spheres far apart: the k-nearest graph has two parts, both oriented outward.
   RowMatrixX3d a = sphere_points(800, 1.0, 1), b = sphere_points(800, 1.0, 2);
   RowMatrixX3d P(1600, 3);

@@ -92,7 +92,7 @@ TEST_CASE(
 }
 
 TEST_CASE(
-    "compact_gltf: a Draco-style view that only an extension referenced goes; unknown extensions "
+    "compact_gltf: a Draco-style view that only an extension referenced goes, unknown extensions "
     "stop it") {
   std::vector<unsigned char> bin;
   ojson j = document(bin);

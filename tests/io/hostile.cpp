@@ -57,7 +57,7 @@ TEST_CASE(
   }
 }
 
-TEST_CASE("load_asset: JSON nesting up to the limit loads; brackets inside strings do not count") {
+TEST_CASE("load_asset: JSON nesting up to the limit loads, brackets inside strings do not count") {
   const std::string dir = test::scratch_dir("io_hostile_json");
   // 254 levels of extras below the root object, the mesh array and the mesh: 257 in all would fail.
   const Asset deep =

@@ -28,7 +28,7 @@ TEST_CASE("vertex_normals: inconsistent and inverted windings are repaired per c
   for (int v = 0; v < s.V.rows(); ++v) REQUIRE(N.row(v).dot(s.V.row(v).normalized()) > 0.99);
 }
 
-TEST_CASE("vertex_normals: an open sheet keeps its majority winding; unused vertices get +z") {
+TEST_CASE("vertex_normals: an open sheet keeps its majority winding, unused vertices get +z") {
   Surface g = grid_plane(6, 6);
   // Flip three faces of an open grid: the 69 others decide, so every normal is +z.
   for (int f : {0, 7, 30}) std::swap(g.F(f, 1), g.F(f, 2));

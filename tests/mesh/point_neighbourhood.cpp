@@ -67,7 +67,7 @@ TEST_CASE("point_neighbourhoods: global h, caps, small clouds and bad input") {
   REQUIRE_THROWS_AS(point_neighbourhoods(few, low), Error);
 }
 
-TEST_CASE("neighbourhood_graph: symmetric k-nearest graph; nearest_points: k nearest") {
+TEST_CASE("neighbourhood_graph: symmetric k-nearest graph, nearest_points: k nearest") {
   const Surface grid = grid_plane(6, 6);
   const Neighbourhoods nb = point_neighbourhoods(grid.V, {});
   const Adjacency g = neighbourhood_graph(nb, 4);

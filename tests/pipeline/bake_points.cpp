@@ -135,7 +135,7 @@ TEST_CASE("cloud_ag_map: a sphere cloud without normals, euclidean against great
   REQUIRE(c.report["two_sheet_points"] == 0);
 }
 
-TEST_CASE("bake: PLY in, PLY out, end to end; two sheets warned; as-points on a mesh") {
+TEST_CASE("bake: PLY in, PLY out, end to end, two sheets warned, as-points on a mesh") {
   const std::string dir = test::scratch_dir("pipeline_bake_points");
   const RowMatrixX3d P = sphere_points(2000, 1.0, 4);
   write_cloud(dir + "/sphere.ply", P);

@@ -102,7 +102,7 @@ TEST_CASE("unreached_warning: the counts, as a user reads them") {
 }
 
 TEST_CASE(
-    "bake: a source on one of three parts warns with the counts; --source-per-part reaches all") {
+    "bake: a source on one of three parts warns with the counts, --source-per-part reaches all") {
   const std::string dir = test::scratch_dir("pipeline_parts");
   const std::string in = three_spheres(dir);
   const test::RunResult r =

@@ -172,7 +172,7 @@ TEST_CASE(
   }
 }
 
-TEST_CASE("batch --shard auto: Slurm and Kubernetes variables; bad shards are usage errors") {
+TEST_CASE("batch --shard auto: Slurm and Kubernetes variables, bad shards are usage errors") {
   const std::string dir = scratch_dir("farm_auto");
   const std::string manifest = write_farm_manifest(dir);
   // The same partition as --shard 1/3, found from a Slurm array numbered from 1 (--array=1-3).

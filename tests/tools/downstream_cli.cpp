@@ -1,10 +1,12 @@
 // End to end: what happens to agmap's map downstream, through the real npm tools (pinned in
 // tests/downstream, installed by scripts/install-deps). glTF-Transform keeps the _AG_* attributes
 // and the --map-texcoord set; gltfpack 1.3 drops the attributes ("ignoring custom attribute") and
-// keeps the set with -kv, exactly with -vtf. Values are compared vertex by vertex, matched by the
-// asset's own UVs where the tool reorders vertices. docs/outputs.md lists which flags keep what.
+// keeps the set with -kv, exactly with -noq, to 12 bits with -vtf. Values are compared vertex by
+// vertex, matched by the asset's own UVs where the tool reorders vertices. docs/outputs.md lists
+// which flags keep what.
 #include <tiny_gltf.h>
 
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <cstring>
@@ -84,18 +86,6 @@ int attribute(const tinygltf::Primitive& p, const std::string& name) {
   return it == p.attributes.end() ? -1 : it->second;
 }
 
-// The TEXCOORD set agmap wrote for --map-texcoord (its accessor named AG_map_texcoord in agmap's
-// file; other tools may drop names, so the last set is taken when none is named).
-std::string map_set(const tinygltf::Model& m, const tinygltf::Primitive& p) {
-  std::string last;
-  for (const auto& [name, acc] : p.attributes) {
-    if (name.rfind("TEXCOORD_", 0) != 0) continue;
-    if (m.accessors[acc].name == "AG_map_texcoord") return name;
-    if (name > last) last = name;
-  }
-  return last;
-}
-
 struct Baked {
   std::vector<double> position, distance, reached;  // per vertex of the Duck's one primitive
 };
@@ -162,14 +152,15 @@ TEST_CASE("downstream: glTF-Transform copy keeps _AG_DISTANCE, _AG_REACHED and t
 }
 
 TEST_CASE(
-    "downstream: gltfpack drops _AG_* attributes; with -kv -vtf it keeps the map set exactly") {
+    "downstream: gltfpack drops _AG_* attributes, -kv -noq keeps the map set exactly, -kv -vtf to "
+    "12 bits") {
   const std::string dir = scratch_dir("downstream_gltfpack");
   const std::string out = dir + "/duck.glb";
   REQUIRE(run_agmap({"bake", shared_data("gltf/Duck/glTF-Binary/Duck.glb"), "-o", out,
                      "--source-vertex", "0", "--metric", "euclidean", "--map-texcoord", "-q"})
               .exit_code == 0);
-  // The map by the Duck's own UV (gltfpack bakes node transforms into positions and quantizes
-  // them; with -vtf it keeps texture coordinates as floats, so TEXCOORD_0 finds each vertex).
+  // The map by the Duck's own UV (gltfpack bakes node transforms into positions; with -noq it
+  // keeps texture coordinates unquantized, so TEXCOORD_0 finds each vertex).
   const tinygltf::Model in = load(out);
   const tinygltf::Primitive& ip = in.meshes[0].primitives[0];
   const std::vector<double> in_uv = values(in, attribute(ip, "TEXCOORD_0")),
@@ -191,12 +182,12 @@ TEST_CASE(
   CHECK(attribute(load(dir + "/plain.glb").meshes[0].primitives[0], "TEXCOORD_1") < 0);
 
   const std::string packed = dir + "/packed.glb";
-  const RunResult r = run({tool("gltfpack"), "-kv", "-vtf", "-i", out, "-o", packed});
+  const RunResult r = run({tool("gltfpack"), "-kv", "-noq", "-i", out, "-o", packed});
   INFO(r.out << r.err);
   REQUIRE(r.exit_code == 0);
   CHECK(validate_gltf(packed).errors == 0);
   const tinygltf::Model m = load(packed);
-  size_t matched = 0, total = 0;
+  size_t matched = 0, missing = 0, total = 0;
   for (const tinygltf::Mesh& mesh : m.meshes)
     for (const tinygltf::Primitive& p : mesh.primitives) {
       CHECK(attribute(p, "_AG_DISTANCE") < 0);
@@ -207,13 +198,46 @@ TEST_CASE(
         ++total;
         const std::pair<double, double> key{uv0[2 * i], uv0[2 * i + 1]};
         auto it = at.find(key);
-        if (it == at.end() || uses[key] > 1) continue;  // a UV two input vertices share: ambiguous
+        if (it == at.end()) {
+          ++missing;
+          continue;
+        }
+        if (uses[key] > 1) continue;  // a UV two input vertices share: ambiguous
         ++matched;
         CHECK(uv[2 * i] == it->second);
         CHECK(uv[2 * i + 1] == 1.0);
       }
     }
-  // Measured: every output vertex is matched but those whose UV two input vertices share.
+  // Measured: every output vertex finds its input UV exactly; 2157 of 2399 are unambiguous
+  // (89.9%), the rest share their UV with another input vertex.
   CHECK(total > 0);
-  CHECK(matched > total * 9 / 10);
+  CHECK(missing == 0);
+  CHECK(matched >= total * 85 / 100);
+
+  // -vtf keeps FLOAT texture coordinates but rounds them to -vt's 12 bits of mantissa (measured
+  // on the Duck: 6.680930 -> 6.680664, 8.998797 -> 8.998047, relative 4e-5 and 8e-5), so each
+  // distance comes back within 2^-12 of the input's, relative; reached stays exactly 1.
+  const std::string rounded = dir + "/vtf.glb";
+  const RunResult f = run({tool("gltfpack"), "-kv", "-vtf", "-i", out, "-o", rounded});
+  INFO(f.out << f.err);
+  REQUIRE(f.exit_code == 0);
+  CHECK(validate_gltf(rounded).errors == 0);
+  std::vector<double> sorted_u = in_u;
+  std::sort(sorted_u.begin(), sorted_u.end());
+  const tinygltf::Model v = load(rounded);
+  size_t near = 0, checked = 0;
+  for (const tinygltf::Mesh& mesh : v.meshes)
+    for (const tinygltf::Primitive& p : mesh.primitives) {
+      REQUIRE(attribute(p, "TEXCOORD_1") >= 0);
+      const std::vector<double> uv = values(v, attribute(p, "TEXCOORD_1"));
+      for (size_t i = 0; i < uv.size() / 2; ++i) {
+        ++checked;
+        const double u = uv[2 * i], tolerance = std::ldexp(std::max(std::abs(u), 1.0), -12);
+        auto it = std::lower_bound(sorted_u.begin(), sorted_u.end(), u - tolerance);
+        near += it != sorted_u.end() && *it <= u + tolerance;
+        CHECK(uv[2 * i + 1] == 1.0);
+      }
+    }
+  CHECK(checked > 0);
+  CHECK(near == checked);
 }

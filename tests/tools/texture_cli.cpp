@@ -247,7 +247,7 @@ TEST_CASE("bake --texture: Fox's own UVs, EXR and PNG agree, texels equal vertex
 }
 
 TEST_CASE(
-    "bake --texture: Duck's mirrored UVs overlap, so an atlas becomes TEXCOORD_1; embedded, "
+    "bake --texture: Duck's mirrored UVs overlap, so an atlas becomes TEXCOORD_1, embedded, "
     "validator-clean") {
   const std::string dir = scratch_dir("texture_duck");
   const std::string input = shared_data("gltf/Duck/glTF-Binary/Duck.glb");
