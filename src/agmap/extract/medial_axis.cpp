@@ -117,6 +117,18 @@ double separation(const Surface& s, const Adjacency& adjacency, const std::vecto
   return std::numeric_limits<double>::infinity();
 }
 
+// Union-find over graph nodes (path halving): the pieces that contraction and gap closing merge.
+struct DisjointSets {
+  std::vector<int> root;
+  explicit DisjointSets(int n) : root(n) {
+    for (int v = 0; v < n; ++v) root[v] = v;
+  }
+  int find(int v) {
+    while (root[v] != v) v = root[v] = root[root[v]];
+    return v;
+  }
+};
+
 // The graph with every chain shorter than `length` between two junctions (and every closed chain
 // that short) contracted to one node at its nodes' mean, repeatedly: where three fronts meet, or
 // a branch breaks and restarts beside itself, the detector leaves a tangle of small loops, which
@@ -125,12 +137,9 @@ Graph contract_short_chains(Graph g, double length) {
   for (bool changed = true; changed;) {
     changed = false;
     const int n = static_cast<int>(g.position.size());
-    std::vector<int> root(n);
-    for (int v = 0; v < n; ++v) root[v] = v;
-    auto find = [&](int v) {
-      while (root[v] != v) v = root[v] = root[root[v]];
-      return v;
-    };
+    DisjointSets sets(n);
+    std::vector<int>& root = sets.root;
+    auto find = [&](int v) { return sets.find(v); };
     for (const Branch& b : branches(g)) {
       if (b.length >= length) continue;
       if (!b.closed && (g.degree(b.nodes.front()) < 3 || g.degree(b.nodes.back()) < 3)) continue;
@@ -173,12 +182,9 @@ Graph contract_short_chains(Graph g, double length) {
 // one piece are never joined (no loops).
 void close_gaps(Graph& g, double reach) {
   const int n = static_cast<int>(g.position.size());
-  std::vector<int> root(n);
-  for (int v = 0; v < n; ++v) root[v] = v;
-  auto find = [&](int v) {
-    while (root[v] != v) v = root[v] = root[root[v]];
-    return v;
-  };
+  DisjointSets sets(n);
+  std::vector<int>& root = sets.root;
+  auto find = [&](int v) { return sets.find(v); };
   for (size_t s = 0; s < g.ends.size(); ++s)
     if (g.alive[s]) root[find(g.ends[s].first)] = find(g.ends[s].second);
   // Nodes by cell of side `reach`: the candidates of a free end are in the 27 cells around it.

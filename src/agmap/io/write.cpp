@@ -195,6 +195,16 @@ void attribute_values(const VertexAttribute& attr, const MeshSurface& m, const P
   }
 }
 
+// A curve set written as a node: it needs a name, and a polyline's values (if any) one per point.
+void check_curve_set(const std::string& path, const CurveSet& cs) {
+  if (cs.node_name.empty()) throw Error(path + ": a curve set needs a node name");
+  for (const Polyline& pl : cs.curves)
+    if (!pl.values.empty() && pl.values.size() != pl.points.size())
+      throw Error(path + ": a polyline of " + cs.node_name + " has " +
+                  std::to_string(pl.values.size()) + " values for " +
+                  std::to_string(pl.points.size()) + " points");
+}
+
 void check_outputs(const Asset& asset, const std::vector<MeshOutputs>& outputs,
                    const std::string& path) {
   if (!outputs.empty() && outputs.size() != asset.meshes.size())
@@ -213,14 +223,7 @@ void check_outputs(const Asset& asset, const std::vector<MeshOutputs>& outputs,
                     " values for " + std::to_string(welded) + " welded vertices x " +
                     std::to_string(a.components));
     }
-    for (const CurveSet& cs : outputs[i].curves) {
-      if (cs.node_name.empty()) throw Error(path + ": a curve set needs a node name");
-      for (const Polyline& pl : cs.curves)
-        if (!pl.values.empty() && pl.values.size() != pl.points.size())
-          throw Error(path + ": a polyline of " + cs.node_name + " has " +
-                      std::to_string(pl.values.size()) + " values for " +
-                      std::to_string(pl.points.size()) + " points");
-    }
+    for (const CurveSet& cs : outputs[i].curves) check_curve_set(path, cs);
   }
 }
 
@@ -815,12 +818,7 @@ void add_point_curves(const AssetDocument& doc, const PointCurves& pc, float mis
                 ", which does not exist");
   const ojson extras = pc.node_extras.is_null() ? ojson() : ojson::parse(pc.node_extras.dump());
   for (const CurveSet& cs : pc.curves) {
-    if (cs.node_name.empty()) throw Error(path + ": a curve set needs a node name");
-    for (const Polyline& pl : cs.curves)
-      if (!pl.values.empty() && pl.values.size() != pl.points.size())
-        throw Error(path + ": a polyline of " + cs.node_name + " has " +
-                    std::to_string(pl.values.size()) + " values for " +
-                    std::to_string(pl.points.size()) + " points");
+    check_curve_set(path, cs);
     const int cm = add_curve_mesh(out, cs, missing);
     if (cm < 0) continue;
     if (pc.mesh >= 0)
