@@ -49,14 +49,24 @@ EndPoints meeting_points(const std::vector<Curve>& curves, const std::vector<cha
   std::vector<Eigen::Vector3d> where;
   std::map<std::tuple<long long, long long, long long>, std::vector<int>>
       grid;  // cell -> meeting points
-  const double cell = tolerance > 0 ? tolerance : 1e-300;
+  // The grid only narrows the search (the distance test decides), so any cell of at least the
+  // tolerance is correct. It is also kept at least 1e-12 of the ends' extent, so that cell indices
+  // stay far inside long long: a tolerance of 0 (only identical ends meet) once gave 1e-300 cells
+  // and indices that overflowed (UBSan, the TI medial axis of a disc).
+  double extent = 0;
+  for (size_t c = 0; c < curves.size(); ++c)
+    if (open[c])
+      extent = std::max({extent, curves[c].points.front().cwiseAbs().maxCoeff(),
+                         curves[c].points.back().cwiseAbs().maxCoeff()});
+  const double cell = std::max({tolerance, 1e-12 * extent, 1e-300});
+  auto index = [cell](double v) {
+    return static_cast<long long>(std::clamp(std::floor(v / cell), -1e15, 1e15));
+  };
   for (size_t c = 0; c < curves.size(); ++c) {
     if (!open[c]) continue;
     for (int side = 0; side < 2; ++side) {
       const Eigen::Vector3d& p = side == 0 ? curves[c].points.front() : curves[c].points.back();
-      const long long x = std::llround(std::floor(p.x() / cell)),
-                      y = std::llround(std::floor(p.y() / cell)),
-                      z = std::llround(std::floor(p.z() / cell));
+      const long long x = index(p.x()), y = index(p.y()), z = index(p.z());
       int found = -1;
       for (long long dx = -1; dx <= 1 && found < 0; ++dx)
         for (long long dy = -1; dy <= 1 && found < 0; ++dy)
