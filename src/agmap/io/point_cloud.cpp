@@ -12,6 +12,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <exception>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -175,7 +176,12 @@ unsigned long long check_ply_layout(const std::string& path, std::istream& in) {
           count.find_first_not_of("0123456789") != std::string::npos)
         throw fail(where + "element '" + name.substr(0, 40) + "' count '" + count.substr(0, 40) +
                    "' is not a whole number");
+      for (const PlyElement& e : elements)
+        if (e.name == name)  // CGAL's reader asserts on a second vertex element (fuzz_ply)
+          throw fail(where + "element '" + name.substr(0, 40) + "' is declared twice");
       elements.push_back(PlyElement{name, std::stoull(count), {}});
+    } else if (keyword == "format") {
+      throw fail(where + "a second format line");
     } else if (keyword == "property") {
       if (elements.empty()) throw fail(where + "a property before any element");
       std::string type, name;
@@ -317,7 +323,11 @@ void read_ply_faces(const std::string& path, std::istream& in, PlyAsset& asset) 
   bool ok = false;
   {
     SilenceCerr quiet;
-    ok = CGAL::IO::read_PLY(in, points, polygons);
+    try {
+      ok = CGAL::IO::read_PLY(in, points, polygons);
+    } catch (const std::exception&) {  // CGAL's assertions throw on inputs its reader rejects
+      ok = false;
+    }
   }
   if (!ok) throw Error(path + ": malformed PLY face element");
   const size_t n = static_cast<size_t>(asset.cloud.P.rows());
@@ -400,7 +410,11 @@ PlyAsset load_ply(const std::string& path) {
   bool ok = false;
   {
     SilenceCerr quiet;
-    ok = CGAL::IO::read_PLY(in, doc->points, doc->comments);
+    try {
+      ok = CGAL::IO::read_PLY(in, doc->points, doc->comments);
+    } catch (const std::exception&) {  // CGAL's assertions throw on inputs its reader rejects
+      ok = false;
+    }
   }
   if (!ok) throw Error(path + ": malformed PLY (truncated data or a bad header)");
   const size_t n = doc->points.size();
