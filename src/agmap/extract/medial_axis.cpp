@@ -127,6 +127,7 @@ struct DisjointSets {
     while (root[v] != v) v = root[v] = root[root[v]];
     return v;
   }
+  void join(int a, int b) { root[find(a)] = find(b); }
 };
 
 // The graph with every chain shorter than `length` between two junctions (and every closed chain
@@ -138,12 +139,10 @@ Graph contract_short_chains(Graph g, double length) {
     changed = false;
     const int n = static_cast<int>(g.position.size());
     DisjointSets sets(n);
-    std::vector<int>& root = sets.root;
-    auto find = [&](int v) { return sets.find(v); };
     for (const Branch& b : branches(g)) {
       if (b.length >= length) continue;
       if (!b.closed && (g.degree(b.nodes.front()) < 3 || g.degree(b.nodes.back()) < 3)) continue;
-      for (int v : b.nodes) root[find(v)] = find(b.nodes.front());
+      for (int v : b.nodes) sets.join(v, b.nodes.front());
       changed = true;
     }
     if (!changed) break;
@@ -153,7 +152,7 @@ Graph contract_short_chains(Graph g, double length) {
     std::vector<double> value(n, 0.0);
     for (int v = 0; v < n; ++v) {
       if (g.degree(v) == 0) continue;
-      const int r = find(v);
+      const int r = sets.find(v);
       sum[r] += g.position[v];
       value[r] += g.value[v];
       ++members[r];
@@ -163,7 +162,7 @@ Graph contract_short_chains(Graph g, double length) {
     std::unordered_map<long long, char> made;
     for (size_t s = 0; s < g.ends.size(); ++s) {
       if (!g.alive[s]) continue;
-      int a = id[find(g.ends[s].first)], b = id[find(g.ends[s].second)];
+      int a = id[sets.find(g.ends[s].first)], b = id[sets.find(g.ends[s].second)];
       if (a == b) continue;
       if (a > b) std::swap(a, b);
       if (made.emplace(static_cast<long long>(a) * n + b, 1).second) out.add_segment(a, b);
@@ -183,10 +182,8 @@ Graph contract_short_chains(Graph g, double length) {
 void close_gaps(Graph& g, double reach) {
   const int n = static_cast<int>(g.position.size());
   DisjointSets sets(n);
-  std::vector<int>& root = sets.root;
-  auto find = [&](int v) { return sets.find(v); };
   for (size_t s = 0; s < g.ends.size(); ++s)
-    if (g.alive[s]) root[find(g.ends[s].first)] = find(g.ends[s].second);
+    if (g.alive[s]) sets.join(g.ends[s].first, g.ends[s].second);
   // Nodes by cell of side `reach`: the candidates of a free end are in the 27 cells around it.
   auto cell = [&](const Eigen::Vector3d& p, int dx, int dy, int dz) {
     const long long x = static_cast<long long>(std::floor(p.x() / reach)) + dx;
@@ -225,7 +222,7 @@ void close_gaps(Graph& g, double reach) {
           auto it = cells.find(cell(g.position[a], dx, dy, dz));
           if (it == cells.end()) continue;
           for (int b : it->second) {
-            if (find(b) == find(a)) continue;
+            if (sets.find(b) == sets.find(a)) continue;
             const Eigen::Vector3d gap = g.position[b] - g.position[a];
             const double length = gap.norm();
             if (length > std::min(reach, 0.5 * g.value[a]) || gap.dot(tangent) < 0.5 * length)
@@ -240,11 +237,11 @@ void close_gaps(Graph& g, double reach) {
   });
   std::vector<char> joined(n, 0);
   for (const Gap& gap : gaps) {
-    if (joined[gap.from] || find(gap.from) == find(gap.to)) continue;
+    if (joined[gap.from] || sets.find(gap.from) == sets.find(gap.to)) continue;
     g.add_segment(gap.from, gap.to);
     joined[gap.from] = 1;
     if (g.degree(gap.to) == 2) joined[gap.to] = 1;  // a free end joined by another's gap
-    root[find(gap.from)] = find(gap.to);
+    sets.join(gap.from, gap.to);
   }
 }
 
@@ -381,8 +378,8 @@ std::vector<Curve> medial_axis(const Surface& surface, const std::vector<double>
   }
 
   // Pruning: spurs, repeatedly (removing one can turn its junction into a plain chain node and
-  // expose a spur of the spur); then the gaps are closed (the stubs at a gap's end are gone by
-  // then), spurs pruned again (a joined junction may expose more), and short isolated pieces go.
+  // expose a spur of the spur); then the gaps are closed (the short dangling ends at a gap are gone
+  // by then), spurs pruned again (a joined junction may expose more), and short isolated pieces go.
   auto prune_spurs = [&] {
     for (bool changed = true; changed;) {
       changed = false;
