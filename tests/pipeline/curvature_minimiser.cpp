@@ -19,7 +19,7 @@ TEST_CASE("segment_update_curvature: f1 and f2 maps on spot against the scan min
   for (const SpeedField& f : {curvature_speed(s, k), curvature_variation_speed(s, k)}) {
     INFO(metric_name(f.metric));
     SolverOptions scan;
-    scan.scan_minimiser = true;
+    scan.detail.scan_minimiser = true;
     const AGMap a = ag_map(s, f, {0}), b = ag_map(s, f, {0}, scan);
     double mean = 0, worst = 0;
     int n = 0, lower = 0, higher = 0;

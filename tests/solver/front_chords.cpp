@@ -137,7 +137,7 @@ TEST_CASE(
   for (int v = 0; v < s.V.rows(); ++v) exact[v] = (s.V.row(v) - s.V.row(source)).norm();
   const SpeedField speed = euclidean_speed(s);
   SolverOptions off;
-  off.chords.clearance = 0;
+  off.front_chords = false;
   const AGMap with = ag_map(s, speed, {source}), without = ag_map(s, speed, {source}, off);
   SolverOptions ts;
   ts.kind = SolverKind::ts;

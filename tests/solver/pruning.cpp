@@ -38,7 +38,7 @@ void check_same_maps(const Surface& s, const SpeedField& f, SolverKind kind,
                      const std::vector<int>& sources) {
   SolverOptions on, off;
   on.kind = off.kind = kind;
-  off.prune = false;
+  off.detail.prune = false;
   const AGMap a = ag_map(s, f, sources, on), b = ag_map(s, f, sources, off);
   REQUIRE(a.distance.size() == b.distance.size());
   for (size_t v = 0; v < a.distance.size(); ++v) {

@@ -109,7 +109,7 @@ TEST_CASE("ag_map ti: a point on a sphere against the great-circle distance") {
   CHECK(max_err < 0.031);
   CHECK(mean_rel < 0.005);
   SolverOptions paper;
-  paper.projection = TangentProjection::orthogonal;
+  paper.detail.projection = TangentProjection::orthogonal;
   AGMap mo = ag_map(s, f, {src}, paper);
   double mean_rel_o = 0;
   for (int v = 1; v < s.V.rows(); ++v) {
@@ -242,7 +242,7 @@ TEST_CASE(
   for (const Surface& s : {icosphere(4), grid_plane(50, 50)}) {
     const SpeedField f = euclidean_speed(s);
     SolverOptions whole;
-    whole.candidate_reach = 0;
+    whole.detail.candidate_reach = 0;
     const AGMap band = ag_map(s, f, {0}), rows = ag_map(s, f, {0}, whole);
     double worst = 0, mean = 0;
     for (int v = 1; v < s.V.rows(); ++v) {

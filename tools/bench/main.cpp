@@ -172,7 +172,7 @@ SolverOptions ti_options(double sigma) {
   SolverOptions o;
   o.kind = SolverKind::ti;
   o.neighbourhood.sigma = sigma;
-  o.chords = g_chords;
+  o.detail.chords = g_chords;
   return o;
 }
 
@@ -367,13 +367,13 @@ void meshes(const std::string& data, const MeshesArgs& args) {
   std::printf("TI: sigma %g, n_i %d, %s h, %s projection, ", args.ti.neighbourhood.sigma,
               args.ti.neighbourhood.target_count,
               args.ti.neighbourhood.per_vertex ? "per-vertex" : "global", args.projection.c_str());
-  if (args.ti.short_segments)
+  if (args.ti.detail.short_segments)
     std::printf(
         "rows cut where the normal turns %.0f degrees (floor %.1f spacings) and at the boundary, "
         "eq. (5) on "
         "segments of row neighbours up to %.1f spacings.\n\n",
         args.ti.neighbourhood.max_normal_angle * 180 / kPi, args.ti.neighbourhood.min_sigma,
-        args.ti.max_segment_spacings);
+        args.ti.detail.max_segment_spacings);
   else
     std::printf("plain eq. (4) rows, every AF segment.\n\n");
   std::printf(
@@ -733,7 +733,7 @@ int main(int argc, char** argv) {
   mesh_cmd->add_option("--min-sigma", mesh_args.ti.neighbourhood.min_sigma,
                        "floor of a cut row, in spacings");
   mesh_cmd->add_option(
-      "--max-segment-spacings", mesh_args.ti.max_segment_spacings,
+      "--max-segment-spacings", mesh_args.ti.detail.max_segment_spacings,
       "eq. (5) only on AF segments up to this many spacings (0: row membership only)");
   bool mesh_plain_rows = false;
   mesh_cmd->add_flag("--plain-rows", mesh_plain_rows,
@@ -798,7 +798,7 @@ int main(int argc, char** argv) {
   double nf_normal_deg = -1;
   curv_cmd->add_option("--near-front-normal-angle", nf_normal_deg,
                        "TI near front: most normal turn from x*, degrees (0: any)");
-  curv_cmd->add_option("--gamma-override", curv_args.solver.gamma_override,
+  curv_cmd->add_option("--gamma-override", curv_args.solver.detail.gamma_override,
                        "the solver's gamma instead of the speed's (experiments)");
   curv_cmd->add_flag("--path-quadrature", curv_args.solver.path_quadrature,
                      "eq. (5) with the path's mean of 1/f, not the speed at x alone (the paper's)");
@@ -832,17 +832,18 @@ int main(int argc, char** argv) {
     if (*acc_cmd) accuracy(acc);
     if (*mesh_cmd) {
       mesh_args.ti.neighbourhood.per_vertex = !mesh_global_h;
-      mesh_args.ti.chords = g_chords;
+      mesh_args.ti.detail.chords = g_chords;
       if (mesh_angle_deg >= 0)
         mesh_args.ti.neighbourhood.max_normal_angle = mesh_angle_deg * kPi / 180;
       if (mesh_plain_rows) {
         mesh_args.ti.neighbourhood.max_normal_angle = 0;
         mesh_args.ti.neighbourhood.boundary_visibility = false;
-        mesh_args.ti.short_segments = false;
+        mesh_args.ti.detail.short_segments = false;
       }
-      mesh_args.ti.projection = mesh_args.projection == "arc"     ? TangentProjection::arc_length
-                                : mesh_args.projection == "chord" ? TangentProjection::chord_length
-                                                                  : TangentProjection::orthogonal;
+      mesh_args.ti.detail.projection = mesh_args.projection == "arc" ? TangentProjection::arc_length
+                                       : mesh_args.projection == "chord"
+                                           ? TangentProjection::chord_length
+                                           : TangentProjection::orthogonal;
       meshes(data, mesh_args);
     }
     if (*ref_cmd) refinement(refine_level, refine_points);
@@ -851,8 +852,9 @@ int main(int argc, char** argv) {
     if (*curv_cmd) {
       curv_args.data = data;
       curv_args.solver.kind = curv_solver == "ts" ? SolverKind::ts : SolverKind::ti;
-      curv_args.solver.chords = g_chords;
-      if (nf_normal_deg >= 0) curv_args.solver.near_front_normal_angle = nf_normal_deg * kPi / 180;
+      curv_args.solver.detail.chords = g_chords;
+      if (nf_normal_deg >= 0)
+        curv_args.solver.detail.near_front_normal_angle = nf_normal_deg * kPi / 180;
       bench::curvature_bench(curv_args);
     }
   } catch (const std::exception& e) {

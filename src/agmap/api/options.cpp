@@ -45,7 +45,7 @@ Setup setup(const DistanceOptions& o) {
   s.solver.neighbourhood.sigma = o.sigma;
   s.solver.neighbourhood.target_count = o.neighbors;
   s.solver.neighbourhood.per_vertex = !o.global_h;
-  if (!o.front_chords) s.solver.chords.clearance = 0;
+  s.solver.front_chords = o.front_chords;
   s.curvature.B = o.B;
   s.curvature.anisotropy = o.anisotropy;
   return s;

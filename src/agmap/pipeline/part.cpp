@@ -32,7 +32,7 @@ SolverOptions mesh_solver_options(const BakeSettings& s) {
   o.neighbourhood.sigma = s.sigma;
   o.neighbourhood.target_count = s.neighbors;
   o.neighbourhood.per_vertex = !s.global_h;
-  if (!s.front_chords) o.chords.clearance = 0;
+  o.front_chords = s.front_chords;
   return o;
 }
 

@@ -43,6 +43,13 @@ void check_rows(const char* what, long rows, long nv) {
 
 namespace {
 
+// The chords the options ask for: none with front_chords off.
+FrontChordOptions chord_options(const SolverOptions& options) {
+  FrontChordOptions chords = options.detail.chords;
+  if (!options.front_chords) chords.clearance = 0;
+  return chords;
+}
+
 void check_speed(const Surface& surface, const SpeedField& speed) {
   const long nv = long(surface.V.rows());
   for (int f = 0; f < surface.F.rows(); ++f)
@@ -117,9 +124,9 @@ AGMapSolver::AGMapSolver(const Surface& surface, const SpeedField& speed,
   m.surface = &surface;
   m.speed = &speed;
   m.options = options;
-  m.gamma = options.gamma_override > 0 ? options.gamma_override : speed.anisotropy();
+  m.gamma = options.detail.gamma_override > 0 ? options.detail.gamma_override : speed.anisotropy();
   m.neighbourhoods = std::move(neighbourhoods);
-  m.chords = front_chords(surface, m.neighbourhoods, options.chords, &speed.normal);
+  m.chords = front_chords(surface, m.neighbourhoods, chord_options(options), &speed.normal);
   m.preprocess_seconds = seconds_since(t0);
 }
 
@@ -136,7 +143,7 @@ AGMapSolver::AGMapSolver(const Surface& surface, const SpeedField& speed,
   m.surface = &surface;
   m.speed = &speed;
   m.options = options;
-  m.gamma = options.gamma_override > 0 ? options.gamma_override : speed.anisotropy();
+  m.gamma = options.detail.gamma_override > 0 ? options.detail.gamma_override : speed.anisotropy();
   m.adjacency = vertex_adjacency(surface);
   if (options.kind == SolverKind::ti) {
     NeighbourhoodOptions nopt = options.neighbourhood;
@@ -147,7 +154,7 @@ AGMapSolver::AGMapSolver(const Surface& surface, const SpeedField& speed,
     // front reaching through the surface instead (ti.cpp collect_region), and with the near front
     // kept on the surface the cut rows are what the f1 map needs (tools/bench/README.md).
     m.neighbourhoods = geodesic_neighbourhoods(surface, m.adjacency, nopt, &speed.normal);
-    m.chords = front_chords(surface, m.neighbourhoods, options.chords, &speed.normal);
+    m.chords = front_chords(surface, m.neighbourhoods, chord_options(options), &speed.normal);
   } else {
     for (int v = 0; v < nv; ++v)
       for (const int* w = m.adjacency.begin(v); w != m.adjacency.end(v); ++w)

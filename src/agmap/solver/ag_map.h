@@ -31,9 +31,9 @@ enum class TangentProjection {
   length_preserving = chord_length
 };
 
-struct SolverOptions {
-  SolverKind kind = SolverKind::ti;
-  NeighbourhoodOptions neighbourhood;  // ti only: n_i, sigma, per-vertex h_i
+// Tuning of the TI and TS marches: the defaults are what the library is measured and tested with
+// (tools/bench/README.md); the bench and the tests change them to compare, a caller need not.
+struct SolverTuning {
   // The near-front radius is h * gamma (Section 4.2); gamma = speed.anisotropy() unless this is
   // positive, when it replaces it (an experiment knob: a gamma below f2/f1 is not upwind-safe).
   double gamma_override = 0;
@@ -60,19 +60,31 @@ struct SolverOptions {
   // most this many radians from x*'s (0: any; ti.cpp says why: through the surface, eq. (5)'s
   // tangent-plane chart shortcuts the geodesic and makes the f1 map's local minima).
   double near_front_normal_angle = 0.35;
+  // ti with SolverOptions::front_chords: which chords (front_chords.h). Its clearance = 0 turns
+  // them off as front_chords = false does.
+  FrontChordOptions chords;
+};
+
+// What a caller chooses: the solver, its neighbourhoods, the front chords and the path
+// quadrature (the CLI's --solver, --sigma, --neighbors, --global-h, --no-front-chords), and a
+// progress callback. `detail` holds the marches' tuning (SolverTuning).
+struct SolverOptions {
+  SolverKind kind = SolverKind::ti;
+  NeighbourhoodOptions neighbourhood;  // ti only: n_i, sigma, per-vertex h_i
+  // ti: eq. (5) also runs on chords x y from each newly accepted x to the accepted ends y of its
+  // front chords (front_chords.h says why), for every speed. false: the paper's NF, the AF
+  // segments alone.
+  bool front_chords = true;
   // ti, curvature speeds: eq. (5)'s travel time as the mean of 1 / f along the path to the front
   // point (interior nodes from the rows; march.h path_time says why) instead of 1 / f at x alone
   // (false, the paper's eq. (5)). It removes most of the f1 and f2 maps' spurious minima but
   // costs about 1.5x the solve, which puts it over issue 14's budget of 3x the euclidean solve
   // on the rocker arm (tools/bench/README.md), so it is off by default until it is cheaper.
   bool path_quadrature = false;
-  // ti: eq. (5) also runs on chords x y from each newly accepted x to the accepted ends y of its
-  // front chords (front_chords.h says why), for every speed. clearance = 0 turns them off: the
-  // paper's NF, the AF segments alone.
-  FrontChordOptions chords;
   // Called with the fraction of the surface's vertices accepted so far, about every 1/200 of
   // them, from the thread that solves (empty: none). For progress bars; it must not throw.
   std::function<void(double accepted_fraction)> progress;
+  SolverTuning detail;
 };
 
 struct SolveStats {

@@ -63,7 +63,7 @@ AGMap cloud_ag_map(CloudGeometry& geometry, const std::vector<int>& sources,
                   std::to_string(np) + " points)");
   SolverOptions sopt;
   sopt.kind = SolverKind::ti;
-  if (!options.front_chords) sopt.chords.clearance = 0;
+  sopt.front_chords = options.front_chords;
   sopt.progress = options.progress;
   Surface cloud;
   cloud.V = geometry.points;

@@ -504,26 +504,26 @@ struct TiMarch : March {
 void march_ti(const Surface& surface, const SpeedField& field, const Neighbourhoods& nb,
               const FrontChords& chords, const std::vector<int>& sources, double gamma,
               const SolverOptions& options, AGMap& out) {
-  TiMarch m(surface, field, nb, chords, gamma, options.projection, out);
-  m.prune = options.prune;
-  m.scan_minimiser = options.scan_minimiser;
+  TiMarch m(surface, field, nb, chords, gamma, options.detail.projection, out);
+  m.prune = options.detail.prune;
+  m.scan_minimiser = options.detail.scan_minimiser;
   // Not for l1: its map is piecewise linear on a plane, so eq. (5)'s interpolation is exact on a
   // segment of any length, and with the rule its TI error on the random plane of
   // tests/solver/validation_l1.cpp rose past TS's. On curved maps it is needed: without it the f1
   // map has twice the spurious minima (tools/bench/README.md, "Solver refinements").
-  m.short_segments = options.short_segments && field.metric != Metric::l1;
+  m.short_segments = options.detail.short_segments && field.metric != Metric::l1;
   // Meshes only: on a sphere cloud the band raised the map's error (tools/bench/README.md).
-  m.candidate_reach = surface.F.rows() > 0 ? options.candidate_reach : 0.0;
-  if (options.near_front_normal_angle > 0)
-    m.near_front_min_cos = std::cos(options.near_front_normal_angle);
+  m.candidate_reach = surface.F.rows() > 0 ? options.detail.candidate_reach : 0.0;
+  if (options.detail.near_front_normal_angle > 0)
+    m.near_front_min_cos = std::cos(options.detail.near_front_normal_angle);
   // The near front of an isotropic speed is x's row, whose chords already passed the normal test.
-  m.chord_min_parallel = std::cos(options.chords.max_characteristic_angle);
-  if (options.chords.max_normal_angle > 0 && gamma > kNearlyIsotropic)
-    m.chord_min_cos = std::cos(options.chords.max_normal_angle);
+  m.chord_min_parallel = std::cos(options.detail.chords.max_characteristic_angle);
+  if (options.detail.chords.max_normal_angle > 0 && gamma > kNearlyIsotropic)
+    m.chord_min_cos = std::cos(options.detail.chords.max_normal_angle);
   // Meshes only: on a random sphere cloud the limit made the map depend on acceptance order (the
   // f1 and euclidean maps of tests/pipeline/cloud_curvature.cpp, which must agree up to a
   // constant, did not; tools/bench/README.md).
-  m.max_segment_spacings = surface.F.rows() > 0 ? options.max_segment_spacings : 0.0;
+  m.max_segment_spacings = surface.F.rows() > 0 ? options.detail.max_segment_spacings : 0.0;
   // The curvature speeds change from vertex to vertex; the other speeds are the same at every
   // vertex in a given direction (euclidean, l1 on a plane), where the quadrature would only cost.
   // Nor for a nearly isotropic one (f1 on a sphere): a vertex can only undercut a neighbour

@@ -84,9 +84,9 @@ struct TsMarch : March {
 void march_ts(const Surface& surface, const SpeedField& field, const Adjacency& adjacency, double h,
               const std::vector<int>& sources, double gamma, const SolverOptions& options,
               AGMap& out) {
-  TsMarch m(surface, field, adjacency, h * gamma, options.projection, out);
-  m.prune = options.prune;
-  m.scan_minimiser = options.scan_minimiser;
+  TsMarch m(surface, field, adjacency, h * gamma, options.detail.projection, out);
+  m.prune = options.detail.prune;
+  m.scan_minimiser = options.detail.scan_minimiser;
   m.watch_progress(options.progress);
   m.run(sources);
   out.stats.mean_update_region = m.accepted ? double(m.region_total) / double(m.accepted) : 0.0;
