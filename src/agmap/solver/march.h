@@ -194,19 +194,17 @@ struct March {
   // (tools/bench/README.md, "Curvature maps (issue 14)"). Consistent: as the rows shrink, every
   // node tends to x and the time to eq. (5)'s.
   double path_time(int x, int j, int k, const double A[2], const double B[2],
-                   const SegmentUpdate& r) const {
+                   const SegmentUpdate& r) {
     const double p1 = B[0] + r.t * (A[0] - B[0]), p2 = B[1] + r.t * (A[1] - B[1]);
     const double tau = std::sqrt(p1 * p1 + p2 * p2);
     const double interp = u[k] + r.t * (u[j] - u[k]);
     double a[3];
     for (int c = 0; c < 3; ++c) a[c] = r.a1 * e1[3 * x + c] + r.a2 * e2[3 * x + c];
-    constexpr int kNodes = 3;  // interior nodes at 1/4, 1/2 and 3/4 of the path
-    double best_d2[kNodes];
-    int best[kNodes];
-    for (int i = 0; i < kNodes; ++i) {
-      const double quarter = tau / (kNodes + 1);
-      best_d2[i] = quarter * quarter;
-      best[i] = -1;
+    NodeSearch ns{{p1, p2}, {}, {}};
+    for (int i = 0; i < kPathNodes; ++i) {
+      const double quarter = tau / (kPathNodes + 1);
+      ns.best_d2[i] = quarter * quarter;
+      ns.best[i] = -1;
     }
     // Rows hold the nearest first (straight-line distance), so a row is read only as far as a
     // member could still be within a quarter path of a node: from x, tau; from x_j (x_k), tau
@@ -216,29 +214,113 @@ struct March {
     const int nx = path_rows->count(x);
     const bool short_path =
         nx > 0 && 1.25 * tau * 1.25 * tau <= dist2(x, path_rows->begin(x)[nx - 1]);
-    for (const int row : {x, j, k}) {
-      if (row != x && short_path) break;
-      if (row == k && k == j) continue;
-      const double along = row == x ? 0.0 : row == j ? (1 - r.t) * seg : r.t * seg;
-      const double reach = 1.25 * (tau + along), reach2 = reach * reach;
-      for (const int* q = path_rows->begin(row); q != path_rows->end(row); ++q) {
-        if (dist2(row, *q) > reach2) break;
+    // The rows in the order x, x_j, x_k, as ties go to the first found. x's row in its own
+    // plane is the same for every update of x and x_j's for the updates of x through one
+    // accepted vertex (the TI march's halves and chords of x_j; a third of the calls on the
+    // rocker arm), so both are projected once and kept (own_row, scan_slot_row).
+    {
+      const double reach = 1.25 * tau;
+      const double* q = own_row(x);
+      for (int i = 0; i < nx; ++i, q += 3) {
+        if (q[2] > reach * reach) break;
+        ns.consider(q, path_rows->begin(x)[i]);
+      }
+    }
+    // A point update (x_j == x_k) reads x's row only.
+    if (!short_path && k != j) {
+      const double reach_j = 1.25 * (tau + (1 - r.t) * seg);
+      scan_slot_row(x, j, reach_j * reach_j, ns);
+      const double reach = 1.25 * (tau + r.t * seg), reach2 = reach * reach;
+      for (const int* q = path_rows->begin(k); q != path_rows->end(k); ++q) {
+        if (dist2(k, *q) > reach2) break;
         double Q[2];  // as A and B: the plain projection shortens across bends and misplaces
         project(x, *q, Q);
-        for (int i = 0; i < kNodes; ++i) {
-          const double s = double(i + 1) / (kNodes + 1);
-          const double d0 = Q[0] - s * p1, d1 = Q[1] - s * p2;
-          const double d2 = d0 * d0 + d1 * d1;
-          if (d2 < best_d2[i]) best_d2[i] = d2, best[i] = *q;
-        }
+        ns.consider(Q, *q);
       }
     }
     const double fx = speed(*field, x, r.a1, r.a2);
     const double fp = r.t * speed_toward(j, a) + (1 - r.t) * speed_toward(k, a);
     double sum = 0.5 / fx + 0.5 / fp, weight = 1;
-    for (int i = 0; i < kNodes; ++i)
-      if (best[i] >= 0) sum += 1 / speed_toward(best[i], a), weight += 1;
+    for (int i = 0; i < kPathNodes; ++i)
+      if (ns.best[i] >= 0) sum += 1 / speed_toward(ns.best[i], a), weight += 1;
     return interp + tau * sum / weight;
+  }
+
+  // path_time's interior nodes at 1/4, 1/2 and 3/4 of the path to the front point p: for each,
+  // the row member whose projection Q is nearest, within a quarter path.
+  static constexpr int kPathNodes = 3;
+  struct NodeSearch {
+    double p[2];
+    double best_d2[kPathNodes];
+    int best[kPathNodes];
+    void consider(const double Q[2], int q) {
+      for (int i = 0; i < kPathNodes; ++i) {
+        const double s = double(i + 1) / (kPathNodes + 1);
+        const double d0 = Q[0] - s * p[0], d1 = Q[1] - s * p[1];
+        const double d2 = d0 * d0 + d1 * d1;
+        if (d2 < best_d2[i]) best_d2[i] = d2, best[i] = q;
+      }
+    }
+  };
+
+  // x's row projected to x's plane, 3 per member (the projection, then the squared distance),
+  // kept while x is not accepted. Compacted (accepted vertices' rows dropped) when the pool
+  // doubles, so it holds about twice the Considered band's rows.
+  std::vector<int> own_at;  // offset into own_pool, -1: not projected
+  std::vector<double> own_pool;
+  std::vector<int> own_list;  // the vertices with a kept row
+  size_t own_compact_at = size_t(1) << 16;
+  const double* own_row(int x) {
+    if (own_at.empty()) own_at.assign(n, -1);
+    if (own_at[x] < 0) {
+      if (own_pool.size() > own_compact_at) compact_own_rows();
+      own_at[x] = int(own_pool.size());
+      own_list.push_back(x);
+      for (const int* q = path_rows->begin(x); q != path_rows->end(x); ++q) {
+        double Q[2];
+        project(x, *q, Q);
+        own_pool.insert(own_pool.end(), {Q[0], Q[1], dist2(x, *q)});
+      }
+    }
+    return own_pool.data() + own_at[x];
+  }
+  void compact_own_rows() {
+    std::vector<double> pool;
+    std::vector<int> list;
+    for (const int v : own_list) {
+      const int at = own_at[v];
+      own_at[v] = -1;
+      if (state[v] == kAccepted) continue;
+      own_at[v] = int(pool.size());
+      list.push_back(v);
+      pool.insert(pool.end(), own_pool.begin() + at,
+                  own_pool.begin() + at + 3 * path_rows->count(v));
+    }
+    own_pool.swap(pool);
+    own_list.swap(list);
+    own_compact_at = std::max(size_t(1) << 16, 2 * own_pool.size());
+  }
+
+  // x_j's row projected to x's plane (as own_row), for the last (x, x_j) pair, projected only as
+  // far as a call has read it.
+  int slot_x = -1, slot_j = -1;
+  std::vector<double> slot_pool;  // 3 per member read so far
+  void scan_slot_row(int x, int j, double reach2, NodeSearch& ns) {
+    if (slot_x != x || slot_j != j) slot_x = x, slot_j = j, slot_pool.clear();
+    const int* row = path_rows->begin(j);
+    const int count = path_rows->count(j);
+    for (int i = 0; i < count; ++i) {
+      if (size_t(3 * i) == slot_pool.size()) {
+        const double d2 = dist2(j, row[i]);
+        if (d2 > reach2) break;
+        double Q[2];
+        project(x, row[i], Q);
+        slot_pool.insert(slot_pool.end(), {Q[0], Q[1], d2});
+      }
+      const double* q = slot_pool.data() + 3 * i;
+      if (q[2] > reach2) break;
+      ns.consider(q, row[i]);
+    }
   }
 
   // SolverOptions::progress, called every `progress_step` acceptances.
