@@ -59,6 +59,11 @@ foreach(target test_bake_texture_file test_tools_texture_cli)
   endif()
 endforeach()
 
+# Tests that compare the library with the bench's kept experiments (tools/bench/*.h).
+foreach(target test_solver_segment_update test_pipeline_curvature_minimiser)
+  target_include_directories(${target} PRIVATE ${PROJECT_SOURCE_DIR}/tools)
+endforeach()
+
 # The loaders' fuzz targets, replayed over their seeds and every crash found (tests/fuzz/).
 add_subdirectory(fuzz)
 

@@ -8,6 +8,7 @@
 #include "agmap/io/asset.h"
 #include "agmap/solver/ag_map.h"
 #include "agmap/speed/curvature_speed.h"
+#include "bench/segment_update_scan.h"
 #include "support/paths.h"
 
 using namespace agmap;
@@ -19,7 +20,7 @@ TEST_CASE("segment_update_curvature: f1 and f2 maps on spot against the scan min
   for (const SpeedField& f : {curvature_speed(s, k), curvature_variation_speed(s, k)}) {
     INFO(metric_name(f.metric));
     SolverOptions scan;
-    scan.detail.scan_minimiser = true;
+    scan.detail.minimiser = bench::scan_minimiser;
     const AGMap a = ag_map(s, f, {0}), b = ag_map(s, f, {0}, scan);
     double mean = 0, worst = 0;
     int n = 0, lower = 0, higher = 0;

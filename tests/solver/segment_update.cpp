@@ -6,6 +6,8 @@
 #include <limits>
 #include <random>
 
+#include "bench/segment_update_scan.h"
+
 using namespace agmap;
 using namespace agmap::detail;
 
@@ -168,8 +170,8 @@ TEST_CASE(
       const RandomCase c = random_case(metric, rng);
       const double ref = dense(c.f, c.A, c.B, c.uj, c.uk);
       const SegmentUpdate r = segment_update(c.f, 0, c.A, c.B, c.uj, c.uk);
-      const SegmentUpdate old = segment_update(c.f, 0, c.A, c.B, c.uj, c.uk,
-                                               std::numeric_limits<double>::infinity(), 1.0, true);
+      const SegmentUpdate old = bench::scan_minimiser(c.f, 0, c.A, c.B, c.uj, c.uk,
+                                                      std::numeric_limits<double>::infinity(), 1.0);
       INFO(metric_name(metric) << " trial " << trial << ": A " << c.A[0] << "," << c.A[1] << " B "
                                << c.B[0] << "," << c.B[1] << " uj " << c.uj << " uk " << c.uk
                                << " new " << r.value << " ref " << ref << " old " << old.value);

@@ -35,6 +35,7 @@
 #include "agmap/speed/basic.h"
 #include "agmap/speed/curvature_speed.h"
 #include "curvature.h"
+#include "segment_update_scan.h"
 
 using namespace agmap;
 
@@ -802,6 +803,10 @@ int main(int argc, char** argv) {
                        "the solver's gamma instead of the speed's (experiments)");
   curv_cmd->add_flag("--path-quadrature", curv_args.solver.path_quadrature,
                      "eq. (5) with the path's mean of 1/f, not the speed at x alone (the paper's)");
+  bool curv_scan = false;
+  curv_cmd->add_flag(
+      "--scan-minimiser", curv_scan,
+      "eq. (5) by the previous scan + golden-section minimiser (segment_update_scan.h)");
   curv_cmd->add_flag("!--jet-frames", curv_args.vertex_frames,
                      "the curvature speeds in the jet fit's frames, not the vertex normals'");
 
@@ -853,6 +858,7 @@ int main(int argc, char** argv) {
       curv_args.data = data;
       curv_args.solver.kind = curv_solver == "ts" ? SolverKind::ts : SolverKind::ti;
       curv_args.solver.detail.chords = g_chords;
+      if (curv_scan) curv_args.solver.detail.minimiser = bench::scan_minimiser;
       if (nf_normal_deg >= 0)
         curv_args.solver.detail.near_front_normal_angle = nf_normal_deg * kPi / 180;
       bench::curvature_bench(curv_args);

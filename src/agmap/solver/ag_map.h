@@ -31,6 +31,15 @@ enum class TangentProjection {
   length_preserving = chord_length
 };
 
+namespace detail {
+struct SegmentUpdate;
+}
+// eq. (5) on one segment: x, the ends' tangent-plane coordinates A and B, their times uj and uk,
+// the cutoff and the speed bound f_top (solver/segment_update.h).
+using SegmentMinimiser = detail::SegmentUpdate (*)(const SpeedField& field, int x,
+                                                   const double A[2], const double B[2], double uj,
+                                                   double uk, double cutoff, double f_top);
+
 // Tuning of the TI and TS marches: the defaults are what the library is measured and tested with
 // (tools/bench/README.md); the bench and the tests change them to compare, a caller need not.
 struct SolverTuning {
@@ -42,9 +51,10 @@ struct SolverTuning {
   // ti.cpp and the speed_max bound in segment_update.h). They leave the map unchanged; false
   // evaluates everything in full (for tests and the bench's before/after).
   bool prune = true;
-  // The previous eq. (5) minimiser of the curvature speeds (an 8-point scan and 24 golden-section
-  // steps, segment_update_scan) instead of the bounded search: for comparisons only.
-  bool scan_minimiser = false;
+  // Replaces eq. (5)'s minimiser (solver/segment_update.h segment_update, whose arguments it
+  // takes) for every segment; null: that one. For comparisons: the bench keeps the previous
+  // minimiser of the curvature speeds (tools/bench/segment_update_scan.h).
+  SegmentMinimiser minimiser = nullptr;
   // ti: eq. (5) only on AF segments whose ends are in each other's rows (ti.cpp says why);
   // false: on every AF segment, as the paper does. Not applied to l1 (ti.cpp says why).
   bool short_segments = true;

@@ -39,8 +39,8 @@ struct March {
   std::vector<int> nf_count;         // segments evaluated for each vertex: its |NF(x)| over time
   std::vector<double> f_top;         // speed_max per vertex: the bound eq. (5)'s pruning uses
   long long pruned = 0;              // updates settled by that bound
-  bool prune = true;                 // SolverOptions::prune
-  bool scan_minimiser = false;       // SolverOptions::scan_minimiser
+  bool prune = true;                 // SolverTuning::prune
+  SegmentMinimiser minimiser = nullptr;      // SolverTuning::minimiser
   std::vector<std::pair<double, int>> heap;  // min-heap by time; stale entries skipped on pop
   long long updates = 0;
 
@@ -149,7 +149,8 @@ struct March {
     }
     // Only a value below u[x] is kept, so u[x] is the cutoff: identical maps, less work.
     const double cutoff = prune ? u[x] : std::numeric_limits<double>::infinity();
-    SegmentUpdate r = segment_update(*field, x, A, B, u[j], u[k], cutoff, f_top[x], scan_minimiser);
+    SegmentUpdate r = minimiser ? minimiser(*field, x, A, B, u[j], u[k], cutoff, f_top[x])
+                                : segment_update(*field, x, A, B, u[j], u[k], cutoff, f_top[x]);
     ++updates;
     pruned += r.pruned;
     ++nf_count[x];

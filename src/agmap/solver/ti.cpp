@@ -506,7 +506,7 @@ void march_ti(const Surface& surface, const SpeedField& field, const Neighbourho
               const SolverOptions& options, AGMap& out) {
   TiMarch m(surface, field, nb, chords, gamma, options.detail.projection, out);
   m.prune = options.detail.prune;
-  m.scan_minimiser = options.detail.scan_minimiser;
+  m.minimiser = options.detail.minimiser;
   // Not for l1: its map is piecewise linear on a plane, so eq. (5)'s interpolation is exact on a
   // segment of any length, and with the rule its TI error on the random plane of
   // tests/solver/validation_l1.cpp rose past TS's. On curved maps it is needed: without it the f1

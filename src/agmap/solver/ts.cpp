@@ -86,7 +86,7 @@ void march_ts(const Surface& surface, const SpeedField& field, const Adjacency& 
               AGMap& out) {
   TsMarch m(surface, field, adjacency, h * gamma, options.detail.projection, out);
   m.prune = options.detail.prune;
-  m.scan_minimiser = options.detail.scan_minimiser;
+  m.minimiser = options.detail.minimiser;
   m.watch_progress(options.progress);
   m.run(sources);
   out.stats.mean_update_region = m.accepted ? double(m.region_total) / double(m.accepted) : 0.0;
