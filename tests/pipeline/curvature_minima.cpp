@@ -8,6 +8,7 @@
 #include "agmap/geometry/curvature.h"
 #include "agmap/io/asset.h"
 #include "agmap/mesh/adjacency.h"
+#include "agmap/mesh/shapes.h"
 #include "agmap/solver/ag_map.h"
 #include "agmap/speed/basic.h"
 #include "agmap/speed/curvature_speed.h"
@@ -79,4 +80,25 @@ TEST_CASE(
   CHECK(m2 <= 8);
   CHECK(q1 <= 10);
   CHECK(q2 <= 10);
+}
+
+TEST_CASE("curvature_minima: f2 on a sphere has the euclidean map's minima (C is fitting noise)") {
+  const Surface s = icosphere(4);  // 2562 vertices
+  const Curvature k = curvature(s);
+  CurvatureSpeedStats st;
+  const SpeedField f2 = curvature_variation_speed(s, k, {}, &st);
+  CurvatureSpeedOptions unfloored;
+  unfloored.variation_noise_floor = 0;
+  const SpeedField g2 = curvature_variation_speed(s, k, unfloored);
+  const int m2 = spurious_minima(s, ag_map(s, f2, {0}).distance, 0);
+  const int n2 = spurious_minima(s, ag_map(s, g2, {0}).distance, 0);
+  const int me = spurious_minima(s, ag_map(s, euclidean_speed(s), {0}).distance, 0);
+  INFO("f2 minima " << m2 << " (gamma " << st.gamma << "), without the noise floor " << n2
+                    << " (gamma 4), euclidean " << me);
+  // Measured: f2 0 (gamma 1.013), without the noise floor 56 (gamma 4), euclidean 0. Issue 14's
+  // bound is euclidean + 0.1% of 2562; the unfloored map must stay well above it, or this test
+  // no longer shows what the floor does.
+  CHECK(me <= 1);
+  CHECK(m2 <= me + 2);
+  CHECK(n2 >= 20);
 }

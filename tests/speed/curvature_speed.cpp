@@ -207,3 +207,34 @@ TEST_CASE("curvature_speed: rejects conflicting and bad options") {
   REQUIRE_THROWS_AS(curvature_speed(s, k, huge), Error);
   REQUIRE_THROWS_AS(curvature_speed(grid_plane(2, 2), k), Error);  // another surface's curvature
 }
+
+TEST_CASE("curvature_variation_speed: on a sphere C is the fit's noise and gamma stays near 1") {
+  // C = 0 on a sphere; the jet fit leaves |C|_max 95th percentile / K1^2 = 9.6e-4 on icosphere 4
+  // (measured; 1.3e-4 on icosphere 5, 0.42 on the torus of the tests above). Below the noise floor
+  // (0.1 K1^2) B is chosen for the floor, so gamma = 4^(9.6e-4 / 0.1) = 1.013.
+  const Surface s = icosphere(4, 2.0);
+  const Curvature k = curvature(s);
+  CurvatureSpeedStats st;
+  const SpeedField f = curvature_variation_speed(s, k, {}, &st);
+  INFO("gamma " << st.gamma << ", bound " << st.bound << ", floor " << st.noise_floor);
+  CHECK(st.noise_floor == Approx(0.1 / 4).epsilon(1e-3));  // K1 = 1 / R = 0.5
+  CHECK(st.bound < 1e-2 * st.noise_floor);
+  CHECK(st.gamma > 1);
+  CHECK(st.gamma < 1.03);
+  CHECK(f.anisotropy() == Approx(st.gamma));
+  // The same with an explicit anisotropy: a sphere cannot give it, as for f1.
+  CurvatureSpeedOptions opt;
+  opt.anisotropy = 4;
+  CHECK(curvature_variation_speed(s, k, opt, &st).anisotropy() < 1.03);
+  // Without the floor the noise is scaled up to the full gamma.
+  opt.variation_noise_floor = 0;
+  CHECK(curvature_variation_speed(s, k, opt, &st).anisotropy() == Approx(4));
+  // An explicit B is used as given.
+  CurvatureSpeedOptions given;
+  given.B = 0.5;
+  CHECK(curvature_variation_speed(s, k, given, &st).B_absolute ==
+        Approx(0.5 * st.length_scale * st.length_scale));
+  // Bad floors are refused.
+  opt.variation_noise_floor = -1;
+  CHECK_THROWS_WITH(curvature_variation_speed(s, k, opt), Catch::Contains("noise floor"));
+}

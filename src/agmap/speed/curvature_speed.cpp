@@ -61,13 +61,16 @@ void check(const Curvature& k, const CurvatureSpeedOptions& opt) {
     throw Error("curvature speed: the default anisotropy must be >= 1");
   if (!(opt.percentile > 0 && opt.percentile <= 100))
     throw Error("curvature speed: the clamp percentile must be in (0, 100]");
+  if (!(opt.variation_noise_floor >= 0 && std::isfinite(opt.variation_noise_floor)))
+    throw Error("curvature speed: the variation noise floor must be a finite number >= 0");
 }
 
 // The shared B selection from K (the clamp: max_a of |k(a)| or |C(a,a,a)| over all vertices
 // after clamping), `flattest` (m: the smallest min_a of the same) and `power`, 1 for f1 and 2
 // for f2 (B_absolute has units length^power).
+// B_bound >= K: the bound B is chosen for (f2's noise floor), K the one the speed reaches.
 void choose_B(const CurvatureSpeedOptions& opt, double L, int power, double K, double flattest,
-              SpeedField& field, CurvatureSpeedStats& st) {
+              double B_bound, SpeedField& field, CurvatureSpeedStats& st) {
   const double unit = std::pow(L, power);
   double B_abs = 0;
   if (opt.B) {
@@ -79,7 +82,7 @@ void choose_B(const CurvatureSpeedOptions& opt, double L, int power, double K, d
     st.requested_gamma = gamma;
     // exp(B_abs K) = gamma: the speed ratio of a flat direction to one of curvature K; it is
     // f_max / f_min when m = 0 (see the header for why not ln(gamma) / (K - m)).
-    if (K > 0) B_abs = std::log(gamma) / K;
+    if (B_bound > 0) B_abs = std::log(gamma) / B_bound;
   }
   field.B_absolute = B_abs;
   field.f_min = std::exp(-B_abs * K);
@@ -257,7 +260,7 @@ SpeedField curvature_speed(const Curvature& k, double L, const CurvatureSpeedOpt
     flattest = std::min(flattest, lo * hi <= 0 ? 0.0 : std::min(std::abs(lo), std::abs(hi)));
   }
   if (!std::isfinite(flattest)) flattest = 0;
-  choose_B(options, L, 1, K, flattest, field, st);
+  choose_B(options, L, 1, K, flattest, K, field, st);
   if (stats) *stats = st;
   return field;
 }
@@ -295,7 +298,13 @@ SpeedField curvature_variation_speed(const Curvature& k, double L,
   }
   // A cubic form is odd, C(-a) = -C(a), so it vanishes in some direction at every vertex: m = 0.
   // The clamp bound is the largest clamped |C|, which equals K unless every vertex is below it.
-  choose_B(options, L, 2, std::min(K, clamped_max), 0.0, field, st);
+  const double bound = std::min(K, clamped_max);
+  std::vector<double> norm;  // |k|_max per fitted vertex, as curvature_speed's clamp
+  for (int v = 0; v < nv; ++v)
+    if (k.degree[v] >= 1) norm.push_back(std::max(std::abs(k.k_min[v]), std::abs(k.k_max[v])));
+  const double K1 = percentile(norm, options.percentile);
+  st.noise_floor = options.variation_noise_floor * K1 * K1;
+  choose_B(options, L, 2, bound, 0.0, std::max(bound, st.noise_floor), field, st);
   if (stats) *stats = st;
   return field;
 }

@@ -31,6 +31,19 @@
 // curved regions (exp(-1.4) per unit of curvature-weighted length) while the near-front radius
 // h * gamma stays 4 neighbourhood radii, which keeps the solve's cost within a small factor of
 // the isotropic one. Much larger gammas make the near front, and the solve, grow in proportion.
+//
+// Noise floor of f2. A cubic form vanishes in some direction, so f2's m is always 0 and the
+// anisotropy rule above would give every surface gamma, even one whose C is only the jet fit's
+// error: on an icosphere (C = 0 exactly) B = ln(gamma) / K scaled that noise to gamma 4 and the
+// f2 map had 127 spurious minima. So for B the f2 bound is at least variation_noise_floor * K1^2,
+// K1 the f1 clamp (the percentile of |k|_max): C / k^2 is the relative change of curvature per
+// radian of turning (dk over an arc ds = 1 / k), which does not depend on the mesh's scale.
+// Measured C95 / K1^2: exact spheres and cylinders 1.3e-4 (icosphere 5), 9.6e-4 (icosphere 4),
+// 2.2e-2 (icosphere 3), 6.1e-3 (uv sphere 40x80), 1.2e-2 (cylinder 64x32); real shapes 0.42 (torus
+// 1 / 0.3), 0.63 (fandisk), 1.1-2.4 (Fox, rocker arm, cow, Duck, spot, bunny). The floor 0.1 lies
+// between the two with a factor 4 to each; below it the achieved gamma is gamma^(C95 / floor)
+// (icosphere 5: 1.002), and the stats report it, as for f1 on a convex shape. An explicit B is
+// used as given.
 #pragma once
 #include <optional>
 
@@ -47,6 +60,7 @@ struct CurvatureSpeedOptions {
   double percentile = 95.0;          // of the per-vertex magnitudes: the clamp K, in (0, 100]
   double max_anisotropy =
       1e6;  // a B giving more than this is rejected (h * gamma would span the mesh)
+  double variation_noise_floor = 0.1;  // f2: B's bound is at least this times K1^2 (see above)
 };
 
 struct Percentiles {
@@ -64,6 +78,7 @@ struct CurvatureSpeedStats {
   double gamma = 1;              // f_max / f_min of the field returned
   double requested_gamma = 0;    // the gamma asked for (anisotropy and default modes), else 0
   double bound = 0;              // K: the clamp, |k| (f1) or |C| (f2) at `percentile`
+  double noise_floor = 0;        // f2: variation_noise_floor * K1^2, the least bound B uses
   double percentile = 95;
   int clamped_vertices = 0;     // vertices whose tensor the clamp reduced
   Percentiles k_min, k_max, C;  // of |k_min|, |k_max| and |C|_max
