@@ -8,6 +8,8 @@
 #include "agmap/solver/ag_map.h"
 #include "agmap/speed/basic.h"
 #include "agmap/speed/curvature_speed.h"
+#include "support/obj_positions.h"
+#include "support/paths.h"
 
 using namespace agmap;
 
@@ -24,7 +26,13 @@ TEST_CASE(
   REQUIRE(f1.anisotropy() < 1.01);  // umbilic: the same speed in every direction
 
   const int source = 0;
-  const AGMap curved = ag_map(s, f1, {source});
+  // Both near fronts: the local one (solver/ti.cpp local_bounds) is about the row here, as f1 is
+  // nearly isotropic all over the sphere.
+  const NearFront mode = GENERATE(NearFront::global, NearFront::local);
+  INFO("near front " << (mode == NearFront::local ? "local" : "global"));
+  SolverOptions options;
+  options.near_front = mode;
+  const AGMap curved = ag_map(s, f1, {source}, options);
   const AGMap flat = ag_map(s, euclidean_speed(s), {source});
   const Eigen::Vector3d p0 = s.V.row(source).transpose() / R;
   double worst_ratio = 0, worst_geodesic = 0;
@@ -48,8 +56,11 @@ TEST_CASE(
        << worst_ratio << ", of the map from the closed form " << worst_geodesic << " over "
        << compared << " vertices");
   REQUIRE(compared > 2400);
-  CHECK(worst_ratio < 5e-3);       // measured 2.5e-3; a B off by the length scale would give 41%
-  CHECK(worst_geodesic < 1.5e-2);  // measured 5.1e-3
+  // Measured 3.6e-4 and 9.8e-3 with both near fronts (main 1544225; 2.5e-3 and 5.1e-3 before
+  // the vertex-frames change a42a6c2). A B off by the length scale would give 41%.
+  CHECK(worst_ratio < 5e-3);
+  CHECK(worst_geodesic < 1.5e-2);
+  if (mode == NearFront::local) CHECK(curved.stats.mean_near_front_gamma < 1.02);
 }
 
 TEST_CASE("curvature_maps: f1 on a sphere scales with B as exp(B_absolute / R), not with B alone") {
@@ -123,4 +134,113 @@ TEST_CASE(
   CHECK(m1 <= me + 4);
   // The near front per vertex was 1072 evaluations; measured 115 (the walk along the surface).
   CHECK(curved.stats.mean_near_front < 300);
+}
+
+namespace {
+
+// A plane whose left half (x < 0.5) has f = 1 in every direction and whose right half has the
+// curvature speed of a cylinder bent about y: k_a = k a_x^2, so f = exp(-B k a_x^2), 1/4 across
+// (gamma 4) and 1 along y. f <= 1 everywhere, so from a source in the left half the straight
+// segment is optimal for every left-half vertex: u is the straight-line distance there.
+SpeedField half_anisotropic(const Surface& s) {
+  SpeedField f = euclidean_speed(s);
+  const int nv = int(s.V.rows());
+  f.metric = Metric::curvature;
+  f.N.setZero(nv, 3);
+  f.C.setZero(nv, 4);
+  const double k = 1.0;
+  f.B_absolute = std::log(4.0) / k;
+  for (int v = 0; v < nv; ++v) {
+    if (s.V(v, 0) < 0.5) continue;
+    const double a1 = f.e1(v, 0), a2 = f.e2(v, 0);  // world x in v's frame
+    f.N(v, 0) = k * a1 * a1, f.N(v, 1) = k * a1 * a2, f.N(v, 2) = k * a2 * a2;
+  }
+  f.f_min = 0.25, f.f_max = 1.0;
+  return f;
+}
+
+}  // namespace
+
+TEST_CASE(
+    "curvature_maps: the local near front keeps the straight-line distance where f is isotropic, "
+    "with fewer eq. (5) updates") {
+  const Surface s = grid_plane(60, 60);  // 3721 vertices, spacing 1/60
+  const SpeedField f = half_anisotropic(s);
+  REQUIRE(f.anisotropy() == Approx(4));
+  int source = 0;
+  for (int v = 0; v < s.V.rows(); ++v)
+    if ((s.V.row(v) - Eigen::RowVector3d(0.25, 0.5, 0)).norm() <
+        (s.V.row(source) - Eigen::RowVector3d(0.25, 0.5, 0)).norm())
+      source = v;
+  SolverOptions local, global;
+  local.near_front = NearFront::local;
+  global.near_front = NearFront::global;
+  const AGMap ml = ag_map(s, f, {source}, local);
+  const AGMap mg = ag_map(s, f, {source}, global);
+  double max_l = 0, max_g = 0, mean_l = 0, mean_g = 0, mre = 0;
+  int left = 0;
+  for (int v = 0; v < s.V.rows(); ++v) {
+    if (v == source || s.V(v, 0) >= 0.4) continue;  // 6 spacings from the speed's jump
+    const double exact = (s.V.row(v) - s.V.row(source)).norm();
+    max_l = std::max(max_l, std::abs(ml.distance[v] - exact));
+    max_g = std::max(max_g, std::abs(mg.distance[v] - exact));
+    mean_l += std::abs(ml.distance[v] - exact) / exact;
+    mean_g += std::abs(mg.distance[v] - exact) / exact;
+    mre += std::abs(ml.distance[v] - mg.distance[v]) / mg.distance[v];
+    ++left;
+  }
+  mean_l /= left, mean_g /= left, mre /= left;
+  INFO("left half: " << left << " vertices; local max " << max_l << " mean rel " << mean_l
+                     << "; global max " << max_g << " mean rel " << mean_g
+                     << "; local vs global MRE " << mre << "; NF local " << ml.stats.mean_near_front
+                     << " global " << mg.stats.mean_near_front << "; local gamma mean "
+                     << ml.stats.mean_near_front_gamma);
+  REQUIRE(left > 1400);
+  // The euclidean grid test's tolerances (tests/solver/ti.cpp): half a spacing, 0.5% mean.
+  // Measured: local max 8.9e-4, mean 7.9e-4 (its near front is about the row on the left half,
+  // so it has the euclidean march's error); global max 1.5e-4, mean 3.1e-5.
+  CHECK(max_l < 0.5 / 60);
+  CHECK(mean_l < 0.005);
+  CHECK(max_g < 0.5 / 60);
+  CHECK(mean_g < 0.005);
+  // The finding behind the global default: the global near front's far updates are not
+  // spurious here, they are a wider stencil and 25x more accurate (measured mean 0.04x local's).
+  CHECK(mean_g < 0.25 * mean_l);
+  CHECK(mg.stats.mean_near_front_gamma == 4);
+  // Measured 2.84: about 1 on the left half (0.42 of the vertices), 4 on the right.
+  CHECK(ml.stats.mean_near_front_gamma < 3.2);
+  // Measured 640 against 889 (0.72).
+  CHECK(ml.stats.mean_near_front < 0.8 * mg.stats.mean_near_front);
+}
+
+TEST_CASE(
+    "curvature_maps: on fandisk the local near front is smaller and moves the default f1 map "
+    "little") {
+  const Surface s = test::read_obj_positions(test::shared_data("meshes/fandisk.obj"));
+  REQUIRE(s.V.rows() == 6475);
+  const SpeedField f1 = curvature_speed(s, curvature(s));  // the default: gamma 4
+  SolverOptions local, global;
+  local.near_front = NearFront::local;
+  global.near_front = NearFront::global;
+  const AGMap ml = ag_map(s, f1, {0}, local);
+  const AGMap mg = ag_map(s, f1, {0}, global);
+  double mre = 0, worst = 0;
+  int compared = 0;
+  for (int v = 1; v < s.V.rows(); ++v) {
+    REQUIRE(std::isfinite(ml.distance[v]));
+    const double e = std::abs(ml.distance[v] - mg.distance[v]) / mg.distance[v];
+    mre += e, worst = std::max(worst, e), ++compared;
+  }
+  mre /= compared;
+  INFO("local vs global: MRE " << mre << ", largest " << worst << "; NF local "
+                               << ml.stats.mean_near_front << " global " << mg.stats.mean_near_front
+                               << "; local gamma mean " << ml.stats.mean_near_front_gamma);
+  // Measured (bench curvature --compare-global, main 1544225): MRE 2.8e-5, largest 3.3e-3, NF 298
+  // against 375 (0.79), local gamma 3.62. Issue 14's bar for a default is 5e-4 MRE; the other
+  // shared meshes miss it (tools/bench/README.md), which is why global stays the default.
+  CHECK(mre < 1e-4);
+  CHECK(worst < 1e-2);
+  CHECK(ml.stats.mean_near_front < 0.9 * mg.stats.mean_near_front);
+  CHECK(ml.stats.mean_near_front_gamma < 3.8);
+  CHECK(mg.stats.mean_near_front_gamma == Approx(4).epsilon(1e-6));
 }

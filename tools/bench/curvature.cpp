@@ -166,6 +166,25 @@ MapRun run(const Surface& s, const Adjacency& adj, const SpeedField& f, int sour
   return r;
 }
 
+// Mean and largest |u - ref| / ref over vertices reached in both with ref > 0 (sources
+// excluded), and how many vertices u has above and below ref by more than 1e-9 relative.
+struct RelativeError {
+  double mean = 0, max = 0;
+  long higher = 0, lower = 0;
+};
+RelativeError relative_error(const std::vector<double>& u, const std::vector<double>& ref) {
+  RelativeError r;
+  long count = 0;
+  for (size_t i = 0; i < u.size(); ++i)
+    if (std::isfinite(ref[i]) && ref[i] > 0 && std::isfinite(u[i])) {
+      const double e = std::abs(u[i] - ref[i]) / ref[i];
+      r.mean += e, r.max = std::max(r.max, e), ++count;
+      if (e > 1e-9) ++(u[i] > ref[i] ? r.higher : r.lower);
+    }
+  if (count) r.mean /= double(count);
+  return r;
+}
+
 }  // namespace
 
 void curvature_bench(const CurvatureBenchArgs& a) {
@@ -179,15 +198,26 @@ void curvature_bench(const CurvatureBenchArgs& a) {
       "spaced isocontours; NF: eq. (5) evaluations per reached vertex; upd: eq. (5) evaluations "
       "(millions); solve: AGMapSolver construction + solve; pruned: updates settled by the "
       "speed_max lower bound.%s\n\n",
-      a.heat ? " curv: the curvature stage (jet fit, its own rows); whole: curvature + speed + "
-               "solve; heat: CGAL heat method (iDT) on the same mesh."
-             : "");
+      (std::string(a.heat ? " curv: the curvature stage (jet fit, its own rows); whole: curvature "
+                            "+ speed + solve; heat: CGAL heat method (iDT) on the same mesh."
+                          : "") +
+       (a.compare_global
+            ? " nf gamma: mean near-front factor (--near-front local: the local bound); vs global: "
+              "the same map with --near-front global in the same run (MRE and largest relative "
+              "difference of u, vertices above / below it, its NF, this solve / its solve, its "
+              "minima)."
+            : ""))
+          .c_str());
   std::printf(
       "| mesh | V | metric | gamma | nbrs | NF | upd M | solve s | / euclidean | min | min eu | "
-      "pieces | pieces eu | pruned |%s\n",
-      a.heat ? " curv s | curv / solve | whole s | heat s | whole / heat |" : "");
-  std::printf("|---|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|%s\n",
-              a.heat ? "---:|---:|---:|---:|---:|" : "");
+      "pieces | pieces eu | pruned |%s%s\n",
+      a.heat ? " curv s | curv / solve | whole s | heat s | whole / heat |" : "",
+      a.compare_global ? " nf gamma | MRE vs global | max vs global | above / below | NF global | "
+                         "/ global | min global |"
+                       : "");
+  std::printf("|---|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|%s%s\n",
+              a.heat ? "---:|---:|---:|---:|---:|" : "",
+              a.compare_global ? "---:|---:|---:|---:|---:|---:|---:|" : "");
   for (const Named& m : list) {
     try {
       const Surface& s = m.surface;
@@ -237,6 +267,16 @@ void curvature_bench(const CurvatureBenchArgs& a) {
           const double whole = median(tcurv) + t_speed + r.seconds;
           std::snprintf(buf, sizeof buf, " %.3f | %.2f | %.3f | %.3f | %.2f |", median(tcurv),
                         median(tcurv) / r.seconds, whole, heat_s, whole / heat_s);
+          extra += buf;
+        }
+        if (a.compare_global) {
+          SolverOptions go = a.solver;
+          go.near_front = NearFront::global;
+          const MapRun g = run(s, adj, f, source, go, a.repeat);
+          const RelativeError e = relative_error(r.map.distance, g.map.distance);
+          std::snprintf(buf, sizeof buf, " %.2f | %.4f%% | %.3f%% | %ld / %ld | %.0f | %.2f | %d |",
+                        r.map.stats.mean_near_front_gamma, 100 * e.mean, 100 * e.max, e.higher,
+                        e.lower, g.map.stats.mean_near_front, r.seconds / g.seconds, g.minima);
           extra += buf;
         }
         const SolveStats& st = r.map.stats;

@@ -23,6 +23,7 @@ struct CurvatureBenchArgs {
   std::string label;          // printed in the title (which variant ran)
   bool vertex_frames = true;  // false: the speeds in the jet fit's frames (before issue 14's fix)
   SolverOptions solver;
+  bool compare_global = false;  // also solve with NearFront::global: MRE, NF, time against it
 };
 
 // Vertices strictly below every mesh neighbour, sources and unreached vertices excepted.

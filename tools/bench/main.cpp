@@ -807,6 +807,11 @@ int main(int argc, char** argv) {
   curv_cmd->add_flag(
       "--scan-minimiser", curv_scan,
       "eq. (5) by the previous scan + golden-section minimiser (segment_update_scan.h)");
+  std::string curv_near_front = "global";
+  curv_cmd->add_option("--near-front", curv_near_front, "TI near-front bound: local or global")
+      ->check(CLI::IsMember({"local", "global"}));
+  curv_cmd->add_flag("--compare-global", curv_args.compare_global,
+                     "also solve with --near-front global: MRE, NF, time and minima against it");
   curv_cmd->add_flag("!--jet-frames", curv_args.vertex_frames,
                      "the curvature speeds in the jet fit's frames, not the vertex normals'");
 
@@ -861,6 +866,8 @@ int main(int argc, char** argv) {
       if (curv_scan) curv_args.solver.detail.minimiser = bench::scan_minimiser;
       if (nf_normal_deg >= 0)
         curv_args.solver.detail.near_front_normal_angle = nf_normal_deg * kPi / 180;
+      curv_args.solver.near_front =
+          curv_near_front == "local" ? NearFront::local : NearFront::global;
       bench::curvature_bench(curv_args);
     }
   } catch (const std::exception& e) {

@@ -43,6 +43,7 @@ CloudSolveOptions cloud_solve_options(const BakeSettings& settings) {
   o.neighbourhood.target_count = settings.neighbors;
   o.neighbourhood.per_vertex = !settings.global_h;
   o.front_chords = settings.front_chords;
+  o.near_front = settings.near_front;
   return o;
 }
 

@@ -36,7 +36,7 @@ struct CloudMap {
 };
 
 // The cloud solve's options from a bake's settings: metric, frame_axis, B, anisotropy,
-// write_curvature, sigma, neighbors, global_h, front_chords.
+// write_curvature, sigma, neighbors, global_h, front_chords, near_front.
 CloudSolveOptions cloud_solve_options(const BakeSettings& settings);
 
 // The AG map of a cloud of #P points (P #P x 3; N #P x 3 oriented unit normals or empty to

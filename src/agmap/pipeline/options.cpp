@@ -149,6 +149,18 @@ const std::vector<Entry>& table() {
         {}},
        [](BakeSettings& s, const json& v) { s.front_chords = !v.get<bool>(); },
        [](const BakeSettings& s) { return s.front_chords ? json() : json(true); }},
+      {{"near-front",
+        K::choice,
+        "TI near-front radius: global (default: the paper's gamma = f_max / f_min of the whole "
+        "surface) or local (per vertex, the speeds' ratio over the ball it can be reached from: "
+        "a smaller near front, a slightly less accurate map; docs/cli.md)",
+        {"global", "local"}},
+       [](BakeSettings& s, const json& v) {
+         s.near_front = v.get<std::string>() == "local" ? NearFront::local : NearFront::global;
+       },
+       [](const BakeSettings& s) {
+         return s.near_front == NearFront::local ? json("local") : json();
+       }},
       {{"weld-tolerance",
         K::number,
         "Weld tolerance relative to each mesh's bounding-box diagonal",

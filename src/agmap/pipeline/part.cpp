@@ -33,6 +33,7 @@ SolverOptions mesh_solver_options(const BakeSettings& s) {
   o.neighbourhood.target_count = s.neighbors;
   o.neighbourhood.per_vertex = !s.global_h;
   o.front_chords = s.front_chords;
+  o.near_front = s.near_front;
   return o;
 }
 

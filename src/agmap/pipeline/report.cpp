@@ -88,6 +88,8 @@ void report_solve(nlohmann::json& report, const AGMap& map) {
   report["max_neighbours"] = st.max_neighbours;
   report["mean_near_front"] = st.mean_near_front;
   report["max_near_front"] = st.max_near_front;
+  report["mean_near_front_gamma"] =
+      st.mean_near_front_gamma;  // ti: gamma unless --near-front local
   report["updates"] = st.updates;
   report["mean_front_chords"] =
       st.mean_chords;  // ti: chords applied per acceptance (front_chords.h)

@@ -44,6 +44,7 @@ struct BakeSettings {
   int neighbors = 64;        // n_i of eq. (4)
   bool global_h = false;     // the paper's single h instead of per-vertex h_i
   bool front_chords = true;  // ti: eq. (5) on front chords too (solver/front_chords.h)
+  NearFront near_front = NearFront::global;  // ti: the near-front bound (solver/ag_map.h)
 
   // Outputs beside the glTF.
   std::string dump_values;  // one value per input vertex, %.9g, unreached_value where unreached

@@ -187,6 +187,7 @@ AGMap AGMapSolver::solve(const std::vector<int>& sources) const {
   st.solve_seconds = seconds_since(t0);
   st.preprocess_seconds = m.preprocess_seconds;
   st.gamma = m.gamma;
+  if (m.options.kind == SolverKind::ts) st.mean_near_front_gamma = m.gamma;
   if (m.options.kind == SolverKind::ti) {
     const Neighbourhoods& nb = m.neighbourhoods;
     st.h_max = nb.h_max;

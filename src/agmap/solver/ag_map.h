@@ -17,6 +17,14 @@ namespace agmap {
 
 enum class SolverKind { ti, ts };
 
+// The near-front radius of the TI march (Section 4.2): NF(x) holds the AF segments within
+// gamma h of x.
+//   global: the paper's gamma = f_max / f_min over the whole surface (eq. 3).
+//   local: per vertex, the anisotropy ratio of f over the ball the characteristic into x and the
+//     front piece it leaves from can lie in (ti.cpp local_bounds says why that is safe); never
+//     more than the global one, and 1 where f is isotropic all around x.
+enum class NearFront { local, global };
+
 // How eq. (5) maps a front vertex x_j to x's tangent plane. All keep the projected direction.
 //   orthogonal: the paper's plain projection; it shortens a chord spanning geodesic distance d at
 //     curvature radius R by about d^2 / (6 R^2), and TI's segments reach h, several spacings.
@@ -75,9 +83,9 @@ struct SolverTuning {
   FrontChordOptions chords;
 };
 
-// What a caller chooses: the solver, its neighbourhoods, the front chords and the path
-// quadrature (the CLI's --solver, --sigma, --neighbors, --global-h, --no-front-chords), and a
-// progress callback. `detail` holds the marches' tuning (SolverTuning).
+// What a caller chooses: the solver, its neighbourhoods, the front chords, the near front and the
+// path quadrature (the CLI's --solver, --sigma, --neighbors, --global-h, --no-front-chords,
+// --near-front), and a progress callback. `detail` holds the marches' tuning (SolverTuning).
 struct SolverOptions {
   SolverKind kind = SolverKind::ti;
   NeighbourhoodOptions neighbourhood;  // ti only: n_i, sigma, per-vertex h_i
@@ -85,6 +93,8 @@ struct SolverOptions {
   // front chords (front_chords.h says why), for every speed. false: the paper's NF, the AF
   // segments alone.
   bool front_chords = true;
+  // ti, gamma > 1: the near-front radius (NearFront above; --near-front).
+  NearFront near_front = NearFront::global;
   // ti, curvature speeds: eq. (5)'s travel time as the mean of 1 / f along the path to the front
   // point (interior nodes from the rows; march.h path_time says why) instead of 1 / f at x alone
   // (false, the paper's eq. (5)). It removes most of the f1 and f2 maps' spurious minima but
@@ -98,8 +108,10 @@ struct SolverOptions {
 };
 
 struct SolveStats {
-  double h_max = 0, h_min = 0;  // neighbourhood radii (eq. 4)
-  double gamma = 1;             // anisotropy ratio f2 / f1 used for the near front
+  double h_max = 0, h_min = 0;       // neighbourhood radii (eq. 4)
+  double gamma = 1;                  // anisotropy ratio f2 / f1 used for the near front
+  double mean_near_front_gamma = 1;  // ti: the near-front bound's ratio, mean over vertices
+                                     // (gamma with NearFront::global)
   double mean_neighbours = 0;
   int max_neighbours = 0;
   double mean_near_front = 0;      // segments evaluated per update: eq. (5) evaluations a
@@ -135,7 +147,8 @@ struct AGMap {
 // arrays do not have #V rows, its bounds are not 0 < f_min <= f_max < inf, or F indexes outside V.
 // ti: NF(x) holds the segments created by accepting a vertex x* with x within gamma * r_{x*} of
 // x* along the surface (r_{x*} the reach of x*'s row: its farthest member; the rows follow the
-// surface, see ti.cpp collect_region), x's normal within near_front_normal_angle of x*'s.
+// surface, see ti.cpp collect_region), x's normal within near_front_normal_angle of x*'s; with
+// NearFront::local, gamma is x's own factor g_x (ti.cpp local_bounds).
 // ts: h is the longest mesh edge.
 //
 // Precomputed neighbourhoods (the second constructor; ti only). For point clouds (surface.F

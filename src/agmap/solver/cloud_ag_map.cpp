@@ -64,6 +64,7 @@ AGMap cloud_ag_map(CloudGeometry& geometry, const std::vector<int>& sources,
   SolverOptions sopt;
   sopt.kind = SolverKind::ti;
   sopt.front_chords = options.front_chords;
+  sopt.near_front = options.near_front;
   sopt.progress = options.progress;
   Surface cloud;
   cloud.V = geometry.points;

@@ -19,11 +19,12 @@ namespace agmap {
 
 struct CloudSolveOptions {
   Metric metric = Metric::euclidean;
-  int frame_axis = 0;                  // l1: the frame's axis, 0, 1, 2 = x, y, z
-  CurvatureSpeedOptions curvature;     // B or anisotropy of the curvature speeds
-  bool fit_curvature = false;          // fit curvature also when the metric needs none
-  NeighbourhoodOptions neighbourhood;  // sigma, target_count, per_vertex (distances not kept)
-  bool front_chords = true;            // false: the paper's near front (front_chords.h)
+  int frame_axis = 0;                        // l1: the frame's axis, 0, 1, 2 = x, y, z
+  CurvatureSpeedOptions curvature;           // B or anisotropy of the curvature speeds
+  bool fit_curvature = false;                // fit curvature also when the metric needs none
+  NeighbourhoodOptions neighbourhood;        // sigma, target_count, per_vertex (distances not kept)
+  bool front_chords = true;                  // false: the paper's near front (front_chords.h)
+  NearFront near_front = NearFront::global;  // as SolverOptions::near_front
   // As SolverOptions::progress: the fraction of the points accepted so far (empty: none).
   std::function<void(double accepted_fraction)> progress;
 };

@@ -27,6 +27,100 @@ struct Entry {
   int vertex, seg, next;
 };
 
+// min over unit a of f(x_v, a), or a lower bound of it: 1 for euclidean, 1/sqrt(2) for l1 (the
+// diagonals), exp(-B max |eigenvalue of N|) for f1; for f2 exp(-B (|a| + 3|b| + 3|c| + |d|)),
+// as each monomial of C(a, a, a) is at most 1 on the unit circle, and never below f_min (the
+// clamp bounds |C(a, a, a)| by the K that set f_min). The local near front only needs a bound.
+double speed_min(const SpeedField& field, int v) {
+  switch (field.metric) {
+    case Metric::euclidean:
+      return 1.0;
+    case Metric::l1:
+      return field.f_min;
+    case Metric::curvature: {
+      const double a = field.N(v, 0), b = field.N(v, 1), c = field.N(v, 2);
+      const double mean = 0.5 * (a + c), half = std::sqrt(0.25 * (a - c) * (a - c) + b * b);
+      return std::max(field.f_min, std::exp(-field.B_absolute * (std::abs(mean) + half)));
+    }
+    case Metric::curvature_variation: {
+      const double bound = std::abs(field.C(v, 0)) + 3 * std::abs(field.C(v, 1)) +
+                           3 * std::abs(field.C(v, 2)) + std::abs(field.C(v, 3));
+      return std::max(field.f_min, std::exp(-field.B_absolute * bound));
+    }
+  }
+  return field.f_min;
+}
+
+// The local near-front bound (SolverOptions::near_front = local): per vertex v the factor g_v
+// with NF(v) = the AF segments of acceptances x* within g_v r_{x*} of v (r_{x*} the reach of x*'s
+// row, as the global bound's h), and per x* the walk factor that reaches every such v.
+//
+// Why it is safe: Sethian and Vladimirsky's argument for eq. (3)'s bound, with the speeds of the
+// region it is about instead of the whole surface's. Let v be accepted with U = u(v), and let its
+// characteristic leave the accepted front at x~, on a segment x_j x_k of AF, at distance D from v.
+// The segment is live, so an end z of it has a candidate w not yet accepted, within z's row
+// (r_z): u(w) >= U, and u is Lipschitz with constant 1 / F1 along the way from z to w, so
+// u(x~) >= min(u(x_j), u(x_k)) >= U - r_z / F1. The characteristic from x~ to v costs at least
+// its length over F2, the greatest speed on it: U >= u(x~) + D / F2. Together D <= r_z F2 / F1.
+// The AF near v is therefore not a level set (its values spread by r / F1), which is why F1 must
+// be the least speed where that front piece and its candidates are, not v's own row's (a version
+// with v's row alone moved the f1 maps several times more). Both the path
+// and the front piece lie in the ball of radius D + r around v, so D is a fixed point:
+// D = r F2(B(v, D)) / F1(B(v, D + r)), grown from D = r until it holds, capped at the global
+// gamma r (F2 / F1 over the whole surface, the paper's bound). Balls are counted in row hops
+// (k hops of rows stand for the ball of radius k r; the walk below is cut at the same normal
+// turn as the rows, so it does not leave the surface either): g_v is the smallest
+// HI_k(v) / LO_{k+1}(v) <= k, HI and LO the largest speed_max and least speed_min within k
+// hops. Where f is nearly isotropic over a few rows g_v is near 1 and NF(v) is about its row.
+// Safe is not the same as equal: the far segments the global bound adds are a wider stencil,
+// and where the two maps differ the global one is the more accurate (an isotropic half-plane,
+// where the exact answer is known, and a finer grid: tools/bench/README.md, "Local near
+// front"), which is why global is the default.
+void local_bounds(const SpeedField& field, const Neighbourhoods& nb, double gamma,
+                  std::vector<double>& g, std::vector<double>& walk) {
+  const int n = int(field.normal.rows());
+  const int hops = std::min(int(std::ceil(gamma)) + 1, 16);
+  std::vector<double> lo(n), hi(n), lo_next(n), hi_next(n), lo_ahead(n);
+  for (int v = 0; v < n; ++v) lo[v] = speed_min(field, v), hi[v] = speed_max(field, v);
+  // One more hop of rows: the least (most) value within one row of each vertex.
+  auto dilate = [&](const std::vector<double>& in, std::vector<double>& out, bool least) {
+    for (int v = 0; v < n; ++v) {
+      double m = in[v];
+      for (const int* p = nb.begin(v); p != nb.end(v); ++p)
+        m = least ? std::min(m, in[*p]) : std::max(m, in[*p]);
+      out[v] = m;
+    }
+  };
+  g.assign(n, gamma);
+  std::vector<char> done(n, 0);
+  dilate(lo, lo_next, true);   // LO_1
+  dilate(hi, hi_next, false);  // HI_1
+  lo.swap(lo_next);
+  hi.swap(hi_next);
+  for (int k = 1; k <= hops; ++k) {
+    dilate(lo, lo_ahead, true);  // LO_{k+1}
+    for (int v = 0; v < n; ++v) {
+      if (done[v] || !(lo_ahead[v] > 0)) continue;
+      const double ratio = hi[v] / lo_ahead[v];
+      if (ratio <= k) {
+        g[v] = std::clamp(ratio, 1.0, gamma);
+        done[v] = 1;
+      }
+    }
+    lo.swap(lo_ahead);
+    dilate(hi, hi_next, false);
+    hi.swap(hi_next);
+  }
+  // The walk from x* reaches v when |v - x*| <= g_v r_{x*}: g_v <= gamma, so within gamma r of
+  // x*, at most `hops` rows; the largest g_v there bounds the radius the walk needs.
+  walk = g;
+  std::vector<double> next(n);
+  for (int k = 0; k < hops; ++k) {
+    dilate(walk, next, false);
+    walk.swap(next);
+  }
+}
+
 struct TiMarch : March {
   const Neighbourhoods& nb;
   const FrontChords& chords;
@@ -52,6 +146,9 @@ struct TiMarch : March {
   double chord_min_parallel = -1;     // cos of FrontChordOptions::max_characteristic_angle
   double max_segment_spacings = 2.0;  // SolverOptions::max_segment_spacings
   double near_front_min_cos = -2;     // cos of SolverOptions::near_front_normal_angle (-2: any)
+  // NearFront::local (local_bounds): per-vertex near-front factors and per-x* walk factors;
+  // empty: the global gamma for both.
+  std::vector<double> nf_gamma, nf_walk;
 
   TiMarch(const Surface& s, const SpeedField& f, const Neighbourhoods& n, const FrontChords& c,
           double g, TangentProjection projection, AGMap& out)
@@ -272,8 +369,9 @@ struct TiMarch : March {
       if (state[*p] != kAccepted) region.push_back(*p);
       reach2 = std::max(reach2, dist2(*p, x));
     }
-    if (gamma > 1 + 1e-12) {
-      const double r2 = gamma * gamma * reach2;
+    const double g_walk = nf_walk.empty() ? gamma : nf_walk[x];
+    if (g_walk > 1 + 1e-12) {
+      const double r2 = g_walk * g_walk * reach2;
       const double* N = field->normal.data();
       gathered.assign(nb.begin(x), nb.end(x));
       for (size_t i = 0; i < gathered.size(); ++i) {
@@ -286,7 +384,10 @@ struct TiMarch : March {
               near_front_min_cos)
             continue;
           gathered.push_back(*p);
-          if (state[*p] != kAccepted) region.push_back(*p);
+          // Local bound: x*'s segments are in v's near front only within v's own radius.
+          if (state[*p] != kAccepted &&
+              (nf_gamma.empty() || dist2(*p, x) <= nf_gamma[*p] * nf_gamma[*p] * reach2))
+            region.push_back(*p);
         }
       }
     }
@@ -531,6 +632,9 @@ void march_ti(const Surface& surface, const SpeedField& field, const Neighbourho
   if (options.path_quadrature && gamma > kNearlyIsotropic &&
       (field.metric == Metric::curvature || field.metric == Metric::curvature_variation))
     m.path_rows = &nb;
+  if (options.near_front == NearFront::local && gamma > 1 + 1e-12 &&
+      !(options.detail.gamma_override > 0))
+    local_bounds(field, nb, gamma, m.nf_gamma, m.nf_walk);
   m.watch_progress(options.progress);
   m.run(sources);
   out.stats.fallback_accepts = m.fallback;
@@ -539,6 +643,12 @@ void march_ti(const Surface& surface, const SpeedField& field, const Neighbourho
   out.stats.mean_update_region = m.accepted ? double(m.region_total) / double(m.accepted) : 0.0;
   out.stats.mean_chords = m.accepted ? double(m.chord_total) / double(m.accepted) : 0.0;
   out.stats.front_segments = m.created_segments;
+  out.stats.mean_near_front_gamma = gamma;
+  if (!m.nf_gamma.empty()) {
+    double sum = 0;
+    for (double g : m.nf_gamma) sum += g;
+    out.stats.mean_near_front_gamma = sum / double(m.nf_gamma.size());
+  }
   m.finish(out);
 }
 
