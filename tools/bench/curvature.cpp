@@ -185,7 +185,69 @@ RelativeError relative_error(const std::vector<double>& u, const std::vector<dou
   return r;
 }
 
+// The smooth step of tools/bench/README.md "Local near front": f = 1 for x < 0.4; for x > 0.6
+// k_a = (a . g)^2 with |g| = 1, f = exp(-B k_a), B = ln 4 (gamma 4); between, |g|^2 a smoothstep.
+// g points along x (turning = false) or turns with y once over the plane.
+SpeedField smooth_step_speed(const Surface& s, bool turning) {
+  SpeedField f = euclidean_speed(s);
+  const int nv = int(s.V.rows());
+  f.metric = Metric::curvature;
+  f.N.setZero(nv, 3);
+  f.C.setZero(nv, 4);
+  f.B_absolute = std::log(4.0);
+  for (int v = 0; v < nv; ++v) {
+    const double t = std::clamp((s.V(v, 0) - 0.4) / 0.2, 0.0, 1.0), w = t * t * (3 - 2 * t);
+    const double angle = turning ? 2 * 3.14159265358979323846 * s.V(v, 1) : 0.0;
+    const double gx = std::sqrt(w) * std::cos(angle), gy = std::sqrt(w) * std::sin(angle);
+    const double a1 = gx * f.e1(v, 0) + gy * f.e1(v, 1), a2 = gx * f.e2(v, 0) + gy * f.e2(v, 1);
+    f.N(v, 0) = a1 * a1, f.N(v, 1) = a1 * a2, f.N(v, 2) = a2 * a2;
+  }
+  f.f_min = 0.25, f.f_max = 1.0;
+  return f;
+}
+
 }  // namespace
+
+void near_front_reference(int coarse, int refine) {
+  std::printf(
+      "## --near-front local and global against a %dx finer grid: smooth step from isotropic to "
+      "gamma 4, %d x %d grid, source at (0.25, 0.5)\n\n",
+      refine, coarse + 1, coarse + 1);
+  std::printf(
+      "| slow direction | local MRE | global MRE | local vs global | global closer | local "
+      "closer | nf gamma | NF local | NF global "
+      "|\n|---|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+  const int fine = coarse * refine;
+  for (bool turning : {false, true}) {
+    const Surface sf = grid_plane(fine, fine), s = grid_plane(coarse, coarse);
+    SolverOptions global, local;
+    local.near_front = NearFront::local;
+    const AGMap ref =
+        ag_map(sf, smooth_step_speed(sf, turning), {(fine / 2) * (fine + 1) + fine / 4}, global);
+    const SpeedField f = smooth_step_speed(s, turning);
+    const int source = (coarse / 2) * (coarse + 1) + coarse / 4;
+    const AGMap ml = ag_map(s, f, {source}, local), mg = ag_map(s, f, {source}, global);
+    double el = 0, eg = 0, d = 0;
+    long count = 0, local_closer = 0, global_closer = 0;
+    for (int j = 0; j <= coarse; ++j)
+      for (int i = 0; i <= coarse; ++i) {
+        const int v = j * (coarse + 1) + i, w = j * refine * (fine + 1) + i * refine;
+        if (v == source) continue;
+        const double r = ref.distance[w];
+        const double a = std::abs(ml.distance[v] - r) / r, b = std::abs(mg.distance[v] - r) / r;
+        el += a, eg += b, d += std::abs(ml.distance[v] - mg.distance[v]) / mg.distance[v];
+        if (std::abs(ml.distance[v] - mg.distance[v]) > 1e-12 * r)
+          ++(a < b ? local_closer : global_closer);
+        ++count;
+      }
+    std::printf("| %s | %.3f%% | %.3f%% | %.4f%% | %ld | %ld | %.2f | %.0f | %.0f |\n",
+                turning ? "turning with y" : "fixed (x)", 100 * el / double(count),
+                100 * eg / double(count), 100 * d / double(count), global_closer, local_closer,
+                ml.stats.mean_near_front_gamma, ml.stats.mean_near_front, mg.stats.mean_near_front);
+    std::fflush(stdout);
+  }
+  std::printf("\n");
+}
 
 void curvature_bench(const CurvatureBenchArgs& a) {
   const std::vector<Named> list = surfaces(a);

@@ -34,4 +34,9 @@ int contour_pieces(const Surface& s, const std::vector<double>& u, int levels);
 
 void curvature_bench(const CurvatureBenchArgs& args);
 
+// --near-front local against global where a reference exists: a plane whose speed steps smoothly
+// from isotropic to gamma 4 (an f1 of the form exp(-B (a . g)^2)), coarse grids of `coarse` + 1
+// vertices a side against the global map on a grid `refine` times finer, at the shared vertices.
+void near_front_reference(int coarse, int refine);
+
 }  // namespace agmap::bench

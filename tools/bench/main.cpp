@@ -810,6 +810,10 @@ int main(int argc, char** argv) {
   std::string curv_near_front = "global";
   curv_cmd->add_option("--near-front", curv_near_front, "TI near-front bound: local or global")
       ->check(CLI::IsMember({"local", "global"}));
+  bool curv_reference = false;
+  curv_cmd->add_flag("--near-front-reference", curv_reference,
+                     "only the smooth-step plane: local and global near fronts against a 4x finer "
+                     "grid (README: Local near front)");
   curv_cmd->add_flag("--compare-global", curv_args.compare_global,
                      "also solve with --near-front global: MRE, NF, time and minima against it");
   curv_cmd->add_flag("!--jet-frames", curv_args.vertex_frames,
@@ -868,7 +872,10 @@ int main(int argc, char** argv) {
         curv_args.solver.detail.near_front_normal_angle = nf_normal_deg * kPi / 180;
       curv_args.solver.near_front =
           curv_near_front == "local" ? NearFront::local : NearFront::global;
-      bench::curvature_bench(curv_args);
+      if (curv_reference)
+        bench::near_front_reference(60, 4);
+      else
+        bench::curvature_bench(curv_args);
     }
   } catch (const std::exception& e) {
     std::fprintf(stderr, "bench: %s\n", e.what());
