@@ -3,6 +3,7 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 
+#include "agmap/mesh/normals.h"
 #include "agmap/mesh/shapes.h"
 
 using namespace agmap;
@@ -62,4 +63,106 @@ TEST_CASE("geodesic_neighbourhoods: rejects bad options") {
   NeighbourhoodOptions opt;
   opt.target_count = 1;
   REQUIRE_THROWS(geodesic_neighbourhoods(s, adj, opt));
+}
+
+namespace {
+
+// Every array of two neighbourhood sets, exactly.
+void require_same(const Neighbourhoods& a, const Neighbourhoods& b) {
+  REQUIRE(a.offsets == b.offsets);
+  REQUIRE(a.index == b.index);
+  REQUIRE(a.distance == b.distance);
+  REQUIRE(a.radius == b.radius);
+  REQUIRE(a.spacing == b.spacing);
+  REQUIRE(a.near_boundary == b.near_boundary);
+  REQUIRE(a.h_max == b.h_max);
+  REQUIRE(a.h_min == b.h_min);
+}
+
+// A disc whose centre's edges are all longer than its finely divided rim's rows reach: the centre
+// is in no row but its own, so the rows gain it through add_unlisted_vertices.
+Surface coarse_fan(int rim) {
+  Surface s;
+  s.V.resize(rim + 1, 3);
+  s.V.row(0) << 0, 0, 0;
+  for (int k = 0; k < rim; ++k) {
+    const double t = 2 * M_PI * k / rim;
+    s.V.row(k + 1) << std::cos(t), std::sin(t), 0;
+  }
+  s.F.resize(rim, 3);
+  for (int k = 0; k < rim; ++k) s.F.row(k) << 0, k + 1, (k + 1) % rim + 1;
+  return s;
+}
+
+}  // namespace
+
+TEST_CASE("geodesic_neighbourhoods: prefix rows read off the same searches equal their own") {
+  // The jet fit's rows (36 nearest, curvature.h fit_neighbourhood_options) against the solver's
+  // (64, then out to h, cut by normals): the prefix form must give exactly what a gathering of its
+  // own gives, whatever the larger rows do, on surfaces that exercise each ending of a search.
+  Surface bent = grid_plane(30, 30);
+  for (int v = 0; v < bent.V.rows(); ++v) {
+    // Jittered and bent, so that best-first order is not monotone everywhere.
+    bent.V(v, 0) += 0.004 * std::sin(37.0 * v);
+    bent.V(v, 1) += 0.004 * std::cos(53.0 * v);
+    bent.V(v, 2) = 0.3 * std::sin(3 * bent.V(v, 0)) * std::cos(2 * bent.V(v, 1));
+  }
+  Surface small = grid_plane(1, 1);  // 4 vertices: a component smaller than either target
+  small.V.conservativeResize(5, 3);
+  small.V.row(4) << 5, 5, 5;  // referenced by no face
+  const std::vector<std::pair<const char*, Surface>> surfaces = {
+      {"bent jittered grid", bent},
+      {"torus", torus(48, 16)},
+      {"open cylinder", cylinder(24, 10)},
+      {"coarse fan", coarse_fan(400)},
+      {"tiny component", small}};
+  NeighbourhoodOptions fit;
+  fit.target_count = 36;
+  fit.sigma = std::sqrt(36 / M_PI) * (1 + 1e-6);
+  fit.keep_distance = false;
+  for (const auto& [name, s] : surfaces) {
+    INFO(name);
+    const Adjacency adj = vertex_adjacency(s);
+    const RowMatrixX3d normals = vertex_normals(s);
+    struct Case {
+      const char* what;
+      NeighbourhoodOptions rows, prefix;
+      bool with_normals;
+    };
+    std::vector<Case> cases;
+    NeighbourhoodOptions rows;
+    rows.keep_distance = false;
+    cases.push_back({"solver rows with normals", rows, fit, true});
+    cases.push_back({"plain balls", rows, fit, false});
+    NeighbourhoodOptions kept = fit;
+    kept.keep_distance = true;
+    cases.push_back({"prefix keeps distances", rows, kept, true});
+    NeighbourhoodOptions fewer = rows;
+    fewer.target_count = 20;  // these searches stop before the fit's: those rows search again
+    cases.push_back({"rows with fewer targets", fewer, fit, true});
+    NeighbourhoodOptions capped = rows;
+    capped.max_count = 12;
+    cases.push_back({"capped rows", capped, fit, true});
+    NeighbourhoodOptions global = rows;
+    global.per_vertex = false;
+    cases.push_back({"global h rows", global, fit, true});
+    NeighbourhoodOptions paths = rows;
+    paths.edge_paths = true;
+    NeighbourhoodOptions fit_paths = fit;
+    fit_paths.edge_paths = true;
+    cases.push_back({"edge paths", paths, fit_paths, true});
+    cases.push_back({"keys differ", paths, fit, true});
+    for (const Case& c : cases) {
+      INFO(c.what);
+      const RowMatrixX3d* n = c.with_normals ? &normals : nullptr;
+      Neighbourhoods prefix;
+      const Neighbourhoods both = geodesic_neighbourhoods(s, adj, c.rows, n, c.prefix, prefix);
+      require_same(both, geodesic_neighbourhoods(s, adj, c.rows, n));
+      const Neighbourhoods alone = geodesic_neighbourhoods(s, adj, c.prefix);
+      require_same(prefix, alone);
+      // Not vacuous: the prefix rows are real rows, and other than the larger ones.
+      REQUIRE(alone.index.size() > 0);
+      if (c.rows.max_count > 12 && s.V.rows() > 100) REQUIRE(alone.index != both.index);
+    }
+  }
 }

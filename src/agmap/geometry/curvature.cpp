@@ -557,8 +557,7 @@ Curvature curvature(const Surface& surface, const Adjacency& adjacency,
   return out;
 }
 
-Curvature curvature(const Surface& surface, const CurvatureOptions& options) {
-  const Adjacency adjacency = vertex_adjacency(surface);
+NeighbourhoodOptions fit_neighbourhood_options(const CurvatureOptions& options) {
   // Rows of exactly the samples the fit reads: with n_i = the sample count and sigma =
   // sqrt(n_i / pi), eq. (4)'s radius sigma s_i = sigma sqrt(pi / n_i) d_i is d_i, the distance of
   // the n_i-th vertex settled (v itself included), so a row is v's nearest n_i - 1 neighbours that
@@ -571,7 +570,13 @@ Curvature curvature(const Surface& surface, const CurvatureOptions& options) {
              (1 + 1e-6);  // keep the n_i-th and its ties
   nb.per_vertex = true;
   nb.keep_distance = false;
-  const Neighbourhoods neighbourhoods = geodesic_neighbourhoods(surface, adjacency, nb);
+  return nb;
+}
+
+Curvature curvature(const Surface& surface, const CurvatureOptions& options) {
+  const Adjacency adjacency = vertex_adjacency(surface);
+  const Neighbourhoods neighbourhoods =
+      geodesic_neighbourhoods(surface, adjacency, fit_neighbourhood_options(options));
   return curvature(surface, adjacency, neighbourhoods, options);
 }
 

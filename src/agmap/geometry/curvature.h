@@ -70,8 +70,13 @@ struct Curvature {
 // in parallel; the result does not depend on the number of threads.
 Curvature curvature(const Surface& surface, const Adjacency& adjacency,
                     const Neighbourhoods& neighbourhoods, const CurvatureOptions& options = {});
-// One-shot form: builds the adjacency and the geodesic neighbourhoods of options.neighbourhood.
+// One-shot form: builds the adjacency and the rows of fit_neighbourhood_options(options).
 Curvature curvature(const Surface& surface, const CurvatureOptions& options = {});
+
+// The rows the one-shot form fits on: options.neighbourhood's key and cap, gathered to the
+// fit_samples nearest vertices (and their ties). A bake reads them off the solver's own
+// searches (geodesic_neighbourhoods with a prefix, neighbourhood.h) instead of searching twice.
+NeighbourhoodOptions fit_neighbourhood_options(const CurvatureOptions& options = {});
 
 // max over unit a of |C(a, a, a)| for C = (a, b, c, d) as above: the largest curvature variation
 // in any direction, the bound of eq. (9) at one vertex.

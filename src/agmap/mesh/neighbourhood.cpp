@@ -217,9 +217,92 @@ double refine_row(const Surface& surface, const Adjacency& adj, const Refine& re
 // the source inside the ball, so other sheets that pass close by stay out, and the rows do not
 // depend on how the points are triangulated; edge paths zigzag across skinny triangles and
 // overestimate distances there, which moves s_i, h_i and the rows with the triangulation.
+// The row that a search with other options (fewer target vertices, a smaller radius) would give,
+// followed through the pops of a larger one: both searches pop the same vertices in the same
+// order (the pushes do not depend on where a search stops), so the smaller one's row is read off
+// the larger one's prefix, with its own stopping rule applied as it goes.
+struct Prefix {
+  const NeighbourhoodOptions* opt = nullptr;
+  Row row;
+  double limit = std::numeric_limits<double>::infinity();
+  double last = 0.0, spacing = 0.0, radius = 0.0;
+  int settled = 0;
+  bool have_spacing = false;
+  bool stopped = false;   // its own rule ended it (a farther pop, or its cap)
+  bool complete = false;  // row, spacing and radius are final
+
+  void start() {
+    row.index.clear();
+    row.distance.clear();
+    limit = std::numeric_limits<double>::infinity();
+    last = spacing = radius = 0.0;
+    settled = 0;
+    have_spacing = stopped = complete = false;
+  }
+  // One pop of the larger search, before that search's own tests: the steps of gather()'s loop
+  // with this search's options.
+  void pop(double d, int v, int source) {
+    if (stopped) return;
+    if (d > limit) {
+      stopped = true;
+      return;
+    }
+    if (v != source) {
+      row.index.push_back(v);
+      row.distance.push_back(static_cast<float>(d));
+      if (static_cast<int>(row.index.size()) >= opt->max_count) {
+        stopped = true;
+        return;
+      }
+    }
+    ++settled;
+    last = std::max(last, d);
+    if (!have_spacing && settled >= opt->target_count) {
+      const double pi = 3.14159265358979323846;
+      spacing = std::sqrt(pi * last * last / opt->target_count);
+      have_spacing = true;
+      limit = opt->sigma * spacing;
+    }
+  }
+};
+
+// gather()'s ending of a row: the spacing of a small component, the radius, nearest first.
+void finish_row(const NeighbourhoodOptions& opt, double fixed_radius, bool have_spacing,
+                int settled, double last, double limit, Row& row, double& spacing, double& radius) {
+  const double pi = 3.14159265358979323846;
+  if (!have_spacing) {
+    // A component smaller than n_i vertices: its own extent is the spacing estimate.
+    spacing = settled > 1 ? std::sqrt(pi * last * last / settled) : 0.0;
+    if (fixed_radius <= 0) {
+      // Everything reachable was gathered already.
+      limit = opt.sigma * spacing;
+    }
+  }
+  radius = fixed_radius > 0 ? fixed_radius
+                            : (have_spacing ? limit : std::max(last, opt.sigma * spacing));
+  if (!opt.edge_paths && !std::is_sorted(row.distance.begin(), row.distance.end())) {
+    // A vertex reached round a hole or fold arrives after farther ones: restore nearest first.
+    std::vector<std::pair<float, int>> order(row.index.size());
+    for (size_t k = 0; k < order.size(); ++k) order[k] = {row.distance[k], row.index[k]};
+    std::sort(order.begin(), order.end());
+    for (size_t k = 0; k < order.size(); ++k)
+      row.distance[k] = order[k].first, row.index[k] = order[k].second;
+  }
+}
+
+// With sigma * sqrt(pi / n_i) < 1 the radius falls inside the n_i vertices already gathered.
+void trim_row(double radius, Row& row) {
+  while (!row.distance.empty() && row.distance.back() > radius) {
+    row.distance.pop_back();
+    row.index.pop_back();
+  }
+}
+
+// prefix: null, or a Prefix whose options keep edge_paths as `opt` does and a fixed_radius of 0;
+// on return prefix->complete says whether this search went far enough to finish its row.
 void gather(const Surface& surface, const Adjacency& adj, Refine refine, int source,
             const NeighbourhoodOptions& opt, double fixed_radius, Scratch& scratch, Row& row,
-            double& spacing, double& radius) {
+            double& spacing, double& radius, Prefix* prefix = nullptr) {
   // A min-heap on (distance, vertex) in the scratch's storage: the same strict order as a
   // std::priority_queue with std::greater, so the same rows, without an allocation per row.
   std::vector<std::pair<double, int>>& heap = scratch.heap;
@@ -242,17 +325,25 @@ void gather(const Surface& surface, const Adjacency& adj, Refine refine, int sou
   int settled = 0;
   double last = 0.0;
   bool have_spacing = false;
+  bool stopped = false;  // by the radius or the cap, not by running out of vertices
 
   while (!heap.empty()) {
     std::pop_heap(heap.begin(), heap.end(), later);
     const auto [d, v] = heap.back();
     heap.pop_back();
     if (d > scratch.dist[v]) continue;
-    if (d > limit) break;
+    if (prefix) prefix->pop(d, v, source);
+    if (d > limit) {
+      stopped = true;
+      break;
+    }
     if (v != source) {
       row.index.push_back(v);
       row.distance.push_back(static_cast<float>(d));
-      if (static_cast<int>(row.index.size()) >= opt.max_count) break;
+      if (static_cast<int>(row.index.size()) >= opt.max_count) {
+        stopped = true;
+        break;
+      }
     }
     ++settled;
     last = std::max(last, d);  // best-first by straight-line distance need not be monotone
@@ -277,24 +368,18 @@ void gather(const Surface& surface, const Adjacency& adj, Refine refine, int sou
       }
     }
   }
-  if (!have_spacing) {
-    // A component smaller than n_i vertices: its own extent is the spacing estimate.
-    spacing = settled > 1 ? std::sqrt(pi * last * last / settled) : 0.0;
-    if (fixed_radius <= 0) {
-      // Everything reachable was gathered already.
-      limit = opt.sigma * spacing;
+  // The prefix's row is final when its own rule stopped it, or when this search ran out of
+  // vertices (its search would have too); when this one stopped first it is not.
+  if (prefix) {
+    prefix->complete = prefix->stopped || !stopped;
+    if (prefix->complete) {
+      Prefix& p = *prefix;
+      finish_row(*p.opt, 0.0, p.have_spacing, p.settled, p.last, p.limit, p.row, p.spacing,
+                 p.radius);
+      trim_row(p.radius, p.row);
     }
   }
-  radius = fixed_radius > 0 ? fixed_radius
-                            : (have_spacing ? limit : std::max(last, opt.sigma * spacing));
-  if (!opt.edge_paths && !std::is_sorted(row.distance.begin(), row.distance.end())) {
-    // A vertex reached round a hole or fold arrives after farther ones: restore nearest first.
-    std::vector<std::pair<float, int>> order(row.index.size());
-    for (size_t k = 0; k < order.size(); ++k) order[k] = {row.distance[k], row.index[k]};
-    std::sort(order.begin(), order.end());
-    for (size_t k = 0; k < order.size(); ++k)
-      row.distance[k] = order[k].first, row.index[k] = order[k].second;
-  }
+  finish_row(opt, fixed_radius, have_spacing, settled, last, limit, row, spacing, radius);
   if (refine.normals) {
     refine.edges = &scratch.edges;
     refine.edge_xy = &scratch.edge_xy;
@@ -302,11 +387,7 @@ void gather(const Surface& surface, const Adjacency& adj, Refine refine, int sou
     // it (over rows, which stay connected through the one-ring floor).
     refine_row(surface, adj, refine, source, opt, spacing, radius, row, scratch.mark);
   }
-  // With sigma * sqrt(pi / n_i) < 1 the radius falls inside the n_i vertices already gathered.
-  while (!row.distance.empty() && row.distance.back() > radius) {
-    row.distance.pop_back();
-    row.index.pop_back();
-  }
+  trim_row(radius, row);
   for (int t : scratch.touched) scratch.dist[t] = std::numeric_limits<double>::infinity();
   scratch.touched.clear();
 }
@@ -360,13 +441,30 @@ void add_unlisted_vertices(const Surface& surface, const Adjacency& adjacency, N
   nb.distance.swap(distance);
 }
 
-}  // namespace
-
-Neighbourhoods geodesic_neighbourhoods(const Surface& surface, const Adjacency& adjacency,
-                                       const NeighbourhoodOptions& options,
-                                       const RowMatrixX3d* normals) {
+// The checks every public form makes of its options.
+void check_options(const NeighbourhoodOptions& options) {
   if (options.target_count < 3) throw Error("neighbourhoods: --neighbors must be at least 3");
   if (!(options.sigma > 0)) throw Error("neighbourhoods: --sigma must be positive");
+}
+
+// h_max and h_min of eq. (4) over the vertices that have edges.
+void radius_range(const Adjacency& adjacency, Neighbourhoods& out) {
+  double h_max = 0, h_min = std::numeric_limits<double>::infinity();
+  for (int v = 0; v + 1 < static_cast<int>(adjacency.offsets.size()); ++v) {
+    if (adjacency.count(v) == 0) continue;
+    h_max = std::max(h_max, out.radius[v]);
+    h_min = std::min(h_min, out.radius[v]);
+  }
+  out.h_max = h_max;
+  out.h_min = std::isfinite(h_min) ? h_min : 0;
+}
+
+// Both public forms: prefix_options / prefix_out null for the rows of `options` alone.
+Neighbourhoods neighbourhoods(const Surface& surface, const Adjacency& adjacency,
+                              const NeighbourhoodOptions& options, const RowMatrixX3d* normals,
+                              const NeighbourhoodOptions* prefix_options,
+                              Neighbourhoods* prefix_out) {
+  check_options(options);
   const int nv = static_cast<int>(surface.V.rows());
   Neighbourhoods out;
   out.radius.assign(nv, 0.0);
@@ -383,13 +481,27 @@ Neighbourhoods geodesic_neighbourhoods(const Surface& surface, const Adjacency& 
     if (options.boundary_visibility) boundary = boundary_csr(surface);
     refine.boundary = &boundary;
   }
+  // The prefix rows, read off the first pass's searches (they stop later than the prefix's own:
+  // where one did not, that vertex's prefix search runs again alone).
+  Neighbourhoods unused;
+  Neighbourhoods& pre = prefix_out ? *prefix_out : unused;
+  tbb::enumerable_thread_specific<Prefix> prefixes;
+  std::vector<Row> prefix_rows;
+  if (prefix_out) {
+    pre = Neighbourhoods{};
+    pre.radius.assign(nv, 0.0);
+    pre.spacing.assign(nv, 0.0);
+    pre.offsets.assign(nv + 1, 0);
+  }
 
   // Rows are gathered in parallel a batch at a time and appended in vertex order, so the only
   // per-vertex storage is the final flat arrays (plus one batch of rows), not a vector pair per
   // vertex: that held peak memory at about twice the result.
   const int batch = 8192;
   std::vector<Row> rows(std::min(nv, batch));
+  if (prefix_out) prefix_rows.resize(rows.size());
   auto pass = [&](bool fixed, double h, bool store) {
+    const bool with_prefix = prefix_out && !fixed;
     if (store) {
       out.offsets.assign(nv + 1, 0);
       out.index.clear();
@@ -400,14 +512,34 @@ Neighbourhoods geodesic_neighbourhoods(const Surface& surface, const Adjacency& 
       tbb::parallel_for(tbb::blocked_range<int>(b0, b1, 256),
                         [&](const tbb::blocked_range<int>& r) {
                           Scratch& s = scratch.local();
+                          Prefix* p = with_prefix ? &prefixes.local() : nullptr;
                           for (int v = r.begin(); v < r.end(); ++v) {
                             double spacing = 0, radius = 0;
+                            if (p) {
+                              p->opt = prefix_options;
+                              p->start();
+                            }
                             gather(surface, adjacency, fixed ? Refine{} : refine, v, options,
-                                   fixed ? h : 0.0, s, rows[v - b0], spacing, radius);
+                                   fixed ? h : 0.0, s, rows[v - b0], spacing, radius, p);
                             if (!fixed) out.spacing[v] = spacing;
                             out.radius[v] = radius;
+                            if (!p) continue;
+                            if (!p->complete)
+                              gather(surface, adjacency, Refine{}, v, *prefix_options, 0.0, s,
+                                     p->row, p->spacing, p->radius);
+                            pre.spacing[v] = p->spacing;
+                            pre.radius[v] = p->radius;
+                            std::swap(prefix_rows[v - b0], p->row);
                           }
                         });
+      if (with_prefix)
+        for (int v = b0; v < b1; ++v) {
+          const Row& row = prefix_rows[v - b0];
+          pre.index.insert(pre.index.end(), row.index.begin(), row.index.end());
+          if (prefix_options->keep_distance)
+            pre.distance.insert(pre.distance.end(), row.distance.begin(), row.distance.end());
+          pre.offsets[v + 1] = static_cast<int>(pre.index.size());
+        }
       if (!store) continue;
       if (b0 == 0 && b1 < nv) {
         // Reserve from the first batch's mean row length with 15% slack, so the arrays do not
@@ -430,6 +562,10 @@ Neighbourhoods geodesic_neighbourhoods(const Surface& surface, const Adjacency& 
   };
   pass(false, 0.0, options.per_vertex);
   if (options.per_vertex) add_unlisted_vertices(surface, adjacency, out, options.keep_distance);
+  if (prefix_out) {
+    add_unlisted_vertices(surface, adjacency, pre, prefix_options->keep_distance);
+    radius_range(adjacency, pre);
+  }
   if (!boundary.empty()) {
     out.near_boundary.assign(nv, 0);
     for (int v = 0; v < nv; ++v) {
@@ -438,24 +574,39 @@ Neighbourhoods geodesic_neighbourhoods(const Surface& surface, const Adjacency& 
         out.near_boundary[v] = boundary.on_boundary(*p);
     }
   }
-  double h_max = 0, h_min = std::numeric_limits<double>::infinity();
-  for (int v = 0; v < nv; ++v) {
-    if (adjacency.count(v) == 0) continue;
-    h_max = std::max(h_max, out.radius[v]);
-    h_min = std::min(h_min, out.radius[v]);
-  }
-  if (!std::isfinite(h_min)) h_min = 0;
+  radius_range(adjacency, out);
   if (!options.per_vertex) {
-    if (h_max > 0) {
-      pass(true, h_max, true);
+    if (out.h_max > 0) {
+      pass(true, out.h_max, true);
     } else {
       out.offsets.assign(nv + 1, 0);  // no edges anywhere: every row is empty
     }
-    h_min = h_max;
+    out.h_min = out.h_max;
   }
-  out.h_max = h_max;
-  out.h_min = h_min;
   return out;
+}
+
+}  // namespace
+
+Neighbourhoods geodesic_neighbourhoods(const Surface& surface, const Adjacency& adjacency,
+                                       const NeighbourhoodOptions& options,
+                                       const RowMatrixX3d* normals) {
+  return neighbourhoods(surface, adjacency, options, normals, nullptr, nullptr);
+}
+
+Neighbourhoods geodesic_neighbourhoods(const Surface& surface, const Adjacency& adjacency,
+                                       const NeighbourhoodOptions& options,
+                                       const RowMatrixX3d* normals,
+                                       const NeighbourhoodOptions& prefix_options,
+                                       Neighbourhoods& prefix) {
+  check_options(prefix_options);
+  // The prefix's rows come out of the same searches only when they use the same key and are
+  // per-vertex (a global h is the largest row's radius, known only at the end).
+  if (prefix_options.edge_paths != options.edge_paths || !prefix_options.per_vertex) {
+    prefix = neighbourhoods(surface, adjacency, prefix_options, nullptr, nullptr, nullptr);
+    return neighbourhoods(surface, adjacency, options, normals, nullptr, nullptr);
+  }
+  return neighbourhoods(surface, adjacency, options, normals, &prefix_options, &prefix);
 }
 
 }  // namespace agmap

@@ -64,4 +64,17 @@ Neighbourhoods geodesic_neighbourhoods(const Surface& surface, const Adjacency& 
                                        const NeighbourhoodOptions& options = {},
                                        const RowMatrixX3d* normals = nullptr);
 
+// The same rows, and in `prefix` the rows that geodesic_neighbourhoods(surface, adjacency,
+// prefix_options) gives (exactly: same rows, radii and spacings), read off the same best-first
+// searches: a search for fewer vertices (the jet fit's nearest 36 against the solver's 64 and
+// their ball) pops the same vertices in the same order until it stops, so one gathering serves
+// the curvature fit and the solver. Where a row's search stops before the prefix's would (a
+// smaller target_count or max_count), that vertex's prefix is searched again on its own; when the
+// two differ in edge_paths, or prefix_options has a global h, the prefix is computed separately.
+Neighbourhoods geodesic_neighbourhoods(const Surface& surface, const Adjacency& adjacency,
+                                       const NeighbourhoodOptions& options,
+                                       const RowMatrixX3d* normals,
+                                       const NeighbourhoodOptions& prefix_options,
+                                       Neighbourhoods& prefix);
+
 }  // namespace agmap

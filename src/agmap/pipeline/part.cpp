@@ -9,6 +9,9 @@
 #include "agmap/error.h"
 #include "agmap/geometry/curvature.h"
 #include "agmap/io/asset.h"
+#include "agmap/mesh/adjacency.h"
+#include "agmap/mesh/neighbourhood.h"
+#include "agmap/mesh/normals.h"
 #include "agmap/pipeline/bake_points.h"
 #include "agmap/pipeline/cloud_curves.h"
 #include "agmap/pipeline/curves.h"
@@ -68,6 +71,16 @@ SpeedField mesh_speed(const BakeSettings& s, const Surface& surface, const Curva
   throw Error(s.input + ": unknown metric");
 }
 
+// Whether every vertex with edges has a non-empty row. Given rows, the solver takes h_max and h_min
+// over non-empty rows (ag_map.h), while it takes them over vertices with edges when it gathers
+// the rows itself; they differ only where such a vertex has an empty row (the centre of a coarse
+// fan, neighbourhood.cpp add_unlisted_vertices), and then the solver gathers its own.
+bool rows_cover_edges(const Adjacency& adjacency, const Neighbourhoods& rows) {
+  for (int v = 0; v + 1 < static_cast<int>(adjacency.offsets.size()); ++v)
+    if (adjacency.count(v) > 0 && rows.count(v) == 0) return false;
+  return true;
+}
+
 // The mesh branch: neighbourhoods on the triangles, inside ag_map.
 void bake_mesh(const BakeSettings& settings, const Part& part, const std::vector<int>& path_queries,
                const std::function<void(const char*, double)>& say, PartBake& out) {
@@ -77,14 +90,47 @@ void bake_mesh(const BakeSettings& settings, const Part& part, const std::vector
   say("speed", 0.0);
   nlohmann::json speed_report;
   std::optional<Curvature> curv;
+  // The TI solver's rows and the jet fit's come from one gathering (neighbourhood.h: the fit's
+  // nearest 36 are a prefix of each row's search). The rows are cut by normals, the speed
+  // field's, which are the mesh's vertex normals wherever the mesh defines them
+  // (curvature_speed.h in_vertex_frames, basic.h): they are gathered with those and gathered
+  // again with the speed's should any differ.
+  std::optional<Neighbourhoods> rows;
+  std::optional<RowMatrixX3d> row_normals;
+  Adjacency adjacency;
+  NeighbourhoodOptions row_options = solver_options.neighbourhood;
+  row_options.keep_distance = false;  // as the solver gathers them: the march never reads it
+  double rows_seconds = 0;
   if (needs_curvature(settings)) {
     CurvatureOptions copt;
     copt.neighbourhood = solver_options.neighbourhood;
-    curv = curvature(surface, copt);
+    adjacency = vertex_adjacency(surface);
+    if (solver_options.kind == SolverKind::ti) {
+      const auto t_rows = Clock::now();
+      row_normals = vertex_normals(surface);
+      Neighbourhoods fit_rows;
+      rows = geodesic_neighbourhoods(surface, adjacency, row_options, &*row_normals,
+                                     fit_neighbourhood_options(copt), fit_rows);
+      rows_seconds += seconds_since(t_rows);
+      curv = curvature(surface, adjacency, fit_rows, copt);
+    } else {
+      curv = curvature(surface, adjacency,
+                       geodesic_neighbourhoods(surface, adjacency, fit_neighbourhood_options(copt)),
+                       copt);
+    }
     speed_report["flipped_normals"] = curv->flipped_normals;
   }
   const SpeedField speed = mesh_speed(settings, surface, curv ? &*curv : nullptr, speed_report);
-  out.seconds.speed += seconds_since(t);
+  if (rows && speed.normal != *row_normals) {
+    const auto t_rows = Clock::now();
+    rows = geodesic_neighbourhoods(surface, adjacency, row_options, &speed.normal);
+    rows_seconds += seconds_since(t_rows);
+  }
+  row_normals.reset();
+  if (rows && !rows_cover_edges(adjacency, *rows)) rows.reset();  // the solver gathers its own
+  // The rows are the solver's preprocessing, as when it gathers them itself.
+  out.seconds.speed += seconds_since(t) - rows_seconds;
+  out.seconds.preprocess += rows_seconds;
   if (settings.write_curvature) {
     out.curvature.setZero(surface.V.rows(), 3);
     out.curvature.col(0) = curv->k_min;
@@ -97,7 +143,8 @@ void bake_mesh(const BakeSettings& settings, const Part& part, const std::vector
   SolverOptions solve_options = solver_options;
   solve_options.progress = solve_progress(
       [&say](const std::string& stage, double f) { say(stage.c_str(), f); }, 0.1, 0.8);
-  const AGMap map = ag_map(surface, speed, out.sources, solve_options);
+  const AGMap map = rows ? ag_map(surface, speed, std::move(*rows), out.sources, solve_options)
+                         : ag_map(surface, speed, out.sources, solve_options);
   out.distance = map.distance;
   out.seconds.add_solve(map.stats);
   out.report["speed"] = speed_report;
