@@ -387,11 +387,25 @@ double cubic_form_max(double a, double b, double c, double d) {
   };
   const double pi = 3.14159265358979323846;
   const int samples = 96;
+  // The sample directions are the same at every vertex: their cosines and sines once (the values
+  // g computes), which leaves the search's own 62 evaluations per vertex.
+  struct Directions {
+    double cos[samples], sin[samples];
+    Directions() {
+      for (int i = 0; i < samples; ++i) {
+        const double t = 3.14159265358979323846 * i / samples;
+        cos[i] = std::cos(t);
+        sin[i] = std::sin(t);
+      }
+    }
+  };
+  static const Directions directions;
   double best = -1, best_t = 0;
   for (int i = 0; i < samples; ++i) {
-    const double t = pi * i / samples;
-    const double v = g(t);
-    if (v > best) best = v, best_t = t;
+    const double x = directions.cos[i], y = directions.sin[i];
+    const double v =
+        std::abs(a * x * x * x + 3 * b * x * x * y + 3 * c * x * y * y + d * y * y * y);
+    if (v > best) best = v, best_t = pi * i / samples;
   }
   double lo = best_t - pi / samples, hi = best_t + pi / samples;
   const double phi = (std::sqrt(5.0) - 1) / 2;
