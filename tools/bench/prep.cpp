@@ -32,6 +32,7 @@
 #include "agmap/io/asset.h"
 #include "agmap/mesh/adjacency.h"
 #include "agmap/mesh/neighbourhood.h"
+#include "agmap/mesh/normals.h"
 #include "agmap/mesh/shapes.h"
 #include "agmap/solver/ag_map.h"
 #include "agmap/speed/basic.h"
@@ -208,11 +209,17 @@ struct NamedMesh {
 
 // The rows curvature()'s one-shot form gathers for itself (curvature.cpp): the fit's 36 nearest.
 Neighbourhoods own_rows(const Surface& s, const Adjacency& adj) {
-  NeighbourhoodOptions nb;
-  nb.target_count = CurvatureOptions{}.fit_samples;
-  nb.sigma = std::sqrt(nb.target_count / 3.14159265358979323846) * (1 + 1e-6);
-  nb.keep_distance = false;
-  return geodesic_neighbourhoods(s, adj, nb);
+  return geodesic_neighbourhoods(s, adj, fit_neighbourhood_options());
+}
+
+// The TI solver's rows as a bake gathers them (vertex normals; pipeline/part.cpp), with the fit's
+// rows read off the same searches into `fit` when it is given.
+Neighbourhoods solver_rows(const Surface& s, const Adjacency& adj, const RowMatrixX3d& normals,
+                           Neighbourhoods* fit) {
+  NeighbourhoodOptions o;
+  o.keep_distance = false;
+  if (!fit) return geodesic_neighbourhoods(s, adj, o, &normals);
+  return geodesic_neighbourhoods(s, adj, o, &normals, fit_neighbourhood_options(), *fit);
 }
 
 void curvature_table(const std::string& data, int repeat, int max_vertices, bool f1_solve) {
@@ -228,27 +235,37 @@ void curvature_table(const std::string& data, int repeat, int max_vertices, bool
   std::printf("## Curvature stage against the solve, medians of %d runs (solves: one run)\n\n",
               repeat);
   std::printf(
-      "rows: the geodesic neighbourhoods the stage reads; fit: jet fitting over them "
-      "(curvature()); stage: rows + fit, what the bake pays before the speed; 1 thread: the "
-      "stage on one thread; speed: curvature_speed (f1) from the tensors; euclidean solve, f1 "
-      "solve: AGMapSolver construction + solve from vertex 0, gamma 4; share: stage / f1 solve "
-      "(target <= 0.25).\n\n");
+      "own rows: the fit's 36-nearest rows gathered alone (curvature()'s one-shot form); solver "
+      "rows: the TI solver's rows alone; shared: the solver's rows with the fit's read off the "
+      "same searches, as a bake gathers them; fit: jet fitting over the fit's rows; stage: "
+      "(shared - solver rows) + fit, what the bake pays for curvature besides the solver's own "
+      "rows; 1 thread: the fit on one thread; speed: curvature_speed (f1) from the tensors; "
+      "euclidean solve, f1 solve: AGMapSolver construction (its rows included) + solve from "
+      "vertex 0, gamma 4; share: stage / f1 solve (target <= 0.25).\n\n");
   std::printf(
-      "| mesh | V | rows s | fit s | stage s | 1 thread s | speed s | euclidean solve s | f1 solve "
-      "s | share |\n");
-  std::printf("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+      "| mesh | V | own rows s | solver rows s | shared s | fit s | stage s | 1 thread s | speed s "
+      "| euclidean solve s | f1 solve s | share |\n");
+  std::printf("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
   for (const NamedMesh& m : meshes) {
     if (m.surface.V.rows() > max_vertices) continue;
     const Surface& s = m.surface;
-    std::vector<double> t_rows, t_fit, t_one, t_speed;
+    const RowMatrixX3d normals = vertex_normals(s);
+    std::vector<double> t_own, t_solver, t_shared, t_fit, t_one, t_speed;
     Curvature curv;
     for (int r = 0; r < repeat; ++r) {
       const Adjacency adj = vertex_adjacency(s);
       auto t0 = Clock::now();
-      const Neighbourhoods rows = own_rows(s, adj);
-      t_rows.push_back(since(t0));
+      own_rows(s, adj);
+      t_own.push_back(since(t0));
       t0 = Clock::now();
-      curv = curvature(s, adj, rows);
+      solver_rows(s, adj, normals, nullptr);
+      t_solver.push_back(since(t0));
+      Neighbourhoods fit;
+      t0 = Clock::now();
+      solver_rows(s, adj, normals, &fit);
+      t_shared.push_back(since(t0));
+      t0 = Clock::now();
+      curv = curvature(s, adj, fit);
       t_fit.push_back(since(t0));
       t0 = Clock::now();
       curvature_speed(s, curv);
@@ -257,8 +274,8 @@ void curvature_table(const std::string& data, int repeat, int max_vertices, bool
     {
       tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
       const Adjacency adj = vertex_adjacency(s);
-      const auto t0 = Clock::now();
       const Neighbourhoods rows = own_rows(s, adj);
+      const auto t0 = Clock::now();
       curvature(s, adj, rows);
       t_one.push_back(since(t0));
     }
@@ -272,10 +289,13 @@ void curvature_table(const std::string& data, int repeat, int max_vertices, bool
       ag_map(s, f1, {0});
       t_f1 = since(t0);
     }
-    const double stage = median_of(t_rows) + median_of(t_fit);
-    std::printf("| %s | %ld | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.2f |\n",
-                m.name.c_str(), static_cast<long>(s.V.rows()), median_of(t_rows), median_of(t_fit),
-                stage, median_of(t_one), median_of(t_speed), t_euc, t_f1, stage / t_f1);
+    const double stage =
+        std::max(0.0, median_of(t_shared) - median_of(t_solver)) + median_of(t_fit);
+    std::printf(
+        "| %s | %ld | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.2f |\n",
+        m.name.c_str(), static_cast<long>(s.V.rows()), median_of(t_own), median_of(t_solver),
+        median_of(t_shared), median_of(t_fit), stage, median_of(t_one), median_of(t_speed), t_euc,
+        t_f1, stage / t_f1);
     std::fflush(stdout);
   }
   std::printf("\n");
