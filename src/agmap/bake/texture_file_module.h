@@ -1,7 +1,7 @@
 // The C interface between agmap_bake and the agmap_oiio module (texture_file_oiio.cpp), which
 // alone links OpenImageIO. texture_file.cpp opens the module with dlopen the first time an image is
-// written, so a bake without textures never maps libOpenImageIO and its ~250 libraries (they took
-// 0.35-0.47 s of every start-up when agmap linked them).
+// written, so a bake without textures never maps libOpenImageIO and its ~250 libraries (what
+// they cost every start-up: tools/bench/README.md, "Measurements behind code choices").
 #pragma once
 #include <cstddef>
 

@@ -14,8 +14,8 @@ namespace agmap {
 constexpr int kMaxJsonDepth = 256;
 
 // OBJ: one line, and corners per face. tinyobjloader's ear clipping is quadratic in a face's
-// corners at best: a convex 8,192-gon took 0.2 s, 16,384 about 4 s, 65,536 76 s (measured with
-// `agmap inspect` on circles). 4,096 is far above any exported n-gon.
+// corners at best (timings: tools/bench/README.md, "Measurements behind code choices"). 4,096 is
+// far above any exported n-gon.
 constexpr size_t kMaxObjLineBytes = size_t(4) << 20;
 constexpr size_t kMaxObjFaceCorners = 4096;
 

@@ -1,8 +1,8 @@
 // A vertex order that keeps nearby vertices near in memory: vertices sorted along a Morton
 // (Z-order) curve of their positions. The neighbourhood gathering, the curvature fit and the
 // march touch rows of spatially close vertices; in a scrambled order (a convex hull of random
-// points, a scan merged from pieces) each such access misses the caches, and on a 1M-vertex
-// random sphere that made the euclidean preprocessing grow 16.8x for 10x the vertices.
+// points, a scan merged from pieces) each such access misses the caches (the measurement:
+// tools/bench/README.md, "Measurements behind code choices").
 #pragma once
 #include <vector>
 
