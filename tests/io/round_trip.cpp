@@ -62,7 +62,7 @@ void check_round_trip(const std::string& input, const std::string& output) {
   const std::vector<MeshOutputs> outs = sample_outputs(in);
   WriteOptions wo;
   wo.extras = {{"job", "round trip"}, {"sources", {1, 2}}};
-  write_asset(in, outs, output, wo);
+  write_asset(in, {outs}, output, wo);
   REQUIRE(fs::exists(output));
   const AssetDocument& din = *in.document;
   const bool from_obj = din.kind == AssetDocument::Kind::obj;

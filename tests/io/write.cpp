@@ -71,7 +71,7 @@ TEST_CASE(
   for (const char* name : {"out.glb", "out.gltf"}) {
     const std::string out = (fs::path(dir) / name).string();
     INFO(out);
-    write_asset(a, outs, out);
+    write_asset(a, {outs}, out);
     const test::ValidatorReport r = test::validate_gltf(out);
     INFO(r.summary());
     REQUIRE(r.errors == 0);
@@ -128,7 +128,7 @@ TEST_CASE("write_asset: Draco input is written decoded and validates") {
   const std::string dir = test::scratch_dir("io_write_draco");
   const Asset a = load_asset(test::shared_data("gltf/Box/glTF-Draco-Binary/Box_Draco.glb"));
   const std::string out = (fs::path(dir) / "box.glb").string();
-  write_asset(a, {ramp(a.meshes[0], 1, false)}, out);
+  write_asset(a, {{ramp(a.meshes[0], 1, false)}}, out);
   const ojson j = read_gltf_json(out);
   REQUIRE_FALSE(j.contains("extensionsRequired"));
   REQUIRE_FALSE(j.contains("extensionsUsed"));
@@ -155,7 +155,7 @@ TEST_CASE("write_asset: non-finite values are -1 by default, or the value asked 
   o.attributes = {d, reached};
   // The default stand-in is -1: finite, so the file is validator-clean, and _AG_REACHED marks it.
   const std::string clean_out = (fs::path(dir) / "clean.glb").string();
-  write_asset(a, {o}, clean_out);
+  write_asset(a, {{o}}, clean_out);
   {
     const Asset c = load_asset(clean_out);
     const ojson j = read_gltf_json(clean_out);
@@ -174,7 +174,7 @@ TEST_CASE("write_asset: non-finite values are -1 by default, or the value asked 
   WriteOptions wo;
   wo.non_finite_value = std::numeric_limits<double>::quiet_NaN();
   const std::string nan_out = (fs::path(dir) / "nan.glb").string();
-  write_asset(a, {o}, nan_out, wo);
+  write_asset(a, {{o}}, nan_out, wo);
   const Asset b = load_asset(nan_out);
   const ojson j = read_gltf_json(nan_out);
   const std::vector<double> v =
@@ -233,12 +233,12 @@ TEST_CASE("write_asset: failures leave nothing behind and the input is never wri
   MeshOutputs wrong;
   wrong.attributes.push_back(
       VertexAttribute{"_AG_DISTANCE", 1, false, std::vector<double>(7, 0.0)});
-  REQUIRE_THROWS_WITH(write_asset(a, {wrong}, (fs::path(dir) / "out.glb").string()),
+  REQUIRE_THROWS_WITH(write_asset(a, {{wrong}}, (fs::path(dir) / "out.glb").string()),
                       Catch::Contains("7 values for 8 welded"));
   wrong.attributes[0] = VertexAttribute{"AG_DISTANCE", 1, false, std::vector<double>(8, 0.0)};
-  REQUIRE_THROWS_WITH(write_asset(a, {wrong}, (fs::path(dir) / "out.gltf").string()),
+  REQUIRE_THROWS_WITH(write_asset(a, {{wrong}}, (fs::path(dir) / "out.gltf").string()),
                       Catch::Contains("must start with '_'"));
-  REQUIRE_THROWS_WITH(write_asset(a, {wrong, wrong}, (fs::path(dir) / "out.gltf").string()),
+  REQUIRE_THROWS_WITH(write_asset(a, {{wrong, wrong}}, (fs::path(dir) / "out.gltf").string()),
                       Catch::Contains("2 mesh outputs for 1 meshes"));
   REQUIRE(files_in(dir) == before);
   REQUIRE(load_asset(input).meshes[0].stats.welded_vertices == 8);
@@ -301,7 +301,7 @@ TEST_CASE("write_asset: failures leave nothing behind and the input is never wri
   const auto size1 = fs::file_size(out);
   MeshOutputs ok;
   ok.attributes.push_back(VertexAttribute{"_AG_DISTANCE", 1, false, std::vector<double>(8, 2.0)});
-  write_asset(a, {ok}, out);
+  write_asset(a, {{ok}}, out);
   REQUIRE(fs::file_size(out) > size1);
   REQUIRE(test::validate_gltf(out).errors == 0);
 }
@@ -316,7 +316,7 @@ TEST_CASE("write_asset: OBJ input becomes a glTF with positions, normals and UVs
   const std::string out = (fs::path(dir) / "quad.glb").string();
   MeshOutputs o;
   o.attributes.push_back(VertexAttribute{"_AG_DISTANCE", 1, false, {0, 1, 2, 3}});
-  write_asset(a, {o}, out);
+  write_asset(a, {{o}}, out);
   REQUIRE(test::validate_gltf(out).errors == 0);
   const ojson j = read_gltf_json(out);
   const ojson& attrs = j["meshes"][0]["primitives"][0]["attributes"];

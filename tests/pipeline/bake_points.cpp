@@ -132,7 +132,7 @@ TEST_CASE("cloud_ag_map: a sphere cloud without normals, euclidean against great
   const double mre = mean_relative_error(c.map.distance, exact);
   INFO("MRE " << mre);
   REQUIRE(mre < 0.0025);  // measured 9.5e-4
-  REQUIRE(c.report["two_sheet_points"] == 0);
+  REQUIRE(part_report_json(c.report)["two_sheet_points"] == 0);
 }
 
 TEST_CASE("bake: PLY in, PLY out, end to end, two sheets warned, as-points on a mesh") {

@@ -51,8 +51,9 @@ TEST_CASE("cloud_ag_map: f1 on a sphere cloud is the euclidean map times exp(B_a
         cloud_ag_map(P, RowMatrixX3d(), {0}, with_metric(Metric::euclidean, B), "sphere");
     const CloudMap f1 =
         cloud_ag_map(P, RowMatrixX3d(), {0}, with_metric(Metric::curvature, B), "sphere");
-    const double B_absolute = f1.report["speed"]["B_absolute"].get<double>();
-    REQUIRE(B_absolute / f1.report["speed"]["length_scale"].get<double>() == Approx(B));
+    const double B_absolute = part_report_json(f1.report)["speed"]["B_absolute"].get<double>();
+    REQUIRE(B_absolute / part_report_json(f1.report)["speed"]["length_scale"].get<double>() ==
+            Approx(B));
     const double scale = std::exp(B_absolute / R);
     REQUIRE(scale > 1.35);
     REQUIRE(f1.curvature.rows() == P.rows());
@@ -95,7 +96,7 @@ TEST_CASE(
       cloud_ag_map(P, RowMatrixX3d(), {0}, with_metric(Metric::euclidean, B), "cylinder");
   const CloudMap f1 =
       cloud_ag_map(P, RowMatrixX3d(), {0}, with_metric(Metric::curvature, B), "cylinder");
-  const double b = f1.report["speed"]["B_absolute"].get<double>() / R;
+  const double b = part_report_json(f1.report)["speed"]["B_absolute"].get<double>() / R;
   REQUIRE(b == Approx(0.3).epsilon(0.02));
   double axial = 0, around = 0;
   int n_axial = 0, n_around = 0;
@@ -133,7 +134,8 @@ TEST_CASE("cloud_ag_map: f2 on sphere and cylinder clouds (C = 0) is the euclide
         cloud_ag_map(P, RowMatrixX3d(), {0}, with_metric(Metric::euclidean, B), "cloud");
     const CloudMap f2 =
         cloud_ag_map(P, RowMatrixX3d(), {0}, with_metric(Metric::curvature_variation, B), "cloud");
-    REQUIRE(f2.report["speed"]["B_absolute"].get<double>() == Approx(0.5 * R * R).epsilon(0.02));
+    REQUIRE(part_report_json(f2.report)["speed"]["B_absolute"].get<double>() ==
+            Approx(0.5 * R * R).epsilon(0.02));
     double mean = 0;
     int compared = 0;
     for (int v = 0; v < P.rows(); ++v) {
@@ -144,7 +146,7 @@ TEST_CASE("cloud_ag_map: f2 on sphere and cylinder clouds (C = 0) is the euclide
     mean /= compared;
     INFO((shape == 0 ? "sphere" : "cylinder")
          << ": mean deviation of the f2 map from the euclidean " << mean << ", |C| p50 "
-         << f2.report["speed"]["abs_C"]["p50"]);
+         << part_report_json(f2.report)["speed"]["abs_C"]["p50"]);
     CHECK(mean < 0.005);  // measured 3.1e-4 (sphere), 1.7e-4 (cylinder)
   }
 }

@@ -48,10 +48,10 @@ TEST_CASE("cloud_curves: isocontours on a sphere cloud are circles of latitude")
   const SphereCloud s = sphere_cloud();
   BakeSettings settings;
   settings.levels = {0.3, 1.0, 2.0, 3.2, 4.2};
-  nlohmann::json report;
+  CurveReport report;
   const std::vector<Curve> curves = cloud_curves(settings, s.P, s.map, {s.pole}, {}, report);
-  CHECK(report["isocontours"] == settings.levels.size());
-  CHECK(report["triangulation"]["boundary_edges"] == 0);
+  CHECK(curve_report_json(report)["isocontours"] == settings.levels.size());
+  CHECK(curve_report_json(report)["triangulation"]["boundary_edges"] == 0);
   REQUIRE(curves.size() == settings.levels.size());  // one strip per level: no fragments
   for (size_t k = 0; k < curves.size(); ++k) {
     const Curve& c = curves[k];
@@ -83,7 +83,7 @@ TEST_CASE("cloud_curves: AG paths on a sphere cloud follow great circles to the 
     queries.push_back(nearest(s.P, s.r * q.normalized()));
   BakeSettings settings;
   settings.path_from = {0};  // asks for paths; the queries themselves are passed below
-  nlohmann::json report;
+  CurveReport report;
   const std::vector<Curve> curves = cloud_curves(settings, s.P, s.map, {s.pole}, queries, report);
   REQUIRE(curves.size() == queries.size());
   for (size_t k = 0; k < curves.size(); ++k) {
@@ -121,7 +121,7 @@ TEST_CASE("cloud_curves: offsets and the medial axis of two sources on a sphere 
   const CloudMap map = cloud_ag_map(s.P, RowMatrixX3d(), {north, south}, settings, "sphere");
   settings.medial_axis = true;
   settings.offset_distances = {1.0};
-  nlohmann::json report;
+  CurveReport report;
   const std::vector<Curve> curves = cloud_curves(settings, s.P, map, {north, south}, {}, report);
   int offsets = 0;
   double medial_length = 0, worst_z = 0;

@@ -75,10 +75,10 @@ TEST_CASE(
   // rows away from the rims within 10 degrees; 0.98 allows a stray row or two of the cloud fit.
   CHECK(share_around_axis(s, mesh.curvature_direction, 10) > 0.98);
   CHECK(share_around_axis(s, cloud.curvature_direction, 10) > 0.98);
-  CHECK(mesh.coverage.unreached == 0);
-  CHECK(cloud.coverage.unreached == 0);
-  CHECK(mesh.report["sources"] == 1);
-  CHECK(cloud.report["sources"] == 1);
+  CHECK(mesh.report.coverage.unreached == 0);
+  CHECK(cloud.report.coverage.unreached == 0);
+  CHECK(part_report_json(mesh.report)["sources"] == 1);
+  CHECK(part_report_json(cloud.report)["sources"] == 1);
 }
 
 TEST_CASE("bake_part: a part without a source is unreached, with its parts counted for a mesh") {
@@ -86,13 +86,14 @@ TEST_CASE("bake_part: a part without a source is unreached, with its parts count
   const BakeSettings settings = curvature_settings();
   const PartBake mesh = bake_part(settings, part_of(s, PartKind::mesh), {}, {}, {}, 0, 1);
   CHECK_FALSE(mesh.solved);
-  CHECK(mesh.coverage.unreached == s.V.rows());
-  CHECK(mesh.coverage.parts == 1);
-  CHECK(mesh.coverage.parts_without_source == 1);
+  CHECK(mesh.report.coverage.unreached == s.V.rows());
+  CHECK(mesh.report.coverage.parts == 1);
+  CHECK(mesh.report.coverage.parts_without_source == 1);
   CHECK(names(part_attributes(mesh)) == std::vector<std::string>{"_AG_DISTANCE", "_AG_REACHED"});
   const PartBake cloud = bake_part(settings, part_of(s, PartKind::cloud), {}, {}, {}, 0, 1);
-  CHECK(cloud.coverage.parts == -1);  // a cloud's parts come from neighbourhoods it never built
-  CHECK(cloud.report["reached_vertices"] == 0);
+  CHECK(cloud.report.coverage.parts ==
+        -1);  // a cloud's parts come from neighbourhoods it never built
+  CHECK(part_report_json(cloud.report)["reached_vertices"] == 0);
 }
 
 TEST_CASE("bake: --as-points --write-curvature writes _AG_KDIR_MAX as a mesh bake does") {

@@ -152,6 +152,15 @@ struct PointCurves {
   nlohmann::json node_extras;  // the nodes' "extras" (e.g. which cloud); null: none
 };
 
+// What a write adds to the asset (write_asset's outputs; WriteOptions says how it writes them).
+struct AssetOutputs {
+  std::vector<MeshOutputs> meshes;        // one per asset.meshes entry, or none
+  std::vector<PointOutputs> points;       // new accessors on POINTS primitives (glTF input only)
+  std::vector<PointCurves> point_curves;  // line nodes for POINTS clouds (glTF input only)
+  std::vector<EmbeddedTexture> textures;  // images to embed (see EmbeddedTexture)
+};
+
+// How write_asset writes: provenance, the unreached stand-in, the map as a TEXCOORD set.
 struct WriteOptions {
   nlohmann::json extras;  // merged into asset.extras.agmap of the output
   // asset.generator of the output ("agmap 0.1.0 (git:...)"); the input's, when it had one and
@@ -162,9 +171,6 @@ struct WriteOptions {
   // (glTF-Validator reports every NaN or infinity in an accessor as ACCESSOR_INVALID_FLOAT); NaN
   // for those who want it. UNSIGNED_BYTE attributes store 0 there.
   double non_finite_value = -1.0;
-  std::vector<EmbeddedTexture> textures;  // images to embed (see EmbeddedTexture)
-  std::vector<PointOutputs> points;       // new accessors on POINTS primitives (glTF input only)
-  std::vector<PointCurves> point_curves;  // line nodes for POINTS clouds (glTF input only)
   // Also write the map as a TEXCOORD set on every primitive that gets _AG_DISTANCE: the next free
   // set of that primitive, u = _AG_DISTANCE (non_finite_value where unreached, 0 when that is not
   // finite), v = _AG_REACHED (1 or 0); its accessor is named "AG_map_texcoord". Tools and engines
@@ -172,7 +178,8 @@ struct WriteOptions {
   bool map_texcoord = false;
 };
 
-// Writes `asset` with `outputs` (one per asset.meshes entry, or none) to `path`: .glb or .gltf by
+// Writes `asset` with `outputs` (meshes: one per asset.meshes entry, or none; POINTS primitives'
+// accessors, clouds' curve nodes, embedded textures) to `path`: .glb or .gltf by
 // extension (a .gltf gets its one buffer beside it as <name>.bin; images that were files are
 // embedded as buffer views, so the output stands alone). Everything of the input is kept; all its
 // buffers are merged into one, the bytes of every buffer view unchanged. Each attribute becomes a
@@ -184,7 +191,7 @@ struct WriteOptions {
 // KHR_draco_mesh_compression input is written decoded: plain accessors, the extension dropped.
 // Atomic: temporary files in the output folder renamed into place; on failure nothing is left.
 // Refuses to overwrite any file the input was read from.
-void write_asset(const Asset& asset, const std::vector<MeshOutputs>& outputs,
-                 const std::string& path, const WriteOptions& options = {});
+void write_asset(const Asset& asset, const AssetOutputs& outputs, const std::string& path,
+                 const WriteOptions& options = {});
 
 }  // namespace agmap

@@ -871,8 +871,9 @@ void commit_file(Out& out, const fs::path& target, const fs::path& bin_path, con
 
 }  // namespace
 
-void write_asset(const Asset& asset, const std::vector<MeshOutputs>& outputs,
-                 const std::string& path, const WriteOptions& options) {
+void write_asset(const Asset& asset, const AssetOutputs& all, const std::string& path,
+                 const WriteOptions& options) {
+  const std::vector<MeshOutputs>& outputs = all.meshes;
   if (!asset.document) throw Error(path + ": the asset has no loaded document");
   const AssetDocument& doc = *asset.document;
   const std::string ext = lower_ext(path);
@@ -902,10 +903,10 @@ void write_asset(const Asset& asset, const std::vector<MeshOutputs>& outputs,
       if (cm >= 0) attach_curves(out, m.mesh, cm, cs.node_name);
     }
   }
-  for (const PointOutputs& po : options.points)
+  for (const PointOutputs& po : all.points)
     add_point_attributes(asset, po, missing, options.map_texcoord, out, path);
-  for (const PointCurves& pc : options.point_curves) add_point_curves(doc, pc, missing, out, path);
-  for (const EmbeddedTexture& et : options.textures) embed_texture(out, asset, et);
+  for (const PointCurves& pc : all.point_curves) add_point_curves(doc, pc, missing, out, path);
+  for (const EmbeddedTexture& et : all.textures) embed_texture(out, asset, et);
   put_extras(out.json, options);
   // A re-bake replaces agmap's earlier outputs; a decoded Draco primitive's compressed view goes.
   if (doc.kind == AssetDocument::Kind::gltf) compact_gltf(out.json, out.bin.bytes, doc.json, drop);

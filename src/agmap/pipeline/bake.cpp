@@ -111,8 +111,8 @@ struct Input {
   std::vector<GltfCloud> clouds;  // the glTF's POINTS primitives (gltf_clouds.h)
   std::vector<Part> parts;        // the meshes (asset.meshes order), then the clouds; a PLY: one
   std::vector<Origin> origins;    // one per part
-  std::vector<nlohmann::json> identity;  // one per part: the report entry's name and numbering keys
-  const char* input_kind = nullptr;      // the report's "input_kind" (none for meshes)
+  std::vector<PartIdentity> identity;  // one per part: the report entry's name and numbering
+  const char* input_kind = nullptr;    // the report's "input_kind" (none for meshes)
   bool all_clouds = false;
 };
 
@@ -133,11 +133,11 @@ Input load_input(const BakeSettings& settings) {
       p.context = settings.input;
       p.surface = std::move(w.surface);
       in.ply_welded = std::move(w.welded_of_input);
-      in.identity.push_back({{"name", p.name},
-                             {"mesh", 0},
-                             {"vertices", in.ply->cloud.P.rows()},
-                             {"welded_vertices", p.surface.V.rows()},
-                             {"triangles", p.surface.F.rows()}});
+      PartIdentity& id = in.identity.emplace_back();
+      id.name = p.name;
+      id.vertices = in.ply->cloud.P.rows();
+      id.welded_vertices = p.surface.V.rows();
+      id.triangles = p.surface.F.rows();
       in.parts.push_back(std::move(p));
       in.origins.push_back({});
       return in;
@@ -150,12 +150,9 @@ Input load_input(const BakeSettings& settings) {
     p.context = settings.input;
     p.surface.V = in.ply->cloud.P;
     p.N = in.ply->cloud.N;
-    const int np = static_cast<int>(p.surface.V.rows());
-    in.identity.push_back({{"name", p.name},
-                           {"mesh", 0},
-                           {"vertices", np},
-                           {"welded_vertices", np},
-                           {"triangles", 0}});
+    PartIdentity& id = in.identity.emplace_back();
+    id.name = p.name;
+    id.vertices = id.welded_vertices = p.surface.V.rows();
     in.parts.push_back(std::move(p));
     in.origins.push_back({});
     return in;
@@ -178,12 +175,12 @@ Input load_input(const BakeSettings& settings) {
     p.context = settings.as_points ? settings.input + " (" + mesh.name + ")" : settings.input;
     p.surface.V = mesh.surface.V;
     if (!settings.as_points) p.surface.F = mesh.surface.F;
-    in.identity.push_back(
-        {{"name", mesh.name},
-         {"mesh", mesh.mesh},
-         {"vertices", mesh.stats.input_vertices},
-         {"welded_vertices", mesh.stats.welded_vertices},
-         {"triangles", p.surface.F.rows()}});  // 0 with --as-points: solved as a cloud
+    PartIdentity& id = in.identity.emplace_back();
+    id.name = mesh.name;
+    id.mesh = mesh.mesh;
+    id.vertices = mesh.stats.input_vertices;
+    id.welded_vertices = mesh.stats.welded_vertices;
+    id.triangles = p.surface.F.rows();  // 0 with --as-points: solved as a cloud
     in.parts.push_back(std::move(p));
     in.origins.push_back({static_cast<int>(m), -1});
   }
@@ -201,19 +198,13 @@ Input load_input(const BakeSettings& settings) {
     p.context = settings.input + " (" + cloud.name + ")";
     p.surface.V = cloud.P;
     p.N = cloud.N;
-    nlohmann::json id = {{"kind", "points"},
-                         {"cloud", c},
-                         {"name", cloud.name},
-                         {"coordinates", cloud.world ? "world" : "mesh-local"},
-                         {"primitives", nlohmann::json::array()},
-                         {"mesh", prims[cloud.members.front()].mesh},
-                         {"vertices", cloud.P.rows()},
-                         {"welded_vertices", cloud.P.rows()},
-                         {"triangles", 0}};
-    for (int k : cloud.members)
-      id["primitives"].push_back({{"mesh", prims[k].mesh}, {"primitive", prims[k].primitive}});
-    if (cloud.members.size() == 1) id["primitive"] = prims[cloud.members.front()].primitive;
-    in.identity.push_back(std::move(id));
+    PartIdentity& id = in.identity.emplace_back();
+    id.name = cloud.name;
+    id.cloud = static_cast<int>(c);
+    id.world = cloud.world;
+    id.mesh = prims[cloud.members.front()].mesh;
+    id.vertices = id.welded_vertices = cloud.P.rows();
+    for (int k : cloud.members) id.primitives.emplace_back(prims[k].mesh, prims[k].primitive);
     in.parts.push_back(std::move(p));
     in.origins.push_back({-1, static_cast<int>(c)});
   }
@@ -419,37 +410,32 @@ BakeResult bake(const BakeSettings& settings, const ProgressCallback& progress) 
     check_texture_settings(settings);
   const auto t_total = Clock::now();
   BakeResult result;
-  nlohmann::json& report = result.report;
-  start_report(report, settings);
-  nlohmann::json& timing = report["seconds"];
+  BakeReport report;
 
   say("load", 0.0);
   auto t = Clock::now();
   const Input in = load_input(settings);
-  timing["load"] = seconds_since(t);
-  if (in.input_kind) report["input_kind"] = in.input_kind;
+  report.load_seconds = seconds_since(t);
+  report.input_kind = in.input_kind;
   if (in.all_clouds) check_cloud_settings(settings);
   const PartSources sources = resolve_part_sources(settings, in);
 
   // Each part once, meshes and clouds alike.
   const size_t n = in.parts.size();
   std::vector<PartBake> baked(n);
-  StageSeconds seconds;
   std::vector<Coverage> coverage;
   int two_sheets = 0, sheet_points = 0;
   double sheet_h = 0;
   bool any_cloud = false, skipped_features = false;
-  report["meshes"] = nlohmann::json::array();
   for (size_t i = 0; i < n; ++i) {
     const Part& part = in.parts[i];
     baked[i] = bake_part(settings, part, sources.sources[i], sources.path_queries[i], progress,
                          0.1 + 0.8 * i / n, 0.1 + 0.8 * (i + 1) / n);
     const PartBake& b = baked[i];
-    seconds += b.seconds;
-    coverage.push_back(b.coverage);
-    nlohmann::json entry = b.report;
-    entry.update(in.identity[i]);
-    report["meshes"].push_back(std::move(entry));
+    report.seconds += b.seconds;
+    coverage.push_back(b.report.coverage);
+    report.parts.push_back(b.report);
+    report.parts.back().identity = in.identity[i];
     if (part.kind != PartKind::cloud) continue;
     any_cloud = true;
     if (!b.solved) continue;
@@ -460,15 +446,14 @@ BakeResult bake(const BakeSettings& settings, const ProgressCallback& progress) 
   }
   if (any_cloud) {
     warn_two_sheets(settings.input, two_sheets, sheet_points, sheet_h);  // one line for all clouds
-    report["two_sheet_points"] = two_sheets;
+    report.two_sheet_points = two_sheets;
   }
   if (skipped_features)
     std::fprintf(stderr,
                  "agmap: warning: %s: --ridges and --valleys are made on the meshes only, not on "
                  "POINTS clouds\n",
                  settings.input.c_str());
-  warn_unreached(settings.input, coverage, report);
-  seconds.write(timing);
+  warn_unreached(settings.input, coverage, report.warnings);
 
   say("write", 0.9);
   t = Clock::now();
@@ -486,11 +471,12 @@ BakeResult bake(const BakeSettings& settings, const ProgressCallback& progress) 
     write_ply_output(settings, *in.ply, baked[0], in.ply_welded, files);
   } else {
     const Asset& asset = *in.asset;
-    std::vector<MeshOutputs> outputs(asset.meshes.size());
+    AssetOutputs outputs;
+    outputs.meshes.resize(asset.meshes.size());
     std::vector<std::vector<double>> distances(asset.meshes.size());
-    WriteOptions write_options;
     const auto& prims = asset.point_primitives;
-    std::vector<PointOutputs> point_outputs(prims.size());
+    std::vector<PointOutputs>& point_outputs = outputs.points;
+    point_outputs.resize(prims.size());
     for (size_t p = 0; p < prims.size(); ++p)
       point_outputs[p].point_primitive = static_cast<int>(p);
     for (size_t i = 0; i < n; ++i) {
@@ -498,8 +484,8 @@ BakeResult bake(const BakeSettings& settings, const ProgressCallback& progress) 
       const std::vector<VertexAttribute> attributes = part_attributes(baked[i]);
       if (o.mesh >= 0) {
         distances[o.mesh] = baked[i].distance;
-        outputs[o.mesh].attributes = attributes;
-        collect_curves(baked[i].curves, o.mesh, in.parts[i].name, outputs[o.mesh].curves,
+        outputs.meshes[o.mesh].attributes = attributes;
+        collect_curves(baked[i].curves, o.mesh, in.parts[i].name, outputs.meshes[o.mesh].curves,
                        curves_doc);
         continue;
       }
@@ -507,7 +493,7 @@ BakeResult bake(const BakeSettings& settings, const ProgressCallback& progress) 
       for (size_t k = 0; k < cloud.members.size(); ++k)
         point_outputs[cloud.members[k]] = primitive_outputs(asset, cloud, k, attributes);
       if (baked[i].solved && wants_curves(settings))
-        collect_cloud_curves(asset, cloud, o.cloud, baked[i].curves, write_options.point_curves,
+        collect_cloud_curves(asset, cloud, o.cloud, baked[i].curves, outputs.point_curves,
                              curves_doc);
     }
     if (!settings.dump_values.empty()) {
@@ -521,19 +507,22 @@ BakeResult bake(const BakeSettings& settings, const ProgressCallback& progress) 
     }
     if (!settings.curves_json.empty())
       files.write_text(settings.curves_json, curves_doc.dump(1) + "\n");
+    WriteOptions write_options;
     set_provenance(write_options, settings);
-    write_options.points = std::move(point_outputs);
     if (wants_texture(settings)) {
       say("texture", 0.9);
       const auto t_texture = Clock::now();
-      report["textures"] = bake_textures(settings, asset, distances, outputs, write_options, files);
-      timing["texture"] = seconds_since(t_texture);
+      report.textures = bake_textures(settings, asset, distances, outputs, write_options, files);
+      report.texture_seconds = seconds_since(t_texture);
     }
     files.write_with(settings.output, [&](const std::string& path) {
       write_asset(asset, outputs, path, write_options);
     });
   }
-  result.written = finish_report(report, settings, seconds_since(t), seconds_since(t_total), files);
+  report.write_seconds = seconds_since(t);
+  report.total_seconds = seconds_since(t_total);
+  result.report = report_json(settings, report);
+  result.written = finish_report(result.report, settings, files);
   say("done", 1.0);
   return result;
 }

@@ -32,6 +32,14 @@ std::string lower_extension(const std::string& path) {
 
 bool is_ply_path(const std::string& path) { return lower_extension(path) == ".ply"; }
 
+NeighbourhoodOptions neighbourhood_options(const BakeSettings& settings) {
+  NeighbourhoodOptions o;
+  o.sigma = settings.sigma;
+  o.target_count = settings.neighbors;
+  o.per_vertex = !settings.global_h;
+  return o;
+}
+
 CloudSolveOptions cloud_solve_options(const BakeSettings& settings) {
   CloudSolveOptions o;
   o.metric = settings.metric;
@@ -39,9 +47,7 @@ CloudSolveOptions cloud_solve_options(const BakeSettings& settings) {
   o.curvature.B = settings.B;
   o.curvature.anisotropy = settings.anisotropy;
   o.fit_curvature = settings.write_curvature;
-  o.neighbourhood.sigma = settings.sigma;
-  o.neighbourhood.target_count = settings.neighbors;
-  o.neighbourhood.per_vertex = !settings.global_h;
+  o.neighbourhood = neighbourhood_options(settings);
   o.front_chords = settings.front_chords;
   o.near_front = settings.near_front;
   return o;
@@ -55,7 +61,6 @@ CloudMap cloud_ag_map(const RowMatrixX3d& P, const RowMatrixX3d& N, const std::v
   CloudSolveOptions options = cloud_solve_options(settings);
   options.progress = solve_progress;
   CloudMap out;
-  nlohmann::json& mj = out.report;
   CloudGeometry g;
   try {
     g = cloud_geometry(P, N, options);
@@ -75,21 +80,17 @@ CloudMap cloud_ag_map(const RowMatrixX3d& P, const RowMatrixX3d& N, const std::v
   }
   out.normal = g.normal;
   out.normals_estimated = g.normals_estimated;
-  if (g.normals_estimated) {
-    mj["normals"] = "estimated";
-    mj["normal_parts"] = g.normal_parts;
-    mj["unoriented_normals"] = g.unoriented_normals;
-  } else {
-    mj["normals"] = "input";
-  }
   out.two_sheet_points = g.two_sheet_points;
-  mj["two_sheet_points"] = g.two_sheet_points;
-  nlohmann::json speed_report;
-  speed_report["metric"] = metric_name(settings.metric);
-  if (settings.metric == Metric::l1)
-    speed_report["frame_axis"] = std::string(1, "xyz"[settings.frame_axis]);
+  CloudReport& cloud = out.report.cloud.emplace();
+  cloud.normals_estimated = g.normals_estimated;
+  cloud.normal_parts = g.normal_parts;
+  cloud.unoriented_normals = g.unoriented_normals;
+  cloud.two_sheet_points = g.two_sheet_points;
+  SpeedReport& speed = out.report.speed.emplace();
+  speed.metric = settings.metric;
+  if (settings.metric == Metric::l1) speed.frame_axis = settings.frame_axis;
   if (settings.metric == Metric::curvature || settings.metric == Metric::curvature_variation)
-    report_curvature_speed(speed_report, g.speed.stats);
+    speed.curvature = g.speed.stats;
   out.curvature = g.speed.curvature;
   out.curvature_direction = g.speed.curvature_direction;
   try {
@@ -98,8 +99,8 @@ CloudMap cloud_ag_map(const RowMatrixX3d& P, const RowMatrixX3d& N, const std::v
     throw Error(name + ": " + e.what());
   }
   out.seconds.add_solve(out.map.stats);
-  mj["speed"] = speed_report;
-  report_solve(mj, out.map);
+  out.report.solve = out.map.stats;
+  set_reach(out.report, out.map.distance);
   return out;
 }
 

@@ -28,12 +28,16 @@ struct CloudMap {
   int two_sheet_points = 0;  // points whose neighbourhood spans two sheets (geometry/sheets.h)
   RowMatrixX3d curvature;    // #P x 3 k_min, k_max, 0 when the speed needed curvature (else empty)
   RowMatrixX3d curvature_direction;  // #P x 3 the direction of k_max, with `curvature`
-  nlohmann::json report;             // the per-mesh report fields (as bake's "meshes" entries)
-  StageSeconds seconds;      // neighbourhoods, normals, speed, preprocess, solve (clouds set)
+  PartReport report;     // speed, solve, cloud (normals, sheets), reached_vertices, max_distance
+  StageSeconds seconds;  // neighbourhoods, normals, speed, preprocess, solve (clouds set)
   std::vector<int> sources;  // the sources solved from: the given ones, and with --source-per-part
                              // one on every part without
   Parts parts;               // the cloud's parts (parts.h cloud_parts)
 };
+
+// Eq. (4)'s neighbourhoods as a bake's settings ask for them, meshes' and clouds': sigma,
+// neighbors, global_h.
+NeighbourhoodOptions neighbourhood_options(const BakeSettings& settings);
 
 // The cloud solve's options from a bake's settings: metric, frame_axis, B, anisotropy,
 // write_curvature, sigma, neighbors, global_h, front_chords, near_front.

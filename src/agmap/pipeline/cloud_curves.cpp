@@ -22,15 +22,15 @@ void check_cloud_curves(const BakeSettings& s) {
 
 std::vector<Curve> cloud_curves(const BakeSettings& s, const RowMatrixX3d& points,
                                 const CloudMap& cloud, const std::vector<int>& sources,
-                                const std::vector<int>& path_queries, nlohmann::json& report) {
+                                const std::vector<int>& path_queries, CurveReport& report) {
   // The triangles exist only for extraction: the map was solved on the points, and the curves'
   // points are on these triangles, whose vertices are the cloud's points.
   const CloudTriangulation tri = cloud_triangulation(points, cloud.normal);
-  nlohmann::json& t = report["triangulation"];
-  t["triangles"] = tri.surface.F.rows();
-  t["boundary_edges"] = tri.boundary_edges;
-  t["filled_holes"] = tri.filled_holes;
-  t["isolated_points"] = tri.isolated_points;
+  TriangulationReport& t = report.triangulation.emplace();
+  t.triangles = tri.surface.F.rows();
+  t.boundary_edges = tri.boundary_edges;
+  t.filled_holes = tri.filled_holes;
+  t.isolated_points = tri.isolated_points;
   SolverOptions unused;  // only ridges and valleys solve again, and clouds refuse them
   return bake_curves(s, tri.surface, cloud.map, sources, path_queries, nullptr, unused, report);
 }

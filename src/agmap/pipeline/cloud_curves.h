@@ -10,6 +10,7 @@
 #include "agmap/extract/curve.h"
 #include "agmap/io/asset.h"
 #include "agmap/pipeline/bake_points.h"
+#include "agmap/pipeline/report.h"
 #include "agmap/pipeline/settings.h"
 
 namespace agmap {
@@ -20,10 +21,10 @@ void check_cloud_curves(const BakeSettings& settings);
 
 // points: #P x 3 (the cloud `cloud` was solved on); sources and path_queries: point ids. Returns
 // the curves in the points' coordinates; `report` gets the counts per kind (as bake_curves) and
-// "triangulation": {"triangles", "boundary_edges", "filled_holes", "isolated_points"}.
+// the extraction triangulation's counts.
 std::vector<Curve> cloud_curves(const BakeSettings& settings, const RowMatrixX3d& points,
                                 const CloudMap& cloud, const std::vector<int>& sources,
-                                const std::vector<int>& path_queries, nlohmann::json& report);
+                                const std::vector<int>& path_queries, CurveReport& report);
 
 // Appends `curves` to `sets` (one CurveSet per kind, named as curves.h's curve_node_name) and to
 // the --curves-json document `doc` ({"curves": [...]}) under mesh index `mesh` and `mesh_name`.

@@ -46,22 +46,22 @@ double bbox_diagonal(const Surface& s) {
 // the bake's B settings, and curves traced back from the queries agmap chose.
 std::vector<Curve> features(const BakeSettings& s, const Surface& surface, const Curvature& curv,
                             FeatureKind kind, const SolverOptions& solver_options,
-                            nlohmann::json& report) {
+                            FeatureReport& r) {
   const FeatureSet set = feature_groups(surface, curv, kind);
-  nlohmann::json& r = report[kind == FeatureKind::ridge ? "ridges" : "valleys"];
-  r["samples"] = set.samples.size();
-  r["groups"] = set.groups.size();
-  r["mean_curvature_threshold"] = set.mean_curvature_threshold;
+  r.samples = set.samples.size();
+  r.groups = set.groups.size();
+  r.mean_curvature_threshold = set.mean_curvature_threshold;
   const std::vector<int> seeds = set.seeds();
-  r["seeds"] = seeds;
+  r.seeds = seeds;
   if (seeds.empty()) return {};
+  r.solved = true;
   CurvatureSpeedOptions options;
   options.B = s.B;
   options.anisotropy = s.anisotropy;
   CurvatureSpeedStats stats;
   const SpeedField f2 = curvature_variation_speed(surface, curv, options, &stats);
-  r["f2_gamma"] = stats.gamma;
-  r["f2_B_absolute"] = stats.B_absolute;
+  r.f2_gamma = stats.gamma;
+  r.f2_B_absolute = stats.B_absolute;
   const AGMap map = ag_map(surface, f2, seeds, solver_options);
   MapView view{&map.distance, &map.direction};
   PathOptions path_options;
@@ -69,7 +69,7 @@ std::vector<Curve> features(const BakeSettings& s, const Surface& surface, const
   // Traces from one group's queries meet at their seeds: joined there into the feature's lines.
   std::vector<Curve> curves =
       join_curves(feature_curves(surface, set, view, path_options), 1e-9 * bbox_diagonal(surface));
-  r["curves"] = curves.size();
+  r.curves = curves.size();
   return curves;
 }
 
@@ -78,14 +78,14 @@ std::vector<Curve> features(const BakeSettings& s, const Surface& surface, const
 std::vector<Curve> bake_curves(const BakeSettings& s, const Surface& surface, const AGMap& map,
                                const std::vector<int>& sources,
                                const std::vector<int>& path_queries, const Curvature* curvature,
-                               const SolverOptions& solver_options, nlohmann::json& report) {
+                               const SolverOptions& solver_options, CurveReport& report) {
   std::vector<Curve> all;
   // Per kind: its pieces (the polylines written) and their total length.
   auto take = [&](std::vector<Curve> curves, const char* name) {
-    report[name] = curves.size();
-    double length = 0;
-    for (const Curve& c : curves) length += curve_length(c);
-    report[std::string(name) + "_length"] = length;
+    CurveCount& count = report.counts.emplace_back();
+    count.kind = name;
+    count.pieces = curves.size();
+    for (const Curve& c : curves) count.length += curve_length(c);
     for (auto& c : curves) all.push_back(std::move(c));
   };
   if (s.isocontours > 0 || !s.levels.empty()) {
@@ -121,10 +121,12 @@ std::vector<Curve> bake_curves(const BakeSettings& s, const Surface& surface, co
   if (s.ridges || s.valleys) {
     if (curvature == nullptr) throw Error(s.input + ": ridges and valleys need the curvature");
     if (s.ridges)
-      take(features(s, surface, *curvature, FeatureKind::ridge, solver_options, report),
+      take(features(s, surface, *curvature, FeatureKind::ridge, solver_options,
+                    report.ridges.emplace()),
            "ridge_curves");
     if (s.valleys)
-      take(features(s, surface, *curvature, FeatureKind::valley, solver_options, report),
+      take(features(s, surface, *curvature, FeatureKind::valley, solver_options,
+                    report.valleys.emplace()),
            "valley_curves");
   }
   return all;

@@ -6,6 +6,7 @@
 
 #include "agmap/extract/curve.h"
 #include "agmap/geometry/curvature.h"
+#include "agmap/pipeline/report.h"
 #include "agmap/pipeline/settings.h"
 #include "agmap/solver/ag_map.h"
 
@@ -15,11 +16,11 @@ bool wants_curves(const BakeSettings& settings);
 
 // path_queries: welded vertices of this mesh to trace paths from (--path-from); sources: the
 // welded sources the map was solved from; curvature: needed for ridges and valleys (else null).
-// `report` receives counts per kind and the ridge/valley seeds.
+// `report` receives the pieces and length per kind and the ridge/valley seeds.
 std::vector<Curve> bake_curves(const BakeSettings& settings, const Surface& surface,
                                const AGMap& map, const std::vector<int>& sources,
                                const std::vector<int>& path_queries, const Curvature* curvature,
-                               const SolverOptions& solver_options, nlohmann::json& report);
+                               const SolverOptions& solver_options, CurveReport& report);
 
 // The glTF node each kind goes into: AG_paths, AG_isocontours, AG_offsets, AG_medial_axis,
 // AG_ridges, AG_valleys.

@@ -32,9 +32,7 @@ bool needs_curvature(const BakeSettings& s) {
 SolverOptions mesh_solver_options(const BakeSettings& s) {
   SolverOptions o;
   o.kind = s.solver;
-  o.neighbourhood.sigma = s.sigma;
-  o.neighbourhood.target_count = s.neighbors;
-  o.neighbourhood.per_vertex = !s.global_h;
+  o.neighbourhood = neighbourhood_options(s);
   o.front_chords = s.front_chords;
   o.near_front = s.near_front;
   return o;
@@ -42,13 +40,13 @@ SolverOptions mesh_solver_options(const BakeSettings& s) {
 
 // The speed of eqs. (7) and (9) or an analytic one on a mesh.
 SpeedField mesh_speed(const BakeSettings& s, const Surface& surface, const Curvature* curv,
-                      nlohmann::json& report) {
-  report["metric"] = metric_name(s.metric);
+                      SpeedReport& report) {
+  report.metric = s.metric;
   switch (s.metric) {
     case Metric::euclidean:
       return euclidean_speed(surface);
     case Metric::l1:
-      report["frame_axis"] = std::string(1, "xyz"[s.frame_axis]);
+      report.frame_axis = s.frame_axis;
       return l1_speed(surface, s.frame_axis);
     case Metric::curvature:
     case Metric::curvature_variation: {
@@ -64,7 +62,7 @@ SpeedField mesh_speed(const BakeSettings& s, const Surface& surface, const Curva
       } catch (const Error& e) {
         throw Error(s.input + ": " + e.what());
       }
-      report_curvature_speed(report, stats);
+      report.curvature = stats;
       return field;
     }
   }
@@ -88,7 +86,7 @@ void bake_mesh(const BakeSettings& settings, const Part& part, const std::vector
   const SolverOptions solver_options = mesh_solver_options(settings);
   auto t = Clock::now();
   say("speed", 0.0);
-  nlohmann::json speed_report;
+  SpeedReport& speed_report = out.report.speed.emplace();
   std::optional<Curvature> curv;
   // The TI solver's rows and the jet fit's come from one gathering (neighbourhood.h: the fit's
   // nearest 36 are a prefix of each row's search). The rows are cut by normals, the speed
@@ -118,7 +116,7 @@ void bake_mesh(const BakeSettings& settings, const Part& part, const std::vector
                        geodesic_neighbourhoods(surface, adjacency, fit_neighbourhood_options(copt)),
                        copt);
     }
-    speed_report["flipped_normals"] = curv->flipped_normals;
+    speed_report.flipped_normals = curv->flipped_normals;
   }
   const SpeedField speed = mesh_speed(settings, surface, curv ? &*curv : nullptr, speed_report);
   if (rows && speed.normal != *row_normals) {
@@ -147,18 +145,17 @@ void bake_mesh(const BakeSettings& settings, const Part& part, const std::vector
                          : ag_map(surface, speed, out.sources, solve_options);
   out.distance = map.distance;
   out.seconds.add_solve(map.stats);
-  out.report["speed"] = speed_report;
-  report_solve(out.report, map);
+  out.report.solve = map.stats;
   if (wants_curves(settings)) {
     say("curves", 0.8);
     t = Clock::now();
     out.curves = bake_curves(settings, surface, map, out.sources, path_queries,
-                             curv ? &*curv : nullptr, solver_options, out.report["curves"]);
+                             curv ? &*curv : nullptr, solver_options, out.report.curves.emplace());
     out.seconds.extract += seconds_since(t);
   }
   if (settings.direction_attribute) out.direction = map.direction;
   const Parts parts = mesh_parts(surface.F, static_cast<int>(surface.V.rows()));
-  out.coverage = map_coverage(part.label, out.distance, &parts);
+  out.report.coverage = map_coverage(part.label, out.distance, &parts);
 }
 
 // The cloud branch: Euclidean neighbourhoods and the cloud's normals (solver/cloud_ag_map.h).
@@ -189,10 +186,10 @@ void bake_cloud(const BakeSettings& settings, const Part& part, const std::vecto
     say("curves", 0.8);
     const auto t = Clock::now();
     out.curves = cloud_curves(cloud_settings, part.surface.V, c, c.sources, path_queries,
-                              out.report["curves"]);
+                              out.report.curves.emplace());
     out.seconds.extract += seconds_since(t);
   }
-  out.coverage = map_coverage(part.label, out.distance, &c.parts);
+  out.report.coverage = map_coverage(part.label, out.distance, &c.parts);
 }
 
 }  // namespace
@@ -208,13 +205,11 @@ PartBake bake_part(const BakeSettings& settings, const Part& part, const std::ve
   out.seconds.clouds = part.kind == PartKind::cloud;
   if (sources.empty() && !settings.source_per_part) {
     out.distance.assign(part.surface.V.rows(), std::numeric_limits<double>::infinity());
-    out.report["reached_vertices"] = 0;
-    out.report["max_distance"] = 0.0;
     if (part.kind == PartKind::mesh) {
       const Parts parts = mesh_parts(part.surface.F, static_cast<int>(part.surface.V.rows()));
-      out.coverage = map_coverage(part.label, out.distance, &parts);
+      out.report.coverage = map_coverage(part.label, out.distance, &parts);
     } else {
-      out.coverage =
+      out.report.coverage =
           map_coverage(part.label, out.distance, nullptr);  // no neighbourhoods, so no parts
     }
   } else if (part.kind == PartKind::mesh) {
@@ -231,14 +226,14 @@ PartBake bake_part(const BakeSettings& settings, const Part& part, const std::ve
       out.seconds.preprocess += seconds_since(t);
       bake_mesh(settings, work, to_work_ids(path_queries, order), say, out);
       to_input_order(out, order);
-      out.report["vertex_order"] = "morton";
+      out.report.morton_order = true;
     }
   } else {
     out.solved = true;
     bake_cloud(settings, part, sources, path_queries, say, out);
   }
-  out.report["sources"] = out.sources.size();
-  report_coverage(out.report, out.coverage);
+  set_reach(out.report, out.distance);
+  out.report.sources = out.sources.size();
   return out;
 }
 

@@ -4,7 +4,6 @@
 // a PLY cloud, a mesh's welded vertices with --as-points. The mesh/cloud branch is in the
 // neighbourhood and normal step only (bake_part: ag_map on the triangles, or cloud_ag_map).
 #pragma once
-#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -38,9 +37,8 @@ struct PartBake {
   RowMatrixX3d curvature_direction;  // #V x 3 the direction of k_max (--write-curvature)
   std::vector<int> sources;          // the sources solved from (with --source-per-part's)
   std::vector<Curve> curves;         // in the coordinates of V
-  nlohmann::json report;             // the report entry's measurements (speed, solve, curves)
+  PartReport report;  // the report entry (bake() adds the identity; report.coverage is Coverage)
   StageSeconds seconds;
-  Coverage coverage;
   int two_sheet_points = 0;  // clouds: geometry/sheets.h
   double h_max = 0;          // clouds: for the two-sheet warning
 };

@@ -108,14 +108,6 @@ Coverage map_coverage(const std::string& label, const std::vector<double>& dista
   return c;
 }
 
-void report_coverage(nlohmann::json& report, const Coverage& c) {
-  report["unreached_vertices"] = c.unreached;
-  if (c.parts >= 0) {
-    report["parts"] = c.parts;
-    report["parts_without_source"] = c.parts_without_source;
-  }
-}
-
 std::string unreached_warning(const std::vector<Coverage>& surfaces) {
   std::vector<const Coverage*> partial;
   int vertices = 0, unreached = 0;
@@ -142,11 +134,11 @@ std::string unreached_warning(const std::vector<Coverage>& surfaces) {
 }
 
 void warn_unreached(const std::string& file, const std::vector<Coverage>& surfaces,
-                    nlohmann::json& report) {
+                    std::vector<std::string>& warnings) {
   const std::string line = unreached_warning(surfaces);
   if (line.empty()) return;
   std::fprintf(stderr, "agmap: warning: %s: %s\n", file.c_str(), line.c_str());
-  report["warnings"].push_back(file + ": " + line);
+  warnings.push_back(file + ": " + line);
 }
 
 }  // namespace agmap

@@ -3,7 +3,6 @@
 // and the warning that says how much of a map is unreached instead of leaving it silent.
 #pragma once
 #include <Eigen/Core>
-#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
@@ -41,18 +40,14 @@ struct Coverage {
 Coverage map_coverage(const std::string& label, const std::vector<double>& distance,
                       const Parts* parts);
 
-// The report's fields of one surface: unreached_vertices, and parts, parts_without_source when
-// known.
-void report_coverage(nlohmann::json& report, const Coverage& coverage);
-
 // One line for a whole bake, empty when every vertex is reached, e.g. "7746 of 7958 vertices of
 // mesh 'Suzanne' unreached: 2 of its 3 parts have no source (--source-per-part puts one on each)".
 std::string unreached_warning(const std::vector<Coverage>& surfaces);
 
 // Prints "agmap: warning: <file>: <unreached_warning>" on stderr whatever --quiet says (a partial
-// map is a result the user must know of) and stores the line in report["warnings"]. Nothing when
-// the map reaches everything.
+// map is a result the user must know of) and appends "<file>: <line>" to `warnings` (the report's
+// "warnings"). Nothing when the map reaches everything.
 void warn_unreached(const std::string& file, const std::vector<Coverage>& surfaces,
-                    nlohmann::json& report);
+                    std::vector<std::string>& warnings);
 
 }  // namespace agmap

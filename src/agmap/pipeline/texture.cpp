@@ -132,11 +132,10 @@ std::string texture_path(const std::string& path, int mesh) {
 }
 
 json bake_textures(const BakeSettings& settings, const Asset& asset,
-                   const std::vector<std::vector<double>>& distances,
-                   std::vector<MeshOutputs>& outputs, WriteOptions& write_options,
-                   OutputFiles& files) {
+                   const std::vector<std::vector<double>>& distances, AssetOutputs& outputs,
+                   WriteOptions& write_options, OutputFiles& files) {
   check_texture_settings(settings);
-  if (distances.size() != asset.meshes.size() || outputs.size() != asset.meshes.size())
+  if (distances.size() != asset.meshes.size() || outputs.meshes.size() != asset.meshes.size())
     throw Error(settings.input + ": bake_textures: one map and one output per mesh are needed");
   json report = json::array(), extras = json::array();
   for (size_t mi = 0; mi < asset.meshes.size(); ++mi) {
@@ -217,7 +216,7 @@ json bake_textures(const BakeSettings& settings, const Asset& asset,
         if (free) break;
         ++uv_set;
       }
-      NewUVSet& nuv = outputs[mi].new_uv_set;
+      NewUVSet& nuv = outputs.meshes[mi].new_uv_set;
       nuv.set = uv_set;
       nuv.corner_uv = atlas_corner_uvs(m, tris, atlas);
       int added = 0;
@@ -281,7 +280,7 @@ json bake_textures(const BakeSettings& settings, const Asset& asset,
       et.uv_set = uv_set;
       r["embedded"] = et.name;
       ex["embedded"] = et.name;
-      write_options.textures.push_back(std::move(et));
+      outputs.textures.push_back(std::move(et));
     }
     report.push_back(r);
     extras.push_back(ex);

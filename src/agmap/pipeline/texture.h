@@ -30,14 +30,15 @@ constexpr double kIgnoredUVOverlapArea = 1e-6;
 // In: settings, the asset, per mesh the map on its welded vertices (non-finite: unreached).
 // Does, per mesh: picks the UVs (TEXCOORD_<uv_set> on every triangle primitive, inside the unit
 // square and without overlap above kIgnoredUVOverlapArea; else uv_atlas, written as
-// outputs[m].new_uv_set with the first TEXCOORD index no primitive uses), rasterises the map, adds
-// --padding gutters, writes --texture and --preview through `files` (removed if the bake fails),
-// and with --embed-texture adds a PNG of the texture and a preview material to write_options.
+// outputs.meshes[m].new_uv_set with the first TEXCOORD index no primitive uses), rasterises the
+// map, adds --padding gutters, writes --texture and --preview through `files` (removed if the bake
+// fails), and with --embed-texture adds a PNG of the texture and a preview material to
+// outputs.textures.
 // Out: a JSON array, one object per mesh (uv_set, uv_source, overlap, atlas figures, range,
 // files), also stored (without folders) in write_options.extras["textures"].
 nlohmann::json bake_textures(const BakeSettings& settings, const Asset& asset,
                              const std::vector<std::vector<double>>& distances,
-                             std::vector<MeshOutputs>& outputs, WriteOptions& write_options,
+                             AssetOutputs& outputs, WriteOptions& write_options,
                              OutputFiles& files);
 
 }  // namespace agmap
