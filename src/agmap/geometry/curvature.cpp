@@ -97,8 +97,8 @@ using Kernel = CGAL::Simple_cartesian<double>;
 }  // namespace agmap
 
 // CGAL's fill_matrix builds each Vandermonde entry x^(k-i) y^i / (i! (k-i)! p^k) from three
-// std::pow(double, int) calls, which C++11 turns into the general pow(double, double): on the
-// shared meshes that was 28% of a whole bake's samples (perf), more than half the fit. This
+// std::pow(double, int) calls, which C++11 turns into the general pow(double, double), more than
+// half the fit's time (tools/bench/README.md, "Measurements behind code choices"). This
 // specialisation (for agmap's own traits only) fills the same matrix from powers by
 // multiplication, the denominators once per column. x^0..x^2 are then bit-identical to pow's
 // (correctly rounded) values; x^3 and x^4 may differ in the last bit, far below the fit's noise.

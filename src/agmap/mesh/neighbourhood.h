@@ -5,8 +5,8 @@
 //
 // Given vertex normals, two refinements make each row a patch on which eq. (5)'s tangent-plane
 // chart is accurate (the paper's single h is set by sampling density alone, and the error of the
-// chart grows with h over the curvature radius: on the shared meshes sigma = 2 was 2-5x more
-// accurate than sigma = 4 where the surface bends, and less accurate where it is flat):
+// chart grows with h over the curvature radius: a smaller sigma is more accurate where the surface
+// bends and less where it is flat; tools/bench/README.md, "Measurements behind code choices"):
 //   - the row stops short of the nearest neighbour whose normal turns more than max_normal_angle
 //     from the centre's, so it reaches about max_normal_angle * R for curvature radius R, but
 //     never less than min_sigma spacings nor less than the vertex's longest edge (the row always

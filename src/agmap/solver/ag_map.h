@@ -98,8 +98,8 @@ struct SolverOptions {
   // ti, curvature speeds: eq. (5)'s travel time as the mean of 1 / f along the path to the front
   // point (interior nodes from the rows; march.h path_time says why) instead of 1 / f at x alone
   // (false, the paper's eq. (5)). It removes most of the f1 and f2 maps' spurious minima but
-  // costs about 1.5x the solve, which puts it over issue 14's budget of 3x the euclidean solve
-  // on the rocker arm (tools/bench/README.md), so it is off by default until it is cheaper.
+  // costs more solve time than issue 14's budget of 3x the euclidean solve allows (figures:
+  // tools/bench/README.md, "Roughness"), so it is off by default until it is cheaper.
   bool path_quadrature = false;
   // Called with the fraction of the surface's vertices accepted so far, about every 1/200 of
   // them, from the thread that solves (empty: none). For progress bars; it must not throw.

@@ -94,8 +94,9 @@ double length_scale(const Surface& surface);
 //
 // Why: the euclidean speed's frames are the vertex normals, and the solver builds rows, near
 // fronts and eq. (5)'s projections on the speed's normals. With the jet fit's normals an f1 map
-// at gamma -> 1 (a nearly constant speed) kept about 1.5x the euclidean map's spurious minima; in
-// the vertex normals' planes it has the euclidean count (tools/bench/README.md, "Curvature maps").
+// at gamma -> 1 (a nearly constant speed) kept more spurious minima than the euclidean map; in
+// the vertex normals' planes it has the euclidean count (tools/bench/README.md, "Curvature maps"
+// and "Measurements behind code choices").
 Curvature in_vertex_frames(const Surface& surface, const Curvature& curvature);
 
 // f1 (eq. 7) from the curvature of `surface`: a #V-row SpeedField with metric curvature, the
