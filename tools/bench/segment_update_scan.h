@@ -12,22 +12,19 @@
 
 namespace agmap::bench {
 
-using detail::euclidean_argmin;
 using detail::evaluate_at;
 using detail::lower_bound_on;
 using detail::SegmentUpdate;
 
-// eq. (5) for the segment whose ends project to A (x_j, value uj) and B (x_k, value uk), both
-// given as 2-D coordinates in x's tangent frame relative to x. A == B is a point update.
-// cutoff and f_top (speed_max(field, x), or any f_top >= f(x, .)) prune work that cannot matter:
-// where the bound of lower_bound_on shows g >= cutoff on [0, 1], or on the bracket the general
-// minimiser would refine, that work is skipped and the value returned is a number >= cutoff
-// (not the minimum). Below cutoff the result is exactly the unpruned one (cutoff = inf: no
-// pruning), so a caller that keeps a value only when it is below cutoff sees no difference.
-//   euclidean: g is convex; its stationary point has a closed form (below).
-//   l1: tau / f = |p1| + |p2| is convex piecewise linear; its minimum is at t = 0, 1 or a kink.
-//   others: f may make g non-convex in t, so a coarse scan finds the best bracket and a golden
-//   section search refines it.
+// eq. (5) of a curvature speed (f1 or f2) for the segment whose ends project to A (x_j, value
+// uj) and B (x_k, value uk), both given as 2-D coordinates in x's tangent frame relative to x.
+// A == B is a point update. cutoff and f_top (speed_max(field, x), or any f_top >= f(x, .)) prune
+// work that cannot matter: where the bound of lower_bound_on shows g >= cutoff on [0, 1], or on
+// the bracket the golden section would refine, that work is skipped and the value returned is a
+// number >= cutoff (not the minimum). Below cutoff the result is exactly the unpruned one
+// (cutoff = inf: no pruning). f may make g non-convex in t, so a coarse scan finds the best
+// bracket and a golden-section search refines it. Euclidean and l1 segments go to the library's
+// segment_update (scan_minimiser below): their minimisers are exact there.
 inline SegmentUpdate segment_update_scan(const SpeedField& field, int x, const double A[2],
                                          const double B[2], double uj, double uk,
                                          double cutoff = std::numeric_limits<double>::infinity(),
@@ -40,87 +37,61 @@ inline SegmentUpdate segment_update_scan(const SpeedField& field, int x, const d
     evaluate_at(field, x, A, B, uj, uk, uj < uk ? 1.0 : 0.0, best);
     return best;
   }
-  if (field.metric == Metric::euclidean) {
-    // g(t) = sqrt(q^2 + (t - t0)^2 |d|^2) + uk + t delta with t0 the foot of the perpendicular
-    // from x; g'(t) = 0 gives (t - t0) |d| = -delta q / sqrt(|d|^2 - delta^2) when |delta| < |d|.
-    // g is convex, so the stationary point clamped to [0, 1] is the minimiser; when
-    // |delta| >= |d| g is monotone with the sign of delta.
-    evaluate_at(field, x, A, B, uj, uk, euclidean_argmin(B, d1, d2, dd, uj - uk, 0.0, 1.0), best);
-    return best;
-  }
   const bool prune = cutoff < std::numeric_limits<double>::infinity();
-  if (prune) {
-    const double bound = lower_bound_on(B, d1, d2, dd, uj, uk, f_top, 0.0, 1.0);
-    if (bound >= cutoff) {
-      best.value = bound;
-      best.t = 0.5;
-      best.a1 = best.a2 = 0;
-      best.pruned = true;
-      return best;
-    }
+  const double whole = prune ? lower_bound_on(B, d1, d2, dd, uj, uk, f_top, 0.0, 1.0) : 0.0;
+  if (whole >= cutoff) {  // nothing on [0, 1] can go below cutoff
+    best.value = whole;
+    best.t = 0.5;
+    best.a1 = best.a2 = 0;
+    best.pruned = true;
+    return best;
   }
   evaluate_at(field, x, A, B, uj, uk, 0.0, best);
   evaluate_at(field, x, A, B, uj, uk, 1.0, trial);
   if (trial.value < best.value) best = trial;
-  switch (field.metric) {
-    case Metric::euclidean:
-      return best;  // handled above
-    case Metric::l1: {
-      const double kinks[2] = {d1 != 0 ? -B[0] / d1 : -1.0, d2 != 0 ? -B[1] / d2 : -1.0};
-      for (double t : kinks)
-        if (t > 0 && t < 1) {
-          evaluate_at(field, x, A, B, uj, uk, t, trial);
-          if (trial.value < best.value) best = trial;
-        }
-      return best;
-    }
-    default: {
-      constexpr int kScan = 8;
-      double lo = 0, hi = 1;
-      int best_i = best.t == 0 ? 0 : kScan;
-      for (int i = 1; i < kScan; ++i) {
-        evaluate_at(field, x, A, B, uj, uk, double(i) / kScan, trial);
-        if (trial.value < best.value) {
-          best = trial;
-          best_i = i;
-        }
-      }
-      lo = double(std::max(best_i - 1, 0)) / kScan;
-      hi = double(std::min(best_i + 1, kScan)) / kScan;
-      // The golden section only replaces best by a value below it; where the bound shows none
-      // in [lo, hi] lies below min(best, cutoff) the outcome cannot change a caller's map.
-      if (prune &&
-          lower_bound_on(B, d1, d2, dd, uj, uk, f_top, lo, hi) >= std::min(best.value, cutoff)) {
-        best.pruned = best.value >= cutoff;
-        return best;
-      }
-      // Golden section on [lo, hi]: 24 steps shrink the bracket by 0.618^24 ~ 1e-5 of 1/4;
-      // g's error at the minimum is second order in that.
-      const double r = 0.6180339887498949;
-      double c = hi - r * (hi - lo), e = lo + r * (hi - lo);
-      SegmentUpdate gc, ge;
-      evaluate_at(field, x, A, B, uj, uk, c, gc);
-      evaluate_at(field, x, A, B, uj, uk, e, ge);
-      for (int it = 0; it < 24; ++it) {
-        if (gc.value < ge.value) {
-          hi = e;
-          e = c;
-          ge = gc;
-          c = hi - r * (hi - lo);
-          evaluate_at(field, x, A, B, uj, uk, c, gc);
-        } else {
-          lo = c;
-          c = e;
-          gc = ge;
-          e = lo + r * (hi - lo);
-          evaluate_at(field, x, A, B, uj, uk, e, ge);
-        }
-      }
-      if (gc.value < best.value) best = gc;
-      if (ge.value < best.value) best = ge;
-      return best;
+  constexpr int kScan = 8;
+  int best_i = best.t == 0 ? 0 : kScan;
+  for (int i = 1; i < kScan; ++i) {
+    evaluate_at(field, x, A, B, uj, uk, double(i) / kScan, trial);
+    if (trial.value < best.value) {
+      best = trial;
+      best_i = i;
     }
   }
+  double lo = double(std::max(best_i - 1, 0)) / kScan;
+  double hi = double(std::min(best_i + 1, kScan)) / kScan;
+  // The golden section only replaces best by a value below it; where the bound shows none in
+  // [lo, hi] lies below min(best, cutoff) the outcome cannot change a caller's map.
+  if (prune &&
+      lower_bound_on(B, d1, d2, dd, uj, uk, f_top, lo, hi) >= std::min(best.value, cutoff)) {
+    best.pruned = best.value >= cutoff;
+    return best;
+  }
+  // Golden section on [lo, hi]: 24 steps shrink the bracket by 0.618^24 ~ 1e-5 of 1/4; g's error
+  // at the minimum is second order in that.
+  const double r = 0.6180339887498949;
+  double c = hi - r * (hi - lo), e = lo + r * (hi - lo);
+  SegmentUpdate gc, ge;
+  evaluate_at(field, x, A, B, uj, uk, c, gc);
+  evaluate_at(field, x, A, B, uj, uk, e, ge);
+  for (int it = 0; it < 24; ++it) {
+    if (gc.value < ge.value) {
+      hi = e;
+      e = c;
+      ge = gc;
+      c = hi - r * (hi - lo);
+      evaluate_at(field, x, A, B, uj, uk, c, gc);
+    } else {
+      lo = c;
+      c = e;
+      gc = ge;
+      e = lo + r * (hi - lo);
+      evaluate_at(field, x, A, B, uj, uk, e, ge);
+    }
+  }
+  if (gc.value < best.value) best = gc;
+  if (ge.value < best.value) best = ge;
+  return best;
 }
 
 // As SolverTuning::minimiser: the scan on the curvature speeds' segments, the library's
