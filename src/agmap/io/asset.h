@@ -154,10 +154,11 @@ struct PointCurves {
 
 // What a write adds to the asset (write_asset's outputs; WriteOptions says how it writes them).
 struct AssetOutputs {
-  std::vector<MeshOutputs> meshes;        // one per asset.meshes entry, or none
-  std::vector<PointOutputs> points;       // new accessors on POINTS primitives (glTF input only)
-  std::vector<PointCurves> point_curves;  // line nodes for POINTS clouds (glTF input only)
-  std::vector<EmbeddedTexture> textures;  // images to embed (see EmbeddedTexture)
+  // The default initialisers let a caller write {meshes} without -Wmissing-field-initializers.
+  std::vector<MeshOutputs> meshes{};        // one per asset.meshes entry, or none
+  std::vector<PointOutputs> points{};       // new accessors on POINTS primitives (glTF input only)
+  std::vector<PointCurves> point_curves{};  // line nodes for POINTS clouds (glTF input only)
+  std::vector<EmbeddedTexture> textures{};  // images to embed (see EmbeddedTexture)
 };
 
 // How write_asset writes: provenance, the unreached stand-in, the map as a TEXCOORD set.
