@@ -37,15 +37,9 @@ inline SegmentUpdate segment_update_scan(const SpeedField& field, int x, const d
     evaluate_at(field, x, A, B, uj, uk, uj < uk ? 1.0 : 0.0, best);
     return best;
   }
+  // nothing on [0, 1] can go below cutoff
+  if (detail::prune_whole_segment(B, d1, d2, dd, uj, uk, f_top, cutoff, best)) return best;
   const bool prune = cutoff < std::numeric_limits<double>::infinity();
-  const double whole = prune ? lower_bound_on(B, d1, d2, dd, uj, uk, f_top, 0.0, 1.0) : 0.0;
-  if (whole >= cutoff) {  // nothing on [0, 1] can go below cutoff
-    best.value = whole;
-    best.t = 0.5;
-    best.a1 = best.a2 = 0;
-    best.pruned = true;
-    return best;
-  }
   evaluate_at(field, x, A, B, uj, uk, 0.0, best);
   evaluate_at(field, x, A, B, uj, uk, 1.0, trial);
   if (trial.value < best.value) best = trial;

@@ -86,6 +86,25 @@ inline double lower_bound_on(const double B[2], double d1, double d2, double dd,
   return g - 1e-12 * std::abs(g);
 }
 
+// The whole-segment prune every minimiser starts with: where a lower bound on g over [0, 1]
+// (lower_bound_on) already reaches a finite cutoff, no point of the segment can matter to a
+// caller that prunes, so out gets the bound itself (>= cutoff, not the minimum), marked pruned,
+// and true is returned. The first form takes a bound already computed; the second computes it
+// from f <= f_top, only when cutoff is finite.
+inline bool prune_whole_segment(double bound, double cutoff, SegmentUpdate& out) {
+  if (!(cutoff < std::numeric_limits<double>::infinity() && bound >= cutoff)) return false;
+  out.value = bound;
+  out.t = 0.5;
+  out.a1 = out.a2 = 0;
+  out.pruned = true;
+  return true;
+}
+inline bool prune_whole_segment(const double B[2], double d1, double d2, double dd, double uj,
+                                double uk, double f_top, double cutoff, SegmentUpdate& out) {
+  return cutoff < std::numeric_limits<double>::infinity() &&
+         prune_whole_segment(lower_bound_on(B, d1, d2, dd, uj, uk, f_top, 0.0, 1.0), cutoff, out);
+}
+
 // eq. (5) for l1 on a segment whose ends project to A (x_j, value uj) and B (x_k, value uk), both
 // given as 2-D coordinates in x's tangent frame relative to x, A != B: tau / f = |p1| + |p2| is
 // convex piecewise linear, so its minimum is at t = 0, 1 or a kink. cutoff and f_top as for
@@ -95,16 +114,7 @@ inline SegmentUpdate segment_update_l1(const SpeedField& field, int x, const dou
                                        const double B[2], double uj, double uk, double cutoff,
                                        double f_top, double d1, double d2, double dd) {
   SegmentUpdate best, trial;
-  if (cutoff < std::numeric_limits<double>::infinity()) {
-    const double bound = lower_bound_on(B, d1, d2, dd, uj, uk, f_top, 0.0, 1.0);
-    if (bound >= cutoff) {
-      best.value = bound;
-      best.t = 0.5;
-      best.a1 = best.a2 = 0;
-      best.pruned = true;
-      return best;
-    }
-  }
+  if (prune_whole_segment(B, d1, d2, dd, uj, uk, f_top, cutoff, best)) return best;
   evaluate_at(field, x, A, B, uj, uk, 0.0, best);
   evaluate_at(field, x, A, B, uj, uk, 1.0, trial);
   if (trial.value < best.value) best = trial;
@@ -366,19 +376,10 @@ inline SegmentUpdate segment_update_curvature(const SpeedField& field, int x, co
                                               double cutoff, double f_top, double d1, double d2,
                                               double dd) {
   const bool prune = cutoff < std::numeric_limits<double>::infinity();
+  SegmentUpdate best;
   // Most updates are settled by the per-vertex bound alone (about 9 in 10 on spot): that test
-  // first.
-  if (prune) {
-    const double bound = lower_bound_on(B, d1, d2, dd, uj, uk, f_top, 0.0, 1.0);
-    if (bound >= cutoff) {
-      SegmentUpdate r;
-      r.value = bound;
-      r.t = 0.5;
-      r.a1 = r.a2 = 0;
-      r.pruned = true;
-      return r;
-    }
-  }
+  // first, then the same with the segment's own arc of directions (seg_top <= f_top).
+  if (prune_whole_segment(B, d1, d2, dd, uj, uk, f_top, cutoff, best)) return best;
   const CurvatureForm kf(field, x);
   const double ta = std::sqrt(A[0] * A[0] + A[1] * A[1]), tb = std::sqrt(B[0] * B[0] + B[1] * B[1]);
   const bool directions = ta > 1e-300 && tb > 1e-300;
@@ -393,14 +394,7 @@ inline SegmentUpdate segment_update_curvature(const SpeedField& field, int x, co
   };
   const double seg_top = directions ? cell_top(ub, ua, wb, wa) : f_top;
   const double seg_bound = lower_bound_on(B, d1, d2, dd, uj, uk, seg_top, 0.0, 1.0);
-  SegmentUpdate best;
-  if (prune && seg_bound >= cutoff) {
-    best.value = seg_bound;
-    best.t = 0.5;
-    best.a1 = best.a2 = 0;
-    best.pruned = true;
-    return best;
-  }
+  if (prune_whole_segment(seg_bound, cutoff, best)) return best;
   // The cuts: 0, 1, directions every kCell or less between them, the kinks.
   constexpr int kMaxCells = 16;
   constexpr double kCell = 3.14159265358979323846 / 8;
