@@ -210,85 +210,92 @@ double refine_row(const Surface& surface, const Adjacency& adj, const Refine& re
   return radius;
 }
 
-// A best-first search from `source` until the n-th settled vertex (which defines s_i) and then
-// out to the radius that s_i implies, or to `fixed_radius` when that is given. The key is the
-// straight-line distance to `source` (default) or the edge-path distance (opt.edge_paths, plain
-// Dijkstra). With the straight-line key a vertex joins the row only if the mesh connects it to
-// the source inside the ball, so other sheets that pass close by stay out, and the rows do not
-// depend on how the points are triangulated; edge paths zigzag across skinny triangles and
-// overestimate distances there, which moves s_i, h_i and the rows with the triangulation.
-// The row that a search with other options (fewer target vertices, a smaller radius) would give,
-// followed through the pops of a larger one: both searches pop the same vertices in the same
-// order (the pushes do not depend on where a search stops), so the smaller one's row is read off
-// the larger one's prefix, with its own stopping rule applied as it goes.
-struct Prefix {
+// One row of eq. (4) built from the pops of a best-first search from `source`: every settled
+// vertex joins it until the n-th (which defines s_i), and then out to the radius that s_i
+// implies, or to `fixed_radius` when that is given, or until max_count. gather() drives one for
+// its own row; a search for fewer vertices (the jet fit's 36 nearest against the solver's 64 and
+// their ball) pops the same vertices in the same order (the pushes do not depend on where a
+// search stops), so a second builder with the smaller search's options, fed the same pops, reads
+// that row off the larger search's prefix with the same rule.
+struct RowBuilder {
   const NeighbourhoodOptions* opt = nullptr;
-  Row row;
+  double fixed_radius = 0.0;
+  Row* row = nullptr;
   double limit = std::numeric_limits<double>::infinity();
   double last = 0.0, spacing = 0.0, radius = 0.0;
   int settled = 0;
   bool have_spacing = false;
-  bool stopped = false;   // its own rule ended it (a farther pop, or its cap)
-  bool complete = false;  // row, spacing and radius are final
+  bool stopped = false;  // by the radius or the cap, not by running out of vertices
 
-  void start() {
-    row.index.clear();
-    row.distance.clear();
-    limit = std::numeric_limits<double>::infinity();
+  void start(const NeighbourhoodOptions& options, double fixed, Row& out) {
+    opt = &options;
+    fixed_radius = fixed;
+    row = &out;
+    row->index.clear();
+    row->distance.clear();
+    limit = fixed_radius > 0 ? fixed_radius : std::numeric_limits<double>::infinity();
     last = spacing = radius = 0.0;
     settled = 0;
-    have_spacing = stopped = complete = false;
+    have_spacing = stopped = false;
   }
-  // One pop of the larger search, before that search's own tests: the steps of gather()'s loop
-  // with this search's options.
-  void pop(double d, int v, int source) {
-    if (stopped) return;
+  // One settled pop at distance d; false once the rule has ended the row (now or before).
+  bool pop(double d, int v, int source) {
+    if (stopped) return false;
     if (d > limit) {
       stopped = true;
-      return;
+      return false;
     }
     if (v != source) {
-      row.index.push_back(v);
-      row.distance.push_back(static_cast<float>(d));
-      if (static_cast<int>(row.index.size()) >= opt->max_count) {
+      row->index.push_back(v);
+      row->distance.push_back(static_cast<float>(d));
+      if (static_cast<int>(row->index.size()) >= opt->max_count) {
         stopped = true;
-        return;
+        return false;
       }
     }
     ++settled;
-    last = std::max(last, d);
+    last = std::max(last, d);  // best-first by straight-line distance need not be monotone
     if (!have_spacing && settled >= opt->target_count) {
+      // eq. (4): pi s_i^2 / n_i is the area per vertex near p_i.
       const double pi = 3.14159265358979323846;
       spacing = std::sqrt(pi * last * last / opt->target_count);
       have_spacing = true;
-      limit = opt->sigma * spacing;
+      if (fixed_radius <= 0) limit = opt->sigma * spacing;
+    }
+    return true;
+  }
+  // The end of the search: the spacing of a small component, the radius, nearest first.
+  void finish() {
+    const double pi = 3.14159265358979323846;
+    double reach = limit;
+    if (!have_spacing) {
+      // A component smaller than n_i vertices: its own extent is the spacing estimate.
+      spacing = settled > 1 ? std::sqrt(pi * last * last / settled) : 0.0;
+      if (fixed_radius <= 0) {
+        // Everything reachable was gathered already.
+        reach = opt->sigma * spacing;
+      }
+    }
+    radius = fixed_radius > 0 ? fixed_radius
+                              : (have_spacing ? reach : std::max(last, opt->sigma * spacing));
+    std::vector<float>& distance = row->distance;
+    if (!opt->edge_paths && !std::is_sorted(distance.begin(), distance.end())) {
+      // A vertex reached round a hole or fold arrives after farther ones: restore nearest first.
+      std::vector<std::pair<float, int>> order(row->index.size());
+      for (size_t k = 0; k < order.size(); ++k) order[k] = {distance[k], row->index[k]};
+      std::sort(order.begin(), order.end());
+      for (size_t k = 0; k < order.size(); ++k)
+        distance[k] = order[k].first, row->index[k] = order[k].second;
     }
   }
 };
 
-// gather()'s ending of a row: the spacing of a small component, the radius, nearest first.
-void finish_row(const NeighbourhoodOptions& opt, double fixed_radius, bool have_spacing,
-                int settled, double last, double limit, Row& row, double& spacing, double& radius) {
-  const double pi = 3.14159265358979323846;
-  if (!have_spacing) {
-    // A component smaller than n_i vertices: its own extent is the spacing estimate.
-    spacing = settled > 1 ? std::sqrt(pi * last * last / settled) : 0.0;
-    if (fixed_radius <= 0) {
-      // Everything reachable was gathered already.
-      limit = opt.sigma * spacing;
-    }
-  }
-  radius = fixed_radius > 0 ? fixed_radius
-                            : (have_spacing ? limit : std::max(last, opt.sigma * spacing));
-  if (!opt.edge_paths && !std::is_sorted(row.distance.begin(), row.distance.end())) {
-    // A vertex reached round a hole or fold arrives after farther ones: restore nearest first.
-    std::vector<std::pair<float, int>> order(row.index.size());
-    for (size_t k = 0; k < order.size(); ++k) order[k] = {row.distance[k], row.index[k]};
-    std::sort(order.begin(), order.end());
-    for (size_t k = 0; k < order.size(); ++k)
-      row.distance[k] = order[k].first, row.index[k] = order[k].second;
-  }
-}
+// The prefix row that gather() builds beside its own (see RowBuilder).
+struct Prefix {
+  Row row;
+  RowBuilder build;
+  bool complete = false;  // row, spacing and radius are final
+};
 
 // With sigma * sqrt(pi / n_i) < 1 the radius falls inside the n_i vertices already gathered.
 void trim_row(double radius, Row& row) {
@@ -298,8 +305,15 @@ void trim_row(double radius, Row& row) {
   }
 }
 
-// prefix: null, or a Prefix whose options keep edge_paths as `opt` does and a fixed_radius of 0;
-// on return prefix->complete says whether this search went far enough to finish its row.
+// A best-first search from `source` for its row (RowBuilder). The key is the straight-line
+// distance to `source` (default) or the edge-path distance (opt.edge_paths, plain Dijkstra). With
+// the straight-line key a vertex joins the row only if the mesh connects it to the source inside
+// the ball, so other sheets that pass close by stay out, and the rows do not depend on how the
+// points are triangulated; edge paths zigzag across skinny triangles and overestimate distances
+// there, which moves s_i, h_i and the rows with the triangulation.
+// prefix: null, or a Prefix started with options that keep edge_paths as `opt` does and a
+// fixed_radius of 0; on return prefix->complete says whether this search went far enough to
+// finish its row.
 void gather(const Surface& surface, const Adjacency& adj, Refine refine, int source,
             const NeighbourhoodOptions& opt, double fixed_radius, Scratch& scratch, Row& row,
             double& spacing, double& radius, Prefix* prefix = nullptr) {
@@ -318,41 +332,16 @@ void gather(const Surface& surface, const Adjacency& adj, Refine refine, int sou
   scratch.dist[source] = 0.0;
   scratch.touched.push_back(source);
   heap.emplace_back(0.0, source);
-  row.index.clear();
-  row.distance.clear();
-  const double pi = 3.14159265358979323846;
-  double limit = fixed_radius > 0 ? fixed_radius : std::numeric_limits<double>::infinity();
-  int settled = 0;
-  double last = 0.0;
-  bool have_spacing = false;
-  bool stopped = false;  // by the radius or the cap, not by running out of vertices
+  RowBuilder own;
+  own.start(opt, fixed_radius, row);
 
   while (!heap.empty()) {
     std::pop_heap(heap.begin(), heap.end(), later);
     const auto [d, v] = heap.back();
     heap.pop_back();
     if (d > scratch.dist[v]) continue;
-    if (prefix) prefix->pop(d, v, source);
-    if (d > limit) {
-      stopped = true;
-      break;
-    }
-    if (v != source) {
-      row.index.push_back(v);
-      row.distance.push_back(static_cast<float>(d));
-      if (static_cast<int>(row.index.size()) >= opt.max_count) {
-        stopped = true;
-        break;
-      }
-    }
-    ++settled;
-    last = std::max(last, d);  // best-first by straight-line distance need not be monotone
-    if (!have_spacing && settled >= opt.target_count) {
-      // eq. (4): pi s_i^2 / n_i is the area per vertex near p_i.
-      spacing = std::sqrt(pi * last * last / opt.target_count);
-      have_spacing = true;
-      if (fixed_radius <= 0) limit = opt.sigma * spacing;
-    }
+    if (prefix) prefix->build.pop(d, v, source);
+    if (!own.pop(d, v, source)) break;
     for (const int* w = adj.begin(v); w != adj.end(v); ++w) {
       const bool seen = scratch.dist[*w] != std::numeric_limits<double>::infinity();
       // The straight-line key of a vertex is fixed, so once seen it cannot improve: skipping the
@@ -371,15 +360,16 @@ void gather(const Surface& surface, const Adjacency& adj, Refine refine, int sou
   // The prefix's row is final when its own rule stopped it, or when this search ran out of
   // vertices (its search would have too); when this one stopped first it is not.
   if (prefix) {
-    prefix->complete = prefix->stopped || !stopped;
+    RowBuilder& p = prefix->build;
+    prefix->complete = p.stopped || !own.stopped;
     if (prefix->complete) {
-      Prefix& p = *prefix;
-      finish_row(*p.opt, 0.0, p.have_spacing, p.settled, p.last, p.limit, p.row, p.spacing,
-                 p.radius);
-      trim_row(p.radius, p.row);
+      p.finish();
+      trim_row(p.radius, *p.row);
     }
   }
-  finish_row(opt, fixed_radius, have_spacing, settled, last, limit, row, spacing, radius);
+  own.finish();
+  spacing = own.spacing;
+  radius = own.radius;
   if (refine.normals) {
     refine.edges = &scratch.edges;
     refine.edge_xy = &scratch.edge_xy;
@@ -515,10 +505,7 @@ Neighbourhoods neighbourhoods(const Surface& surface, const Adjacency& adjacency
                           Prefix* p = with_prefix ? &prefixes.local() : nullptr;
                           for (int v = r.begin(); v < r.end(); ++v) {
                             double spacing = 0, radius = 0;
-                            if (p) {
-                              p->opt = prefix_options;
-                              p->start();
-                            }
+                            if (p) p->build.start(*prefix_options, 0.0, p->row);
                             gather(surface, adjacency, fixed ? Refine{} : refine, v, options,
                                    fixed ? h : 0.0, s, rows[v - b0], spacing, radius, p);
                             if (!fixed) out.spacing[v] = spacing;
@@ -526,9 +513,9 @@ Neighbourhoods neighbourhoods(const Surface& surface, const Adjacency& adjacency
                             if (!p) continue;
                             if (!p->complete)
                               gather(surface, adjacency, Refine{}, v, *prefix_options, 0.0, s,
-                                     p->row, p->spacing, p->radius);
-                            pre.spacing[v] = p->spacing;
-                            pre.radius[v] = p->radius;
+                                     p->row, p->build.spacing, p->build.radius);
+                            pre.spacing[v] = p->build.spacing;
+                            pre.radius[v] = p->build.radius;
                             std::swap(prefix_rows[v - b0], p->row);
                           }
                         });
