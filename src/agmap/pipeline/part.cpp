@@ -69,16 +69,6 @@ SpeedField mesh_speed(const BakeSettings& s, const Surface& surface, const Curva
   throw Error(s.input + ": unknown metric");
 }
 
-// Whether every vertex with edges has a non-empty row. Given rows, the solver takes h_max and h_min
-// over non-empty rows (ag_map.h), while it takes them over vertices with edges when it gathers
-// the rows itself; they differ only where such a vertex has an empty row (the centre of a coarse
-// fan, neighbourhood.cpp add_unlisted_vertices), and then the solver gathers its own.
-bool rows_cover_edges(const Adjacency& adjacency, const Neighbourhoods& rows) {
-  for (int v = 0; v + 1 < static_cast<int>(adjacency.offsets.size()); ++v)
-    if (adjacency.count(v) > 0 && rows.count(v) == 0) return false;
-  return true;
-}
-
 // The mesh branch: neighbourhoods on the triangles, inside ag_map.
 void bake_mesh(const BakeSettings& settings, const Part& part, const std::vector<int>& path_queries,
                const std::function<void(const char*, double)>& say, PartBake& out) {
@@ -125,7 +115,6 @@ void bake_mesh(const BakeSettings& settings, const Part& part, const std::vector
     rows_seconds += seconds_since(t_rows);
   }
   row_normals.reset();
-  if (rows && !rows_cover_edges(adjacency, *rows)) rows.reset();  // the solver gathers its own
   // The rows are the solver's preprocessing, as when it gathers them itself.
   out.seconds.speed += seconds_since(t) - rows_seconds;
   out.seconds.preprocess += rows_seconds;

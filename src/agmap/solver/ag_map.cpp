@@ -96,12 +96,22 @@ void check_neighbourhoods(const Surface& surface, Neighbourhoods& nb) {
     throw Error("solver: neighbourhood near_boundary has " +
                 std::to_string(nb.near_boundary.size()) + " entries, the surface " +
                 std::to_string(nv) + " vertices");
+  // h_max and h_min by geodesic_neighbourhoods' rule (the first constructor's): over the vertices
+  // that have edges, whose row may be empty (the centre of a coarse fan: it is in its
+  // neighbours' rows instead, neighbourhood.cpp add_unlisted_vertices), and over the non-empty
+  // rows, which are all a point cloud has.
+  std::vector<unsigned char> counted(nv, 0);
+  for (int f = 0; f < surface.F.rows(); ++f)
+    for (int c = 0; c < 3; ++c) {
+      const int a = surface.F(f, c), b = surface.F(f, (c + 1) % 3);
+      if (a != b) counted[a] = counted[b] = 1;  // an edge, as vertex_adjacency counts them
+    }
   double h_max = 0, h_min = std::numeric_limits<double>::infinity();
   for (long v = 0; v < nv; ++v) {
     if (!(nb.radius[v] >= 0) || !std::isfinite(nb.radius[v]))
       throw Error("solver: neighbourhood radius of vertex " + std::to_string(v) +
                   " is not a finite non-negative number");
-    if (nb.count(int(v)) == 0) continue;
+    if (nb.count(int(v)) == 0 && !counted[v]) continue;
     h_max = std::max(h_max, nb.radius[v]);
     h_min = std::min(h_min, nb.radius[v]);
   }

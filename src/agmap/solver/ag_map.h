@@ -159,7 +159,9 @@ struct AGMap {
 //     checked: the march only relies on rows being the vertices within radius[v]);
 //   radius: #V, radius[v] >= 0 the radius row v was gathered to (it sets the near-front radius
 //     gamma * radius[v]). Left empty, it is filled with each row's largest straight-line
-//     distance; h_max / h_min are recomputed from it over non-empty rows;
+//     distance; h_max / h_min are recomputed from it over the vertices with edges and the
+//     non-empty rows (geodesic_neighbourhoods' rule, so its rows give what the first constructor
+//     gets);
 //   distance and spacing: not read.
 // Neighbourhoods should be symmetric-ish balls (all vertices within a radius); asymmetric k-NN
 // rows work but may leave pockets the fallback accepts (SolveStats::fallback_accepts).
