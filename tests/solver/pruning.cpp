@@ -48,6 +48,8 @@ void check_same_maps(const Surface& s, const SpeedField& f, SolverKind kind,
   CHECK(a.direction == b.direction);
   CHECK(a.stats.pruned_updates > 0);
   CHECK(b.stats.pruned_updates == 0);
+  CHECK(b.stats.rejected_updates == 0);
+  CHECK(a.stats.rejected_updates <= a.stats.pruned_updates);
   CHECK(a.stats.updates <= b.stats.updates);
 }
 
@@ -116,4 +118,31 @@ TEST_CASE("ag_map: pruning leaves curvature maps unchanged on a torus and a sphe
   check_same_maps(s, fs, SolverKind::ti, {3});
   const SpeedField fl = l1_speed(t, 2);
   check_same_maps(t, fl, SolverKind::ti, {5});
+}
+
+TEST_CASE("ti: the plain-projection bound (cannot_lower) rejects updates and changes no map") {
+  // On a torus the rescaled projection stretches segments near v's normal (a 3-D length bound
+  // failed here); the bound works on the plain projection. Against the unpruned solve, bit for
+  // bit, with every tangent projection, f1 and f2, and it did reject a good share of the updates
+  // before any rescaled projection. Measured (torus 48x16, source 0): 25.8% / 28.2% of the
+  // updates (f1 / f2) with arc_length, 26.8% / 28.4% chord_length, 27.5% / 30.3% orthogonal.
+  // A bound twice too strong (4 D^2 against need^2 in cannot_lower) fails here and above.
+  const Surface t = torus(48, 16);
+  const Curvature k = curvature(t);
+  const SpeedField f1 = curvature_speed(t, k), f2 = curvature_variation_speed(t, k);
+  for (const TangentProjection projection :
+       {TangentProjection::arc_length, TangentProjection::chord_length,
+        TangentProjection::orthogonal})
+    for (const SpeedField* f : {&f1, &f2}) {
+      SolverOptions on, off;
+      on.detail.projection = off.detail.projection = projection;
+      off.detail.prune = false;
+      const AGMap a = ag_map(t, *f, {0}, on), b = ag_map(t, *f, {0}, off);
+      REQUIRE(a.distance == b.distance);
+      REQUIRE(a.source_label == b.source_label);
+      CHECK(a.direction == b.direction);
+      CHECK(a.stats.updates == b.stats.updates);
+      CHECK(b.stats.rejected_updates == 0);
+      CHECK(a.stats.rejected_updates > a.stats.updates / 5);
+    }
 }

@@ -129,6 +129,9 @@ struct SolveStats {
   double mean_chords = 0;          // ti: front chords applied per acceptance (front_chords.h)
   long long fallback_accepts = 0;  // ti: vertices accepted with a tentative time that no
                                    // live candidate set held (pockets where fronts met)
+  long long rejected_updates = 0;  // ti: of pruned_updates, those settled before any rescaled
+                                   // projection by the plain-projection bound (ti.cpp
+                                   // cannot_lower)
 };
 
 struct AGMap {

@@ -139,6 +139,7 @@ struct TiMarch : March {
   std::vector<double> xyz;   // positions of `outer`, contiguous
   std::vector<int> touched;  // vertices with a finite u that are not yet accepted (fallback)
   long long fallback = 0, candidate_total = 0, region_total = 0, accepted = 0, chord_total = 0;
+  long long rejected = 0;      // updates settled by cannot_lower
   bool short_segments = true;  // SolverOptions::short_segments
   double chord_min_cos = -1;   // cos of FrontChordOptions::max_normal_angle (-1: any v)
   double candidate_reach =
@@ -393,6 +394,43 @@ struct TiMarch : March {
     }
   }
 
+  // Whether eq. (5) at v through the segment x y (y == x: x's point update) provably cannot
+  // lower u[v], decided from P, x's plain projection to v's plane (project_plane), before the
+  // rescaled projections and segment_update's own bound are computed; such an update is counted
+  // as one settled by a bound (updates, pruned, nf_count), as segment_update's first test would.
+  // Why it is safe under every TangentProjection: project() is the plain projection Pi (the
+  // linear map onto v's frame) times a factor s >= 1 (chord over projected length, times an arc
+  // factor >= 1), so with A = s_x Pi(x - v) and B = s_y Pi(y - v) every front point is
+  // p(t) = t A + (1 - t) B = c Pi(q), c = t s_x + (1 - t) s_y >= 1 and q = lam (x - v) +
+  // (1 - lam) (y - v) for lam = t s_x / c in [0, 1]: a positive multiple (>= 1) of a point of
+  // the plain projected segment. Hence |p(t)| >= D, the distance from v (the origin) to the
+  // segment [Pi(x - v), Pi(y - v)], however far s stretches the segment near v's normal (the
+  // reason no 3-D bound is used, above). segment_update's values are g(t) = |p(t)| / f(v, a) +
+  // t u_x + (1 - t) u_y at the t it evaluates, with f <= f_top[v], so each is at least
+  // min(u_x, u_y) + D / f_top[v]; where that is >= u[v] no value can be kept. The margins
+  // (1e-12 relative on u, 1e-12 of the squared end lengths on D^2) cover rounding: s and the
+  // products are computed to a few ulps, so they only lose a few rejections at the edge.
+  bool cannot_lower(int v, int x, int y, const double P[2]) {
+    if (!prune) return false;
+    const double need = (u[v] * (1 + 1e-12) - std::min(u[x], u[y])) * f_top[v];
+    if (!(need > 0)) return need <= 0 && settle(v);  // every value >= min(u_x, u_y) >= u[v]
+    double Q[2] = {P[0], P[1]};
+    if (y != x) project_plane(v, y, Q);
+    const double d0 = P[0] - Q[0], d1 = P[1] - Q[1], dd = d0 * d0 + d1 * d1;
+    const double t = dd > 0 ? std::clamp(-(Q[0] * d0 + Q[1] * d1) / dd, 0.0, 1.0) : 0.0;
+    const double q0 = Q[0] + t * d0, q1 = Q[1] + t * d1;
+    const double D2 =
+        q0 * q0 + q1 * q1 - 1e-12 * (P[0] * P[0] + P[1] * P[1] + Q[0] * Q[0] + Q[1] * Q[1]);
+    return D2 >= need * need && settle(v);
+  }
+  bool settle(int v) {
+    ++updates;
+    ++pruned;
+    ++nf_count[v];
+    ++rejected;
+    return true;
+  }
+
   // Accept x (Algorithm 1, steps 7-9): split the nearest live AF segment whose candidate set
   // holds x into x x_j and x x_k, drop C_jk, add C_xj and C_xk, and re-evaluate eq. (5) with the
   // new segments on the vertices they can reach.
@@ -504,7 +542,8 @@ struct TiMarch : March {
     // No chord bound here: on curved surfaces the projection to v's plane can stretch the
     // segment x x_j far beyond 2 |x_j - x| (vectors near v's normal), so a bound from 3-D
     // lengths alone wrongly skipped updates (tests/solver/pruning.cpp caught it on a torus).
-    // segment_update's speed_max bound works on the projected segment itself.
+    // segment_update's speed_max bound works on the projected segment itself, and so does
+    // cannot_lower below, on the plain projection, before the rescaled one is made.
     auto evaluate = [&](int v, bool with_chords) {
       const double before = u[v];
       bool better = false;
@@ -513,20 +552,27 @@ struct TiMarch : March {
       // reach round a reflex corner (candidates of the new segments come from x_j's row too).
       const bool vx = sees(v, x);
       if (!vx) return;
-      double X[2];  // x in v's plane, shared by all of x's segments
-      project(v, x, X);
+      double P[2];  // x in v's plane, plain (cannot_lower)
+      project_plane(v, x, P);
+      double X[2];  // x in v's plane, rescaled (project), shared by all of x's segments
+      bool projected = false;
+      auto update = [&](int y) {
+        if (cannot_lower(v, x, y, P)) return false;
+        if (!projected) project(v, x, X), projected = true;
+        return improve_from(v, x, X, y);
+      };
       if (point) {
-        better = improve_from(v, x, X, x);
+        better = update(x);
       } else {
         const bool u0 = usable[0] && sees(v, pairs[0][1]);
         const bool u1 = !same && usable[1] && sees(v, pairs[1][1]);
-        if (!u0 || (!same && !u1)) better = improve_from(v, x, X, x);
-        if (u0) better = improve_from(v, x, X, pairs[0][1]) || better;
-        if (u1) better = improve_from(v, x, X, pairs[1][1]) || better;
+        if (!u0 || (!same && !u1)) better = update(x);
+        if (u0) better = update(pairs[0][1]) || better;
+        if (u1) better = update(pairs[1][1]) || better;
       }
       if (with_chords)
         for (int y : live_chords)
-          if (sees(v, y)) better = improve_from(v, x, X, y) || better;
+          if (sees(v, y)) better = update(y) || better;
       if (better) {
         note_finite(v, before);
         if (state[v] == kConsidered) push(v);
@@ -650,6 +696,7 @@ void march_ti(const Surface& surface, const SpeedField& field, const Neighbourho
     out.stats.mean_near_front_gamma = sum / double(m.nf_gamma.size());
   }
   m.finish(out);
+  out.stats.rejected_updates = m.rejected;
 }
 
 }  // namespace agmap::detail
