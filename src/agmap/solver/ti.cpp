@@ -133,6 +133,9 @@ struct TiMarch : March {
   std::vector<int> cand_count;  // live candidate sets holding the vertex: Considered iff > 0
   std::vector<int> stamp;       // scratch marks, compared with `epoch`
   int epoch = 0;
+  std::vector<unsigned char> walk_mark;  // collect_region's walk, compared with walk_epoch
+  unsigned char walk_epoch = 0;
+  std::vector<int> evaluated_in;  // the acceptance (`accepted`) whose region held the vertex
   // scratch, reused so the inner loop allocates nothing once warm
   std::vector<int> region, gathered, new_cands, live_chords;
   std::vector<std::pair<double, int>> outer;
@@ -159,7 +162,9 @@ struct TiMarch : March {
         gamma(g),
         head(this->n, -1),
         cand_count(this->n, 0),
-        stamp(this->n, 0) {
+        stamp(this->n, 0),
+        walk_mark(this->n, 0),
+        evaluated_in(this->n, -1) {
     // A mesh's geodesics run over its polyhedron, a cloud's over the smooth surface it samples.
     if (s.F.rows() > 0 && nb.spacing.size() == size_t(this->n)) spacing = nb.spacing.data();
   }
@@ -374,12 +379,23 @@ struct TiMarch : March {
     if (g_walk > 1 + 1e-12) {
       const double r2 = g_walk * g_walk * reach2;
       const double* N = field->normal.data();
+      // The walk reads a mark of every member of every row it passes (most of its time, for
+      // about 35 row members per region vertex): bytes, not `stamp`'s ints, so that the marks of
+      // a whole mesh stay in cache. Only x's row keeps `stamp` (accept() reads it for the row).
+      if (++walk_epoch == 0) {
+        std::fill(walk_mark.begin(), walk_mark.end(), 0);
+        walk_epoch = 1;
+      }
+      const unsigned char wep = walk_epoch;
+      unsigned char* mark = walk_mark.data();
+      mark[x] = wep;
+      for (const int* p = nb.begin(x); p != nb.end(x); ++p) mark[*p] = wep;
       gathered.assign(nb.begin(x), nb.end(x));
       for (size_t i = 0; i < gathered.size(); ++i) {
         const int q = gathered[i];
         for (const int* p = nb.begin(q); p != nb.end(q); ++p) {
-          if (stamp[*p] == ep) continue;
-          stamp[*p] = ep;
+          if (mark[*p] == wep) continue;
+          mark[*p] = wep;
           if (dist2(*p, x) > r2) continue;
           if (N[3 * *p] * N[3 * x] + N[3 * *p + 1] * N[3 * x + 1] + N[3 * *p + 2] * N[3 * x + 2] <
               near_front_min_cos)
@@ -585,6 +601,7 @@ struct TiMarch : March {
     // the curvature (isotropic speeds) keep v near enough; there the test is off: it made spot's
     // euclidean map worse (tools/bench/README.md).
     const double* N = field->normal.data();
+    for (int v : region) evaluated_in[v] = int(accepted);
     for (int v : region)
       evaluate(v, !live_chords.empty() && N[3 * v] * N[3 * x] + N[3 * v + 1] * N[3 * x + 1] +
                                                   N[3 * v + 2] * N[3 * x + 2] >=
@@ -599,7 +616,13 @@ struct TiMarch : March {
     for (int v : new_cands) {
       if (stamp[v] != ep) {  // a neighbour of x_j or x_k beyond x's region: evaluate it too
         stamp[v] = ep;
-        evaluate(v, false);
+        // add_segment's own marks overwrite the region's, so this also meets vertices of the
+        // region (98% of these evaluations on the bunny): those are skipped, as evaluating them
+        // again can change nothing. The same segments (without the chords), the same u of x and
+        // the segment ends, and u[v] is now at most every value below its cutoff that each of
+        // them gave (segment_update is exact below the cutoff; path_time is a function of the
+        // segment and the minimiser's result), so none of them can give a value below it.
+        if (evaluated_in[v] != int(accepted)) evaluate(v, false);
       }
       if (state[v] == kFar && cand_count[v] > 0) {
         state[v] = kConsidered;
