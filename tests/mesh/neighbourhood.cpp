@@ -1,5 +1,6 @@
 #include "agmap/mesh/neighbourhood.h"
 
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
 
@@ -79,21 +80,6 @@ void require_same(const Neighbourhoods& a, const Neighbourhoods& b) {
   REQUIRE(a.h_min == b.h_min);
 }
 
-// A disc whose centre's edges are all longer than its finely divided rim's rows reach: the centre
-// is in no row but its own, so the rows gain it through add_unlisted_vertices.
-Surface coarse_fan(int rim) {
-  Surface s;
-  s.V.resize(rim + 1, 3);
-  s.V.row(0) << 0, 0, 0;
-  for (int k = 0; k < rim; ++k) {
-    const double t = 2 * M_PI * k / rim;
-    s.V.row(k + 1) << std::cos(t), std::sin(t), 0;
-  }
-  s.F.resize(rim, 3);
-  for (int k = 0; k < rim; ++k) s.F.row(k) << 0, k + 1, (k + 1) % rim + 1;
-  return s;
-}
-
 }  // namespace
 
 TEST_CASE("geodesic_neighbourhoods: prefix rows read off the same searches equal their own") {
@@ -163,6 +149,31 @@ TEST_CASE("geodesic_neighbourhoods: prefix rows read off the same searches equal
       // Not vacuous: the prefix rows are real rows, and other than the larger ones.
       REQUIRE(alone.index.size() > 0);
       if (c.rows.max_count > 12 && s.V.rows() > 100) REQUIRE(alone.index != both.index);
+    }
+  }
+}
+
+TEST_CASE("geodesic_neighbourhoods: the centre of a coarse fan has its one-ring as its row") {
+  // 400 rim vertices 1 from the centre, 2 pi / 400 = 0.0157 apart: the centre's 64 nearest are
+  // all at distance 1, so eq. (4) gives it h = 4 sqrt(pi / 64) = 0.886 < 1 and an empty ball
+  // (main 892a091: an empty row, so a source there reached nothing). Its row must be the whole
+  // rim, its radius the rim's distance; the rim rows hold the centre.
+  const Surface fan = coarse_fan(400);
+  const Adjacency adj = vertex_adjacency(fan);
+  const RowMatrixX3d normals = vertex_normals(fan);
+  for (bool per_vertex : {true, false}) {
+    INFO((per_vertex ? "per-vertex h" : "global h"));
+    NeighbourhoodOptions o;
+    o.per_vertex = per_vertex;
+    const Neighbourhoods nb = geodesic_neighbourhoods(fan, adj, o, &normals);
+    REQUIRE(nb.count(0) == 400);
+    std::vector<int> row(nb.begin(0), nb.end(0));
+    std::sort(row.begin(), row.end());
+    for (int k = 0; k < 400; ++k) REQUIRE(row[k] == k + 1);
+    CHECK(nb.radius[0] == Approx(1.0).epsilon(1e-12));
+    for (int v = 1; v <= 400; ++v) {
+      REQUIRE(nb.count(v) > 0);
+      REQUIRE(std::find(nb.begin(v), nb.end(v), 0) != nb.end(v));
     }
   }
 }

@@ -216,7 +216,7 @@ TEST_CASE(
   // A finely divided tube (48 around, 40 rows) closed at z = 1 by a fan from one centre vertex,
   // like the CesiumMilkTruck's wheel hubs: the centre's edges (the radius, 1) are longer than the
   // rim vertices' eq. (4) radii (about 4 rim spacings, 0.5), so no accepted vertex's row held the
-  // centre and it stayed at infinity (mesh/neighbourhood.cpp add_unlisted_vertices).
+  // centre and it stayed at infinity (mesh/neighbourhood.cpp join_coarse_fans).
   Surface tube = cylinder(48, 40, 1.0, 1.0);
   const int rim0 = 40 * 48, centre = int(tube.V.rows());
   Surface s;
@@ -231,6 +231,51 @@ TEST_CASE(
   // Geodesic: straight up the tube (1), then across the flat cap to its centre (1).
   CHECK(m.distance[centre] == Approx(2.0).epsilon(0.02));
   for (int v = 0; v < centre; ++v) REQUIRE(std::isfinite(m.distance[v]));
+}
+
+TEST_CASE("ag_map ti: a source at the centre of a coarse fan reaches the fan and fronts cross it") {
+  // A flat disc of 400 long triangles round one centre vertex (radius 1, rim spacing 0.0157):
+  // the centre's eq. (4) ball holds no vertex (h = 0.886 < 1). On main 892a091 a source there
+  // reached 0 of the 400 rim vertices, with no error, and from a rim vertex the euclidean map went
+  // round the rim (the opposite vertex at 3.16, about pi) instead of across the disc (2).
+  // Exact on the flat disc: u = 1 on the rim from the centre; from rim vertex 0 the straight chord
+  // 2 sin(theta / 2) (the disc is convex), 1 at the centre.
+  const int rim = 400;
+  const Surface s = coarse_fan(rim);
+  const SpeedField f = euclidean_speed(s);
+  for (bool global_h : {false, true}) {
+    INFO((global_h ? "global h" : "per-vertex h"));
+    SolverOptions o;
+    o.neighbourhood.per_vertex = !global_h;
+    const AGMap centre = ag_map(s, f, {0}, o);
+    for (int v = 1; v <= rim; ++v) {
+      REQUIRE(std::isfinite(centre.distance[v]));
+      REQUIRE(centre.distance[v] == Approx(1.0).epsilon(1e-9));  // the point update |v - c|
+    }
+    CHECK(centre.stats.fallback_accepts == 0);
+    const AGMap edge = ag_map(s, f, {1}, o);
+    REQUIRE(std::isfinite(edge.distance[0]));
+    CHECK(edge.distance[0] == Approx(1.0).epsilon(1e-9));
+    // Bounds: nothing shorter than the straight chord, nothing longer than the best path through
+    // vertices (the rim polygon, or via the centre: 2), which point updates along rows always give.
+    // A TI map routes through vertices and segments only, and the disc has none inside, so its
+    // excess over the chord is at most max over theta of min(theta, 2) - 2 sin(theta / 2) = 0.317
+    // (theta = 2); measured 0.307 (per-vertex h), 0.279 (global h). main 892a091: 1.16 at the
+    // opposite vertex (round the rim).
+    double worst = 0;
+    for (int k = 0; k < rim; ++k) {
+      const double exact = 2 * std::sin(M_PI * k / rim);
+      const double polygon = std::min(k, rim - k) * 2 * std::sin(M_PI / rim);
+      const double u = edge.distance[k + 1];
+      REQUIRE(std::isfinite(u));
+      REQUIRE(u >= exact - 1e-9);
+      REQUIRE(u <= std::min(polygon, 2.0) + 1e-9);
+      worst = std::max(worst, u - exact);
+    }
+    INFO("largest excess over the chord " << worst);
+    CHECK(edge.distance[rim / 2 + 1] == Approx(2.0).epsilon(1e-6));
+    CHECK(worst < 0.317);
+  }
 }
 
 TEST_CASE(

@@ -382,22 +382,34 @@ void gather(const Surface& surface, const Adjacency& adj, Refine refine, int sou
   scratch.touched.clear();
 }
 
-// A vertex whose edges are all longer than its neighbours' radii (the centre of a coarse fan on a
-// finely divided rim, like the CesiumMilkTruck's wheel hubs) is in no row but its own, and the
-// march, which updates the rows of accepted vertices, never reaches it. Such a vertex joins the
-// rows of its mesh neighbours. Only those vertices: a one-ring floor on every row would let the
-// long edges of skinny triangles widen the rows and undo the triangulation invariance.
-void add_unlisted_vertices(const Surface& surface, const Adjacency& adjacency, Neighbourhoods& nb,
-                           bool keep_distance) {
+// A vertex whose edges are all longer than the rows around it reach (the centre of a coarse fan on
+// a finely divided rim, like the CesiumMilkTruck's wheel hubs) is in no row but its own, and its
+// own eq. (4) ball, a few rim spacings, holds no vertex either. The march updates the rows of
+// accepted vertices, so without both repairs below it never reaches such a vertex, and a
+// source there, or a front arriving there, reaches nothing beyond it (a source at the centre of
+// a 400-triangle fan reached 0 of its 400 rim vertices; from a rim vertex the euclidean map went
+// round the rim, pi, where the geodesic crosses the fan, 2):
+//   - a vertex in no row joins the rows of its mesh neighbours;
+//   - a vertex with edges and an empty row gets its mesh neighbours as its row.
+// Rows that grow reach their new members (radius). Only those vertices: a one-ring floor on every
+// row would let the long edges of skinny triangles widen the rows and undo the triangulation
+// invariance.
+void join_coarse_fans(const Surface& surface, const Adjacency& adjacency, Neighbourhoods& nb,
+                      bool keep_distance) {
   const int nv = static_cast<int>(nb.offsets.size()) - 1;
   std::vector<unsigned char> listed(nv, 0);
   for (int v : nb.index) listed[v] = 1;
   std::vector<std::pair<int, int>> extra;  // (row, vertex)
-  for (int v = 0; v < nv; ++v)
+  for (int v = 0; v < nv; ++v) {
     if (!listed[v])
       for (const int* w = adjacency.begin(v); w != adjacency.end(v); ++w) extra.emplace_back(*w, v);
+    if (nb.count(v) == 0)
+      for (const int* w = adjacency.begin(v); w != adjacency.end(v); ++w) extra.emplace_back(v, *w);
+  }
   if (extra.empty()) return;
   std::sort(extra.begin(), extra.end());
+  // An unlisted vertex next to an empty row is both a new member and a new row's.
+  extra.erase(std::unique(extra.begin(), extra.end()), extra.end());
   std::vector<int> offsets(size_t(nv) + 1, 0), index;
   std::vector<float> distance;
   index.reserve(nb.index.size() + extra.size());
@@ -548,9 +560,9 @@ Neighbourhoods neighbourhoods(const Surface& surface, const Adjacency& adjacency
     }
   };
   pass(false, 0.0, options.per_vertex);
-  if (options.per_vertex) add_unlisted_vertices(surface, adjacency, out, options.keep_distance);
+  if (options.per_vertex) join_coarse_fans(surface, adjacency, out, options.keep_distance);
   if (prefix_out) {
-    add_unlisted_vertices(surface, adjacency, pre, prefix_options->keep_distance);
+    join_coarse_fans(surface, adjacency, pre, prefix_options->keep_distance);
     radius_range(adjacency, pre);
   }
   if (!boundary.empty()) {
@@ -565,6 +577,7 @@ Neighbourhoods neighbourhoods(const Surface& surface, const Adjacency& adjacency
   if (!options.per_vertex) {
     if (out.h_max > 0) {
       pass(true, out.h_max, true);
+      join_coarse_fans(surface, adjacency, out, options.keep_distance);
     } else {
       out.offsets.assign(nv + 1, 0);  // no edges anywhere: every row is empty
     }

@@ -57,7 +57,10 @@ struct Neighbourhoods {
 };
 
 // Rows are computed in parallel; the result does not depend on the number of threads.
-// Isolated vertices get empty rows and radius 0. normals: #V x 3 unit vertex normals for the
+// Isolated vertices get empty rows and radius 0. A vertex with edges never has an empty row, and
+// is in some other vertex's row: where its own ball (or every ball around it) holds no vertex,
+// as at the centre of a coarse fan, its mesh neighbours stand in (neighbourhood.cpp
+// join_coarse_fans). normals: #V x 3 unit vertex normals for the
 // refinements above, or null for plain eq. (4) balls. With the paper's global h (per_vertex false)
 // the refinements are not applied: that mode reproduces the paper.
 Neighbourhoods geodesic_neighbourhoods(const Surface& surface, const Adjacency& adjacency,

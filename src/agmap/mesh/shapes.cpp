@@ -144,4 +144,18 @@ Surface torus(int major_segments, int minor_segments, double R, double r) {
   return from_vectors(v, f);
 }
 
+Surface coarse_fan(int rim, double radius) {
+  if (rim < 3) throw Error("coarse_fan: needs at least 3 rim vertices");
+  Surface s;
+  s.V.resize(rim + 1, 3);
+  s.V.row(0) << 0, 0, 0;
+  for (int k = 0; k < rim; ++k) {
+    const double t = 2 * M_PI * k / rim;
+    s.V.row(k + 1) << radius * std::cos(t), radius * std::sin(t), 0;
+  }
+  s.F.resize(rim, 3);
+  for (int k = 0; k < rim; ++k) s.F.row(k) << 0, k + 1, (k + 1) % rim + 1;
+  return s;
+}
+
 }  // namespace agmap

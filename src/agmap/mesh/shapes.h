@@ -15,5 +15,9 @@ Surface uv_sphere(int rings, int segments, double radius = 1.0);
 Surface cylinder(int segments, int rows, double radius = 1.0, double length = 1.0);
 // Torus around the z axis: tube radius r, centre-line radius R.
 Surface torus(int major_segments, int minor_segments, double R = 1.0, double r = 0.25);
+// Flat disc in z = 0 of `rim` triangles round one centre vertex (vertex 0, at the origin); rim
+// vertex k + 1 at angle 2 pi k / rim. With a fine rim the centre's edges are far longer than
+// the rim's spacing (a wheel hub's fan).
+Surface coarse_fan(int rim, double radius = 1.0);
 
 }  // namespace agmap

@@ -97,9 +97,8 @@ void check_neighbourhoods(const Surface& surface, Neighbourhoods& nb) {
                 std::to_string(nb.near_boundary.size()) + " entries, the surface " +
                 std::to_string(nv) + " vertices");
   // h_max and h_min by geodesic_neighbourhoods' rule (the first constructor's): over the vertices
-  // that have edges, whose row may be empty (the centre of a coarse fan: it is in its
-  // neighbours' rows instead, neighbourhood.cpp add_unlisted_vertices), and over the non-empty
-  // rows, which are all a point cloud has.
+  // that have edges (a given row may still be empty there) and over the non-empty rows, which are
+  // all a point cloud has.
   std::vector<unsigned char> counted(nv, 0);
   for (int f = 0; f < surface.F.rows(); ++f)
     for (int c = 0; c < 3; ++c) {
