@@ -365,6 +365,7 @@ struct TiMarch : March {
   // anisotropy, made them (tools/bench/README.md, "Curvature maps (issue 14)").
   // Beyond the normal limit a characteristic is relayed by the vertices in between, as it is on
   // any curved patch: the sphere and cylinder closed forms stay within their tolerances.
+  static constexpr size_t kWalkAhead = 4;
   void collect_region(int x) {
     region.clear();
     const int ep = next_epoch();
@@ -393,6 +394,10 @@ struct TiMarch : March {
       gathered.assign(nb.begin(x), nb.end(x));
       for (size_t i = 0; i < gathered.size(); ++i) {
         const int q = gathered[i];
+        // The rows of a mesh are megabytes, and each row is read once per walk that passes it:
+        // fetch a few rows ahead of the scan.
+        if (i + kWalkAhead < gathered.size())
+          __builtin_prefetch(nb.begin(gathered[i + kWalkAhead]));
         for (const int* p = nb.begin(q); p != nb.end(q); ++p) {
           if (mark[*p] == wep) continue;
           mark[*p] = wep;
@@ -401,10 +406,16 @@ struct TiMarch : March {
               near_front_min_cos)
             continue;
           gathered.push_back(*p);
+          __builtin_prefetch(&nb.offsets[*p]);
           // Local bound: x*'s segments are in v's near front only within v's own radius.
           if (state[*p] != kAccepted &&
-              (nf_gamma.empty() || dist2(*p, x) <= nf_gamma[*p] * nf_gamma[*p] * reach2))
+              (nf_gamma.empty() || dist2(*p, x) <= nf_gamma[*p] * nf_gamma[*p] * reach2)) {
             region.push_back(*p);
+            __builtin_prefetch(e1 + 3 * size_t(*p));
+            __builtin_prefetch(e2 + 3 * size_t(*p));
+            __builtin_prefetch(&u[*p]);
+            __builtin_prefetch(&f_top[*p]);
+          }
         }
       }
     }
