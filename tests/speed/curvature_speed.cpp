@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "agmap/error.h"
+#include "agmap/mesh/normals.h"
 #include "agmap/mesh/shapes.h"
 
 using namespace agmap;
@@ -237,4 +238,43 @@ TEST_CASE("curvature_variation_speed: on a sphere C is the fit's noise and gamma
   // Bad floors are refused.
   opt.variation_noise_floor = -1;
   CHECK_THROWS_WITH(curvature_variation_speed(s, k, opt), Catch::Contains("noise floor"));
+}
+
+TEST_CASE("curvature_speed: the vertex normals given are the ones the field uses") {
+  // A bake computes the vertex normals once (its rows are cut by them) and passes them in: that
+  // form must equal the one that computes them, and must really read the normals given (here the
+  // torus's flipped inward: the field's normals follow them).
+  const Surface s = torus(48, 16);
+  const Curvature k = curvature(s);
+  const RowMatrixX3d normals = vertex_normals(s);
+  for (bool variation : {false, true}) {
+    INFO((variation ? "f2" : "f1"));
+    auto make = [&](const RowMatrixX3d* n) {
+      if (variation)
+        return n ? curvature_variation_speed(s, k, *n) : curvature_variation_speed(s, k);
+      return n ? curvature_speed(s, k, *n) : curvature_speed(s, k);
+    };
+    const SpeedField own = make(nullptr), given = make(&normals);
+    REQUIRE(given.normal == own.normal);
+    REQUIRE(given.e1 == own.e1);
+    REQUIRE(given.N == own.N);
+    REQUIRE(given.C == own.C);
+    REQUIRE(given.f_min == own.f_min);
+    REQUIRE(given.normal == normals);
+    const RowMatrixX3d inward = -normals;
+    const SpeedField flipped = make(&inward);
+    REQUIRE(flipped.normal == inward);
+    // The speed does not depend on the orientation (N and C change sign with the normal, f reads
+    // their magnitude): the same speed in every 3-D direction, read in either frame.
+    for (int v = 0; v < s.V.rows(); v += 7)
+      for (double phi : {0.0, 0.7, 1.9}) {
+        const double c = std::cos(phi), sn = std::sin(phi);
+        const Eigen::Vector3d a = c * Eigen::Vector3d(own.e1.row(v)) +
+                                  sn * Eigen::Vector3d(own.e2.row(v));  // a direction in 3-D
+        const double b1 = a.dot(Eigen::Vector3d(flipped.e1.row(v))),
+                     b2 = a.dot(Eigen::Vector3d(flipped.e2.row(v)));
+        REQUIRE(speed(flipped, v, b1, b2) == Approx(speed(own, v, c, sn)).epsilon(1e-9));
+      }
+  }
+  REQUIRE_THROWS_AS(curvature_speed(s, k, RowMatrixX3d(normals.topRows(5))), Error);
 }

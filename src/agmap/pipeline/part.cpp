@@ -38,16 +38,16 @@ SolverOptions mesh_solver_options(const BakeSettings& s) {
   return o;
 }
 
-// The speed of eqs. (7) and (9) or an analytic one on a mesh.
-SpeedField mesh_speed(const BakeSettings& s, const Surface& surface, const Curvature* curv,
-                      SpeedReport& report) {
+// The speed of eqs. (7) and (9) or an analytic one on a mesh; normals: vertex_normals(surface).
+SpeedField mesh_speed(const BakeSettings& s, const Surface& surface, const RowMatrixX3d& normals,
+                      const Curvature* curv, SpeedReport& report) {
   report.metric = s.metric;
   switch (s.metric) {
     case Metric::euclidean:
-      return euclidean_speed(surface);
+      return euclidean_speed(normals);
     case Metric::l1:
       report.frame_axis = s.frame_axis;
-      return l1_speed(surface, s.frame_axis);
+      return l1_speed(normals, s.frame_axis);
     case Metric::curvature:
     case Metric::curvature_variation: {
       CurvatureSpeedOptions options;
@@ -57,8 +57,8 @@ SpeedField mesh_speed(const BakeSettings& s, const Surface& surface, const Curva
       SpeedField field;
       try {
         field = s.metric == Metric::curvature
-                    ? curvature_speed(surface, *curv, options, &stats)
-                    : curvature_variation_speed(surface, *curv, options, &stats);
+                    ? curvature_speed(surface, *curv, normals, options, &stats)
+                    : curvature_variation_speed(surface, *curv, normals, options, &stats);
       } catch (const Error& e) {
         throw Error(s.input + ": " + e.what());
       }
@@ -79,25 +79,24 @@ void bake_mesh(const BakeSettings& settings, const Part& part, const std::vector
   SpeedReport& speed_report = out.report.speed.emplace();
   std::optional<Curvature> curv;
   // The TI solver's rows and the jet fit's come from one gathering (neighbourhood.h: the fit's
-  // nearest 36 are a prefix of each row's search). The rows are cut by normals, the speed
-  // field's, which are the mesh's vertex normals wherever the mesh defines them
-  // (curvature_speed.h in_vertex_frames, basic.h): they are gathered with those and gathered
-  // again with the speed's should any differ.
+  // nearest 36 are a prefix of each row's search). The rows are cut by the speed field's normals,
+  // and the speed takes the same vertex normals (curvature_speed.h, basic.h), computed once here.
+  // The curvature speeds keep the fit's normal only at a vertex in no face with an area; rows
+  // read normals only at vertices with edges, and a part is welded (weld drops every face of no
+  // area), so there the speed's normals are these and the rows are the solver's own.
+  const RowMatrixX3d normals = vertex_normals(surface);
   std::optional<Neighbourhoods> rows;
-  std::optional<RowMatrixX3d> row_normals;
-  Adjacency adjacency;
-  NeighbourhoodOptions row_options = solver_options.neighbourhood;
-  row_options.keep_distance = false;  // as the solver gathers them: the march never reads it
   double rows_seconds = 0;
   if (needs_curvature(settings)) {
     CurvatureOptions copt;
     copt.neighbourhood = solver_options.neighbourhood;
-    adjacency = vertex_adjacency(surface);
+    const Adjacency adjacency = vertex_adjacency(surface);
     if (solver_options.kind == SolverKind::ti) {
       const auto t_rows = Clock::now();
-      row_normals = vertex_normals(surface);
+      NeighbourhoodOptions row_options = solver_options.neighbourhood;
+      row_options.keep_distance = false;  // as the solver gathers them: the march never reads it
       Neighbourhoods fit_rows;
-      rows = geodesic_neighbourhoods(surface, adjacency, row_options, &*row_normals,
+      rows = geodesic_neighbourhoods(surface, adjacency, row_options, &normals,
                                      fit_neighbourhood_options(copt), fit_rows);
       rows_seconds += seconds_since(t_rows);
       curv = curvature(surface, adjacency, fit_rows, copt);
@@ -108,13 +107,8 @@ void bake_mesh(const BakeSettings& settings, const Part& part, const std::vector
     }
     speed_report.flipped_normals = curv->flipped_normals;
   }
-  const SpeedField speed = mesh_speed(settings, surface, curv ? &*curv : nullptr, speed_report);
-  if (rows && speed.normal != *row_normals) {
-    const auto t_rows = Clock::now();
-    rows = geodesic_neighbourhoods(surface, adjacency, row_options, &speed.normal);
-    rows_seconds += seconds_since(t_rows);
-  }
-  row_normals.reset();
+  const SpeedField speed =
+      mesh_speed(settings, surface, normals, curv ? &*curv : nullptr, speed_report);
   // The rows are the solver's preprocessing, as when it gathers them itself.
   out.seconds.speed += seconds_since(t) - rows_seconds;
   out.seconds.preprocess += rows_seconds;

@@ -151,9 +151,16 @@ double length_scale(const Surface& surface) {
 }
 
 Curvature in_vertex_frames(const Surface& surface, const Curvature& k) {
+  return in_vertex_frames(surface, k, vertex_normals(surface));
+}
+
+Curvature in_vertex_frames(const Surface& surface, const Curvature& k, const RowMatrixX3d& vn) {
   const int nv = static_cast<int>(surface.V.rows());
   if (k.normal.rows() != nv || k.N.rows() != nv || k.C.rows() != nv)
     throw Error("curvature speed: the curvature does not belong to this surface");
+  if (vn.rows() != nv)
+    throw Error("curvature speed: " + std::to_string(vn.rows()) + " vertex normals for " +
+                std::to_string(nv) + " vertices");
   // Only vertices of a face with an area have a mesh normal (vertex_normals gives the others
   // +z): a point cloud's degenerate faces (v, v, v) keep the fit's frames.
   std::vector<char> meshed(nv, 0);
@@ -163,7 +170,6 @@ Curvature in_vertex_frames(const Surface& surface, const Curvature& k) {
     if ((b - a).cross(c - a).squaredNorm() > 0)
       for (int j = 0; j < 3; ++j) meshed[surface.F(f, j)] = 1;
   }
-  const RowMatrixX3d vn = vertex_normals(surface);
   Curvature out = k;
   for (int v = 0; v < nv; ++v) {
     if (!meshed[v]) continue;
@@ -215,7 +221,14 @@ Curvature in_vertex_frames(const Surface& surface, const Curvature& k) {
 SpeedField curvature_speed(const Surface& surface, const Curvature& k,
                            const CurvatureSpeedOptions& options, CurvatureSpeedStats* stats) {
   check(surface, k, options);
-  return curvature_speed(in_vertex_frames(surface, k), length_scale(surface), options, stats);
+  return curvature_speed(surface, k, vertex_normals(surface), options, stats);
+}
+
+SpeedField curvature_speed(const Surface& surface, const Curvature& k, const RowMatrixX3d& normals,
+                           const CurvatureSpeedOptions& options, CurvatureSpeedStats* stats) {
+  check(surface, k, options);
+  return curvature_speed(in_vertex_frames(surface, k, normals), length_scale(surface), options,
+                         stats);
 }
 
 SpeedField curvature_speed(const Curvature& k, double L, const CurvatureSpeedOptions& options,
@@ -269,8 +282,16 @@ SpeedField curvature_variation_speed(const Surface& surface, const Curvature& k,
                                      const CurvatureSpeedOptions& options,
                                      CurvatureSpeedStats* stats) {
   check(surface, k, options);
-  return curvature_variation_speed(in_vertex_frames(surface, k), length_scale(surface), options,
-                                   stats);
+  return curvature_variation_speed(surface, k, vertex_normals(surface), options, stats);
+}
+
+SpeedField curvature_variation_speed(const Surface& surface, const Curvature& k,
+                                     const RowMatrixX3d& normals,
+                                     const CurvatureSpeedOptions& options,
+                                     CurvatureSpeedStats* stats) {
+  check(surface, k, options);
+  return curvature_variation_speed(in_vertex_frames(surface, k, normals), length_scale(surface),
+                                   options, stats);
 }
 
 SpeedField curvature_variation_speed(const Curvature& k, double L,

@@ -97,6 +97,10 @@ double length_scale(const Surface& surface);
 // at gamma -> 1 (a nearly constant speed) kept more spurious minima than the euclidean map; in
 // the vertex normals' planes it has the euclidean count (tools/bench/README.md, "Curvature maps"
 // and "Measurements behind code choices").
+// vertex_normals: #V x 3, vertex_normals(surface), for a caller that has them already (a bake
+// gathers its rows with them); the form without computes them.
+Curvature in_vertex_frames(const Surface& surface, const Curvature& curvature,
+                           const RowMatrixX3d& vertex_normals);
 Curvature in_vertex_frames(const Surface& surface, const Curvature& curvature);
 
 // f1 (eq. 7) from the curvature of `surface`: a #V-row SpeedField with metric curvature, the
@@ -104,6 +108,13 @@ Curvature in_vertex_frames(const Surface& surface, const Curvature& curvature);
 // clamped as above, C zero, B_absolute, f_min and f_max.
 // Throws agmap::Error when both B and anisotropy are given, or on a negative B or gamma < 1.
 SpeedField curvature_speed(const Surface& surface, const Curvature& curvature,
+                           const CurvatureSpeedOptions& options = {},
+                           CurvatureSpeedStats* stats = nullptr);
+// The same with the mesh's vertex normals given (#V x 3, vertex_normals(surface)), as the cloud
+// forms below take theirs: the field's normals are then these wherever a face with an area
+// defines one (in_vertex_frames).
+SpeedField curvature_speed(const Surface& surface, const Curvature& curvature,
+                           const RowMatrixX3d& vertex_normals,
                            const CurvatureSpeedOptions& options = {},
                            CurvatureSpeedStats* stats = nullptr);
 // The same on any #V rows of curvature (a mesh's or a cloud's) with the length scale L given (the
@@ -115,6 +126,10 @@ SpeedField curvature_speed(const Curvature& curvature, double length_scale,
 
 // f2 (eq. 9): as curvature_speed with metric curvature_variation, C clamped, N zero.
 SpeedField curvature_variation_speed(const Surface& surface, const Curvature& curvature,
+                                     const CurvatureSpeedOptions& options = {},
+                                     CurvatureSpeedStats* stats = nullptr);
+SpeedField curvature_variation_speed(const Surface& surface, const Curvature& curvature,
+                                     const RowMatrixX3d& vertex_normals,
                                      const CurvatureSpeedOptions& options = {},
                                      CurvatureSpeedStats* stats = nullptr);
 SpeedField curvature_variation_speed(const Curvature& curvature, double length_scale,
