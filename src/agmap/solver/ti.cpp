@@ -380,9 +380,10 @@ struct TiMarch : March {
     if (g_walk > 1 + 1e-12) {
       const double r2 = g_walk * g_walk * reach2;
       const double* N = field->normal.data();
-      // The walk reads a mark of every member of every row it passes (most of its time, for
-      // about 35 row members per region vertex): bytes, not `stamp`'s ints, so that the marks of
-      // a whole mesh stay in cache. Only x's row keeps `stamp` (accept() reads it for the row).
+      // The walk reads a mark of every member of every row it passes, most of its time
+      // (tools/bench/README.md, "Measurements behind code choices"): bytes, not `stamp`'s ints,
+      // so that the marks of a whole mesh stay in cache. Only x's row keeps `stamp` (accept()
+      // reads it for the row).
       if (++walk_epoch == 0) {
         std::fill(walk_mark.begin(), walk_mark.end(), 0);
         walk_epoch = 1;
@@ -628,11 +629,12 @@ struct TiMarch : March {
       if (stamp[v] != ep) {  // a neighbour of x_j or x_k beyond x's region: evaluate it too
         stamp[v] = ep;
         // add_segment's own marks overwrite the region's, so this also meets vertices of the
-        // region (98% of these evaluations on the bunny): those are skipped, as evaluating them
-        // again can change nothing. The same segments (without the chords), the same u of x and
-        // the segment ends, and u[v] is now at most every value below its cutoff that each of
-        // them gave (segment_update is exact below the cutoff; path_time is a function of the
-        // segment and the minimiser's result), so none of them can give a value below it.
+        // region (most of these evaluations; tools/bench/README.md, "Measurements behind code
+        // choices"): those are skipped, as evaluating them again can change nothing. The same
+        // segments (without the chords), the same u of x and the segment ends, and u[v] is now at
+        // most every value below its cutoff that each of them gave (segment_update is exact below
+        // the cutoff; path_time is a function of the segment and the minimiser's result), so none
+        // of them can give a value below it.
         if (evaluated_in[v] != int(accepted)) evaluate(v, false);
       }
       if (state[v] == kFar && cand_count[v] > 0) {
