@@ -59,25 +59,33 @@ TEST_CASE(
 }
 
 TEST_CASE(
-    "curvature_minima: the default f1 and f2 maps on the Duck, and with eq. (5)'s path "
+    "curvature_minima: the default f1 and f2 maps on the Duck, eq. (5) alone, and with its path "
     "quadrature") {
   const Surface s = duck();
   const Curvature k = curvature(s);
   const SpeedField f1 = curvature_speed(s, k), f2 = curvature_variation_speed(s, k);
   REQUIRE(f1.anisotropy() == Approx(4).epsilon(1e-6));
-  SolverOptions quadrature;
+  SolverOptions quadrature, plain;
   quadrature.path_quadrature = true;
+  plain.detail.upwind_node = false;
   const int m1 = spurious_minima(s, ag_map(s, f1, {0}).distance, 0);
   const int m2 = spurious_minima(s, ag_map(s, f2, {0}).distance, 0);
+  const int p1 = spurious_minima(s, ag_map(s, f1, {0}, plain).distance, 0);
+  const int p2 = spurious_minima(s, ag_map(s, f2, {0}, plain).distance, 0);
   const int q1 = spurious_minima(s, ag_map(s, f1, {0}, quadrature).distance, 0);
   const int q2 = spurious_minima(s, ag_map(s, f2, {0}, quadrature).distance, 0);
-  INFO("default f1 minima " << m1 << ", f2 " << m2 << "; with the quadrature f1 " << q1 << ", f2 "
-                            << q2);
-  // Issue 14's target is euclidean 2 + 2. Measured by default (the vertex normals' frames) f1 14
-  // and f2 6 (in the jet fit's frames 16 and 8); with the path quadrature f1 6 and f2 8. The
-  // bounds catch a return to the jet frames' f1, and the quadrature's f1 losing half its gain.
-  CHECK(m1 <= 15);
-  CHECK(m2 <= 8);
+  INFO("default f1 minima " << m1 << ", f2 " << m2 << "; eq. (5) alone f1 " << p1 << ", f2 " << p2
+                            << "; with the quadrature f1 " << q1 << ", f2 " << q2);
+  // Issue 14's target is euclidean 2 + 2. Measured by default (eq. (5) with the upwind node,
+  // march.h upwind_time) f1 6 and f2 5; eq. (5) alone (the vertex normals' frames) f1 14 and f2 6
+  // (in the jet fit's frames 16 and 8); with the path quadrature f1 6 and f2 6. The bounds catch
+  // the default losing half the upwind node's gain, a return to the jet frames' f1, and the
+  // quadrature's f1 losing half its gain.
+  CHECK(m1 <= 9);
+  CHECK(m2 <= 7);
+  CHECK(p1 >= 11);  // the node is what removes them: off, the sinks are back
+  CHECK(p1 <= 15);
+  CHECK(p2 <= 8);
   CHECK(q1 <= 10);
   CHECK(q2 <= 10);
 }
@@ -90,15 +98,20 @@ TEST_CASE("curvature_minima: f2 on a sphere has the euclidean map's minima (C is
   CurvatureSpeedOptions unfloored;
   unfloored.variation_noise_floor = 0;
   const SpeedField g2 = curvature_variation_speed(s, k, unfloored);
+  SolverOptions plain;  // eq. (5) alone, as when the floor was measured
+  plain.detail.upwind_node = false;
   const int m2 = spurious_minima(s, ag_map(s, f2, {0}).distance, 0);
-  const int n2 = spurious_minima(s, ag_map(s, g2, {0}).distance, 0);
+  const int n2 = spurious_minima(s, ag_map(s, g2, {0}, plain).distance, 0);
+  const int u2 = spurious_minima(s, ag_map(s, g2, {0}).distance, 0);
   const int me = spurious_minima(s, ag_map(s, euclidean_speed(s), {0}).distance, 0);
   INFO("f2 minima " << m2 << " (gamma " << st.gamma << "), without the noise floor " << n2
-                    << " (gamma 4), euclidean " << me);
-  // Measured: f2 0 (gamma 1.013), without the noise floor 56 (gamma 4), euclidean 0. Issue 14's
-  // bound is euclidean + 0.1% of 2562; the unfloored map must stay well above it, or this test
-  // no longer shows what the floor does.
+                    << " (gamma 4; " << u2 << " with the upwind node), euclidean " << me);
+  // Measured: f2 0 (gamma 1.013), without the noise floor 56 with eq. (5) alone (gamma 4) and 11
+  // with the upwind node, euclidean 0. Issue 14's bound is euclidean + 0.1% of 2562; the
+  // unfloored map with eq. (5) alone must stay well above it, or this test no longer shows what
+  // the floor does.
   CHECK(me <= 1);
   CHECK(m2 <= me + 2);
   CHECK(n2 >= 20);
+  CHECK(u2 <= 20);
 }

@@ -19,9 +19,13 @@ TEST_CASE("segment_update_curvature: f1 and f2 maps on spot against the scan min
   const Curvature k = curvature(s);
   for (const SpeedField& f : {curvature_speed(s, k), curvature_variation_speed(s, k)}) {
     INFO(metric_name(f.metric));
-    SolverOptions scan;
+    // eq. (5) alone: the upwind node (march.h upwind_time) reads the minimiser's direction a
+    // at a second vertex, which turns the two minimisers' 1e-7 differences into acceptance-order
+    // changes (measured with it: mean 1.7e-4, 977 vertices higher, by up to 0.86%).
+    SolverOptions plain, scan;
+    plain.detail.upwind_node = scan.detail.upwind_node = false;
     scan.detail.minimiser = bench::scan_minimiser;
-    const AGMap a = ag_map(s, f, {0}), b = ag_map(s, f, {0}, scan);
+    const AGMap a = ag_map(s, f, {0}, plain), b = ag_map(s, f, {0}, scan);
     double mean = 0, worst = 0;
     int n = 0, lower = 0, higher = 0;
     for (size_t v = 0; v < a.distance.size(); ++v) {

@@ -803,6 +803,8 @@ int main(int argc, char** argv) {
                        "the solver's gamma instead of the speed's (experiments)");
   curv_cmd->add_flag("--path-quadrature", curv_args.solver.path_quadrature,
                      "eq. (5) with the path's mean of 1/f, not the speed at x alone (the paper's)");
+  curv_cmd->add_flag("!--no-upwind-node", curv_args.solver.detail.upwind_node,
+                     "eq. (5) with 1/f at x alone, not its mean with x's upwind neighbour's");
   bool curv_scan = false;
   curv_cmd->add_flag(
       "--scan-minimiser", curv_scan,

@@ -81,6 +81,11 @@ struct SolverTuning {
   // ti with SolverOptions::front_chords: which chords (front_chords.h). Its clearance = 0 turns
   // them off as front_chords = false does.
   FrontChordOptions chords;
+  // ti on meshes, curvature speeds with gamma > 1.05, without path_quadrature: eq. (5)'s travel
+  // time as the mean of 1 / f at x and at the point one edge upwind of x on the path, f there
+  // interpolated from x's ring (march.h upwind_time says why), instead of 1 / f at x alone
+  // (false: the paper's eq. (5), as before session 7).
+  bool upwind_node = true;
 };
 
 // What a caller chooses: the solver, its neighbourhoods, the front chords, the near front and the
@@ -97,9 +102,10 @@ struct SolverOptions {
   NearFront near_front = NearFront::global;
   // ti, curvature speeds: eq. (5)'s travel time as the mean of 1 / f along the path to the front
   // point (interior nodes from the rows; march.h path_time says why) instead of 1 / f at x alone
-  // (false, the paper's eq. (5)). It removes most of the f1 and f2 maps' spurious minima but
-  // costs more solve time than issue 14's budget of 3x the euclidean solve allows (figures:
-  // tools/bench/README.md, "Roughness"), so it is off by default until it is cheaper.
+  // (false: eq. (5), with SolverTuning::upwind_node). It removes most of the f1 and f2 maps'
+  // spurious minima but costs more solve time than issue 14's budget of 3x the euclidean solve
+  // allows (figures: tools/bench/README.md, "Roughness"), so it is off by default until it is
+  // cheaper.
   bool path_quadrature = false;
   // Called with the fraction of the surface's vertices accepted so far, about every 1/200 of
   // them, from the thread that solves (empty: none). For progress bars; it must not throw.

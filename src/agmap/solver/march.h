@@ -159,6 +159,9 @@ struct March {
     if (path_rows && !(r.a1 == 0 && r.a2 == 0)) {
       r.value = path_time(x, j, k, A, B, r);
       if (!(r.value < u[x])) return false;
+    } else if (upwind_rows && !(r.a1 == 0 && r.a2 == 0)) {
+      r.value = upwind_time(x, j, k, A, B, r);
+      if (!(r.value < u[x])) return false;
     }
     u[x] = r.value;
     label[x] = r.t >= 0.5 ? label[j] : label[k];
@@ -169,6 +172,73 @@ struct March {
 
   // SolverOptions::path_quadrature: the rows the interior nodes come from (null: off).
   const Neighbourhoods* path_rows = nullptr;
+  // SolverTuning::upwind_node, used when path_rows is null: the rows upwind_time interpolates
+  // from (null: off).
+  const Neighbourhoods* upwind_rows = nullptr;
+  // The rows own_row() projects: path_rows, or upwind_rows when only that is set.
+  const Neighbourhoods& kept_rows() const { return path_rows ? *path_rows : *upwind_rows; }
+
+  // eq. (5) with its travel time tau / f(x, a) replaced by tau times the mean of 1 / f at x and
+  // at the upwind node y = x + e a, e the expected edge length at x (meshes: from
+  // Neighbourhoods::spacing). f(y, a) is interpolated linearly along a between x and the point
+  // where the characteristic leaves x's ring, the chord between the two row members nearest to a
+  // in angle on either side of it (within 1.6 e), whose speeds it interpolates in turn. A path no
+  // longer than e, or no such chord (x on the boundary, a point cloud): eq. (5)'s time.
+  //
+  // Why: the default f1 maps' spurious minima are eq. (5)'s sink (tools/bench/README.md,
+  // "Roughness": 110 of the bunny's 118, 34 of the rocker arm's 38). A nearly isotropic, fast x
+  // (f(x, a) about 0.97) among slower neighbours is reached by a long update (the front point 5-7
+  // sample spacings away) at its own speed all the way, "through" its upwind neighbour, 1.7x slower
+  // along a and accepted after x, so x ends up below its whole ring. The first stretch of the path
+  // is where the sink is deepest. Interpolated at a fixed distance, not read at one row member:
+  // with the nearest member within 30 degrees of a as the node, which member that is jumps from
+  // vertex to vertex and tau multiplies the jump (the smooth bumpy plane went from 9 to 37
+  // minima). Cost: x's row is projected once (own_row), then a scan of its nearest members and
+  // three speed evaluations per improving update, where path_time's three interior nodes cost
+  // 2-4x the solve. Consistent: as the rows shrink y tends to x and the time to eq. (5)'s.
+  double upwind_time(int x, int j, int k, const double A[2], const double B[2],
+                     const SegmentUpdate& r) {
+    if (!spacing) return r.value;
+    const double p1 = B[0] + r.t * (A[0] - B[0]), p2 = B[1] + r.t * (A[1] - B[1]);
+    const double tau2 = p1 * p1 + p2 * p2;
+    const double e = 1.074569931823542 * spacing[x];  // sqrt(2 / sqrt 3), as in project()
+    if (e * e >= tau2) return r.value;
+    // The row members nearest to a in angle, left (l) and right (r) of it, within the ring's reach.
+    const double reach2 = kRingReach * kRingReach * e * e;
+    const double* row = own_row(x);
+    const int count = upwind_rows->count(x);
+    int il = -1, ir = -1;
+    double cl = -2, cr = -2;
+    for (int i = 0; i < count && row[3 * i + 2] <= reach2; ++i) {
+      const double q0 = row[3 * i], q1 = row[3 * i + 1], l = std::sqrt(q0 * q0 + q1 * q1);
+      if (!(l > 0)) continue;
+      const double c = (q0 * r.a1 + q1 * r.a2) / l;
+      if (r.a1 * q1 - r.a2 * q0 > 0) {
+        if (c > cl) cl = c, il = i;
+      } else if (c > cr) {
+        cr = c, ir = i;
+      }
+    }
+    if (il < 0 || ir < 0) return r.value;
+    // Where the ray s a (s > 0) crosses the chord L + lambda (R - L), lambda in [0, 1].
+    const double L0 = row[3 * il], L1 = row[3 * il + 1];
+    const double d0 = row[3 * ir] - L0, d1 = row[3 * ir + 1] - L1;
+    const double det = r.a1 * d1 - r.a2 * d0;
+    if (det == 0) return r.value;
+    const double s = (L0 * d1 - L1 * d0) / det, lambda = (L0 * r.a2 - L1 * r.a1) / det;
+    if (!(s > 0) || lambda < 0 || lambda > 1) return r.value;
+    double a[3];
+    for (int c = 0; c < 3; ++c) a[c] = r.a1 * e1[3 * x + c] + r.a2 * e2[3 * x + c];
+    const int* members = upwind_rows->begin(x);
+    const double fx = speed(*field, x, r.a1, r.a2);
+    const double f_exit =
+        (1 - lambda) * speed_toward(members[il], a) + lambda * speed_toward(members[ir], a);
+    // At most 1.5x beyond the exit: a ring far wider than e is a poor guide that far out.
+    const double f_node =
+        std::clamp(fx + (f_exit - fx) * std::min(e / s, 1.5), field->f_min, field->f_max);
+    return u[k] + r.t * (u[j] - u[k]) + std::sqrt(tau2) * (0.5 / fx + 0.5 / f_node);
+  }
+  static constexpr double kRingReach = 1.6;  // in expected edge lengths
 
   // f(w, a) for a unit direction given in 3-D (a tangent at another vertex): a projected to w's
   // tangent plane and normalised.
@@ -277,7 +347,7 @@ struct March {
       if (own_pool.size() > own_compact_at) compact_own_rows();
       own_at[x] = int(own_pool.size());
       own_list.push_back(x);
-      for (const int* q = path_rows->begin(x); q != path_rows->end(x); ++q) {
+      for (const int* q = kept_rows().begin(x); q != kept_rows().end(x); ++q) {
         double Q[2];
         project(x, *q, Q);
         own_pool.insert(own_pool.end(), {Q[0], Q[1], dist2(x, *q)});
@@ -295,7 +365,7 @@ struct March {
       own_at[v] = int(pool.size());
       list.push_back(v);
       pool.insert(pool.end(), own_pool.begin() + at,
-                  own_pool.begin() + at + 3 * path_rows->count(v));
+                  own_pool.begin() + at + 3 * kept_rows().count(v));
     }
     own_pool.swap(pool);
     own_list.swap(list);

@@ -708,12 +708,17 @@ void march_ti(const Surface& surface, const SpeedField& field, const Neighbourho
   // constant, did not; tools/bench/README.md).
   m.max_segment_spacings = surface.F.rows() > 0 ? options.detail.max_segment_spacings : 0.0;
   // The curvature speeds change from vertex to vertex; the other speeds are the same at every
-  // vertex in a given direction (euclidean, l1 on a plane), where the quadrature would only cost.
+  // vertex in a given direction (euclidean, l1 on a plane), where the quadrature (or the upwind
+  // node) would only cost.
   // Nor for a nearly isotropic one (f1 on a sphere): a vertex can only undercut a neighbour
   // upwind of it on its own path if it is faster by more than their distances' ratio.
-  if (options.path_quadrature && gamma > kNearlyIsotropic &&
-      (field.metric == Metric::curvature || field.metric == Metric::curvature_variation))
-    m.path_rows = &nb;
+  if (gamma > kNearlyIsotropic &&
+      (field.metric == Metric::curvature || field.metric == Metric::curvature_variation)) {
+    if (options.path_quadrature)
+      m.path_rows = &nb;
+    else if (options.detail.upwind_node)
+      m.upwind_rows = &nb;
+  }
   if (options.near_front == NearFront::local && gamma > 1 + 1e-12 &&
       !(options.detail.gamma_override > 0))
     local_bounds(field, nb, gamma, m.nf_gamma, m.nf_walk);
