@@ -177,3 +177,25 @@ TEST_CASE("geodesic_neighbourhoods: the centre of a coarse fan has its one-ring 
     }
   }
 }
+
+TEST_CASE("surface_rows: the fit's and the solver's rows of one gathering equal their own") {
+  // What a curvature bake gathers (pipeline/part.cpp): with solver options, both sets from one
+  // search each, exactly as the two separate gatherings give them; without, the fit's alone.
+  const Surface s = torus(48, 16);
+  const Adjacency adj = vertex_adjacency(s);
+  const RowMatrixX3d normals = vertex_normals(s);
+  NeighbourhoodOptions fit;
+  fit.target_count = 36;
+  fit.sigma = std::sqrt(36 / M_PI) * (1 + 1e-6);
+  fit.keep_distance = false;
+  NeighbourhoodOptions solver;
+  solver.keep_distance = false;
+  const SurfaceRows ti = surface_rows(s, adj, fit, &solver, normals);
+  REQUIRE(ti.solver);
+  require_same(*ti.solver, geodesic_neighbourhoods(s, adj, solver, &normals));
+  require_same(ti.fit, geodesic_neighbourhoods(s, adj, fit));
+  REQUIRE(ti.fit.index != ti.solver->index);  // not vacuous: two different sets
+  const SurfaceRows ts = surface_rows(s, adj, fit, nullptr, normals);
+  REQUIRE(!ts.solver);
+  require_same(ts.fit, ti.fit);
+}

@@ -609,4 +609,16 @@ Neighbourhoods geodesic_neighbourhoods(const Surface& surface, const Adjacency& 
   return neighbourhoods(surface, adjacency, options, normals, &prefix_options, &prefix);
 }
 
+SurfaceRows surface_rows(const Surface& surface, const Adjacency& adjacency,
+                         const NeighbourhoodOptions& fit_options,
+                         const NeighbourhoodOptions* solver_options, const RowMatrixX3d& normals) {
+  SurfaceRows out;
+  if (solver_options)
+    out.solver = geodesic_neighbourhoods(surface, adjacency, *solver_options, &normals, fit_options,
+                                         out.fit);
+  else
+    out.fit = geodesic_neighbourhoods(surface, adjacency, fit_options);
+  return out;
+}
+
 }  // namespace agmap

@@ -16,6 +16,7 @@
 //     tangent plane) is dropped: behind a reflex corner of a boundary the straight chord leaves the
 //     surface and would shortcut the geodesic, which bends round the corner.
 #pragma once
+#include <optional>
 #include <vector>
 
 #include "agmap/mesh/adjacency.h"
@@ -79,5 +80,18 @@ Neighbourhoods geodesic_neighbourhoods(const Surface& surface, const Adjacency& 
                                        const RowMatrixX3d* normals,
                                        const NeighbourhoodOptions& prefix_options,
                                        Neighbourhoods& prefix);
+
+// The rows a curvature bake of a mesh needs, from one gathering: the jet fit's, of fit_options
+// (geometry/curvature.h fit_neighbourhood_options), and with solver_options the TI solver's too,
+// cut by `normals` (#V x 3, the speed field's: vertex_normals), the fit's then read off their
+// searches (the prefix form above, exact). Without solver_options (the TS solver has no rows)
+// the fit's alone, plain balls.
+struct SurfaceRows {
+  Neighbourhoods fit;
+  std::optional<Neighbourhoods> solver;
+};
+SurfaceRows surface_rows(const Surface& surface, const Adjacency& adjacency,
+                         const NeighbourhoodOptions& fit_options,
+                         const NeighbourhoodOptions* solver_options, const RowMatrixX3d& normals);
 
 }  // namespace agmap

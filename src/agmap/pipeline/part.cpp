@@ -78,33 +78,28 @@ void bake_mesh(const BakeSettings& settings, const Part& part, const std::vector
   say("speed", 0.0);
   SpeedReport& speed_report = out.report.speed.emplace();
   std::optional<Curvature> curv;
-  // The TI solver's rows and the jet fit's come from one gathering (neighbourhood.h: the fit's
-  // nearest 36 are a prefix of each row's search). The rows are cut by the speed field's normals,
-  // and the speed takes the same vertex normals (curvature_speed.h, basic.h), computed once here.
-  // The curvature speeds keep the fit's normal only at a vertex in no face with an area; rows
-  // read normals only at vertices with edges, and a part is welded (weld drops every face of no
-  // area), so there the speed's normals are these and the rows are the solver's own.
+  // The TI solver's rows and the jet fit's come from one gathering (neighbourhood.h
+  // surface_rows). The rows are cut by the speed field's normals, and the speed takes the same
+  // vertex normals (curvature_speed.h, basic.h), computed once here. The curvature speeds keep
+  // the fit's normal only at a vertex in no face with an area; rows read normals only at vertices
+  // with edges, and a part is welded (weld drops every face of no area), so there the speed's
+  // normals are these and the rows are the solver's own.
   const RowMatrixX3d normals = vertex_normals(surface);
   std::optional<Neighbourhoods> rows;
   double rows_seconds = 0;
   if (needs_curvature(settings)) {
     CurvatureOptions copt;
     copt.neighbourhood = solver_options.neighbourhood;
+    NeighbourhoodOptions row_options = solver_options.neighbourhood;
+    row_options.keep_distance = false;  // as the solver gathers them: the march never reads it
+    const bool ti = solver_options.kind == SolverKind::ti;
     const Adjacency adjacency = vertex_adjacency(surface);
-    if (solver_options.kind == SolverKind::ti) {
-      const auto t_rows = Clock::now();
-      NeighbourhoodOptions row_options = solver_options.neighbourhood;
-      row_options.keep_distance = false;  // as the solver gathers them: the march never reads it
-      Neighbourhoods fit_rows;
-      rows = geodesic_neighbourhoods(surface, adjacency, row_options, &normals,
-                                     fit_neighbourhood_options(copt), fit_rows);
-      rows_seconds += seconds_since(t_rows);
-      curv = curvature(surface, adjacency, fit_rows, copt);
-    } else {
-      curv = curvature(surface, adjacency,
-                       geodesic_neighbourhoods(surface, adjacency, fit_neighbourhood_options(copt)),
-                       copt);
-    }
+    const auto t_rows = Clock::now();
+    SurfaceRows both = surface_rows(surface, adjacency, fit_neighbourhood_options(copt),
+                                    ti ? &row_options : nullptr, normals);
+    if (ti) rows_seconds = seconds_since(t_rows);  // the solver's preprocessing (below)
+    rows = std::move(both.solver);
+    curv = curvature(surface, adjacency, both.fit, copt);
     speed_report.flipped_normals = curv->flipped_normals;
   }
   const SpeedField speed =
