@@ -78,9 +78,9 @@ TEST_CASE(
                             << "; with the quadrature f1 " << q1 << ", f2 " << q2);
   // Issue 14's target is euclidean 2 + 2. Measured by default (eq. (5) with the upwind node,
   // march.h upwind_time) f1 6 and f2 5; eq. (5) alone (the vertex normals' frames) f1 14 and f2 6
-  // (in the jet fit's frames 16 and 8); with the path quadrature f1 6 and f2 6. The bounds catch
-  // the default losing half the upwind node's gain, a return to the jet frames' f1, and the
-  // quadrature's f1 losing half its gain.
+  // (in the jet fit's frames 16 and 8); with the path quadrature f1 7 and f2 7 (6 and 6 before it
+  // read x_j's row for point updates). The bounds catch the default losing half the upwind
+  // node's gain, a return to the jet frames' f1, and the quadrature's f1 losing half its gain.
   CHECK(m1 <= 9);
   CHECK(m2 <= 7);
   CHECK(p1 >= 11);  // the node is what removes them: off, the sinks are back

@@ -297,10 +297,14 @@ struct March {
         ns.consider(q, path_rows->begin(x)[i]);
       }
     }
-    // A point update (x_j == x_k) reads x's row only.
-    if (!short_path && k != j) {
+    // A point update (x_j == x_k, seg = 0) reads x_j's row too: with x's row alone, 21 of the
+    // bunny's 52 minima with the quadrature came from point updates (tools/bench/README.md,
+    // "Roughness").
+    if (!short_path) {
       const double reach_j = 1.25 * (tau + (1 - r.t) * seg);
       scan_slot_row(x, j, reach_j * reach_j, ns);
+    }
+    if (!short_path && k != j) {
       const double reach = 1.25 * (tau + r.t * seg), reach2 = reach * reach;
       for (const int* q = path_rows->begin(k); q != path_rows->end(k); ++q) {
         if (dist2(k, *q) > reach2) break;
