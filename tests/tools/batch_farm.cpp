@@ -78,6 +78,8 @@ const std::map<std::string, std::string>& unsharded_outputs() {
     const std::string dir = scratch_dir("farm_unsharded_" + std::to_string(::getpid()));
     const RunResult r = run_agmap({"batch", write_farm_manifest(dir), "--quiet", "--jobs", "2",
                                    "--report", dir + "/report.json"});
+    // One CI run (ASan, ctest -j2, session 7) saw exit 134 here and 80 reruns did not: say why.
+    INFO(r.out << r.err);
     REQUIRE(r.exit_code == 0);
     const json report = json::parse(read_text(dir + "/report.json"));
     REQUIRE(report["baked"] == farm_jobs);
