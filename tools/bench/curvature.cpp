@@ -2,12 +2,15 @@
 // map on the same mesh, in the same run. Roughness: spurious minima (vertices below all their mesh
 // neighbours that are not sources: a true AG map has none, u falls along every optimal path) and
 // the pieces of 10 evenly spaced isocontours (what `--isocontours 10` writes). Cost: the solve
-// (AGMapSolver construction and solve, medians), near-front evaluations per vertex, eq. (5)
-// evaluations; and the whole in-process bake (curvature + speed + solve) against CGAL's heat
-// method with intrinsic Delaunay on the same mesh.
+// (AGMapSolver construction and solve: median wall seconds, and the least and median CPU seconds
+// of repeats that interleave the euclidean and curvature maps), near-front evaluations per
+// vertex, eq. (5) evaluations; and the whole in-process bake (curvature + speed + solve) against
+// CGAL's heat method with intrinsic Delaunay on the same mesh.
 #include "curvature.h"
 
 #include <dirent.h>
+#include <sys/resource.h>
+#include <time.h>
 
 #include <algorithm>
 #include <chrono>
@@ -145,25 +148,79 @@ int contour_pieces(const Surface& s, const std::vector<double>& u, int levels) {
 
 namespace {
 
+// One AGMapSolver construction + solve, timed by stage. CPU seconds: the construction's of the
+// whole process (clock_gettime CLOCK_PROCESS_CPUTIME_ID: the row gathering runs on TBB's worker
+// thread too), the march's of this thread alone (CLOCK_THREAD_CPUTIME_ID: it is single-threaded,
+// and an idle TBB worker still spinning after the gathering must not count).
+struct RunTimes {
+  double build_wall = 0, build_cpu = 0, march_wall = 0, march_cpu = 0;
+  double march_sys = 0;   // of march_cpu, the kernel's (getrusage RUSAGE_THREAD)
+  long march_faults = 0;  // minor page faults of the march (fresh memory from the kernel)
+  double wall() const { return build_wall + march_wall; }
+  double cpu() const { return build_cpu + march_cpu; }
+};
+
+double cpu_seconds(clockid_t clock) {
+  timespec t{};
+  clock_gettime(clock, &t);
+  return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
+}
+
 struct MapRun {
   AGMap map;
-  double seconds = 0;  // median of AGMapSolver construction + solve
+  std::vector<RunTimes> times;  // one per repeat, in run order
+  double seconds = 0;           // median wall of AGMapSolver construction + solve
   int minima = 0, pieces = 0;
 };
+
+void run_once(const Surface& s, const SpeedField& f, int source, const SolverOptions& o,
+              MapRun& r) {
+  RunTimes t;
+  const auto w0 = Clock::now();
+  const double c0 = cpu_seconds(CLOCK_PROCESS_CPUTIME_ID);
+  const AGMapSolver solver(s, f, o);
+  t.build_cpu = cpu_seconds(CLOCK_PROCESS_CPUTIME_ID) - c0;
+  t.build_wall = seconds_since(w0);
+  const auto w1 = Clock::now();
+  rusage u1{}, u2{};
+  getrusage(RUSAGE_THREAD, &u1);
+  const double c1 = cpu_seconds(CLOCK_THREAD_CPUTIME_ID);
+  r.map = solver.solve({source});
+  t.march_cpu = cpu_seconds(CLOCK_THREAD_CPUTIME_ID) - c1;
+  getrusage(RUSAGE_THREAD, &u2);
+  t.march_sys = double(u2.ru_stime.tv_sec - u1.ru_stime.tv_sec) +
+                1e-6 * double(u2.ru_stime.tv_usec - u1.ru_stime.tv_usec);
+  t.march_faults = u2.ru_minflt - u1.ru_minflt;
+  t.march_wall = seconds_since(w1);
+  r.times.push_back(t);
+}
+
+void finish(const Surface& s, const Adjacency& adj, int source, MapRun& r) {
+  std::vector<double> wall;
+  for (const RunTimes& t : r.times) wall.push_back(t.wall());
+  r.seconds = median(wall);
+  r.minima = spurious_minima(adj, r.map.distance, {source});
+  r.pieces = contour_pieces(s, r.map.distance, 10);
+}
 
 MapRun run(const Surface& s, const Adjacency& adj, const SpeedField& f, int source,
            const SolverOptions& o, int repeat) {
   MapRun r;
-  std::vector<double> t;
-  for (int i = 0; i < repeat; ++i) {
-    const auto t0 = Clock::now();
-    r.map = ag_map(s, f, {source}, o);
-    t.push_back(seconds_since(t0));
-  }
-  r.seconds = median(t);
-  r.minima = spurious_minima(adj, r.map.distance, {source});
-  r.pieces = contour_pieces(s, r.map.distance, 10);
+  for (int i = 0; i < repeat; ++i) run_once(s, f, source, o, r);
+  finish(s, adj, source, r);
   return r;
+}
+
+// Over the repeats of one map: the least and the median CPU seconds of construction + solve, and
+// the least of the march alone.
+struct CpuSummary {
+  double min = 0, median = 0, march_min = 0;
+};
+CpuSummary cpu_summary(const MapRun& r) {
+  std::vector<double> cpu, march;
+  for (const RunTimes& t : r.times) cpu.push_back(t.cpu()), march.push_back(t.march_cpu);
+  return {*std::min_element(cpu.begin(), cpu.end()), median(cpu),
+          *std::min_element(march.begin(), march.end())};
 }
 
 // Mean and largest |u - ref| / ref over vertices reached in both with ref > 0 (sources
@@ -253,13 +310,17 @@ void curvature_bench(const CurvatureBenchArgs& a) {
   const std::vector<Named> list = surfaces(a);
   std::printf(
       "## Curvature maps against the euclidean map, TI defaults, one source (the first referenced "
-      "vertex), medians of %d runs%s\n\n",
-      a.repeat, a.label.empty() ? "" : (" — " + a.label).c_str());
+      "vertex), %d runs of each map%s%s\n\n",
+      a.repeat, a.interleave ? ", interleaved (each repeat runs every map once)" : "",
+      a.label.empty() ? "" : (" — " + a.label).c_str());
   std::printf(
       "min: spurious minima (below all mesh neighbours, not a source); pieces: curves of 10 evenly "
       "spaced isocontours; NF: eq. (5) evaluations per reached vertex; upd: eq. (5) evaluations "
-      "(millions); solve: AGMapSolver construction + solve; pruned: updates settled by the "
-      "speed_max lower bound.%s\n\n",
+      "(millions); solve: AGMapSolver construction + solve, median wall seconds; / euclidean: the "
+      "ratio of those medians; pruned: updates settled by the speed_max lower bound; cpu: CPU "
+      "seconds of construction (the process's: the rows are gathered on 2 threads) + solve (the "
+      "solving thread's), least and median over the repeats; cpu / eu: the ratio of the least; "
+      "march / eu: the same for the solve's thread CPU alone (no construction).%s\n\n",
       (std::string(a.heat ? " curv: the curvature stage (jet fit, its own rows); whole: curvature "
                             "+ speed + solve; heat: CGAL heat method (iDT) on the same mesh."
                           : "") +
@@ -272,14 +333,16 @@ void curvature_bench(const CurvatureBenchArgs& a) {
           .c_str());
   std::printf(
       "| mesh | V | metric | gamma | nbrs | NF | upd M | solve s | / euclidean | min | min eu | "
-      "pieces | pieces eu | pruned |%s%s\n",
+      "pieces | pieces eu | pruned | cpu s | cpu med s | cpu / eu | march / eu |%s%s\n",
       a.heat ? " curv s | curv / solve | whole s | heat s | whole / heat |" : "",
       a.compare_global ? " nf gamma | MRE vs global | max vs global | above / below | NF global | "
                          "/ global | min global |"
                        : "");
-  std::printf("|---|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|%s%s\n",
-              a.heat ? "---:|---:|---:|---:|---:|" : "",
-              a.compare_global ? "---:|---:|---:|---:|---:|---:|---:|" : "");
+  std::printf(
+      "|---|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|%s%"
+      "s\n",
+      a.heat ? "---:|---:|---:|---:|---:|" : "",
+      a.compare_global ? "---:|---:|---:|---:|---:|---:|---:|" : "");
   for (const Named& m : list) {
     try {
       const Surface& s = m.surface;
@@ -307,7 +370,8 @@ void curvature_bench(const CurvatureBenchArgs& a) {
         }
       }
       const SpeedField fe = euclidean_speed(s);
-      const MapRun eu = run(s, adj, fe, source, a.solver, a.repeat);
+      std::vector<SpeedField> fields;
+      std::vector<double> t_speeds;
       for (const std::string& metric : a.metrics) {
         CurvatureSpeedOptions copt;
         if (a.anisotropy > 0) copt.anisotropy = a.anisotropy;
@@ -316,13 +380,41 @@ void curvature_bench(const CurvatureBenchArgs& a) {
         // The Surface overloads work in the vertex normals' frames; the (curvature, L) ones in
         // the jet fit's.
         const double L = length_scale(s);
-        const SpeedField f = a.vertex_frames
-                                 ? (metric == "f2" ? curvature_variation_speed(s, k, copt)
-                                                   : curvature_speed(s, k, copt))
-                                 : (metric == "f2" ? curvature_variation_speed(k, L, copt)
-                                                   : curvature_speed(k, L, copt));
-        const double t_speed = seconds_since(t0);
-        const MapRun r = run(s, adj, f, source, a.solver, a.repeat);
+        fields.push_back(a.vertex_frames ? (metric == "f2" ? curvature_variation_speed(s, k, copt)
+                                                           : curvature_speed(s, k, copt))
+                                         : (metric == "f2" ? curvature_variation_speed(k, L, copt)
+                                                           : curvature_speed(k, L, copt)));
+        t_speeds.push_back(seconds_since(t0));
+      }
+      // runs[0] is the euclidean map, runs[1 + j] metric j's. Interleaved (default), repeat i
+      // runs every map once before repeat i + 1, so a drift of the machine (load, clock) over
+      // the repeats reaches the euclidean run and the curvature runs alike.
+      std::vector<MapRun> runs(1 + fields.size());
+      auto field_of = [&](size_t j) -> const SpeedField& { return j ? fields[j - 1] : fe; };
+      for (int i = 0; i < (a.interleave ? a.repeat : 0); ++i)
+        for (size_t j = 0; j < runs.size(); ++j)
+          run_once(s, field_of(j), source, a.solver, runs[j]);
+      for (size_t j = 0; j < (a.interleave ? 0 : runs.size()); ++j)
+        for (int i = 0; i < a.repeat; ++i) run_once(s, field_of(j), source, a.solver, runs[j]);
+      for (MapRun& r : runs) finish(s, adj, source, r);
+      if (a.print_repeats)
+        for (size_t j = 0; j < runs.size(); ++j)
+          for (size_t i = 0; i < runs[j].times.size(); ++i) {
+            const RunTimes& t = runs[j].times[i];
+            std::printf(
+                "(%s %s repeat %zu: construction wall %.3f s cpu %.3f s, march wall %.3f s cpu "
+                "%.3f s, of it system %.3f s, %ld minor faults)\n",
+                m.name.c_str(), j ? a.metrics[j - 1].c_str() : "euclidean", i + 1, t.build_wall,
+                t.build_cpu, t.march_wall, t.march_cpu, t.march_sys, t.march_faults);
+          }
+      const MapRun& eu = runs[0];
+      const CpuSummary eu_cpu = cpu_summary(eu);
+      for (size_t j = 0; j < a.metrics.size(); ++j) {
+        const std::string& metric = a.metrics[j];
+        const SpeedField& f = fields[j];
+        const double t_speed = t_speeds[j];
+        const MapRun& r = runs[1 + j];
+        const CpuSummary cpu = cpu_summary(r);
         std::string extra;
         char buf[128];
         if (a.heat) {
@@ -344,13 +436,12 @@ void curvature_bench(const CurvatureBenchArgs& a) {
         const SolveStats& st = r.map.stats;
         std::printf(
             "| %s | %ld | %s | %.3g | %.1f | %.0f | %.2f | %.3f | %.2f | %d | %d | %d | %d | "
-            "%.0f%% "
-            "|%s\n",
+            "%.0f%% | %.3f | %.3f | %.2f | %.2f |%s\n",
             m.name.c_str(), long(s.V.rows()), metric.c_str(), st.gamma, st.mean_neighbours,
             st.mean_near_front, 1e-6 * double(st.updates), r.seconds, r.seconds / eu.seconds,
             r.minima, eu.minima, r.pieces, eu.pieces,
-            st.updates ? 100.0 * double(st.pruned_updates) / double(st.updates) : 0.0,
-            extra.c_str());
+            st.updates ? 100.0 * double(st.pruned_updates) / double(st.updates) : 0.0, cpu.min,
+            cpu.median, cpu.min / eu_cpu.min, cpu.march_min / eu_cpu.march_min, extra.c_str());
         std::fflush(stdout);
       }
     } catch (const std::exception& e) {

@@ -24,6 +24,10 @@ struct CurvatureBenchArgs {
   bool vertex_frames = true;  // false: the speeds in the jet fit's frames (before issue 14's fix)
   SolverOptions solver;
   bool compare_global = false;  // also solve with NearFront::global: MRE, NF, time against it
+  // Each repeat runs the euclidean map and every metric's once, in turn (false: all repeats of
+  // one map, then the next's, as before session 8).
+  bool interleave = true;
+  bool print_repeats = false;  // a line per run: construction and march, wall and CPU seconds
 };
 
 // Vertices strictly below every mesh neighbour, sources and unreached vertices excepted.

@@ -786,7 +786,9 @@ int main(int argc, char** argv) {
   curv_cmd->add_option("--only", curv_args.only, "meshes whose name contains one of these");
   curv_cmd->add_option("--metric", curv_args.metrics, "f1 and / or f2")
       ->check(CLI::IsMember({"f1", "f2"}));
-  curv_cmd->add_option("--repeat", curv_args.repeat, "runs per map; the median is reported")
+  curv_cmd
+      ->add_option("--repeat", curv_args.repeat,
+                   "runs per map; medians (wall) and least and median (CPU) are reported")
       ->check(CLI::Range(1, 100));
   curv_cmd->add_option("--max-vertices", curv_args.max_vertices, "skip larger meshes");
   curv_cmd->add_flag("!--no-generated", curv_args.generated, "leave out the generated meshes");
@@ -818,6 +820,10 @@ int main(int argc, char** argv) {
                      "grid (README: Local near front)");
   curv_cmd->add_flag("--compare-global", curv_args.compare_global,
                      "also solve with --near-front global: MRE, NF, time and minima against it");
+  curv_cmd->add_flag("!--grouped", curv_args.interleave,
+                     "all repeats of one map before the next's (default: interleaved repeats)");
+  curv_cmd->add_flag("--print-repeats", curv_args.print_repeats,
+                     "print every run's construction and march seconds, wall and CPU");
   curv_cmd->add_flag("!--jet-frames", curv_args.vertex_frames,
                      "the curvature speeds in the jet fit's frames, not the vertex normals'");
 
