@@ -1,11 +1,13 @@
 // Spurious minima of the curvature maps on a shared asset (issue 14): a true AG map falls along
 // every optimal path, so no vertex but a source lies below all its mesh neighbours. The f1 map
 // must approach the euclidean map's count as its anisotropy goes to 1.
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <string>
 
 #include "agmap/geometry/curvature.h"
+#include "agmap/geometry/sampled_surfaces.h"
 #include "agmap/io/asset.h"
 #include "agmap/mesh/adjacency.h"
 #include "agmap/mesh/shapes.h"
@@ -28,6 +30,26 @@ int spurious_minima(const Surface& s, const std::vector<double>& u, int source) 
     count += lowest;
   }
   return count;
+}
+
+// bench curvature's "bumpy plane 10K": a Delaunay triangulation of 10000 random points of the
+// unit square (irregular: x's row holds members at a quarter of the expected edge and leaves
+// angular gaps of 60 degrees and more), lifted to 0.06 sin(6 pi x) sin(4 pi y).
+Surface bumpy_plane() {
+  SquareSampleOptions so;
+  so.count = 10000;
+  so.seed = 3;
+  Surface s = delaunay_plane(sample_unit_square(so));
+  for (int v = 0; v < s.V.rows(); ++v)
+    s.V(v, 2) = 0.06 * std::sin(6 * M_PI * s.V(v, 0)) * std::sin(4 * M_PI * s.V(v, 1));
+  return s;
+}
+
+int first_referenced_vertex(const Surface& s) {
+  int best = int(s.V.rows());
+  for (int f = 0; f < s.F.rows(); ++f)
+    for (int c = 0; c < 3; ++c) best = std::min(best, s.F(f, c));
+  return best;
 }
 
 Surface duck() {
@@ -76,14 +98,16 @@ TEST_CASE(
   const int q2 = spurious_minima(s, ag_map(s, f2, {0}, quadrature).distance, 0);
   INFO("default f1 minima " << m1 << ", f2 " << m2 << "; eq. (5) alone f1 " << p1 << ", f2 " << p2
                             << "; with the quadrature f1 " << q1 << ", f2 " << q2);
-  // Issue 14's target is euclidean 2 + 2. Measured by default (eq. (5) with the upwind node,
-  // march.h upwind_time) f1 6 and f2 5; eq. (5) alone (the vertex normals' frames) f1 14 and f2 6
-  // (in the jet fit's frames 16 and 8); with the path quadrature f1 7 and f2 7 (6 and 6 before it
-  // read x_j's row for point updates). The bounds catch the default losing half the upwind
-  // node's gain, a return to the jet frames' f1, and the quadrature's f1 losing half its gain.
+  // Issue 14's target is euclidean 2 + 2. Measured by default (eq. (5) with the upwind charge,
+  // march.h upwind_time: the strip of x's row along the path, session 8) f1 6 and f2 7 (session
+  // 7's one upwind node: 6 and 5); eq. (5) alone (the vertex normals' frames) f1 14 and f2 6 (in
+  // the jet fit's frames 16 and 8); with the path quadrature f1 7 and f2 7 (6 and 6 before it
+  // read x_j's row for point updates). The bounds catch the default f1 losing half the upwind
+  // charge's gain, f2 rising 2 above its measured value, a return to the jet frames' f1, and the
+  // quadrature's f1 losing half its gain.
   CHECK(m1 <= 9);
-  CHECK(m2 <= 7);
-  CHECK(p1 >= 11);  // the node is what removes them: off, the sinks are back
+  CHECK(m2 <= 9);
+  CHECK(p1 >= 11);  // the charge is what removes them: off, the sinks are back
   CHECK(p1 <= 15);
   CHECK(p2 <= 8);
   CHECK(q1 <= 10);
@@ -105,13 +129,42 @@ TEST_CASE("curvature_minima: f2 on a sphere has the euclidean map's minima (C is
   const int u2 = spurious_minima(s, ag_map(s, g2, {0}).distance, 0);
   const int me = spurious_minima(s, ag_map(s, euclidean_speed(s), {0}).distance, 0);
   INFO("f2 minima " << m2 << " (gamma " << st.gamma << "), without the noise floor " << n2
-                    << " (gamma 4; " << u2 << " with the upwind node), euclidean " << me);
-  // Measured: f2 0 (gamma 1.013), without the noise floor 56 with eq. (5) alone (gamma 4) and 11
-  // with the upwind node, euclidean 0. Issue 14's bound is euclidean + 0.1% of 2562; the
-  // unfloored map with eq. (5) alone must stay well above it, or this test no longer shows what
-  // the floor does.
+                    << " (gamma 4; " << u2 << " with the upwind charge), euclidean " << me);
+  // Measured: f2 0 (gamma 1.013), without the noise floor 56 with eq. (5) alone (gamma 4) and 0
+  // with the upwind charge (session 8; 11 with session 7's one upwind node), euclidean 0. Issue
+  // 14's bound is euclidean + 0.1% of 2562 = euclidean + 2; the unfloored map with eq. (5) alone
+  // must stay well above it, or this test no longer shows what the floor does.
   CHECK(me <= 1);
   CHECK(m2 <= me + 2);
   CHECK(n2 >= 20);
-  CHECK(u2 <= 20);
+  CHECK(u2 <= me + 2);
+}
+
+TEST_CASE(
+    "curvature_minima: on the bumpy plane the default f1 and f2 maps keep their minima below "
+    "eq. (5)'s, as the upwind charge reads the whole strip of x's row along the path") {
+  const Surface s = bumpy_plane();
+  REQUIRE(s.V.rows() == 10000);
+  const int source = first_referenced_vertex(s);
+  const Curvature k = curvature(s);
+  const SpeedField f1 = curvature_speed(s, k), f2 = curvature_variation_speed(s, k);
+  REQUIRE(f1.anisotropy() == Approx(4).epsilon(1e-6));
+  SolverOptions plain;
+  plain.detail.upwind_node = false;
+  const int m1 = spurious_minima(s, ag_map(s, f1, {source}).distance, source);
+  const int m2 = spurious_minima(s, ag_map(s, f2, {source}).distance, source);
+  const int p1 = spurious_minima(s, ag_map(s, f1, {source}, plain).distance, source);
+  const int me = spurious_minima(s, ag_map(s, euclidean_speed(s), {source}).distance, source);
+  INFO("default f1 minima " << m1 << ", f2 " << m2 << "; eq. (5) alone f1 " << p1 << "; euclidean "
+                            << me);
+  // Measured (session 8): default f1 1, f2 21; eq. (5) alone f1 9; euclidean 0. Session 7's upwind
+  // node (half the path at one node interpolated from two row members, which on this irregular
+  // sampling were often beside x, not upwind) had f1 16 and f2 45. Issue 14's bound is euclidean +
+  // 0.1% of 10000 = euclidean + 10: f1 must meet it with room (a return to the one-node charge
+  // fails), f2 must stay below half the node's 45, and eq. (5) alone must keep its sinks, or this
+  // test no longer shows what the charge does.
+  CHECK(me <= 1);
+  CHECK(m1 <= me + 5);
+  CHECK(m2 <= 30);
+  CHECK(p1 >= 6);
 }

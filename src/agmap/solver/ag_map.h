@@ -82,9 +82,9 @@ struct SolverTuning {
   // them off as front_chords = false does.
   FrontChordOptions chords;
   // ti on meshes, curvature speeds with gamma > 1.05, without path_quadrature: eq. (5)'s travel
-  // time as the mean of 1 / f at x and at the point one edge upwind of x on the path, f there
-  // interpolated from x's ring (march.h upwind_time says why), instead of 1 / f at x alone
-  // (false: the paper's eq. (5), as before session 7).
+  // time as the trapezoid integral of 1 / f along the path over the members of x's row that lie
+  // on it, the rest at the front point's speed (march.h upwind_time says why), instead of 1 / f
+  // at x alone (false: the paper's eq. (5), as before session 7).
   bool upwind_node = true;
 };
 

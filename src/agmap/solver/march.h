@@ -172,30 +172,33 @@ struct March {
 
   // SolverOptions::path_quadrature: the rows the interior nodes come from (null: off).
   const Neighbourhoods* path_rows = nullptr;
-  // SolverTuning::upwind_node, used when path_rows is null: the rows upwind_time interpolates
-  // from (null: off).
+  // SolverTuning::upwind_node, used when path_rows is null: the rows upwind_time reads (null: off).
   const Neighbourhoods* upwind_rows = nullptr;
   // The rows own_row() projects: path_rows, or upwind_rows when only that is set.
   const Neighbourhoods& kept_rows() const { return path_rows ? *path_rows : *upwind_rows; }
 
-  // eq. (5) with its travel time tau / f(x, a) replaced by tau times the mean of 1 / f at x and
-  // at the upwind node y = x + e a, e the expected edge length at x (meshes: from
-  // Neighbourhoods::spacing). f(y, a) is interpolated linearly along a between x and the point
-  // where the characteristic leaves x's ring, the chord between the two row members nearest to a
-  // in angle on either side of it (within 1.6 e), whose speeds it interpolates in turn. A path no
-  // longer than e, or no such chord (x on the boundary, a point cloud): eq. (5)'s time.
+  // eq. (5) with its travel time tau / f(x, a) replaced by the integral of 1 / f along the path
+  // from x to the front point p(t), by the trapezoid rule over the nodes that x's own row puts on
+  // it: x, then the row members in the strip within kStripHalfWidth expected edges e of the path
+  // (their speed toward a, at their distance along it), held to the row's reach; the rest of the
+  // path, beyond x's row, at the front point's speed t f(x_j, a) + (1 - t) f(x_k, a). A path no
+  // longer than e, or a point cloud (no spacing): eq. (5)'s time.
   //
-  // Why: the default f1 maps' spurious minima are eq. (5)'s sink (tools/bench/README.md,
-  // "Roughness": 110 of the bunny's 118, 34 of the rocker arm's 38). A nearly isotropic, fast x
-  // (f(x, a) about 0.97) among slower neighbours is reached by a long update (the front point 5-7
-  // sample spacings away) at its own speed all the way, "through" its upwind neighbour, 1.7x slower
-  // along a and accepted after x, so x ends up below its whole ring. The first stretch of the path
-  // is where the sink is deepest. Interpolated at a fixed distance, not read at one row member:
-  // with the nearest member within 30 degrees of a as the node, which member that is jumps from
-  // vertex to vertex and tau multiplies the jump (the smooth bumpy plane went from 9 to 37
-  // minima). Cost: x's row is projected once (own_row), then a scan of its nearest members and
-  // three speed evaluations per improving update, where path_time's three interior nodes cost
-  // 2-4x the solve. Consistent: as the rows shrink y tends to x and the time to eq. (5)'s.
+  // Why: the default f1 maps' spurious minima were eq. (5)'s sink (tools/bench/README.md,
+  // "Roughness"): a fast, nearly isotropic x among slower neighbours, reached by a long update
+  // (the front point 5-7 spacings away) at its own speed all the way "through" its slower upwind
+  // neighbour, accepted after x. Session 7's fix charged half the path at one interpolated node
+  // one edge upwind: any vertex-to-vertex jitter of that node's speed is multiplied by tau / 2,
+  // and on an irregular sampling the two row members it interpolated were often beside x, not
+  // upwind (the chord crossed the path 0.06-0.4 e from x in 11 of the bumpy plane's 15 minima it
+  // made; 9 -> 16 there). Here each node weighs only its own stretch of the path, so a node that
+  // enters or leaves the strip moves the time by about e times its speed contrast, which is what
+  // a true map changes by from one vertex to the next. The strip's half width 0.7 e is about the
+  // circumradius of a vertex's Voronoi cell (e / sqrt 3) with a margin: the vertices whose cells
+  // the path crosses. Cost: x's row is projected once (own_row); per improving update, a scan of
+  // the row as far as tau and a speed evaluation per strip member (about tau / e of them), where
+  // path_time's three interior nodes from three rows cost 2-4x the solve. Consistent: as the rows
+  // shrink every node tends to x and the time to eq. (5)'s.
   double upwind_time(int x, int j, int k, const double A[2], const double B[2],
                      const SegmentUpdate& r) {
     if (!spacing) return r.value;
@@ -203,42 +206,47 @@ struct March {
     const double tau2 = p1 * p1 + p2 * p2;
     const double e = 1.074569931823542 * spacing[x];  // sqrt(2 / sqrt 3), as in project()
     if (e * e >= tau2) return r.value;
-    // The row members nearest to a in angle, left (l) and right (r) of it, within the ring's reach.
-    const double reach2 = kRingReach * kRingReach * e * e;
-    const double* row = own_row(x);
-    const int count = upwind_rows->count(x);
-    int il = -1, ir = -1;
-    double cl = -2, cr = -2;
-    for (int i = 0; i < count && row[3 * i + 2] <= reach2; ++i) {
-      const double q0 = row[3 * i], q1 = row[3 * i + 1], l = std::sqrt(q0 * q0 + q1 * q1);
-      if (!(l > 0)) continue;
-      const double c = (q0 * r.a1 + q1 * r.a2) / l;
-      if (r.a1 * q1 - r.a2 * q0 > 0) {
-        if (c > cl) cl = c, il = i;
-      } else if (c > cr) {
-        cr = c, ir = i;
-      }
-    }
-    if (il < 0 || ir < 0) return r.value;
-    // Where the ray s a (s > 0) crosses the chord L + lambda (R - L), lambda in [0, 1].
-    const double L0 = row[3 * il], L1 = row[3 * il + 1];
-    const double d0 = row[3 * ir] - L0, d1 = row[3 * ir + 1] - L1;
-    const double det = r.a1 * d1 - r.a2 * d0;
-    if (det == 0) return r.value;
-    const double s = (L0 * d1 - L1 * d0) / det, lambda = (L0 * r.a2 - L1 * r.a1) / det;
-    if (!(s > 0) || lambda < 0 || lambda > 1) return r.value;
+    const double tau = std::sqrt(tau2), half_width = kStripHalfWidth * e;
+    const double interp = u[k] + r.t * (u[j] - u[k]);
+    // No path is faster than f_max: a bound that already fails to lower u[x] settles the call
+    // (the caller keeps only a value below u[x]) without the row scan.
+    const double bound = interp + tau / field->f_max;
+    if (!(bound < u[x])) return bound;
     double a[3];
     for (int c = 0; c < 3; ++c) a[c] = r.a1 * e1[3 * x + c] + r.a2 * e2[3 * x + c];
+    // The strip's nodes (distance along the path, 1 / f there), sorted by distance. Rows hold the
+    // nearest first, so the scan stops at the first member farther than tau (none beyond can lie
+    // on the path); the row's reach is then the path's whole length.
+    const double* row = own_row(x);
     const int* members = upwind_rows->begin(x);
-    const double fx = speed(*field, x, r.a1, r.a2);
-    const double f_exit =
-        (1 - lambda) * speed_toward(members[il], a) + lambda * speed_toward(members[ir], a);
-    // At most 1.5x beyond the exit: a ring far wider than e is a poor guide that far out.
-    const double f_node =
-        std::clamp(fx + (f_exit - fx) * std::min(e / s, 1.5), field->f_min, field->f_max);
-    return u[k] + r.t * (u[j] - u[k]) + std::sqrt(tau2) * (0.5 / fx + 0.5 / f_node);
+    const int count = upwind_rows->count(x);
+    double along[kStripNodes], slowness[kStripNodes];
+    int nodes = 0;
+    double reach2 = 0;
+    for (int i = 0; i < count && nodes < kStripNodes; ++i) {
+      const double* q = row + 3 * i;
+      reach2 = q[2];
+      if (q[2] > tau2) break;
+      const double s = q[0] * r.a1 + q[1] * r.a2;
+      if (!(s > 0) || s >= tau || std::abs(q[0] * r.a2 - q[1] * r.a1) > half_width) continue;
+      const double g = 1 / speed_toward(members[i], a);
+      int at = nodes++;
+      for (; at > 0 && along[at - 1] > s; --at)
+        along[at] = along[at - 1], slowness[at] = slowness[at - 1];
+      along[at] = s, slowness[at] = g;
+    }
+    double time = 0, s0 = 0, g0 = 1 / speed(*field, x, r.a1, r.a2);
+    for (int i = 0; i < nodes; ++i) {
+      time += (along[i] - s0) * 0.5 * (g0 + slowness[i]);
+      s0 = along[i], g0 = slowness[i];
+    }
+    const double reach = std::min(tau, std::sqrt(reach2));
+    if (reach > s0) time += (reach - s0) * g0, s0 = reach;
+    if (tau > s0) time += (tau - s0) / (r.t * speed_toward(j, a) + (1 - r.t) * speed_toward(k, a));
+    return interp + time;
   }
-  static constexpr double kRingReach = 1.6;  // in expected edge lengths
+  static constexpr double kStripHalfWidth = 0.7;  // in expected edge lengths
+  static constexpr int kStripNodes = 24;
 
   // f(w, a) for a unit direction given in 3-D (a tangent at another vertex): a projected to w's
   // tangent plane and normalised.
