@@ -10,6 +10,9 @@
 #include "agmap/extract/isocontour.h"
 #include "agmap/extract/path.h"
 #include "agmap/geometry/curvature.h"
+#include "agmap/mesh/adjacency.h"
+#include "agmap/mesh/neighbourhood.h"
+#include "agmap/mesh/normals.h"
 #include "agmap/mesh/weld.h"
 #include "agmap/speed/basic.h"
 #include "agmap/version.h"
@@ -136,6 +139,7 @@ DistanceSolver::DistanceSolver(const Eigen::MatrixXd& V, const Eigen::MatrixXi& 
   Impl& m = *impl_;
   m.welded = weld(V, F, options.weld_tolerance);
   const Surface& surface = m.welded.surface;
+  std::optional<Neighbourhoods> rows;  // the TI solver's, when the curvature fit gathered them
   switch (s.metric) {
     case Metric::euclidean:
       m.speed = euclidean_speed(surface);
@@ -145,16 +149,29 @@ DistanceSolver::DistanceSolver(const Eigen::MatrixXd& V, const Eigen::MatrixXi& 
       break;
     case Metric::curvature:
     case Metric::curvature_variation: {
+      // One gathering for the jet fit's rows and the TI solver's, cut by the vertex normals the
+      // speed takes too, as the CLI's bake does (pipeline/part.cpp bake_mesh).
       CurvatureOptions copt;
       copt.neighbourhood = s.solver.neighbourhood;
-      const Curvature curv = curvature(surface, copt);
+      NeighbourhoodOptions row_options = s.solver.neighbourhood;
+      row_options.keep_distance = false;  // as the solver gathers them: the march never reads it
+      const RowMatrixX3d normals = vertex_normals(surface);
+      const Adjacency adjacency = vertex_adjacency(surface);
+      SurfaceRows both =
+          surface_rows(surface, adjacency, fit_neighbourhood_options(copt),
+                       s.solver.kind == SolverKind::ti ? &row_options : nullptr, normals);
+      rows = std::move(both.solver);
+      const Curvature curv = curvature(surface, adjacency, both.fit, copt);
       m.speed = s.metric == Metric::curvature
-                    ? curvature_speed(surface, curv, s.curvature)
-                    : curvature_variation_speed(surface, curv, s.curvature);
+                    ? curvature_speed(surface, curv, normals, s.curvature)
+                    : curvature_variation_speed(surface, curv, normals, s.curvature);
       break;
     }
   }
-  m.solver.emplace(surface, m.speed, s.solver);
+  if (rows)
+    m.solver.emplace(surface, m.speed, std::move(*rows), s.solver);
+  else
+    m.solver.emplace(surface, m.speed, s.solver);
   double h = 0;
   if (s.solver.kind == SolverKind::ti) {
     for (double r : m.solver->neighbourhoods().radius) h = std::max(h, r);

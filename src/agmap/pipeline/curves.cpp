@@ -1,6 +1,8 @@
 #include "agmap/pipeline/curves.h"
 
 #include <cmath>
+#include <memory>
+#include <optional>
 
 #include "agmap/error.h"
 #include "agmap/extract/isocontour.h"
@@ -42,10 +44,40 @@ double bbox_diagonal(const Surface& s) {
   return (s.V.colwise().maxCoeff() - s.V.colwise().minCoeff()).norm();
 }
 
-// Ridges or valleys (paper Algorithm 2): seeds from the curvature, an f2 map from the seeds with
-// the bake's B settings, and curves traced back from the queries agmap chose.
+// The f2 map of ridges and valleys (paper Algorithm 2) with the bake's B settings: its speed field
+// and solver, made at the first kind that has seeds and shared by both (the solver keeps a
+// reference to `f2`, so this stays where it was made).
+struct FeatureSolver {
+  SpeedField f2;
+  CurvatureSpeedStats stats;
+  std::optional<AGMapSolver> solver;
+};
+
+std::unique_ptr<FeatureSolver> feature_solver(const BakeSettings& s, const Surface& surface,
+                                              const Curvature& curv,
+                                              const SolverOptions& solver_options,
+                                              const FeatureInputs& reuse) {
+  auto out = std::make_unique<FeatureSolver>();
+  CurvatureSpeedOptions options;
+  options.B = s.B;
+  options.anisotropy = s.anisotropy;
+  out->f2 = reuse.normals
+                ? curvature_variation_speed(surface, curv, *reuse.normals, options, &out->stats)
+                : curvature_variation_speed(surface, curv, options, &out->stats);
+  // The bake's rows were gathered with these normals and the same neighbourhood options, as
+  // this solver would gather its own (part.cpp bake_mesh).
+  if (reuse.rows && solver_options.kind == SolverKind::ti)
+    out->solver.emplace(surface, out->f2, std::move(*reuse.rows), solver_options);
+  else
+    out->solver.emplace(surface, out->f2, solver_options);
+  return out;
+}
+
+// Ridges or valleys: seeds from the curvature, the f2 map from the seeds, and curves traced back
+// from the queries agmap chose.
 std::vector<Curve> features(const BakeSettings& s, const Surface& surface, const Curvature& curv,
                             FeatureKind kind, const SolverOptions& solver_options,
+                            const FeatureInputs& reuse, std::unique_ptr<FeatureSolver>& shared,
                             FeatureReport& r) {
   const FeatureSet set = feature_groups(surface, curv, kind);
   r.samples = set.samples.size();
@@ -55,14 +87,10 @@ std::vector<Curve> features(const BakeSettings& s, const Surface& surface, const
   r.seeds = seeds;
   if (seeds.empty()) return {};
   r.solved = true;
-  CurvatureSpeedOptions options;
-  options.B = s.B;
-  options.anisotropy = s.anisotropy;
-  CurvatureSpeedStats stats;
-  const SpeedField f2 = curvature_variation_speed(surface, curv, options, &stats);
-  r.f2_gamma = stats.gamma;
-  r.f2_B_absolute = stats.B_absolute;
-  const AGMap map = ag_map(surface, f2, seeds, solver_options);
+  if (!shared) shared = feature_solver(s, surface, curv, solver_options, reuse);
+  r.f2_gamma = shared->stats.gamma;
+  r.f2_B_absolute = shared->stats.B_absolute;
+  const AGMap map = shared->solver->solve(seeds);
   MapView view{&map.distance, &map.direction};
   PathOptions path_options;
   path_options.upwind_reach = map.stats.h_max * map.stats.gamma;
@@ -78,7 +106,8 @@ std::vector<Curve> features(const BakeSettings& s, const Surface& surface, const
 std::vector<Curve> bake_curves(const BakeSettings& s, const Surface& surface, const AGMap& map,
                                const std::vector<int>& sources,
                                const std::vector<int>& path_queries, const Curvature* curvature,
-                               const SolverOptions& solver_options, CurveReport& report) {
+                               const SolverOptions& solver_options, CurveReport& report,
+                               FeatureInputs reuse) {
   std::vector<Curve> all;
   // Per kind: its pieces (the polylines written) and their total length.
   auto take = [&](std::vector<Curve> curves, const char* name) {
@@ -120,12 +149,13 @@ std::vector<Curve> bake_curves(const BakeSettings& s, const Surface& surface, co
   }
   if (s.ridges || s.valleys) {
     if (curvature == nullptr) throw Error(s.input + ": ridges and valleys need the curvature");
+    std::unique_ptr<FeatureSolver> shared;
     if (s.ridges)
-      take(features(s, surface, *curvature, FeatureKind::ridge, solver_options,
+      take(features(s, surface, *curvature, FeatureKind::ridge, solver_options, reuse, shared,
                     report.ridges.emplace()),
            "ridge_curves");
     if (s.valleys)
-      take(features(s, surface, *curvature, FeatureKind::valley, solver_options,
+      take(features(s, surface, *curvature, FeatureKind::valley, solver_options, reuse, shared,
                     report.valleys.emplace()),
            "valley_curves");
   }

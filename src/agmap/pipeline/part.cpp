@@ -119,16 +119,30 @@ void bake_mesh(const BakeSettings& settings, const Part& part, const std::vector
   SolverOptions solve_options = solver_options;
   solve_options.progress = solve_progress(
       [&say](const std::string& stage, double f) { say(stage.c_str(), f); }, 0.1, 0.8);
-  const AGMap map = rows ? ag_map(surface, speed, std::move(*rows), out.sources, solve_options)
-                         : ag_map(surface, speed, out.sources, solve_options);
+  // Ridges and valleys solve their f2 maps on the same rows (curves.h FeatureInputs): copied out
+  // of the solver once its march is done, when its scratch memory is gone.
+  const bool feature_maps = wants_curves(settings) && (settings.ridges || settings.valleys);
+  std::optional<Neighbourhoods> feature_rows;
+  AGMap map;
+  {
+    const AGMapSolver solver = rows ? AGMapSolver(surface, speed, std::move(*rows), solve_options)
+                                    : AGMapSolver(surface, speed, solve_options);
+    map = solver.solve(out.sources);
+    if (feature_maps && solver_options.kind == SolverKind::ti)
+      feature_rows = solver.neighbourhoods();
+  }
   out.distance = map.distance;
   out.seconds.add_solve(map.stats);
   out.report.solve = map.stats;
   if (wants_curves(settings)) {
     say("curves", 0.8);
     t = Clock::now();
-    out.curves = bake_curves(settings, surface, map, out.sources, path_queries,
-                             curv ? &*curv : nullptr, solver_options, out.report.curves.emplace());
+    FeatureInputs reuse;
+    reuse.normals = &normals;
+    reuse.rows = feature_rows ? &*feature_rows : nullptr;
+    out.curves =
+        bake_curves(settings, surface, map, out.sources, path_queries, curv ? &*curv : nullptr,
+                    solver_options, out.report.curves.emplace(), reuse);
     out.seconds.extract += seconds_since(t);
   }
   if (settings.direction_attribute) out.direction = map.direction;
