@@ -132,7 +132,8 @@ TEST_CASE(
   CHECK(me == 0);
   // euclidean + 0.1% of the vertices (issue 14's target) is 4; measured 0.
   CHECK(m1 <= me + 4);
-  // The near front per vertex was 1072 evaluations; measured 115 (the walk along the surface).
+  // The near front per vertex was 1072 evaluations; measured 100.5 (the walk along the surface;
+  // main baf2ab9, which counts an evaluation once since 1b34426).
   CHECK(curved.stats.mean_near_front < 300);
 }
 
@@ -197,8 +198,9 @@ TEST_CASE(
                      << ml.stats.mean_near_front_gamma);
   REQUIRE(left > 1400);
   // The euclidean grid test's tolerances (tests/solver/ti.cpp): half a spacing, 0.5% mean.
-  // Measured: local max 8.9e-4, mean 7.9e-4 (its near front is about the row on the left half,
-  // so it has the euclidean march's error); global max 1.5e-4, mean 3.1e-5.
+  // Measured (main baf2ab9, as on 1544225): local max 8.9e-4, mean 7.9e-4 (its near front is
+  // about the row on the left half, so it has the euclidean march's error); global max 1.5e-4,
+  // mean 3.1e-5.
   CHECK(max_l < 0.5 / 60);
   CHECK(mean_l < 0.005);
   CHECK(max_g < 0.5 / 60);
@@ -209,7 +211,8 @@ TEST_CASE(
   CHECK(mg.stats.mean_near_front_gamma == 4);
   // Measured 2.84: about 1 on the left half (0.42 of the vertices), 4 on the right.
   CHECK(ml.stats.mean_near_front_gamma < 3.2);
-  // Measured 640 against 889 (0.72).
+  // Measured 613 against 862 (0.71; main baf2ab9, which counts an evaluation once since 1b34426:
+  // 640 against 889 before).
   CHECK(ml.stats.mean_near_front < 0.8 * mg.stats.mean_near_front);
 }
 
@@ -235,9 +238,11 @@ TEST_CASE(
   INFO("local vs global: MRE " << mre << ", largest " << worst << "; NF local "
                                << ml.stats.mean_near_front << " global " << mg.stats.mean_near_front
                                << "; local gamma mean " << ml.stats.mean_near_front_gamma);
-  // Measured (bench curvature --compare-global, main 1544225): MRE 2.8e-5, largest 3.3e-3, NF 298
-  // against 375 (0.79), local gamma 3.62. Issue 14's bar for a default is 5e-4 MRE; the other
-  // shared meshes miss it (tools/bench/README.md), which is why global stays the default.
+  // Measured in this test on main baf2ab9: MRE 7.0e-5, largest 4.0e-3, NF 282 against 359 (0.79),
+  // local gamma 3.62 (on 1544225, before 1b34426 counted an evaluation once and before the upwind
+  // node, 74302bd and ca38597, changed the map: 2.8e-5, 3.3e-3, 298 against 375). Issue 14's bar
+  // for a default is 5e-4 MRE; the other shared meshes miss it (tools/bench/README.md), which is
+  // why global stays the default.
   CHECK(mre < 1e-4);
   CHECK(worst < 1e-2);
   CHECK(ml.stats.mean_near_front < 0.9 * mg.stats.mean_near_front);
