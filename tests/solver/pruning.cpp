@@ -1,5 +1,6 @@
 // The lower bounds that skip eq. (5) work (SolverOptions::prune, segment_update's cutoff) must
 // never change a map: against the unpruned minimiser on single segments and whole solves.
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <limits>
@@ -145,4 +146,57 @@ TEST_CASE("ti: the plain-projection bound (cannot_lower) rejects updates and cha
       CHECK(b.stats.rejected_updates == 0);
       CHECK(a.stats.rejected_updates > a.stats.updates / 5);
     }
+}
+
+namespace {
+
+// A unit plane sampled n x n, jittered by up to `jitter` spacings in x and y (irregular rows),
+// with a step of `height` across x = 0.5, `width` wide: its steep face fails the near front's
+// normal test, so the upper side lies in the walk's ball but only some of it is reached.
+Surface step_plane(int n, double height, double width, double jitter) {
+  Surface s = grid_plane(n, n);
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> U(-1, 1);
+  const double spacing = 1.0 / (n - 1);
+  for (int v = 0; v < s.V.rows(); ++v) {
+    double x = s.V(v, 0), y = s.V(v, 1);
+    if (x > 1e-9 && x < 1 - 1e-9) x += jitter * spacing * U(rng);
+    if (y > 1e-9 && y < 1 - 1e-9) y += jitter * spacing * U(rng);
+    const double t = std::clamp((x - 0.5) / width, -1.0, 1.0);
+    s.V(v, 0) = x;
+    s.V(v, 1) = y;
+    s.V(v, 2) = height * 0.5 * (1 + std::sin(t * 1.5707963267948966));
+  }
+  return s;
+}
+
+}  // namespace
+
+TEST_CASE("ti: the ball walk finds the near front of the walk over whole rows") {
+  // SolverTuning::ball_walk finds the walk's vertices from a grid of its ball and the nearest
+  // members of the rows, then settles the rest of the ball through the reverse rows
+  // (ti.cpp walk_by_ball). Against the walk over whole rows: the same regions (their summed
+  // size, as mean_update_region), the same eq. (5) updates, and maps equal bit for bit, f1 and
+  // f2. On the step the nearest members leave out vertices the walk does reach (23 joined
+  // through the reverse rows, measured) beside others it does not: without that step, or
+  // without the one-way rows, the step's maps and regions differ (both checked). Row members
+  // read, measured: step 27.0% (f1 and f2), cylinder 28.6% / 27.4% of the walk over rows.
+  const Surface step = step_plane(40, 0.1, 0.03, 0.3), cyl = cylinder(32, 16);
+  for (const Surface* s : {&step, &cyl}) {
+    const Curvature k = curvature(*s);
+    const SpeedField f1 = curvature_speed(*s, k), f2 = curvature_variation_speed(*s, k);
+    for (const SpeedField* f : {&f1, &f2}) {
+      SolverOptions on, off;
+      off.detail.ball_walk = false;
+      const AGMap a = ag_map(*s, *f, {0}, on), b = ag_map(*s, *f, {0}, off);
+      REQUIRE(a.stats.gamma > 1.3);  // the walk runs (gamma 4, 4, 4 and 1.40 measured)
+      REQUIRE(a.distance == b.distance);
+      REQUIRE(a.source_label == b.source_label);
+      CHECK(a.direction == b.direction);
+      CHECK(a.stats.mean_update_region == b.stats.mean_update_region);
+      CHECK(a.stats.updates == b.stats.updates);
+      CHECK(b.stats.walk_row_entries > 0);
+      CHECK(double(a.stats.walk_row_entries) < 0.4 * double(b.stats.walk_row_entries));
+    }
+  }
 }

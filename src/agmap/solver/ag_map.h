@@ -86,6 +86,10 @@ struct SolverTuning {
   // on it, the rest at the front point's speed (march.h upwind_time says why), instead of 1 / f
   // at x alone (false: the paper's eq. (5), as before session 7).
   bool upwind_node = true;
+  // ti, gamma > 1: the near front's walk (ti.cpp collect_region) finds its vertices from a grid
+  // of the ball it keeps to, reading only the nearest members of the rows it passes, instead of
+  // every member of every row (false: over whole rows). The same vertices, so the same maps.
+  bool ball_walk = true;
 };
 
 // What a caller chooses: the solver, its neighbourhoods, the front chords, the near front and the
@@ -138,6 +142,8 @@ struct SolveStats {
   long long rejected_updates = 0;  // ti: of pruned_updates, those settled before any rescaled
                                    // projection by the plain-projection bound (ti.cpp
                                    // cannot_lower)
+  long long walk_row_entries = 0;  // ti: row members the near front's walks read
+                                   // (SolverTuning::ball_walk reads fewer)
 };
 
 struct AGMap {

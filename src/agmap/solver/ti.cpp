@@ -121,6 +121,92 @@ void local_bounds(const SpeedField& field, const Neighbourhoods& nb, double gamm
   }
 }
 
+// The vertices in a uniform grid of cubes, sorted by cell (x fastest), with their positions and
+// normals packed: the near-front walk's ball query (TiMarch::walk_by_ball) streams the cells of
+// one row of the grid as one block instead of chasing rows of neighbours across the mesh.
+struct WalkGrid {
+  struct Record {
+    double p[3], n[3];
+    int vertex;
+  };
+  std::vector<Record> records;
+  std::vector<int> start;  // first record of each cell, #cells + 1
+  double lo[3] = {0, 0, 0}, inv_cell = 1;
+  int dim[3] = {1, 1, 1};
+
+  int cell_of(double c, int axis) const {
+    const double t = std::floor((c - lo[axis]) * inv_cell);
+    return int(std::clamp(t, 0.0, double(dim[axis] - 1)));
+  }
+
+  void build(const double* V, const double* N, int n, double cell) {
+    double hi[3];
+    for (int c = 0; c < 3; ++c) lo[c] = hi[c] = n > 0 ? V[c] : 0.0;
+    for (int v = 0; v < n; ++v)
+      for (int c = 0; c < 3; ++c) {
+        lo[c] = std::min(lo[c], V[3 * v + c]);
+        hi[c] = std::max(hi[c], V[3 * v + c]);
+      }
+    // At most a few cells per vertex: a coarser grid only lengthens the blocks scanned.
+    const double extent = std::max({hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2], 0.0});
+    if (!(cell > 0) || !std::isfinite(cell)) cell = extent > 0 ? extent : 1.0;
+    for (;;) {
+      double cells = 1;
+      for (int c = 0; c < 3; ++c) cells *= std::floor((hi[c] - lo[c]) / cell) + 1;
+      if (cells <= 4.0 * n + 64) break;
+      cell *= 1.25;
+    }
+    inv_cell = 1 / cell;
+    for (int c = 0; c < 3; ++c) dim[c] = int(std::floor((hi[c] - lo[c]) * inv_cell)) + 1;
+    const size_t cells = size_t(dim[0]) * size_t(dim[1]) * size_t(dim[2]);
+    std::vector<int> of(n);
+    start.assign(cells + 1, 0);
+    for (int v = 0; v < n; ++v) {
+      of[v] = cell_index(cell_of(V[3 * v], 0), cell_of(V[3 * v + 1], 1), cell_of(V[3 * v + 2], 2));
+      ++start[size_t(of[v]) + 1];
+    }
+    for (size_t c = 0; c < cells; ++c) start[c + 1] += start[c];
+    records.resize(size_t(n));
+    std::vector<int> fill(start.begin(), start.end() - 1);
+    for (int v = 0; v < n; ++v) {
+      Record& r = records[size_t(fill[size_t(of[v])]++)];
+      for (int c = 0; c < 3; ++c) {
+        r.p[c] = V[3 * v + c];
+        r.n[c] = N[3 * v + c];
+      }
+      r.vertex = v;
+    }
+  }
+  int cell_index(int i, int j, int k) const { return (k * dim[1] + j) * dim[0] + i; }
+
+  // Appends to out every vertex p with |p - x|^2 <= r2 and n_p . n_x >= min_cos, computed with
+  // the expressions of TiMarch::walk_by_rows (the same doubles in the same order, so the same
+  // decisions).
+  void query(const double* x, const double* nx, double r2, double min_cos,
+             std::vector<int>& out) const {
+    const double R = std::sqrt(r2);
+    int a[3], b[3];
+    for (int c = 0; c < 3; ++c) {
+      // A margin far above the rounding of x +- R, so that no vertex within R is in a cell
+      // outside the range; the distance test below decides.
+      const double m = R * (1 + 1e-6) + 1e-9 * (std::abs(x[c]) + std::abs(lo[c]));
+      a[c] = cell_of(x[c] - m, c);
+      b[c] = cell_of(x[c] + m, c);
+    }
+    for (int k = a[2]; k <= b[2]; ++k)
+      for (int j = a[1]; j <= b[1]; ++j) {
+        const Record* r = records.data() + start[size_t(cell_index(a[0], j, k))];
+        const Record* end = records.data() + start[size_t(cell_index(b[0], j, k)) + 1];
+        for (; r != end; ++r) {
+          const double d0 = r->p[0] - x[0], d1 = r->p[1] - x[1], d2 = r->p[2] - x[2];
+          if (d0 * d0 + d1 * d1 + d2 * d2 > r2) continue;
+          if (r->n[0] * nx[0] + r->n[1] * nx[1] + r->n[2] * nx[2] < min_cos) continue;
+          out.push_back(r->vertex);
+        }
+      }
+  }
+};
+
 struct TiMarch : March {
   const Neighbourhoods& nb;
   const FrontChords& chords;
@@ -136,6 +222,14 @@ struct TiMarch : March {
   std::vector<unsigned char> walk_mark;  // collect_region's walk, compared with walk_epoch
   unsigned char walk_epoch = 0;
   std::vector<int> evaluated_in;  // the acceptance (`accepted`) whose region held the vertex
+  // walk_by_ball: SolverTuning::ball_walk, its grid and one-way rows (built at the first walk),
+  // and marks of the ball's members (with walk_epoch)
+  bool ball_walk = true;
+  WalkGrid grid;
+  std::vector<int> one_way_start, one_way;  // build_walk_grid
+  std::vector<unsigned char> ball_mark;
+  std::vector<int> ball, pending;
+  long long walk_row_entries = 0, walk_fallbacks = 0;
   // scratch, reused so the inner loop allocates nothing once warm
   std::vector<int> region, gathered, new_cands, live_chords;
   std::vector<std::pair<double, int>> outer;
@@ -164,7 +258,8 @@ struct TiMarch : March {
         cand_count(this->n, 0),
         stamp(this->n, 0),
         walk_mark(this->n, 0),
-        evaluated_in(this->n, -1) {
+        evaluated_in(this->n, -1),
+        ball_mark(this->n, 0) {
     // A mesh's geodesics run over its polyhedron, a cloud's over the smooth surface it samples.
     if (s.F.rows() > 0 && nb.spacing.size() == size_t(this->n)) spacing = nb.spacing.data();
   }
@@ -365,8 +460,12 @@ struct TiMarch : March {
   // anisotropy, made them (tools/bench/README.md, "Curvature maps (issue 14)").
   // Beyond the normal limit a characteristic is relayed by the vertices in between, as it is on
   // any curved patch: the sphere and cylinder closed forms stay within their tolerances.
-  static constexpr size_t kWalkAhead = 4;
+  //
+  // The walk's vertex set is found from the ball's side (walk_by_ball) unless
+  // SolverTuning::ball_walk is off; walk_by_rows is the definition, and both give the same set.
   void collect_region(int x) {
+    // (before x's row is stamped: the build uses the stamps too)
+    if (ball_walk && grid.records.empty() && gamma > 1 + 1e-12) build_walk_grid();
     region.clear();
     const int ep = next_epoch();
     stamp[x] = ep;
@@ -377,48 +476,199 @@ struct TiMarch : March {
       reach2 = std::max(reach2, dist2(*p, x));
     }
     const double g_walk = nf_walk.empty() ? gamma : nf_walk[x];
-    if (g_walk > 1 + 1e-12) {
-      const double r2 = g_walk * g_walk * reach2;
-      const double* N = field->normal.data();
-      // The walk reads a mark of every member of every row it passes, most of its time
-      // (tools/bench/README.md, "Measurements behind code choices"): bytes, not `stamp`'s ints,
-      // so that the marks of a whole mesh stay in cache. Only x's row keeps `stamp` (accept()
-      // reads it for the row).
-      if (++walk_epoch == 0) {
-        std::fill(walk_mark.begin(), walk_mark.end(), 0);
-        walk_epoch = 1;
+    if (!(g_walk > 1 + 1e-12)) return;
+    const double r2 = g_walk * g_walk * reach2;
+    next_walk_epoch();
+    if (ball_walk) {
+      if (walk_by_ball(x, r2, reach2)) return;
+      // Settling the ball's leftovers one by one grew too long: walk the rows after all, from
+      // x's row again.
+      ++walk_fallbacks;
+      region.clear();
+      for (const int* p = nb.begin(x); p != nb.end(x); ++p)
+        if (state[*p] != kAccepted) region.push_back(*p);
+      next_walk_epoch();
+    }
+    walk_by_rows(x, r2, reach2);
+  }
+
+  void next_walk_epoch() {
+    if (++walk_epoch == 0) {
+      std::fill(walk_mark.begin(), walk_mark.end(), 0);
+      std::fill(ball_mark.begin(), ball_mark.end(), 0);
+      walk_epoch = 1;
+    }
+  }
+
+  // A vertex the walk reaches beyond x's row joins the region unless it is accepted, or (local
+  // bound) beyond its own radius: x*'s segments are in v's near front only within v's own radius.
+  void join_region(int p, int x, double reach2) {
+    if (state[p] != kAccepted &&
+        (nf_gamma.empty() || dist2(p, x) <= nf_gamma[p] * nf_gamma[p] * reach2)) {
+      region.push_back(p);
+      // What accept() reads of a region member; its position and normal only the walk over rows
+      // has already loaded (walk_by_ball reads them from the grid's records).
+      __builtin_prefetch(V + 3 * size_t(p));
+      __builtin_prefetch(field->normal.data() + 3 * size_t(p));
+      __builtin_prefetch(e1 + 3 * size_t(p));
+      __builtin_prefetch(e2 + 3 * size_t(p));
+      __builtin_prefetch(&u[p]);
+      __builtin_prefetch(&f_top[p]);
+    }
+  }
+
+  // The walk as defined: breadth first over whole rows from x's row, through every vertex within
+  // r2 of x whose normal is within near_front_normal_angle of x's. It reads a mark of every
+  // member of every row it passes: bytes, not `stamp`'s ints, so that the marks of a whole mesh
+  // stay in cache. Only x's row keeps `stamp` (accept() reads it for the row).
+  static constexpr size_t kWalkAhead = 4;
+  void walk_by_rows(int x, double r2, double reach2) {
+    const double* N = field->normal.data();
+    const unsigned char wep = walk_epoch;
+    unsigned char* mark = walk_mark.data();
+    mark[x] = wep;
+    for (const int* p = nb.begin(x); p != nb.end(x); ++p) mark[*p] = wep;
+    gathered.assign(nb.begin(x), nb.end(x));
+    for (size_t i = 0; i < gathered.size(); ++i) {
+      const int q = gathered[i];
+      // The rows of a mesh are megabytes, and each row is read once per walk that passes it:
+      // fetch a few rows ahead of the scan.
+      if (i + kWalkAhead < gathered.size()) __builtin_prefetch(nb.begin(gathered[i + kWalkAhead]));
+      walk_row_entries += nb.count(q);
+      for (const int* p = nb.begin(q); p != nb.end(q); ++p) {
+        if (mark[*p] == wep) continue;
+        mark[*p] = wep;
+        if (dist2(*p, x) > r2) continue;
+        if (N[3 * *p] * N[3 * x] + N[3 * *p + 1] * N[3 * x + 1] + N[3 * *p + 2] * N[3 * x + 2] <
+            near_front_min_cos)
+          continue;
+        gathered.push_back(*p);
+        __builtin_prefetch(&nb.offsets[*p]);
+        join_region(*p, x, reach2);
       }
-      const unsigned char wep = walk_epoch;
-      unsigned char* mark = walk_mark.data();
-      mark[x] = wep;
-      for (const int* p = nb.begin(x); p != nb.end(x); ++p) mark[*p] = wep;
-      gathered.assign(nb.begin(x), nb.end(x));
-      for (size_t i = 0; i < gathered.size(); ++i) {
-        const int q = gathered[i];
-        // The rows of a mesh are megabytes, and each row is read once per walk that passes it:
-        // fetch a few rows ahead of the scan.
-        if (i + kWalkAhead < gathered.size())
-          __builtin_prefetch(nb.begin(gathered[i + kWalkAhead]));
-        for (const int* p = nb.begin(q); p != nb.end(q); ++p) {
-          if (mark[*p] == wep) continue;
+    }
+  }
+
+  // The same vertex set as walk_by_rows, found from the ball's side. Let W be the walk's set
+  // beyond x's row: the closure of x's row under "p in row(q), q walked, p in B", with B the
+  // vertices within r2 of x whose normal passes the walk's test. The grid lists B, tested with
+  // walk_by_rows' own expressions on the same doubles (so the same decisions), streamed from
+  // packed records. Grown from x's row over only the first kWalkPrefix members of each row (rows
+  // are nearest first: the closest vertices, which carry nearly all of the connectivity), every
+  // step is a walk step, so the grown set G is inside W. The rest of B is then settled vertex by
+  // vertex: m is in W iff a walked r holds m in its row, i.e. iff a member of G is in m's
+  // reverse row: r in row(m) with m in row(r), or r in one_way(m). Each m that joins grows G
+  // again; when a pass over the rest adds none, G = W: were some w in W left out, the first
+  // vertex outside G on w's walk from x's row would be in B and in the row of a member of G,
+  // and the last pass would have added it. Only the region's order differs from walk_by_rows,
+  // and eq. (5) at one vertex does not read the others (the heap pops by time, then vertex), so
+  // the maps are bit for bit the same (tests/solver/pruning.cpp compares them). Returns false,
+  // for the caller to walk the rows instead, after kWalkPasses passes that each added some.
+  static constexpr int kWalkPrefix = 8;
+  static constexpr int kWalkPasses = 8;
+  bool walk_by_ball(int x, double r2, double reach2) {
+    const unsigned char wep = walk_epoch;
+    unsigned char* mark = walk_mark.data();
+    unsigned char* in_ball = ball_mark.data();
+    ball.clear();
+    grid.query(V + 3 * size_t(x), field->normal.data() + 3 * size_t(x), r2, near_front_min_cos,
+               ball);
+    for (int p : ball) in_ball[p] = wep;
+    mark[x] = wep;
+    for (const int* p = nb.begin(x); p != nb.end(x); ++p) mark[*p] = wep;
+    gathered.assign(nb.begin(x), nb.end(x));
+    size_t grown = 0;
+    auto grow = [&]() {
+      for (; grown < gathered.size(); ++grown) {
+        const int q = gathered[grown];
+        if (grown + kWalkAhead < gathered.size())
+          __builtin_prefetch(nb.begin(gathered[grown + kWalkAhead]));
+        const int* end = std::min(nb.end(q), nb.begin(q) + kWalkPrefix);
+        walk_row_entries += end - nb.begin(q);
+        for (const int* p = nb.begin(q); p != end; ++p) {
+          if (mark[*p] == wep || in_ball[*p] != wep) continue;
           mark[*p] = wep;
-          if (dist2(*p, x) > r2) continue;
-          if (N[3 * *p] * N[3 * x] + N[3 * *p + 1] * N[3 * x + 1] + N[3 * *p + 2] * N[3 * x + 2] <
-              near_front_min_cos)
-            continue;
           gathered.push_back(*p);
           __builtin_prefetch(&nb.offsets[*p]);
-          // Local bound: x*'s segments are in v's near front only within v's own radius.
-          if (state[*p] != kAccepted &&
-              (nf_gamma.empty() || dist2(*p, x) <= nf_gamma[*p] * nf_gamma[*p] * reach2)) {
-            region.push_back(*p);
-            __builtin_prefetch(e1 + 3 * size_t(*p));
-            __builtin_prefetch(e2 + 3 * size_t(*p));
-            __builtin_prefetch(&u[*p]);
-            __builtin_prefetch(&f_top[*p]);
-          }
+          join_region(*p, x, reach2);
         }
       }
+    };
+    grow();
+    pending.clear();
+    for (int p : ball)
+      if (mark[p] != wep) pending.push_back(p);
+    // A walked vertex holds m in its row (x is marked but not walked; its row is).
+    auto reached = [&](int m) {
+      walk_row_entries += nb.count(m) + (one_way_start[size_t(m) + 1] - one_way_start[size_t(m)]);
+      for (const int* r = nb.begin(m); r != nb.end(m); ++r)
+        if (mark[*r] == wep && *r != x && std::find(nb.begin(*r), nb.end(*r), m) != nb.end(*r))
+          return true;
+      for (int e = one_way_start[size_t(m)]; e < one_way_start[size_t(m) + 1]; ++e)
+        if (mark[one_way[size_t(e)]] == wep && one_way[size_t(e)] != x) return true;
+      return false;
+    };
+    for (int pass = 0; !pending.empty(); ++pass) {
+      if (pass == kWalkPasses) return false;
+      bool joined = false;
+      size_t keep = 0;
+      for (size_t i = 0; i < pending.size(); ++i) {
+        const int m = pending[i];
+        if (mark[m] == wep) continue;  // grown from an earlier m of this pass
+        if (!reached(m)) {
+          pending[keep++] = m;
+          continue;
+        }
+        mark[m] = wep;
+        gathered.push_back(m);
+        join_region(m, x, reach2);
+        grow();
+        joined = true;
+      }
+      pending.resize(keep);
+      if (!joined) break;
+    }
+    return true;
+  }
+
+  // The grid (its cell kWalkCell times the median walk radius) and the one-way half of the rows
+  // for walk_by_ball, built at the first walk.
+  static constexpr double kWalkCell = 0.5;
+  void build_walk_grid() {
+    std::vector<double> radius;
+    radius.reserve(size_t(n));
+    for (int x = 0; x < n; ++x) {
+      double r2 = 0;
+      for (const int* p = nb.begin(x); p != nb.end(x); ++p) r2 = std::max(r2, dist2(*p, x));
+      const double g = nf_walk.empty() ? gamma : nf_walk[x];
+      if (r2 > 0) radius.push_back(g * std::sqrt(r2));
+    }
+    double cell = 0;
+    if (!radius.empty()) {
+      std::nth_element(radius.begin(), radius.begin() + radius.size() / 2, radius.end());
+      cell = kWalkCell * radius[radius.size() / 2];
+    }
+    grid.build(V, field->normal.data(), n, cell);
+    // Per-vertex h makes the rows asymmetric: one_way(m) lists the r whose row holds m while m's
+    // row does not hold r, found through a transpose of the rows that lives only here.
+    std::vector<int> t_start(size_t(n) + 1, 0), t_index(nb.index.size());
+    for (int r = 0; r < n; ++r)
+      for (const int* m = nb.begin(r); m != nb.end(r); ++m) ++t_start[size_t(*m) + 1];
+    for (int m = 0; m < n; ++m) t_start[size_t(m) + 1] += t_start[size_t(m)];
+    {
+      std::vector<int> fill(t_start.begin(), t_start.end() - 1);
+      for (int r = 0; r < n; ++r)
+        for (const int* m = nb.begin(r); m != nb.end(r); ++m)
+          t_index[size_t(fill[size_t(*m)]++)] = r;
+    }
+    one_way_start.assign(size_t(n) + 1, 0);
+    one_way.clear();
+    for (int m = 0; m < n; ++m) {
+      const int ep = next_epoch();
+      for (const int* r = nb.begin(m); r != nb.end(m); ++r) stamp[*r] = ep;
+      for (int e = t_start[size_t(m)]; e < t_start[size_t(m) + 1]; ++e)
+        if (stamp[t_index[size_t(e)]] != ep) one_way.push_back(t_index[size_t(e)]);
+      one_way_start[size_t(m) + 1] = int(one_way.size());
     }
   }
 
@@ -722,6 +972,7 @@ void march_ti(const Surface& surface, const SpeedField& field, const Neighbourho
   if (options.near_front == NearFront::local && gamma > 1 + 1e-12 &&
       !(options.detail.gamma_override > 0))
     local_bounds(field, nb, gamma, m.nf_gamma, m.nf_walk);
+  m.ball_walk = options.detail.ball_walk;
   m.watch_progress(options.progress);
   m.run(sources);
   out.stats.fallback_accepts = m.fallback;
@@ -738,6 +989,7 @@ void march_ti(const Surface& surface, const SpeedField& field, const Neighbourho
   }
   m.finish(out);
   out.stats.rejected_updates = m.rejected;
+  out.stats.walk_row_entries = m.walk_row_entries;
 }
 
 }  // namespace agmap::detail
