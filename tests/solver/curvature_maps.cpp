@@ -1,5 +1,6 @@
 // Maps under the curvature speed f1 (paper eq. 7) where the answer is known: on a sphere f1 is
 // isotropic and constant, so its map is the euclidean one scaled by exp(B_absolute / R).
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
 
@@ -248,4 +249,65 @@ TEST_CASE(
   CHECK(ml.stats.mean_near_front < 0.9 * mg.stats.mean_near_front);
   CHECK(ml.stats.mean_near_front_gamma < 3.8);
   CHECK(mg.stats.mean_near_front_gamma == Approx(4).epsilon(1e-6));
+}
+
+TEST_CASE(
+    "curvature_maps: an isotropic speed that changes smoothly along x gives the line through the "
+    "source its exact integral of 1 / f, from the fast side and from the slow side") {
+  // f = exp(-ln 4 w(x)) in every direction, w the smoothstep from 0 at x = 0.4 to 1 at x = 0.6:
+  // f = 1 left of the step, 1/4 right of it (gamma 4, so the near front reaches 4 rows). For a
+  // target on the source's horizontal line the straight segment is optimal (any detour in y adds
+  // length at every x), so u is the integral of 1 / f(x) dx from the source. A long update across
+  // the step must not be charged at its fast end (session 8's first upwind charge charged the part
+  // of the path beyond x's row at the front point's speed: 14% low from the fast side).
+  const Surface s = grid_plane(60, 60);  // 3721 vertices, spacing 1/60
+  SpeedField f = euclidean_speed(s);
+  const int nv = int(s.V.rows());
+  f.metric = Metric::curvature;
+  f.N.setZero(nv, 3);
+  f.C.setZero(nv, 4);
+  f.B_absolute = std::log(4.0);
+  auto w = [](double x) {
+    const double t = std::clamp((x - 0.4) / 0.2, 0.0, 1.0);
+    return t * t * (3 - 2 * t);
+  };
+  for (int v = 0; v < nv; ++v) f.N(v, 0) = f.N(v, 2) = w(s.V(v, 0));  // k_a = w for every a
+  f.f_min = 0.25, f.f_max = 1.0;
+  for (const double x_source : {0.25, 0.75}) {
+    int source = 0;
+    for (int v = 0; v < nv; ++v)
+      if ((s.V.row(v) - Eigen::RowVector3d(x_source, 0.5, 0)).norm() <
+          (s.V.row(source) - Eigen::RowVector3d(x_source, 0.5, 0)).norm())
+        source = v;
+    SolverOptions plain;
+    plain.detail.upwind_node = false;
+    const AGMap m = ag_map(s, f, {source}), p = ag_map(s, f, {source}, plain);
+    auto exact = [&](double x) {  // midpoint rule, 4000 steps: far below the solver's error
+      const double x0 = s.V(source, 0), dx = (x - x0) / 4000;
+      double sum = 0;
+      for (int i = 0; i < 4000; ++i) sum += std::exp(std::log(4.0) * w(x0 + (i + 0.5) * dx));
+      return std::abs(sum * dx);
+    };
+    double mean = 0, worst = 0, mean_plain = 0;
+    int count = 0;
+    for (int v = 0; v < nv; ++v) {
+      const double x = s.V(v, 0);
+      if (std::abs(s.V(v, 1) - s.V(source, 1)) > 1e-9) continue;
+      if (x_source < 0.5 ? x < 0.4 : x > 0.6) continue;  // the step and beyond
+      const double u = exact(x), e = (m.distance[v] - u) / u;
+      mean += std::abs(e), worst = std::max(worst, std::abs(e)), ++count;
+      mean_plain += std::abs(p.distance[v] - u) / u;
+    }
+    mean /= count, mean_plain /= count;
+    INFO("source x " << x_source << ": " << count << " vertices on the line: mean relative error "
+                     << mean << ", worst " << worst << "; eq. (5) alone " << mean_plain);
+    REQUIRE(count > 30);
+    // Measured (session 8): from the fast side (source x 0.25) 0.50% mean (worst 1.5%), eq. (5)
+    // alone 2.2%, session 7's upwind node 2.1%; from the slow side (0.75) 1.9% (worst 2.4%), eq.
+    // (5) alone 37% and the node 34% (a fast x reached from the slow band at its own speed: the
+    // sink). The bounds are twice the measured values, and the charge must at least halve
+    // eq. (5)'s error.
+    CHECK(mean < (x_source < 0.5 ? 0.01 : 0.04));
+    CHECK(mean < 0.5 * mean_plain);
+  }
 }

@@ -181,8 +181,8 @@ struct March {
   // from x to the front point p(t), by the trapezoid rule over the nodes that x's own row puts on
   // it: x, then the row members in the strip within kStripHalfWidth expected edges e of the path
   // (their speed toward a, at their distance along it), held to the row's reach; the rest of the
-  // path, beyond x's row, at the front point's speed t f(x_j, a) + (1 - t) f(x_k, a). A path no
-  // longer than e, or a point cloud (no spacing): eq. (5)'s time.
+  // path, beyond x's row, at the slower of the last node and the front point (speed t f(x_j, a) +
+  // (1 - t) f(x_k, a)). A path no longer than e, or a point cloud (no spacing): eq. (5)'s time.
   //
   // Why: the default f1 maps' spurious minima were eq. (5)'s sink (tools/bench/README.md,
   // "Roughness"): a fast, nearly isotropic x among slower neighbours, reached by a long update
@@ -240,9 +240,16 @@ struct March {
       time += (along[i] - s0) * 0.5 * (g0 + slowness[i]);
       s0 = along[i], g0 = slowness[i];
     }
+    // Beyond the row, nothing is known of the path but its two ends: the slower of them. The
+    // front point's speed alone undercut a path from a fast front across a slow band (14% low
+    // on the smooth step of tests/solver/curvature_maps.cpp), the last node's alone one from a
+    // slow front into a fast region (24% low).
     const double reach = std::min(tau, std::sqrt(reach2));
     if (reach > s0) time += (reach - s0) * g0, s0 = reach;
-    if (tau > s0) time += (tau - s0) / (r.t * speed_toward(j, a) + (1 - r.t) * speed_toward(k, a));
+    if (tau > s0) {
+      const double g_front = 1 / (r.t * speed_toward(j, a) + (1 - r.t) * speed_toward(k, a));
+      time += (tau - s0) * std::max(g0, g_front);
+    }
     return interp + time;
   }
   static constexpr double kStripHalfWidth = 0.7;  // in expected edge lengths
