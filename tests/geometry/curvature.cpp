@@ -9,6 +9,8 @@
 #include <cmath>
 #include <functional>
 
+#include "agmap/mesh/adjacency.h"
+#include "agmap/mesh/neighbourhood.h"
 #include "agmap/mesh/shapes.h"
 #include "support/paths.h"
 
@@ -330,6 +332,29 @@ TEST_CASE("curvature: one thread and many give identical results") {
   REQUIRE(one.N == many.N);
   REQUIRE(one.C == many.C);
   REQUIRE(one.degree == many.degree);
+}
+
+TEST_CASE("curvature: the form that takes the rows over frees them and fits the same") {
+  const Surface s = torus(64, 24, 1.0, 0.3);
+  const Adjacency adjacency = vertex_adjacency(s);
+  const CurvatureOptions options;
+  Neighbourhoods rows = geodesic_neighbourhoods(s, adjacency, fit_neighbourhood_options(options));
+  REQUIRE(!rows.index.empty());
+  const Curvature kept = curvature(s, adjacency, rows, options);
+  const Curvature taken = curvature(s, adjacency, std::move(rows), options);
+  CHECK(rows.index.empty());
+  CHECK(rows.offsets.empty());
+  CHECK(rows.index.capacity() == 0);
+  REQUIRE(taken.normal == kept.normal);
+  REQUIRE(taken.e1 == kept.e1);
+  REQUIRE(taken.e2 == kept.e2);
+  REQUIRE(taken.k_min == kept.k_min);
+  REQUIRE(taken.k_max == kept.k_max);
+  REQUIRE(taken.N == kept.N);
+  REQUIRE(taken.C == kept.C);
+  REQUIRE(taken.degree == kept.degree);
+  REQUIRE(taken.samples == kept.samples);
+  REQUIRE(taken.flipped_normals == kept.flipped_normals);
 }
 
 TEST_CASE("curvature: the real meshes give finite, face-consistent fields") {

@@ -422,8 +422,13 @@ double cubic_form_max(double a, double b, double c, double d) {
   return std::max({best, g1, g2});
 }
 
-Curvature curvature(const Surface& surface, const Adjacency& adjacency,
-                    const Neighbourhoods& neighbourhoods, const CurvatureOptions& options) {
+namespace {
+
+// Both public forms; `release`, when given, is the rows' owner, emptied once the fit has read
+// them (before the orientation and the outputs are allocated).
+Curvature fit_curvature(const Surface& surface, const Adjacency& adjacency,
+                        const Neighbourhoods& neighbourhoods, const CurvatureOptions& options,
+                        Neighbourhoods* release) {
   if (options.jet_degree < 2 || options.jet_degree > 4)
     throw Error(
         "curvature: the jet degree must be 2, 3 or 4 (3 or more for curvature derivatives)");
@@ -492,6 +497,8 @@ Curvature curvature(const Surface& surface, const Adjacency& adjacency,
     }
   });
 
+  if (release) *release = Neighbourhoods{};
+
   // Vertices without a usable fit take their face normal, or +z when they have no faces.
   std::vector<Eigen::Vector3d> jet(nv);
   for (int v = 0; v < nv; ++v) {
@@ -506,6 +513,10 @@ Curvature curvature(const Surface& surface, const Adjacency& adjacency,
   std::vector<char> consistent;
   components(surface, adjacency, component, consistent);
   const std::vector<int> sign = orient(adjacency, jet, reference, component, consistent);
+  // Not read below: freed before the outputs are allocated (the fit's peak memory is there).
+  std::vector<Eigen::Vector3d>().swap(reference);
+  std::vector<int>().swap(component);
+  std::vector<char>().swap(consistent);
 
   Curvature out;
   out.normal.resize(nv, 3);
@@ -571,6 +582,8 @@ Curvature curvature(const Surface& surface, const Adjacency& adjacency,
   return out;
 }
 
+}  // namespace
+
 NeighbourhoodOptions fit_neighbourhood_options(const CurvatureOptions& options) {
   // Rows of exactly the samples the fit reads: with n_i = the sample count and sigma =
   // sqrt(n_i / pi), eq. (4)'s radius sigma s_i = sigma sqrt(pi / n_i) d_i is d_i, the distance of
@@ -587,11 +600,21 @@ NeighbourhoodOptions fit_neighbourhood_options(const CurvatureOptions& options) 
   return nb;
 }
 
+Curvature curvature(const Surface& surface, const Adjacency& adjacency,
+                    const Neighbourhoods& neighbourhoods, const CurvatureOptions& options) {
+  return fit_curvature(surface, adjacency, neighbourhoods, options, nullptr);
+}
+
+Curvature curvature(const Surface& surface, const Adjacency& adjacency,
+                    Neighbourhoods&& neighbourhoods, const CurvatureOptions& options) {
+  return fit_curvature(surface, adjacency, neighbourhoods, options, &neighbourhoods);
+}
+
 Curvature curvature(const Surface& surface, const CurvatureOptions& options) {
   const Adjacency adjacency = vertex_adjacency(surface);
-  const Neighbourhoods neighbourhoods =
-      geodesic_neighbourhoods(surface, adjacency, fit_neighbourhood_options(options));
-  return curvature(surface, adjacency, neighbourhoods, options);
+  return curvature(surface, adjacency,
+                   geodesic_neighbourhoods(surface, adjacency, fit_neighbourhood_options(options)),
+                   options);
 }
 
 }  // namespace agmap

@@ -70,6 +70,10 @@ struct Curvature {
 // in parallel; the result does not depend on the number of threads.
 Curvature curvature(const Surface& surface, const Adjacency& adjacency,
                     const Neighbourhoods& neighbourhoods, const CurvatureOptions& options = {});
+// The same, taking the rows over: they are freed as soon as the fit has read them, before the
+// outputs are allocated (a bake's peak memory is at the end of the fit).
+Curvature curvature(const Surface& surface, const Adjacency& adjacency,
+                    Neighbourhoods&& neighbourhoods, const CurvatureOptions& options = {});
 // One-shot form: builds the adjacency and the rows of fit_neighbourhood_options(options).
 Curvature curvature(const Surface& surface, const CurvatureOptions& options = {});
 

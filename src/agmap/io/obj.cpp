@@ -228,6 +228,12 @@ Asset load_obj(const std::string& path, const LoadOptions& options) {
     for (int k = 0; k < 3; ++k) obj.positions(i, k) = positions[3 * i + k];
 
   bool all_uv = true;
+  // Exactly the triangles' corners: the document keeps them for the writer through the whole
+  // bake, and grown by doubling they would hold up to twice that.
+  size_t corners = 0;
+  for (const tinyobj::shape_t& shape : reader.GetShapes())
+    for (const auto n : shape.mesh.num_face_vertices) corners += n == 3 ? 3 : 0;
+  obj.corners.reserve(corners);
   for (const tinyobj::shape_t& shape : reader.GetShapes()) {
     size_t idx = 0;
     for (size_t f = 0; f < shape.mesh.num_face_vertices.size(); ++f) {

@@ -531,6 +531,16 @@ Neighbourhoods neighbourhoods(const Surface& surface, const Adjacency& adjacency
                             std::swap(prefix_rows[v - b0], p->row);
                           }
                         });
+      if (with_prefix && b0 == 0 && b1 < nv) {
+        // As the rows' reserve below: without it the prefix arrays double as they grow, and a
+        // bake holds them through the jet fit, its peak (up to 2x their size at 1M vertices).
+        size_t first = 0;
+        for (int v = b0; v < b1; ++v) first += prefix_rows[v - b0].index.size();
+        const size_t estimate =
+            static_cast<size_t>(1.15 * double(first) / double(b1 - b0) * double(nv)) + 64;
+        pre.index.reserve(estimate);
+        if (prefix_options->keep_distance) pre.distance.reserve(estimate);
+      }
       if (with_prefix)
         for (int v = b0; v < b1; ++v) {
           const Row& row = prefix_rows[v - b0];
@@ -561,6 +571,10 @@ Neighbourhoods neighbourhoods(const Surface& surface, const Adjacency& adjacency
   };
   pass(false, 0.0, options.per_vertex);
   if (options.per_vertex) join_coarse_fans(surface, adjacency, out, options.keep_distance);
+  // The reserve's slack would stay with the solver through the whole march: give it back now,
+  // while the jet fit's arrays are not yet allocated (a bake's peak comes after this).
+  out.index.shrink_to_fit();
+  out.distance.shrink_to_fit();
   if (prefix_out) {
     join_coarse_fans(surface, adjacency, pre, prefix_options->keep_distance);
     radius_range(adjacency, pre);

@@ -99,7 +99,7 @@ void bake_mesh(const BakeSettings& settings, const Part& part, const std::vector
                                     ti ? &row_options : nullptr, normals);
     if (ti) rows_seconds = seconds_since(t_rows);  // the solver's preprocessing (below)
     rows = std::move(both.solver);
-    curv = curvature(surface, adjacency, both.fit, copt);
+    curv = curvature(surface, adjacency, std::move(both.fit), copt);  // frees the fit's rows
     speed_report.flipped_normals = curv->flipped_normals;
   }
   const SpeedField speed =
@@ -113,6 +113,8 @@ void bake_mesh(const BakeSettings& settings, const Part& part, const std::vector
     out.curvature.col(1) = curv->k_max;
     out.curvature_direction = curv->e2;
   }
+  // Past the speed only ridges and valleys read the curvature: freed before the solve otherwise.
+  if (!settings.ridges && !settings.valleys) curv.reset();
   say("solve", 0.1);
   // The accepted fraction as it grows ("solve: 40% accepted, ~12 s left"); the ridge and valley
   // maps of bake_curves report none of their own.
