@@ -1,6 +1,7 @@
 #include "agmap/geometry/sampled_surfaces.h"
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <map>
@@ -187,4 +188,27 @@ TEST_CASE("bent_cylinder: stitched seam, outward faces, area of the square") {
   REQUIRE(skinny.surface.V == cyl.surface.V);
   REQUIRE(boundary_edges(skinny.surface) == 2 * (55 + 1));
   REQUIRE(euler(skinny.surface) == 0);
+}
+
+TEST_CASE("bumpy_plane: the sampled plane's triangles, lifted to its height field") {
+  SquareSampleOptions so;
+  so.count = 3000;
+  so.seed = 3;
+  const Surface flat = delaunay_plane(sample_unit_square(so));
+  const Surface s = bumpy_plane(3000, 3);
+  REQUIRE(s.V.rows() == flat.V.rows());
+  REQUIRE(s.F == flat.F);
+  double lowest = 0, highest = 0;
+  for (int v = 0; v < s.V.rows(); ++v) {
+    CHECK(s.V(v, 0) == flat.V(v, 0));
+    CHECK(s.V(v, 1) == flat.V(v, 1));
+    const double z = 0.06 * std::sin(6 * M_PI * s.V(v, 0)) * std::sin(4 * M_PI * s.V(v, 1));
+    CHECK(s.V(v, 2) == z);
+    lowest = std::min(lowest, s.V(v, 2)), highest = std::max(highest, s.V(v, 2));
+  }
+  // 3 x 2 bumps of height 0.06: 3000 points come within 1% of both extremes.
+  CHECK(highest > 0.0594);
+  CHECK(lowest < -0.0594);
+  CHECK(highest <= 0.06);
+  CHECK(lowest >= -0.06);
 }

@@ -32,19 +32,6 @@ int spurious_minima(const Surface& s, const std::vector<double>& u, int source) 
   return count;
 }
 
-// bench curvature's "bumpy plane 10K": a Delaunay triangulation of 10000 random points of the
-// unit square (irregular: x's row holds members at a quarter of the expected edge and leaves
-// angular gaps of 60 degrees and more), lifted to 0.06 sin(6 pi x) sin(4 pi y).
-Surface bumpy_plane() {
-  SquareSampleOptions so;
-  so.count = 10000;
-  so.seed = 3;
-  Surface s = delaunay_plane(sample_unit_square(so));
-  for (int v = 0; v < s.V.rows(); ++v)
-    s.V(v, 2) = 0.06 * std::sin(6 * M_PI * s.V(v, 0)) * std::sin(4 * M_PI * s.V(v, 1));
-  return s;
-}
-
 int first_referenced_vertex(const Surface& s) {
   int best = int(s.V.rows());
   for (int f = 0; f < s.F.rows(); ++f)
@@ -143,7 +130,7 @@ TEST_CASE("curvature_minima: f2 on a sphere has the euclidean map's minima (C is
 TEST_CASE(
     "curvature_minima: on the bumpy plane the default f1 and f2 maps keep their minima below "
     "eq. (5)'s, as the upwind charge reads the whole strip of x's row along the path") {
-  const Surface s = bumpy_plane();
+  const Surface s = bumpy_plane(10000, 3);  // bench curvature's "bumpy plane 10K"
   REQUIRE(s.V.rows() == 10000);
   const int source = first_referenced_vertex(s);
   const Curvature k = curvature(s);

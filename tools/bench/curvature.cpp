@@ -99,16 +99,7 @@ std::vector<Named> surfaces(const CurvatureBenchArgs& a) {
   if (a.generated) {
     const std::vector<std::pair<std::string, std::function<Surface()>>> gen = {
         {"torus 120x40", [] { return torus(120, 40, 1.0, 0.3); }},
-        {"bumpy plane 10K",
-         [] {
-           SquareSampleOptions so;
-           so.count = 10000;
-           so.seed = 3;
-           Surface s = delaunay_plane(sample_unit_square(so));
-           for (int v = 0; v < s.V.rows(); ++v)
-             s.V(v, 2) = 0.06 * std::sin(6 * M_PI * s.V(v, 0)) * std::sin(4 * M_PI * s.V(v, 1));
-           return s;
-         }},
+        {"bumpy plane 10K", [] { return bumpy_plane(10000, 3); }},
         {"icosphere 5", [] { return icosphere(5); }}};
     for (const auto& [name, make] : gen)
       if (wanted(name)) out.push_back({name, make()});

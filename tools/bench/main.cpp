@@ -806,7 +806,9 @@ int main(int argc, char** argv) {
   curv_cmd->add_flag("--path-quadrature", curv_args.solver.path_quadrature,
                      "eq. (5) with the path's mean of 1/f, not the speed at x alone (the paper's)");
   curv_cmd->add_flag("!--no-upwind-node", curv_args.solver.detail.upwind_node,
-                     "eq. (5) with 1/f at x alone, not its mean with x's upwind neighbour's");
+                     "eq. (5) with 1/f at x alone, not the upwind charge along x's row (march.h)");
+  curv_cmd->add_flag("!--no-ball-walk", curv_args.solver.detail.ball_walk,
+                     "the near front's walk over whole rows, not from a grid of its ball (ti.cpp)");
   bool curv_scan = false;
   curv_cmd->add_flag(
       "--scan-minimiser", curv_scan,

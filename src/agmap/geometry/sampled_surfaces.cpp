@@ -109,6 +109,16 @@ Surface delaunay_plane(const RowMatrixX2d& points) {
   return s;
 }
 
+Surface bumpy_plane(int count, unsigned long seed) {
+  SquareSampleOptions options;
+  options.count = count;
+  options.seed = seed;
+  Surface s = delaunay_plane(sample_unit_square(options));
+  for (int v = 0; v < s.V.rows(); ++v)
+    s.V(v, 2) = 0.06 * std::sin(6 * M_PI * s.V(v, 0)) * std::sin(4 * M_PI * s.V(v, 1));
+  return s;
+}
+
 SkinnyResult skinny_retriangulation(const Surface& plane, const SkinnyFlipOptions& options) {
   SkinnyResult result;
   result.surface = plane;

@@ -29,6 +29,12 @@ RowMatrixX2d sample_unit_square(const SquareSampleOptions& options = {});
 // F counter-clockwise seen from +z. Throws agmap::Error on fewer than 3 points or repeated points.
 Surface delaunay_plane(const RowMatrixX2d& points);
 
+// delaunay_plane of sample_unit_square's `count` points (seed `seed`) lifted to the height field
+// z = 0.06 sin(6 pi x) sin(4 pi y): a smooth surface whose curvature changes everywhere, on an
+// irregular sampling (rows with members at a quarter of the expected edge and angular gaps of 60
+// degrees and more). bench curvature's "bumpy plane 10K" is bumpy_plane(10000, 3).
+Surface bumpy_plane(int count, unsigned long seed);
+
 struct SkinnyFlipOptions {
   int passes = 2;  // sweeps over the edges, each in a fresh random order
   double min_area_fraction =
