@@ -1,5 +1,7 @@
 #include "agmap/pipeline/part.h"
 
+#include <malloc.h>
+
 #include <chrono>
 #include <cmath>
 #include <functional>
@@ -115,6 +117,14 @@ void bake_mesh(const BakeSettings& settings, const Part& part, const std::vector
   }
   // Past the speed only ridges and valleys read the curvature: freed before the solve otherwise.
   if (!settings.ridges && !settings.valleys) curv.reset();
+#ifdef __GLIBC__
+  // The rows' gathering and the jet fit freed their scratch inside glibc's heap, which keeps those
+  // pages resident; the solver's allocations (its near-front grid above all) then land beside them,
+  // not in them, and the bake's peak RSS holds both. Handing the free pages back first: random
+  // sphere f1 bake, peak RSS 127.3 -> 112.6 MB at 100K, 1083 -> 1011 MB at 1M (/usr/bin/time,
+  // session 8).
+  malloc_trim(0);
+#endif
   say("solve", 0.1);
   // The accepted fraction as it grows ("solve: 40% accepted, ~12 s left"); the ridge and valley
   // maps of bake_curves report none of their own.
