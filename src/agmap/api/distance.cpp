@@ -153,8 +153,7 @@ DistanceSolver::DistanceSolver(const Eigen::MatrixXd& V, const Eigen::MatrixXi& 
       // speed takes too, as the CLI's bake does (pipeline/part.cpp bake_mesh).
       CurvatureOptions copt;
       copt.neighbourhood = s.solver.neighbourhood;
-      NeighbourhoodOptions row_options = s.solver.neighbourhood;
-      row_options.keep_distance = false;  // as the solver gathers them: the march never reads it
+      const NeighbourhoodOptions row_options = solver_row_options(s.solver);
       const RowMatrixX3d normals = vertex_normals(surface);
       const Adjacency adjacency = vertex_adjacency(surface);
       SurfaceRows both =

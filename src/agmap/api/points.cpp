@@ -8,6 +8,7 @@
 #include "agmap/api/options.h"
 #include "agmap/geometry/point_normals.h"
 #include "agmap/mesh/point_neighbourhood.h"
+#include "agmap/solver/ag_map.h"
 #include "agmap/speed/cloud_speed.h"
 
 namespace agmap {
@@ -42,9 +43,7 @@ PointDistanceSolver::PointDistanceSolver(const Eigen::MatrixXd& P, const Eigen::
   } else {
     normal = point_normals(m.cloud.V).normal;
   }
-  NeighbourhoodOptions nopt = s.solver.neighbourhood;
-  nopt.keep_distance = false;
-  Neighbourhoods nb = point_neighbourhoods(m.cloud.V, nopt);
+  Neighbourhoods nb = point_neighbourhoods(m.cloud.V, solver_row_options(s.solver));
   m.speed = cloud_speed(m.cloud.V, normal, nb, s.metric, s.frame_axis, s.curvature).field;
   m.solver.emplace(m.cloud, m.speed, std::move(nb), s.solver);
 }

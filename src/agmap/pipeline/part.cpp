@@ -92,8 +92,7 @@ void bake_mesh(const BakeSettings& settings, const Part& part, const std::vector
   if (needs_curvature(settings)) {
     CurvatureOptions copt;
     copt.neighbourhood = solver_options.neighbourhood;
-    NeighbourhoodOptions row_options = solver_options.neighbourhood;
-    row_options.keep_distance = false;  // as the solver gathers them: the march never reads it
+    const NeighbourhoodOptions row_options = solver_row_options(solver_options);
     const bool ti = solver_options.kind == SolverKind::ti;
     const Adjacency adjacency = vertex_adjacency(surface);
     const auto t_rows = Clock::now();

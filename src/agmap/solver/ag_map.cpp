@@ -120,6 +120,12 @@ void check_neighbourhoods(const Surface& surface, Neighbourhoods& nb) {
 
 }  // namespace
 
+NeighbourhoodOptions solver_row_options(const SolverOptions& options) {
+  NeighbourhoodOptions rows = options.neighbourhood;
+  rows.keep_distance = false;  // the march never reads it; it would be a third of the rows
+  return rows;
+}
+
 AGMapSolver::AGMapSolver(const Surface& surface, const SpeedField& speed,
                          Neighbourhoods neighbourhoods, const SolverOptions& options)
     : impl_(std::make_unique<Impl>()) {
@@ -155,8 +161,7 @@ AGMapSolver::AGMapSolver(const Surface& surface, const SpeedField& speed,
   m.gamma = options.detail.gamma_override > 0 ? options.detail.gamma_override : speed.anisotropy();
   m.adjacency = vertex_adjacency(surface);
   if (options.kind == SolverKind::ti) {
-    NeighbourhoodOptions nopt = options.neighbourhood;
-    nopt.keep_distance = false;  // the march never reads it; it would be a third of the rows
+    const NeighbourhoodOptions nopt = solver_row_options(options);
     // The speed field's normals shape the rows (neighbourhood.h): rows stop at the boundary and
     // where the surface bends, for every speed. Anisotropic speeds used to keep eq. (4)'s plain
     // balls, because shrunken rows gave the f1 map local minima; the minima came from the near

@@ -117,6 +117,11 @@ struct SolverOptions {
   SolverTuning detail;
 };
 
+// The options the TI solver gathers its rows with (options.neighbourhood without the distances,
+// which the march never reads): rows gathered elsewhere for the given-rows constructor below, with
+// the speed field's normals, are the solver's own only with these.
+NeighbourhoodOptions solver_row_options(const SolverOptions& options);
+
 struct SolveStats {
   double h_max = 0, h_min = 0;       // neighbourhood radii (eq. 4)
   double gamma = 1;                  // anisotropy ratio f2 / f1 used for the near front
