@@ -121,6 +121,17 @@ void local_bounds(const SpeedField& field, const Neighbourhoods& nb, double gamm
   }
 }
 
+// The near-front walk's test of a vertex at p with normal np against x (normal nx): within r2 of
+// x and its normal within the walk's angle. One expression for TiMarch::walk_by_rows and
+// WalkGrid::query: the two walks give the same set only if they make the same decisions on the
+// same doubles.
+inline bool in_walk_ball(const double* p, const double* np, const double* x, const double* nx,
+                         double r2, double min_cos) {
+  const double d0 = p[0] - x[0], d1 = p[1] - x[1], d2 = p[2] - x[2];
+  return !(d0 * d0 + d1 * d1 + d2 * d2 > r2) &&
+         !(np[0] * nx[0] + np[1] * nx[1] + np[2] * nx[2] < min_cos);
+}
+
 // The vertices in a uniform grid of cubes, sorted by cell (x fastest), with their positions and
 // normals packed: the near-front walk's ball query (TiMarch::walk_by_ball) streams the cells of
 // one row of the grid as one block instead of chasing rows of neighbours across the mesh.
@@ -179,9 +190,8 @@ struct WalkGrid {
   }
   int cell_index(int i, int j, int k) const { return (k * dim[1] + j) * dim[0] + i; }
 
-  // Appends to out every vertex p with |p - x|^2 <= r2 and n_p . n_x >= min_cos, computed with
-  // the expressions of TiMarch::walk_by_rows (the same doubles in the same order, so the same
-  // decisions).
+  // Appends to out every vertex p with |p - x|^2 <= r2 and n_p . n_x >= min_cos (in_walk_ball,
+  // as TiMarch::walk_by_rows tests them).
   void query(const double* x, const double* nx, double r2, double min_cos,
              std::vector<int>& out) const {
     const double R = std::sqrt(r2);
@@ -198,10 +208,7 @@ struct WalkGrid {
         const Record* r = records.data() + start[size_t(cell_index(a[0], j, k))];
         const Record* end = records.data() + start[size_t(cell_index(b[0], j, k)) + 1];
         for (; r != end; ++r) {
-          const double d0 = r->p[0] - x[0], d1 = r->p[1] - x[1], d2 = r->p[2] - x[2];
-          if (d0 * d0 + d1 * d1 + d2 * d2 > r2) continue;
-          if (r->n[0] * nx[0] + r->n[1] * nx[1] + r->n[2] * nx[2] < min_cos) continue;
-          out.push_back(r->vertex);
+          if (in_walk_ball(r->p, r->n, x, nx, r2, min_cos)) out.push_back(r->vertex);
         }
       }
   }
@@ -538,9 +545,8 @@ struct TiMarch : March {
       for (const int* p = nb.begin(q); p != nb.end(q); ++p) {
         if (mark[*p] == wep) continue;
         mark[*p] = wep;
-        if (dist2(*p, x) > r2) continue;
-        if (N[3 * *p] * N[3 * x] + N[3 * *p + 1] * N[3 * x + 1] + N[3 * *p + 2] * N[3 * x + 2] <
-            near_front_min_cos)
+        if (!in_walk_ball(V + 3 * size_t(*p), N + 3 * size_t(*p), V + 3 * size_t(x),
+                          N + 3 * size_t(x), r2, near_front_min_cos))
           continue;
         gathered.push_back(*p);
         __builtin_prefetch(&nb.offsets[*p]);
