@@ -31,6 +31,29 @@ struct Row {
   std::vector<float> distance;
 };
 
+// Appends a batch's rows (vertices b0 .. b1 - 1, rows[v - b0]) to nb's arrays. At the first batch
+// of several it reserves from the batch's mean row length with 15% slack, so the arrays do not
+// double past what they need: a bake holds them through the jet fit, its peak (up to 2x their
+// size at 1M vertices otherwise).
+void append_batch(Neighbourhoods& nb, const std::vector<Row>& rows, int b0, int b1, int nv,
+                  bool keep_distance) {
+  if (b0 == 0 && b1 < nv) {
+    size_t first = 0;
+    for (int v = b0; v < b1; ++v) first += rows[v - b0].index.size();
+    const size_t estimate =
+        static_cast<size_t>(1.15 * double(first) / double(b1 - b0) * double(nv)) + 64;
+    nb.index.reserve(estimate);
+    if (keep_distance) nb.distance.reserve(estimate);
+  }
+  for (int v = b0; v < b1; ++v) {
+    const Row& row = rows[v - b0];
+    nb.index.insert(nb.index.end(), row.index.begin(), row.index.end());
+    if (keep_distance)
+      nb.distance.insert(nb.distance.end(), row.distance.begin(), row.distance.end());
+    nb.offsets[v + 1] = static_cast<int>(nb.index.size());
+  }
+}
+
 // The mesh boundary as a vertex-to-vertex CSR (the edges that exactly one face uses), and for each
 // boundary vertex the corners of its faces there, as pairs of the faces' other two vertices.
 struct BoundaryEdges {
@@ -531,42 +554,9 @@ Neighbourhoods neighbourhoods(const Surface& surface, const Adjacency& adjacency
                             std::swap(prefix_rows[v - b0], p->row);
                           }
                         });
-      if (with_prefix && b0 == 0 && b1 < nv) {
-        // As the rows' reserve below: without it the prefix arrays double as they grow, and a
-        // bake holds them through the jet fit, its peak (up to 2x their size at 1M vertices).
-        size_t first = 0;
-        for (int v = b0; v < b1; ++v) first += prefix_rows[v - b0].index.size();
-        const size_t estimate =
-            static_cast<size_t>(1.15 * double(first) / double(b1 - b0) * double(nv)) + 64;
-        pre.index.reserve(estimate);
-        if (prefix_options->keep_distance) pre.distance.reserve(estimate);
-      }
-      if (with_prefix)
-        for (int v = b0; v < b1; ++v) {
-          const Row& row = prefix_rows[v - b0];
-          pre.index.insert(pre.index.end(), row.index.begin(), row.index.end());
-          if (prefix_options->keep_distance)
-            pre.distance.insert(pre.distance.end(), row.distance.begin(), row.distance.end());
-          pre.offsets[v + 1] = static_cast<int>(pre.index.size());
-        }
+      if (with_prefix) append_batch(pre, prefix_rows, b0, b1, nv, prefix_options->keep_distance);
       if (!store) continue;
-      if (b0 == 0 && b1 < nv) {
-        // Reserve from the first batch's mean row length with 15% slack, so the arrays do not
-        // double past what they need.
-        size_t first = 0;
-        for (int v = b0; v < b1; ++v) first += rows[v - b0].index.size();
-        const size_t estimate =
-            static_cast<size_t>(1.15 * double(first) / double(b1 - b0) * double(nv)) + 64;
-        out.index.reserve(estimate);
-        if (options.keep_distance) out.distance.reserve(estimate);
-      }
-      for (int v = b0; v < b1; ++v) {
-        const Row& row = rows[v - b0];
-        out.index.insert(out.index.end(), row.index.begin(), row.index.end());
-        if (options.keep_distance)
-          out.distance.insert(out.distance.end(), row.distance.begin(), row.distance.end());
-        out.offsets[v + 1] = static_cast<int>(out.index.size());
-      }
+      append_batch(out, rows, b0, b1, nv, options.keep_distance);
     }
   };
   pass(false, 0.0, options.per_vertex);
