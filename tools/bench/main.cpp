@@ -692,7 +692,8 @@ namespace agmap {
 void point_normal_timing(const std::string& data, int repeat);  // normals.cpp
 void pipeline_tables(const std::string& data, const std::vector<std::string>& tables, int repeat,
                      int max_vertices, int largest, bool f1_solve,
-                     const std::vector<std::string>& metrics);  // prep.cpp
+                     const std::vector<std::string>& metrics, const std::string& mesh_dir,
+                     bool print_repeats);  // prep.cpp
 }  // namespace agmap
 
 int main(int argc, char** argv) {
@@ -831,7 +832,8 @@ int main(int argc, char** argv) {
 
   std::vector<std::string> pipeline_sections = {"startup", "curvature", "scale"};
   int pipeline_repeat = 3, pipeline_max = 200000, pipeline_largest = 1000000;
-  bool pipeline_no_f1 = false;
+  bool pipeline_no_f1 = false, pipeline_print_repeats = false;
+  std::string pipeline_mesh_dir;
   std::vector<std::string> pipeline_metrics = {"euclidean", "curvature"};
   CLI::App* pipeline_cmd = app.add_subcommand(
       "pipeline", "start-up, curvature stage vs solve, 100K-1M whole-process bakes (prep.cpp)");
@@ -846,13 +848,19 @@ int main(int argc, char** argv) {
                          "curvature table: skip the (slow) f1 solves");
   pipeline_cmd->add_option("--metrics", pipeline_metrics, "scale table: the bakes' metrics")
       ->check(CLI::IsMember({"euclidean", "curvature"}));
+  pipeline_cmd->add_option("--mesh-dir", pipeline_mesh_dir,
+                           "scale table: keep the generated sphere meshes here and reuse them "
+                           "(default: a temporary folder, removed)");
+  pipeline_cmd->add_flag("--print-repeats", pipeline_print_repeats,
+                         "scale table: print every bake's wall, cpu, peak and load to stderr");
 
   CLI11_PARSE(app, argc, argv);
   try {
     if (*normals_cmd) agmap::point_normal_timing(data, normals_repeat);
     if (*pipeline_cmd)
       agmap::pipeline_tables(data, pipeline_sections, pipeline_repeat, pipeline_max,
-                             pipeline_largest, !pipeline_no_f1, pipeline_metrics);
+                             pipeline_largest, !pipeline_no_f1, pipeline_metrics, pipeline_mesh_dir,
+                             pipeline_print_repeats);
     if (*acc_cmd) accuracy(acc);
     if (*mesh_cmd) {
       mesh_args.ti.neighbourhood.per_vertex = !mesh_global_h;

@@ -23,6 +23,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <random>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -61,7 +62,8 @@ double median_of(std::vector<double> v) {
 
 struct ChildRun {
   double seconds = 0;
-  long peak_kib = 0;  // the child's ru_maxrss
+  double cpu_seconds = 0;  // the child's user + system seconds (time(1)'s %U + %S)
+  long peak_kib = 0;       // the child's ru_maxrss
   int status = -1;
 };
 
@@ -74,7 +76,7 @@ struct ChildRun {
 ChildRun run_child(const std::vector<std::string>& command, const std::string& log = "/dev/null") {
   const std::string peak_file =
       (fs::temp_directory_path() / ("agmap-bench-peak-" + std::to_string(::getpid()))).string();
-  std::vector<std::string> args = {"/usr/bin/time", "-f", "%M", "-o", peak_file};
+  std::vector<std::string> args = {"/usr/bin/time", "-f", "%M %U %S", "-o", peak_file};
   args.insert(args.end(), command.begin(), command.end());
   std::vector<char*> argv;
   for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
@@ -95,7 +97,11 @@ ChildRun run_child(const std::vector<std::string>& command, const std::string& l
   std::string line, last;
   while (std::getline(peak, line))
     if (!line.empty()) last = line;  // "Command exited with non-zero status" may come first
-  r.peak_kib = last.empty() ? -1 : std::stol(last);
+  std::istringstream fields(last);
+  long peak_kib = -1;
+  double user = 0, system = 0;
+  r.peak_kib = fields >> peak_kib ? peak_kib : -1;
+  if (fields >> user >> system) r.cpu_seconds = user + system;
   fs::remove(peak_file);
   r.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   posix_spawn_file_actions_destroy(&actions);
@@ -303,83 +309,122 @@ void curvature_table(const std::string& data, int repeat, int max_vertices, bool
 
 // ---- scale -------------------------------------------------------------------------------------
 
-struct BakeRow {
-  double wall = 0;
+// One bake of the scale table: wall time from fork/exec to exit, the child's CPU seconds (user +
+// system, its threads included: time(1)'s %U + %S), peak RSS and the report's stage seconds.
+struct BakeRun {
+  double wall = 0, cpu = 0;
   long peak_kib = 0;
   nlohmann::json seconds;
 };
 
-BakeRow bake_row(const std::string& agmap, const std::string& input, const fs::path& dir,
-                 const std::string& metric, int repeat) {
-  std::vector<double> wall;
-  std::vector<long> peak;
-  std::vector<nlohmann::json> reports;
-  for (int r = 0; r < repeat; ++r) {
-    const std::string report = (dir / "report.json").string();
-    const ChildRun c =
-        run_child({agmap, "bake", input, "-o", (dir / "out.glb").string(), "--metric", metric,
-                   "--source-vertex", "0", "--report", report, "--quiet"},
-                  (dir / "stderr.txt").string());
-    if (c.status != 0)
-      throw Error("bench: the " + metric + " bake of " + input + " failed (see " +
-                  (dir / "stderr.txt").string() + ")");
-    wall.push_back(c.seconds);
-    peak.push_back(c.peak_kib);
-    std::ifstream in(report);
-    reports.push_back(nlohmann::json::parse(in));
-  }
-  // The run with the median wall time gives the stage seconds, so they add up to it.
-  std::vector<int> order(repeat);
-  for (int i = 0; i < repeat; ++i) order[i] = i;
-  std::sort(order.begin(), order.end(), [&](int a, int b) { return wall[a] < wall[b]; });
-  BakeRow row;
-  row.wall = median_of(wall);
-  std::sort(peak.begin(), peak.end());
-  row.peak_kib = peak[peak.size() / 2];
-  row.seconds = reports[order[repeat / 2]]["seconds"];
-  return row;
+BakeRun bake_once(const std::string& agmap, const std::string& input, const fs::path& dir,
+                  const std::string& metric) {
+  const std::string report = (dir / "report.json").string();
+  const ChildRun c = run_child({agmap, "bake", input, "-o", (dir / "out.glb").string(), "--metric",
+                                metric, "--source-vertex", "0", "--report", report, "--quiet"},
+                               (dir / "stderr.txt").string());
+  if (c.status != 0)
+    throw Error("bench: the " + metric + " bake of " + input + " failed (see " +
+                (dir / "stderr.txt").string() + ")");
+  std::ifstream in(report);
+  return {c.seconds, c.cpu_seconds, c.peak_kib, nlohmann::json::parse(in)["seconds"]};
 }
 
-void scale_table(int repeat, int largest, const std::vector<std::string>& metrics) {
+// The medians of one row's runs. The stage seconds are the run with the median wall time, so they
+// add up to it.
+struct BakeRow {
+  double wall = 0, cpu = 0;
+  long peak_kib = 0;
+  nlohmann::json seconds;
+};
+
+BakeRow median_row(const std::vector<BakeRun>& runs) {
+  std::vector<double> wall, cpu;
+  std::vector<long> peak;
+  for (const BakeRun& r : runs) {
+    wall.push_back(r.wall);
+    cpu.push_back(r.cpu);
+    peak.push_back(r.peak_kib);
+  }
+  std::vector<size_t> order(runs.size());
+  for (size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::sort(order.begin(), order.end(), [&](size_t a, size_t b) { return wall[a] < wall[b]; });
+  std::sort(peak.begin(), peak.end());
+  return {median_of(wall), median_of(cpu), peak[peak.size() / 2],
+          runs[order[runs.size() / 2]].seconds};
+}
+
+std::string load_average() {
+  std::ifstream in("/proc/loadavg");
+  std::string one;
+  in >> one;
+  return one.empty() ? "?" : one;
+}
+
+// The repeats are interleaved (every metric and size once per repeat), so a change of load falls
+// on the 100K and the 1M rows alike and their ratio stays comparable.
+void scale_table(int repeat, int largest, const std::vector<std::string>& metrics,
+                 const std::string& mesh_dir, bool print_repeats) {
   const std::string agmap = agmap_beside();
   const fs::path dir =
       fs::temp_directory_path() / ("agmap-bench-scale-" + std::to_string(::getpid()));
   fs::create_directories(dir);
-  std::printf(
-      "## Scale: whole-process bakes of random sphere meshes (the binary, one source), medians of "
-      "%d runs\n\n",
-      repeat);
-  std::printf(
-      "wall: fork/exec to exit; load, preprocess (neighbourhoods and set-up), speed (curvature and "
-      "f1), solve, write: the report's seconds of the median run; peak: the process's maximum RSS; "
-      "bytes/vertex: peak / V; ratio: wall / the 100K row of the same metric.\n\n");
-  std::printf(
-      "| mesh | metric | V | wall s | load | preprocess | speed | solve | write | peak MB | "
-      "bytes/vertex | ratio |\n");
-  std::printf("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+  const fs::path meshes = mesh_dir.empty() ? dir : fs::path(mesh_dir);
+  fs::create_directories(meshes);
   std::vector<int> sizes = {100000};
   if (largest >= 1000000) sizes.push_back(1000000);
-  for (const std::string& metric : metrics) {
-    double base = NAN;
-    for (int n : sizes) {
-      const std::string input = (dir / ("sphere-" + std::to_string(n) + ".obj")).string();
-      if (!fs::exists(input)) write_obj(random_sphere(n), input);
-      const int reps = n >= 1000000 ? std::min(repeat, 2) : repeat;
-      const BakeRow row = bake_row(agmap, input, dir, metric, reps);
-      if (n == sizes.front()) base = row.wall;
+  std::vector<std::string> inputs;
+  for (int n : sizes) {
+    inputs.push_back((meshes / ("sphere-" + std::to_string(n) + ".obj")).string());
+    if (!fs::exists(inputs.back())) write_obj(random_sphere(n), inputs.back());
+  }
+  const std::string load_before = load_average();
+  // runs[metric][size]
+  std::vector<std::vector<std::vector<BakeRun>>> runs(
+      metrics.size(), std::vector<std::vector<BakeRun>>(sizes.size()));
+  for (int r = 0; r < repeat; ++r)
+    for (size_t m = 0; m < metrics.size(); ++m)
+      for (size_t k = 0; k < sizes.size(); ++k) {
+        runs[m][k].push_back(bake_once(agmap, inputs[k], dir, metrics[m]));
+        if (print_repeats)
+          std::fprintf(stderr, "repeat %d %s %d: wall %.2f s cpu %.2f s peak %.0f MB load %s\n",
+                       r + 1, metrics[m].c_str(), sizes[k], runs[m][k].back().wall,
+                       runs[m][k].back().cpu, runs[m][k].back().peak_kib / 1024.0,
+                       load_average().c_str());
+      }
+  std::printf(
+      "## Scale: whole-process bakes of random sphere meshes (the binary, one source), medians of "
+      "%d interleaved runs, load average %s before, %s after\n\n",
+      repeat, load_before.c_str(), load_average().c_str());
+  std::printf(
+      "wall: fork/exec to exit; cpu: the process's user + system seconds (all threads); load, "
+      "preprocess (neighbourhoods and set-up), speed (curvature and f1), solve, write: the "
+      "report's "
+      "seconds of the median run; peak: the process's maximum RSS; bytes/vertex: peak / V; ratio "
+      "and cpu ratio: wall and cpu / the 100K row of the same metric in the same run.\n\n");
+  std::printf(
+      "| mesh | metric | V | wall s | cpu s | load | preprocess | speed | solve | write | peak MB "
+      "| "
+      "bytes/vertex | ratio | cpu ratio |\n");
+  std::printf("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+  for (size_t m = 0; m < metrics.size(); ++m) {
+    const BakeRow base = median_row(runs[m][0]);
+    for (size_t k = 0; k < sizes.size(); ++k) {
+      const BakeRow row = median_row(runs[m][k]);
       auto sec = [&](const char* key) {
         return row.seconds.contains(key) ? row.seconds[key].get<double>() : 0.0;
       };
+      const int n = sizes[k];
       std::printf(
-          "| random sphere %dK | %s | %d | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f | %.0f | %.0f | "
-          "%.1f |\n",
-          n / 1000, metric.c_str(), n, row.wall, sec("load"), sec("preprocess"), sec("speed"),
-          sec("solve"), sec("write"), row.peak_kib / 1024.0, 1024.0 * row.peak_kib / n,
-          row.wall / base);
-      std::fflush(stdout);
+          "| random sphere %dK | %s | %d | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f | %.0f | "
+          "%.0f | %.1f | %.1f |\n",
+          n / 1000, metrics[m].c_str(), n, row.wall, row.cpu, sec("load"), sec("preprocess"),
+          sec("speed"), sec("solve"), sec("write"), row.peak_kib / 1024.0,
+          1024.0 * row.peak_kib / n, row.wall / base.wall, row.cpu / base.cpu);
     }
   }
   std::printf("\n");
+  std::fflush(stdout);
   fs::remove_all(dir);
 }
 
@@ -387,11 +432,12 @@ void scale_table(int repeat, int largest, const std::vector<std::string>& metric
 
 void pipeline_tables(const std::string& data, const std::vector<std::string>& tables, int repeat,
                      int max_vertices, int largest, bool f1_solve,
-                     const std::vector<std::string>& metrics) {
+                     const std::vector<std::string>& metrics, const std::string& mesh_dir,
+                     bool print_repeats) {
   for (const std::string& t : tables) {
     if (t == "startup") startup_table(data, repeat);
     if (t == "curvature") curvature_table(data, repeat, max_vertices, f1_solve);
-    if (t == "scale") scale_table(repeat, largest, metrics);
+    if (t == "scale") scale_table(repeat, largest, metrics, mesh_dir, print_repeats);
   }
 }
 
