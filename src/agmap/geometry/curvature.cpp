@@ -37,42 +37,85 @@ namespace {
 class Qr_svd_traits {
   using Small = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 15, 15>;
 
+  // One fit at a time per thread builds one matrix and one vector (Monge_via_jet_fitting's M
+  // and Z), so their storage is the thread's, reused from fit to fit: the fit allocated and freed
+  // them, the QR's copy and Q^T b for every one of its tens of thousands of calls (malloc and free
+  // were 17% of a fandisk + rocker arm fit's samples). A second object alive on the same thread
+  // (not done by CGAL) takes storage of its own.
+  struct Storage {
+    std::vector<double> data;
+    bool busy = false;
+  };
+  class Lease {
+   public:
+    Lease(Storage& shared, std::size_t n) {
+      Storage* s = shared.busy ? &own_ : &shared;
+      if (s->data.size() < n) s->data.resize(n);
+      s->busy = true;
+      storage_ = s;
+    }
+    ~Lease() { storage_->busy = false; }
+    Lease(const Lease&) = delete;
+    Lease& operator=(const Lease&) = delete;
+    double* data() { return storage_->data.data(); }
+
+   private:
+    Storage own_;
+    Storage* storage_ = nullptr;
+  };
+  static Storage& matrix_storage() {
+    thread_local Storage s;
+    return s;
+  }
+  static Storage& vector_storage() {
+    thread_local Storage s;
+    return s;
+  }
+
  public:
   using FT = double;
   class Vector {
    public:
-    explicit Vector(std::size_t n) : v_(Eigen::VectorXd::Zero(static_cast<Eigen::Index>(n))) {}
+    explicit Vector(std::size_t n)
+        : lease_(vector_storage(), n), v_(lease_.data(), static_cast<Eigen::Index>(n)) {
+      v_.setZero();
+    }
     void set(std::size_t i, FT x) { v_[static_cast<Eigen::Index>(i)] = x; }
     FT operator()(std::size_t i) const { return v_[static_cast<Eigen::Index>(i)]; }
     FT* vector() { return v_.data(); }
-    Eigen::VectorXd& eigen() { return v_; }
+    Eigen::Map<Eigen::VectorXd>& eigen() { return v_; }
 
    private:
-    Eigen::VectorXd v_;
+    Lease lease_;
+    Eigen::Map<Eigen::VectorXd> v_;
   };
   class Matrix {
    public:
     Matrix(std::size_t rows, std::size_t cols)
-        : m_(static_cast<Eigen::Index>(rows), static_cast<Eigen::Index>(cols)) {}
+        : lease_(matrix_storage(), rows * cols),
+          m_(lease_.data(), static_cast<Eigen::Index>(rows), static_cast<Eigen::Index>(cols)) {}
     void set(std::size_t i, std::size_t j, FT x) {
       m_(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) = x;
     }
     FT operator()(std::size_t i, std::size_t j) const {
       return m_(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j));
     }
-    Eigen::MatrixXd& eigen() { return m_; }
-    const Eigen::MatrixXd& eigen() const { return m_; }
+    const Eigen::Map<Eigen::MatrixXd>& eigen() const { return m_; }
 
    private:
-    Eigen::MatrixXd m_;
+    Lease lease_;
+    Eigen::Map<Eigen::MatrixXd> m_;
   };
   // Solves M x = B in the least-squares sense, x written to the first cols(M) entries of B (CGAL
   // reads only those). Returns the (Frobenius) condition number of M.
   static FT solve(const Matrix& M, Vector& B) {
-    const Eigen::MatrixXd& m = M.eigen();
+    const Eigen::Map<Eigen::MatrixXd>& m = M.eigen();
     const Eigen::Index cols = m.cols();
-    Eigen::VectorXd& b = B.eigen();
-    Eigen::HouseholderQR<Eigen::MatrixXd> qr(m);
+    Eigen::Map<Eigen::VectorXd>& b = B.eigen();
+    // The factorisation's own arrays are the thread's too: compute() reuses them when the
+    // matrix has the size of the last one (most fits have the same sample count).
+    thread_local Eigen::HouseholderQR<Eigen::MatrixXd> qr;
+    qr.compute(m);
     Small R = Small::Zero(cols, cols);
     R.triangularView<Eigen::Upper>() = qr.matrixQR().topRows(cols);
     const double d_max = R.diagonal().cwiseAbs().maxCoeff(),
@@ -83,11 +126,34 @@ class Qr_svd_traits {
       const auto& sv = full.singularValues();
       return sv.norm() * sv.cwiseInverse().norm();
     }
-    const Small R_inv = R.triangularView<Eigen::Upper>().solve(Small::Identity(cols, cols));
-    Eigen::VectorXd qtb = b;
+    thread_local Eigen::VectorXd qtb;
+    qtb = b;
     qtb.applyOnTheLeft(qr.householderQ().adjoint());
     b.head(cols) = R.triangularView<Eigen::Upper>().solve(qtb.head(cols));
-    return R.norm() * R_inv.norm();
+    return R.norm() * inverse_norm(R);
+  }
+
+ private:
+  // |R^-1|_F for an upper triangular R with a non-zero diagonal: R^-1 = X is upper triangular,
+  // found row by row from the bottom, X(i, j) = (delta_ij - sum_k R(i, k) X(k, j)) / R(i, i), the
+  // entries of a row independent of each other. Eigen's triangular solve against an identity went
+  // through its blocked matrix kernels (9% of a fit's samples) for the same numbers up to
+  // rounding, which moves only this condition number, compared against max_condition (1e8) where
+  // ordinary fits give 1e2 to 1e4: the fits' results are bit-identical (commit message).
+  static double inverse_norm(const Small& R) {
+    const int n = static_cast<int>(R.cols());
+    double X[15][15];
+    double sum = 0;
+    for (int i = n - 1; i >= 0; --i) {
+      const double inverse_diagonal = 1.0 / R(i, i);
+      for (int j = i; j < n; ++j) {
+        double x = i == j ? 1.0 : 0.0;
+        for (int k = i + 1; k <= j; ++k) x -= R(i, k) * X[k][j];
+        X[i][j] = x * inverse_diagonal;
+        sum += X[i][j] * X[i][j];
+      }
+    }
+    return std::sqrt(sum);
   }
 };
 
@@ -120,11 +186,12 @@ void Monge_via_jet_fitting<agmap::Kernel, agmap::Kernel, agmap::Qr_svd_traits>::
   precond /= 2 * this->nb_input_pts;
   this->preconditionning = precond;
   FT denominator[15];
-  for (std::size_t k = 0; k <= d; k++)
+  for (std::size_t k = 0; k <= d; k++) {
+    const FT power = std::pow(precond, static_cast<int>(k));  // the value CGAL's pow gives
     for (std::size_t i = 0; i <= k; i++)
       denominator[k * (k + 1) / 2 + i] =
-          (fact(static_cast<unsigned int>(i)) * fact(static_cast<unsigned int>(k - i))) *
-          std::pow(precond, static_cast<int>(k));
+          (fact(static_cast<unsigned int>(i)) * fact(static_cast<unsigned int>(k - i))) * power;
+  }
   int line = 0;
   for (const Point_3& q : pts) {
     const FT x = q.x(), y = q.y();
@@ -135,6 +202,18 @@ void Monge_via_jet_fitting<agmap::Kernel, agmap::Kernel, agmap::Qr_svd_traits>::
       for (std::size_t i = 0; i <= k; i++)
         M.set(line, k * (k + 1) / 2 + i, xp[k - i] * yp[i] / denominator[k * (k + 1) / 2 + i]);
     line++;
+  }
+}
+
+// CGAL's solve_linear_system undoes the preconditioning with one pow(double, double) per
+// coefficient (15 for degree 4); the same quotients by one pow per degree.
+template <>
+void Monge_via_jet_fitting<agmap::Kernel, agmap::Kernel, agmap::Qr_svd_traits>::solve_linear_system(
+    LAMatrix& M, LAVector& Z) {
+  condition_nb = agmap::Qr_svd_traits::solve(M, Z);
+  for (int k = 0; k <= this->deg; k++) {
+    const FT power = std::pow(this->preconditionning, k);
+    for (int i = 0; i <= k; i++) Z.set(k * (k + 1) / 2 + i, Z(k * (k + 1) / 2 + i) / power);
   }
 }
 }  // namespace CGAL
@@ -158,9 +237,10 @@ Eigen::Vector3d to_eigen(const Kernel::Vector_3& v) { return {v.x(), v.y(), v.z(
 // The samples of vertex v: v first (CGAL puts the fitting origin at the first point), then the
 // nearest of its neighbourhood row up to `most` samples in all, then adjacency rings around v
 // until `wanted` samples or the component ends.
-std::vector<int> gather_samples(const Surface& s, const Adjacency& adj, const Neighbourhoods& nb,
-                                int v, int wanted, int most) {
-  std::vector<int> ids;
+// ids is the caller's, reused from vertex to vertex.
+void gather_samples(const Surface& s, const Adjacency& adj, const Neighbourhoods& nb, int v,
+                    int wanted, int most, std::vector<int>& ids) {
+  ids.clear();
   ids.push_back(v);
   if (nb.offsets.size() > static_cast<size_t>(v + 1)) {
     // Rows are nearest first. Samples tied in distance with the last one taken come too: on
@@ -175,7 +255,7 @@ std::vector<int> gather_samples(const Surface& s, const Adjacency& adj, const Ne
     }
     ids.insert(ids.end(), nb.begin(v), nb.begin(v) + take);
   }
-  if (static_cast<int>(ids.size()) >= wanted) return ids;
+  if (static_cast<int>(ids.size()) >= wanted) return;
   std::unordered_set<int> seen(ids.begin(), ids.end());
   std::vector<int> ring = {v}, next;
   // Rings outward from v, each holding only vertices new to the set, so the loop ends when the
@@ -190,7 +270,6 @@ std::vector<int> gather_samples(const Surface& s, const Adjacency& adj, const Ne
         }
     ring.swap(next);
   }
-  return ids;
 }
 
 struct Fit {
@@ -458,10 +537,10 @@ Curvature fit_curvature(const Surface& surface, const Adjacency& adjacency,
   tbb::parallel_for(tbb::blocked_range<int>(0, nv, 64), [&](const tbb::blocked_range<int>& r) {
     std::vector<Point> pts;
     std::vector<double> scratch;
+    std::vector<int> ids;
     for (int v = r.begin(); v < r.end(); ++v) {
       if (adjacency.count(v) == 0) continue;  // no face: nothing to fit
-      const std::vector<int> ids =
-          gather_samples(surface, adjacency, neighbourhoods, v, wanted, most);
+      gather_samples(surface, adjacency, neighbourhoods, v, wanted, most, ids);
       pts.clear();
       for (int id : ids) pts.emplace_back(surface.V(id, 0), surface.V(id, 1), surface.V(id, 2));
       // A jet is a height function over the tangent plane: once the samples reach a sizeable
