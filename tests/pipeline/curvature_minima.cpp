@@ -87,11 +87,11 @@ TEST_CASE(
                             << "; with the quadrature f1 " << q1 << ", f2 " << q2);
   // Issue 14's target is euclidean 2 + 2. Measured by default (eq. (5) with the upwind charge,
   // march.h upwind_time: the strip of x's row along the path, session 8) f1 8 and f2 4 (session
-  // 7's one upwind node: 6 and 5); eq. (5) alone (the vertex normals' frames) f1 14 and f2 6 (in
-  // the jet fit's frames 16 and 8); with the path quadrature f1 7 and f2 7 (6 and 6 before it
-  // read x_j's row for point updates). The bounds catch the default f1 losing a third of the
-  // charge's gain over eq. (5), f2 rising 2 above its measured value, a return to the jet
-  // frames' f1, and the quadrature's f1 losing half its gain.
+  // 7's one upwind node: 6 and 5; session 9's hops along the whole path: 8 and 5); eq. (5) alone
+  // (the vertex normals' frames) f1 14 and f2 6 (in the jet fit's frames 16 and 8); with the path
+  // quadrature f1 7 and f2 7 (6 and 6 before it read x_j's row for point updates). The bounds catch
+  // the default f1 losing a third of the charge's gain over eq. (5), f2 rising 2 above its measured
+  // value, a return to the jet frames' f1, and the quadrature's f1 losing half its gain.
   CHECK(m1 <= 10);
   CHECK(m2 <= 6);
   CHECK(p1 >= 11);  // the charge is what removes them: off, the sinks are back
@@ -144,7 +144,8 @@ TEST_CASE(
   const int me = spurious_minima(s, ag_map(s, euclidean_speed(s), {source}).distance, source);
   INFO("default f1 minima " << m1 << ", f2 " << m2 << "; eq. (5) alone f1 " << p1 << "; euclidean "
                             << me);
-  // Measured (session 8): default f1 3, f2 4; eq. (5) alone f1 9; euclidean 0. Session 7's
+  // Measured (session 8): default f1 3, f2 4; eq. (5) alone f1 9; euclidean 0 (session 9's hops
+  // along the whole path: f1 1, f2 6). Session 7's
   // upwind node (half the path at one node interpolated from two row members, which on this
   // irregular sampling were often beside x, not upwind) had f1 16 and f2 45. Issue 14's bound is
   // euclidean + 0.1% of 10000 = euclidean + 10: f1 must meet it with room (a return to the node's

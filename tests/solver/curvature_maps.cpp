@@ -241,11 +241,13 @@ TEST_CASE(
                                << "; local gamma mean " << ml.stats.mean_near_front_gamma);
   // Measured in this test on main baf2ab9: MRE 7.0e-5, largest 4.0e-3, NF 282 against 359 (0.79),
   // local gamma 3.62 (on 1544225, before 1b34426 counted an evaluation once and before the upwind
-  // node, 74302bd and ca38597, changed the map: 2.8e-5, 3.3e-3, 298 against 375). Issue 14's bar
-  // for a default is 5e-4 MRE; the other shared meshes miss it (tools/bench/README.md), which is
-  // why global stays the default.
-  CHECK(mre < 1e-4);
-  CHECK(worst < 1e-2);
+  // node, 74302bd and ca38597, changed the map: 2.8e-5, 3.3e-3, 298 against 375). Since the
+  // upwind charge hops along the whole path (session 9) MRE 9.1e-5, largest 1.04e-2: the charge
+  // reads rows up to the front point, so an update the local near front leaves out moves the
+  // time by more. Bounds about twice that; issue 14's bar for a default is 5e-4 MRE; the other
+  // shared meshes miss it (tools/bench/README.md), which is why global stays the default.
+  CHECK(mre < 2e-4);
+  CHECK(worst < 2e-2);
   CHECK(ml.stats.mean_near_front < 0.9 * mg.stats.mean_near_front);
   CHECK(ml.stats.mean_near_front_gamma < 3.8);
   CHECK(mg.stats.mean_near_front_gamma == Approx(4).epsilon(1e-6));
@@ -305,9 +307,11 @@ TEST_CASE(
     // Measured (session 8): from the fast side (source x 0.25) 0.50% mean (worst 1.5%), eq. (5)
     // alone 2.2%, session 7's upwind node 2.1%; from the slow side (0.75) 1.9% (worst 2.4%), eq.
     // (5) alone 37% and the node 34% (a fast x reached from the slow band at its own speed: the
-    // sink). The bounds are twice the measured values, and the charge must at least halve
-    // eq. (5)'s error.
-    CHECK(mean < (x_source < 0.5 ? 0.01 : 0.04));
+    // sink). Session 9's hops price the whole path from the rows along it, not only x's row and
+    // the slower of its two ends beyond: fast side 0.036% (worst 0.17%), slow side unchanged. The
+    // bounds are about three and two times the measured values (the fast side's 0.1% fails
+    // without the hops), and the charge must at least halve eq. (5)'s error.
+    CHECK(mean < (x_source < 0.5 ? 0.001 : 0.04));
     CHECK(mean < 0.5 * mean_plain);
   }
 }

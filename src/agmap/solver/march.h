@@ -180,9 +180,12 @@ struct March {
   // eq. (5) with its travel time tau / f(x, a) replaced by the integral of 1 / f along the path
   // from x to the front point p(t), by the trapezoid rule over the nodes that x's own row puts on
   // it: x, then the row members in the strip within kStripHalfWidth expected edges e of the path
-  // (their speed toward a, at their distance along it), held to the row's reach; the rest of the
-  // path, beyond x's row, at the slower of the last node and the front point (speed t f(x_j, a) +
-  // (1 - t) f(x_k, a)). A path no longer than e, or a point cloud (no spacing): eq. (5)'s time.
+  // (their speed toward a, at their distance along it), held to the row's reach; beyond x's row,
+  // the same strip from the rows of the farthest node so far (hops, each through the 12 nearest
+  // members of that node's row, projected to x's plane), until the strip reaches the front point
+  // or stops advancing; what is still left at the slower of the last node and the front point
+  // (speed t f(x_j, a) + (1 - t) f(x_k, a)). A path no longer than e, or a point cloud (no
+  // spacing): eq. (5)'s time.
   //
   // Why: the default f1 maps' spurious minima were eq. (5)'s sink (tools/bench/README.md,
   // "Roughness"): a fast, nearly isotropic x among slower neighbours, reached by a long update
@@ -199,6 +202,13 @@ struct March {
   // the row as far as tau and a speed evaluation per strip member (about tau / e of them), where
   // path_time's three interior nodes from three rows cost 2-4x the solve. Consistent: as the rows
   // shrink every node tends to x and the time to eq. (5)'s.
+  //
+  // The hops (session 9): without them the middle of a long update was unpriced (Igea f1: 265 of
+  // 330 minima from paths of 8 spacings or more, x's row reaching about 3.4), and charging only
+  // the front end's row as well made as many minima as it removed (some updates priced more
+  // exactly than their neighbours'). Every node the hops add lies on the path beyond the last, so
+  // the sum so far plus the rest at f_max is a lower bound: a call stops as soon as that cannot
+  // lower u[x], before the next hop's row is read (the maps do not depend on it).
   double upwind_time(int x, int j, int k, const double A[2], const double B[2],
                      const SegmentUpdate& r) {
     if (!spacing) return r.value;
@@ -220,8 +230,30 @@ struct March {
     const double* row = own_row(x);
     const int* members = upwind_rows->begin(x);
     const int count = upwind_rows->count(x);
-    double along[kStripNodes], slowness[kStripNodes];
+    double time = 0, s0 = 0, g0 = 1 / speed(*field, x, r.a1, r.a2);
+    int last = -1;  // the vertex of the farthest node so far
+    // One row's strip nodes, sorted by distance, added to the trapezoid sum beyond s0.
+    double along[kStripNodes];
+    int node_id[kStripNodes];
     int nodes = 0;
+    auto add_node = [&](double s, int q) {
+      int at = nodes++;
+      for (; at > 0 && along[at - 1] > s; --at)
+        along[at] = along[at - 1], node_id[at] = node_id[at - 1];
+      along[at] = s, node_id[at] = q;
+    };
+    // Adds the nodes to the sum in order; false once the sum, with the rest of the path at f_max,
+    // cannot lower u[x] (the caller keeps only a value below u[x]), before the rest's speeds.
+    auto integrate = [&]() {
+      for (int i = 0; i < nodes; ++i) {
+        const double g = 1 / speed_toward(node_id[i], a);
+        time += (along[i] - s0) * 0.5 * (g0 + g);
+        s0 = along[i], g0 = g, last = node_id[i];
+        if (!(interp + time + (tau - s0) / field->f_max < u[x])) return false;
+      }
+      nodes = 0;
+      return true;
+    };
     double reach2 = 0;
     for (int i = 0; i < count && nodes < kStripNodes; ++i) {
       const double* q = row + 3 * i;
@@ -229,22 +261,42 @@ struct March {
       if (q[2] > tau2) break;
       const double s = q[0] * r.a1 + q[1] * r.a2;
       if (!(s > 0) || s >= tau || std::abs(q[0] * r.a2 - q[1] * r.a1) > half_width) continue;
-      const double g = 1 / speed_toward(members[i], a);
-      int at = nodes++;
-      for (; at > 0 && along[at - 1] > s; --at)
-        along[at] = along[at - 1], slowness[at] = slowness[at - 1];
-      along[at] = s, slowness[at] = g;
+      add_node(s, members[i]);
     }
-    double time = 0, s0 = 0, g0 = 1 / speed(*field, x, r.a1, r.a2);
-    for (int i = 0; i < nodes; ++i) {
-      time += (along[i] - s0) * 0.5 * (g0 + slowness[i]);
-      s0 = along[i], g0 = slowness[i];
+    if (!integrate()) return interp + time + (tau - s0) / field->f_max;
+    double reach = std::min(tau, std::sqrt(reach2));
+    // HOPS: the rows of the farthest node so far carry the strip on towards the front point.
+    // The rest of the path is no faster than f_max: a sum that cannot lower u[x] ends the call.
+    for (int hop = 0; hop < kMaxHops && reach < tau && last >= 0; ++hop) {
+      const double lower = interp + time + (tau - s0) / field->f_max;
+      if (!(lower < u[x])) return lower;
+      const int w = last;
+      const double sw = s0;
+      const double ahead = 1.25 * (tau - sw) + half_width;
+      const int* wr = upwind_rows->begin(w);
+      const int wc = upwind_rows->count(w);
+      double wreach2 = 0;
+      for (int i = 0; i < std::min(wc, kHopMembers) && nodes < kStripNodes; ++i) {
+        const double d2 = dist2(w, wr[i]);
+        wreach2 = d2;
+        if (d2 > ahead * ahead) break;
+        double Q[2];
+        project_plane(x, wr[i], Q);  // project() only lengthens it: a cheap first test
+        double s = Q[0] * r.a1 + Q[1] * r.a2;
+        if (!(s > 0) || s >= tau || std::abs(Q[0] * r.a2 - Q[1] * r.a1) > half_width) continue;
+        project(x, wr[i], Q);
+        s = Q[0] * r.a1 + Q[1] * r.a2;
+        if (!(s > sw) || s >= tau || std::abs(Q[0] * r.a2 - Q[1] * r.a1) > half_width) continue;
+        add_node(s, wr[i]);
+      }
+      reach = std::min(tau, std::max(reach, sw + std::sqrt(wreach2)));
+      if (!integrate()) return interp + time + (tau - s0) / field->f_max;
+      if (last == w || s0 < sw + kMinHop * e) break;
     }
     // Beyond the row, nothing is known of the path but its two ends: the slower of them. The
     // front point's speed alone undercut a path from a fast front across a slow band (14% low
     // on the smooth step of tests/solver/curvature_maps.cpp), the last node's alone one from a
     // slow front into a fast region (24% low).
-    const double reach = std::min(tau, std::sqrt(reach2));
     if (reach > s0) time += (reach - s0) * g0, s0 = reach;
     if (tau > s0) {
       const double g_front = 1 / (r.t * speed_toward(j, a) + (1 - r.t) * speed_toward(k, a));
@@ -253,7 +305,12 @@ struct March {
     return interp + time;
   }
   static constexpr double kStripHalfWidth = 0.7;  // in expected edge lengths
-  static constexpr int kStripNodes = 24;
+  static constexpr int kStripNodes = 32;
+  // The path beyond x's row: hops through the rows of the farthest node so far, each read as far
+  // as its kHopMembers nearest (about a ring and a half), while a hop gains at least kMinHop e.
+  static constexpr int kHopMembers = 12;
+  static constexpr int kMaxHops = 16;
+  static constexpr double kMinHop = 0.5;
 
   // f(w, a) for a unit direction given in 3-D (a tangent at another vertex): a projected to w's
   // tangent plane and normalised.
