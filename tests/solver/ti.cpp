@@ -1,12 +1,17 @@
 // The triangulation-invariant solver against closed-form maps.
+#include <tbb/global_control.h>
+
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <limits>
 
 #include "agmap/error.h"
+#include "agmap/geometry/curvature.h"
+#include "agmap/geometry/sampled_surfaces.h"
 #include "agmap/mesh/shapes.h"
 #include "agmap/solver/ag_map.h"
 #include "agmap/speed/basic.h"
+#include "agmap/speed/curvature_speed.h"
 
 using namespace agmap;
 
@@ -303,5 +308,50 @@ TEST_CASE(
     CHECK(band.stats.mean_candidates < rows.stats.mean_candidates);
     CHECK(mean < 1e-4);
     CHECK(worst < 5e-3);
+  }
+}
+
+TEST_CASE("ag_map ti: a region's updates on two threads give the serial map bit for bit") {
+  // SolverTuning::parallel_updates runs the eq. (5) updates of a region of 64 members or more
+  // on every thread (ti.cpp evaluate_region) and applies what they lowered in region order
+  // afterwards. Against one thread and against the switch off: maps and counts equal bit for
+  // bit, f1 and f2, on a cylinder, a torus and the irregular bumpy plane. The parallel path
+  // must have run on each surface: acceptances with such regions, measured (f1 / f2) cylinder
+  // 2034 / 3 of 2112, torus 0 / 32 of 4096, bumpy plane 590 / 581 of 6000 (the walk stops where
+  // the normal turns, so the torus' regions stay small).
+  const Surface cyl = cylinder(64, 32), ring = torus(128, 32, 1.0, 0.4),
+                bumpy = bumpy_plane(6000, 5);
+  for (const Surface* s : {&cyl, &ring, &bumpy}) {
+    const Curvature k = curvature(*s);
+    const SpeedField f1 = curvature_speed(*s, k), f2 = curvature_variation_speed(*s, k);
+    long long parallel = 0;
+    for (const SpeedField* f : {&f1, &f2}) {
+      SolverOptions on, off;
+      on.detail.parallel_updates = true;
+      AGMap one, two, serial;
+      {
+        tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 1);
+        one = ag_map(*s, *f, {0}, on);
+      }
+      {
+        tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 2);
+        two = ag_map(*s, *f, {0}, on);
+        serial = ag_map(*s, *f, {0}, off);
+      }
+      parallel += two.stats.parallel_regions;
+      CHECK(one.stats.parallel_regions == 0);
+      CHECK(serial.stats.parallel_regions == 0);
+      for (const AGMap* m : {&one, &serial}) {
+        REQUIRE(two.distance == m->distance);
+        REQUIRE(two.source_label == m->source_label);
+        CHECK(two.direction == m->direction);
+        CHECK(two.stats.updates == m->stats.updates);
+        CHECK(two.stats.pruned_updates == m->stats.pruned_updates);
+        CHECK(two.stats.rejected_updates == m->stats.rejected_updates);
+        CHECK(two.stats.mean_near_front == m->stats.mean_near_front);
+      }
+    }
+    INFO("vertices " << s->V.rows());
+    REQUIRE(parallel > 0);
   }
 }

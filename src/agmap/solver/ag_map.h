@@ -90,6 +90,10 @@ struct SolverTuning {
   // of the ball it keeps to, reading only the nearest members of the rows it passes, instead of
   // every member of every row (false: over whole rows). The same vertices, so the same maps.
   bool ball_walk = true;
+  // ti: a large region's eq. (5) updates on every thread TBB allows (so `minimiser` must keep no
+  // state); the map is the serial one bit for bit. Off by default: it paid only with a core
+  // free (tools/bench/README.md, "Measurements behind code choices").
+  bool parallel_updates = false;
 };
 
 // What a caller chooses: the solver, its neighbourhoods, the front chords, the near front and the
@@ -149,6 +153,8 @@ struct SolveStats {
                                    // cannot_lower)
   long long walk_row_entries = 0;  // ti: row members the near front's walks read
                                    // (SolverTuning::ball_walk reads fewer)
+  long long parallel_regions = 0;  // ti: acceptances whose region's updates ran on several
+                                   // threads (SolverTuning::parallel_updates)
 };
 
 struct AGMap {

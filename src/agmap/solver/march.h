@@ -140,6 +140,14 @@ struct March {
   // improve() with x_j already projected to x's plane (A): several segments that share x_j
   // (the TI march's halves and chords of a newly accepted vertex) project it once.
   bool improve_from(int x, int j, const double A[2], int k) {
+    return improve_from(x, j, A, k, updates, pruned);
+  }
+  // The same, counting into the caller's tallies. The TI march runs the updates of one
+  // acceptance's region on several threads at once (ti.cpp, accept), one x per thread: this and
+  // what it calls write only x's own u, label, dir and nf_count and read the accepted ones, so
+  // nothing here may keep shared scratch (own_row is filled before, see there).
+  bool improve_from(int x, int j, const double A[2], int k, long long& n_updates,
+                    long long& n_pruned) {
     double B[2];
     if (k == j) {
       B[0] = A[0];
@@ -151,8 +159,8 @@ struct March {
     const double cutoff = prune ? u[x] : std::numeric_limits<double>::infinity();
     SegmentUpdate r = minimiser ? minimiser(*field, x, A, B, u[j], u[k], cutoff, f_top[x])
                                 : segment_update(*field, x, A, B, u[j], u[k], cutoff, f_top[x]);
-    ++updates;
-    pruned += r.pruned;
+    ++n_updates;
+    n_pruned += r.pruned;
     ++nf_count[x];
     if (!(r.value < u[x])) return false;
     // Below the cutoff r is exact with or without pruning, so the quadrature sees the same r.
@@ -411,8 +419,10 @@ struct March {
   };
 
   // x's row projected to x's plane, 3 per member (the projection, then the squared distance),
-  // kept while x is not accepted. Compacted (accepted vertices' rows dropped) when the pool
-  // doubles, so it holds about twice the Considered band's rows.
+  // kept while x is not accepted. Only read while the TI march's updates run on several threads:
+  // it stores the rows of the region's members before (ti.cpp, evaluate_region). Compacted
+  // (accepted vertices' rows dropped) when the pool doubles, so it holds about twice the Considered
+  // band's rows.
   std::vector<int> own_at;  // offset into own_pool, -1: not projected
   std::vector<double> own_pool;
   std::vector<int> own_list;  // the vertices with a kept row

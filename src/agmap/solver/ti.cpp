@@ -2,6 +2,11 @@
 // instead of mesh edges, candidate sets C_jk of empty triangles on each candidate's tangent plane,
 // Considered as their union, and the accepted front AF updated by splitting the segment nearest
 // to each newly accepted vertex.
+#include <tbb/blocked_range.h>
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/global_control.h>
+#include <tbb/parallel_for.h>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -243,7 +248,22 @@ struct TiMarch : March {
   std::vector<double> xyz;   // positions of `outer`, contiguous
   std::vector<int> touched;  // vertices with a finite u that are not yet accepted (fallback)
   long long fallback = 0, candidate_total = 0, region_total = 0, accepted = 0, chord_total = 0;
-  long long rejected = 0;      // updates settled by cannot_lower
+  long long rejected = 0;  // updates settled by cannot_lower
+  // What the region's eq. (5) updates count, one per thread while they run on several
+  // (evaluate_region); the serial updates count into `serial`. Summed into updates, pruned and
+  // rejected at the end.
+  struct Tally {
+    long long updates = 0, pruned = 0, rejected = 0;
+  };
+  Tally serial;
+  tbb::enumerable_thread_specific<Tally> tallies;
+  bool parallel_region = false;  // SolverTuning::parallel_updates
+  struct Outcome {
+    double before;
+    bool better;
+  };
+  std::vector<Outcome> outcomes;  // evaluate_region's, one per region member
+  long long parallel_regions = 0;
   bool short_segments = true;  // SolverOptions::short_segments
   double chord_min_cos = -1;   // cos of FrontChordOptions::max_normal_angle (-1: any v)
   double candidate_reach =
@@ -694,10 +714,10 @@ struct TiMarch : March {
   // min(u_x, u_y) + D / f_top[v]; where that is >= u[v] no value can be kept. The margins
   // (1e-12 relative on u, 1e-12 of the squared end lengths on D^2) cover rounding: s and the
   // products are computed to a few ulps, so they only lose a few rejections at the edge.
-  bool cannot_lower(int v, int x, int y, const double P[2]) {
+  bool cannot_lower(int v, int x, int y, const double P[2], Tally& tally) {
     if (!prune) return false;
     const double need = (u[v] * (1 + 1e-12) - std::min(u[x], u[y])) * f_top[v];
-    if (!(need > 0)) return need <= 0 && settle(v);  // every value >= min(u_x, u_y) >= u[v]
+    if (!(need > 0)) return need <= 0 && settle(v, tally);  // every value >= min(u_x, u_y) >= u[v]
     double Q[2] = {P[0], P[1]};
     if (y != x) project_plane(v, y, Q);
     const double d0 = P[0] - Q[0], d1 = P[1] - Q[1], dd = d0 * d0 + d1 * d1;
@@ -705,13 +725,13 @@ struct TiMarch : March {
     const double q0 = Q[0] + t * d0, q1 = Q[1] + t * d1;
     const double D2 =
         q0 * q0 + q1 * q1 - 1e-12 * (P[0] * P[0] + P[1] * P[1] + Q[0] * Q[0] + Q[1] * Q[1]);
-    return D2 >= need * need && settle(v);
+    return D2 >= need * need && settle(v, tally);
   }
-  bool settle(int v) {
-    ++updates;
-    ++pruned;
+  bool settle(int v, Tally& tally) {
+    ++tally.updates;
+    ++tally.pruned;
     ++nf_count[v];
-    ++rejected;
+    ++tally.rejected;
     return true;
   }
 
@@ -828,22 +848,23 @@ struct TiMarch : March {
     // lengths alone wrongly skipped updates (tests/solver/pruning.cpp caught it on a torus).
     // segment_update's speed_max bound works on the projected segment itself, and so does
     // cannot_lower below, on the plain projection, before the rescaled one is made.
-    auto evaluate = [&](int v, bool with_chords) {
-      const double before = u[v];
+    // Whether x's new segments lowered u[v]; it writes only v's own values and the tally, so
+    // the region's members can be evaluated on several threads (evaluate_region).
+    auto evaluate = [&](int v, bool with_chords, Tally& tally) {
       bool better = false;
       // Near the boundary the rows leave out what the boundary hides (neighbourhood.h); a
       // segment x x_j is applied to v only if v sees x and x_j, or the triangle v x x_j would
       // reach round a reflex corner (candidates of the new segments come from x_j's row too).
       const bool vx = sees(v, x);
-      if (!vx) return;
+      if (!vx) return false;
       double P[2];  // x in v's plane, plain (cannot_lower)
       project_plane(v, x, P);
       double X[2];  // x in v's plane, rescaled (project), shared by all of x's segments
       bool projected = false;
       auto update = [&](int y) {
-        if (cannot_lower(v, x, y, P)) return false;
+        if (cannot_lower(v, x, y, P, tally)) return false;
         if (!projected) project(v, x, X), projected = true;
-        return improve_from(v, x, X, y);
+        return improve_from(v, x, X, y, tally.updates, tally.pruned);
       };
       if (point) {
         better = update(x);
@@ -857,10 +878,12 @@ struct TiMarch : March {
       if (with_chords)
         for (int y : live_chords)
           if (sees(v, y)) better = update(y) || better;
-      if (better) {
-        note_finite(v, before);
-        if (state[v] == kConsidered) push(v);
-      }
+      return better;
+    };
+    // What a lowered u[v] changes beyond v: the safety net's list and the heap.
+    auto lowered = [&](int v, double before) {
+      note_finite(v, before);
+      if (state[v] == kConsidered) push(v);
     };
     // Chords only where v's normal is as close to x's as the chord ends' are (front_chords.h):
     // an anisotropic speed's near front reaches gamma h_x, and a chord projected to a far tangent
@@ -869,11 +892,17 @@ struct TiMarch : March {
     // the curvature (isotropic speeds) keep v near enough; there the test is off: it made spot's
     // euclidean map worse (tools/bench/README.md).
     const double* N = field->normal.data();
+    auto with_chords = [&](int v) {
+      return !live_chords.empty() &&
+             N[3 * v] * N[3 * x] + N[3 * v + 1] * N[3 * x + 1] + N[3 * v + 2] * N[3 * x + 2] >=
+                 chord_min_cos;
+    };
     for (int v : region) evaluated_in[v] = int(accepted);
-    for (int v : region)
-      evaluate(v, !live_chords.empty() && N[3 * v] * N[3 * x] + N[3 * v + 1] * N[3 * x + 1] +
-                                                  N[3 * v + 2] * N[3 * x + 2] >=
-                                              chord_min_cos);
+    if (!evaluate_region(evaluate, with_chords, lowered))
+      for (int v : region) {
+        const double before = u[v];
+        if (evaluate(v, with_chords(v), serial)) lowered(v, before);
+      }
 
     new_cands.clear();
     if (point) {
@@ -891,13 +920,54 @@ struct TiMarch : March {
         // most every value below its cutoff that each of them gave (segment_update is exact below
         // the cutoff; path_time is a function of the segment and the minimiser's result), so none
         // of them can give a value below it.
-        if (evaluated_in[v] != int(accepted)) evaluate(v, false);
+        if (evaluated_in[v] != int(accepted)) {
+          const double before = u[v];
+          if (evaluate(v, false, serial)) lowered(v, before);
+        }
       }
       if (state[v] == kFar && cand_count[v] > 0) {
         state[v] = kConsidered;
         if (std::isfinite(u[v])) push(v);
       }
     }
+  }
+
+  // The region's eq. (5) updates on every thread TBB has, when the region is large enough to
+  // pay for the fork: each member's updates read only accepted values (x, the segment ends, the
+  // chords' ends) and write only the member's own u, label, dir and nf_count, so they are
+  // independent; what a lowered value changes beyond the member (the heap, the safety net's
+  // list) is applied afterwards in region order, as the serial loop does it. The map is
+  // therefore bit for bit the serial one for any thread count (tests/solver/ti.cpp compares 1
+  // and 2 threads). Returns false, for the caller to evaluate serially, below the size or with
+  // one thread, and with the path quadrature, whose scan_slot_row keeps shared scratch.
+  // Off by default (SolverTuning::parallel_updates): a join waits for its slowest chunk, and on
+  // a loaded machine a worker descheduled mid-chunk stalls it for a time slice; with no core
+  // free the march only got slower, and between regions the spinning worker doubles the
+  // process CPU (tools/bench/README.md, "Measurements behind code choices").
+  static constexpr size_t kParallelRegion = 64, kParallelGrain = 16;
+  template <class Evaluate, class WithChords, class Lowered>
+  bool evaluate_region(const Evaluate& evaluate, const WithChords& with_chords,
+                       const Lowered& lowered) {
+    if (!parallel_region || region.size() < kParallelRegion || path_rows ||
+        tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism) < 2)
+      return false;
+    // upwind_time reads each member's own row, stored here, not from several threads.
+    if (upwind_rows)
+      for (int v : region) own_row(v);
+    outcomes.resize(region.size());
+    ++parallel_regions;
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, region.size(), kParallelGrain),
+                      [&](const tbb::blocked_range<size_t>& range) {
+                        Tally& tally = tallies.local();
+                        for (size_t i = range.begin(); i != range.end(); ++i) {
+                          const int v = region[i];
+                          outcomes[i].before = u[v];
+                          outcomes[i].better = evaluate(v, with_chords(v), tally);
+                        }
+                      });
+    for (size_t i = 0; i < region.size(); ++i)
+      if (outcomes[i].better) lowered(region[i], outcomes[i].before);
+    return true;
   }
 
   void run(const std::vector<int>& sources) {
@@ -979,8 +1049,17 @@ void march_ti(const Surface& surface, const SpeedField& field, const Neighbourho
       !(options.detail.gamma_override > 0))
     local_bounds(field, nb, gamma, m.nf_gamma, m.nf_walk);
   m.ball_walk = options.detail.ball_walk;
+  m.parallel_region = options.detail.parallel_updates;
   m.watch_progress(options.progress);
   m.run(sources);
+  for (const TiMarch::Tally& t : m.tallies) {
+    m.serial.updates += t.updates;
+    m.serial.pruned += t.pruned;
+    m.serial.rejected += t.rejected;
+  }
+  m.updates += m.serial.updates;
+  m.pruned += m.serial.pruned;
+  m.rejected += m.serial.rejected;
   out.stats.fallback_accepts = m.fallback;
   out.stats.mean_candidates =
       m.created_segments ? double(m.candidate_total) / double(m.created_segments) : 0.0;
@@ -996,6 +1075,7 @@ void march_ti(const Surface& surface, const SpeedField& field, const Neighbourho
   m.finish(out);
   out.stats.rejected_updates = m.rejected;
   out.stats.walk_row_entries = m.walk_row_entries;
+  out.stats.parallel_regions = m.parallel_regions;
 }
 
 }  // namespace agmap::detail
