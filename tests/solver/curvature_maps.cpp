@@ -281,16 +281,18 @@ TEST_CASE(
       if ((s.V.row(v) - Eigen::RowVector3d(x_source, 0.5, 0)).norm() <
           (s.V.row(source) - Eigen::RowVector3d(x_source, 0.5, 0)).norm())
         source = v;
-    SolverOptions plain;
+    SolverOptions plain, row_only;
     plain.detail.upwind_node = false;
+    row_only.detail.upwind_hops = false;
     const AGMap m = ag_map(s, f, {source}), p = ag_map(s, f, {source}, plain);
+    const AGMap o = ag_map(s, f, {source}, row_only);
     auto exact = [&](double x) {  // midpoint rule, 4000 steps: far below the solver's error
       const double x0 = s.V(source, 0), dx = (x - x0) / 4000;
       double sum = 0;
       for (int i = 0; i < 4000; ++i) sum += std::exp(std::log(4.0) * w(x0 + (i + 0.5) * dx));
       return std::abs(sum * dx);
     };
-    double mean = 0, worst = 0, mean_plain = 0;
+    double mean = 0, worst = 0, mean_plain = 0, mean_row = 0;
     int count = 0;
     for (int v = 0; v < nv; ++v) {
       const double x = s.V(v, 0);
@@ -299,10 +301,12 @@ TEST_CASE(
       const double u = exact(x), e = (m.distance[v] - u) / u;
       mean += std::abs(e), worst = std::max(worst, std::abs(e)), ++count;
       mean_plain += std::abs(p.distance[v] - u) / u;
+      mean_row += std::abs(o.distance[v] - u) / u;
     }
-    mean /= count, mean_plain /= count;
+    mean /= count, mean_plain /= count, mean_row /= count;
     INFO("source x " << x_source << ": " << count << " vertices on the line: mean relative error "
-                     << mean << ", worst " << worst << "; eq. (5) alone " << mean_plain);
+                     << mean << ", worst " << worst << "; eq. (5) alone " << mean_plain
+                     << "; x's row alone (no hops) " << mean_row);
     REQUIRE(count > 30);
     // Measured (session 8): from the fast side (source x 0.25) 0.50% mean (worst 1.5%), eq. (5)
     // alone 2.2%, session 7's upwind node 2.1%; from the slow side (0.75) 1.9% (worst 2.4%), eq.
@@ -313,5 +317,6 @@ TEST_CASE(
     // without the hops), and the charge must at least halve eq. (5)'s error.
     CHECK(mean < (x_source < 0.5 ? 0.001 : 0.04));
     CHECK(mean < 0.5 * mean_plain);
+    if (x_source < 0.5) CHECK(mean < 0.25 * mean_row);  // the hops' gain (measured 0.036 / 0.50)
   }
 }

@@ -808,6 +808,8 @@ int main(int argc, char** argv) {
                      "eq. (5) with the path's mean of 1/f, not the speed at x alone (the paper's)");
   curv_cmd->add_flag("!--no-upwind-node", curv_args.solver.detail.upwind_node,
                      "eq. (5) with 1/f at x alone, not the upwind charge along x's row (march.h)");
+  curv_cmd->add_flag("!--no-upwind-hops", curv_args.solver.detail.upwind_hops,
+                     "the upwind charge from x's row alone, not hops along the path (march.h)");
   curv_cmd->add_flag("!--no-ball-walk", curv_args.solver.detail.ball_walk,
                      "the near front's walk over whole rows, not from a grid of its ball (ti.cpp)");
   bool curv_scan = false;

@@ -83,9 +83,13 @@ struct SolverTuning {
   FrontChordOptions chords;
   // ti on meshes, curvature speeds with gamma > 1.05, without path_quadrature: eq. (5)'s travel
   // time as the trapezoid integral of 1 / f along the path over the members of x's row that lie
-  // on it, the rest at the front point's speed (march.h upwind_time says why), instead of 1 / f
-  // at x alone (false: the paper's eq. (5), as before session 7).
+  // on it, the rest at the slower of the last of them and the front point (march.h upwind_time
+  // says why), instead of 1 / f at x alone (false: the paper's eq. (5), as before session 7).
   bool upwind_node = true;
+  // With upwind_node: the strip carried on to the front point through the rows of the vertices
+  // along the path (hops), where a long update's middle was unpriced (false: x's row only, as in
+  // session 8; the hops cost CPU, tools/bench/README.md "Roughness").
+  bool upwind_hops = true;
   // ti, gamma > 1: the near front's walk (ti.cpp collect_region) finds its vertices from a grid
   // of the ball it keeps to, reading only the nearest members of the rows it passes, instead of
   // every member of every row (false: over whole rows). The same vertices, so the same maps.

@@ -182,6 +182,7 @@ struct March {
   const Neighbourhoods* path_rows = nullptr;
   // SolverTuning::upwind_node, used when path_rows is null: the rows upwind_time reads (null: off).
   const Neighbourhoods* upwind_rows = nullptr;
+  bool upwind_hops = true;  // SolverTuning::upwind_hops: upwind_time's strip beyond x's row
   // The rows own_row() projects: path_rows, or upwind_rows when only that is set.
   const Neighbourhoods& kept_rows() const { return path_rows ? *path_rows : *upwind_rows; }
 
@@ -275,7 +276,7 @@ struct March {
     double reach = std::min(tau, std::sqrt(reach2));
     // HOPS: the rows of the farthest node so far carry the strip on towards the front point.
     // The rest of the path is no faster than f_max: a sum that cannot lower u[x] ends the call.
-    for (int hop = 0; hop < kMaxHops && reach < tau && last >= 0; ++hop) {
+    for (int hop = 0; upwind_hops && hop < kMaxHops && reach < tau && last >= 0; ++hop) {
       const double lower = interp + time + (tau - s0) / field->f_max;
       if (!(lower < u[x])) return lower;
       const int w = last;

@@ -1044,6 +1044,7 @@ void march_ti(const Surface& surface, const SpeedField& field, const Neighbourho
       m.path_rows = &nb;
     else if (options.detail.upwind_node)
       m.upwind_rows = &nb;
+    m.upwind_hops = options.detail.upwind_hops;
   }
   if (options.near_front == NearFront::local && gamma > 1 + 1e-12 &&
       !(options.detail.gamma_override > 0))
