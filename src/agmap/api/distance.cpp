@@ -160,10 +160,10 @@ DistanceSolver::DistanceSolver(const Eigen::MatrixXd& V, const Eigen::MatrixXi& 
           surface_rows(surface, adjacency, fit_neighbourhood_options(copt),
                        s.solver.kind == SolverKind::ti ? &row_options : nullptr, normals);
       rows = std::move(both.solver);
-      const Curvature curv = curvature(surface, adjacency, std::move(both.fit), copt);
+      Curvature curv = curvature(surface, adjacency, std::move(both.fit), copt);
       m.speed = s.metric == Metric::curvature
-                    ? curvature_speed(surface, curv, normals, s.curvature)
-                    : curvature_variation_speed(surface, curv, normals, s.curvature);
+                    ? curvature_speed(surface, std::move(curv), normals, s.curvature)
+                    : curvature_variation_speed(surface, std::move(curv), normals, s.curvature);
       break;
     }
   }

@@ -1,5 +1,7 @@
 #include "agmap/pipeline/bake_points.h"
 
+#include <malloc.h>
+
 #include <algorithm>
 #include <cctype>
 #include <cmath>
@@ -93,6 +95,14 @@ CloudMap cloud_ag_map(const RowMatrixX3d& P, const RowMatrixX3d& N, const std::v
     speed.curvature = g.speed.stats;
   out.curvature = g.speed.curvature;
   out.curvature_direction = g.speed.curvature_direction;
+#ifdef __GLIBC__
+  // As a mesh bake does before its solve (part.cpp): the neighbourhood searches and the normal
+  // and curvature fits freed their scratch into glibc's heap, which keeps those pages resident
+  // through the solve. 100K-point cloud (random sphere --as-points, f1): resident 247 -> 87 MB
+  // here and ~120 MB through the solve instead of 247; the peak (247 MB, reached before this
+  // point) is unchanged (session 9).
+  malloc_trim(0);
+#endif
   try {
     out.map = cloud_ag_map(g, out.sources, options);
   } catch (const Error& e) {

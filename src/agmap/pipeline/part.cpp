@@ -41,8 +41,10 @@ SolverOptions mesh_solver_options(const BakeSettings& s) {
 }
 
 // The speed of eqs. (7) and (9) or an analytic one on a mesh; normals: vertex_normals(surface).
+// curv: the fit (when the metric needs it); with consume, the speed takes it over and leaves curv
+// empty (curvature_speed.h: no copy of it in vertex frames).
 SpeedField mesh_speed(const BakeSettings& s, const Surface& surface, const RowMatrixX3d& normals,
-                      const Curvature* curv, SpeedReport& report) {
+                      std::optional<Curvature>& curv, bool consume, SpeedReport& report) {
   report.metric = s.metric;
   switch (s.metric) {
     case Metric::euclidean:
@@ -57,10 +59,17 @@ SpeedField mesh_speed(const BakeSettings& s, const Surface& surface, const RowMa
       options.anisotropy = s.anisotropy;
       CurvatureSpeedStats stats;
       SpeedField field;
+      const bool f1 = s.metric == Metric::curvature;
       try {
-        field = s.metric == Metric::curvature
-                    ? curvature_speed(surface, *curv, normals, options, &stats)
-                    : curvature_variation_speed(surface, *curv, normals, options, &stats);
+        if (consume) {
+          Curvature k = std::move(*curv);
+          curv.reset();
+          field = f1 ? curvature_speed(surface, std::move(k), normals, options, &stats)
+                     : curvature_variation_speed(surface, std::move(k), normals, options, &stats);
+        } else {
+          field = f1 ? curvature_speed(surface, *curv, normals, options, &stats)
+                     : curvature_variation_speed(surface, *curv, normals, options, &stats);
+        }
       } catch (const Error& e) {
         throw Error(s.input + ": " + e.what());
       }
@@ -103,19 +112,22 @@ void bake_mesh(const BakeSettings& settings, const Part& part, const std::vector
     curv = curvature(surface, adjacency, std::move(both.fit), copt);  // frees the fit's rows
     speed_report.flipped_normals = curv->flipped_normals;
   }
-  const SpeedField speed =
-      mesh_speed(settings, surface, normals, curv ? &*curv : nullptr, speed_report);
-  // The rows are the solver's preprocessing, as when it gathers them itself.
-  out.seconds.speed += seconds_since(t) - rows_seconds;
-  out.seconds.preprocess += rows_seconds;
+  // The written curvature is the fit's own (its frames, before the speed's vertex frames).
   if (settings.write_curvature) {
     out.curvature.setZero(surface.V.rows(), 3);
     out.curvature.col(0) = curv->k_min;
     out.curvature.col(1) = curv->k_max;
     out.curvature_direction = curv->e2;
   }
-  // Past the speed only ridges and valleys read the curvature: freed before the solve otherwise.
-  if (!settings.ridges && !settings.valleys) curv.reset();
+  // Past the speed only ridges and valleys read the curvature: otherwise the speed takes it over,
+  // and it is gone before the solve.
+  const bool keep_curvature = settings.ridges || settings.valleys;
+  const SpeedField speed =
+      mesh_speed(settings, surface, normals, curv, !keep_curvature, speed_report);
+  // The rows are the solver's preprocessing, as when it gathers them itself.
+  out.seconds.speed += seconds_since(t) - rows_seconds;
+  out.seconds.preprocess += rows_seconds;
+  if (!keep_curvature) curv.reset();
 #ifdef __GLIBC__
   // The rows' gathering and the jet fit freed their scratch inside glibc's heap, which keeps those
   // pages resident; the solver's allocations (its near-front grid above all) then land beside them,

@@ -122,16 +122,115 @@ void distribution(const Curvature& k, CurvatureSpeedStats& st, std::vector<doubl
   st.C = percentiles(cm);
 }
 
+// The field without its frames: the tensor columns, zero. with_frames gives it the curvature's
+// normals and axes, copied or (from a curvature given up by the caller) moved.
 SpeedField base_field(const Curvature& k, Metric metric) {
   SpeedField field;
   field.metric = metric;
-  field.normal = k.normal;
-  field.e1 = k.e1;
-  field.e2 = k.e2;
   const int nv = static_cast<int>(k.normal.rows());
   field.N.setZero(nv, 3);
   field.C.setZero(nv, 4);
   return field;
+}
+
+SpeedField with_frames(SpeedField field, const Curvature& k) {
+  field.normal = k.normal;
+  field.e1 = k.e1;
+  field.e2 = k.e2;
+  return field;
+}
+
+SpeedField with_frames(SpeedField field, Curvature&& k) {
+  field.normal = std::move(k.normal);
+  field.e1 = std::move(k.e1);
+  field.e2 = std::move(k.e2);
+  return field;
+}
+
+// f1 and f2 of the curvature's own frames (the public (curvature, L) forms), the frames not yet
+// attached.
+SpeedField f1_field(const Curvature& k, double L, const CurvatureSpeedOptions& options,
+                    CurvatureSpeedStats* stats);
+SpeedField f2_field(const Curvature& k, double L, const CurvatureSpeedOptions& options,
+                    CurvatureSpeedStats* stats);
+
+// in_vertex_frames (curvature_speed.h) in place: each vertex's tensors are read before its rows
+// are written, so the result is the same as into a copy, without the copy (152 bytes per vertex
+// beside the bake's own Curvature and the field being built).
+void carry_into_vertex_frames(const Surface& surface, const RowMatrixX3d& vn, Curvature& k) {
+  const int nv = static_cast<int>(surface.V.rows());
+  if (k.normal.rows() != nv || k.N.rows() != nv || k.C.rows() != nv)
+    throw Error("curvature speed: the curvature does not belong to this surface");
+  if (vn.rows() != nv)
+    throw Error("curvature speed: " + std::to_string(vn.rows()) + " vertex normals for " +
+                std::to_string(nv) + " vertices");
+  // Only vertices of a face with an area have a mesh normal (vertex_normals gives the others
+  // +z): a point cloud's degenerate faces (v, v, v) keep the fit's frames.
+  std::vector<char> meshed(nv, 0);
+  for (int f = 0; f < surface.F.rows(); ++f) {
+    const Eigen::Vector3d a = surface.V.row(surface.F(f, 0)), b = surface.V.row(surface.F(f, 1)),
+                          c = surface.V.row(surface.F(f, 2));
+    if ((b - a).cross(c - a).squaredNorm() > 0)
+      for (int j = 0; j < 3; ++j) meshed[surface.F(f, j)] = 1;
+  }
+  for (int v = 0; v < nv; ++v) {
+    if (!meshed[v]) continue;
+    // The fit's values at v, read before v's rows are overwritten.
+    const Eigen::Vector3d n = vn.row(v), n0 = k.normal.row(v), a0 = k.e1.row(v), b0 = k.e2.row(v);
+    const double N0 = k.N(v, 0), N1 = k.N(v, 1), N2 = k.N(v, 2);
+    const double C0 = k.C(v, 0), C1 = k.C(v, 1), C2 = k.C(v, 2), C3 = k.C(v, 3);
+    Eigen::Vector3d e1 = a0 - a0.dot(n) * n;
+    if (e1.norm() < 1e-6) e1 = b0 - b0.dot(n) * n;
+    if (!(e1.norm() >= 1e-6)) continue;
+    e1.normalize();
+    const Eigen::Vector3d e2 = n.cross(e1);
+    // N and C are derivatives of the height along -normal: they change sign with the normal.
+    const double sign = n.dot(n0) < 0 ? -1.0 : 1.0;
+    // N as the ambient form a^T T a, restricted to the new plane.
+    auto kform = [&](const Eigen::Vector3d& p, const Eigen::Vector3d& q) {
+      return N0 * p.dot(a0) * q.dot(a0) + N1 * (p.dot(a0) * q.dot(b0) + p.dot(b0) * q.dot(a0)) +
+             N2 * p.dot(b0) * q.dot(b0);
+    };
+    const double n11 = sign * kform(e1, e1), n12 = sign * kform(e1, e2), n22 = sign * kform(e2, e2);
+    // C(p, p, p) for p in the new plane, read back from four directions (a cubic in (x, y) is
+    // fixed by its values at (1, 0), (0, 1), (1, 1) and (1, -1)).
+    auto cform = [&](const Eigen::Vector3d& p) {
+      const double x = p.dot(a0), y = p.dot(b0);
+      return sign * (C0 * x * x * x + 3 * C1 * x * x * y + 3 * C2 * x * y * y + C3 * y * y * y);
+    };
+    k.normal.row(v) = n;
+    // Principal curvatures and axes in the new plane, so that N stays diagonal in (e1, e2).
+    const double p = 0.5 * (n11 + n22), q = std::hypot(0.5 * (n11 - n22), n12);
+    const double t = 0.5 * std::atan2(2 * n12, n11 - n22);  // the axis of p + q from e1
+    const Eigen::Vector3d u_max = std::cos(t) * e1 + std::sin(t) * e2;
+    const Eigen::Vector3d u_min = n.cross(u_max);  // 90 degrees on: the axis of p - q
+    k.e1.row(v) = u_min;
+    k.e2.row(v) = n.cross(u_min);
+    k.k_min[v] = p - q;
+    k.k_max[v] = p + q;
+    k.N(v, 0) = p - q;
+    k.N(v, 1) = 0;
+    k.N(v, 2) = p + q;
+    const Eigen::Vector3d f1 = k.e1.row(v), f2 = k.e2.row(v);
+    const double a = cform(f1), d = cform(f2), h11 = cform(f1 + f2), h1m = cform(f1 - f2);
+    k.C(v, 0) = a;
+    k.C(v, 1) = (h11 - h1m - 2 * d) / 6;
+    k.C(v, 2) = (h11 + h1m - 2 * a) / 6;
+    k.C(v, 3) = d;
+  }
+}
+
+// field_of's field (f1_field or f2_field) in the mesh's vertex frames, from a curvature the
+// caller gives up: carried into those frames in place, its frames then moved into the field.
+using FieldOf = SpeedField (*)(const Curvature&, double, const CurvatureSpeedOptions&,
+                               CurvatureSpeedStats*);
+SpeedField in_frames(FieldOf field_of, const Surface& surface, Curvature&& k,
+                     const RowMatrixX3d& normals, const CurvatureSpeedOptions& options,
+                     CurvatureSpeedStats* stats) {
+  check(surface, k, options);
+  carry_into_vertex_frames(surface, normals, k);
+  SpeedField field = field_of(k, length_scale(surface), options, stats);
+  return with_frames(std::move(field), std::move(k));
 }
 
 }  // namespace
@@ -155,66 +254,8 @@ Curvature in_vertex_frames(const Surface& surface, const Curvature& k) {
 }
 
 Curvature in_vertex_frames(const Surface& surface, const Curvature& k, const RowMatrixX3d& vn) {
-  const int nv = static_cast<int>(surface.V.rows());
-  if (k.normal.rows() != nv || k.N.rows() != nv || k.C.rows() != nv)
-    throw Error("curvature speed: the curvature does not belong to this surface");
-  if (vn.rows() != nv)
-    throw Error("curvature speed: " + std::to_string(vn.rows()) + " vertex normals for " +
-                std::to_string(nv) + " vertices");
-  // Only vertices of a face with an area have a mesh normal (vertex_normals gives the others
-  // +z): a point cloud's degenerate faces (v, v, v) keep the fit's frames.
-  std::vector<char> meshed(nv, 0);
-  for (int f = 0; f < surface.F.rows(); ++f) {
-    const Eigen::Vector3d a = surface.V.row(surface.F(f, 0)), b = surface.V.row(surface.F(f, 1)),
-                          c = surface.V.row(surface.F(f, 2));
-    if ((b - a).cross(c - a).squaredNorm() > 0)
-      for (int j = 0; j < 3; ++j) meshed[surface.F(f, j)] = 1;
-  }
   Curvature out = k;
-  for (int v = 0; v < nv; ++v) {
-    if (!meshed[v]) continue;
-    const Eigen::Vector3d n = vn.row(v), n0 = k.normal.row(v), a0 = k.e1.row(v), b0 = k.e2.row(v);
-    Eigen::Vector3d e1 = a0 - a0.dot(n) * n;
-    if (e1.norm() < 1e-6) e1 = b0 - b0.dot(n) * n;
-    if (!(e1.norm() >= 1e-6)) continue;
-    e1.normalize();
-    const Eigen::Vector3d e2 = n.cross(e1);
-    // N and C are derivatives of the height along -normal: they change sign with the normal.
-    const double sign = n.dot(n0) < 0 ? -1.0 : 1.0;
-    // N as the ambient form a^T T a, restricted to the new plane.
-    auto kform = [&](const Eigen::Vector3d& p, const Eigen::Vector3d& q) {
-      return k.N(v, 0) * p.dot(a0) * q.dot(a0) +
-             k.N(v, 1) * (p.dot(a0) * q.dot(b0) + p.dot(b0) * q.dot(a0)) +
-             k.N(v, 2) * p.dot(b0) * q.dot(b0);
-    };
-    const double n11 = sign * kform(e1, e1), n12 = sign * kform(e1, e2), n22 = sign * kform(e2, e2);
-    // C(p, p, p) for p in the new plane, read back from four directions (a cubic in (x, y) is
-    // fixed by its values at (1, 0), (0, 1), (1, 1) and (1, -1)).
-    auto cform = [&](const Eigen::Vector3d& p) {
-      const double x = p.dot(a0), y = p.dot(b0);
-      return sign * (k.C(v, 0) * x * x * x + 3 * k.C(v, 1) * x * x * y + 3 * k.C(v, 2) * x * y * y +
-                     k.C(v, 3) * y * y * y);
-    };
-    out.normal.row(v) = n;
-    // Principal curvatures and axes in the new plane, so that N stays diagonal in (e1, e2).
-    const double p = 0.5 * (n11 + n22), q = std::hypot(0.5 * (n11 - n22), n12);
-    const double t = 0.5 * std::atan2(2 * n12, n11 - n22);  // the axis of p + q from e1
-    const Eigen::Vector3d u_max = std::cos(t) * e1 + std::sin(t) * e2;
-    const Eigen::Vector3d u_min = n.cross(u_max);  // 90 degrees on: the axis of p - q
-    out.e1.row(v) = u_min;
-    out.e2.row(v) = n.cross(u_min);
-    out.k_min[v] = p - q;
-    out.k_max[v] = p + q;
-    out.N(v, 0) = p - q;
-    out.N(v, 1) = 0;
-    out.N(v, 2) = p + q;
-    const Eigen::Vector3d f1 = out.e1.row(v), f2 = out.e2.row(v);
-    const double a = cform(f1), d = cform(f2), h11 = cform(f1 + f2), h1m = cform(f1 - f2);
-    out.C(v, 0) = a;
-    out.C(v, 1) = (h11 - h1m - 2 * d) / 6;
-    out.C(v, 2) = (h11 + h1m - 2 * a) / 6;
-    out.C(v, 3) = d;
-  }
+  carry_into_vertex_frames(surface, vn, out);
   return out;
 }
 
@@ -227,12 +268,22 @@ SpeedField curvature_speed(const Surface& surface, const Curvature& k,
 SpeedField curvature_speed(const Surface& surface, const Curvature& k, const RowMatrixX3d& normals,
                            const CurvatureSpeedOptions& options, CurvatureSpeedStats* stats) {
   check(surface, k, options);
-  return curvature_speed(in_vertex_frames(surface, k, normals), length_scale(surface), options,
-                         stats);
+  return in_frames(f1_field, surface, Curvature(k), normals, options, stats);
 }
 
 SpeedField curvature_speed(const Curvature& k, double L, const CurvatureSpeedOptions& options,
                            CurvatureSpeedStats* stats) {
+  return with_frames(f1_field(k, L, options, stats), k);
+}
+
+SpeedField curvature_speed(const Surface& surface, Curvature&& k, const RowMatrixX3d& normals,
+                           const CurvatureSpeedOptions& options, CurvatureSpeedStats* stats) {
+  return in_frames(f1_field, surface, std::move(k), normals, options, stats);
+}
+
+namespace {
+SpeedField f1_field(const Curvature& k, double L, const CurvatureSpeedOptions& options,
+                    CurvatureSpeedStats* stats) {
   check(k, options);
   const int nv = static_cast<int>(k.normal.rows());
   CurvatureSpeedStats st;
@@ -277,6 +328,7 @@ SpeedField curvature_speed(const Curvature& k, double L, const CurvatureSpeedOpt
   if (stats) *stats = st;
   return field;
 }
+}  // namespace
 
 SpeedField curvature_variation_speed(const Surface& surface, const Curvature& k,
                                      const CurvatureSpeedOptions& options,
@@ -290,13 +342,25 @@ SpeedField curvature_variation_speed(const Surface& surface, const Curvature& k,
                                      const CurvatureSpeedOptions& options,
                                      CurvatureSpeedStats* stats) {
   check(surface, k, options);
-  return curvature_variation_speed(in_vertex_frames(surface, k, normals), length_scale(surface),
-                                   options, stats);
+  return in_frames(f2_field, surface, Curvature(k), normals, options, stats);
 }
 
 SpeedField curvature_variation_speed(const Curvature& k, double L,
                                      const CurvatureSpeedOptions& options,
                                      CurvatureSpeedStats* stats) {
+  return with_frames(f2_field(k, L, options, stats), k);
+}
+
+SpeedField curvature_variation_speed(const Surface& surface, Curvature&& k,
+                                     const RowMatrixX3d& normals,
+                                     const CurvatureSpeedOptions& options,
+                                     CurvatureSpeedStats* stats) {
+  return in_frames(f2_field, surface, std::move(k), normals, options, stats);
+}
+
+namespace {
+SpeedField f2_field(const Curvature& k, double L, const CurvatureSpeedOptions& options,
+                    CurvatureSpeedStats* stats) {
   check(k, options);
   const int nv = static_cast<int>(k.normal.rows());
   CurvatureSpeedStats st;
@@ -329,5 +393,6 @@ SpeedField curvature_variation_speed(const Curvature& k, double L,
   if (stats) *stats = st;
   return field;
 }
+}  // namespace
 
 }  // namespace agmap

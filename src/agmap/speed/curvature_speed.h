@@ -117,6 +117,14 @@ SpeedField curvature_speed(const Surface& surface, const Curvature& curvature,
                            const RowMatrixX3d& vertex_normals,
                            const CurvatureSpeedOptions& options = {},
                            CurvatureSpeedStats* stats = nullptr);
+// The same, taking the curvature over (a bake that reads it no further): it is carried into the
+// vertex frames in place and its frames moved into the field, the same field without two copies
+// of the frames (a bake's speed stage held the fit's Curvature, its copy in vertex frames and the
+// field's frames at once).
+SpeedField curvature_speed(const Surface& surface, Curvature&& curvature,
+                           const RowMatrixX3d& vertex_normals,
+                           const CurvatureSpeedOptions& options = {},
+                           CurvatureSpeedStats* stats = nullptr);
 // The same on any #V rows of curvature (a mesh's or a cloud's) with the length scale L given (the
 // B of options is relative to it; length_scale(surface) for a mesh, the points' bounding-box
 // diagonal for a cloud), in the curvature's own normals and frames.
@@ -129,6 +137,10 @@ SpeedField curvature_variation_speed(const Surface& surface, const Curvature& cu
                                      const CurvatureSpeedOptions& options = {},
                                      CurvatureSpeedStats* stats = nullptr);
 SpeedField curvature_variation_speed(const Surface& surface, const Curvature& curvature,
+                                     const RowMatrixX3d& vertex_normals,
+                                     const CurvatureSpeedOptions& options = {},
+                                     CurvatureSpeedStats* stats = nullptr);
+SpeedField curvature_variation_speed(const Surface& surface, Curvature&& curvature,
                                      const RowMatrixX3d& vertex_normals,
                                      const CurvatureSpeedOptions& options = {},
                                      CurvatureSpeedStats* stats = nullptr);
