@@ -139,14 +139,16 @@ int contour_pieces(const Surface& s, const std::vector<double>& u, int levels) {
 
 namespace {
 
-// One AGMapSolver construction + solve, timed by stage. CPU seconds: the construction's of the
-// whole process (clock_gettime CLOCK_PROCESS_CPUTIME_ID: the row gathering runs on TBB's worker
-// thread too), the march's of this thread alone (CLOCK_THREAD_CPUTIME_ID: it is single-threaded,
-// and an idle TBB worker still spinning after the gathering must not count).
+// One AGMapSolver construction + solve, timed by stage. CPU seconds of the whole process
+// (clock_gettime CLOCK_PROCESS_CPUTIME_ID) for both: the row gathering runs on TBB's worker
+// thread too, and so may the march's updates (SolverTuning::parallel_updates). Until session 9 the
+// march was timed on the solving thread's clock alone, so that a TBB worker still spinning after
+// the gathering would not count; march_thread_cpu keeps that figure for --print-repeats.
 struct RunTimes {
   double build_wall = 0, build_cpu = 0, march_wall = 0, march_cpu = 0;
-  double march_sys = 0;   // of march_cpu, the kernel's (getrusage RUSAGE_THREAD)
-  long march_faults = 0;  // minor page faults of the march (fresh memory from the kernel)
+  double march_thread_cpu = 0;  // of march_cpu, the solving thread's (CLOCK_THREAD_CPUTIME_ID)
+  double march_sys = 0;         // of march_cpu, the kernel's (getrusage RUSAGE_SELF)
+  long march_faults = 0;        // minor page faults of the march (fresh memory from the kernel)
   double wall() const { return build_wall + march_wall; }
   double cpu() const { return build_cpu + march_cpu; }
 };
@@ -174,11 +176,13 @@ void run_once(const Surface& s, const SpeedField& f, int source, const SolverOpt
   t.build_wall = seconds_since(w0);
   const auto w1 = Clock::now();
   rusage u1{}, u2{};
-  getrusage(RUSAGE_THREAD, &u1);
-  const double c1 = cpu_seconds(CLOCK_THREAD_CPUTIME_ID);
+  getrusage(RUSAGE_SELF, &u1);
+  const double c1 = cpu_seconds(CLOCK_PROCESS_CPUTIME_ID),
+               d1 = cpu_seconds(CLOCK_THREAD_CPUTIME_ID);
   r.map = solver.solve({source});
-  t.march_cpu = cpu_seconds(CLOCK_THREAD_CPUTIME_ID) - c1;
-  getrusage(RUSAGE_THREAD, &u2);
+  t.march_thread_cpu = cpu_seconds(CLOCK_THREAD_CPUTIME_ID) - d1;
+  t.march_cpu = cpu_seconds(CLOCK_PROCESS_CPUTIME_ID) - c1;
+  getrusage(RUSAGE_SELF, &u2);
   t.march_sys = double(u2.ru_stime.tv_sec - u1.ru_stime.tv_sec) +
                 1e-6 * double(u2.ru_stime.tv_usec - u1.ru_stime.tv_usec);
   t.march_faults = u2.ru_minflt - u1.ru_minflt;
@@ -309,9 +313,9 @@ void curvature_bench(const CurvatureBenchArgs& a) {
       "spaced isocontours; NF: eq. (5) evaluations per reached vertex; upd: eq. (5) evaluations "
       "(millions); solve: AGMapSolver construction + solve, median wall seconds; / euclidean: the "
       "ratio of those medians; pruned: updates settled by the speed_max lower bound; cpu: CPU "
-      "seconds of construction (the process's: the rows are gathered on 2 threads) + solve (the "
-      "solving thread's), least and median over the repeats; cpu / eu: the ratio of the least; "
-      "march / eu: the same for the solve's thread CPU alone (no construction).%s\n\n",
+      "seconds of construction + solve, the process's (rows and updates may run on 2 threads), "
+      "least and median over the repeats; cpu / eu: the ratio of the least; march / eu: the "
+      "same for the solve alone (no construction).%s\n\n",
       (std::string(a.heat ? " curv: the curvature stage (jet fit, its own rows); whole: curvature "
                             "+ speed + solve; heat: CGAL heat method (iDT) on the same mesh."
                           : "") +
@@ -394,9 +398,10 @@ void curvature_bench(const CurvatureBenchArgs& a) {
             const RunTimes& t = runs[j].times[i];
             std::printf(
                 "(%s %s repeat %zu: construction wall %.3f s cpu %.3f s, march wall %.3f s cpu "
-                "%.3f s, of it system %.3f s, %ld minor faults)\n",
+                "%.3f s, of it the solving thread's %.3f s and system %.3f s, %ld minor faults)\n",
                 m.name.c_str(), j ? a.metrics[j - 1].c_str() : "euclidean", i + 1, t.build_wall,
-                t.build_cpu, t.march_wall, t.march_cpu, t.march_sys, t.march_faults);
+                t.build_cpu, t.march_wall, t.march_cpu, t.march_thread_cpu, t.march_sys,
+                t.march_faults);
           }
       const MapRun& eu = runs[0];
       const CpuSummary eu_cpu = cpu_summary(eu);
