@@ -60,7 +60,8 @@ foreach(target test_bake_texture_file test_tools_texture_cli)
 endforeach()
 
 # Tests that compare the library with the bench's kept experiments (tools/bench/*.h).
-foreach(target test_solver_segment_update test_pipeline_curvature_minimiser)
+foreach(target test_solver_segment_update test_pipeline_curvature_minimiser
+               test_solver_curvature_maps)
   target_include_directories(${target} PRIVATE ${PROJECT_SOURCE_DIR}/tools)
 endforeach()
 

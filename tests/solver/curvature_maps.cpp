@@ -9,6 +9,7 @@
 #include "agmap/solver/ag_map.h"
 #include "agmap/speed/basic.h"
 #include "agmap/speed/curvature_speed.h"
+#include "bench/tensor_speed.h"
 #include "support/obj_positions.h"
 #include "support/paths.h"
 
@@ -145,13 +146,9 @@ namespace {
 // (gamma 4) and 1 along y. f <= 1 everywhere, so from a source in the left half the straight
 // segment is optimal for every left-half vertex: u is the straight-line distance there.
 SpeedField half_anisotropic(const Surface& s) {
-  SpeedField f = euclidean_speed(s);
-  const int nv = int(s.V.rows());
-  f.metric = Metric::curvature;
-  f.N.setZero(nv, 3);
-  f.C.setZero(nv, 4);
   const double k = 1.0;
-  f.B_absolute = std::log(4.0) / k;
+  SpeedField f = bench::zero_tensor_speed(s, std::log(4.0) / k);
+  const int nv = int(s.V.rows());
   for (int v = 0; v < nv; ++v) {
     if (s.V(v, 0) < 0.5) continue;
     const double a1 = f.e1(v, 0), a2 = f.e2(v, 0);  // world x in v's frame
@@ -263,12 +260,8 @@ TEST_CASE(
   // the step must not be charged at its fast end (session 8's first upwind charge charged the part
   // of the path beyond x's row at the front point's speed: 14% low from the fast side).
   const Surface s = grid_plane(60, 60);  // 3721 vertices, spacing 1/60
-  SpeedField f = euclidean_speed(s);
+  SpeedField f = bench::zero_tensor_speed(s, std::log(4.0));
   const int nv = int(s.V.rows());
-  f.metric = Metric::curvature;
-  f.N.setZero(nv, 3);
-  f.C.setZero(nv, 4);
-  f.B_absolute = std::log(4.0);
   auto w = [](double x) {
     const double t = std::clamp((x - 0.4) / 0.2, 0.0, 1.0);
     return t * t * (3 - 2 * t);

@@ -32,6 +32,8 @@
 #include "agmap/solver/ag_map.h"
 #include "agmap/speed/basic.h"
 #include "agmap/speed/curvature_speed.h"
+#include "median.h"
+#include "tensor_speed.h"
 
 namespace agmap::bench {
 namespace {
@@ -40,13 +42,6 @@ using Clock = std::chrono::steady_clock;
 
 double seconds_since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
-}
-
-double median(std::vector<double> v) {
-  if (v.empty()) return std::numeric_limits<double>::quiet_NaN();
-  std::sort(v.begin(), v.end());
-  const size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
 struct Named {
@@ -241,12 +236,8 @@ RelativeError relative_error(const std::vector<double>& u, const std::vector<dou
 // k_a = (a . g)^2 with |g| = 1, f = exp(-B k_a), B = ln 4 (gamma 4); between, |g|^2 a smoothstep.
 // g points along x (turning = false) or turns with y once over the plane.
 SpeedField smooth_step_speed(const Surface& s, bool turning) {
-  SpeedField f = euclidean_speed(s);
+  SpeedField f = zero_tensor_speed(s, std::log(4.0));
   const int nv = int(s.V.rows());
-  f.metric = Metric::curvature;
-  f.N.setZero(nv, 3);
-  f.C.setZero(nv, 4);
-  f.B_absolute = std::log(4.0);
   for (int v = 0; v < nv; ++v) {
     const double t = std::clamp((s.V(v, 0) - 0.4) / 0.2, 0.0, 1.0), w = t * t * (3 - 2 * t);
     const double angle = turning ? 2 * 3.14159265358979323846 * s.V(v, 1) : 0.0;

@@ -35,6 +35,7 @@
 #include "agmap/speed/basic.h"
 #include "agmap/speed/curvature_speed.h"
 #include "curvature.h"
+#include "median.h"
 #include "segment_update_scan.h"
 
 using namespace agmap;
@@ -48,11 +49,7 @@ double seconds_since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  const size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
+using bench::median;
 
 // Mean and max of |u - exact| / exact over vertices where both are finite and exact > 0 (the
 // paper's mean relative error, MRE); count says how many vertices entered.

@@ -38,6 +38,7 @@
 #include "agmap/solver/ag_map.h"
 #include "agmap/speed/basic.h"
 #include "agmap/speed/curvature_speed.h"
+#include "median.h"
 
 extern char** environ;
 
@@ -51,12 +52,7 @@ double since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
-double median_of(std::vector<double> v) {
-  if (v.empty()) return NAN;
-  std::sort(v.begin(), v.end());
-  const size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
+using bench::median;
 
 // ---- child processes --------------------------------------------------------------------------
 
@@ -194,15 +190,14 @@ void startup_table(const std::string& data, int repeat) {
       "the rest)\n\n",
       quick, repeat);
   std::printf("| what | median s | / exec of /bin/true |\n|---|---:|---:|\n");
-  const double base = median_of(t_true);
+  const double base = median(t_true);
   std::printf("| exec of /bin/true (baseline) | %.4f | 1.0 |\n", base);
-  std::printf("| `agmap --version` | %.4f | %.1f |\n", median_of(t_version),
-              median_of(t_version) / base);
+  std::printf("| `agmap --version` | %.4f | %.1f |\n", median(t_version), median(t_version) / base);
   std::printf("| `agmap bake fandisk.obj --metric euclidean` (whole process) | %.3f | %.0f |\n",
-              median_of(t_bake), median_of(t_bake) / base);
+              median(t_bake), median(t_bake) / base);
   std::printf(
       "| heat-idt on fandisk (CGAL, in this process: no load, no write) | %.3f | %.0f |\n\n",
-      median_of(t_heat), median_of(t_heat) / base);
+      median(t_heat), median(t_heat) / base);
   std::fflush(stdout);
 }
 
@@ -295,13 +290,12 @@ void curvature_table(const std::string& data, int repeat, int max_vertices, bool
       ag_map(s, f1, {0});
       t_f1 = since(t0);
     }
-    const double stage =
-        std::max(0.0, median_of(t_shared) - median_of(t_solver)) + median_of(t_fit);
+    const double stage = std::max(0.0, median(t_shared) - median(t_solver)) + median(t_fit);
     std::printf(
         "| %s | %ld | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.2f |\n",
-        m.name.c_str(), static_cast<long>(s.V.rows()), median_of(t_own), median_of(t_solver),
-        median_of(t_shared), median_of(t_fit), stage, median_of(t_one), median_of(t_speed), t_euc,
-        t_f1, stage / t_f1);
+        m.name.c_str(), static_cast<long>(s.V.rows()), median(t_own), median(t_solver),
+        median(t_shared), median(t_fit), stage, median(t_one), median(t_speed), t_euc, t_f1,
+        stage / t_f1);
     std::fflush(stdout);
   }
   std::printf("\n");
@@ -350,8 +344,7 @@ BakeRow median_row(const std::vector<BakeRun>& runs) {
   for (size_t i = 0; i < order.size(); ++i) order[i] = i;
   std::sort(order.begin(), order.end(), [&](size_t a, size_t b) { return wall[a] < wall[b]; });
   std::sort(peak.begin(), peak.end());
-  return {median_of(wall), median_of(cpu), peak[peak.size() / 2],
-          runs[order[runs.size() / 2]].seconds};
+  return {median(wall), median(cpu), peak[peak.size() / 2], runs[order[runs.size() / 2]].seconds};
 }
 
 std::string load_average() {

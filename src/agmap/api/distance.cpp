@@ -155,15 +155,13 @@ DistanceSolver::DistanceSolver(const Eigen::MatrixXd& V, const Eigen::MatrixXi& 
       copt.neighbourhood = s.solver.neighbourhood;
       const NeighbourhoodOptions row_options = solver_row_options(s.solver);
       const RowMatrixX3d normals = vertex_normals(surface);
-      const Adjacency adjacency = vertex_adjacency(surface);
-      SurfaceRows both =
-          surface_rows(surface, adjacency, fit_neighbourhood_options(copt),
-                       s.solver.kind == SolverKind::ti ? &row_options : nullptr, normals);
-      rows = std::move(both.solver);
-      Curvature curv = curvature(surface, adjacency, std::move(both.fit), copt);
-      m.speed = s.metric == Metric::curvature
-                    ? curvature_speed(surface, std::move(curv), normals, s.curvature)
-                    : curvature_variation_speed(surface, std::move(curv), normals, s.curvature);
+      FitAndRows fit = fit_with_rows(surface, normals, copt,
+                                     s.solver.kind == SolverKind::ti ? &row_options : nullptr);
+      rows = std::move(fit.solver_rows);
+      m.speed =
+          s.metric == Metric::curvature
+              ? curvature_speed(surface, std::move(fit.curvature), normals, s.curvature)
+              : curvature_variation_speed(surface, std::move(fit.curvature), normals, s.curvature);
       break;
     }
   }

@@ -15,6 +15,7 @@
 #include <Eigen/QR>
 #include <Eigen/SVD>
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <deque>
 #include <unordered_set>
@@ -687,6 +688,20 @@ Curvature curvature(const Surface& surface, const Adjacency& adjacency,
 Curvature curvature(const Surface& surface, const Adjacency& adjacency,
                     Neighbourhoods&& neighbourhoods, const CurvatureOptions& options) {
   return fit_curvature(surface, adjacency, neighbourhoods, options, &neighbourhoods);
+}
+
+FitAndRows fit_with_rows(const Surface& surface, const RowMatrixX3d& normals,
+                         const CurvatureOptions& options, const NeighbourhoodOptions* solver_rows) {
+  const Adjacency adjacency = vertex_adjacency(surface);
+  const auto t0 = std::chrono::steady_clock::now();
+  SurfaceRows both =
+      surface_rows(surface, adjacency, fit_neighbourhood_options(options), solver_rows, normals);
+  FitAndRows out;
+  if (solver_rows)
+    out.rows_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  out.solver_rows = std::move(both.solver);
+  out.curvature = curvature(surface, adjacency, std::move(both.fit), options);
+  return out;
 }
 
 Curvature curvature(const Surface& surface, const CurvatureOptions& options) {

@@ -4,6 +4,7 @@
 // neighbourhood.
 #pragma once
 #include <Eigen/Core>
+#include <optional>
 #include <vector>
 
 #include "agmap/mesh/adjacency.h"
@@ -76,6 +77,19 @@ Curvature curvature(const Surface& surface, const Adjacency& adjacency,
                     Neighbourhoods&& neighbourhoods, const CurvatureOptions& options = {});
 // One-shot form: builds the adjacency and the rows of fit_neighbourhood_options(options).
 Curvature curvature(const Surface& surface, const CurvatureOptions& options = {});
+
+// A bake's fit (pipeline/part.cpp, api/distance.cpp): the jet fit of options and, when
+// solver_rows is given (the TI solver's row options), the TI solver's rows, from one gathering
+// (surface_rows, mesh/neighbourhood.h) cut by `normals` (#V x 3, vertex_normals(surface)). The
+// fit's rows are options.neighbourhood's key and cap (fit_neighbourhood_options), freed once the
+// fit has read them.
+struct FitAndRows {
+  Curvature curvature;
+  std::optional<Neighbourhoods> solver_rows;  // given solver_rows: the TI solver's rows
+  double rows_seconds = 0;  // given solver_rows: wall seconds of the gathering (the solver's part)
+};
+FitAndRows fit_with_rows(const Surface& surface, const RowMatrixX3d& normals,
+                         const CurvatureOptions& options, const NeighbourhoodOptions* solver_rows);
 
 // The rows the one-shot form fits on: options.neighbourhood's key and cap, gathered to the
 // fit_samples nearest vertices (and their ties). A bake reads them off the solver's own

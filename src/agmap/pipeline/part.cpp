@@ -103,13 +103,10 @@ void bake_mesh(const BakeSettings& settings, const Part& part, const std::vector
     copt.neighbourhood = solver_options.neighbourhood;
     const NeighbourhoodOptions row_options = solver_row_options(solver_options);
     const bool ti = solver_options.kind == SolverKind::ti;
-    const Adjacency adjacency = vertex_adjacency(surface);
-    const auto t_rows = Clock::now();
-    SurfaceRows both = surface_rows(surface, adjacency, fit_neighbourhood_options(copt),
-                                    ti ? &row_options : nullptr, normals);
-    if (ti) rows_seconds = seconds_since(t_rows);  // the solver's preprocessing (below)
-    rows = std::move(both.solver);
-    curv = curvature(surface, adjacency, std::move(both.fit), copt);  // frees the fit's rows
+    FitAndRows fit = fit_with_rows(surface, normals, copt, ti ? &row_options : nullptr);
+    rows_seconds = fit.rows_seconds;  // the solver's preprocessing (below)
+    rows = std::move(fit.solver_rows);
+    curv = std::move(fit.curvature);
     speed_report.flipped_normals = curv->flipped_normals;
   }
   // The written curvature is the fit's own (its frames, before the speed's vertex frames).
