@@ -84,8 +84,13 @@ struct March {
                  d2 = V[3 * p + 2] - V[3 * x + 2];
     out[0] = d0 * e1[3 * x] + d1 * e1[3 * x + 1] + d2 * e1[3 * x + 2];
     out[1] = d0 * e2[3 * x] + d1 * e2[3 * x + 1] + d2 * e2[3 * x + 2];
+    stretch(x, p, d0 * d0 + d1 * d1 + d2 * d2, out);
+  }
+
+  // project()'s rescaling of the plain projection out of (p - x), whose squared length is len3.
+  void stretch(int x, int p, double len3, double out[2]) const {
     if (keep_length) {
-      const double len3 = d0 * d0 + d1 * d1 + d2 * d2, len2 = out[0] * out[0] + out[1] * out[1];
+      const double len2 = out[0] * out[0] + out[1] * out[1];
       if (len2 > 0) {
         double s = std::sqrt(len3 / len2);
         if (arc_length) {
@@ -240,7 +245,9 @@ struct March {
     const int* members = upwind_rows->begin(x);
     const int count = upwind_rows->count(x);
     double time = 0, s0 = 0, g0 = 1 / speed(*field, x, r.a1, r.a2);
-    int last = -1;  // the vertex of the farthest node so far
+    const bool bound_by_top = field->metric == Metric::curvature;
+    double settled = 0;  // the lower bound that ended the call: not below u[x]
+    int last = -1;       // the vertex of the farthest node so far
     // One row's strip nodes, sorted by distance, added to the trapezoid sum beyond s0.
     double along[kStripNodes];
     int node_id[kStripNodes];
@@ -254,11 +261,26 @@ struct March {
     // Adds the nodes to the sum in order; false once the sum, with the rest of the path at f_max,
     // cannot lower u[x] (the caller keeps only a value below u[x]), before the rest's speeds.
     auto integrate = [&]() {
+      // First the same sum with each node at its speed_max (f_top), no faster than its speed in
+      // any direction and read from one array: the speeds' evaluation only if that sum can still
+      // lower u[x]. f2's speed_max is 1 (a cubic form vanishes in some direction): f1 only.
+      if (bound_by_top && nodes > 0) {
+        double lower = time, l0 = g0, ls = s0;
+        for (int i = 0; i < nodes; ++i) {
+          const double g = 1 / f_top[node_id[i]];
+          lower += (along[i] - ls) * 0.5 * (l0 + g);
+          ls = along[i], l0 = g;
+        }
+        // (less a margin for rounding: speed_max is a closed form, the speed a sum of products)
+        settled = interp + (lower + (tau - ls) / field->f_max) * (1 - 1e-9);
+        if (!(settled < u[x])) return false;
+      }
       for (int i = 0; i < nodes; ++i) {
         const double g = 1 / speed_toward(node_id[i], a);
         time += (along[i] - s0) * 0.5 * (g0 + g);
         s0 = along[i], g0 = g, last = node_id[i];
-        if (!(interp + time + (tau - s0) / field->f_max < u[x])) return false;
+        settled = interp + time + (tau - s0) / field->f_max;
+        if (!(settled < u[x])) return false;
       }
       nodes = 0;
       return true;
@@ -272,7 +294,7 @@ struct March {
       if (!(s > 0) || s >= tau || std::abs(q[0] * r.a2 - q[1] * r.a1) > half_width) continue;
       add_node(s, members[i]);
     }
-    if (!integrate()) return interp + time + (tau - s0) / field->f_max;
+    if (!integrate()) return settled;
     double reach = std::min(tau, std::sqrt(reach2));
     // HOPS: the rows of the farthest node so far carry the strip on towards the front point.
     // The rest of the path is no faster than f_max: a sum that cannot lower u[x] ends the call.
@@ -286,20 +308,25 @@ struct March {
       const int wc = upwind_rows->count(w);
       double wreach2 = 0;
       for (int i = 0; i < std::min(wc, kHopMembers) && nodes < kStripNodes; ++i) {
-        const double d2 = dist2(w, wr[i]);
-        wreach2 = d2;
-        if (d2 > ahead * ahead) break;
-        double Q[2];
-        project_plane(x, wr[i], Q);  // project() only lengthens it: a cheap first test
+        const double dw2 = dist2(w, wr[i]);
+        wreach2 = dw2;
+        if (dw2 > ahead * ahead) break;
+        // project(x, q) in two steps: its plain projection first, as the stretch only lengthens
+        // it (a cheap first test), then the stretch.
+        const int q = wr[i];
+        const double d0 = V[3 * q] - V[3 * x], d1 = V[3 * q + 1] - V[3 * x + 1],
+                     d2 = V[3 * q + 2] - V[3 * x + 2];
+        double Q[2] = {d0 * e1[3 * x] + d1 * e1[3 * x + 1] + d2 * e1[3 * x + 2],
+                       d0 * e2[3 * x] + d1 * e2[3 * x + 1] + d2 * e2[3 * x + 2]};
         double s = Q[0] * r.a1 + Q[1] * r.a2;
         if (!(s > 0) || s >= tau || std::abs(Q[0] * r.a2 - Q[1] * r.a1) > half_width) continue;
-        project(x, wr[i], Q);
+        stretch(x, q, d0 * d0 + d1 * d1 + d2 * d2, Q);
         s = Q[0] * r.a1 + Q[1] * r.a2;
         if (!(s > sw) || s >= tau || std::abs(Q[0] * r.a2 - Q[1] * r.a1) > half_width) continue;
-        add_node(s, wr[i]);
+        add_node(s, q);
       }
       reach = std::min(tau, std::max(reach, sw + std::sqrt(wreach2)));
-      if (!integrate()) return interp + time + (tau - s0) / field->f_max;
+      if (!integrate()) return settled;
       if (last == w || s0 < sw + kMinHop * e) break;
     }
     // Beyond the row, nothing is known of the path but its two ends: the slower of them. The
