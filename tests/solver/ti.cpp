@@ -328,6 +328,7 @@ TEST_CASE("ag_map ti: a region's updates on two threads give the serial map bit 
     for (const SpeedField* f : {&f1, &f2}) {
       SolverOptions on, off;
       on.detail.parallel_updates = true;
+      off.detail.parallel_updates = false;
       AGMap one, two, serial;
       {
         tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 1);

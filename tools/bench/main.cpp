@@ -807,6 +807,11 @@ int main(int argc, char** argv) {
                      "eq. (5) with 1/f at x alone, not the upwind charge along x's row (march.h)");
   curv_cmd->add_flag("!--no-upwind-hops", curv_args.solver.detail.upwind_hops,
                      "the upwind charge from x's row alone, not hops along the path (march.h)");
+  // The table times the serial march, so that its CPU ratios are the algorithm's cost and compare
+  // across sessions (the parallel updates' spinning worker adds a quarter to a half).
+  curv_args.solver.detail.parallel_updates = false;
+  curv_cmd->add_flag("--parallel-updates", curv_args.solver.detail.parallel_updates,
+                     "the region's eq. (5) updates on every thread, as bakes do (ti.cpp)");
   curv_cmd->add_flag("!--no-ball-walk", curv_args.solver.detail.ball_walk,
                      "the near front's walk over whole rows, not from a grid of its ball (ti.cpp)");
   bool curv_scan = false;

@@ -95,9 +95,11 @@ struct SolverTuning {
   // every member of every row (false: over whole rows). The same vertices, so the same maps.
   bool ball_walk = true;
   // ti: a large region's eq. (5) updates on every thread TBB allows (so `minimiser` must keep no
-  // state); the map is the serial one bit for bit. Off by default: it paid only with a core
-  // free (tools/bench/README.md, "Measurements behind code choices").
-  bool parallel_updates = false;
+  // state); the map is the serial one bit for bit, and one thread (the CLI's -t 1) is the serial
+  // march. On by default: with a core free it takes the f1 march's wall to 0.64-0.78x on the
+  // big meshes, and two bakes sharing two cores lost 2-5% (tools/bench/README.md, "Measurements
+  // behind code choices").
+  bool parallel_updates = true;
 };
 
 // What a caller chooses: the solver, its neighbourhoods, the front chords, the near front and the

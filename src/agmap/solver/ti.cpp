@@ -940,10 +940,11 @@ struct TiMarch : March {
   // therefore bit for bit the serial one for any thread count (tests/solver/ti.cpp compares 1
   // and 2 threads). Returns false, for the caller to evaluate serially, below the size or with
   // one thread, and with the path quadrature, whose scan_slot_row keeps shared scratch.
-  // Off by default (SolverTuning::parallel_updates): a join waits for its slowest chunk, and on
-  // a loaded machine a worker descheduled mid-chunk stalls it for a time slice; with no core
-  // free the march only got slower, and between regions the spinning worker doubles the
-  // process CPU (tools/bench/README.md, "Measurements behind code choices").
+  // The cost (tools/bench/README.md, "Measurements behind code choices"): a join waits for its
+  // slowest chunk, so on a loaded machine a worker descheduled mid-chunk stalls it for a time
+  // slice, and between regions the spinning worker raises the process CPU by a quarter to a
+  // half. With a core free the march's wall still fell to 0.64-0.78x on the big meshes; 64
+  // members paid best of 64, 128 and 256.
   static constexpr size_t kParallelRegion = 64, kParallelGrain = 16;
   template <class Evaluate, class WithChords, class Lowered>
   bool evaluate_region(const Evaluate& evaluate, const WithChords& with_chords,
