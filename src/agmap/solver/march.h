@@ -66,26 +66,22 @@ struct March {
     for (int v = 0; v < n; ++v) f_top[v] = speed_max(f, v);
   }
 
+  // The plain orthogonal projection of (p - x) onto x's tangent plane, in x's frame. Returns
+  // |p - x|^2, which stretch() needs to turn it into project()'s.
+  double project_plane(int x, int p, double out[2]) const {
+    const double d0 = V[3 * p] - V[3 * x], d1 = V[3 * p + 1] - V[3 * x + 1],
+                 d2 = V[3 * p + 2] - V[3 * x + 2];
+    out[0] = d0 * e1[3 * x] + d1 * e1[3 * x + 1] + d2 * e1[3 * x + 2];
+    out[1] = d0 * e2[3 * x] + d1 * e2[3 * x + 1] + d2 * e2[3 * x + 2];
+    return d0 * d0 + d1 * d1 + d2 * d2;
+  }
+
   // (p - x) in x's tangent frame (eq. 5's projection onto the tangent plane at x). With
   // keep_length the projected vector is rescaled to the chord length |p - x|: the orthogonal
   // projection shortens a chord spanning geodesic distance d on curvature radius R by about
   // d^2 / (6 R^2), four times the chord's own shortfall, and TI's segments reach h (several
   // spacings) away, so on curved surfaces that bias accumulates along the march.
-  // The plain orthogonal projection of (p - x) onto x's tangent plane, in x's frame.
-  void project_plane(int x, int p, double out[2]) const {
-    const double d0 = V[3 * p] - V[3 * x], d1 = V[3 * p + 1] - V[3 * x + 1],
-                 d2 = V[3 * p + 2] - V[3 * x + 2];
-    out[0] = d0 * e1[3 * x] + d1 * e1[3 * x + 1] + d2 * e1[3 * x + 2];
-    out[1] = d0 * e2[3 * x] + d1 * e2[3 * x + 1] + d2 * e2[3 * x + 2];
-  }
-
-  void project(int x, int p, double out[2]) const {
-    const double d0 = V[3 * p] - V[3 * x], d1 = V[3 * p + 1] - V[3 * x + 1],
-                 d2 = V[3 * p + 2] - V[3 * x + 2];
-    out[0] = d0 * e1[3 * x] + d1 * e1[3 * x + 1] + d2 * e1[3 * x + 2];
-    out[1] = d0 * e2[3 * x] + d1 * e2[3 * x + 1] + d2 * e2[3 * x + 2];
-    stretch(x, p, d0 * d0 + d1 * d1 + d2 * d2, out);
-  }
+  void project(int x, int p, double out[2]) const { stretch(x, p, project_plane(x, p, out), out); }
 
   // project()'s rescaling of the plain projection out of (p - x), whose squared length is len3.
   void stretch(int x, int p, double len3, double out[2]) const {
@@ -297,10 +293,9 @@ struct March {
     if (!integrate()) return settled;
     double reach = std::min(tau, std::sqrt(reach2));
     // HOPS: the rows of the farthest node so far carry the strip on towards the front point.
-    // The rest of the path is no faster than f_max: a sum that cannot lower u[x] ends the call.
+    // The rest of the path is no faster than f_max: a sum that cannot lower u[x] ends the call
+    // (integrate() checks that bound at every node, so a hop starts only below u[x]).
     for (int hop = 0; upwind_hops && hop < kMaxHops && reach < tau && last >= 0; ++hop) {
-      const double lower = interp + time + (tau - s0) / field->f_max;
-      if (!(lower < u[x])) return lower;
       const int w = last;
       const double sw = s0;
       const double ahead = 1.25 * (tau - sw) + half_width;
@@ -314,13 +309,11 @@ struct March {
         // project(x, q) in two steps: its plain projection first, as the stretch only lengthens
         // it (a cheap first test), then the stretch.
         const int q = wr[i];
-        const double d0 = V[3 * q] - V[3 * x], d1 = V[3 * q + 1] - V[3 * x + 1],
-                     d2 = V[3 * q + 2] - V[3 * x + 2];
-        double Q[2] = {d0 * e1[3 * x] + d1 * e1[3 * x + 1] + d2 * e1[3 * x + 2],
-                       d0 * e2[3 * x] + d1 * e2[3 * x + 1] + d2 * e2[3 * x + 2]};
+        double Q[2];
+        const double len3 = project_plane(x, q, Q);
         double s = Q[0] * r.a1 + Q[1] * r.a2;
         if (!(s > 0) || s >= tau || std::abs(Q[0] * r.a2 - Q[1] * r.a1) > half_width) continue;
-        stretch(x, q, d0 * d0 + d1 * d1 + d2 * d2, Q);
+        stretch(x, q, len3, Q);
         s = Q[0] * r.a1 + Q[1] * r.a2;
         if (!(s > sw) || s >= tau || std::abs(Q[0] * r.a2 - Q[1] * r.a1) > half_width) continue;
         add_node(s, q);
