@@ -217,6 +217,115 @@ void Monge_via_jet_fitting<agmap::Kernel, agmap::Kernel, agmap::Qr_svd_traits>::
     for (int i = 0; i <= k; i++) Z.set(k * (k + 1) / 2 + i, Z(k * (k + 1) / 2 + i) / power);
   }
 }
+
+// CGAL's compute_Monge_basis takes the Weingarten map to the orthonormal tangent basis with
+// Linear_algebraCd's heap-allocated matrices: a Gaussian elimination, a triangular inverse and
+// three products of 2 x 2 matrices, about 55 allocations per fit and a fifth of a fit's
+// instructions (callgrind, the Duck). The same operations in the same order on stack numbers, so
+// the results are bit-identical (commit message): the change of basis is upper triangular,
+// (1 / |Xu|, b; 0, 1 / |Z|), and with both diagonal entries non-zero CGAL's elimination takes them
+// as its pivots without a swap, L stays the identity and its determinant output is 1; any other
+// case takes CGAL's own path. Also, the world-to-fitting inverse is computed once instead of three
+// times, and the Monge origin is not computed: agmap reads only the directions, the normal and
+// the coefficients.
+template <>
+void Monge_via_jet_fitting<agmap::Kernel, agmap::Kernel, agmap::Qr_svd_traits>::compute_Monge_basis(
+    const FT* A, Monge_form& monge_form) {
+  const Aff_transformation fitting2world = this->change_world2fitting.inverse();
+  if (this->deg_monge == 1) {
+    Vector_3 normal(-A[1], -A[2], 1.);
+    const FT norm2 = normal * normal;
+    normal = normal / Lsqrt(norm2);
+    monge_form.normal_direction() = L2D_converter(fitting2world(normal));
+    return;
+  }
+  const Vector_3 Xu(1., 0., A[1]), Xv(0., 1., A[2]);
+  Vector_3 normal(-A[1], -A[2], 1.);
+  const FT norm2 = normal * normal;
+  normal = normal / Lsqrt(norm2);
+  const FT e = 1 + A[1] * A[1], f = A[1] * A[2], g = 1 + A[2] * A[2], l = A[3], m = A[4],
+           n = A[5];
+  FT w[2][2];  // the Weingarten map in (Xu, Xv)
+  w[0][0] = (g * l - f * m) / (Lsqrt(norm2) * norm2);
+  w[0][1] = (g * m - f * n) / (Lsqrt(norm2) * norm2);
+  w[1][0] = (e * m - f * l) / (Lsqrt(norm2) * norm2);
+  w[1][1] = (e * n - f * m) / (Lsqrt(norm2) * norm2);
+  // Y, Z: Gram-Schmidt of Xu, Xv.
+  const FT normXu = Lsqrt(Xu * Xu);
+  const Vector_3 Y = Xu / normXu;
+  const FT XudotXv = Xu * Xv;
+  Vector_3 Z = Xv - XudotXv * Xu / (normXu * normXu);
+  const FT normZ = Lsqrt(Z * Z);
+  Z = Z / normZ;
+  FT c[2][2];  // change_XuXv2YZ
+  c[0][0] = 1 / normXu;
+  c[0][1] = -XudotXv / (normXu * normXu * normZ);
+  c[1][0] = 0;
+  c[1][1] = 1 / normZ;
+  // CGAL's elimination: pivot c00; row 1 minus temp = 0 / c00 times row 0; pivot u11.
+  const FT temp = c[1][0] / c[0][0];
+  const FT l10 = 0 - 1 * temp, l11 = 1 - 0 * temp;
+  const FT u11 = c[1][1] - c[0][1] * temp;
+  FT weingarten[2][2];
+  if (c[0][0] != FT(0) && u11 != FT(0)) {
+    // Triangular_left_inverse of U = (c00, c01; 0, u11), then times L.
+    FT ui[2][2] = {{0, 0}, {0, 0}};
+    ui[1][1] = FT(1) / u11;
+    ui[0][0] = FT(1) / c[0][0];
+    ui[0][1] -= ui[0][0] * c[0][1];
+    ui[0][1] /= u11;
+    const FT L[2][2] = {{1, 0}, {l10, l11}};
+    FT inv[2][2];
+    for (int i = 0; i < 2; ++i)
+      for (int j = 0; j < 2; ++j) {
+        FT r = 0;
+        for (int k = 0; k < 2; ++k) r += ui[i][k] * L[k][j];
+        inv[i][j] = r;
+      }
+    const FT det = 1;  // what CGAL's inverse(M, D) leaves in D
+    const FT scale = 1 / det;
+    FT a[2][2], b[2][2];
+    for (int i = 0; i < 2; ++i)
+      for (int j = 0; j < 2; ++j) a[i][j] = inv[i][j] * scale;
+    for (int i = 0; i < 2; ++i)
+      for (int j = 0; j < 2; ++j) {
+        FT r = 0;
+        for (int k = 0; k < 2; ++k) r += a[i][k] * w[k][j];
+        b[i][j] = r;
+      }
+    for (int i = 0; i < 2; ++i)
+      for (int j = 0; j < 2; ++j) {
+        FT r = 0;
+        for (int k = 0; k < 2; ++k) r += b[i][k] * c[k][j];
+        weingarten[i][j] = r;
+      }
+  } else {
+    using Matrix = typename CGAL::Linear_algebraCd<FT>::Matrix;
+    Matrix W(2, 2, 0.), C(2, 2, 0.);
+    for (int i = 0; i < 2; ++i)
+      for (int j = 0; j < 2; ++j) W(i, j) = w[i][j], C(i, j) = c[i][j];
+    FT det = 0.;
+    const Matrix inv = CGAL::Linear_algebraCd<FT>::inverse(C, det);
+    W = inv * (1 / det) * W * C;
+    for (int i = 0; i < 2; ++i)
+      for (int j = 0; j < 2; ++j) weingarten[i][j] = W(i, j);
+  }
+  std::array<FT, 3> W = {{weingarten[0][0], weingarten[1][0], weingarten[1][1]}};
+  std::array<FT, 2> eval = {{0., 0.}};
+  std::array<FT, 4> evec = {{0., 0., 0., 0.}};
+  CGAL::Default_diagonalize_traits<FT, 2>::diagonalize_selfadjoint_covariance_matrix(W, eval,
+                                                                                      evec);
+  Vector_3 d_max = evec[2] * Y + evec[3] * Z, d_min = evec[0] * Y + evec[1] * Z;
+  switch_to_direct_orientation(d_max, d_min, normal);
+  this->change_fitting2monge =
+      Aff_transformation(d_max[0], d_max[1], d_max[2], d_min[0], d_min[1], d_min[2], normal[0],
+                         normal[1], normal[2]);
+  monge_form.maximal_principal_direction() = L2D_converter(fitting2world(d_max));
+  monge_form.minimal_principal_direction() = L2D_converter(fitting2world(d_min));
+  monge_form.normal_direction() = L2D_converter(fitting2world(normal));
+  monge_form.coefficients()[0] = L2D_NTconverter()(eval[1]);
+  monge_form.coefficients()[1] = L2D_NTconverter()(eval[0]);
+}
 }  // namespace CGAL
 
 namespace agmap {
