@@ -28,6 +28,8 @@
 #include "agmap/geometry/sampled_surfaces.h"
 #include "agmap/io/asset.h"
 #include "agmap/mesh/adjacency.h"
+#include "agmap/mesh/neighbourhood.h"
+#include "agmap/mesh/normals.h"
 #include "agmap/mesh/shapes.h"
 #include "agmap/solver/ag_map.h"
 #include "agmap/speed/basic.h"
@@ -307,7 +309,9 @@ void curvature_bench(const CurvatureBenchArgs& a) {
       "seconds of construction + solve, the process's (rows and updates may run on 2 threads), "
       "least and median over the repeats; cpu / eu: the ratio of the least; march / eu: the "
       "same for the solve alone (no construction).%s\n\n",
-      (std::string(a.heat ? " curv: the curvature stage (jet fit, its own rows); whole: curvature "
+      (std::string(a.heat ? " curv: the curvature stage as a bake runs it (its rows read off the solver's searches: "
+                            "their cost beyond the solver's rows, + the jet fit), median wall; curv cpu: the same in "
+                            "process CPU, the least, against cpu s; whole: curvature "
                             "+ speed + solve; heat: CGAL heat method (iDT) on the same mesh."
                           : "") +
        (a.compare_global
@@ -320,26 +324,45 @@ void curvature_bench(const CurvatureBenchArgs& a) {
   std::printf(
       "| mesh | V | metric | gamma | nbrs | NF | upd M | solve s | / euclidean | min | min eu | "
       "pieces | pieces eu | pruned | cpu s | cpu med s | cpu / eu | march / eu |%s%s\n",
-      a.heat ? " curv s | curv / solve | whole s | heat s | whole / heat |" : "",
+      a.heat ? " curv s | curv / solve | curv cpu s | curv cpu / cpu | whole s | heat s | whole / "
+               "heat |"
+             : "",
       a.compare_global ? " nf gamma | MRE vs global | max vs global | above / below | NF global | "
                          "/ global | min global |"
                        : "");
   std::printf(
       "|---|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|%s%"
       "s\n",
-      a.heat ? "---:|---:|---:|---:|---:|" : "",
+      a.heat ? "---:|---:|---:|---:|---:|---:|---:|" : "",
       a.compare_global ? "---:|---:|---:|---:|---:|---:|---:|" : "");
   for (const Named& m : list) {
     try {
       const Surface& s = m.surface;
       const Adjacency adj = vertex_adjacency(s);
       const int source = first_referenced_vertex(s);
-      std::vector<double> tcurv;
+      // The curvature stage as a TI bake runs it (pipeline/part.cpp bake_mesh): fit_with_rows
+      // reads the fit's rows off the solver's own searches, then fits. The solver's rows are
+      // the solve's (its construction gathers them below), so the stage is what the shared
+      // gathering costs beyond them, plus the adjacency and the fit.
+      const RowMatrixX3d normals = vertex_normals(s);
+      CurvatureOptions fit_options;
+      fit_options.neighbourhood = a.solver.neighbourhood;
+      const NeighbourhoodOptions row_options = solver_row_options(a.solver);
+      std::vector<double> tcurv, tcurv_cpu;  // wall; process CPU (the fit runs on 2 threads)
       Curvature k;
       for (int i = 0; i < std::max(1, a.heat ? a.repeat : 1); ++i) {
-        const auto t0 = Clock::now();
-        k = curvature(s);
-        tcurv.push_back(seconds_since(t0));
+        auto t0 = Clock::now();
+        double c0 = cpu_seconds(CLOCK_PROCESS_CPUTIME_ID);
+        geodesic_neighbourhoods(s, adj, row_options, &normals);
+        const double solver_rows = seconds_since(t0),
+                     solver_rows_cpu = cpu_seconds(CLOCK_PROCESS_CPUTIME_ID) - c0;
+        t0 = Clock::now();
+        c0 = cpu_seconds(CLOCK_PROCESS_CPUTIME_ID);
+        FitAndRows fit = fit_with_rows(s, normals, fit_options, &row_options);
+        tcurv.push_back(std::max(0.0, seconds_since(t0) - solver_rows));
+        tcurv_cpu.push_back(
+            std::max(0.0, cpu_seconds(CLOCK_PROCESS_CPUTIME_ID) - c0 - solver_rows_cpu));
+        k = std::move(fit.curvature);
       }
       double heat_s = std::numeric_limits<double>::quiet_NaN();  // NaN: CGAL refused the mesh
       if (a.heat) {
@@ -406,8 +429,10 @@ void curvature_bench(const CurvatureBenchArgs& a) {
         char buf[128];
         if (a.heat) {
           const double whole = median(tcurv) + t_speed + r.seconds;
-          std::snprintf(buf, sizeof buf, " %.3f | %.2f | %.3f | %.3f | %.2f |", median(tcurv),
-                        median(tcurv) / r.seconds, whole, heat_s, whole / heat_s);
+          const double curv_cpu = *std::min_element(tcurv_cpu.begin(), tcurv_cpu.end());
+          std::snprintf(buf, sizeof buf, " %.3f | %.2f | %.3f | %.2f | %.3f | %.3f | %.2f |",
+                        median(tcurv), median(tcurv) / r.seconds, curv_cpu, curv_cpu / cpu.min,
+                        whole, heat_s, whole / heat_s);
           extra += buf;
         }
         if (a.compare_global) {
