@@ -69,8 +69,11 @@ struct March {
   // The plain orthogonal projection of (p - x) onto x's tangent plane, in x's frame. Returns
   // |p - x|^2, which stretch() needs to turn it into project()'s.
   double project_plane(int x, int p, double out[2]) const {
-    const double d0 = V[3 * p] - V[3 * x], d1 = V[3 * p + 1] - V[3 * x + 1],
-                 d2 = V[3 * p + 2] - V[3 * x + 2];
+    return project_plane_point(x, V + 3 * size_t(p), out);
+  }
+  // The same for a point given by its position (a NodeRecord's copy).
+  double project_plane_point(int x, const double* pp, double out[2]) const {
+    const double d0 = pp[0] - V[3 * x], d1 = pp[1] - V[3 * x + 1], d2 = pp[2] - V[3 * x + 2];
     out[0] = d0 * e1[3 * x] + d1 * e1[3 * x + 1] + d2 * e1[3 * x + 2];
     out[1] = d0 * e2[3 * x] + d1 * e2[3 * x + 1] + d2 * e2[3 * x + 2];
     return d0 * d0 + d1 * d1 + d2 * d2;
@@ -85,6 +88,10 @@ struct March {
 
   // project()'s rescaling of the plain projection out of (p - x), whose squared length is len3.
   void stretch(int x, int p, double len3, double out[2]) const {
+    stretch_to(x, field->normal.data() + 3 * size_t(p), len3, out);
+  }
+  // The same with p given by its normal np (a NodeRecord's copy).
+  void stretch_to(int x, const double* np, double len3, double out[2]) const {
     if (keep_length) {
       const double len2 = out[0] * out[0] + out[1] * out[1];
       if (len2 > 0) {
@@ -102,7 +109,7 @@ struct March {
             const double e = 1.074569931823542 * spacing[x];  // sqrt(2 / sqrt 3)
             w = std::clamp(1 - e * e / len3, 0.0, 1.0);
           }
-          s *= 1 + w * (arc_factor(x, p) - 1);
+          s *= 1 + w * (arc_factor_to(x, np) - 1);
         }
         out[0] *= s;
         out[1] *= s;
@@ -114,9 +121,11 @@ struct March {
   // angle between them, (theta / 2) / sin(theta / 2) = asin(r) / r for r = sin(theta / 2). Exact
   // for great circles, 1 on a plane, and it does not depend on the triangulation.
   double arc_factor(int x, int p) const {
+    return arc_factor_to(x, field->normal.data() + 3 * size_t(p));
+  }
+  double arc_factor_to(int x, const double* np) const {
     const double* N = field->normal.data();
-    const double c =
-        N[3 * x] * N[3 * p] + N[3 * x + 1] * N[3 * p + 1] + N[3 * x + 2] * N[3 * p + 2];
+    const double c = N[3 * x] * np[0] + N[3 * x + 1] * np[1] + N[3 * x + 2] * np[2];
     const double r2 = std::max(0.0, 0.5 * (1 - c));
     if (r2 < 0.0625)  // r < 1/4: the series to r^6 is within 1e-6 of asin(r) / r
       return 1 + r2 * (1.0 / 6 + r2 * (3.0 / 40 + r2 * (5.0 / 112)));
@@ -124,9 +133,9 @@ struct March {
     return std::asin(r) / r;
   }
 
-  double dist2(int a, int b) const {
-    const double d0 = V[3 * a] - V[3 * b], d1 = V[3 * a + 1] - V[3 * b + 1],
-                 d2 = V[3 * a + 2] - V[3 * b + 2];
+  double dist2(int a, int b) const { return dist2_points(V + 3 * size_t(a), V + 3 * size_t(b)); }
+  static double dist2_points(const double* a, const double* b) {
+    const double d0 = a[0] - b[0], d1 = a[1] - b[1], d2 = a[2] - b[2];
     return d0 * d0 + d1 * d1 + d2 * d2;
   }
 
@@ -186,6 +195,52 @@ struct March {
   bool upwind_hops = true;  // SolverTuning::upwind_hops: upwind_time's strip beyond x's row
   // The rows own_row() projects: path_rows, or upwind_rows when only that is set.
   const Neighbourhoods& kept_rows() const { return path_rows ? *path_rows : *upwind_rows; }
+
+  // What upwind_time reads of a strip node or hop member q, copied from V, the field's normal,
+  // frame and tensor and f_top into one 128-byte record (two cache lines, which the hardware
+  // fetches as a pair) instead of six arrays: the hops visit row members scattered over the
+  // mesh, and those reads missed the cache one array at a time. The same doubles in the same
+  // expressions, so the same results bit for bit. Built by march_ti with upwind_rows.
+  struct alignas(64) NodeRecord {
+    double p[3], n[3], e1[3], e2[3];
+    double w[4];  // f1: N11, N12, N22, f_top; f2: the cubic's a, b, c, d (as speed(); its
+                  // f_top is 1 and not read)
+  };
+  std::vector<NodeRecord> node_records;
+  void build_node_records() {
+    node_records.resize(size_t(n));
+    const double* N = field->normal.data();
+    const bool cubic = field->metric == Metric::curvature_variation;
+    for (int v = 0; v < n; ++v) {
+      NodeRecord& r = node_records[size_t(v)];
+      for (int c = 0; c < 3; ++c) {
+        r.p[c] = V[3 * v + c];
+        r.n[c] = N[3 * v + c];
+        r.e1[c] = e1[3 * v + c];
+        r.e2[c] = e2[3 * v + c];
+      }
+      if (cubic) {
+        for (int c = 0; c < 4; ++c) r.w[c] = field->C(v, c);
+      } else {
+        for (int c = 0; c < 3; ++c) r.w[c] = field->N(v, c);
+        r.w[3] = f_top[size_t(v)];
+      }
+    }
+  }
+  // speed_toward(q, a) from q's record: speed()'s curvature expressions on the same doubles.
+  double record_speed_toward(const NodeRecord& r, const double a[3]) const {
+    const double p = a[0] * r.e1[0] + a[1] * r.e1[1] + a[2] * r.e1[2];
+    const double q = a[0] * r.e2[0] + a[1] * r.e2[1] + a[2] * r.e2[2];
+    const double l = std::sqrt(p * p + q * q);
+    const double a1 = l > 0 ? p / l : 1.0, a2 = l > 0 ? q / l : 0.0;
+    if (field->metric == Metric::curvature_variation) {
+      const double c = r.w[0] * a1 * a1 * a1 + 3 * r.w[1] * a1 * a1 * a2 +
+                       3 * r.w[2] * a1 * a2 * a2 + r.w[3] * a2 * a2 * a2;
+      return std::exp(-field->B_absolute * std::abs(c));
+    }
+    const double k = r.w[0] * a1 * a1 + 2 * r.w[1] * a1 * a2 + r.w[2] * a2 * a2;
+    return std::exp(-field->B_absolute * std::abs(k));
+  }
 
   // eq. (5) with its travel time tau / f(x, a) replaced by the integral of 1 / f along the path
   // from x to the front point p(t), by the trapezoid rule over the nodes that x's own row puts on
@@ -263,7 +318,7 @@ struct March {
       if (bound_by_top && nodes > 0) {
         double lower = time, l0 = g0, ls = s0;
         for (int i = 0; i < nodes; ++i) {
-          const double g = 1 / f_top[node_id[i]];
+          const double g = 1 / node_records[size_t(node_id[i])].w[3];
           lower += (along[i] - ls) * 0.5 * (l0 + g);
           ls = along[i], l0 = g;
         }
@@ -272,7 +327,7 @@ struct March {
         if (!(settled < u[x])) return false;
       }
       for (int i = 0; i < nodes; ++i) {
-        const double g = 1 / speed_toward(node_id[i], a);
+        const double g = 1 / record_speed_toward(node_records[size_t(node_id[i])], a);
         time += (along[i] - s0) * 0.5 * (g0 + g);
         s0 = along[i], g0 = g, last = node_id[i];
         settled = interp + time + (tau - s0) / field->f_max;
@@ -302,18 +357,22 @@ struct March {
       const int* wr = upwind_rows->begin(w);
       const int wc = upwind_rows->count(w);
       double wreach2 = 0;
-      for (int i = 0; i < std::min(wc, kHopMembers) && nodes < kStripNodes; ++i) {
-        const double dw2 = dist2(w, wr[i]);
+      const double* pw = node_records[size_t(w)].p;
+      const int wn = std::min(wc, kHopMembers);
+      for (int i = 0; i < wn; ++i) __builtin_prefetch(&node_records[size_t(wr[i])]);
+      for (int i = 0; i < wn && nodes < kStripNodes; ++i) {
+        const int q = wr[i];
+        const NodeRecord& rq = node_records[size_t(q)];
+        const double dw2 = dist2_points(pw, rq.p);
         wreach2 = dw2;
         if (dw2 > ahead * ahead) break;
         // project(x, q) in two steps: its plain projection first, as the stretch only lengthens
         // it (a cheap first test), then the stretch.
-        const int q = wr[i];
         double Q[2];
-        const double len3 = project_plane(x, q, Q);
+        const double len3 = project_plane_point(x, rq.p, Q);
         double s = Q[0] * r.a1 + Q[1] * r.a2;
         if (!(s > 0) || s >= tau || std::abs(Q[0] * r.a2 - Q[1] * r.a1) > half_width) continue;
-        stretch(x, q, len3, Q);
+        stretch_to(x, rq.n, len3, Q);
         s = Q[0] * r.a1 + Q[1] * r.a2;
         if (!(s > sw) || s >= tau || std::abs(Q[0] * r.a2 - Q[1] * r.a1) > half_width) continue;
         add_node(s, q);

@@ -1047,6 +1047,7 @@ void march_ti(const Surface& surface, const SpeedField& field, const Neighbourho
       m.upwind_rows = &nb;
     m.upwind_hops = options.detail.upwind_hops;
   }
+  if (m.upwind_rows) m.build_node_records();
   if (options.near_front == NearFront::local && gamma > 1 + 1e-12 &&
       !(options.detail.gamma_override > 0))
     local_bounds(field, nb, gamma, m.nf_gamma, m.nf_walk);
