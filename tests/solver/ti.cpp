@@ -319,6 +319,11 @@ TEST_CASE("ag_map ti: a region's updates on two threads give the serial map bit 
   // must have run on each surface: acceptances with such regions, measured (f1 / f2) cylinder
   // 2034 / 3 of 2112, torus 0 / 32 of 4096, bumpy plane 590 / 581 of 6000 (the walk stops where
   // the normal turns, so the torus' regions stay small).
+  // The same against SolverTuning::skip_repeated_charges off (serial): that switch settles an
+  // upwind charge repeating one of x's last 8 with its front point at a segment end, unpriced, as
+  // it cannot lower u[x] (march.h upwind_time); it must have settled some, measured (f1 / f2)
+  // cylinder 2313 / 10648, torus 10959 / 7991, bumpy plane 20180 / 16278. A key of the front
+  // vertex alone (a mutation) fails the comparison.
   const Surface cyl = cylinder(64, 32), ring = torus(128, 32, 1.0, 0.4),
                 bumpy = bumpy_plane(6000, 5);
   for (const Surface* s : {&cyl, &ring, &bumpy}) {
@@ -326,10 +331,12 @@ TEST_CASE("ag_map ti: a region's updates on two threads give the serial map bit 
     const SpeedField f1 = curvature_speed(*s, k), f2 = curvature_variation_speed(*s, k);
     long long parallel = 0;
     for (const SpeedField* f : {&f1, &f2}) {
-      SolverOptions on, off;
+      SolverOptions on, off, priced;
       on.detail.parallel_updates = true;
       off.detail.parallel_updates = false;
-      AGMap one, two, serial;
+      priced.detail.parallel_updates = false;
+      priced.detail.skip_repeated_charges = false;
+      AGMap one, two, serial, every;
       {
         tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 1);
         one = ag_map(*s, *f, {0}, on);
@@ -338,11 +345,15 @@ TEST_CASE("ag_map ti: a region's updates on two threads give the serial map bit 
         tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 2);
         two = ag_map(*s, *f, {0}, on);
         serial = ag_map(*s, *f, {0}, off);
+        every = ag_map(*s, *f, {0}, priced);
       }
       parallel += two.stats.parallel_regions;
       CHECK(one.stats.parallel_regions == 0);
       CHECK(serial.stats.parallel_regions == 0);
-      for (const AGMap* m : {&one, &serial}) {
+      CHECK(every.stats.repeated_charges == 0);
+      CHECK(serial.stats.repeated_charges > 0);
+      CHECK(two.stats.repeated_charges == serial.stats.repeated_charges);
+      for (const AGMap* m : {&one, &serial, &every}) {
         REQUIRE(two.distance == m->distance);
         REQUIRE(two.source_label == m->source_label);
         CHECK(two.direction == m->direction);

@@ -100,6 +100,10 @@ struct SolverTuning {
   // big meshes, and two bakes sharing two cores lost 2-5% (tools/bench/README.md, "Measurements
   // behind code choices").
   bool parallel_updates = true;
+  // With upwind_node: a charge with its front point at a segment end that repeats one of x's
+  // last 8 bit for bit is settled without being priced again: it cannot lower u[x] (march.h
+  // upwind_time says why), so the maps are the same either way (false: every charge priced).
+  bool skip_repeated_charges = true;
 };
 
 // What a caller chooses: the solver, its neighbourhoods, the front chords, the near front and the
@@ -161,6 +165,8 @@ struct SolveStats {
                                    // (SolverTuning::ball_walk reads fewer)
   long long parallel_regions = 0;  // ti: acceptances whose region's updates ran on several
                                    // threads (SolverTuning::parallel_updates)
+  long long repeated_charges = 0;  // ti: upwind charges settled as repeats
+                                   // (SolverTuning::skip_repeated_charges)
 };
 
 struct AGMap {

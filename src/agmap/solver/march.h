@@ -3,6 +3,7 @@
 #pragma once
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <utility>
 #include <vector>
@@ -150,14 +151,15 @@ struct March {
   // improve() with x_j already projected to x's plane (A): several segments that share x_j
   // (the TI march's halves and chords of a newly accepted vertex) project it once.
   bool improve_from(int x, int j, const double A[2], int k) {
-    return improve_from(x, j, A, k, updates, pruned);
+    return improve_from(x, j, A, k, updates, pruned, repeated_charges);
   }
   // The same, counting into the caller's tallies. The TI march runs the updates of one
   // acceptance's region on several threads at once (ti.cpp, accept), one x per thread: this and
-  // what it calls write only x's own u, label, dir and nf_count and read the accepted ones, so
-  // nothing here may keep shared scratch (own_row is filled before, see there).
+  // what it calls write only x's own u, label, dir, nf_count and charge record (own_row's) and
+  // read the accepted ones, so nothing here may keep shared scratch (own_row is filled before,
+  // see there).
   bool improve_from(int x, int j, const double A[2], int k, long long& n_updates,
-                    long long& n_pruned) {
+                    long long& n_pruned, long long& n_repeats) {
     double B[2];
     if (k == j) {
       B[0] = A[0];
@@ -178,7 +180,7 @@ struct March {
       r.value = path_time(x, j, k, A, B, r);
       if (!(r.value < u[x])) return false;
     } else if (upwind_rows && !(r.a1 == 0 && r.a2 == 0)) {
-      r.value = upwind_time(x, j, k, A, B, r);
+      r.value = upwind_time(x, j, k, A, B, r, n_repeats);
       if (!(r.value < u[x])) return false;
     }
     u[x] = r.value;
@@ -193,6 +195,8 @@ struct March {
   // SolverTuning::upwind_node, used when path_rows is null: the rows upwind_time reads (null: off).
   const Neighbourhoods* upwind_rows = nullptr;
   bool upwind_hops = true;  // SolverTuning::upwind_hops: upwind_time's strip beyond x's row
+  bool skip_repeated_charges = true;  // SolverTuning::skip_repeated_charges (upwind_time)
+  long long repeated_charges = 0;     // upwind_time calls it settled as repeats
   // The rows own_row() projects: path_rows, or upwind_rows when only that is set.
   const Neighbourhoods& kept_rows() const { return path_rows ? *path_rows : *upwind_rows; }
 
@@ -275,7 +279,7 @@ struct March {
   // the sum so far plus the rest at f_max is a lower bound: a call stops as soon as that cannot
   // lower u[x], before the next hop's row is read (the maps do not depend on it).
   double upwind_time(int x, int j, int k, const double A[2], const double B[2],
-                     const SegmentUpdate& r) {
+                     const SegmentUpdate& r, long long& n_repeats) {
     if (!spacing) return r.value;
     const double p1 = B[0] + r.t * (A[0] - B[0]), p2 = B[1] + r.t * (A[1] - B[1]);
     const double tau2 = p1 * p1 + p2 * p2;
@@ -283,6 +287,18 @@ struct March {
     if (e * e >= tau2) return r.value;
     const double tau = std::sqrt(tau2), half_width = kStripHalfWidth * e;
     const double interp = u[k] + r.t * (u[j] - u[k]);
+    // A charge already made: with its front point at a segment end (t 0 or 1) this function
+    // reads only x, that end, p, a and interp (the other end's speed and value enter times 0),
+    // and every one of them is fixed once accepted. Whatever that call returned, u[x] is now at
+    // most it (the caller kept a lower value; a bound that ended it early was not below the u[x]
+    // of then, and u[x] only falls), so the same call again cannot lower u[x]: return u[x],
+    // which the caller discards as it would have discarded the result. A third of the bunny f1's
+    // calls were such repeats (tools/bench/README.md, "Measurements behind code choices").
+    const double* row = own_row(x);
+    if (skip_repeated_charges && (r.t == 0 || r.t == 1)) {
+      const double key[kChargeKey] = {double(r.t == 0 ? k : j), p1, p2, r.a1, r.a2, interp};
+      if (charged_before(x, key)) return ++n_repeats, u[x];
+    }
     // No path is faster than f_max: a bound that already fails to lower u[x] settles the call
     // (the caller keeps only a value below u[x]) without the row scan.
     const double bound = interp + tau / field->f_max;
@@ -292,7 +308,6 @@ struct March {
     // The strip's nodes (distance along the path, 1 / f there), sorted by distance. Rows hold the
     // nearest first, so the scan stops at the first member farther than tau (none beyond can lie
     // on the path); the row's reach is then the path's whole length.
-    const double* row = own_row(x);
     const int* members = upwind_rows->begin(x);
     const int count = upwind_rows->count(x);
     double time = 0, s0 = 0, g0 = 1 / speed(*field, x, r.a1, r.a2);
@@ -503,6 +518,11 @@ struct March {
   // it stores the rows of the region's members before (ti.cpp, evaluate_region). Compacted
   // (accepted vertices' rows dropped) when the pool doubles, so it holds about twice the Considered
   // band's rows.
+  // Each kept row is preceded by upwind_time's record of x's last kChargeSlots charges with the
+  // front point at a segment end (charged_before): the next slot, the slots' keys, -1 unused.
+  static constexpr int kChargeKey = 6;  // front vertex, p (2), a (2), interp
+  static constexpr int kChargeSlots = 8;
+  static constexpr int kChargeMemo = 1 + kChargeSlots * kChargeKey;
   std::vector<int> own_at;  // offset into own_pool, -1: not projected
   std::vector<double> own_pool;
   std::vector<int> own_list;  // the vertices with a kept row
@@ -511,6 +531,8 @@ struct March {
     if (own_at.empty()) own_at.assign(n, -1);
     if (own_at[x] < 0) {
       if (own_pool.size() > own_compact_at) compact_own_rows();
+      own_pool.push_back(0);
+      own_pool.insert(own_pool.end(), kChargeSlots * kChargeKey, -1.0);
       own_at[x] = int(own_pool.size());
       own_list.push_back(x);
       for (const int* q = kept_rows().begin(x); q != kept_rows().end(x); ++q) {
@@ -521,6 +543,17 @@ struct March {
     }
     return own_pool.data() + own_at[x];
   }
+  // Whether x's charge record holds key (bit for bit); records it if not. x's row is kept.
+  bool charged_before(int x, const double key[kChargeKey]) {
+    double* memo = own_pool.data() + own_at[x] - kChargeMemo;
+    double* slots = memo + 1;
+    for (int i = 0; i < kChargeSlots; ++i)
+      if (std::memcmp(slots + i * kChargeKey, key, sizeof(double) * kChargeKey) == 0) return true;
+    const int next = int(memo[0]);
+    std::memcpy(slots + next * kChargeKey, key, sizeof(double) * kChargeKey);
+    memo[0] = double((next + 1) % kChargeSlots);
+    return false;
+  }
   void compact_own_rows() {
     std::vector<double> pool;
     std::vector<int> list;
@@ -528,9 +561,9 @@ struct March {
       const int at = own_at[v];
       own_at[v] = -1;
       if (state[v] == kAccepted) continue;
-      own_at[v] = int(pool.size());
+      own_at[v] = int(pool.size()) + kChargeMemo;
       list.push_back(v);
-      pool.insert(pool.end(), own_pool.begin() + at,
+      pool.insert(pool.end(), own_pool.begin() + at - kChargeMemo,
                   own_pool.begin() + at + 3 * kept_rows().count(v));
     }
     own_pool.swap(pool);
@@ -617,6 +650,7 @@ struct March {
     out.stats.max_near_front = mx;
     out.stats.updates = updates;
     out.stats.pruned_updates = pruned;
+    out.stats.repeated_charges = repeated_charges;
   }
 };
 

@@ -253,7 +253,7 @@ struct TiMarch : March {
   // (evaluate_region); the serial updates count into `serial`. Summed into updates, pruned and
   // rejected at the end.
   struct Tally {
-    long long updates = 0, pruned = 0, rejected = 0;
+    long long updates = 0, pruned = 0, rejected = 0, repeats = 0;
   };
   Tally serial;
   tbb::enumerable_thread_specific<Tally> tallies;
@@ -864,7 +864,7 @@ struct TiMarch : March {
       auto update = [&](int y) {
         if (cannot_lower(v, x, y, P, tally)) return false;
         if (!projected) project(v, x, X), projected = true;
-        return improve_from(v, x, X, y, tally.updates, tally.pruned);
+        return improve_from(v, x, X, y, tally.updates, tally.pruned, tally.repeats);
       };
       if (point) {
         better = update(x);
@@ -1047,6 +1047,7 @@ void march_ti(const Surface& surface, const SpeedField& field, const Neighbourho
       m.upwind_rows = &nb;
     m.upwind_hops = options.detail.upwind_hops;
   }
+  m.skip_repeated_charges = options.detail.skip_repeated_charges;
   if (m.upwind_rows) m.build_node_records();
   if (options.near_front == NearFront::local && gamma > 1 + 1e-12 &&
       !(options.detail.gamma_override > 0))
@@ -1059,10 +1060,12 @@ void march_ti(const Surface& surface, const SpeedField& field, const Neighbourho
     m.serial.updates += t.updates;
     m.serial.pruned += t.pruned;
     m.serial.rejected += t.rejected;
+    m.serial.repeats += t.repeats;
   }
   m.updates += m.serial.updates;
   m.pruned += m.serial.pruned;
   m.rejected += m.serial.rejected;
+  m.repeated_charges += m.serial.repeats;
   out.stats.fallback_accepts = m.fallback;
   out.stats.mean_candidates =
       m.created_segments ? double(m.candidate_total) / double(m.created_segments) : 0.0;
