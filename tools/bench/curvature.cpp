@@ -309,8 +309,10 @@ void curvature_bench(const CurvatureBenchArgs& a) {
       "seconds of construction + solve, the process's (rows and updates may run on 2 threads), "
       "least and median over the repeats; cpu / eu: the ratio of the least; march / eu: the "
       "same for the solve alone (no construction).%s\n\n",
-      (std::string(a.heat ? " curv: the curvature stage as a bake runs it (its rows read off the solver's searches: "
-                            "their cost beyond the solver's rows, + the jet fit), median wall; curv cpu: the same in "
+      (std::string(a.heat ? " curv: the curvature stage as a bake runs it (its rows read off the "
+                            "solver's searches: "
+                            "their cost beyond the solver's rows, + the jet fit), median wall; "
+                            "curv cpu: the same in "
                             "process CPU, the least, against cpu s; whole: curvature "
                             "+ speed + solve; heat: CGAL heat method (iDT) on the same mesh."
                           : "") +

@@ -243,8 +243,7 @@ void Monge_via_jet_fitting<agmap::Kernel, agmap::Kernel, agmap::Qr_svd_traits>::
   Vector_3 normal(-A[1], -A[2], 1.);
   const FT norm2 = normal * normal;
   normal = normal / Lsqrt(norm2);
-  const FT e = 1 + A[1] * A[1], f = A[1] * A[2], g = 1 + A[2] * A[2], l = A[3], m = A[4],
-           n = A[5];
+  const FT e = 1 + A[1] * A[1], f = A[1] * A[2], g = 1 + A[2] * A[2], l = A[3], m = A[4], n = A[5];
   FT w[2][2];  // the Weingarten map in (Xu, Xv)
   w[0][0] = (g * l - f * m) / (Lsqrt(norm2) * norm2);
   w[0][1] = (g * m - f * n) / (Lsqrt(norm2) * norm2);
@@ -313,13 +312,11 @@ void Monge_via_jet_fitting<agmap::Kernel, agmap::Kernel, agmap::Qr_svd_traits>::
   std::array<FT, 3> W = {{weingarten[0][0], weingarten[1][0], weingarten[1][1]}};
   std::array<FT, 2> eval = {{0., 0.}};
   std::array<FT, 4> evec = {{0., 0., 0., 0.}};
-  CGAL::Default_diagonalize_traits<FT, 2>::diagonalize_selfadjoint_covariance_matrix(W, eval,
-                                                                                      evec);
+  CGAL::Default_diagonalize_traits<FT, 2>::diagonalize_selfadjoint_covariance_matrix(W, eval, evec);
   Vector_3 d_max = evec[2] * Y + evec[3] * Z, d_min = evec[0] * Y + evec[1] * Z;
   switch_to_direct_orientation(d_max, d_min, normal);
-  this->change_fitting2monge =
-      Aff_transformation(d_max[0], d_max[1], d_max[2], d_min[0], d_min[1], d_min[2], normal[0],
-                         normal[1], normal[2]);
+  this->change_fitting2monge = Aff_transformation(d_max[0], d_max[1], d_max[2], d_min[0], d_min[1],
+                                                  d_min[2], normal[0], normal[1], normal[2]);
   monge_form.maximal_principal_direction() = L2D_converter(fitting2world(d_max));
   monge_form.minimal_principal_direction() = L2D_converter(fitting2world(d_min));
   monge_form.normal_direction() = L2D_converter(fitting2world(normal));
