@@ -842,7 +842,7 @@ int main(int argc, char** argv) {
   CLI::App* pipeline_cmd = app.add_subcommand(
       "pipeline", "start-up, curvature stage vs solve, 100K-1M whole-process bakes (prep.cpp)");
   pipeline_cmd->add_option("--tables", pipeline_sections, "which tables")
-      ->check(CLI::IsMember({"startup", "curvature", "scale"}));
+      ->check(CLI::IsMember({"startup", "curvature", "scale", "clouds"}));
   pipeline_cmd->add_option("--repeat", pipeline_repeat, "runs per row; the median is reported")
       ->check(CLI::Range(1, 100));
   pipeline_cmd->add_option("--max-vertices", pipeline_max, "curvature table: skip larger meshes");
@@ -850,11 +850,13 @@ int main(int argc, char** argv) {
                            "scale table: 1000000 adds the 1M rows, less leaves them out");
   pipeline_cmd->add_flag("--no-f1-solve", pipeline_no_f1,
                          "curvature table: skip the (slow) f1 solves");
-  pipeline_cmd->add_option("--metrics", pipeline_metrics, "scale table: the bakes' metrics")
+  pipeline_cmd
+      ->add_option("--metrics", pipeline_metrics, "scale and clouds tables: the bakes' metrics")
       ->check(CLI::IsMember({"euclidean", "curvature"}));
-  pipeline_cmd->add_option("--mesh-dir", pipeline_mesh_dir,
-                           "scale table: keep the generated sphere meshes here and reuse them "
-                           "(default: a temporary folder, removed)");
+  pipeline_cmd->add_option(
+      "--mesh-dir", pipeline_mesh_dir,
+      "scale and clouds tables: keep the generated sphere meshes here and reuse them "
+      "(default: a temporary folder, removed)");
   pipeline_cmd->add_flag("--print-repeats", pipeline_print_repeats,
                          "scale table: print every bake's wall, cpu, peak and load to stderr");
 

@@ -1,10 +1,11 @@
-// bench pipeline: what surrounds the solve (issue 14). Three tables, each with its baseline
+// bench pipeline: what surrounds the solve (issue 14). Four tables, each with its baseline
 // measured in the same run:
 //   startup    the agmap binary's start-up (--version) and a texture-free bake against exec of
 //              /bin/true, through fork/exec as a build step runs it
 //   curvature  the curvature stage (jet fitting and its rows) against the solves on the same mesh
 //   scale      whole-process euclidean and f1 bakes of random sphere meshes of 100K and 1M points
 //              (the binary, as a user runs it): seconds per stage, peak RSS, bytes per vertex
+//   clouds     the 100K sphere baked as a point cloud against the same mesh: peak bytes per point
 // Timings are medians of --repeat runs; ratios are to a row of the same run.
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Surface_mesh.h>
@@ -312,11 +313,22 @@ struct BakeRun {
 };
 
 BakeRun bake_once(const std::string& agmap, const std::string& input, const fs::path& dir,
-                  const std::string& metric) {
+                  const std::string& metric, bool as_points = false) {
   const std::string report = (dir / "report.json").string();
-  const ChildRun c = run_child({agmap, "bake", input, "-o", (dir / "out.glb").string(), "--metric",
-                                metric, "--source-vertex", "0", "--report", report, "--quiet"},
-                               (dir / "stderr.txt").string());
+  std::vector<std::string> args = {agmap,
+                                   "bake",
+                                   input,
+                                   "-o",
+                                   (dir / "out.glb").string(),
+                                   "--metric",
+                                   metric,
+                                   "--source-vertex",
+                                   "0",
+                                   "--report",
+                                   report,
+                                   "--quiet"};
+  if (as_points) args.push_back("--as-points");
+  const ChildRun c = run_child(args, (dir / "stderr.txt").string());
   if (c.status != 0)
     throw Error("bench: the " + metric + " bake of " + input + " failed (see " +
                 (dir / "stderr.txt").string() + ")");
@@ -354,23 +366,34 @@ std::string load_average() {
   return one.empty() ? "?" : one;
 }
 
+// A scratch folder for one table's bakes (removed by the table).
+fs::path scratch_dir(const std::string& table) {
+  const fs::path dir =
+      fs::temp_directory_path() / ("agmap-bench-" + table + "-" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  return dir;
+}
+
+// The random sphere mesh of n vertices in mesh_dir (in dir when mesh_dir is empty), written on
+// first use and reused after.
+std::string sphere_input(const fs::path& dir, const std::string& mesh_dir, int n) {
+  const fs::path meshes = mesh_dir.empty() ? dir : fs::path(mesh_dir);
+  fs::create_directories(meshes);
+  const std::string input = (meshes / ("sphere-" + std::to_string(n) + ".obj")).string();
+  if (!fs::exists(input)) write_obj(random_sphere(n), input);
+  return input;
+}
+
 // The repeats are interleaved (every metric and size once per repeat), so a change of load falls
 // on the 100K and the 1M rows alike and their ratio stays comparable.
 void scale_table(int repeat, int largest, const std::vector<std::string>& metrics,
                  const std::string& mesh_dir, bool print_repeats) {
   const std::string agmap = agmap_beside();
-  const fs::path dir =
-      fs::temp_directory_path() / ("agmap-bench-scale-" + std::to_string(::getpid()));
-  fs::create_directories(dir);
-  const fs::path meshes = mesh_dir.empty() ? dir : fs::path(mesh_dir);
-  fs::create_directories(meshes);
+  const fs::path dir = scratch_dir("scale");
   std::vector<int> sizes = {100000};
   if (largest >= 1000000) sizes.push_back(1000000);
   std::vector<std::string> inputs;
-  for (int n : sizes) {
-    inputs.push_back((meshes / ("sphere-" + std::to_string(n) + ".obj")).string());
-    if (!fs::exists(inputs.back())) write_obj(random_sphere(n), inputs.back());
-  }
+  for (int n : sizes) inputs.push_back(sphere_input(dir, mesh_dir, n));
   const std::string load_before = load_average();
   // runs[metric][size]
   std::vector<std::vector<std::vector<BakeRun>>> runs(
@@ -421,6 +444,58 @@ void scale_table(int repeat, int largest, const std::vector<std::string>& metric
   fs::remove_all(dir);
 }
 
+// ---- clouds ------------------------------------------------------------------------------------
+
+// The 100K random sphere's vertices baked as a point cloud (--as-points: Euclidean rows, estimated
+// and oriented normals), against the same mesh's bake in the same run: peak memory per point and
+// the cloud's stages. Repeats interleaved, as the scale table's.
+void clouds_table(int repeat, const std::vector<std::string>& metrics,
+                  const std::string& mesh_dir) {
+  const std::string agmap = agmap_beside();
+  const fs::path dir = scratch_dir("clouds");
+  const int n = 100000;
+  const std::string input = sphere_input(dir, mesh_dir, n);
+  const std::string load_before = load_average();
+  // runs[metric][0]: the mesh, [1]: the cloud
+  std::vector<std::vector<std::vector<BakeRun>>> runs(metrics.size(),
+                                                      std::vector<std::vector<BakeRun>>(2));
+  for (int r = 0; r < repeat; ++r)
+    for (size_t m = 0; m < metrics.size(); ++m)
+      for (int points = 0; points < 2; ++points)
+        runs[m][points].push_back(bake_once(agmap, input, dir, metrics[m], points == 1));
+  std::printf(
+      "## Point clouds: the 100K random sphere baked as points (--as-points) and as a mesh, "
+      "medians of %d interleaved runs, load average %s before, %s after\n\n",
+      repeat, load_before.c_str(), load_average().c_str());
+  std::printf(
+      "peak: the process's maximum RSS; bytes/point: peak / points; / mesh: against the mesh "
+      "bake's peak; neighbourhoods, normals, speed, solve: the report's seconds of the median "
+      "run (a mesh's rows are in preprocess).\n\n");
+  std::printf(
+      "| input | metric | wall s | cpu s | neighbourhoods | normals | speed | solve | peak MB | "
+      "bytes/point | / mesh |\n");
+  std::printf("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+  for (size_t m = 0; m < metrics.size(); ++m) {
+    const BakeRow mesh = median_row(runs[m][0]);
+    for (int points = 0; points < 2; ++points) {
+      const BakeRow row = median_row(runs[m][points]);
+      auto sec = [&](const char* key) {
+        return row.seconds.contains(key) ? row.seconds[key].get<double>() : 0.0;
+      };
+      std::printf(
+          "| random sphere 100K %s | %s | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f | %.0f | "
+          "%.0f | %.2f |\n",
+          points ? "as points" : "mesh", metrics[m].c_str(), row.wall, row.cpu,
+          sec(points ? "neighbourhoods" : "preprocess"), sec("normals"), sec("speed"), sec("solve"),
+          row.peak_kib / 1024.0, 1024.0 * row.peak_kib / n,
+          double(row.peak_kib) / double(mesh.peak_kib));
+    }
+  }
+  std::printf("\n");
+  std::fflush(stdout);
+  fs::remove_all(dir);
+}
+
 }  // namespace
 
 void pipeline_tables(const std::string& data, const std::vector<std::string>& tables, int repeat,
@@ -431,6 +506,7 @@ void pipeline_tables(const std::string& data, const std::vector<std::string>& ta
     if (t == "startup") startup_table(data, repeat);
     if (t == "curvature") curvature_table(data, repeat, max_vertices, f1_solve);
     if (t == "scale") scale_table(repeat, largest, metrics, mesh_dir, print_repeats);
+    if (t == "clouds") clouds_table(repeat, metrics, mesh_dir);
   }
 }
 
