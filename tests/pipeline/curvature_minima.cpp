@@ -87,18 +87,19 @@ TEST_CASE(
                             << "; with the quadrature f1 " << q1 << ", f2 " << q2);
   // Issue 14's target is euclidean 2 + 2. Measured by default (eq. (5) with the upwind charge,
   // march.h upwind_time: the strip of x's row along the path, session 8) f1 8 and f2 4 (session
-  // 7's one upwind node: 6 and 5; session 9's hops along the whole path: 8 and 5); eq. (5) alone
-  // (the vertex normals' frames) f1 14 and f2 6 (in the jet fit's frames 16 and 8); with the path
-  // quadrature f1 7 and f2 7 (6 and 6 before it read x_j's row for point updates). The bounds catch
-  // the default f1 losing a third of the charge's gain over eq. (5), f2 rising 2 above its measured
-  // value, a return to the jet frames' f1, and the quadrature's f1 losing half its gain.
-  CHECK(m1 <= 10);
-  CHECK(m2 <= 6);
-  CHECK(p1 >= 11);  // the charge is what removes them: off, the sinks are back
-  CHECK(p1 <= 15);
+  // 7's one upwind node: 6 and 5; session 9's hops along the whole path: 8 and 5; session 10's
+  // skipped folded segments, march.h improve_from: 6 and 1); eq. (5) alone (the vertex normals'
+  // frames) f1 9 and f2 6 (14 and 6 on folded segments too; in the jet fit's frames 16 and 8);
+  // with the path quadrature f1 4 and f2 5 (7 and 7 on folded segments too). The bounds catch
+  // the default f1 or f2 rising 1 or 2 above its measured value, the charge's gain over eq. (5)
+  // alone gone, a return to the jet frames' f1, and the quadrature's maps rising by 2.
+  CHECK(m1 <= 7);
+  CHECK(m2 <= 3);
+  CHECK(p1 >= 8);  // the charge is what removes them: off, the sinks are back
+  CHECK(p1 <= 11);
   CHECK(p2 <= 8);
-  CHECK(q1 <= 10);
-  CHECK(q2 <= 10);
+  CHECK(q1 <= 6);
+  CHECK(q2 <= 7);
 }
 
 TEST_CASE("curvature_minima: f2 on a sphere has the euclidean map's minima (C is fitting noise)") {

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <vector>
 
 #include "agmap/geometry/curvature.h"
 #include "agmap/mesh/shapes.h"
@@ -312,4 +313,83 @@ TEST_CASE(
     CHECK(mean < 0.5 * mean_plain);
     if (x_source < 0.5) CHECK(mean < 0.25 * mean_row);  // the hops' gain (measured 0.036 / 0.50)
   }
+}
+
+namespace {
+// A closed slab [0,1]^2 x [-h, h]: the grid_plane(n, n) on top (outward +z), the same grid
+// underneath (outward -z) and one band of wall quads round the rim. Top vertex (i, j) is
+// j (n + 1) + i, the bottom one (n + 1)^2 more.
+Surface slab(int n, double h) {
+  const Surface top = grid_plane(n, n);
+  const int nv = int(top.V.rows()), nf = int(top.F.rows());
+  std::vector<int> rim;  // the boundary loop, counter-clockwise seen from +z
+  for (int i = 0; i < n; ++i) rim.push_back(i);
+  for (int j = 0; j < n; ++j) rim.push_back(j * (n + 1) + n);
+  for (int i = n; i > 0; --i) rim.push_back(n * (n + 1) + i);
+  for (int j = n; j > 0; --j) rim.push_back(j * (n + 1));
+  Surface s;
+  s.V.resize(2 * nv, 3);
+  s.V << top.V, top.V;
+  s.V.col(2).head(nv).setConstant(h);
+  s.V.col(2).tail(nv).setConstant(-h);
+  s.F.resize(2 * nf + 2 * int(rim.size()), 3);
+  for (int f = 0; f < nf; ++f) {
+    s.F.row(f) = top.F.row(f);
+    s.F.row(nf + f) << top.F(f, 0) + nv, top.F(f, 2) + nv, top.F(f, 1) + nv;
+  }
+  for (size_t e = 0; e < rim.size(); ++e) {
+    const int a = rim[e], b = rim[(e + 1) % rim.size()], f = 2 * nf + 2 * int(e);
+    s.F.row(f) << a, a + nv, b + nv;
+    s.F.row(f + 1) << a, b + nv, b;
+  }
+  return s;
+}
+}  // namespace
+
+TEST_CASE(
+    "curvature_maps: across a thin sheet the f1 map goes round the rim, not through the sheet") {
+  // The far side of a thin sheet is within a row of its near side in space, but its normals
+  // point the other way: x's tangent plane is no chart of it (march.h improve_from), and an
+  // update from it measured there is a path through the solid. Every path from the top to the
+  // bottom side crosses the wall, so with f <= 1 the bottom vertex q is no earlier than
+  // L(q) = min over rim points r of |s - r| + |r - q| (in the plane) + the wall's 2h.
+  const int n = 24;
+  const double h = 0.005;  // the sheet 0.01 thick, a quarter of the spacing 1/24
+  const Surface s = slab(n, h);
+  SpeedField f = bench::zero_tensor_speed(s, -std::log(0.9));
+  for (int v = 0; v < s.V.rows(); ++v) f.N(v, 0) = 1;  // f = 0.9 along e1, 1 along e2
+  f.f_min = 0.9, f.f_max = 1.0;                        // gamma 1.11: the curvature path
+  const int nv = (n + 1) * (n + 1), source = (n / 2) * (n + 1) + n / 2;  // the top's centre
+  auto lower = [&](int q) {
+    const Eigen::Vector2d a = s.V.row(source).head<2>().transpose(), b = s.V.row(q).head<2>();
+    double best = 1e300;
+    for (int side = 0; side < 4; ++side)
+      for (int i = 0; i <= 2000; ++i) {
+        const double t = i / 2000.0;
+        const Eigen::Vector2d r = side == 0   ? Eigen::Vector2d(t, 0)
+                                  : side == 1 ? Eigen::Vector2d(1, t)
+                                  : side == 2 ? Eigen::Vector2d(t, 1)
+                                              : Eigen::Vector2d(0, t);
+        best = std::min(best, (a - r).norm() + (r - b).norm());
+      }
+    return best - 1e-3 + 2 * h;  // less the sampling's 1/2000 (at most |a - r| + |r - b|'s slack)
+  };
+  SolverOptions through;
+  through.detail.skip_folded_segments = false;
+  const AGMap m = ag_map(s, f, {source}), t = ag_map(s, f, {source}, through);
+  double worst = 1e300, worst_through = 1e300;
+  for (int q = nv; q < 2 * nv; ++q) {
+    const double l = lower(q);
+    REQUIRE(std::isfinite(m.distance[q]));
+    worst = std::min(worst, m.distance[q] / l);
+    worst_through = std::min(worst_through, t.distance[q] / l);
+  }
+  INFO("least u / L on the bottom side: " << worst << ", with updates through the sheet "
+                                          << worst_through);
+  // Measured 1.0012: no bottom vertex earlier than any path round the rim (the map is slower
+  // than L, f being 0.9 to 1; the bound leaves 1% for the march's own error).
+  CHECK(worst > 0.99);
+  // Measured 0.41 with eq. (5) on every segment: bottom vertices near the rim took the top's
+  // time through the sheet, so this mesh does exercise the rule.
+  CHECK(worst_through < 0.8);
 }

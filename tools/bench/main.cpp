@@ -807,6 +807,8 @@ int main(int argc, char** argv) {
                      "eq. (5) with 1/f at x alone, not the upwind charge along x's row (march.h)");
   curv_cmd->add_flag("!--no-upwind-hops", curv_args.solver.detail.upwind_hops,
                      "the upwind charge from x's row alone, not hops along the path (march.h)");
+  curv_cmd->add_flag("!--no-skip-folded", curv_args.solver.detail.skip_folded_segments,
+                     "eq. (5) also on segments beyond a fold of x's tangent plane (march.h)");
   // The table times the serial march, so that its CPU ratios are the algorithm's cost and compare
   // across sessions (the parallel updates' spinning worker adds a quarter to a half).
   curv_args.solver.detail.parallel_updates = false;

@@ -160,6 +160,11 @@ struct March {
   // see there).
   bool improve_from(int x, int j, const double A[2], int k, long long& n_updates,
                     long long& n_pruned, long long& n_repeats) {
+    if (skip_folded && (folded(x, j) || folded(x, k))) {
+      ++n_updates;  // evaluated, and settled without the minimiser, as cannot_lower counts
+      ++nf_count[x];
+      return false;
+    }
     double B[2];
     if (k == j) {
       B[0] = A[0];
@@ -188,6 +193,43 @@ struct March {
     for (int c = 0; c < 3; ++c)
       dir[3 * size_t(x) + c] = r.a1 * e1[3 * x + c] + r.a2 * e2[3 * x + c];
     return true;
+  }
+
+  // SolverTuning::skip_folded_segments: eq. (5) measures the segment in x's tangent plane, a chart
+  // of the surface only as far as the surface is a height function over that plane, i.e. where
+  // its normal is within 90 degrees of x's. An end beyond that lies across a fold (the far side
+  // of a thin sheet, a sharp rim or crease), where the projection can put the segment anywhere,
+  // even on x: it is no approximation of a path on the surface, and the characteristic is relayed
+  // by the vertices on x's side instead. A mesh edge from x is a path on the surface whatever the
+  // normals, and x's only way across a fold with no vertex on it (one band of wall faces round
+  // a sheet's rim): its end stays usable. Measured (tools/bench/README.md, "Roughness"): most of
+  // the cow's f1 minima came from such updates (normals 100-177 degrees from x's, projected path
+  // 0-0.1 edges for ends 0.6-3 edges away in space).
+  bool skip_folded = false;
+  std::vector<unsigned long long> folded_edges;  // mesh edges across a fold, edge_key(), sorted
+  static unsigned long long edge_key(int a, int b) {
+    if (a > b) std::swap(a, b);
+    return (static_cast<unsigned long long>(a) << 32) | static_cast<unsigned>(b);
+  }
+  double facing(int x, int p) const {
+    const double* N = field->normal.data();
+    return N[3 * x] * N[3 * p] + N[3 * x + 1] * N[3 * p + 1] + N[3 * x + 2] * N[3 * p + 2];
+  }
+  bool folded(int x, int p) const {
+    return facing(x, p) < 0 &&
+           !std::binary_search(folded_edges.begin(), folded_edges.end(), edge_key(x, p));
+  }
+  // Turns skip_folded on: the mesh edges whose ends face away from each other, from F.
+  void skip_folded_segments(const Surface& surface) {
+    skip_folded = true;
+    folded_edges.clear();
+    for (int f = 0; f < surface.F.rows(); ++f)
+      for (int c = 0; c < 3; ++c) {
+        const int a = surface.F(f, c), b = surface.F(f, (c + 1) % 3);
+        if (a != b && facing(a, b) < 0) folded_edges.push_back(edge_key(a, b));
+      }
+    std::sort(folded_edges.begin(), folded_edges.end());
+    folded_edges.erase(std::unique(folded_edges.begin(), folded_edges.end()), folded_edges.end());
   }
 
   // SolverOptions::path_quadrature: the rows the interior nodes come from (null: off).

@@ -1046,6 +1046,8 @@ void march_ti(const Surface& surface, const SpeedField& field, const Neighbourho
     else if (options.detail.upwind_node)
       m.upwind_rows = &nb;
     m.upwind_hops = options.detail.upwind_hops;
+    if (options.detail.skip_folded_segments && surface.F.rows() > 0)
+      m.skip_folded_segments(surface);
   }
   m.skip_repeated_charges = options.detail.skip_repeated_charges;
   if (m.upwind_rows) m.build_node_records();
