@@ -809,6 +809,8 @@ int main(int argc, char** argv) {
                      "the upwind charge from x's row alone, not hops along the path (march.h)");
   curv_cmd->add_flag("!--no-skip-folded", curv_args.solver.detail.skip_folded_segments,
                      "eq. (5) also on segments beyond a fold of x's tangent plane (march.h)");
+  curv_cmd->add_flag("!--no-skip-repeated-charges", curv_args.solver.detail.skip_repeated_charges,
+                     "price every upwind charge, also a repeat of one already made (march.h)");
   // The table times the serial march, so that its CPU ratios are the algorithm's cost and compare
   // across sessions (the parallel updates' spinning worker adds a quarter to a half).
   curv_args.solver.detail.parallel_updates = false;
