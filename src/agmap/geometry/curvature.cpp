@@ -219,97 +219,47 @@ void Monge_via_jet_fitting<agmap::Kernel, agmap::Kernel, agmap::Qr_svd_traits>::
 }
 
 // CGAL's compute_Monge_basis takes the Weingarten map to the orthonormal tangent basis with
-// Linear_algebraCd's heap-allocated matrices: a Gaussian elimination, a triangular inverse and
-// three products of 2 x 2 matrices, about 55 allocations per fit and a fifth of a fit's
-// instructions (callgrind, the Duck). The same operations in the same order on stack numbers, so
-// the results are bit-identical (commit message): the change of basis is upper triangular,
-// (1 / |Xu|, b; 0, 1 / |Z|), and with both diagonal entries non-zero CGAL's elimination takes them
-// as its pivots without a swap, L stays the identity and its determinant output is 1; any other
-// case takes CGAL's own path. Also, the world-to-fitting inverse is computed once instead of three
-// times, and the Monge origin is not computed: agmap reads only the directions, the normal and
-// the coefficients.
+// Linear_algebraCd's heap-allocated matrices (a general 2 x 2 inverse by elimination and three
+// products): about 55 allocations per fit and a fifth of a fit's instructions (callgrind, the
+// Duck, session 10). Here the same map in closed form on stack numbers. Gram-Schmidt of the
+// tangents Xu = (1, 0, a1), Xv = (0, 1, a2) gives Y = Xu / |Xu| and Z, and the change of basis
+// C from (Xu, Xv) to (Y, Z) is upper triangular with 1 / |Xu| and 1 / |Z| on its diagonal,
+// neither of them zero for finite coefficients (|Xu| >= 1, and Xu, Xv are independent), so its
+// inverse is closed-form and the Weingarten map in (Y, Z) is C^-1 W C. For finite coefficients
+// this gives CGAL's result bit for bit (the Curvature hashed on the shared meshes, 5e20cae's
+// message): CGAL's elimination of a triangular matrix only multiplies by 1 and adds exact zeros.
+// The world-to-fitting inverse is computed once instead of three times, and the Monge origin is
+// not computed: agmap reads only the directions, the normal and the coefficients.
 template <>
 void Monge_via_jet_fitting<agmap::Kernel, agmap::Kernel, agmap::Qr_svd_traits>::compute_Monge_basis(
     const FT* A, Monge_form& monge_form) {
   const Aff_transformation fitting2world = this->change_world2fitting.inverse();
-  if (this->deg_monge == 1) {
-    Vector_3 normal(-A[1], -A[2], 1.);
-    const FT norm2 = normal * normal;
-    normal = normal / Lsqrt(norm2);
-    monge_form.normal_direction() = L2D_converter(fitting2world(normal));
-    return;
-  }
-  const Vector_3 Xu(1., 0., A[1]), Xv(0., 1., A[2]);
   Vector_3 normal(-A[1], -A[2], 1.);
   const FT norm2 = normal * normal;
   normal = normal / Lsqrt(norm2);
+  monge_form.normal_direction() = L2D_converter(fitting2world(normal));
+  if (this->deg_monge == 1) return;
+  // The shape operator in (Xu, Xv): the second fundamental form (l, m; m, n) over the first
+  // (e, f; f, g), divided by |Xu x Xv|^3 = norm2^(3/2); its (0, 1) entry only enters the (0, 1)
+  // entry of the result, which the diagonaliser does not read.
   const FT e = 1 + A[1] * A[1], f = A[1] * A[2], g = 1 + A[2] * A[2], l = A[3], m = A[4], n = A[5];
-  FT w[2][2];  // the Weingarten map in (Xu, Xv)
-  w[0][0] = (g * l - f * m) / (Lsqrt(norm2) * norm2);
-  w[0][1] = (g * m - f * n) / (Lsqrt(norm2) * norm2);
-  w[1][0] = (e * m - f * l) / (Lsqrt(norm2) * norm2);
-  w[1][1] = (e * n - f * m) / (Lsqrt(norm2) * norm2);
-  // Y, Z: Gram-Schmidt of Xu, Xv.
+  const FT norm3 = Lsqrt(norm2) * norm2;
+  const FT w00 = (g * l - f * m) / norm3, w10 = (e * m - f * l) / norm3,
+           w11 = (e * n - f * m) / norm3;
+  const Vector_3 Xu(1., 0., A[1]), Xv(0., 1., A[2]);
   const FT normXu = Lsqrt(Xu * Xu);
   const Vector_3 Y = Xu / normXu;
   const FT XudotXv = Xu * Xv;
   Vector_3 Z = Xv - XudotXv * Xu / (normXu * normXu);
   const FT normZ = Lsqrt(Z * Z);
   Z = Z / normZ;
-  FT c[2][2];  // change_XuXv2YZ
-  c[0][0] = 1 / normXu;
-  c[0][1] = -XudotXv / (normXu * normXu * normZ);
-  c[1][0] = 0;
-  c[1][1] = 1 / normZ;
-  // CGAL's elimination: pivot c00; row 1 minus temp = 0 / c00 times row 0; pivot u11.
-  const FT temp = c[1][0] / c[0][0];
-  const FT l10 = 0 - 1 * temp, l11 = 1 - 0 * temp;
-  const FT u11 = c[1][1] - c[0][1] * temp;
-  FT weingarten[2][2];
-  if (c[0][0] != FT(0) && u11 != FT(0)) {
-    // Triangular_left_inverse of U = (c00, c01; 0, u11), then times L.
-    FT ui[2][2] = {{0, 0}, {0, 0}};
-    ui[1][1] = FT(1) / u11;
-    ui[0][0] = FT(1) / c[0][0];
-    ui[0][1] -= ui[0][0] * c[0][1];
-    ui[0][1] /= u11;
-    const FT L[2][2] = {{1, 0}, {l10, l11}};
-    FT inv[2][2];
-    for (int i = 0; i < 2; ++i)
-      for (int j = 0; j < 2; ++j) {
-        FT r = 0;
-        for (int k = 0; k < 2; ++k) r += ui[i][k] * L[k][j];
-        inv[i][j] = r;
-      }
-    const FT det = 1;  // what CGAL's inverse(M, D) leaves in D
-    const FT scale = 1 / det;
-    FT a[2][2], b[2][2];
-    for (int i = 0; i < 2; ++i)
-      for (int j = 0; j < 2; ++j) a[i][j] = inv[i][j] * scale;
-    for (int i = 0; i < 2; ++i)
-      for (int j = 0; j < 2; ++j) {
-        FT r = 0;
-        for (int k = 0; k < 2; ++k) r += a[i][k] * w[k][j];
-        b[i][j] = r;
-      }
-    for (int i = 0; i < 2; ++i)
-      for (int j = 0; j < 2; ++j) {
-        FT r = 0;
-        for (int k = 0; k < 2; ++k) r += b[i][k] * c[k][j];
-        weingarten[i][j] = r;
-      }
-  } else {
-    using Matrix = typename CGAL::Linear_algebraCd<FT>::Matrix;
-    Matrix W(2, 2, 0.), C(2, 2, 0.);
-    for (int i = 0; i < 2; ++i)
-      for (int j = 0; j < 2; ++j) W(i, j) = w[i][j], C(i, j) = c[i][j];
-    FT det = 0.;
-    const Matrix inv = CGAL::Linear_algebraCd<FT>::inverse(C, det);
-    W = inv * (1 / det) * W * C;
-    for (int i = 0; i < 2; ++i)
-      for (int j = 0; j < 2; ++j) weingarten[i][j] = W(i, j);
-  }
-  std::array<FT, 3> W = {{weingarten[0][0], weingarten[1][0], weingarten[1][1]}};
+  // C = (c00, c01; 0, c11) and its inverse (i00, i01; 0, i11).
+  const FT c00 = 1 / normXu, c01 = -XudotXv / (normXu * normXu * normZ), c11 = 1 / normZ;
+  const FT i00 = 1 / c00, i11 = 1 / c11, i01 = -(i00 * c01) / c11;
+  // C^-1 W, then (C^-1 W) C; its (0, 1) entry is never read.
+  const FT b00 = i00 * w00 + i01 * w10, b10 = i11 * w10, b11 = i11 * w11;
+  // The diagonaliser reads the lower triangle of the (symmetric) map: (0,0), (1,0), (1,1).
+  std::array<FT, 3> W = {{b00 * c00, b10 * c00, b10 * c01 + b11 * c11}};
   std::array<FT, 2> eval = {{0., 0.}};
   std::array<FT, 4> evec = {{0., 0., 0., 0.}};
   CGAL::Default_diagonalize_traits<FT, 2>::diagonalize_selfadjoint_covariance_matrix(W, eval, evec);
@@ -319,7 +269,6 @@ void Monge_via_jet_fitting<agmap::Kernel, agmap::Kernel, agmap::Qr_svd_traits>::
                                                   d_min[2], normal[0], normal[1], normal[2]);
   monge_form.maximal_principal_direction() = L2D_converter(fitting2world(d_max));
   monge_form.minimal_principal_direction() = L2D_converter(fitting2world(d_min));
-  monge_form.normal_direction() = L2D_converter(fitting2world(normal));
   monge_form.coefficients()[0] = L2D_NTconverter()(eval[1]);
   monge_form.coefficients()[1] = L2D_NTconverter()(eval[0]);
 }
