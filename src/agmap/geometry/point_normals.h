@@ -1,7 +1,8 @@
 // Normals of a point cloud that has none (paper Section 6.4): CGAL's jet or PCA normal estimation
-// on the k nearest points, then one consistent orientation per connected part by CGAL's minimum
-// spanning tree propagation (Hoppe et al.), seeded at the part's highest point with its normal up,
-// so a closed surface's normals all point outward (or, for odd shapes, all inward).
+// on the k nearest points, then one consistent orientation per connected part by agmap's minimum
+// spanning tree propagation (Hoppe et al. 1992, on the graph CGAL's mst_orient_normals builds, in
+// compact arrays), seeded at the part's highest point with its normal up, so a closed surface's
+// normals all point outward (or, for odd shapes, all inward).
 #pragma once
 #include "agmap/geometry/curvature.h"
 #include "agmap/mesh/surface.h"
@@ -13,7 +14,7 @@ enum class NormalEstimator { jet, pca };
 struct PointNormalOptions {
   NormalEstimator estimator = NormalEstimator::jet;
   int neighbors = 18;    // k of the estimation and of the orientation's Riemannian graph (>= 3)
-  bool orient = true;    // false: leave CGAL's arbitrary signs (for tests of the orientation)
+  bool orient = true;    // false: keep the estimation's arbitrary signs (tests of the orientation)
   bool parallel = true;  // estimation on TBB's threads (the same normals as sequential, any thread
                          // count); the orientation is sequential either way
 };
