@@ -57,6 +57,29 @@ TEST_CASE("point_normals: two separate parts are each oriented, bad input throws
   REQUIRE_THROWS_AS(point_normals(P, bad), Error);
 }
 
+TEST_CASE("point_normals: a torus cloud, not convex, gets every normal away from the tube's core") {
+  // R = 1, r = 0.35, 6000 points uniform in both angles (denser on the inner side): the minimum
+  // spanning tree has to carry the seed's side (top of the tube, +z) around the hole and inside.
+  const double R = 1.0, r = 0.35;
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> angle(0, 2 * M_PI);
+  RowMatrixX3d P(6000, 3), core(6000, 3);
+  for (int i = 0; i < P.rows(); ++i) {
+    const double u = angle(rng), v = angle(rng);
+    core.row(i) << R * std::cos(u), R * std::sin(u), 0;
+    P.row(i) << (R + r * std::cos(v)) * std::cos(u), (R + r * std::cos(v)) * std::sin(u),
+        r * std::sin(v);
+  }
+  const PointNormals pn = point_normals(P);
+  REQUIRE(pn.parts == 1);
+  REQUIRE(pn.unoriented == 0);
+  double worst = 1;
+  for (int i = 0; i < P.rows(); ++i)
+    worst = std::min(worst, pn.normal.row(i).dot((P.row(i) - core.row(i)).normalized()));
+  INFO("smallest n . outward " << worst);
+  REQUIRE(worst > 0.9);  // measured 0.99991; one flipped point would give about -1
+}
+
 TEST_CASE("align_curvature: turning the normal negates every normal curvature and cubic") {
   const Surface s = icosphere(3, 1.0);
   Curvature c = curvature(s);

@@ -125,7 +125,7 @@ TEST_CASE("cloud_ag_map: a sphere cloud without normals, euclidean against great
     REQUIRE(std::abs(c.normal.row(v).dot(P.row(v))) > 0.98);
     outward += c.normal.row(v).dot(P.row(v)) > 0;
   }
-  REQUIRE(outward == P.rows());  // all outward (mst_orient_normals seeds the top point upward)
+  REQUIRE(outward == P.rows());  // all outward (the orientation seeds the top point upward)
   std::vector<double> exact(P.rows());
   for (int v = 0; v < P.rows(); ++v)
     exact[v] = std::acos(std::clamp(P.row(v).dot(P.row(source)), -1.0, 1.0));
