@@ -90,9 +90,11 @@ struct SolverTuning {
   // along the path (hops), where a long update's middle was unpriced (false: x's row only, as in
   // session 8; the hops cost CPU, tools/bench/README.md "Roughness").
   bool upwind_hops = true;
-  // ti on meshes, curvature speeds with gamma > 1.05: eq. (5) skips a segment one of whose ends
-  // has a normal more than 90 degrees from x's: x's tangent plane is no chart of the surface
-  // there (march.h improve_from says why; false: every segment, as before session 10).
+  // ti on meshes, every speed: eq. (5) skips a segment one of whose ends has a normal more than
+  // 90 degrees from x's: x's tangent plane is no chart of the surface there (march.h improve_from
+  // says why; false: every segment, as before session 10). On the curvature speeds first; on the
+  // euclidean maps too since they came nearer exact geodesics with it (tools/bench/README.md,
+  // "Folded segments skipped").
   bool skip_folded_segments = true;
   // ti, gamma > 1: the near front's walk (ti.cpp collect_region) finds its vertices from a grid
   // of the ball it keeps to, reading only the nearest members of the rows it passes, instead of

@@ -1046,9 +1046,11 @@ void march_ti(const Surface& surface, const SpeedField& field, const Neighbourho
     else if (options.detail.upwind_node)
       m.upwind_rows = &nb;
     m.upwind_hops = options.detail.upwind_hops;
-    if (options.detail.skip_folded_segments && surface.F.rows() > 0)
-      m.skip_folded_segments(surface);
   }
+  // Every speed on a mesh: the fold breaks x's tangent-plane chart whatever the speed (march.h
+  // improve_from). The euclidean maps came nearer exact geodesics with it too
+  // (tools/bench/README.md, "Folded segments skipped").
+  if (options.detail.skip_folded_segments && surface.F.rows() > 0) m.skip_folded_segments(surface);
   m.skip_repeated_charges = options.detail.skip_repeated_charges;
   if (m.upwind_rows) m.build_node_records();
   if (options.near_front == NearFront::local && gamma > 1 + 1e-12 &&
