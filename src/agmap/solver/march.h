@@ -273,19 +273,14 @@ struct March {
       }
     }
   }
-  // speed_toward(q, a) from q's record: speed()'s curvature expressions on the same doubles.
+  // speed_toward(q, a) from q's record: speed()'s own curvature functions on the same doubles.
   double record_speed_toward(const NodeRecord& r, const double a[3]) const {
-    const double p = a[0] * r.e1[0] + a[1] * r.e1[1] + a[2] * r.e1[2];
-    const double q = a[0] * r.e2[0] + a[1] * r.e2[1] + a[2] * r.e2[2];
-    const double l = std::sqrt(p * p + q * q);
-    const double a1 = l > 0 ? p / l : 1.0, a2 = l > 0 ? q / l : 0.0;
-    if (field->metric == Metric::curvature_variation) {
-      const double c = r.w[0] * a1 * a1 * a1 + 3 * r.w[1] * a1 * a1 * a2 +
-                       3 * r.w[2] * a1 * a2 * a2 + r.w[3] * a2 * a2 * a2;
-      return std::exp(-field->B_absolute * std::abs(c));
-    }
-    const double k = r.w[0] * a1 * a1 + 2 * r.w[1] * a1 * a2 + r.w[2] * a2 * a2;
-    return std::exp(-field->B_absolute * std::abs(k));
+    double a1, a2;
+    in_frame(r.e1, r.e2, a, a1, a2);
+    if (field->metric == Metric::curvature_variation)
+      return curvature_variation_speed_of(field->B_absolute, r.w[0], r.w[1], r.w[2], r.w[3], a1,
+                                          a2);
+    return curvature_speed_of(field->B_absolute, r.w[0], r.w[1], r.w[2], a1, a2);
   }
 
   // eq. (5) with its travel time tau / f(x, a) replaced by the integral of 1 / f along the path
@@ -460,10 +455,19 @@ struct March {
   // f(w, a) for a unit direction given in 3-D (a tangent at another vertex): a projected to w's
   // tangent plane and normalised.
   double speed_toward(int w, const double a[3]) const {
-    const double p = a[0] * e1[3 * w] + a[1] * e1[3 * w + 1] + a[2] * e1[3 * w + 2];
-    const double q = a[0] * e2[3 * w] + a[1] * e2[3 * w + 1] + a[2] * e2[3 * w + 2];
+    double a1, a2;
+    in_frame(e1 + 3 * size_t(w), e2 + 3 * size_t(w), a, a1, a2);
+    return speed(*field, w, a1, a2);
+  }
+  // The unit direction (a1, a2) of a's projection to the tangent plane of the frame (e1, e2);
+  // (1, 0) when a is normal to it.
+  static void in_frame(const double* e1w, const double* e2w, const double a[3], double& a1,
+                       double& a2) {
+    const double p = a[0] * e1w[0] + a[1] * e1w[1] + a[2] * e1w[2];
+    const double q = a[0] * e2w[0] + a[1] * e2w[1] + a[2] * e2w[2];
     const double l = std::sqrt(p * p + q * q);
-    return l > 0 ? speed(*field, w, p / l, q / l) : speed(*field, w, 1.0, 0.0);
+    a1 = l > 0 ? p / l : 1.0;
+    a2 = l > 0 ? q / l : 0.0;
   }
 
   // eq. (5) with its travel time tau / f(x, a) replaced by tau times the mean of 1 / f along the
