@@ -125,8 +125,7 @@ struct March {
     return arc_factor_to(x, field->normal.data() + 3 * size_t(p));
   }
   double arc_factor_to(int x, const double* np) const {
-    const double* N = field->normal.data();
-    const double c = N[3 * x] * np[0] + N[3 * x + 1] * np[1] + N[3 * x + 2] * np[2];
+    const double c = facing_to(x, np);
     const double r2 = std::max(0.0, 0.5 * (1 - c));
     if (r2 < 0.0625)  // r < 1/4: the series to r^6 is within 1e-6 of asin(r) / r
       return 1 + r2 * (1.0 / 6 + r2 * (3.0 / 40 + r2 * (5.0 / 112)));
@@ -211,9 +210,11 @@ struct March {
     if (a > b) std::swap(a, b);
     return (static_cast<unsigned long long>(a) << 32) | static_cast<unsigned>(b);
   }
-  double facing(int x, int p) const {
+  double facing(int x, int p) const { return facing_to(x, field->normal.data() + 3 * size_t(p)); }
+  // n_x . n, for the normal n of another vertex (or its NodeRecord copy).
+  double facing_to(int x, const double* np) const {
     const double* N = field->normal.data();
-    return N[3 * x] * N[3 * p] + N[3 * x + 1] * N[3 * p + 1] + N[3 * x + 2] * N[3 * p + 2];
+    return N[3 * x] * np[0] + N[3 * x + 1] * np[1] + N[3 * x + 2] * np[2];
   }
   bool folded(int x, int p) const {
     return facing(x, p) < 0 &&
