@@ -31,17 +31,21 @@ struct Row {
   std::vector<float> distance;
 };
 
-// Appends a batch's rows (vertices b0 .. b1 - 1, rows[v - b0]) to nb's arrays. At the first batch
-// of several it reserves from the batch's mean row length with 15% slack, so the arrays do not
-// double past what they need: a bake holds them through the jet fit, its peak (up to 2x their
-// size at 1M vertices otherwise).
+// Appends a batch's rows (vertices b0 .. b1 - 1, rows[v - b0]) to nb's arrays. Where they would
+// not fit, it reserves from the mean row length so far with 15% slack (the last batch: exactly),
+// so the arrays do not double past what they need: a bake holds them through the jet fit and the
+// march (up to 2x their size at 1M vertices otherwise), and a reallocation copies them.
 void append_batch(Neighbourhoods& nb, const std::vector<Row>& rows, int b0, int b1, int nv,
                   bool keep_distance) {
-  if (b0 == 0 && b1 < nv) {
-    size_t first = 0;
-    for (int v = b0; v < b1; ++v) first += rows[v - b0].index.size();
+  size_t add = 0;
+  for (int v = b0; v < b1; ++v) add += rows[v - b0].index.size();
+  const size_t need = nb.index.size() + add;
+  if (need > nb.index.capacity()) {
     const size_t estimate =
-        static_cast<size_t>(1.15 * double(first) / double(b1 - b0) * double(nv)) + 64;
+        b1 == nv
+            ? need
+            : std::max(need,
+                       static_cast<size_t>(1.15 * double(need) / double(b1) * double(nv)) + 64);
     nb.index.reserve(estimate);
     if (keep_distance) nb.distance.reserve(estimate);
   }
@@ -561,10 +565,14 @@ Neighbourhoods neighbourhoods(const Surface& surface, const Adjacency& adjacency
   };
   pass(false, 0.0, options.per_vertex);
   if (options.per_vertex) join_coarse_fans(surface, adjacency, out, options.keep_distance);
-  // The reserve's slack would stay with the solver through the whole march: give it back now,
-  // while the jet fit's arrays are not yet allocated (a bake's peak comes after this).
-  out.index.shrink_to_fit();
-  out.distance.shrink_to_fit();
+  // The reserve's slack (about 15%) stays with the solver through the whole march: giving it back
+  // would copy the arrays while the reserved ones still exist, which made the peak of a 100K f1
+  // bake (+19 MB, heaptrack) and of the speed stage at 1M (+195 MB). Only a far-off estimate is
+  // worth that copy.
+  if (out.index.capacity() > out.index.size() + out.index.size() / 4) {
+    out.index.shrink_to_fit();
+    out.distance.shrink_to_fit();
+  }
   if (prefix_out) {
     join_coarse_fans(surface, adjacency, pre, prefix_options->keep_distance);
     radius_range(adjacency, pre);

@@ -676,25 +676,39 @@ struct TiMarch : March {
     }
     grid.build(V, field->normal.data(), n, cell);
     // Per-vertex h makes the rows asymmetric: one_way(m) lists the r whose row holds m while m's
-    // row does not hold r, found through a transpose of the rows that lives only here.
-    std::vector<int> t_start(size_t(n) + 1, 0), t_index(nb.index.size());
+    // row does not hold r, found through a transpose of the rows that lives only here. The
+    // transpose is built a block of m at a time: whole, it is as large as the rows (195 MB of a
+    // 1M-vertex f1 bake, whose peak it made, heaptrack), while a block holds at most an eighth of
+    // them (or 16K entries) for one more scan of the rows per block. The blocks fill one_way in
+    // the same order as one whole transpose would.
+    std::vector<int> holders(size_t(n), 0);  // how many rows hold m
     for (int r = 0; r < n; ++r)
-      for (const int* m = nb.begin(r); m != nb.end(r); ++m) ++t_start[size_t(*m) + 1];
-    for (int m = 0; m < n; ++m) t_start[size_t(m) + 1] += t_start[size_t(m)];
-    {
-      std::vector<int> fill(t_start.begin(), t_start.end() - 1);
-      for (int r = 0; r < n; ++r)
-        for (const int* m = nb.begin(r); m != nb.end(r); ++m)
-          t_index[size_t(fill[size_t(*m)]++)] = r;
-    }
+      for (const int* m = nb.begin(r); m != nb.end(r); ++m) ++holders[size_t(*m)];
+    const size_t budget = std::max<size_t>(size_t(1) << 14, nb.index.size() / 8);
     one_way_start.assign(size_t(n) + 1, 0);
     one_way.clear();
-    for (int m = 0; m < n; ++m) {
-      const int ep = next_epoch();
-      for (const int* r = nb.begin(m); r != nb.end(m); ++r) stamp[*r] = ep;
-      for (int e = t_start[size_t(m)]; e < t_start[size_t(m) + 1]; ++e)
-        if (stamp[t_index[size_t(e)]] != ep) one_way.push_back(t_index[size_t(e)]);
-      one_way_start[size_t(m) + 1] = int(one_way.size());
+    std::vector<int> t_start, t_index, fill;
+    for (int m0 = 0; m0 < n;) {
+      int m1 = m0 + 1;  // the block [m0, m1): at least one m, then as many as the budget holds
+      size_t entries = size_t(holders[size_t(m0)]);
+      for (; m1 < n && entries + size_t(holders[size_t(m1)]) <= budget; ++m1)
+        entries += size_t(holders[size_t(m1)]);
+      t_start.assign(size_t(m1 - m0) + 1, 0);
+      for (int m = m0; m < m1; ++m)
+        t_start[size_t(m - m0) + 1] = t_start[size_t(m - m0)] + holders[size_t(m)];
+      t_index.resize(entries);
+      fill.assign(t_start.begin(), t_start.end() - 1);
+      for (int r = 0; r < n; ++r)
+        for (const int* m = nb.begin(r); m != nb.end(r); ++m)
+          if (*m >= m0 && *m < m1) t_index[size_t(fill[size_t(*m - m0)]++)] = r;
+      for (int m = m0; m < m1; ++m) {
+        const int ep = next_epoch();
+        for (const int* r = nb.begin(m); r != nb.end(m); ++r) stamp[*r] = ep;
+        for (int e = t_start[size_t(m - m0)]; e < t_start[size_t(m - m0) + 1]; ++e)
+          if (stamp[t_index[size_t(e)]] != ep) one_way.push_back(t_index[size_t(e)]);
+        one_way_start[size_t(m) + 1] = int(one_way.size());
+      }
+      m0 = m1;
     }
   }
 
