@@ -259,16 +259,30 @@ TEST_CASE("curvature: cubic_form_max against the maximum over a fine sweep") {
 
 TEST_CASE("curvature: orientation follows the faces, and is repaired when they disagree") {
   Surface s = icosphere(3);
-  // Reversed faces: every normal points inwards, and curvature is then -1.
+  // Reversed faces: a closed surface is oriented by its signed volume (mesh/normals.h
+  // reversed_faces), so the normals still point outwards and the curvature is +1, as the speed's
+  // vertex normals do.
   Surface reversed = s;
   for (int f = 0; f < s.F.rows(); ++f) std::swap(reversed.F(f, 1), reversed.F(f, 2));
   const Curvature kr = curvature(reversed);
   for (int v = 0; v < s.V.rows(); ++v) {
-    REQUIRE(kr.normal.row(v).dot(s.V.row(v)) < 0);
-    REQUIRE(kr.k_max[v] == Approx(-1).margin(2e-2));
+    REQUIRE(kr.normal.row(v).dot(s.V.row(v)) > 0.99);
+    REQUIRE(kr.k_max[v] == Approx(1).margin(2e-2));
   }
-  // A quarter of the faces flipped at random: no longer consistent, so the orientation is
-  // propagated and the majority of faces (outward) decides.
+  // An open sheet keeps its faces' winding: the upper half of the sphere, wound inwards.
+  Surface cap = reversed;
+  int kept = 0;
+  for (int f = 0; f < s.F.rows(); ++f) {
+    bool upper = true;
+    for (int c = 0; c < 3; ++c) upper = upper && s.V(s.F(f, c), 2) > 0.1;
+    if (upper) cap.F.row(kept++) = reversed.F.row(f);
+  }
+  cap.F.conservativeResize(kept, 3);
+  const Curvature kc = curvature(cap);
+  for (int v = 0; v < s.V.rows(); ++v)
+    if (kc.degree[v] >= 2 && s.V(v, 2) > 0.5) REQUIRE(kc.normal.row(v).dot(s.V.row(v)) < -0.99);
+  // A quarter of the faces flipped at random: turned back to agree with the rest, so the faces
+  // decide as if they had been consistent (outward).
   Surface mixed = s;
   unsigned state = 12345;
   for (int f = 0; f < s.F.rows(); ++f) {
@@ -280,6 +294,40 @@ TEST_CASE("curvature: orientation follows the faces, and is repaired when they d
   for (int v = 0; v < s.V.rows(); ++v) {
     REQUIRE(km.normal.row(v).dot(s.V.row(v)) > 0.99);
     REQUIRE(km.k_min[v] == Approx(1).margin(2e-2));
+  }
+}
+
+TEST_CASE("curvature: a share of faces wound the other way gives the consistent mesh's fit") {
+  // Measured before reversed_faces: with 30% of spot's faces reversed, the raw face-normal sums
+  // cancelled in part and moved the reach prediction, so 155 vertices fitted other samples and
+  // the f1 map moved 0.15% MRE. The turned faces' normals are the consistent ones negated
+  // exactly, so now every output is bit-identical, whichever corner the reversed face starts at.
+  const Surface s = load_obj(test::shared_data("meshes/spot/spot.obj"));
+  const Curvature k = curvature(s);
+  for (const int style : {0, 1}) {
+    INFO((style ? "(c, b, a)" : "(a, c, b)"));
+    Surface flipped = s;
+    unsigned state = 12345;
+    int count = 0;
+    for (int f = 0; f < s.F.rows(); ++f) {
+      state = state * 1664525u + 1013904223u;
+      if ((state >> 16) % 10 < 3) {
+        std::swap(flipped.F(f, style ? 0 : 1), flipped.F(f, 2));
+        ++count;
+      }
+    }
+    REQUIRE(count > s.F.rows() / 4);
+    const Curvature kf = curvature(flipped);
+    CHECK(kf.samples == k.samples);
+    CHECK(kf.degree == k.degree);
+    CHECK(kf.flipped_normals == k.flipped_normals);
+    CHECK(kf.normal == k.normal);
+    CHECK(kf.e1 == k.e1);
+    CHECK(kf.e2 == k.e2);
+    CHECK(kf.k_min == k.k_min);
+    CHECK(kf.k_max == k.k_max);
+    CHECK(kf.N == k.N);
+    CHECK(kf.C == k.C);
   }
 }
 

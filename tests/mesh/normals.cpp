@@ -1,4 +1,4 @@
-// vertex_normals: known normals of analytic shapes, and orientation repair.
+// vertex_normals, reversed_faces: known normals of analytic shapes, and orientation repair.
 #include "agmap/mesh/normals.h"
 
 #include <catch2/catch.hpp>
@@ -39,8 +39,26 @@ TEST_CASE("vertex_normals: an open sheet keeps its majority winding, unused vert
     REQUIRE((N.row(v) - Eigen::RowVector3d(0, 0, 1)).norm() < 1e-12);
 }
 
+TEST_CASE("reversed_faces: exactly the faces wound against their closed component") {
+  const Surface s = icosphere(2);
+  REQUIRE(reversed_faces(s) == std::vector<signed char>(s.F.rows(), 0));
+  // Every third face wound the other way, as (a, c, b) or (c, b, a): those and no others.
+  Surface mixed = s;
+  std::vector<signed char> expected(s.F.rows(), 0);
+  for (int f = 0; f < s.F.rows(); f += 3) {
+    std::swap(mixed.F(f, f % 2 ? 0 : 1), mixed.F(f, 2));
+    expected[f] = 1;
+  }
+  REQUIRE(reversed_faces(mixed) == expected);
+  // All of them: the signed volume turns the whole sphere round.
+  Surface inverted = s;
+  for (int f = 0; f < s.F.rows(); ++f) std::swap(inverted.F(f, 1), inverted.F(f, 2));
+  REQUIRE(reversed_faces(inverted) == std::vector<signed char>(s.F.rows(), 1));
+}
+
 TEST_CASE("vertex_normals: an index outside V throws") {
   Surface g = grid_plane(1, 1);
   g.F(0, 0) = 10;
   REQUIRE_THROWS_AS(vertex_normals(g), Error);
+  REQUIRE_THROWS_AS(reversed_faces(g), Error);
 }

@@ -21,6 +21,7 @@
 #include <unordered_set>
 
 #include "agmap/error.h"
+#include "agmap/mesh/normals.h"
 
 namespace agmap {
 namespace {
@@ -404,6 +405,18 @@ double reach_times_curvature(const Surface& s, const std::vector<Eigen::Vector3d
   return reach * scratch[scratch.size() / 2];
 }
 
+// Face f's normal, |result| = 2 * area, in the winding of its corners rotated to start at the
+// smallest vertex index: the same numbers, negated exactly, for the face wound the other way (as
+// (a, c, b) or (c, b, a)), which the corner the input happens to start from would not give.
+Eigen::Vector3d winding_free_normal(const Surface& s, int f) {
+  int c0 = 0;
+  for (int c = 1; c < 3; ++c)
+    if (s.F(f, c) < s.F(f, c0)) c0 = c;
+  const Eigen::Vector3d p0 = s.V.row(s.F(f, c0)), p1 = s.V.row(s.F(f, (c0 + 1) % 3)),
+                        p2 = s.V.row(s.F(f, (c0 + 2) % 3));
+  return (p1 - p0).cross(p2 - p0);
+}
+
 // Any unit vector orthogonal to the unit vector n.
 Eigen::Vector3d orthogonal(const Eigen::Vector3d& n) {
   const Eigen::Vector3d axis =
@@ -475,9 +488,10 @@ std::vector<int> orient(const Adjacency& adj, const std::vector<Eigen::Vector3d>
 }
 
 // Vertex components over the adjacency (-1 for a vertex no face uses) and, per component,
-// whether its faces are consistently oriented.
-void components(const Surface& s, const Adjacency& adj, std::vector<int>& component,
-                std::vector<char>& consistent) {
+// whether its faces, turned where `reversed` says (reversed_faces), are consistently oriented
+// (they are unless the component is non-orientable or has non-manifold edges).
+void components(const Surface& s, const Adjacency& adj, const std::vector<signed char>& reversed,
+                std::vector<int>& component, std::vector<char>& consistent) {
   const int nv = static_cast<int>(s.V.rows());
   component.assign(nv, -1);
   int count = 0;
@@ -504,7 +518,7 @@ void components(const Surface& s, const Adjacency& adj, std::vector<int>& compon
   for (int f = 0; f < s.F.rows(); ++f)
     for (int k = 0; k < 3; ++k) {
       const int a = s.F(f, k), b = s.F(f, (k + 1) % 3);
-      if (a != b) directed.emplace_back(a, b);
+      if (a != b) directed.emplace_back(reversed[f] ? b : a, reversed[f] ? a : b);
     }
   std::sort(directed.begin(), directed.end());
   for (size_t i = 1; i < directed.size(); ++i)
@@ -575,13 +589,14 @@ Curvature fit_curvature(const Surface& surface, const Adjacency& adjacency,
   if (!neighbourhoods.offsets.empty() && static_cast<int>(neighbourhoods.offsets.size()) != nv + 1)
     throw Error("curvature: the neighbourhoods do not belong to this surface");
 
-  // Area-weighted face normals per vertex: the reference orientation (faces are counter-clockwise
-  // seen from outside) and the normal of last resort.
+  // Area-weighted face normals per vertex: the reference orientation and the normal of last
+  // resort. The faces are turned as vertex_normals turns them (mesh/normals.h), so a share of
+  // faces wound the other way neither cancels part of a vertex's sum (which moved the reach
+  // prediction below, and with it the samples fitted) nor decides the orientation.
+  std::vector<signed char> reversed = reversed_faces(surface);
   std::vector<Eigen::Vector3d> reference(nv, Eigen::Vector3d::Zero());
   for (int f = 0; f < surface.F.rows(); ++f) {
-    const Eigen::Vector3d p0 = surface.V.row(surface.F(f, 0)), p1 = surface.V.row(surface.F(f, 1)),
-                          p2 = surface.V.row(surface.F(f, 2));
-    const Eigen::Vector3d n = (p1 - p0).cross(p2 - p0);
+    const Eigen::Vector3d n = (reversed[f] ? -1.0 : 1.0) * winding_free_normal(surface, f);
     if (!n.allFinite()) continue;
     for (int k = 0; k < 3; ++k) reference[surface.F(f, k)] += n;
   }
@@ -646,12 +661,13 @@ Curvature fit_curvature(const Surface& surface, const Adjacency& adjacency,
   }
   std::vector<int> component;
   std::vector<char> consistent;
-  components(surface, adjacency, component, consistent);
+  components(surface, adjacency, reversed, component, consistent);
   const std::vector<int> sign = orient(adjacency, jet, reference, component, consistent);
   // Not read below: freed before the outputs are allocated (the fit's peak memory is there).
   std::vector<Eigen::Vector3d>().swap(reference);
   std::vector<int>().swap(component);
   std::vector<char>().swap(consistent);
+  std::vector<signed char>().swap(reversed);
 
   Curvature out;
   out.normal.resize(nv, 3);

@@ -19,9 +19,16 @@ struct HalfEdgeKey {
   }
 };
 
+// Face f's normal as wound, |result| = 2 * area.
+Eigen::Vector3d face_normal(const Surface& surface, int f) {
+  const Eigen::Vector3d a = surface.V.row(surface.F(f, 0)), b = surface.V.row(surface.F(f, 1)),
+                        c = surface.V.row(surface.F(f, 2));
+  return (b - a).cross(c - a);
+}
+
 }  // namespace
 
-RowMatrixX3d vertex_normals(const Surface& surface) {
+std::vector<signed char> reversed_faces(const Surface& surface) {
   const int nv = static_cast<int>(surface.V.rows());
   const int nf = static_cast<int>(surface.F.rows());
   for (int f = 0; f < nf; ++f)
@@ -63,12 +70,6 @@ RowMatrixX3d vertex_normals(const Surface& surface) {
   for (const auto& l : links) ++offsets[l.first + 1];
   for (int f = 0; f < nf; ++f) offsets[f + 1] += offsets[f];
 
-  auto face_normal = [&](int f) -> Eigen::Vector3d {  // |result| = 2 * area
-    const Eigen::Vector3d a = surface.V.row(surface.F(f, 0)), b = surface.V.row(surface.F(f, 1)),
-                          c = surface.V.row(surface.F(f, 2));
-    return (b - a).cross(c - a);
-  };
-
   // flip[f]: the face is used reversed. BFS per component; then decide the component's sign.
   std::vector<signed char> flip(size_t(nf), -1);
   std::vector<int> queue, members;
@@ -92,7 +93,7 @@ RowMatrixX3d vertex_normals(const Surface& surface) {
     double volume = 0, agree_area = 0, total_area = 0, extent = 0;
     for (int f : members) {
       const Eigen::Vector3d a = surface.V.row(surface.F(f, 0));
-      const Eigen::Vector3d n = face_normal(f);
+      const Eigen::Vector3d n = face_normal(surface, f);
       const double s = flip[f] ? -1.0 : 1.0;
       volume += s * a.dot(n) / 6.0;
       const double area = 0.5 * n.norm();
@@ -119,9 +120,16 @@ RowMatrixX3d vertex_normals(const Surface& surface) {
       for (int f : members) flip[f] ^= 1;
   }
 
+  return flip;
+}
+
+RowMatrixX3d vertex_normals(const Surface& surface) {
+  const int nv = static_cast<int>(surface.V.rows());
+  const int nf = static_cast<int>(surface.F.rows());
+  const std::vector<signed char> flip = reversed_faces(surface);
   RowMatrixX3d N = RowMatrixX3d::Zero(nv, 3);
   for (int f = 0; f < nf; ++f) {
-    Eigen::Vector3d n = face_normal(f);
+    Eigen::Vector3d n = face_normal(surface, f);
     const double len = n.norm();
     if (!(len > 0)) continue;
     if (flip[f]) n = -n;

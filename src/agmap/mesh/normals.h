@@ -1,6 +1,8 @@
 // Vertex normals for tangent planes: the solver projects onto them (eq. 5) and the speed frames
 // are built on them, so they must agree in orientation across each connected component.
 #pragma once
+#include <vector>
+
 #include "agmap/mesh/surface.h"
 
 namespace agmap {
@@ -13,5 +15,11 @@ namespace agmap {
 // area when open. Vertices in no face (or only in zero-area faces) get (0, 0, 1).
 // Throws agmap::Error if F indexes outside V.
 RowMatrixX3d vertex_normals(const Surface& surface);
+
+// The face orientation vertex_normals uses: #F entries, 1 where face f is taken reversed (its
+// winding disagrees with its component's, or the whole component is turned round as above), else
+// 0. It depends on the input's winding only through an open component's majority by area.
+// Throws agmap::Error if F indexes outside V.
+std::vector<signed char> reversed_faces(const Surface& surface);
 
 }  // namespace agmap
