@@ -346,7 +346,8 @@ void curvature_bench(const CurvatureBenchArgs& a) {
       // reads the fit's rows off the solver's own searches, then fits. The solver's rows are
       // the solve's (its construction gathers them below), so the stage is what the shared
       // gathering costs beyond them, plus the adjacency and the fit.
-      const RowMatrixX3d normals = vertex_normals(s);
+      std::vector<signed char> reversed;  // as the bake, the faces' orientation with the normals
+      const RowMatrixX3d normals = vertex_normals(s, &reversed);
       CurvatureOptions fit_options;
       fit_options.neighbourhood = a.solver.neighbourhood;
       const NeighbourhoodOptions row_options = solver_row_options(a.solver);
@@ -360,7 +361,7 @@ void curvature_bench(const CurvatureBenchArgs& a) {
                      solver_rows_cpu = cpu_seconds(CLOCK_PROCESS_CPUTIME_ID) - c0;
         t0 = Clock::now();
         c0 = cpu_seconds(CLOCK_PROCESS_CPUTIME_ID);
-        FitAndRows fit = fit_with_rows(s, normals, fit_options, &row_options);
+        FitAndRows fit = fit_with_rows(s, normals, fit_options, &row_options, &reversed);
         tcurv.push_back(std::max(0.0, seconds_since(t0) - solver_rows));
         tcurv_cpu.push_back(
             std::max(0.0, cpu_seconds(CLOCK_PROCESS_CPUTIME_ID) - c0 - solver_rows_cpu));

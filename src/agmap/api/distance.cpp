@@ -154,9 +154,11 @@ DistanceSolver::DistanceSolver(const Eigen::MatrixXd& V, const Eigen::MatrixXi& 
       CurvatureOptions copt;
       copt.neighbourhood = s.solver.neighbourhood;
       const NeighbourhoodOptions row_options = solver_row_options(s.solver);
-      const RowMatrixX3d normals = vertex_normals(surface);
+      std::vector<signed char> reversed;
+      const RowMatrixX3d normals = vertex_normals(surface, &reversed);
       FitAndRows fit = fit_with_rows(surface, normals, copt,
-                                     s.solver.kind == SolverKind::ti ? &row_options : nullptr);
+                                     s.solver.kind == SolverKind::ti ? &row_options : nullptr,
+                                     &reversed);
       rows = std::move(fit.solver_rows);
       m.speed =
           s.metric == Metric::curvature

@@ -574,10 +574,12 @@ double cubic_form_max(double a, double b, double c, double d) {
 namespace {
 
 // Both public forms; `release`, when given, is the rows' owner, emptied once the fit has read
-// them (before the orientation and the outputs are allocated).
+// them (before the orientation and the outputs are allocated); `given_reversed`, when given, is
+// reversed_faces(surface).
 Curvature fit_curvature(const Surface& surface, const Adjacency& adjacency,
                         const Neighbourhoods& neighbourhoods, const CurvatureOptions& options,
-                        Neighbourhoods* release) {
+                        Neighbourhoods* release,
+                        const std::vector<signed char>* given_reversed = nullptr) {
   if (options.jet_degree < 2 || options.jet_degree > 4)
     throw Error(
         "curvature: the jet degree must be 2, 3 or 4 (3 or more for curvature derivatives)");
@@ -593,7 +595,11 @@ Curvature fit_curvature(const Surface& surface, const Adjacency& adjacency,
   // resort. The faces are turned as vertex_normals turns them (mesh/normals.h), so a share of
   // faces wound the other way neither cancels part of a vertex's sum (which moved the reach
   // prediction below, and with it the samples fitted) nor decides the orientation.
-  std::vector<signed char> reversed = reversed_faces(surface);
+  std::vector<signed char> own_reversed;
+  if (given_reversed && static_cast<Eigen::Index>(given_reversed->size()) != surface.F.rows())
+    throw Error("curvature: the face orientation does not belong to this surface");
+  if (!given_reversed) own_reversed = reversed_faces(surface);
+  const std::vector<signed char>& reversed = given_reversed ? *given_reversed : own_reversed;
   std::vector<Eigen::Vector3d> reference(nv, Eigen::Vector3d::Zero());
   for (int f = 0; f < surface.F.rows(); ++f) {
     const Eigen::Vector3d n = (reversed[f] ? -1.0 : 1.0) * winding_free_normal(surface, f);
@@ -667,7 +673,7 @@ Curvature fit_curvature(const Surface& surface, const Adjacency& adjacency,
   std::vector<Eigen::Vector3d>().swap(reference);
   std::vector<int>().swap(component);
   std::vector<char>().swap(consistent);
-  std::vector<signed char>().swap(reversed);
+  std::vector<signed char>().swap(own_reversed);
 
   Curvature out;
   out.normal.resize(nv, 3);
@@ -762,7 +768,8 @@ Curvature curvature(const Surface& surface, const Adjacency& adjacency,
 }
 
 FitAndRows fit_with_rows(const Surface& surface, const RowMatrixX3d& normals,
-                         const CurvatureOptions& options, const NeighbourhoodOptions* solver_rows) {
+                         const CurvatureOptions& options, const NeighbourhoodOptions* solver_rows,
+                         const std::vector<signed char>* reversed) {
   const Adjacency adjacency = vertex_adjacency(surface);
   const auto t0 = std::chrono::steady_clock::now();
   SurfaceRows both =
@@ -771,7 +778,7 @@ FitAndRows fit_with_rows(const Surface& surface, const RowMatrixX3d& normals,
   if (solver_rows)
     out.rows_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   out.solver_rows = std::move(both.solver);
-  out.curvature = curvature(surface, adjacency, std::move(both.fit), options);
+  out.curvature = fit_curvature(surface, adjacency, both.fit, options, &both.fit, reversed);
   return out;
 }
 

@@ -82,14 +82,16 @@ Curvature curvature(const Surface& surface, const CurvatureOptions& options = {}
 // solver_rows is given (the TI solver's row options), the TI solver's rows, from one gathering
 // (surface_rows, mesh/neighbourhood.h) cut by `normals` (#V x 3, vertex_normals(surface)). The
 // fit's rows are options.neighbourhood's key and cap (fit_neighbourhood_options), freed once the
-// fit has read them.
+// fit has read them. reversed: reversed_faces(surface) (mesh/normals.h), as vertex_normals hands
+// it out beside the normals; computed here when not given.
 struct FitAndRows {
   Curvature curvature;
   std::optional<Neighbourhoods> solver_rows;  // given solver_rows: the TI solver's rows
   double rows_seconds = 0;  // given solver_rows: wall seconds of the gathering (the solver's part)
 };
 FitAndRows fit_with_rows(const Surface& surface, const RowMatrixX3d& normals,
-                         const CurvatureOptions& options, const NeighbourhoodOptions* solver_rows);
+                         const CurvatureOptions& options, const NeighbourhoodOptions* solver_rows,
+                         const std::vector<signed char>* reversed = nullptr);
 
 // The rows the one-shot form fits on: options.neighbourhood's key and cap, gathered to the
 // fit_samples nearest vertices (and their ties). A bake reads them off the solver's own

@@ -123,10 +123,12 @@ std::vector<signed char> reversed_faces(const Surface& surface) {
   return flip;
 }
 
-RowMatrixX3d vertex_normals(const Surface& surface) {
+RowMatrixX3d vertex_normals(const Surface& surface, std::vector<signed char>* reversed) {
   const int nv = static_cast<int>(surface.V.rows());
   const int nf = static_cast<int>(surface.F.rows());
-  const std::vector<signed char> flip = reversed_faces(surface);
+  std::vector<signed char> own;
+  std::vector<signed char>& flip = reversed ? *reversed : own;
+  flip = reversed_faces(surface);
   RowMatrixX3d N = RowMatrixX3d::Zero(nv, 3);
   for (int f = 0; f < nf; ++f) {
     Eigen::Vector3d n = face_normal(surface, f);

@@ -13,8 +13,10 @@ namespace agmap {
 // disagrees with its neighbour's is counted flipped). Each component keeps the orientation that
 // makes its signed volume positive when closed, or that most of its input faces already had by
 // area when open. Vertices in no face (or only in zero-area faces) get (0, 0, 1).
+// reversed: when given, receives reversed_faces(surface) below, the orientation the normals are
+// built on (a bake needs both, and the orientation is most of the normals' cost).
 // Throws agmap::Error if F indexes outside V.
-RowMatrixX3d vertex_normals(const Surface& surface);
+RowMatrixX3d vertex_normals(const Surface& surface, std::vector<signed char>* reversed = nullptr);
 
 // The face orientation vertex_normals uses: #F entries, 1 where face f is taken reversed (its
 // winding disagrees with its component's, or the whole component is turned round as above), else

@@ -95,7 +95,8 @@ void bake_mesh(const BakeSettings& settings, const Part& part, const std::vector
   // the fit's normal only at a vertex in no face with an area; rows read normals only at vertices
   // with edges, and a part is welded (weld drops every face of no area), so there the speed's
   // normals are these and the rows are the solver's own.
-  const RowMatrixX3d normals = vertex_normals(surface);
+  std::vector<signed char> reversed;  // the faces' orientation, which the fit reads too
+  const RowMatrixX3d normals = vertex_normals(surface, &reversed);
   std::optional<Neighbourhoods> rows;
   double rows_seconds = 0;
   if (needs_curvature(settings)) {
@@ -103,7 +104,7 @@ void bake_mesh(const BakeSettings& settings, const Part& part, const std::vector
     copt.neighbourhood = solver_options.neighbourhood;
     const NeighbourhoodOptions row_options = solver_row_options(solver_options);
     const bool ti = solver_options.kind == SolverKind::ti;
-    FitAndRows fit = fit_with_rows(surface, normals, copt, ti ? &row_options : nullptr);
+    FitAndRows fit = fit_with_rows(surface, normals, copt, ti ? &row_options : nullptr, &reversed);
     rows_seconds = fit.rows_seconds;  // the solver's preprocessing (below)
     rows = std::move(fit.solver_rows);
     curv = std::move(fit.curvature);
