@@ -324,6 +324,10 @@ TEST_CASE("ag_map ti: a region's updates on two threads give the serial map bit 
   // it cannot lower u[x] (march.h upwind_time); it must have settled some, measured (f1 / f2)
   // cylinder 2313 / 10648, torus 10959 / 7991, bumpy plane 20180 / 16278. A key of the front
   // vertex alone (a mutation) fails the comparison.
+  // And with SolverTuning::stall_seconds 0, so that every parallel region counts as stalled and
+  // the next 256 acceptances take the serial path (serial_after_stall): the same maps and counts,
+  // and at most one parallel region per 257 acceptances. A fallback that skipped the serial
+  // evaluation, or one that ignored serial_until (mutations), fails.
   const Surface cyl = cylinder(64, 32), ring = torus(128, 32, 1.0, 0.4),
                 bumpy = bumpy_plane(6000, 5);
   for (const Surface* s : {&cyl, &ring, &bumpy}) {
@@ -331,12 +335,14 @@ TEST_CASE("ag_map ti: a region's updates on two threads give the serial map bit 
     const SpeedField f1 = curvature_speed(*s, k), f2 = curvature_variation_speed(*s, k);
     long long parallel = 0;
     for (const SpeedField* f : {&f1, &f2}) {
-      SolverOptions on, off, priced;
+      SolverOptions on, off, priced, stalling;
       on.detail.parallel_updates = true;
+      stalling.detail.parallel_updates = true;
+      stalling.detail.stall_seconds = 0;
       off.detail.parallel_updates = false;
       priced.detail.parallel_updates = false;
       priced.detail.skip_repeated_charges = false;
-      AGMap one, two, serial, every;
+      AGMap one, two, serial, every, halting;
       {
         tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 1);
         one = ag_map(*s, *f, {0}, on);
@@ -346,6 +352,7 @@ TEST_CASE("ag_map ti: a region's updates on two threads give the serial map bit 
         two = ag_map(*s, *f, {0}, on);
         serial = ag_map(*s, *f, {0}, off);
         every = ag_map(*s, *f, {0}, priced);
+        halting = ag_map(*s, *f, {0}, stalling);
       }
       parallel += two.stats.parallel_regions;
       CHECK(one.stats.parallel_regions == 0);
@@ -353,7 +360,11 @@ TEST_CASE("ag_map ti: a region's updates on two threads give the serial map bit 
       CHECK(every.stats.repeated_charges == 0);
       CHECK(serial.stats.repeated_charges > 0);
       CHECK(two.stats.repeated_charges == serial.stats.repeated_charges);
-      for (const AGMap* m : {&one, &serial, &every}) {
+      CHECK(two.stats.stalled_regions <= two.stats.parallel_regions);
+      CHECK(halting.stats.stalled_regions == halting.stats.parallel_regions);
+      CHECK(halting.stats.parallel_regions <= s->V.rows() / 257 + 1);
+      if (two.stats.parallel_regions > 0) CHECK(halting.stats.parallel_regions > 0);
+      for (const AGMap* m : {&one, &serial, &every, &halting}) {
         REQUIRE(two.distance == m->distance);
         REQUIRE(two.source_label == m->source_label);
         CHECK(two.direction == m->direction);

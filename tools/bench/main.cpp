@@ -816,6 +816,8 @@ int main(int argc, char** argv) {
   curv_args.solver.detail.parallel_updates = false;
   curv_cmd->add_flag("--parallel-updates", curv_args.solver.detail.parallel_updates,
                      "the region's eq. (5) updates on every thread, as bakes do (ti.cpp)");
+  curv_cmd->add_flag("!--no-serial-after-stall", curv_args.solver.detail.serial_after_stall,
+                     "with --parallel-updates: keep them parallel after a join waited on a worker");
   curv_cmd->add_flag("!--no-ball-walk", curv_args.solver.detail.ball_walk,
                      "the near front's walk over whole rows, not from a grid of its ball (ti.cpp)");
   bool curv_scan = false;

@@ -110,6 +110,13 @@ struct SolverTuning {
   // last 8 bit for bit is settled without being priced again: it cannot lower u[x] (march.h
   // upwind_time says why), so the maps are the same either way (false: every charge priced).
   bool skip_repeated_charges = true;
+  // With parallel_updates: after a region whose join waited more than stall_seconds on a
+  // worker (one that lost its core mid-chunk: the machine is busy), the next 256 acceptances'
+  // regions run on the calling thread alone (ti.cpp evaluate_region); the maps are the same
+  // either way (false: every large region in parallel). A chunk takes tens of microseconds, a
+  // descheduled worker a time slice; tests set 0 to take the serial path after every region.
+  bool serial_after_stall = true;
+  double stall_seconds = 1e-3;
 };
 
 // What a caller chooses: the solver, its neighbourhoods, the front chords, the near front and the
@@ -171,6 +178,8 @@ struct SolveStats {
                                    // (SolverTuning::ball_walk reads fewer)
   long long parallel_regions = 0;  // ti: acceptances whose region's updates ran on several
                                    // threads (SolverTuning::parallel_updates)
+  long long stalled_regions = 0;   // ti: of those, the ones whose join waited on a worker
+                                   // (SolverTuning::serial_after_stall, stall_seconds)
   long long repeated_charges = 0;  // ti: upwind charges settled as repeats
                                    // (SolverTuning::skip_repeated_charges)
 };

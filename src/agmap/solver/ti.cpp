@@ -8,8 +8,11 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <atomic>
+#include <chrono>
 #include <cmath>
 #include <limits>
+#include <thread>
 #include <vector>
 
 #include "agmap/solver/march.h"
@@ -264,6 +267,11 @@ struct TiMarch : March {
   };
   std::vector<Outcome> outcomes;  // evaluate_region's, one per region member
   long long parallel_regions = 0;
+  // evaluate_region after a stall (SolverTuning::serial_after_stall): acceptances before which
+  // regions are evaluated serially, and the regions whose join waited on a worker.
+  bool serial_after_stall = true;
+  std::chrono::steady_clock::duration stall{std::chrono::milliseconds(1)};  // stall_seconds
+  long long serial_until = 0, stalled_regions = 0;
   bool short_segments = true;  // SolverOptions::short_segments
   double chord_min_cos = -1;   // cos of FrontChordOptions::max_normal_angle (-1: any v)
   double candidate_reach =
@@ -960,10 +968,12 @@ struct TiMarch : March {
   // half. With a core free the march's wall still fell to 0.64-0.78x on the big meshes; 64
   // members paid best of 64, 128 and 256.
   static constexpr size_t kParallelRegion = 64, kParallelGrain = 16;
+  static constexpr long long kSerialAfterStall = 256;
   template <class Evaluate, class WithChords, class Lowered>
   bool evaluate_region(const Evaluate& evaluate, const WithChords& with_chords,
                        const Lowered& lowered) {
     if (!parallel_region || region.size() < kParallelRegion || path_rows ||
+        accepted < serial_until ||
         tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism) < 2)
       return false;
     // upwind_time reads each member's own row, stored here, not from several threads.
@@ -971,6 +981,10 @@ struct TiMarch : March {
       for (int v : region) own_row(v);
     outcomes.resize(region.size());
     ++parallel_regions;
+    using Clock = std::chrono::steady_clock;
+    const Clock::time_point start = Clock::now();
+    const std::thread::id caller = std::this_thread::get_id();
+    std::atomic<Clock::rep> caller_done{start.time_since_epoch().count()};
     tbb::parallel_for(tbb::blocked_range<size_t>(0, region.size(), kParallelGrain),
                       [&](const tbb::blocked_range<size_t>& range) {
                         Tally& tally = tallies.local();
@@ -979,7 +993,19 @@ struct TiMarch : March {
                           outcomes[i].before = u[v];
                           outcomes[i].better = evaluate(v, with_chords(v), tally);
                         }
+                        if (std::this_thread::get_id() == caller)
+                          caller_done = Clock::now().time_since_epoch().count();
                       });
+    // A join that waited far longer than a chunk takes after this thread's last chunk waited on
+    // a worker that lost its core mid-chunk; while the machine is that busy there is no core to
+    // gain and every region risks such a wait, so the next regions run on this thread alone. The
+    // map is the same either way (above), only the time differs.
+    const Clock::duration waited =
+        Clock::now() - Clock::time_point(Clock::duration(caller_done.load()));
+    if (waited > stall) {
+      ++stalled_regions;
+      if (serial_after_stall) serial_until = accepted + kSerialAfterStall;
+    }
     for (size_t i = 0; i < region.size(); ++i)
       if (outcomes[i].better) lowered(region[i], outcomes[i].before);
     return true;
@@ -1072,6 +1098,9 @@ void march_ti(const Surface& surface, const SpeedField& field, const Neighbourho
     local_bounds(field, nb, gamma, m.nf_gamma, m.nf_walk);
   m.ball_walk = options.detail.ball_walk;
   m.parallel_region = options.detail.parallel_updates;
+  m.serial_after_stall = options.detail.serial_after_stall;
+  m.stall = std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+      std::chrono::duration<double>(std::max(0.0, options.detail.stall_seconds)));
   m.watch_progress(options.progress);
   m.run(sources);
   for (const TiMarch::Tally& t : m.tallies) {
@@ -1100,6 +1129,7 @@ void march_ti(const Surface& surface, const SpeedField& field, const Neighbourho
   out.stats.rejected_updates = m.rejected;
   out.stats.walk_row_entries = m.walk_row_entries;
   out.stats.parallel_regions = m.parallel_regions;
+  out.stats.stalled_regions = m.stalled_regions;
 }
 
 }  // namespace agmap::detail
