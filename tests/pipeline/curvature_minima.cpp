@@ -88,12 +88,14 @@ TEST_CASE(
   // Issue 14's target is euclidean 2 + 2. Measured by default (eq. (5) with the upwind charge,
   // march.h upwind_time: the strip of x's row along the path, session 8) f1 8 and f2 4 (session
   // 7's one upwind node: 6 and 5; session 9's hops along the whole path: 8 and 5; session 10's
-  // skipped folded segments, march.h improve_from: 6 and 1); eq. (5) alone (the vertex normals'
+  // skipped folded segments, march.h improve_from: 6 and 1; session 11's node directions turned
+  // with the normal, march.h toward_in_frame: 3 and 1); eq. (5) alone (the vertex normals'
   // frames) f1 9 and f2 6 (14 and 6 on folded segments too; in the jet fit's frames 16 and 8);
-  // with the path quadrature f1 4 and f2 5 (7 and 7 on folded segments too). The bounds catch
-  // the default f1 or f2 rising 1 or 2 above its measured value, the charge's gain over eq. (5)
-  // alone gone, a return to the jet frames' f1, and the quadrature's maps rising by 2.
-  CHECK(m1 <= 7);
+  // with the path quadrature f1 4 and f2 6 (5 before session 11; 7 and 7 on folded segments
+  // too). The bounds catch the default f1 or f2 rising 1 or 2 above its measured value, the
+  // charge's gain over eq. (5) alone gone, a return to the jet frames' f1, and the quadrature's
+  // maps rising by 2.
+  CHECK(m1 <= 4);
   CHECK(m2 <= 3);
   CHECK(p1 >= 8);  // the charge is what removes them: off, the sinks are back
   CHECK(p1 <= 11);
@@ -146,7 +148,8 @@ TEST_CASE(
   INFO("default f1 minima " << m1 << ", f2 " << m2 << "; eq. (5) alone f1 " << p1 << "; euclidean "
                             << me);
   // Measured (session 8): default f1 3, f2 4; eq. (5) alone f1 9; euclidean 0 (session 9's hops
-  // along the whole path: f1 1, f2 6). Session 7's
+  // along the whole path: f1 1, f2 6; session 11's node directions turned with the normal: f1 1,
+  // f2 5). Session 7's
   // upwind node (half the path at one node interpolated from two row members, which on this
   // irregular sampling were often beside x, not upwind) had f1 16 and f2 45. Issue 14's bound is
   // euclidean + 0.1% of 10000 = euclidean + 10: f1 must meet it with room (a return to the node's

@@ -422,3 +422,78 @@ TEST_CASE("curvature_maps: f1 and f2 maps do not depend on which faces are wound
     CHECK(differ == 0);
   }
 }
+
+namespace {
+// f1 on a cylinder of radius R unrolled: k_a = cos^2(phi) / R for a direction at phi from the
+// circumference, f = exp(-B_absolute cos^2(phi) / R), the same at every point, so the map is a
+// norm of the unrolled displacement (s, z): the gauge of the convex hull of the Wulff shape
+// {f(a) a} (f1's slow circumference is reached faster by zigzags, 2.75 for 1 / f = 4), the
+// least over the displacement's three nearest wraps round the cylinder.
+struct CylinderF1 {
+  static constexpr int kAngles = 720;  // the support function's resolution: error below 1e-4
+  std::vector<double> cx, cy, support;
+  explicit CylinderF1(double b_over_r) {
+    for (int i = 0; i < kAngles; ++i) {
+      const double t = 2 * 3.14159265358979323846 * i / kAngles;
+      cx.push_back(std::cos(t)), cy.push_back(std::sin(t));
+    }
+    for (int i = 0; i < kAngles; ++i) {
+      double h = 0;
+      for (int j = 0; j < kAngles; ++j)
+        h = std::max(h, std::exp(-b_over_r * cx[j] * cx[j]) * (cx[j] * cx[i] + cy[j] * cy[i]));
+      support.push_back(h);
+    }
+  }
+  double gauge(double s, double z) const {
+    double best = 0;
+    for (int i = 0; i < kAngles; ++i) best = std::max(best, (cx[i] * s + cy[i] * z) / support[i]);
+    return best;
+  }
+};
+}  // namespace
+
+TEST_CASE(
+    "curvature_maps: f1 on a cylinder is the closed form's norm of the unrolled displacement, and "
+    "the "
+    "upwind charge turns its direction with the normal") {
+  const double R = 1, L = 4;
+  const int segments = 80, rows = 50;  // spacing 0.079 round, 0.08 along
+  const Surface s = cylinder(segments, rows, R, L);
+  const SpeedField f1 = curvature_speed(s, curvature(s));  // the default: gamma 4
+  REQUIRE(f1.anisotropy() == Approx(4).epsilon(1e-3));
+  const CylinderF1 exact(f1.B_absolute / R);
+  REQUIRE(exact.gauge(1, 0) == Approx(2.745).epsilon(1e-3));  // zigzags: below 1 / f = 4
+  const int source = (rows / 2) * segments;                   // mid-height, angle 0
+  SolverOptions projected;
+  projected.detail.transport_directions = false;
+  const AGMap m = ag_map(s, f1, {source}), p = ag_map(s, f1, {source}, projected);
+  double mean = 0, signed_mean = 0, worst = 0, mean_projected = 0;
+  int count = 0;
+  for (int v = 0; v < s.V.rows(); ++v) {
+    const double dz = s.V(v, 2) - s.V(source, 2);
+    const double th = std::atan2(s.V(v, 1), s.V(v, 0));  // the source is at angle 0
+    if (std::abs(dz) > L / 4 || std::hypot(R * th, dz) < 0.25) continue;  // rims: fit; source
+    double u = 1e300;
+    for (int wrap = -1; wrap <= 1; ++wrap)
+      u = std::min(u, exact.gauge(R * (th + 2 * 3.14159265358979323846 * wrap), dz));
+    REQUIRE(std::isfinite(m.distance[v]));
+    const double e = (m.distance[v] - u) / u;
+    mean += std::abs(e), signed_mean += e, worst = std::max(worst, std::abs(e));
+    mean_projected += std::abs(p.distance[v] - u) / u;
+    ++count;
+  }
+  mean /= count, signed_mean /= count, mean_projected /= count;
+  INFO(count << " vertices: mean relative error " << mean << " (signed " << signed_mean
+             << "), worst " << worst << "; with the directions projected " << mean_projected);
+  REQUIRE(count > 1000);
+  // Measured (main 12dae91 + transport_directions): mean 0.88% (signed -0.88%: below the closed
+  // form everywhere), worst 1.15%; with the directions projected to each node's plane 2.01%
+  // (on 120 x 76 at the bench's spacing 1.84% against 0.83%, the latter plain eq. (5)'s own error:
+  // the rest is the tangent-plane chart's, tools/bench/README.md "Directions carried to the
+  // nodes"). Bounds about 1.3x the measured error, and the rotation must keep at least most of
+  // its gain.
+  CHECK(mean < 0.0115);
+  CHECK(worst < 0.015);
+  CHECK(mean_projected > 0.016);
+  CHECK(mean < 0.6 * mean_projected);
+}

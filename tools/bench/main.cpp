@@ -807,6 +807,9 @@ int main(int argc, char** argv) {
                      "eq. (5) with 1/f at x alone, not the upwind charge along x's row (march.h)");
   curv_cmd->add_flag("!--no-upwind-hops", curv_args.solver.detail.upwind_hops,
                      "the upwind charge from x's row alone, not hops along the path (march.h)");
+  curv_cmd->add_flag("!--no-transport-directions", curv_args.solver.detail.transport_directions,
+                     "the upwind charge's node speeds toward the direction projected to each "
+                     "node's plane, not turned with the normal (march.h)");
   curv_cmd->add_flag("!--no-skip-folded", curv_args.solver.detail.skip_folded_segments,
                      "eq. (5) also on segments beyond a fold of x's tangent plane (march.h)");
   curv_cmd->add_flag("!--no-skip-repeated-charges", curv_args.solver.detail.skip_repeated_charges,

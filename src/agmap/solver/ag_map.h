@@ -90,6 +90,12 @@ struct SolverTuning {
   // along the path (hops), where a long update's middle was unpriced (false: x's row only, as in
   // session 8; the hops cost CPU, tools/bench/README.md "Roughness").
   bool upwind_hops = true;
+  // With upwind_node or path_quadrature: a node's speed toward the update's direction (a tangent
+  // at x) reads that direction turned by the least rotation taking x's normal to the node's,
+  // not projected to the node's plane: the projection tilts it toward the bend's axis, f1's
+  // fast direction on a cylinder, and the charge came out low (march.h toward_in_frame says
+  // why; false: the projection, as before session 11).
+  bool transport_directions = true;
   // ti on meshes, every speed: eq. (5) skips a segment one of whose ends has a normal more than
   // 90 degrees from x's: x's tangent plane is no chart of the surface there (march.h improve_from
   // says why; false: every segment, as before session 10). On the curvature speeds first; on the

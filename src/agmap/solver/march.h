@@ -275,9 +275,9 @@ struct March {
     }
   }
   // speed_toward(q, a) from q's record: speed()'s own curvature functions on the same doubles.
-  double record_speed_toward(const NodeRecord& r, const double a[3]) const {
+  double record_speed_toward(const NodeRecord& r, const double a[3], const double* nx) const {
     double a1, a2;
-    in_frame(r.e1, r.e2, a, a1, a2);
+    toward_in_frame(r.e1, r.e2, r.n, nx, a, a1, a2);
     if (field->metric == Metric::curvature_variation)
       return curvature_variation_speed_of(field->B_absolute, r.w[0], r.w[1], r.w[2], r.w[3], a1,
                                           a2);
@@ -343,6 +343,7 @@ struct March {
     if (!(bound < u[x])) return bound;
     double a[3];
     for (int c = 0; c < 3; ++c) a[c] = r.a1 * e1[3 * x + c] + r.a2 * e2[3 * x + c];
+    const double* nx = field->normal.data() + 3 * size_t(x);
     // The strip's nodes (distance along the path, 1 / f there), sorted by distance. Rows hold the
     // nearest first, so the scan stops at the first member farther than tau (none beyond can lie
     // on the path); the row's reach is then the path's whole length.
@@ -380,7 +381,7 @@ struct March {
         if (!(settled < u[x])) return false;
       }
       for (int i = 0; i < nodes; ++i) {
-        const double g = 1 / record_speed_toward(node_records[size_t(node_id[i])], a);
+        const double g = 1 / record_speed_toward(node_records[size_t(node_id[i])], a, nx);
         time += (along[i] - s0) * 0.5 * (g0 + g);
         s0 = along[i], g0 = g, last = node_id[i];
         settled = interp + time + (tau - s0) / field->f_max;
@@ -440,7 +441,7 @@ struct March {
     // slow front into a fast region (24% low).
     if (reach > s0) time += (reach - s0) * g0, s0 = reach;
     if (tau > s0) {
-      const double g_front = 1 / (r.t * speed_toward(j, a) + (1 - r.t) * speed_toward(k, a));
+      const double g_front = 1 / (r.t * speed_toward(j, a, x) + (1 - r.t) * speed_toward(k, a, x));
       time += (tau - s0) * std::max(g0, g_front);
     }
     return interp + time;
@@ -453,13 +454,35 @@ struct March {
   static constexpr int kMaxHops = 16;
   static constexpr double kMinHop = 0.5;
 
-  // f(w, a) for a unit direction given in 3-D (a tangent at another vertex): a projected to w's
-  // tangent plane and normalised.
-  double speed_toward(int w, const double a[3]) const {
+  // f(w, a) for a unit direction a tangent at vertex x, read in w's frame (toward_in_frame).
+  double speed_toward(int w, const double a[3], int x) const {
     double a1, a2;
-    in_frame(e1 + 3 * size_t(w), e2 + 3 * size_t(w), a, a1, a2);
+    const double* N = field->normal.data();
+    toward_in_frame(e1 + 3 * size_t(w), e2 + 3 * size_t(w), N + 3 * size_t(w), N + 3 * size_t(x), a,
+                    a1, a2);
     return speed(*field, w, a1, a2);
   }
+  // SolverTuning::transport_directions: the direction a, a unit tangent at x (normal nx), as a
+  // unit direction (a1, a2) in the frame (e1w, e2w) of a vertex w with normal nw: a turned by
+  // the least rotation taking nx to nw, R a = a - (a . nw) / (1 + nx . nw) (nx + nw), which is
+  // tangent to w and of unit length (exact for a perpendicular to nx); without it (or with the
+  // normals opposed), a projected to w's plane and renormalised. The projection shortens a's
+  // component across the bend between x and w by the cosine of the normals' angle and keeps the
+  // component along it, so it tilts a toward the bend's axis: on a cylinder that is f1's fast
+  // direction (zero normal curvature), and every node of the upwind charge read a speed a little
+  // too fast. Measured on a cylinder against the closed form (f1, gamma 4, 20 degrees): the map
+  // was 1.84% low, 0.83% with the rotation, which is plain eq. (5)'s own error there (the rest
+  // is the tangent-plane chart's, tools/bench/README.md "Directions carried to the nodes").
+  void toward_in_frame(const double* e1w, const double* e2w, const double* nw, const double* nx,
+                       const double a[3], double& a1, double& a2) const {
+    const double c = nx[0] * nw[0] + nx[1] * nw[1] + nx[2] * nw[2];
+    if (!transport_directions || !(c > -0.999)) return in_frame(e1w, e2w, a, a1, a2);
+    const double k = (a[0] * nw[0] + a[1] * nw[1] + a[2] * nw[2]) / (1 + c);
+    const double b[3] = {a[0] - k * (nx[0] + nw[0]), a[1] - k * (nx[1] + nw[1]),
+                         a[2] - k * (nx[2] + nw[2])};
+    in_frame(e1w, e2w, b, a1, a2);
+  }
+  bool transport_directions = false;  // SolverTuning::transport_directions (march_ti sets it)
   // The unit direction (a1, a2) of a's projection to the tangent plane of the frame (e1, e2);
   // (1, 0) when a is normal to it.
   static void in_frame(const double* e1w, const double* e2w, const double a[3], double& a1,
@@ -536,10 +559,10 @@ struct March {
       }
     }
     const double fx = speed(*field, x, r.a1, r.a2);
-    const double fp = r.t * speed_toward(j, a) + (1 - r.t) * speed_toward(k, a);
+    const double fp = r.t * speed_toward(j, a, x) + (1 - r.t) * speed_toward(k, a, x);
     double sum = 0.5 / fx + 0.5 / fp, weight = 1;
     for (int i = 0; i < kPathNodes; ++i)
-      if (ns.best[i] >= 0) sum += 1 / speed_toward(ns.best[i], a), weight += 1;
+      if (ns.best[i] >= 0) sum += 1 / speed_toward(ns.best[i], a, x), weight += 1;
     return interp + tau * sum / weight;
   }
 

@@ -1086,6 +1086,7 @@ void march_ti(const Surface& surface, const SpeedField& field, const Neighbourho
     else if (options.detail.upwind_node)
       m.upwind_rows = &nb;
     m.upwind_hops = options.detail.upwind_hops;
+    m.transport_directions = options.detail.transport_directions;
   }
   // Every speed on a mesh: the fold breaks x's tangent-plane chart whatever the speed (march.h
   // improve_from). The euclidean maps came nearer exact geodesics with it too
