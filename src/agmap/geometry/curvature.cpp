@@ -380,29 +380,47 @@ Fit fit_jet(const std::vector<Point>& all, int count, const CurvatureOptions& op
   return Fit{};
 }
 
-// reach * |k| predicted from the face normals, for the samples `ids` (ids[0] the centre): the
-// samples' largest distance to the centre times the median, over the samples beyond half that
-// reach, of the angle between their face normal and the centre's divided by their distance (the
-// normal turns by |k| per unit length along a principal direction; the median of the turning
-// over all directions is at most the largest curvature, so this errs on the side of the full
-// fit). Orientation-blind (|cos|), so inconsistent faces do not fake a fold.
-double reach_times_curvature(const Surface& s, const std::vector<Eigen::Vector3d>& reference,
-                             const std::vector<int>& ids, std::vector<double>& scratch) {
+// Whether reach * |k| predicted from the face normals exceeds max_reach, for the samples `ids`
+// (ids[0] the centre): the samples' largest distance to the centre times the median, over the
+// samples beyond half that reach, of the angle between their face normal and the centre's divided
+// by their distance (the normal turns by |k| per unit length along a principal direction; the
+// median of the turning over all directions is at most the largest curvature, so this errs on
+// the side of the full fit). Orientation-blind (|cos|).
+//
+// The median exceeds the bound exactly when at least half of the values (the upper half's
+// count) do, reach * x being monotone in x, so each sample is only classified against the
+// bound; acos (4.7% of a fit's samples on spot) runs only when bounds on the angle cannot tell:
+// with y = sin(angle / 2) = sqrt((1 - c) / 2) (1 - c exact for c >= 1/2), the angle 2 asin(y)
+// lies within 2 (y + y^3 / 6) and 2 (y + y^3 / 6 + y^5 / 10) for y <= 1/2 (asin's series has
+// positive terms, those after y^3 / 6 at most 3 y^5 / 40 / (1 - y^2)). The answer is the one the
+// sorted median of the acos values gives, bit for bit (the margins of 1e-13 dwarf the few
+// roundings on either side).
+bool reach_exceeds(const Surface& s, const std::vector<Eigen::Vector3d>& reference,
+                   const std::vector<int>& ids, double max_reach) {
   const Eigen::Vector3d p0 = s.V.row(ids[0]);
   const double n0 = reference[ids[0]].norm();
-  if (n0 == 0) return 0;
+  if (n0 == 0) return 0 > max_reach;
   double reach = 0;
   for (int id : ids) reach = std::max(reach, (s.V.row(id).transpose() - p0).norm());
-  scratch.clear();
+  int total = 0, above = 0;
   for (size_t i = 1; i < ids.size(); ++i) {
     const double d = (s.V.row(ids[i]).transpose() - p0).norm(), ni = reference[ids[i]].norm();
     if (d < 0.5 * reach || ni == 0) continue;
     const double c = std::min(1.0, std::abs(reference[ids[0]].dot(reference[ids[i]])) / (n0 * ni));
-    scratch.push_back(std::acos(c) / d);
+    ++total;
+    if (c >= 0.5) {
+      const double y = std::sqrt((1 - c) / 2), y3 = y * y * y;
+      const double low = 2 * (y + y3 / 6), high = 2 * (y + y3 / 6 + y3 * y * y / 10);
+      if (reach * (low / d) * (1 - 1e-13) > max_reach) {
+        ++above;
+        continue;
+      }
+      if (reach * (high / d) * (1 + 1e-13) < max_reach) continue;
+    }
+    above += reach * (std::acos(c) / d) > max_reach;
   }
-  if (scratch.empty()) return 0;
-  std::nth_element(scratch.begin(), scratch.begin() + scratch.size() / 2, scratch.end());
-  return reach * scratch[scratch.size() / 2];
+  if (total == 0) return 0 > max_reach;
+  return above >= total - total / 2;
 }
 
 // Face f's normal, |result| = 2 * area, in the winding of its corners rotated to start at the
@@ -613,7 +631,6 @@ Curvature fit_curvature(const Surface& surface, const Adjacency& adjacency,
   std::vector<int> samples(nv, 0);
   tbb::parallel_for(tbb::blocked_range<int>(0, nv, 64), [&](const tbb::blocked_range<int>& r) {
     std::vector<Point> pts;
-    std::vector<double> scratch;
     std::vector<int> ids;
     for (int v = r.begin(); v < r.end(); ++v) {
       if (adjacency.count(v) == 0) continue;  // no face: nothing to fit
@@ -627,8 +644,8 @@ Curvature fit_curvature(const Surface& surface, const Adjacency& adjacency,
       // predicts that before any fit, which saves fitting twice; where it does not predict it,
       // the fitted curvature still decides afterwards.
       int used = static_cast<int>(pts.size());
-      const bool predicted = used > wanted && reach_times_curvature(surface, reference, ids,
-                                                                    scratch) > options.max_reach;
+      const bool predicted =
+          used > wanted && reach_exceeds(surface, reference, ids, options.max_reach);
       if (predicted) used = wanted;
       fits[v] = fit_jet(pts, used, options);
       if (predicted && fits[v].degree < options.jet_degree) {
