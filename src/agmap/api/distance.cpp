@@ -156,9 +156,9 @@ DistanceSolver::DistanceSolver(const Eigen::MatrixXd& V, const Eigen::MatrixXi& 
       const NeighbourhoodOptions row_options = solver_row_options(s.solver);
       std::vector<signed char> reversed;
       const RowMatrixX3d normals = vertex_normals(surface, &reversed);
-      FitAndRows fit = fit_with_rows(surface, normals, copt,
-                                     s.solver.kind == SolverKind::ti ? &row_options : nullptr,
-                                     &reversed);
+      FitAndRows fit =
+          fit_with_rows(surface, normals, copt,
+                        s.solver.kind == SolverKind::ti ? &row_options : nullptr, &reversed);
       rows = std::move(fit.solver_rows);
       m.speed =
           s.metric == Metric::curvature
