@@ -11,6 +11,7 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
+#include <Eigen/Cholesky>
 #include <Eigen/Geometry>
 #include <Eigen/QR>
 #include <Eigen/SVD>
@@ -114,6 +115,27 @@ class Qr_svd_traits {
     const Eigen::Map<Eigen::MatrixXd>& m = M.eigen();
     const Eigen::Index cols = m.cols();
     Eigen::Map<Eigen::VectorXd>& b = B.eigen();
+    // Normal equations first: G = M^T M by a rank update and its Cholesky factor U (U^T U = G),
+    // which is R up to the signs of its rows, so |U|_F |U^-1|_F is the same condition number.
+    // Their solution's relative error grows as cond^2 eps, about 1e-8 at the cut (1e4), where the
+    // jet's own error on a mesh is 1e-4 to 1e-2 (sphere, cylinder and tori: the same errors to 10
+    // digits as the QR's); above the cut (under 1% of fits on the bench meshes) or when G is not
+    // numerically positive definite, the Householder QR below. A quarter of the fit's time (the
+    // QR and Q^T b were half of it).
+    if (cols <= 15) {
+      Small G = Small::Zero(cols, cols);
+      G.selfadjointView<Eigen::Upper>().rankUpdate(m.transpose());
+      const Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 15, 1> t = m.transpose() * b;
+      const Eigen::LLT<Small, Eigen::Upper> llt(G);
+      if (llt.info() == Eigen::Success) {
+        const Small U = llt.matrixU();
+        const double condition = U.norm() * inverse_norm(U);
+        if (condition <= kNormalEquationsCondition) {
+          b.head(cols) = llt.solve(t);
+          return condition;
+        }
+      }
+    }
     // The factorisation's own arrays are the thread's too: compute() reuses them when the
     // matrix has the size of the last one (most fits have the same sample count).
     thread_local Eigen::HouseholderQR<Eigen::MatrixXd> qr;
@@ -136,6 +158,8 @@ class Qr_svd_traits {
   }
 
  private:
+  static constexpr double kNormalEquationsCondition = 1e4;
+
   // |R^-1|_F for an upper triangular R with a non-zero diagonal: R^-1 = X is upper triangular,
   // found row by row from the bottom, X(i, j) = (delta_ij - sum_k R(i, k) X(k, j)) / R(i, i), the
   // entries of a row independent of each other. Eigen's triangular solve against an identity went
