@@ -50,6 +50,8 @@ TEST_CASE("reversed_faces: exactly the faces wound against their closed componen
     expected[f] = 1;
   }
   REQUIRE(reversed_faces(mixed) == expected);
+  // And the normals are the consistent sphere's bit for bit (winding_free_normal).
+  REQUIRE(vertex_normals(mixed) == vertex_normals(s));
   // All of them: the signed volume turns the whole sphere round.
   Surface inverted = s;
   for (int f = 0; f < s.F.rows(); ++f) std::swap(inverted.F(f, 1), inverted.F(f, 2));

@@ -397,30 +397,31 @@ TEST_CASE(
 TEST_CASE("curvature_maps: f1 and f2 maps do not depend on which faces are wound the other way") {
   // Measured before reversed_faces (geometry/curvature.cpp): with 30% of spot's faces reversed
   // the fit's face-normal sums cancelled in part, 155 vertices fitted other samples, and the
-  // f1 map moved 0.155% MRE (2.1% at worst), f2 0.035% (1.2%). The fit, the vertex normals and
-  // so both maps are now bit-identical for faces reversed as (a, c, b). Reversed as (c, b, a),
-  // the fit is still identical (tests/geometry/curvature.cpp) but vertex_normals' face normals,
-  // taken from the first corner, differ in the last bit, which moves these maps (and the
-  // euclidean one) by the TI maps' rounding-level noise.
+  // f1 map moved 0.155% MRE (2.1% at worst), f2 0.035% (1.2%). Reversed as (c, b, a), the fit
+  // was identical but vertex_normals' face normals, from the first corner, differed in the last
+  // bit and moved the f1 map 0.048% (2.1%): both sum winding_free_normal now. The fit, the
+  // vertex normals and so both maps are bit-identical, however the faces are reversed.
   const Surface s = test::read_obj_positions(test::shared_data("meshes/spot/spot.obj"));
-  Surface flipped = s;
-  unsigned state = 12345;
-  for (int f = 0; f < s.F.rows(); ++f) {
-    state = state * 1664525u + 1013904223u;
-    if ((state >> 16) % 10 < 3) std::swap(flipped.F(f, 1), flipped.F(f, 2));
-  }
-  const Curvature k = curvature(s), kf = curvature(flipped);
+  const Curvature k = curvature(s);
   const int source = s.F.minCoeff();
-  for (const bool f2 : {false, true}) {
-    INFO((f2 ? "f2" : "f1"));
-    const SpeedField speed = f2 ? curvature_variation_speed(s, k) : curvature_speed(s, k),
-                     speed_flipped =
-                         f2 ? curvature_variation_speed(flipped, kf) : curvature_speed(flipped, kf);
-    const AGMap m = ag_map(s, speed, {source}), mf = ag_map(flipped, speed_flipped, {source});
-    int differ = 0;
-    for (size_t v = 0; v < m.distance.size(); ++v) differ += m.distance[v] != mf.distance[v];
-    CHECK(differ == 0);
-  }
+  for (const int style : {0, 1})
+    for (const bool f2 : {false, true}) {
+      INFO((style ? "(c, b, a) " : "(a, c, b) ") << (f2 ? "f2" : "f1"));
+      Surface flipped = s;
+      unsigned state = 12345;
+      for (int f = 0; f < s.F.rows(); ++f) {
+        state = state * 1664525u + 1013904223u;
+        if ((state >> 16) % 10 < 3) std::swap(flipped.F(f, style ? 0 : 1), flipped.F(f, 2));
+      }
+      const Curvature kf = curvature(flipped);
+      const SpeedField speed = f2 ? curvature_variation_speed(s, k) : curvature_speed(s, k),
+                       speed_flipped = f2 ? curvature_variation_speed(flipped, kf)
+                                          : curvature_speed(flipped, kf);
+      const AGMap m = ag_map(s, speed, {source}), mf = ag_map(flipped, speed_flipped, {source});
+      int differ = 0;
+      for (size_t v = 0; v < m.distance.size(); ++v) differ += m.distance[v] != mf.distance[v];
+      CHECK(differ == 0);
+    }
 }
 
 namespace {

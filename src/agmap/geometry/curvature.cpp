@@ -447,18 +447,6 @@ bool reach_exceeds(const Surface& s, const std::vector<Eigen::Vector3d>& referen
   return above >= total - total / 2;
 }
 
-// Face f's normal, |result| = 2 * area, in the winding of its corners rotated to start at the
-// smallest vertex index: the same numbers, negated exactly, for the face wound the other way (as
-// (a, c, b) or (c, b, a)), which the corner the input happens to start from would not give.
-Eigen::Vector3d winding_free_normal(const Surface& s, int f) {
-  int c0 = 0;
-  for (int c = 1; c < 3; ++c)
-    if (s.F(f, c) < s.F(f, c0)) c0 = c;
-  const Eigen::Vector3d p0 = s.V.row(s.F(f, c0)), p1 = s.V.row(s.F(f, (c0 + 1) % 3)),
-                        p2 = s.V.row(s.F(f, (c0 + 2) % 3));
-  return (p1 - p0).cross(p2 - p0);
-}
-
 // Any unit vector orthogonal to the unit vector n.
 Eigen::Vector3d orthogonal(const Eigen::Vector3d& n) {
   const Eigen::Vector3d axis =

@@ -28,6 +28,16 @@ Eigen::Vector3d face_normal(const Surface& surface, int f) {
 
 }  // namespace
 
+Eigen::Vector3d winding_free_normal(const Surface& surface, int f) {
+  int c0 = 0;
+  for (int c = 1; c < 3; ++c)
+    if (surface.F(f, c) < surface.F(f, c0)) c0 = c;
+  const Eigen::Vector3d p0 = surface.V.row(surface.F(f, c0)),
+                        p1 = surface.V.row(surface.F(f, (c0 + 1) % 3)),
+                        p2 = surface.V.row(surface.F(f, (c0 + 2) % 3));
+  return (p1 - p0).cross(p2 - p0);
+}
+
 std::vector<signed char> reversed_faces(const Surface& surface) {
   const int nv = static_cast<int>(surface.V.rows());
   const int nf = static_cast<int>(surface.F.rows());
@@ -131,7 +141,10 @@ RowMatrixX3d vertex_normals(const Surface& surface, std::vector<signed char>* re
   flip = reversed_faces(surface);
   RowMatrixX3d N = RowMatrixX3d::Zero(nv, 3);
   for (int f = 0; f < nf; ++f) {
-    Eigen::Vector3d n = face_normal(surface, f);
+    // From the smallest-index corner, not the first: a face the input winds the other way then
+    // gives this normal negated exactly (face_normal's would differ in the last bits, and the
+    // maps with them; measured on spot with 30% of its faces reversed as (c, b, a)).
+    Eigen::Vector3d n = winding_free_normal(surface, f);
     const double len = n.norm();
     if (!(len > 0)) continue;
     if (flip[f]) n = -n;

@@ -18,6 +18,12 @@ namespace agmap {
 // Throws agmap::Error if F indexes outside V.
 RowMatrixX3d vertex_normals(const Surface& surface, std::vector<signed char>* reversed = nullptr);
 
+// Face f's normal, |result| = 2 * area, from its corners rotated to start at the smallest vertex
+// index: the same numbers, negated exactly, for the face wound the other way, (a, c, b) or
+// (c, b, a). vertex_normals and the curvature fit (geometry/curvature.cpp) sum these, so that
+// which faces an input winds the other way changes no bit of either.
+Eigen::Vector3d winding_free_normal(const Surface& surface, int f);
+
 // The face orientation vertex_normals uses: #F entries, 1 where face f is taken reversed (its
 // winding disagrees with its component's, or the whole component is turned round as above), else
 // 0. It depends on the input's winding only through an open component's majority by area.
