@@ -74,11 +74,21 @@ TEST_CASE(
   const Curvature k = curvature(s);
   const SpeedField f1 = curvature_speed(s, k), f2 = curvature_variation_speed(s, k);
   REQUIRE(f1.anisotropy() == Approx(4).epsilon(1e-6));
-  SolverOptions quadrature, plain;
+  // At session 10's near-front angle (20 degrees), where eq. (5) alone has the sinks the charge
+  // removes; at the default 10 degrees (since session 11) it has fewer, checked after.
+  SolverOptions wide, quadrature, plain;
+  wide.detail.near_front_normal_angle = 0.35;
+  quadrature = plain = wide;
   quadrature.path_quadrature = true;
   plain.detail.upwind_node = false;
-  const int m1 = spurious_minima(s, ag_map(s, f1, {0}).distance, 0);
-  const int m2 = spurious_minima(s, ag_map(s, f2, {0}).distance, 0);
+  const int m1 = spurious_minima(s, ag_map(s, f1, {0}, wide).distance, 0);
+  const int m2 = spurious_minima(s, ag_map(s, f2, {0}, wide).distance, 0);
+  const int d1 = spurious_minima(s, ag_map(s, f1, {0}).distance, 0);
+  const int d2 = spurious_minima(s, ag_map(s, f2, {0}).distance, 0);
+  // Measured at the default 10 degrees (session 11): f1 2, f2 1: issue 14's bound is met.
+  INFO("at the default angle f1 " << d1 << ", f2 " << d2);
+  CHECK(d1 <= 2);
+  CHECK(d2 <= 2);
   const int p1 = spurious_minima(s, ag_map(s, f1, {0}, plain).distance, 0);
   const int p2 = spurious_minima(s, ag_map(s, f2, {0}, plain).distance, 0);
   const int q1 = spurious_minima(s, ag_map(s, f1, {0}, quadrature).distance, 0);
@@ -139,10 +149,17 @@ TEST_CASE(
   const Curvature k = curvature(s);
   const SpeedField f1 = curvature_speed(s, k), f2 = curvature_variation_speed(s, k);
   REQUIRE(f1.anisotropy() == Approx(4).epsilon(1e-6));
-  SolverOptions plain;
+  // At session 10's near-front angle (20 degrees), where eq. (5) alone keeps its sinks; at the
+  // default 10 degrees (session 11) measured f1 4, f2 1 (bench curvature), checked after.
+  SolverOptions wide;
+  wide.detail.near_front_normal_angle = 0.35;
+  SolverOptions plain = wide;
   plain.detail.upwind_node = false;
-  const int m1 = spurious_minima(s, ag_map(s, f1, {source}).distance, source);
-  const int m2 = spurious_minima(s, ag_map(s, f2, {source}).distance, source);
+  const int m1 = spurious_minima(s, ag_map(s, f1, {source}, wide).distance, source);
+  const int m2 = spurious_minima(s, ag_map(s, f2, {source}, wide).distance, source);
+  const int d1 = spurious_minima(s, ag_map(s, f1, {source}).distance, source);
+  INFO("at the default angle f1 " << d1);
+  CHECK(d1 <= 6);
   const int p1 = spurious_minima(s, ag_map(s, f1, {source}, plain).distance, source);
   const int me = spurious_minima(s, ag_map(s, euclidean_speed(s), {source}).distance, source);
   INFO("default f1 minima " << m1 << ", f2 " << m2 << "; eq. (5) alone f1 " << p1 << "; euclidean "

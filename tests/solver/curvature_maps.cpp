@@ -487,14 +487,16 @@ TEST_CASE(
   INFO(count << " vertices: mean relative error " << mean << " (signed " << signed_mean
              << "), worst " << worst << "; with the directions projected " << mean_projected);
   REQUIRE(count > 1000);
-  // Measured (main 12dae91 + transport_directions): mean 0.88% (signed -0.88%: below the closed
-  // form everywhere), worst 1.15%; with the directions projected to each node's plane 2.01%
-  // (on 120 x 76 at the bench's spacing 1.84% against 0.83%, the latter plain eq. (5)'s own error:
-  // the rest is the tangent-plane chart's, tools/bench/README.md "Directions carried to the
-  // nodes"). Bounds about 1.3x the measured error, and the rotation must keep at least most of
+  // Measured at 20 degrees (main 12dae91 + transport_directions): mean 0.88% (signed -0.88%:
+  // below the closed form everywhere), worst 1.15%; with the directions projected to each node's
+  // plane 2.01% (on 120 x 76 at the bench's spacing 1.84% against 0.83%, the latter plain eq. (5)'s
+  // own error: the rest is the tangent-plane chart's, tools/bench/README.md "Directions carried to
+  // the nodes"). Bounds about 1.3x the measured error, and the rotation must keep at least most of
   // its gain.
-  CHECK(mean < 0.0115);
-  CHECK(worst < 0.015);
-  CHECK(mean_projected > 0.016);
+  // At the default 10-degree near front (session 11): 0.37% (worst 0.45%) against 0.90%
+  // projected.
+  CHECK(mean < 0.005);
+  CHECK(worst < 0.006);
+  CHECK(mean_projected > 0.007);
   CHECK(mean < 0.6 * mean_projected);
 }

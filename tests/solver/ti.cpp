@@ -336,6 +336,10 @@ TEST_CASE("ag_map ti: a region's updates on two threads give the serial map bit 
     long long parallel = 0;
     for (const SpeedField* f : {&f1, &f2}) {
       SolverOptions on, off, priced, stalling;
+      // At session 10's 20-degree near front: at the default 10 degrees these surfaces' regions
+      // stay below the parallel size.
+      for (SolverOptions* o : {&on, &off, &priced, &stalling})
+        o->detail.near_front_normal_angle = 0.35;
       on.detail.parallel_updates = true;
       stalling.detail.parallel_updates = true;
       stalling.detail.stall_seconds = 0;

@@ -76,8 +76,11 @@ struct SolverTuning {
   // ti, gamma > 1: the near front of x* (the vertices its new segments update) reaches
   // gamma times x*'s row along the surface, over rows, and only vertices whose normal turns at
   // most this many radians from x*'s (0: any; ti.cpp says why: through the surface, eq. (5)'s
-  // tangent-plane chart shortcuts the geodesic and makes the f1 map's local minima).
-  double near_front_normal_angle = 0.35;
+  // tangent-plane chart shortcuts the geodesic and makes the f1 map's local minima). 10 degrees
+  // since session 11 (20 before): the chart's error grows with the turn, and against a
+  // cylinder's closed form the map is 0.28% low at 10 degrees, 0.83% at 20, 1.45% uncut, with
+  // fewer minima and a smaller near front (tools/bench/README.md, "The near front's normal angle").
+  double near_front_normal_angle = 0.175;
   // ti with SolverOptions::front_chords: which chords (front_chords.h). Its clearance = 0 turns
   // them off as front_chords = false does.
   FrontChordOptions chords;
