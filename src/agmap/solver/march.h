@@ -275,9 +275,9 @@ struct March {
     }
   }
   // speed_toward(q, a) from q's record: speed()'s own curvature functions on the same doubles.
-  double record_speed_toward(const NodeRecord& r, const double a[3], const double* nx) const {
+  double record_speed_toward(const NodeRecord& r, const double a[3], int x) const {
     double a1, a2;
-    toward_in_frame(r.e1, r.e2, r.n, nx, a, a1, a2);
+    toward_in_frame(r.e1, r.e2, r.n, x, a, a1, a2);
     if (field->metric == Metric::curvature_variation)
       return curvature_variation_speed_of(field->B_absolute, r.w[0], r.w[1], r.w[2], r.w[3], a1,
                                           a2);
@@ -343,7 +343,6 @@ struct March {
     if (!(bound < u[x])) return bound;
     double a[3];
     for (int c = 0; c < 3; ++c) a[c] = r.a1 * e1[3 * x + c] + r.a2 * e2[3 * x + c];
-    const double* nx = field->normal.data() + 3 * size_t(x);
     // The strip's nodes (distance along the path, 1 / f there), sorted by distance. Rows hold the
     // nearest first, so the scan stops at the first member farther than tau (none beyond can lie
     // on the path); the row's reach is then the path's whole length.
@@ -381,7 +380,7 @@ struct March {
         if (!(settled < u[x])) return false;
       }
       for (int i = 0; i < nodes; ++i) {
-        const double g = 1 / record_speed_toward(node_records[size_t(node_id[i])], a, nx);
+        const double g = 1 / record_speed_toward(node_records[size_t(node_id[i])], a, x);
         time += (along[i] - s0) * 0.5 * (g0 + g);
         s0 = along[i], g0 = g, last = node_id[i];
         settled = interp + time + (tau - s0) / field->f_max;
@@ -458,8 +457,7 @@ struct March {
   double speed_toward(int w, const double a[3], int x) const {
     double a1, a2;
     const double* N = field->normal.data();
-    toward_in_frame(e1 + 3 * size_t(w), e2 + 3 * size_t(w), N + 3 * size_t(w), N + 3 * size_t(x), a,
-                    a1, a2);
+    toward_in_frame(e1 + 3 * size_t(w), e2 + 3 * size_t(w), N + 3 * size_t(w), x, a, a1, a2);
     return speed(*field, w, a1, a2);
   }
   // SolverTuning::transport_directions: the direction a, a unit tangent at x (normal nx), as a
@@ -473,9 +471,10 @@ struct March {
   // too fast. Measured on a cylinder against the closed form (f1, gamma 4, 20 degrees): the map
   // was 1.84% low, 0.83% with the rotation, which is plain eq. (5)'s own error there (the rest
   // is the tangent-plane chart's, tools/bench/README.md "Directions carried to the nodes").
-  void toward_in_frame(const double* e1w, const double* e2w, const double* nw, const double* nx,
+  void toward_in_frame(const double* e1w, const double* e2w, const double* nw, int x,
                        const double a[3], double& a1, double& a2) const {
-    const double c = nx[0] * nw[0] + nx[1] * nw[1] + nx[2] * nw[2];
+    const double* nx = field->normal.data() + 3 * size_t(x);
+    const double c = facing_to(x, nw);
     if (!transport_directions || !(c > -0.999)) return in_frame(e1w, e2w, a, a1, a2);
     const double k = (a[0] * nw[0] + a[1] * nw[1] + a[2] * nw[2]) / (1 + c);
     const double b[3] = {a[0] - k * (nx[0] + nw[0]), a[1] - k * (nx[1] + nw[1]),
