@@ -16,6 +16,7 @@
 #include "agmap/io/asset.h"
 #include "agmap/io/document.h"
 #include "io/fixtures.h"
+#include "support/gltf_builder.h"
 #include "support/gltf_json.h"
 #include "support/paths.h"
 #include "support/validator.h"
@@ -337,4 +338,96 @@ TEST_CASE("write_asset: OBJ input becomes a glTF with positions, normals and UVs
         w = v;
     REQUIRE(d[k] == w);
   }
+}
+
+// The Khronos sample Fox.gltf puts byteStride on its inverse bind matrices' and animation
+// samplers' views, which glTF forbids: 127 validator errors in the input, as measured. The output
+// drops the stride where every accessor on the view is packed at it, and reads the same values.
+TEST_CASE("write_asset: strides glTF forbids (Fox.gltf's animation and skin views) are dropped") {
+  const std::string input = test::shared_data("gltf/Fox/glTF/Fox.gltf");
+  const test::ValidatorReport vin = test::validate_gltf(input);
+  REQUIRE(vin.errors == 127);  // so the test keeps meaning what it says
+  const Asset a = load_asset(input);
+  std::vector<MeshOutputs> outs;
+  for (const MeshSurface& m : a.meshes) outs.push_back(ramp(m, 2, false));
+  const std::string dir = test::scratch_dir("io_write_strides");
+  for (const char* name : {"fox.glb", "fox.gltf"}) {
+    const std::string out = (fs::path(dir) / name).string();
+    INFO(out);
+    write_asset(a, {outs}, out);
+    const test::ValidatorReport r = test::validate_gltf(out);
+    INFO(r.summary());
+    REQUIRE(r.errors == 0);
+    const Asset back = load_asset(out);
+    const ojson j = read_gltf_json(out);
+    const ojson in = read_gltf_json(input);
+    std::vector<int> checked;
+    for (const ojson& anim : in["animations"])
+      for (const ojson& s : anim["samplers"])
+        checked.push_back(s["input"]), checked.push_back(s["output"]);
+    checked.push_back(in["skins"][0]["inverseBindMatrices"]);
+    REQUIRE(checked.size() == 127);  // 63 samplers, one skin
+    for (int acc : checked) {
+      REQUIRE_FALSE(
+          j["bufferViews"][j["accessors"][acc]["bufferView"].get<int>()].contains("byteStride"));
+      REQUIRE(read_accessor(*back.document, acc) == read_accessor(*a.document, acc));
+    }
+  }
+}
+
+// A view that is strided and not packed (a VEC3 sampler output every 16 bytes) cannot just lose
+// its stride: that accessor's elements move into a packed view of their own.
+TEST_CASE("write_asset: an animation sampler on an interleaved view is repacked") {
+  const std::vector<float> pos = {0, 0, 0, 1, 0, 0, 0, 1, 0};
+  ojson doc = ojson::parse(test::gltf_with_triangles(pos, {0, 1, 2}));
+  // times 0, 1; translations (1,2,3), (4,5,6) every 16 bytes with a float of padding
+  const std::vector<float> data = {0, 1, 1, 2, 3, -7, 4, 5, 6, -7};
+  doc["buffers"].push_back(
+      {{"byteLength", data.size() * 4},
+       {"uri", "data:application/octet-stream;base64," +
+                   test::base64(
+                       std::string(reinterpret_cast<const char*>(data.data()), data.size() * 4))}});
+  const int b = int(doc["buffers"].size()) - 1, v0 = int(doc["bufferViews"].size());
+  doc["bufferViews"].push_back(
+      {{"buffer", b}, {"byteOffset", 0}, {"byteLength", 8}, {"byteStride", 4}});
+  doc["bufferViews"].push_back(
+      {{"buffer", b}, {"byteOffset", 8}, {"byteLength", 28}, {"byteStride", 16}});
+  const int a0 = int(doc["accessors"].size());
+  doc["accessors"].push_back({{"bufferView", v0},
+                              {"componentType", 5126},
+                              {"count", 2},
+                              {"type", "SCALAR"},
+                              {"min", {0.0}},
+                              {"max", {1.0}}});
+  doc["accessors"].push_back(
+      {{"bufferView", v0 + 1}, {"componentType", 5126}, {"count", 2}, {"type", "VEC3"}});
+  doc["animations"] = ojson::array(
+      {{{"samplers", ojson::array({{{"input", a0}, {"output", a0 + 1}}})},
+        {"channels",
+         ojson::array({{{"sampler", 0}, {"target", {{"node", 0}, {"path", "translation"}}}}})}}});
+  const std::string dir = test::scratch_dir("io_write_interleaved");
+  const std::string input = (fs::path(dir) / "in.gltf").string();
+  std::ofstream(input) << doc.dump();
+  REQUIRE(test::validate_gltf(input).errors == 2);  // ANIMATION_SAMPLER_ACCESSOR_WITH_BYTESTRIDE
+  const Asset a = load_asset(input);
+  REQUIRE(read_accessor(*a.document, a0 + 1) == std::vector<double>{1, 2, 3, 4, 5, 6});
+  const std::string out = (fs::path(dir) / "out.glb").string();
+  write_asset(a, {{ramp(a.meshes[0], 0, false)}}, out);
+  const test::ValidatorReport r = test::validate_gltf(out);
+  INFO(r.summary());
+  REQUIRE(r.errors == 0);
+  const ojson j = read_gltf_json(out);
+  const Asset back = load_asset(out);
+  for (int acc : {a0, a0 + 1}) {
+    REQUIRE_FALSE(
+        j["bufferViews"][j["accessors"][acc]["bufferView"].get<int>()].contains("byteStride"));
+    REQUIRE(read_accessor(*back.document, acc) == read_accessor(*a.document, acc));
+  }
+  // The time view was packed at its stride and only lost it; the interleaved one (28 bytes) was
+  // replaced by a packed one.
+  const auto view_of = [&](int acc) {
+    return j["bufferViews"][j["accessors"][acc]["bufferView"].get<int>()];
+  };
+  REQUIRE(view_of(a0)["byteLength"] == 8);
+  REQUIRE(view_of(a0 + 1)["byteLength"] == 24);
 }

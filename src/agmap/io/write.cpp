@@ -328,6 +328,86 @@ void put_extras(ojson& json, const WriteOptions& options) {
   }
 }
 
+// glTF allows byteStride only on the buffer views of vertex attributes (3.6.2.4), yet exporters
+// put it on the views of indices, inverse bind matrices and animation samplers too: the Khronos
+// sample Fox.gltf has 127 validator errors (SKIN_IBM_ACCESSOR_WITH_BYTESTRIDE,
+// ANIMATION_SAMPLER_ACCESSOR_WITH_BYTESTRIDE), which a copy of its JSON would carry into every
+// output. Such a view loses its byteStride when it is the element size of every accessor on the
+// view, none of them a vertex attribute: the same bytes are read. An accessor on any other strided
+// view gets its elements packed into a view of its own (the old view goes in compact_gltf when
+// nothing else uses it).
+void drop_forbidden_strides(const AssetDocument& doc, Out& out) {
+  ojson& j = out.json;
+  if (!j.contains("bufferViews") || !j.contains("accessors")) return;
+  const ojson& views = j["bufferViews"];
+  const ojson& accessors = j["accessors"];
+  // The accessors that must not be strided, and whether each is an index accessor.
+  std::map<int, bool> unstrided;
+  auto mark = [&](const ojson& holder, const char* key, bool is_index) {
+    if (holder.is_object() && holder.contains(key) && holder[key].is_number_integer())
+      unstrided[holder[key].get<int>()] = is_index;
+  };
+  if (j.contains("meshes"))
+    for (const ojson& mesh : j["meshes"])
+      if (mesh.contains("primitives"))
+        for (const ojson& prim : mesh["primitives"]) mark(prim, "indices", true);
+  if (j.contains("skins"))
+    for (const ojson& skin : j["skins"]) mark(skin, "inverseBindMatrices", false);
+  if (j.contains("animations"))
+    for (const ojson& anim : j["animations"])
+      if (anim.contains("samplers"))
+        for (const ojson& sampler : anim["samplers"]) {
+          mark(sampler, "input", false);
+          mark(sampler, "output", false);
+        }
+  // packed[v]: view v holds no vertex attribute (it may need its stride) and every accessor on
+  // it has the view's stride as its element size.
+  std::vector<char> packed(views.size(), 1);
+  for (size_t ai = 0; ai < accessors.size(); ++ai) {
+    const int view = accessors[ai].value("bufferView", -1);
+    if (view < 0 || size_t(view) >= views.size()) continue;
+    const tinygltf::Accessor& a = doc.model.accessors.at(ai);
+    const size_t elem =
+        static_cast<size_t>(component_count(a.type)) * component_size(a.componentType);
+    if (elem != views[size_t(view)].value("byteStride", size_t(0))) packed[size_t(view)] = 0;
+  }
+  auto vertex_data = [&](const ojson& attributes) {  // a primitive's or a morph target's
+    if (!attributes.is_object()) return;
+    for (const auto& [name, acc] : attributes.items())
+      if (acc.is_number_integer() && acc.get<int>() >= 0 && acc.get<size_t>() < accessors.size()) {
+        const int view = accessors[acc.get<size_t>()].value("bufferView", -1);
+        if (view >= 0 && size_t(view) < views.size()) packed[size_t(view)] = 0;
+      }
+  };
+  if (j.contains("meshes"))
+    for (const ojson& mesh : j["meshes"])
+      if (mesh.contains("primitives"))
+        for (const ojson& prim : mesh["primitives"]) {
+          if (prim.contains("attributes")) vertex_data(prim["attributes"]);
+          if (prim.contains("targets") && prim["targets"].is_array())
+            for (const ojson& target : prim["targets"]) vertex_data(target);
+        }
+  std::vector<std::pair<int, bool>> repack;
+  for (const auto& [ai, is_index] : unstrided) {
+    if (ai < 0 || size_t(ai) >= accessors.size() || doc.decoded_accessors.count(ai)) continue;
+    const int view = accessors[size_t(ai)].value("bufferView", -1);
+    if (view < 0 || size_t(view) >= views.size() || !views[size_t(view)].contains("byteStride"))
+      continue;
+    if (packed[size_t(view)])
+      j["bufferViews"][size_t(view)].erase("byteStride");
+    else
+      repack.emplace_back(ai, is_index);
+  }
+  for (const auto& [ai, is_index] : repack) {
+    const std::vector<unsigned char> bytes = accessor_bytes(doc, ai);  // sparse applied
+    ojson& acc = j["accessors"][size_t(ai)];
+    acc["bufferView"] =
+        out.add_view(bytes.data(), bytes.size(), is_index ? kElementArrayBuffer : 0);
+    acc.erase("byteOffset");
+    acc.erase("sparse");
+  }
+}
+
 // The input's glTF with every buffer merged into out.bin and its images embedded; of an earlier
 // agmap output, without agmap's attributes, and the objects to drop (gltf_refs.h).
 GltfDrop copy_gltf(const AssetDocument& doc, Out& out, bool glb) {
@@ -405,6 +485,7 @@ GltfDrop copy_gltf(const AssetDocument& doc, Out& out, bool glb) {
             still_used = true;
     if (!still_used) drop_extension_name(j, "KHR_draco_mesh_compression");
   }
+  drop_forbidden_strides(doc, out);
   return drop;
 }
 
