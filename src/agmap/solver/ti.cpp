@@ -84,6 +84,12 @@ double speed_min(const SpeedField& field, int v) {
 // and where the two maps differ the global one is the more accurate (an isotropic half-plane,
 // where the exact answer is known, and a finer grid: tools/bench/README.md, "Local near
 // front"), which is why global is the default.
+// The same argument with the time bounded by the gauge of K, the convex hull of the Wulff shapes
+// {a f(p, a)} over the positions p the characteristic can cross (within gamma r of v), instead of
+// by D / F2, gives a direction-dependent near front, elongated where f is fast one way over the
+// whole ball. It cuts nothing on the bench's meshes: within one row reach some position is fast in
+// every direction, so K is the disk of radius F2 (tools/bench/README.md, "A direction-dependent
+// (Wulff) near front").
 void local_bounds(const SpeedField& field, const Neighbourhoods& nb, double gamma,
                   std::vector<double>& g, std::vector<double>& walk) {
   const int n = int(field.normal.rows());
