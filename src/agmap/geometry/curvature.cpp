@@ -20,6 +20,7 @@
 #include <cmath>
 #include <deque>
 #include <unordered_set>
+#include <utility>
 
 #include "agmap/error.h"
 #include "agmap/mesh/normals.h"
@@ -419,16 +420,24 @@ Fit fit_jet(const std::vector<Point>& all, int count, const CurvatureOptions& op
 // positive terms, those after y^3 / 6 at most 3 y^5 / 40 / (1 - y^2)). The answer is the one the
 // sorted median of the acos values gives, bit for bit (the margins of 1e-13 dwarf the few
 // roundings on either side).
+//
+// reference_norm[v] is |reference[v]|, and `distance` the caller's scratch: each norm is taken once
+// (per vertex, not per sample) and each distance once, the same expressions as before.
 bool reach_exceeds(const Surface& s, const std::vector<Eigen::Vector3d>& reference,
-                   const std::vector<int>& ids, double max_reach) {
+                   const std::vector<double>& reference_norm, const std::vector<int>& ids,
+                   double max_reach, std::vector<double>& distance) {
   const Eigen::Vector3d p0 = s.V.row(ids[0]);
-  const double n0 = reference[ids[0]].norm();
+  const double n0 = reference_norm[ids[0]];
   if (n0 == 0) return 0 > max_reach;
   double reach = 0;
-  for (int id : ids) reach = std::max(reach, (s.V.row(id).transpose() - p0).norm());
+  distance.resize(ids.size());
+  for (size_t i = 0; i < ids.size(); ++i) {
+    distance[i] = (s.V.row(ids[i]).transpose() - p0).norm();
+    reach = std::max(reach, distance[i]);
+  }
   int total = 0, above = 0;
   for (size_t i = 1; i < ids.size(); ++i) {
-    const double d = (s.V.row(ids[i]).transpose() - p0).norm(), ni = reference[ids[i]].norm();
+    const double d = distance[i], ni = reference_norm[ids[i]];
     if (d < 0.5 * reach || ni == 0) continue;
     const double c = std::min(1.0, std::abs(reference[ids[0]].dot(reference[ids[i]])) / (n0 * ni));
     ++total;
@@ -542,17 +551,20 @@ void components(const Surface& s, const Adjacency& adj, const std::vector<signed
     ++count;
   }
   consistent.assign(count, 1);
-  // A directed edge (a, b) used by two faces means two neighbouring faces disagree.
-  std::vector<std::pair<int, int>> directed;
-  directed.reserve(s.F.rows() * 3);
+  // A directed edge (a, b) used by two faces means two neighbouring faces disagree. Each directed
+  // edge is a slot of the adjacency (b's place in a's sorted row), so marking slots finds the
+  // repeats that sorting all 3 #F directed edges found (1.3 ms of spot's stage, serial).
+  std::vector<unsigned char> used(adj.neighbors.size(), 0);
   for (int f = 0; f < s.F.rows(); ++f)
     for (int k = 0; k < 3; ++k) {
-      const int a = s.F(f, k), b = s.F(f, (k + 1) % 3);
-      if (a != b) directed.emplace_back(reversed[f] ? b : a, reversed[f] ? a : b);
+      int a = s.F(f, k), b = s.F(f, (k + 1) % 3);
+      if (a == b) continue;
+      if (reversed[f]) std::swap(a, b);
+      const int* slot = std::lower_bound(adj.begin(a), adj.end(a), b);
+      unsigned char& seen = used[slot - adj.neighbors.data()];
+      if (seen) consistent[component[a]] = 0;
+      seen = 1;
     }
-  std::sort(directed.begin(), directed.end());
-  for (size_t i = 1; i < directed.size(); ++i)
-    if (directed[i] == directed[i - 1]) consistent[component[directed[i].first]] = 0;
 }
 
 }  // namespace
@@ -636,6 +648,8 @@ Curvature fit_curvature(const Surface& surface, const Adjacency& adjacency,
     if (!n.allFinite()) continue;
     for (int k = 0; k < 3; ++k) reference[surface.F(f, k)] += n;
   }
+  std::vector<double> reference_norm(nv);
+  for (int v = 0; v < nv; ++v) reference_norm[v] = reference[v].norm();
 
   const int wanted = samples_needed(options.jet_degree, options.oversampling);
   const int most = std::max(wanted, options.fit_samples);
@@ -644,6 +658,7 @@ Curvature fit_curvature(const Surface& surface, const Adjacency& adjacency,
   tbb::parallel_for(tbb::blocked_range<int>(0, nv, 64), [&](const tbb::blocked_range<int>& r) {
     std::vector<Point> pts;
     std::vector<int> ids;
+    std::vector<double> distance;
     for (int v = r.begin(); v < r.end(); ++v) {
       if (adjacency.count(v) == 0) continue;  // no face: nothing to fit
       gather_samples(surface, adjacency, neighbourhoods, v, wanted, most, ids);
@@ -657,7 +672,8 @@ Curvature fit_curvature(const Surface& surface, const Adjacency& adjacency,
       // the fitted curvature still decides afterwards.
       int used = static_cast<int>(pts.size());
       const bool predicted =
-          used > wanted && reach_exceeds(surface, reference, ids, options.max_reach);
+          used > wanted &&
+          reach_exceeds(surface, reference, reference_norm, ids, options.max_reach, distance);
       if (predicted) used = wanted;
       fits[v] = fit_jet(pts, used, options);
       if (predicted && fits[v].degree < options.jet_degree) {
@@ -700,6 +716,7 @@ Curvature fit_curvature(const Surface& surface, const Adjacency& adjacency,
   const std::vector<int> sign = orient(adjacency, jet, reference, component, consistent);
   // Not read below: freed before the outputs are allocated (the fit's peak memory is there).
   std::vector<Eigen::Vector3d>().swap(reference);
+  std::vector<double>().swap(reference_norm);
   std::vector<int>().swap(component);
   std::vector<char>().swap(consistent);
   std::vector<signed char>().swap(own_reversed);
