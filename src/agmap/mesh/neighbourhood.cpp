@@ -555,7 +555,14 @@ Neighbourhoods neighbourhoods(const Surface& surface, const Adjacency& adjacency
                                      p->row, p->build.spacing, p->build.radius);
                             pre.spacing[v] = p->build.spacing;
                             pre.radius[v] = p->build.radius;
-                            std::swap(prefix_rows[v - b0], p->row);
+                            // Copied out, not swapped: the thread's prefix row keeps its
+                            // capacity for the next vertex instead of growing a new one by
+                            // doubling (the allocations were most of what the prefix added to
+                            // the solver's searches).
+                            Row& kept = prefix_rows[v - b0];
+                            kept.index.assign(p->row.index.begin(), p->row.index.end());
+                            if (prefix_options->keep_distance)
+                              kept.distance.assign(p->row.distance.begin(), p->row.distance.end());
                           }
                         });
       if (with_prefix) append_batch(pre, prefix_rows, b0, b1, nv, prefix_options->keep_distance);
