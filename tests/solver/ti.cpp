@@ -33,6 +33,39 @@ Surface two_components(const Surface& s, double offset) {
   return out;
 }
 
+// The unit square, x <= 1/2 at spacing 1/fine (a grid, inner points jittered by a fifth of a
+// spacing so that the Delaunay triangulation is unique) and x > 1/2 at spacing 1/coarse (a plain
+// grid): a density jump across x = 1/2, as where a glTF asset joins big flat quads to dense detail.
+Surface split_density_plane(int fine, int coarse) {
+  std::vector<double> xy;
+  for (int i = 0; 2 * i <= fine; ++i)
+    for (int j = 0; j <= fine; ++j) {
+      double x = double(i) / fine, y = double(j) / fine;
+      if (i > 0 && 2 * i < fine && j > 0 && j < fine) {
+        x += 0.2 / fine * std::sin(12.9898 * i + 78.233 * j);
+        y += 0.2 / fine * std::cos(39.3468 * i + 11.135 * j);
+      }
+      xy.push_back(x);
+      xy.push_back(y);
+    }
+  for (int i = coarse / 2 + 1; i <= coarse; ++i)
+    for (int j = 0; j <= coarse; ++j) {
+      xy.push_back(double(i) / coarse);
+      xy.push_back(double(j) / coarse);
+    }
+  RowMatrixX2d points(xy.size() / 2, 2);
+  for (size_t k = 0; k < xy.size() / 2; ++k) points(k, 0) = xy[2 * k], points(k, 1) = xy[2 * k + 1];
+  return delaunay_plane(points);
+}
+
+int nearest_vertex(const Surface& s, double x, double y) {
+  int best = 0;
+  for (int v = 1; v < s.V.rows(); ++v)
+    if (std::hypot(s.V(v, 0) - x, s.V(v, 1) - y) < std::hypot(s.V(best, 0) - x, s.V(best, 1) - y))
+      best = v;
+  return best;
+}
+
 }  // namespace
 
 // Tolerances on the 61 x 61 grid (spacing 1/60): the OUM is first order, and its largest error
@@ -308,6 +341,46 @@ TEST_CASE(
     CHECK(band.stats.mean_candidates < rows.stats.mean_candidates);
     CHECK(mean < 1e-4);
     CHECK(worst < 5e-3);
+  }
+}
+
+TEST_CASE("ag_map ti: a coarse half beside a dense half of a plane is reached across the jump") {
+  // SolverTuning::coarse_pairs. Spacing 1/100 for x <= 1/2, 1/10 beyond (5151 + 55 vertices):
+  // a coarse vertex's row holds the dense vertices near the jump, theirs do not hold it
+  // (h about 0.04 against 0.4). Exact: the straight line (the square is flat and convex). Without
+  // the coarse pairs (main f9442ca) none of the 55 coarse vertices was reached: no update from the
+  // dense side arrived (the regions follow the accepted vertex's row) and no candidate set took
+  // them in (the band beyond a dense segment is 2 dense spacings). Measured with them, sources
+  // (0.25, 0.5) / (0.45, 0.5): coarse half MRE 0.39% / 1.81%, largest +2.2% / +6.4% (TS 1.06%
+  // and the paper's global h 0.23% from the second source), none more than 1% below the line,
+  // no fallback. Bounds: MRE 3%, largest 10%, 1% below.
+  const Surface s = split_density_plane(100, 10);
+  REQUIRE(s.V.rows() == 5206);
+  const SpeedField f = euclidean_speed(s);
+  for (double sx : {0.25, 0.45}) {
+    const int src = nearest_vertex(s, sx, 0.5);
+    INFO("source " << src << " at x " << s.V(src, 0));
+    const AGMap m = ag_map(s, f, {src});
+    double mean = 0, worst = 0, lowest = 0;
+    int coarse = 0;
+    for (int v = 0; v < s.V.rows(); ++v) {
+      if (v == src) continue;
+      REQUIRE(std::isfinite(m.distance[v]));
+      const double r = m.distance[v] / dist(s, v, src) - 1;
+      lowest = std::min(lowest, r);
+      if (s.V(v, 0) > 0.5 + 1e-9) {
+        mean += std::abs(r);
+        worst = std::max(worst, r);
+        ++coarse;
+      }
+    }
+    REQUIRE(coarse == 55);
+    mean /= coarse;
+    INFO("coarse half MRE " << mean << ", largest " << worst << ", lowest " << lowest);
+    CHECK(mean < 0.03);
+    CHECK(worst < 0.10);
+    CHECK(lowest > -0.01);
+    CHECK(m.stats.fallback_accepts == 0);
   }
 }
 

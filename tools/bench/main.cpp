@@ -734,6 +734,8 @@ int main(int argc, char** argv) {
   mesh_cmd->add_option(
       "--max-segment-spacings", mesh_args.ti.detail.max_segment_spacings,
       "eq. (5) only on AF segments up to this many spacings (0: row membership only)");
+  mesh_cmd->add_flag("!--no-coarse-pairs", mesh_args.ti.detail.coarse_pairs,
+                     "TI without the rows' coarse pairs in regions and candidate sets (ti.cpp)");
   bool mesh_plain_rows = false;
   mesh_cmd->add_flag("--plain-rows", mesh_plain_rows,
                      "TI with eq. (4) balls and every AF segment (no curvature cut, boundary "
@@ -821,6 +823,8 @@ int main(int argc, char** argv) {
                      "the region's eq. (5) updates on every thread, as bakes do (ti.cpp)");
   curv_cmd->add_flag("!--no-serial-after-stall", curv_args.solver.detail.serial_after_stall,
                      "with --parallel-updates: keep them parallel after a join waited on a worker");
+  curv_cmd->add_flag("!--no-coarse-pairs", curv_args.solver.detail.coarse_pairs,
+                     "TI without the rows' coarse pairs in regions and candidate sets (ti.cpp)");
   curv_cmd->add_flag("!--no-ball-walk", curv_args.solver.detail.ball_walk,
                      "the near front's walk over whole rows, not from a grid of its ball (ti.cpp)");
   bool curv_scan = false;

@@ -248,6 +248,9 @@ struct TiMarch : March {
   bool ball_walk = true;
   WalkGrid grid;
   std::vector<int> one_way_start, one_way;  // build_walk_grid
+  // SolverTuning::coarse_pairs: coarse(x), the v whose row holds x beyond x's eq. (4) ball
+  // (build_coarse_pairs); empty: off.
+  std::vector<int> coarse_start, coarse;
   std::vector<unsigned char> ball_mark;
   std::vector<int> ball, pending;
   long long walk_row_entries = 0, walk_fallbacks = 0;
@@ -359,6 +362,9 @@ struct TiMarch : March {
     if (a == b) {
       for (const int* p = nb.begin(a); p != nb.end(a); ++p)
         if (state[*p] != kAccepted) join(*p);
+      if (!coarse_start.empty())
+        for (int e = coarse_start[size_t(a)]; e < coarse_start[size_t(a) + 1]; ++e)
+          if (state[coarse[size_t(e)]] != kAccepted) join(coarse[size_t(e)]);
     } else {
       // The union of both rows; vertices are ordered by their distance beyond the segment's
       // line, because only a vertex nearer the segment than x can lie inside x x_a x_b.
@@ -384,6 +390,22 @@ struct TiMarch : March {
                            (V[3 * *p + 2] - mid[2]) * outward[2];
           if (w > eps && w <= wmax) outer.emplace_back(w, *p);
         }
+      // The ends' coarse pairs (collect_region says why), with the band in their own spacing too:
+      // a coarse candidate's empty triangle is a few of its own spacings tall, and a band sized
+      // by the dense ends' spacing left the coarse side beside a density jump out of Considered.
+      if (!coarse_start.empty())
+        for (int end : {a, b})
+          for (int e = coarse_start[size_t(end)]; e < coarse_start[size_t(end) + 1]; ++e) {
+            const int p = coarse[size_t(e)];
+            if (stamp[p] == ep) continue;
+            stamp[p] = ep;
+            const double w = (V[3 * p] - mid[0]) * outward[0] +
+                             (V[3 * p + 1] - mid[1]) * outward[1] +
+                             (V[3 * p + 2] - mid[2]) * outward[2];
+            const double band =
+                std::isfinite(wmax) ? std::max(wmax, candidate_reach * nb.spacing[p]) : wmax;
+            if (w > eps && w <= band) outer.emplace_back(w, p);
+          }
       std::sort(outer.begin(), outer.end());
       // Coordinates in one contiguous block: the triangle test below reads them O(k^2) times.
       xyz.resize(3 * outer.size());
@@ -504,6 +526,19 @@ struct TiMarch : March {
   //
   // The walk's vertex set is found from the ball's side (walk_by_ball) unless
   // SolverTuning::ball_walk is off; walk_by_rows is the definition, and both give the same set.
+  //
+  // And x's coarse pairs (SolverTuning::coarse_pairs): the v whose row holds x although x's
+  // eq. (4) ball does not reach v. The paper's NF(v) is the front within v's own radius, and with
+  // one global h that is the same as v in x's row; with per-vertex h it is not: beside a density
+  // jump a coarse v (h_v up to 10 times h_x) holds the dense x in its row, x does not hold v, and v
+  // missed every update from the dense side, so it took its time from round the surface (the
+  // flat base of Nefertiti, up to 3.5 times the edge-graph distance; on a plane with a dense and a
+  // coarse half the coarse half was never reached). Only the pairs beyond h_x: a v within h_x that
+  // x's row lacks was dropped by x's own refinements (the normal-turn cut, boundary visibility),
+  // because the chord from x to v leaves the surface; from v's side that chord is the same
+  // shortcut (all of one_way(x) took the Fox's map 25% below the exact geodesic at a vertex, and
+  // its MRE from 2.80% to 3.28%). Beyond h_x the asymmetry comes from the densities alone, and
+  // only v's row, whose refinements did keep x, judges the pair.
   void collect_region(int x) {
     // (before x's row is stamped: the build uses the stamps too)
     if (ball_walk && grid.records.empty() && gamma > 1 + 1e-12) build_walk_grid();
@@ -516,6 +551,13 @@ struct TiMarch : March {
       if (state[*p] != kAccepted) region.push_back(*p);
       reach2 = std::max(reach2, dist2(*p, x));
     }
+    // (disjoint from the row; the walk below skips them by their stamp, join_region)
+    if (!coarse_start.empty())
+      for (int e = coarse_start[size_t(x)]; e < coarse_start[size_t(x) + 1]; ++e) {
+        const int p = coarse[size_t(e)];
+        stamp[p] = ep;
+        if (state[p] != kAccepted) region.push_back(p);
+      }
     const double g_walk = nf_walk.empty() ? gamma : nf_walk[x];
     if (!(g_walk > 1 + 1e-12)) return;
     const double r2 = g_walk * g_walk * reach2;
@@ -544,7 +586,7 @@ struct TiMarch : March {
   // A vertex the walk reaches beyond x's row joins the region unless it is accepted, or (local
   // bound) beyond its own radius: x*'s segments are in v's near front only within v's own radius.
   void join_region(int p, int x, double reach2) {
-    if (state[p] != kAccepted &&
+    if (state[p] != kAccepted && stamp[p] != epoch &&  // (a coarse pair of x: already in)
         (nf_gamma.empty() || dist2(p, x) <= nf_gamma[p] * nf_gamma[p] * reach2)) {
       region.push_back(p);
       // What accept() reads of a region member; its position and normal only the walk over rows
@@ -724,6 +766,28 @@ struct TiMarch : March {
       }
       m0 = m1;
     }
+  }
+
+  // coarse(m) for SolverTuning::coarse_pairs: every r whose row holds m with |r - m| > h_m, in
+  // increasing r. Such an r cannot be in m's row, which lies within h_m (join_coarse_fans grows
+  // h_m with the members it adds); the row is searched all the same, so that a distance rounded
+  // onto the radius cannot make a pair twice. One pass over the rows, and the list is small: only
+  // density jumps make such pairs.
+  void build_coarse_pairs() {
+    if (nb.radius.size() != size_t(n)) return;
+    std::vector<std::pair<int, int>> pairs;  // (m, r)
+    for (int r = 0; r < n; ++r)
+      for (const int* m = nb.begin(r); m != nb.end(r); ++m) {
+        const double h = nb.radius[size_t(*m)];
+        if (dist2(r, *m) > h * h && std::find(nb.begin(*m), nb.end(*m), r) == nb.end(*m))
+          pairs.emplace_back(*m, r);
+      }
+    coarse_start.assign(size_t(n) + 1, 0);
+    for (const auto& pr : pairs) ++coarse_start[size_t(pr.first) + 1];
+    for (int m = 0; m < n; ++m) coarse_start[size_t(m) + 1] += coarse_start[size_t(m)];
+    coarse.resize(pairs.size());
+    std::vector<int> fill(coarse_start.begin(), coarse_start.end() - 1);
+    for (const auto& pr : pairs) coarse[size_t(fill[size_t(pr.first)]++)] = pr.second;
   }
 
   // Whether eq. (5) at v through the segment x y (y == x: x's point update) provably cannot
@@ -1104,6 +1168,8 @@ void march_ti(const Surface& surface, const SpeedField& field, const Neighbourho
       !(options.detail.gamma_override > 0))
     local_bounds(field, nb, gamma, m.nf_gamma, m.nf_walk);
   m.ball_walk = options.detail.ball_walk;
+  // Meshes only for now: clouds are measured apart (tools/bench/README.md, "Coarse pairs").
+  if (options.detail.coarse_pairs && surface.F.rows() > 0) m.build_coarse_pairs();
   m.parallel_region = options.detail.parallel_updates;
   m.serial_after_stall = options.detail.serial_after_stall;
   m.stall = std::chrono::duration_cast<std::chrono::steady_clock::duration>(
