@@ -110,33 +110,14 @@ class Qr_svd_traits {
     Lease lease_;
     Eigen::Map<Eigen::MatrixXd> m_;
   };
-  // Solves M x = B in the least-squares sense, x written to the first cols(M) entries of B (CGAL
-  // reads only those). Returns the (Frobenius) condition number of M.
+  // Solves M x = B in the least-squares sense by a Householder QR, x written to the first cols(M)
+  // entries of B (CGAL reads only those). Returns the (Frobenius) condition number of M. The fit
+  // tries the normal equations first (solve_normal_equations below) and comes here when they are
+  // ill-conditioned.
   static FT solve(const Matrix& M, Vector& B) {
     const Eigen::Map<Eigen::MatrixXd>& m = M.eigen();
     const Eigen::Index cols = m.cols();
     Eigen::Map<Eigen::VectorXd>& b = B.eigen();
-    // Normal equations first: G = M^T M by a rank update and its Cholesky factor U (U^T U = G),
-    // which is R up to the signs of its rows, so |U|_F |U^-1|_F is the same condition number.
-    // Their solution's relative error grows as cond^2 eps, about 1e-8 at the cut (1e4), where the
-    // jet's own error on a mesh is 1e-4 to 1e-2 (sphere, cylinder and tori: the same errors to 10
-    // digits as the QR's); above the cut (under 1% of fits on the bench meshes) or when G is not
-    // numerically positive definite, the Householder QR below. A quarter of the fit's time (the
-    // QR and Q^T b were half of it).
-    if (cols <= 15) {
-      Small G = Small::Zero(cols, cols);
-      G.selfadjointView<Eigen::Upper>().rankUpdate(m.transpose());
-      const Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 15, 1> t = m.transpose() * b;
-      const Eigen::LLT<Small, Eigen::Upper> llt(G);
-      if (llt.info() == Eigen::Success) {
-        const Small U = llt.matrixU();
-        const double condition = U.norm() * inverse_norm(U);
-        if (condition <= kNormalEquationsCondition) {
-          b.head(cols) = llt.solve(t);
-          return condition;
-        }
-      }
-    }
     // The factorisation's own arrays are the thread's too: compute() reuses them when the
     // matrix has the size of the last one (most fits have the same sample count).
     thread_local Eigen::HouseholderQR<Eigen::MatrixXd> qr;
@@ -158,7 +139,6 @@ class Qr_svd_traits {
     return R.norm() * inverse_norm(R);
   }
 
- private:
   static constexpr double kNormalEquationsCondition = 1e4;
 
   // |R^-1|_F for an upper triangular R with a non-zero diagonal: R^-1 = X is upper triangular,
@@ -186,15 +166,76 @@ class Qr_svd_traits {
 
 using Kernel = CGAL::Simple_cartesian<double>;
 
+// The samples of the fit in progress on this thread, in the fitting frame (fill_matrix), from
+// which solve_linear_system builds the normal equations without the Vandermonde matrix.
+std::vector<Kernel::Point_3>& fitting_samples() {
+  thread_local std::vector<Kernel::Point_3> pts;
+  return pts;
+}
+
+// The jet's least squares by normal equations, G x = t with G = M^T M and t = M^T z for the
+// preconditioned Vandermonde matrix M of fill_matrix (column k (k + 1) / 2 + i holds
+// u^(k-i) v^i / ((k-i)! i!), u = x / p, v = y / p), and the Cholesky factor U of G (U^T U = G),
+// which is M's R up to the signs of its rows, so |U|_F |U^-1|_F is the QR's condition number.
+// G's entries are power sums: G(a b, c e) = sum u^(a+c) v^(b+e) / (a! b! c! e!), so the 120
+// products of pairs of columns come from the 45 sums of degree up to 8 (and t's 15 from 15), without
+// filling M: 1.4 us of the fit's 8 us per vertex (the Gram was 1.1 us, filling M 0.95). Their
+// solution's relative error grows as cond^2 eps, about 1e-8 at the cut (1e4), where the jet's
+// own error on a mesh is 1e-4 to 1e-2; above the cut (under 1% of fits on the bench meshes) or
+// when G is not numerically positive definite the fit takes the Householder QR (false returned,
+// z untouched). The solution goes to the first entries of z.
+bool solve_normal_equations(const std::vector<Kernel::Point_3>& pts, double precond, int degree,
+                            Eigen::Map<Eigen::VectorXd>& z, double& condition) {
+  using Small = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 15, 15>;
+  if (degree < 1 || degree > 4 || !(precond > 0)) return false;
+  const int d = degree, cols = (d + 1) * (d + 2) / 2;
+  double S[9][9] = {}, T[5][5] = {};  // S[p][q] = sum u^p v^q, T[a][b] = sum w u^a v^b
+  for (const Kernel::Point_3& q : pts) {
+    const double u = q.x() / precond, v = q.y() / precond, w = q.z();
+    double up[9], vp[9];
+    up[0] = vp[0] = 1;
+    for (int p = 1; p <= 2 * d; ++p) up[p] = up[p - 1] * u, vp[p] = vp[p - 1] * v;
+    for (int p = 0; p <= 2 * d; ++p)
+      for (int r = 0; r <= 2 * d - p; ++r) S[p][r] += up[p] * vp[r];
+    for (int a = 0; a <= d; ++a)
+      for (int b = 0; a + b <= d; ++b) T[a][b] += w * up[a] * vp[b];
+  }
+  static const double factorial[5] = {1, 1, 2, 6, 24};
+  Small G(cols, cols);
+  Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 15, 1> t(cols);
+  for (int k1 = 0; k1 <= d; ++k1)
+    for (int i1 = 0; i1 <= k1; ++i1) {
+      const int c1 = k1 * (k1 + 1) / 2 + i1, a1 = k1 - i1, b1 = i1;
+      const double f1 = factorial[a1] * factorial[b1];
+      t[c1] = T[a1][b1] / f1;
+      for (int k2 = 0; k2 <= d; ++k2)
+        for (int i2 = 0; i2 <= k2; ++i2) {
+          const int c2 = k2 * (k2 + 1) / 2 + i2, a2 = k2 - i2, b2 = i2;
+          if (c2 < c1) continue;
+          G(c1, c2) = S[a1 + a2][b1 + b2] / (f1 * (factorial[a2] * factorial[b2]));
+        }
+    }
+  const Eigen::LLT<Small, Eigen::Upper> llt(G);
+  if (llt.info() != Eigen::Success) return false;
+  const Small U = llt.matrixU();
+  condition = U.norm() * Qr_svd_traits::inverse_norm(U);
+  if (!(condition <= Qr_svd_traits::kNormalEquationsCondition)) return false;
+  z.head(cols) = llt.solve(t);
+  return true;
+}
+
 }  // namespace
 }  // namespace agmap
 
 // CGAL's fill_matrix builds each Vandermonde entry x^(k-i) y^i / (i! (k-i)! p^k) from three
 // std::pow(double, int) calls, which C++11 turns into the general pow(double, double), more than
 // half the fit's time (tools/bench/README.md, "Measurements behind code choices"). This
-// specialisation (for agmap's own traits only) fills the same matrix from powers by
-// multiplication, the denominators once per column. x^0..x^2 are then bit-identical to pow's
-// (correctly rounded) values; x^3 and x^4 may differ in the last bit, far below the fit's noise.
+// specialisation (for agmap's own traits only) keeps the samples in the fitting frame, the
+// preconditioning p and the heights Z: solve_linear_system builds the normal equations from the
+// samples' power sums, and only a fit that falls back to the QR fills the matrix
+// (fill_vandermonde, from powers by multiplication, the denominators once per column: x^0..x^2
+// are then bit-identical to pow's correctly rounded values, x^3 and x^4 may differ in the last
+// bit, far below the fit's noise).
 namespace CGAL {
 template <>
 template <class InputIterator>
@@ -205,13 +246,34 @@ void Monge_via_jet_fitting<agmap::Kernel, agmap::Kernel, agmap::Qr_svd_traits>::
   const Point_3 point0 = D2L_converter(*begin);
   this->translate_p0 = Aff_transformation(CGAL::TRANSLATION, Point_3(0., 0., 0.) - point0);
   const Aff_transformation to_fitting = this->change_world2fitting * this->translate_p0;
-  thread_local std::vector<Point_3> pts;
+  std::vector<Point_3>& pts = agmap::fitting_samples();
   pts.clear();
   for (InputIterator it = begin; it != end; ++it) pts.push_back(to_fitting(D2L_converter(*it)));
   FT precond = 0.;
   for (const Point_3& q : pts) precond += CGAL::abs(q.x()) + CGAL::abs(q.y());
   precond /= 2 * this->nb_input_pts;
   this->preconditionning = precond;
+  int line = 0;
+  for (const Point_3& q : pts) Z.set(line++, q.z());
+  // M itself only when the normal equations fail (solve_linear_system below).
+  (void)d;
+  (void)M;
+}
+
+}  // namespace CGAL
+
+namespace agmap {
+namespace {
+// The preconditioned Vandermonde matrix of the samples fill_matrix kept, for the QR: each entry
+// x^(k-i) y^i / (i! (k-i)! p^k) from powers by multiplication, the denominators once per column.
+void fill_vandermonde(const std::vector<Kernel::Point_3>& pts, double precond, std::size_t d,
+                      Qr_svd_traits::Matrix& M) {
+  using FT = double;
+  auto fact = [](unsigned int n) {
+    FT f = 1;
+    for (unsigned int i = 2; i <= n; ++i) f *= i;
+    return f;
+  };
   FT denominator[15];
   for (std::size_t k = 0; k <= d; k++) {
     const FT power = std::pow(precond, static_cast<int>(k));  // the value CGAL's pow gives
@@ -220,24 +282,32 @@ void Monge_via_jet_fitting<agmap::Kernel, agmap::Kernel, agmap::Qr_svd_traits>::
           (fact(static_cast<unsigned int>(i)) * fact(static_cast<unsigned int>(k - i))) * power;
   }
   int line = 0;
-  for (const Point_3& q : pts) {
+  for (const Kernel::Point_3& q : pts) {
     const FT x = q.x(), y = q.y();
     const FT xp[5] = {1., x, x * x, x * x * x, (x * x) * (x * x)};
     const FT yp[5] = {1., y, y * y, y * y * y, (y * y) * (y * y)};
-    Z.set(line, q.z());
     for (std::size_t k = 0; k <= d; k++)
       for (std::size_t i = 0; i <= k; i++)
         M.set(line, k * (k + 1) / 2 + i, xp[k - i] * yp[i] / denominator[k * (k + 1) / 2 + i]);
     line++;
   }
 }
+}  // namespace
+}  // namespace agmap
+
+namespace CGAL {
 
 // CGAL's solve_linear_system undoes the preconditioning with one pow(double, double) per
 // coefficient (15 for degree 4); the same quotients by one pow per degree.
 template <>
 void Monge_via_jet_fitting<agmap::Kernel, agmap::Kernel, agmap::Qr_svd_traits>::solve_linear_system(
     LAMatrix& M, LAVector& Z) {
-  condition_nb = agmap::Qr_svd_traits::solve(M, Z);
+  const std::vector<Point_3>& pts = agmap::fitting_samples();
+  if (!agmap::solve_normal_equations(pts, this->preconditionning, this->deg, Z.eigen(),
+                                     condition_nb)) {
+    agmap::fill_vandermonde(pts, this->preconditionning, static_cast<std::size_t>(this->deg), M);
+    condition_nb = agmap::Qr_svd_traits::solve(M, Z);
+  }
   for (int k = 0; k <= this->deg; k++) {
     const FT power = std::pow(this->preconditionning, k);
     for (int i = 0; i <= k; i++) Z.set(k * (k + 1) / 2 + i, Z(k * (k + 1) / 2 + i) / power);
