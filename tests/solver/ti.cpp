@@ -8,6 +8,7 @@
 #include "agmap/error.h"
 #include "agmap/geometry/curvature.h"
 #include "agmap/geometry/sampled_surfaces.h"
+#include "agmap/mesh/point_neighbourhood.h"
 #include "agmap/mesh/shapes.h"
 #include "agmap/solver/ag_map.h"
 #include "agmap/speed/basic.h"
@@ -56,6 +57,32 @@ Surface split_density_plane(int fine, int coarse) {
   RowMatrixX2d points(xy.size() / 2, 2);
   for (size_t k = 0; k < xy.size() / 2; ++k) points(k, 0) = xy[2 * k], points(k, 1) = xy[2 * k + 1];
   return delaunay_plane(points);
+}
+
+// A map of split_density_plane from src against the straight line: the coarse half's mean and
+// largest relative excess, the lowest relative error anywhere, and the unreached vertices.
+struct JumpError {
+  double mean = 0, worst = 0, lowest = 0;
+  int coarse = 0, unreached = 0;
+};
+JumpError split_plane_error(const Surface& s, const AGMap& m, int src) {
+  JumpError e;
+  for (int v = 0; v < s.V.rows(); ++v) {
+    if (v == src) continue;
+    if (!std::isfinite(m.distance[v])) {
+      ++e.unreached;
+      continue;
+    }
+    const double r = m.distance[v] / dist(s, v, src) - 1;
+    e.lowest = std::min(e.lowest, r);
+    if (s.V(v, 0) > 0.5 + 1e-9) {
+      e.mean += std::abs(r);
+      e.worst = std::max(e.worst, r);
+      ++e.coarse;
+    }
+  }
+  if (e.coarse > 0) e.mean /= e.coarse;
+  return e;
 }
 
 int nearest_vertex(const Surface& s, double x, double y) {
@@ -350,38 +377,33 @@ TEST_CASE("ag_map ti: a coarse half beside a dense half of a plane is reached ac
   // (h about 0.04 against 0.4). Exact: the straight line (the square is flat and convex). Without
   // the coarse pairs (main f9442ca) none of the 55 coarse vertices was reached: no update from the
   // dense side arrived (the regions follow the accepted vertex's row) and no candidate set took
-  // them in (the band beyond a dense segment is 2 dense spacings). Measured with them, sources
-  // (0.25, 0.5) / (0.45, 0.5): coarse half MRE 0.39% / 1.81%, largest +2.2% / +6.4% (TS 1.06%
-  // and the paper's global h 0.23% from the second source), none more than 1% below the line,
-  // no fallback. Bounds: MRE 3%, largest 10%, 1% below.
+  // them in (the band beyond a dense segment is 2 dense spacings). The same points as a cloud
+  // (plain eq. (4) balls, point_neighbourhoods; the plane's normals, so every pair passes the
+  // clouds' normal test, ti.cpp build_coarse_pairs) were unreached too.
+  // Measured with the pairs, sources (0.25, 0.5) / (0.45, 0.5), coarse half: mesh MRE 0.39% /
+  // 1.81%, largest +2.2% / +6.4% (TS 1.06% and the paper's global h 0.23% from the second
+  // source); cloud 0.25% / 1.03%, +2.2% / +5.4%. None more than 1% below the line anywhere, no
+  // fallback. Bounds: MRE 3%, largest 10%, 1% below.
   const Surface s = split_density_plane(100, 10);
   REQUIRE(s.V.rows() == 5206);
+  Surface cloud;
+  cloud.V = s.V;
   const SpeedField f = euclidean_speed(s);
-  for (double sx : {0.25, 0.45}) {
-    const int src = nearest_vertex(s, sx, 0.5);
-    INFO("source " << src << " at x " << s.V(src, 0));
-    const AGMap m = ag_map(s, f, {src});
-    double mean = 0, worst = 0, lowest = 0;
-    int coarse = 0;
-    for (int v = 0; v < s.V.rows(); ++v) {
-      if (v == src) continue;
-      REQUIRE(std::isfinite(m.distance[v]));
-      const double r = m.distance[v] / dist(s, v, src) - 1;
-      lowest = std::min(lowest, r);
-      if (s.V(v, 0) > 0.5 + 1e-9) {
-        mean += std::abs(r);
-        worst = std::max(worst, r);
-        ++coarse;
-      }
+  for (bool as_cloud : {false, true})
+    for (double sx : {0.25, 0.45}) {
+      const int src = nearest_vertex(s, sx, 0.5);
+      INFO((as_cloud ? "cloud" : "mesh") << ", source " << src << " at x " << s.V(src, 0));
+      const AGMap m =
+          as_cloud ? ag_map(cloud, f, point_neighbourhoods(cloud.V), {src}) : ag_map(s, f, {src});
+      const JumpError e = split_plane_error(s, m, src);
+      INFO("coarse half MRE " << e.mean << ", largest " << e.worst << ", lowest " << e.lowest);
+      REQUIRE(e.unreached == 0);
+      REQUIRE(e.coarse == 55);
+      CHECK(e.mean < 0.03);
+      CHECK(e.worst < 0.10);
+      CHECK(e.lowest > -0.01);
+      CHECK(m.stats.fallback_accepts == 0);
     }
-    REQUIRE(coarse == 55);
-    mean /= coarse;
-    INFO("coarse half MRE " << mean << ", largest " << worst << ", lowest " << lowest);
-    CHECK(mean < 0.03);
-    CHECK(worst < 0.10);
-    CHECK(lowest > -0.01);
-    CHECK(m.stats.fallback_accepts == 0);
-  }
 }
 
 TEST_CASE("ag_map ti: a region's updates on two threads give the serial map bit for bit") {

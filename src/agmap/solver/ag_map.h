@@ -73,13 +73,14 @@ struct SolverTuning {
   // spacings beyond the segment's line (0: all of both rows, as the paper): most of the candidate
   // sets' cost for almost no change in the maps (tools/bench/README.md).
   double candidate_reach = 2.0;
-  // ti on meshes: the rows' coarse pairs join the region a newly accepted x updates and the
-  // candidate sets of its segments (false: x's own row alone, as before session 12). A coarse pair
+  // ti: the rows' coarse pairs join the region a newly accepted x updates and the candidate sets
+  // of its segments (false: x's own row alone, as before session 12). A coarse pair
   // is a vertex v whose row holds x while x's eq. (4) ball (h_x) does not reach v: per-vertex h
   // makes the rows asymmetric beside a density jump, and there the paper's NF(v), the front within
   // v's own radius, holds x's segments although x's row does not hold v. Without them a coarse
   // region beside a dense one got its times from round the surface (ti.cpp collect_region says
-  // why; tools/bench/README.md, "Coarse pairs").
+  // why; tools/bench/README.md, "Coarse pairs"). On point clouds only the pairs whose normals
+  // are within neighbourhood.max_normal_angle (ti.cpp build_coarse_pairs says why).
   bool coarse_pairs = true;
   // ti, gamma > 1: the near front of x* (the vertices its new segments update) reaches
   // gamma times x*'s row along the surface, over rows, and only vertices whose normal turns at

@@ -773,13 +773,19 @@ struct TiMarch : March {
   // h_m with the members it adds); the row is searched all the same, so that a distance rounded
   // onto the radius cannot make a pair twice. One pass over the rows, and the list is small: only
   // density jumps make such pairs.
-  void build_coarse_pairs() {
+  // min_cos > -1 (point clouds): only pairs whose normals are within that angle. A cloud's rows
+  // are plain balls, with no cut where the normal turns, so a coarse point's ball reaches through
+  // space to the other side of a thin part, and its pairs there were chords off the surface (the
+  // Fox as a cloud went from 18.3% to 34.4% MRE against exact geodesics). The rows' own angle
+  // (NeighbourhoodOptions::max_normal_angle) is the test a mesh row makes from its centre.
+  void build_coarse_pairs(double min_cos) {
     if (nb.radius.size() != size_t(n)) return;
     std::vector<std::pair<int, int>> pairs;  // (m, r)
     for (int r = 0; r < n; ++r)
       for (const int* m = nb.begin(r); m != nb.end(r); ++m) {
         const double h = nb.radius[size_t(*m)];
-        if (dist2(r, *m) > h * h && std::find(nb.begin(*m), nb.end(*m), r) == nb.end(*m))
+        if (dist2(r, *m) > h * h && (min_cos < -1 || facing(r, *m) >= min_cos) &&
+            std::find(nb.begin(*m), nb.end(*m), r) == nb.end(*m))
           pairs.emplace_back(*m, r);
       }
     coarse_start.assign(size_t(n) + 1, 0);
@@ -1168,8 +1174,10 @@ void march_ti(const Surface& surface, const SpeedField& field, const Neighbourho
       !(options.detail.gamma_override > 0))
     local_bounds(field, nb, gamma, m.nf_gamma, m.nf_walk);
   m.ball_walk = options.detail.ball_walk;
-  // Meshes only for now: clouds are measured apart (tools/bench/README.md, "Coarse pairs").
-  if (options.detail.coarse_pairs && surface.F.rows() > 0) m.build_coarse_pairs();
+  if (options.detail.coarse_pairs)
+    m.build_coarse_pairs(surface.F.rows() == 0 && options.neighbourhood.max_normal_angle > 0
+                             ? std::cos(options.neighbourhood.max_normal_angle)
+                             : -2.0);
   m.parallel_region = options.detail.parallel_updates;
   m.serial_after_stall = options.detail.serial_after_stall;
   m.stall = std::chrono::duration_cast<std::chrono::steady_clock::duration>(
