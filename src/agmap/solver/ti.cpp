@@ -772,7 +772,8 @@ struct TiMarch : March {
   // increasing r. Such an r cannot be in m's row, which lies within h_m (join_coarse_fans grows
   // h_m with the members it adds); the row is searched all the same, so that a distance rounded
   // onto the radius cannot make a pair twice. One pass over the rows, and the list is small: only
-  // density jumps make such pairs.
+  // density jumps make such pairs. The pass runs over blocks of rows on TBB's threads, each block
+  // into its own list, joined in block order: the same lists for any thread count.
   // min_cos > -1 (point clouds): only pairs whose normals are within that angle. A cloud's rows
   // are plain balls, with no cut where the normal turns, so a coarse point's ball reaches through
   // space to the other side of a thin part, and its pairs there were chords off the surface (the
@@ -780,20 +781,27 @@ struct TiMarch : March {
   // (NeighbourhoodOptions::max_normal_angle) is the test a mesh row makes from its centre.
   void build_coarse_pairs(double min_cos) {
     if (nb.radius.size() != size_t(n)) return;
-    std::vector<std::pair<int, int>> pairs;  // (m, r)
-    for (int r = 0; r < n; ++r)
-      for (const int* m = nb.begin(r); m != nb.end(r); ++m) {
-        const double h = nb.radius[size_t(*m)];
-        if (dist2(r, *m) > h * h && (min_cos < -1 || facing(r, *m) >= min_cos) &&
-            std::find(nb.begin(*m), nb.end(*m), r) == nb.end(*m))
-          pairs.emplace_back(*m, r);
-      }
+    constexpr int kBlock = 4096;
+    std::vector<std::vector<std::pair<int, int>>> blocks(size_t(n / kBlock + 1));  // (m, r)
+    tbb::parallel_for(
+        tbb::blocked_range<size_t>(0, blocks.size()), [&](const tbb::blocked_range<size_t>& range) {
+          for (size_t b = range.begin(); b != range.end(); ++b)
+            for (int r = int(b) * kBlock; r < std::min(n, int(b + 1) * kBlock); ++r)
+              for (const int* m = nb.begin(r); m != nb.end(r); ++m) {
+                const double h = nb.radius[size_t(*m)];
+                if (dist2(r, *m) > h * h && (min_cos < -1 || facing(r, *m) >= min_cos) &&
+                    std::find(nb.begin(*m), nb.end(*m), r) == nb.end(*m))
+                  blocks[b].emplace_back(*m, r);
+              }
+        });
     coarse_start.assign(size_t(n) + 1, 0);
-    for (const auto& pr : pairs) ++coarse_start[size_t(pr.first) + 1];
+    for (const auto& block : blocks)
+      for (const auto& pr : block) ++coarse_start[size_t(pr.first) + 1];
     for (int m = 0; m < n; ++m) coarse_start[size_t(m) + 1] += coarse_start[size_t(m)];
-    coarse.resize(pairs.size());
+    coarse.resize(size_t(coarse_start[size_t(n)]));
     std::vector<int> fill(coarse_start.begin(), coarse_start.end() - 1);
-    for (const auto& pr : pairs) coarse[size_t(fill[size_t(pr.first)]++)] = pr.second;
+    for (const auto& block : blocks)
+      for (const auto& pr : block) coarse[size_t(fill[size_t(pr.first)]++)] = pr.second;
   }
 
   // Whether eq. (5) at v through the segment x y (y == x: x's point update) provably cannot
