@@ -52,6 +52,15 @@ MeshOutputs ramp(const MeshSurface& m, int curves, bool closed) {
   return o;
 }
 
+// Writes `outs` of `a` to `out` and requires the Khronos validator to find no error there.
+void write_validated(const Asset& a, const std::vector<MeshOutputs>& outs, const std::string& out) {
+  INFO(out);
+  write_asset(a, {outs}, out);
+  const test::ValidatorReport r = test::validate_gltf(out);
+  INFO(r.summary());
+  REQUIRE(r.errors == 0);
+}
+
 std::vector<std::string> files_in(const std::string& dir) {
   std::vector<std::string> f;
   for (const auto& e : fs::directory_iterator(dir)) f.push_back(e.path().filename().string());
@@ -72,10 +81,7 @@ TEST_CASE(
   for (const char* name : {"out.glb", "out.gltf"}) {
     const std::string out = (fs::path(dir) / name).string();
     INFO(out);
-    write_asset(a, {outs}, out);
-    const test::ValidatorReport r = test::validate_gltf(out);
-    INFO(r.summary());
-    REQUIRE(r.errors == 0);
+    write_validated(a, outs, out);
 
     const ojson j = read_gltf_json(out);
     const ojson& sheet = j["meshes"][0]["primitives"];
@@ -354,10 +360,7 @@ TEST_CASE("write_asset: strides glTF forbids (Fox.gltf's animation and skin view
   for (const char* name : {"fox.glb", "fox.gltf"}) {
     const std::string out = (fs::path(dir) / name).string();
     INFO(out);
-    write_asset(a, {outs}, out);
-    const test::ValidatorReport r = test::validate_gltf(out);
-    INFO(r.summary());
-    REQUIRE(r.errors == 0);
+    write_validated(a, outs, out);
     const Asset back = load_asset(out);
     const ojson j = read_gltf_json(out);
     const ojson in = read_gltf_json(input);
@@ -412,10 +415,7 @@ TEST_CASE("write_asset: an animation sampler on an interleaved view is repacked"
   const Asset a = load_asset(input);
   REQUIRE(read_accessor(*a.document, a0 + 1) == std::vector<double>{1, 2, 3, 4, 5, 6});
   const std::string out = (fs::path(dir) / "out.glb").string();
-  write_asset(a, {{ramp(a.meshes[0], 0, false)}}, out);
-  const test::ValidatorReport r = test::validate_gltf(out);
-  INFO(r.summary());
-  REQUIRE(r.errors == 0);
+  write_validated(a, {ramp(a.meshes[0], 0, false)}, out);
   const ojson j = read_gltf_json(out);
   const Asset back = load_asset(out);
   for (int acc : {a0, a0 + 1}) {
