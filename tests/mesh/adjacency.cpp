@@ -62,7 +62,8 @@ TEST_CASE("adjacency: rows sorted and without repeats, as the edge sets give the
   for (int i = 0; i < 300; ++i) F.row(nf + i) = s.F.row(face(rng)).reverse();
   std::uniform_int_distribution<int> vertex(0, static_cast<int>(s.V.rows()) + 9);
   for (int i = 300; i < 400; ++i) F.row(nf + i) << vertex(rng), vertex(rng), vertex(rng);
-  for (int i = F.rows() - 1; i > 0; --i) F.row(i).swap(F.row(std::uniform_int_distribution<int>(0, i)(rng)));
+  for (int i = F.rows() - 1; i > 0; --i)
+    F.row(i).swap(F.row(std::uniform_int_distribution<int>(0, i)(rng)));
   s.V.conservativeResize(s.V.rows() + 10, 3);
   s.V.bottomRows(10).setZero();
   s.F = F;

@@ -178,9 +178,9 @@ std::vector<Kernel::Point_3>& fitting_samples() {
 // u^(k-i) v^i / ((k-i)! i!), u = x / p, v = y / p), and the Cholesky factor U of G (U^T U = G),
 // which is M's R up to the signs of its rows, so |U|_F |U^-1|_F is the QR's condition number.
 // G's entries are power sums: G(a b, c e) = sum u^(a+c) v^(b+e) / (a! b! c! e!), so the 120
-// products of pairs of columns come from the 45 sums of degree up to 8 (and t's 15 from 15), without
-// filling M: 1.4 us of the fit's 8 us per vertex (the Gram was 1.1 us, filling M 0.95). Their
-// solution's relative error grows as cond^2 eps, about 1e-8 at the cut (1e4), where the jet's
+// products of pairs of columns come from the 45 sums of degree up to 8 (and t's 15 from 15),
+// without filling M: 1.4 us of the fit's 8 us per vertex (the Gram was 1.1 us, filling M 0.95).
+// Their solution's relative error grows as cond^2 eps, about 1e-8 at the cut (1e4), where the jet's
 // own error on a mesh is 1e-4 to 1e-2; above the cut (under 1% of fits on the bench meshes) or
 // when G is not numerically positive definite the fit takes the Householder QR (false returned,
 // z untouched). The solution goes to the first entries of z.
@@ -741,9 +741,8 @@ Curvature fit_curvature(const Surface& surface, const Adjacency& adjacency,
       // predicts that before any fit, which saves fitting twice; where it does not predict it,
       // the fitted curvature still decides afterwards.
       int used = static_cast<int>(pts.size());
-      const bool predicted =
-          used > wanted &&
-          reach_exceeds(surface, reference, reference_norm, ids, options.max_reach, distance);
+      const bool predicted = used > wanted && reach_exceeds(surface, reference, reference_norm, ids,
+                                                            options.max_reach, distance);
       if (predicted) used = wanted;
       fits[v] = fit_jet(pts, used, options);
       if (predicted && fits[v].degree < options.jet_degree) {
