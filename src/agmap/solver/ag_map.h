@@ -82,6 +82,10 @@ struct SolverTuning {
   // why; tools/bench/README.md, "Coarse pairs"). On point clouds only the pairs whose normals
   // are within neighbourhood.max_normal_angle (ti.cpp build_coarse_pairs says why).
   bool coarse_pairs = true;
+  // ... and only the pairs whose radii differ by more than this factor, h_v > ratio * h_x: a
+  // density jump, not the mild asymmetries of random sampling, which were 99.7% of a random
+  // sphere's pairs and 17% of its 1M solve (ti.cpp build_coarse_pairs; 0: every pair).
+  double coarse_pair_ratio = 1.25;
   // ti, gamma > 1: the near front of x* (the vertices its new segments update) reaches
   // gamma times x*'s row along the surface, over rows, and only vertices whose normal turns at
   // most this many radians from x*'s (0: any; ti.cpp says why: through the surface, eq. (5)'s

@@ -779,21 +779,30 @@ struct TiMarch : March {
   // space to the other side of a thin part, and its pairs there were chords off the surface (the
   // Fox as a cloud went from 18.3% to 34.4% MRE against exact geodesics). The rows' own angle
   // (NeighbourhoodOptions::max_normal_angle) is the test a mesh row makes from its centre.
-  void build_coarse_pairs(double min_cos) {
+  //
+  // min_ratio (SolverTuning::coarse_pair_ratio): only pairs with h_r > min_ratio h_m. Random
+  // sampling makes mild asymmetries everywhere: on the random 100K sphere 255,274 pairs (5% of
+  // the row entries), all but 712 with h_r <= 1.25 h_m, which cost the 1M sphere's euclidean solve
+  // about 17% and moved its map by 0.001 points of MRE. A density jump has larger ratios
+  // (Nefertiti's base up to 4.3, the split plane 10).
+  void build_coarse_pairs(double min_cos, double min_ratio) {
     if (nb.radius.size() != size_t(n)) return;
     constexpr int kBlock = 4096;
     std::vector<std::vector<std::pair<int, int>>> blocks(size_t(n / kBlock + 1));  // (m, r)
-    tbb::parallel_for(
-        tbb::blocked_range<size_t>(0, blocks.size()), [&](const tbb::blocked_range<size_t>& range) {
-          for (size_t b = range.begin(); b != range.end(); ++b)
-            for (int r = int(b) * kBlock; r < std::min(n, int(b + 1) * kBlock); ++r)
-              for (const int* m = nb.begin(r); m != nb.end(r); ++m) {
-                const double h = nb.radius[size_t(*m)];
-                if (dist2(r, *m) > h * h && (min_cos < -1 || facing(r, *m) >= min_cos) &&
-                    std::find(nb.begin(*m), nb.end(*m), r) == nb.end(*m))
-                  blocks[b].emplace_back(*m, r);
-              }
-        });
+    auto pairs_of = [&](size_t b) {  // the pairs of block b's rows, into blocks[b]
+      for (int r = int(b) * kBlock; r < std::min(n, int(b + 1) * kBlock); ++r)
+        for (const int* m = nb.begin(r); m != nb.end(r); ++m) {
+          const double h = nb.radius[size_t(*m)];
+          if (dist2(r, *m) > h * h && nb.radius[size_t(r)] > min_ratio * h &&
+              (min_cos < -1 || facing(r, *m) >= min_cos) &&
+              std::find(nb.begin(*m), nb.end(*m), r) == nb.end(*m))
+            blocks[b].emplace_back(*m, r);
+        }
+    };
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, blocks.size()),
+                      [&](const tbb::blocked_range<size_t>& range) {
+                        for (size_t b = range.begin(); b != range.end(); ++b) pairs_of(b);
+                      });
     coarse_start.assign(size_t(n) + 1, 0);
     for (const auto& block : blocks)
       for (const auto& pr : block) ++coarse_start[size_t(pr.first) + 1];
@@ -1185,7 +1194,8 @@ void march_ti(const Surface& surface, const SpeedField& field, const Neighbourho
   if (options.detail.coarse_pairs)
     m.build_coarse_pairs(surface.F.rows() == 0 && options.neighbourhood.max_normal_angle > 0
                              ? std::cos(options.neighbourhood.max_normal_angle)
-                             : -2.0);
+                             : -2.0,
+                         options.detail.coarse_pair_ratio);
   m.parallel_region = options.detail.parallel_updates;
   m.serial_after_stall = options.detail.serial_after_stall;
   m.stall = std::chrono::duration_cast<std::chrono::steady_clock::duration>(
