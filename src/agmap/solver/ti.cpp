@@ -251,6 +251,8 @@ struct TiMarch : March {
   // SolverTuning::coarse_pairs: coarse(x), the v whose row holds x beyond x's eq. (4) ball
   // (build_coarse_pairs); empty: off.
   std::vector<int> coarse_start, coarse;
+  const int* coarse_begin(int v) const { return coarse.data() + coarse_start[size_t(v)]; }
+  const int* coarse_end(int v) const { return coarse.data() + coarse_start[size_t(v) + 1]; }
   std::vector<unsigned char> ball_mark;
   std::vector<int> ball, pending;
   long long walk_row_entries = 0, walk_fallbacks = 0;
@@ -363,8 +365,8 @@ struct TiMarch : March {
       for (const int* p = nb.begin(a); p != nb.end(a); ++p)
         if (state[*p] != kAccepted) join(*p);
       if (!coarse_start.empty())
-        for (int e = coarse_start[size_t(a)]; e < coarse_start[size_t(a) + 1]; ++e)
-          if (state[coarse[size_t(e)]] != kAccepted) join(coarse[size_t(e)]);
+        for (const int* p = coarse_begin(a); p != coarse_end(a); ++p)
+          if (state[*p] != kAccepted) join(*p);
     } else {
       // The union of both rows; vertices are ordered by their distance beyond the segment's
       // line, because only a vertex nearer the segment than x can lie inside x x_a x_b.
@@ -381,31 +383,24 @@ struct TiMarch : March {
       const double wmax = candidate_reach > 0 && nb.spacing.size() == size_t(n)
                               ? candidate_reach * std::max(nb.spacing[a], nb.spacing[b])
                               : std::numeric_limits<double>::infinity();
+      // p, once, if it lies beyond the segment's line and within `band` of it.
+      auto consider = [&](int p, double band) {
+        if (stamp[p] == ep) return;
+        stamp[p] = ep;
+        const double w = (V[3 * p] - mid[0]) * outward[0] + (V[3 * p + 1] - mid[1]) * outward[1] +
+                         (V[3 * p + 2] - mid[2]) * outward[2];
+        if (w > eps && w <= band) outer.emplace_back(w, p);
+      };
       for (int end : {a, b})
-        for (const int* p = nb.begin(end); p != nb.end(end); ++p) {
-          if (stamp[*p] == ep) continue;
-          stamp[*p] = ep;
-          const double w = (V[3 * *p] - mid[0]) * outward[0] +
-                           (V[3 * *p + 1] - mid[1]) * outward[1] +
-                           (V[3 * *p + 2] - mid[2]) * outward[2];
-          if (w > eps && w <= wmax) outer.emplace_back(w, *p);
-        }
+        for (const int* p = nb.begin(end); p != nb.end(end); ++p) consider(*p, wmax);
       // The ends' coarse pairs (collect_region says why), with the band in their own spacing too:
       // a coarse candidate's empty triangle is a few of its own spacings tall, and a band sized
       // by the dense ends' spacing left the coarse side beside a density jump out of Considered.
       if (!coarse_start.empty())
         for (int end : {a, b})
-          for (int e = coarse_start[size_t(end)]; e < coarse_start[size_t(end) + 1]; ++e) {
-            const int p = coarse[size_t(e)];
-            if (stamp[p] == ep) continue;
-            stamp[p] = ep;
-            const double w = (V[3 * p] - mid[0]) * outward[0] +
-                             (V[3 * p + 1] - mid[1]) * outward[1] +
-                             (V[3 * p + 2] - mid[2]) * outward[2];
-            const double band =
-                std::isfinite(wmax) ? std::max(wmax, candidate_reach * nb.spacing[p]) : wmax;
-            if (w > eps && w <= band) outer.emplace_back(w, p);
-          }
+          for (const int* p = coarse_begin(end); p != coarse_end(end); ++p)
+            consider(*p,
+                     std::isfinite(wmax) ? std::max(wmax, candidate_reach * nb.spacing[*p]) : wmax);
       std::sort(outer.begin(), outer.end());
       // Coordinates in one contiguous block: the triangle test below reads them O(k^2) times.
       xyz.resize(3 * outer.size());
@@ -553,10 +548,9 @@ struct TiMarch : March {
     }
     // (disjoint from the row; the walk below skips them by their stamp, join_region)
     if (!coarse_start.empty())
-      for (int e = coarse_start[size_t(x)]; e < coarse_start[size_t(x) + 1]; ++e) {
-        const int p = coarse[size_t(e)];
-        stamp[p] = ep;
-        if (state[p] != kAccepted) region.push_back(p);
+      for (const int* p = coarse_begin(x); p != coarse_end(x); ++p) {
+        stamp[*p] = ep;
+        if (state[*p] != kAccepted) region.push_back(*p);
       }
     const double g_walk = nf_walk.empty() ? gamma : nf_walk[x];
     if (!(g_walk > 1 + 1e-12)) return;
