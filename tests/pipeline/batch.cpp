@@ -159,6 +159,58 @@ TEST_CASE(
   }
 }
 
+TEST_CASE("run_batch: a job whose output lost or cut short one of its files is baked again") {
+  // The fingerprint is in the .gltf or .glb alone: a .gltf's .bin, a GLB cut short, or the
+  // texture and preview of a second mesh could go while it stays.
+  const std::string dir = scratch_dir("batch_incomplete");
+  const json doc = {
+      {"defaults", {{"metric", "euclidean"}, {"source-vertex", {0}}}},
+      {"jobs",
+       json::array({
+           {{"input", shared_data("gltf/Duck/glTF-Binary/Duck.glb")}, {"output", "out/duck.gltf"}},
+           {{"input", shared_data("gltf/Box/glTF-Binary/Box.glb")}, {"output", "out/box.glb"}},
+           {{"input", shared_data("gltf/CesiumMilkTruck/glTF/CesiumMilkTruck.gltf")},
+            {"output", "out/truck.glb"},
+            {"source-per-part", true},
+            {"texture", "out/truck.png"},
+            {"preview", "out/truck_preview.png"},
+            {"texture-size", 256}},
+       })}};
+  const auto jobs = read_manifest(write_manifest(dir, doc));
+  BatchOptions options;
+  options.quiet = true;
+  options.jobs = 1;
+  const auto statuses = [&]() {
+    std::vector<std::string> out;
+    for (const JobOutcome& j : run_batch(jobs, options).jobs) out.push_back(j.status);
+    return out;
+  };
+  REQUIRE(statuses() == std::vector<std::string>{"baked", "baked", "baked"});
+  for (const char* f : {"duck.bin", "truck_1.png", "truck_preview_1.png"})
+    REQUIRE(fs::exists(dir + "/out/" + f));
+  CHECK(missing_output_file(jobs[0].settings).empty());
+  CHECK(missing_output_file(jobs[2].settings).empty());
+  CHECK(statuses() == std::vector<std::string>{"skipped", "skipped", "skipped"});
+
+  fs::remove(dir + "/out/duck.bin");
+  CHECK(missing_output_file(jobs[0].settings) == dir + "/out/duck.bin");
+  CHECK(statuses() == std::vector<std::string>{"baked", "skipped", "skipped"});
+  fs::resize_file(dir + "/out/duck.bin", 100);  // shorter than the buffer's byteLength
+  CHECK(statuses() == std::vector<std::string>{"baked", "skipped", "skipped"});
+  const auto box_size = fs::file_size(dir + "/out/box.glb");
+  fs::resize_file(dir + "/out/box.glb", box_size - 8);  // the BIN chunk's end gone
+  CHECK(statuses() == std::vector<std::string>{"skipped", "baked", "skipped"});
+  CHECK(fs::file_size(dir + "/out/box.glb") == box_size);
+  for (const char* f : {"truck_1.png", "truck_preview_1.png"}) {
+    INFO(f);
+    fs::remove(dir + "/out/" + f);
+    CHECK(statuses() == std::vector<std::string>{"skipped", "skipped", "baked"});
+    CHECK(fs::exists(dir + "/out/" + std::string(f)));
+  }
+  CHECK(statuses() == std::vector<std::string>{"skipped", "skipped", "skipped"});
+  CHECK(validate_gltf(dir + "/out/duck.gltf").errors == 0);
+}
+
 namespace {
 
 std::vector<BatchJob> numbered_jobs(const std::string& dir, int n) {
@@ -341,7 +393,7 @@ TEST_CASE("run_batch --cache: a second batch into another folder copies every jo
                       {"output", out + "/box.glb"},
                       {"texture", out + "/tex/box.png"},
                       {"preview", out + "/tex/box_preview.png"},
-                      {"texture-size", 64}},
+                      {"texture-size", 256}},
                      {{"input", shared_data("gltf/Duck/glTF/Duck.gltf")},
                       {"output", out + "/duck.gltf"},
                       {"isocontours", 4},

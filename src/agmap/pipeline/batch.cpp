@@ -110,13 +110,6 @@ class BatchProgress {
   int drawn_ = 0;
 };
 
-// The side files an up-to-date job must still have (a texture of several meshes: the first's).
-bool side_outputs_exist(const BakeSettings& s) {
-  for (const std::string* p : {&s.dump_values, &s.report, &s.curves_json, &s.texture, &s.preview})
-    if (!p->empty() && *p != "-" && !fs::exists(*p)) return false;
-  return true;
-}
-
 std::string read_bytes(const std::string& path) {
   std::string bytes;
   read_whole_file(path, bytes);
@@ -311,7 +304,7 @@ BatchOutcome run_batch(const std::vector<BatchJob>& jobs, const BatchOptions& op
         out.fingerprint = fp;
         std::optional<CacheRestore> restored;
         if (!options.force && stored_fingerprint(job.settings.output) == fp &&
-            side_outputs_exist(job.settings)) {
+            missing_output_file(job.settings).empty()) {
           out.status = "skipped";
         } else if (!options.force && !options.cache.empty() &&
                    (restored = restore_from_cache(options.cache, fp, job.settings))) {

@@ -13,6 +13,7 @@
 #include "agmap/error.h"
 #include "agmap/io/file.h"
 #include "agmap/pipeline/options.h"
+#include "agmap/pipeline/texture.h"
 #include "agmap/version.h"
 
 namespace agmap {
@@ -52,6 +53,20 @@ std::string read_file(const fs::path& p) {
   return text;
 }
 
+// The file a glTF URI that is not a data: URI names, percent-decoded as glTF URIs are.
+fs::path uri_file(const fs::path& gltf, const std::string& uri) {
+  std::string decoded;
+  for (size_t i = 0; i < uri.size(); ++i) {
+    if (uri[i] == '%' && i + 2 < uri.size()) {
+      decoded += static_cast<char>(std::stoi(uri.substr(i + 1, 2), nullptr, 16));
+      i += 2;
+    } else {
+      decoded += uri[i];
+    }
+  }
+  return gltf.parent_path() / decoded;
+}
+
 // The external files a .gltf names (buffers and images that are not data: URIs), percent-decoded
 // as glTF URIs are.
 std::vector<fs::path> referenced_files(const fs::path& gltf, const std::string& text) {
@@ -62,18 +77,8 @@ std::vector<fs::path> referenced_files(const fs::path& gltf, const std::string& 
     if (!doc.contains(key) || !doc[key].is_array()) return;
     for (const auto& item : doc[key]) {
       if (!item.is_object() || !item.contains("uri") || !item["uri"].is_string()) continue;
-      std::string uri = item["uri"].get<std::string>();
-      if (uri.rfind("data:", 0) == 0) continue;
-      std::string decoded;
-      for (size_t i = 0; i < uri.size(); ++i) {
-        if (uri[i] == '%' && i + 2 < uri.size()) {
-          decoded += static_cast<char>(std::stoi(uri.substr(i + 1, 2), nullptr, 16));
-          i += 2;
-        } else {
-          decoded += uri[i];
-        }
-      }
-      out.push_back(gltf.parent_path() / decoded);
+      const std::string uri = item["uri"].get<std::string>();
+      if (uri.rfind("data:", 0) != 0) out.push_back(uri_file(gltf, uri));
     }
   };
   collect("buffers");
@@ -167,6 +172,70 @@ std::string stored_fingerprint(const std::string& gltf_path) {
     const auto fp = agmap->find("fingerprint");
     if (fp != agmap->end() && fp->is_string()) return fp->get<std::string>();
   }
+  return "";
+}
+
+namespace {
+
+// The length a GLB's header declares, or -1 for a file that is not a GLB.
+long long glb_declared_length(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  char magic[4] = {};
+  uint32_t header[2] = {};
+  in.read(magic, 4);
+  in.read(reinterpret_cast<char*>(header), sizeof header);
+  if (!in || std::memcmp(magic, "glTF", 4) != 0) return -1;
+  return header[1];
+}
+
+bool file_has(const fs::path& p, unsigned long long bytes) {
+  std::error_code ec;
+  if (!fs::is_regular_file(p, ec)) return false;
+  const auto size = fs::file_size(p, ec);
+  return !ec && size >= bytes;
+}
+
+}  // namespace
+
+std::string missing_output_file(const BakeSettings& s) {
+  for (const std::string* p : {&s.dump_values, &s.report, &s.curves_json})
+    if (!p->empty() && *p != "-" && !file_has(*p, 0)) return *p;
+  const nlohmann::json doc = gltf_json(s.output);
+  if (!doc.is_object()) return s.output;
+  const long long glb = glb_declared_length(s.output);
+  if (glb >= 0 && !file_has(s.output, static_cast<unsigned long long>(glb))) return s.output;
+  // A .gltf's own files, as the loader will want them (a buffer as long as its byteLength).
+  for (const char* key : {"buffers", "images"}) {
+    const auto list = doc.find(key);
+    if (list == doc.end() || !list->is_array()) continue;
+    for (const auto& item : *list) {
+      if (!item.is_object() || !item.contains("uri") || !item["uri"].is_string()) continue;
+      const std::string uri = item["uri"].get<std::string>();
+      if (uri.rfind("data:", 0) == 0) continue;
+      const fs::path file = uri_file(s.output, uri);
+      const auto length = item.find("byteLength");
+      const unsigned long long bytes =
+          length != item.end() && length->is_number_unsigned() ? length->get<uint64_t>() : 0;
+      if (!file_has(file, bytes)) return file.string();
+    }
+  }
+  // Every mesh's texture and preview: mesh 0 writes the path itself, mesh m its "_m" file.
+  const nlohmann::json* textures = nullptr;
+  if (doc.contains("asset") && doc["asset"].is_object()) {
+    const nlohmann::json& asset = doc["asset"];
+    if (asset.contains("extras") && asset["extras"].is_object() &&
+        asset["extras"].contains("agmap") && asset["extras"]["agmap"].is_object() &&
+        asset["extras"]["agmap"].contains("textures"))
+      textures = &asset["extras"]["agmap"]["textures"];
+  }
+  std::vector<int> meshes = {0};  // mesh 0's files even when the output lists no textures
+  if (textures && textures->is_array())
+    for (const auto& t : *textures)
+      if (t.is_object() && t.contains("mesh") && t["mesh"].is_number_integer())
+        meshes.push_back(t["mesh"].get<int>());
+  for (const std::string* p : {&s.texture, &s.preview})
+    for (int m : meshes)
+      if (!p->empty() && m >= 0 && !file_has(texture_path(*p, m), 0)) return texture_path(*p, m);
   return "";
 }
 

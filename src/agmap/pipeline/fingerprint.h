@@ -34,4 +34,11 @@ std::vector<std::string> gltf_external_files(const std::string& gltf_path);
 // not agmap's, unreadable).
 std::string stored_fingerprint(const std::string& gltf_path);
 
+// What a batch checks besides the output's fingerprint before it skips a job, as these files
+// carry none: the first file of the bake of `settings` that is missing or cut short, or "" when
+// all are whole. A GLB shorter than its header's length, a .gltf's buffers shorter than their
+// byteLength and its images, each mesh's texture and preview (the meshes the output's
+// asset.extras.agmap.textures lists), the value dump, the report and the curve JSON.
+std::string missing_output_file(const BakeSettings& settings);
+
 }  // namespace agmap
