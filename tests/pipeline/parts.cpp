@@ -99,6 +99,16 @@ TEST_CASE("unreached_warning: the counts, as a user reads them") {
         "1000 of 4000 vertices unreached: mesh 'Wheels' (1000 of 1000): its 2 parts have no source "
         "(--source-per-part puts one on each)");
   CHECK(unreached_warning({body}).empty());
+  // Every part has a source and some vertices are still unreached (the CesiumMilkTruck's body
+  // with --source-per-part): a source per part would not help, so the line does not offer it.
+  Coverage truck{"mesh 'Cesium_Milk_Truck'", 1064, 46, 9, 0};
+  CHECK(unreached_warning({truck}) ==
+        "46 of 1064 vertices of mesh 'Cesium_Milk_Truck' unreached: no neighbourhood joins them to "
+        "a source");
+  CHECK(unreached_warning({truck, wheels}) ==
+        "1046 of 2064 vertices unreached: mesh 'Cesium_Milk_Truck' (46 of 1064): no neighbourhood "
+        "joins them to a source; mesh 'Wheels' (1000 of 1000): its 2 parts have no source "
+        "(--source-per-part puts one on each)");
 }
 
 TEST_CASE(

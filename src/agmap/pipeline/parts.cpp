@@ -1,5 +1,6 @@
 #include "agmap/pipeline/parts.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -117,7 +118,12 @@ std::string unreached_warning(const std::vector<Coverage>& surfaces) {
     if (c.unreached > 0) partial.push_back(&c);
   }
   if (partial.empty()) return {};
-  const std::string hint = " (--source-per-part puts one on each)";
+  // Only where a part has no source: within a part that has one, another source per part
+  // changes nothing.
+  const bool sourceless = std::any_of(partial.begin(), partial.end(), [](const Coverage* c) {
+    return c->parts < 0 || c->parts_without_source > 0;
+  });
+  const std::string hint = sourceless ? " (--source-per-part puts one on each)" : "";
   if (partial.size() == 1 && surfaces.size() == 1) {
     const Coverage& c = *partial[0];
     return std::to_string(c.unreached) + " of " + std::to_string(c.vertices) + " vertices of " +
