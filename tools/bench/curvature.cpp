@@ -18,6 +18,7 @@
 #include <cstdio>
 #include <functional>
 #include <limits>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -391,6 +392,120 @@ void refined_reference(const CurvatureBenchArgs& a, const std::vector<double>& r
               100 * e.max, 100 * d.mean, 100 * eu_error.mean, at_radius.c_str());
           std::fflush(stdout);
         }
+      }
+    } catch (const std::exception& e) {
+      std::printf("| %s | %ld | failed: %s |\n", m.name.c_str(), long(m.surface.V.rows()),
+                  e.what());
+    }
+  }
+  std::printf("\n");
+}
+
+void noise_floor(const CurvatureBenchArgs& a, double curvature_eps, double position_eps,
+                 int seeds) {
+  std::printf(
+      "## Noise floor: the f1 / f2 maps against themselves after a rounding-level change of the "
+      "input (curvature entries moved by %g of the largest |k|, positions by %g of the "
+      "bounding-box diagonal; uniform, %d seeds), TI defaults, serial march, source the first "
+      "referenced vertex\n\n",
+      curvature_eps, position_eps, seeds);
+  std::printf(
+      "min / pieces: spurious minima and isocontour pieces of the unmoved map, then their range "
+      "over the seeds; MRE: mean |u' - u| / u against the unmoved map, median and largest over "
+      "the seeds; max: the largest relative change of any vertex over all seeds; moved: the share "
+      "of vertices that changed by more than 1e-9 relative (median over the seeds); worst: the "
+      "vertex of that largest change, its value unmoved -> moved.\n\n");
+  std::printf(
+      "| mesh | V | metric | min | min range | pieces | pieces range | MRE median | MRE max | max "
+      "| "
+      "worst | moved |\n|---|---:|---|---:|---|---:|---|---:|---:|---:|---|---:|\n");
+  SolverOptions o = a.solver;
+  // The curvature as a bake computes it (pipeline/part.cpp): the vertex normals with the faces'
+  // orientation, the fit's rows read off the solver's searches.
+  auto bake_curvature = [&](const Surface& s) {
+    std::vector<signed char> reversed;
+    const RowMatrixX3d normals = vertex_normals(s, &reversed);
+    CurvatureOptions fit_options;
+    fit_options.neighbourhood = o.neighbourhood;
+    const NeighbourhoodOptions row_options = solver_row_options(o);
+    return fit_with_rows(s, normals, fit_options, &row_options, &reversed).curvature;
+  };
+  auto moved_curvature = [](Curvature k, double eps, std::mt19937_64& rng) {
+    double top = 0;
+    for (int v = 0; v < int(k.k_max.size()); ++v)
+      top = std::max({top, std::abs(k.k_min[v]), std::abs(k.k_max[v])});
+    std::uniform_real_distribution<double> r(-1, 1);
+    const double step = eps * top;
+    for (int v = 0; v < int(k.k_max.size()); ++v) {
+      for (int c = 0; c < 3; ++c) k.N(v, c) += step * r(rng);
+      for (int c = 0; c < 4; ++c) k.C(v, c) += step * r(rng);
+      k.k_min[v] += step * r(rng), k.k_max[v] += step * r(rng);
+    }
+    return k;
+  };
+  for (const Named& m : surfaces(a)) {
+    try {
+      const Surface& s = m.surface;
+      const int n = int(s.V.rows()), source = first_referenced_vertex(s);
+      const Adjacency adj = vertex_adjacency(s);
+      const Curvature k = bake_curvature(s);
+      const double diagonal = (s.V.colwise().maxCoeff() - s.V.colwise().minCoeff()).norm();
+      for (const std::string& metric : a.metrics) {
+        CurvatureSpeedOptions copt;
+        if (a.anisotropy > 0) copt.anisotropy = a.anisotropy;
+        if (a.B >= 0) copt.B = a.B;
+        auto map_of = [&](const Surface& surface, const Curvature& curv) {
+          const SpeedField f = metric == "f2" ? curvature_variation_speed(surface, curv, copt)
+                                              : curvature_speed(surface, curv, copt);
+          return ag_map(surface, f, {source}, o).distance;
+        };
+        const std::vector<double> base = map_of(s, k);
+        const int min0 = spurious_minima(adj, base, {source});
+        const int pieces0 = contour_pieces(s, base, 10);
+        int min_lo = min0, min_hi = min0, pieces_lo = pieces0, pieces_hi = pieces0;
+        std::vector<double> mre, moved;
+        double largest = 0;
+        struct Worst {
+          int v = -1;
+          double before = 0, after = 0;
+        } worst;
+        for (int seed = 1; seed <= seeds; ++seed) {
+          std::mt19937_64 rng{uint64_t(seed)};
+          std::vector<double> u;
+          if (position_eps > 0) {
+            Surface p = s;
+            std::uniform_real_distribution<double> r(-1, 1);
+            for (int v = 0; v < n; ++v)
+              for (int c = 0; c < 3; ++c) p.V(v, c) += position_eps * diagonal * r(rng);
+            const Curvature kp = bake_curvature(p);
+            u = map_of(p, curvature_eps > 0 ? moved_curvature(kp, curvature_eps, rng) : kp);
+          } else {
+            u = map_of(s, moved_curvature(k, curvature_eps, rng));
+          }
+          double sum = 0;
+          long count = 0, changed = 0;
+          for (int v = 0; v < n; ++v) {
+            if (v == source || !(base[size_t(v)] > 0) || !std::isfinite(base[size_t(v)]) ||
+                !std::isfinite(u[size_t(v)]))
+              continue;
+            const double e = std::abs(u[size_t(v)] - base[size_t(v)]) / base[size_t(v)];
+            if (e > largest) worst = {v, base[size_t(v)], u[size_t(v)]};
+            sum += e, largest = std::max(largest, e), changed += e > 1e-9, ++count;
+          }
+          mre.push_back(count ? sum / double(count) : 0);
+          moved.push_back(count ? double(changed) / double(count) : 0);
+          const int mins = spurious_minima(adj, u, {source}), pieces = contour_pieces(s, u, 10);
+          min_lo = std::min(min_lo, mins), min_hi = std::max(min_hi, mins);
+          pieces_lo = std::min(pieces_lo, pieces), pieces_hi = std::max(pieces_hi, pieces);
+        }
+        std::printf(
+            "| %s | %d | %s | %d | %d-%d | %d | %d-%d | %.4f%% | %.4f%% | %.2f%% | v%d %.4g -> "
+            "%.4g | "
+            "%.0f%% |\n",
+            m.name.c_str(), n, metric.c_str(), min0, min_lo, min_hi, pieces0, pieces_lo, pieces_hi,
+            100 * median(mre), 100 * *std::max_element(mre.begin(), mre.end()), 100 * largest,
+            worst.v, worst.before, worst.after, 100 * median(moved));
+        std::fflush(stdout);
       }
     } catch (const std::exception& e) {
       std::printf("| %s | %ld | failed: %s |\n", m.name.c_str(), long(m.surface.V.rows()),

@@ -51,4 +51,13 @@ void near_front_reference(int coarse, int refine);
 void refined_reference(const CurvatureBenchArgs& args, const std::vector<double>& radii,
                        int splits);
 
+// How much the default maps move under rounding-level changes of their input (the noise floor a
+// change that is exact in real arithmetic but reorders floating point is judged against): each
+// mesh's f1 / f2 map solved as a bake computes its curvature, then `seeds` more times with every
+// curvature entry (N, C, k_min, k_max) moved by curvature_eps times the mesh's largest |k| times
+// a uniform number in [-1, 1] (curvature_eps 0: unmoved), or every vertex position by
+// position_eps times the bounding-box diagonal in each coordinate (the whole stage recomputed).
+void noise_floor(const CurvatureBenchArgs& args, double curvature_eps, double position_eps,
+                 int seeds);
+
 }  // namespace agmap::bench

@@ -853,6 +853,20 @@ int main(int argc, char** argv) {
                        "default)");
   curv_cmd->add_option("--splits", curv_splits, "with --refined-reference: 1-to-4 splits")
       ->check(CLI::Range(1, 3));
+  bool curv_noise = false;
+  double curv_noise_curvature = 3e-10, curv_noise_positions = 0;
+  int curv_noise_seeds = 5;
+  curv_cmd->add_flag("--noise-floor", curv_noise,
+                     "only the maps against themselves after a rounding-level change of the input "
+                     "(README: Measurements behind code choices)");
+  curv_cmd->add_option("--perturb-curvature", curv_noise_curvature,
+                       "with --noise-floor: curvature entries moved by this times the largest |k| "
+                       "(0: unmoved)");
+  curv_cmd->add_option("--perturb-positions", curv_noise_positions,
+                       "with --noise-floor: positions moved by this times the bounding-box "
+                       "diagonal (the curvature refitted)");
+  curv_cmd->add_option("--seeds", curv_noise_seeds, "with --noise-floor: perturbed runs per map")
+      ->check(CLI::Range(1, 100));
   curv_cmd->add_flag("--compare-global", curv_args.compare_global,
                      "also solve with --near-front global: MRE, NF, time and minima against it");
   curv_cmd->add_flag("!--grouped", curv_args.interleave,
@@ -926,6 +940,8 @@ int main(int argc, char** argv) {
           curv_near_front == "local" ? NearFront::local : NearFront::global;
       if (curv_reference)
         bench::near_front_reference(60, 4);
+      else if (curv_noise)
+        bench::noise_floor(curv_args, curv_noise_curvature, curv_noise_positions, curv_noise_seeds);
       else if (curv_refined)
         bench::refined_reference(curv_args, curv_radii, curv_splits);
       else
