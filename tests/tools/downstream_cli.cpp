@@ -12,6 +12,7 @@
 #include <cstring>
 #include <filesystem>
 #include <map>
+#include <nlohmann/json.hpp>
 
 #include "support/paths.h"
 #include "support/run.h"
@@ -240,4 +241,48 @@ TEST_CASE(
     }
   CHECK(checked > 0);
   CHECK(near == checked);
+}
+
+TEST_CASE(
+    "downstream: glTF-Transform optimize stops on a bake with curves, and keeps them with --join "
+    "false") {
+  // Its join merges the LINE_STRIP primitives of each curve mesh (and of sibling curve nodes)
+  // with primitive restart and marks KHR_mesh_primitive_restart required; its weld then refuses
+  // the file. docs/outputs.md gives --join false, which this checks keeps every curve node.
+  const std::string dir = scratch_dir("downstream_optimize_curves");
+  const std::string out = dir + "/duck.glb";
+  REQUIRE(run_agmap({"bake", shared_data("gltf/Duck/glTF-Binary/Duck.glb"), "-o", out,
+                     "--source-vertex", "0", "--metric", "euclidean", "--isocontours", "8",
+                     "--paths", "3", "-q"})
+              .exit_code == 0);
+  const tinygltf::Model in = load(out);
+  std::map<std::string, size_t> strips;  // curve mesh name -> LINE_STRIP primitives
+  for (const tinygltf::Mesh& mesh : in.meshes)
+    for (const tinygltf::Primitive& p : mesh.primitives)
+      if (p.mode == TINYGLTF_MODE_LINE_STRIP) ++strips[mesh.name];
+  REQUIRE(strips.size() == 2);
+  REQUIRE(strips["AG_isocontours"] >= 2);
+
+  const RunResult plain = run({tool("gltf-transform"), "optimize", out, dir + "/plain.glb"});
+  CHECK(plain.exit_code != 0);
+  CHECK((plain.out + plain.err).find("KHR_mesh_primitive_restart") != std::string::npos);
+  CHECK_FALSE(fs::exists(dir + "/plain.glb"));
+
+  const std::string kept = dir + "/no_join.glb";
+  const RunResult r = run({tool("gltf-transform"), "optimize", out, kept, "--join", "false"});
+  INFO(r.out << r.err);
+  REQUIRE(r.exit_code == 0);
+  CHECK(validate_gltf(kept).errors == 0);
+  // The JSON chunk alone: tinygltf does not decode the EXT_meshopt_compression optimize adds.
+  const std::string bytes = read_text(kept);
+  REQUIRE(bytes.size() > 20);
+  uint32_t json_length = 0;
+  std::memcpy(&json_length, bytes.data() + 12, 4);
+  const nlohmann::json doc = nlohmann::json::parse(bytes.substr(20, json_length));
+  std::map<std::string, size_t> after;
+  for (const auto& node : doc["nodes"])
+    if (node.contains("mesh") && node.value("name", "").rfind("AG_", 0) == 0)
+      for (const auto& p : doc["meshes"][node["mesh"].get<int>()]["primitives"])
+        after[node["name"].get<std::string>()] += p.value("mode", 4) == TINYGLTF_MODE_LINE_STRIP;
+  CHECK(after == strips);
 }
