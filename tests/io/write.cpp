@@ -151,6 +151,38 @@ TEST_CASE("write_asset: Draco input is written decoded and validates") {
   REQUIRE(b.meshes[0].surface.F == a.meshes[0].surface.F);
 }
 
+TEST_CASE("write_asset: a decoded Draco accessor's min and max are its decoded values' bounds") {
+  // A lossy Draco encoder declares the bounds of the values before its quantisation (glTF-
+  // Transform's `optimize --compress draco` on the Duck: POSITION max y 163.97, decoded 163.974);
+  // the output holds the decoded values, so the validator then reported ACCESSOR_MAX_MISMATCH
+  // and ACCESSOR_ELEMENT_OUT_OF_MAX_BOUND. The Box's declared bounds are moved off its values here.
+  const std::string dir = test::scratch_dir("io_write_draco_bounds");
+  const std::string in = test::shared_data("gltf/Box/glTF-Draco-Binary/Box_Draco.glb");
+  ojson doc = read_gltf_json(in);
+  const int position = doc["meshes"][0]["primitives"][0]["attributes"]["POSITION"].get<int>();
+  const ojson declared_min = doc["accessors"][position]["min"];
+  for (int k = 0; k < 3; ++k) {
+    doc["accessors"][position]["min"][k] = declared_min[k].get<double>() + 0.01;
+    doc["accessors"][position]["max"][k] =
+        doc["accessors"][position]["max"][k].get<double>() - 0.01;
+  }
+  const std::string shifted = test::write_glb_with_json(in, doc, dir + "/shifted.glb");
+  const Asset a = load_asset(shifted);
+  const std::string out = (fs::path(dir) / "box.glb").string();
+  write_asset(a, {{ramp(a.meshes[0], 1, false)}}, out);
+  const ojson j = read_gltf_json(out);
+  const int written = j["meshes"][0]["primitives"][0]["attributes"]["POSITION"].get<int>();
+  const Eigen::RowVector3d lo = a.meshes[0].surface.V.colwise().minCoeff(),
+                           hi = a.meshes[0].surface.V.colwise().maxCoeff();
+  for (int k = 0; k < 3; ++k) {
+    CHECK(j["accessors"][written]["min"][k].get<double>() == lo[k]);
+    CHECK(j["accessors"][written]["max"][k].get<double>() == hi[k]);
+  }
+  const test::ValidatorReport r = test::validate_gltf(out);
+  INFO(r.summary());
+  CHECK(r.errors == 0);
+}
+
 TEST_CASE("write_asset: non-finite values are -1 by default, or the value asked for (NaN)") {
   const std::string dir = test::scratch_dir("io_write_nan");
   const Asset a = load_asset(test::shared_data("gltf/Box/glTF/Box.gltf"));

@@ -8,6 +8,7 @@
 // accessors and the extension is dropped from those primitives (and from extensionsUsed and
 // extensionsRequired when no primitive uses it any more); the compressed buffer view is dropped
 // (gltf_refs.h), as is everything agmap wrote into an input that is an earlier agmap output.
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -330,6 +331,53 @@ void put_extras(ojson& json, const WriteOptions& options) {
 // view, none of them a vertex attribute: the same bytes are read. An accessor on any other strided
 // view gets its elements packed into a view of its own (the old view goes in compact_gltf when
 // nothing else uses it).
+// The per-component min and max of `count` decoded elements of `nc` components each, in the
+// accessor's own component values (glTF's min/max are not normalised).
+void decoded_bounds(const std::vector<unsigned char>& bytes, size_t count, int nc,
+                    int component_type, ojson& lo, ojson& hi) {
+  const int size = component_size(component_type);
+  std::vector<double> mn(nc, std::numeric_limits<double>::infinity()), mx(nc, -mn[0]);
+  for (size_t i = 0; i < count; ++i)
+    for (int k = 0; k < nc; ++k) {
+      const unsigned char* p = &bytes[(i * nc + k) * size];
+      double x = 0;
+      switch (component_type) {
+        case TINYGLTF_COMPONENT_TYPE_FLOAT: {
+          float f;
+          std::memcpy(&f, p, 4);
+          x = f;
+          break;
+        }
+        case TINYGLTF_COMPONENT_TYPE_BYTE:
+          x = static_cast<signed char>(*p);
+          break;
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE:
+          x = *p;
+          break;
+        case TINYGLTF_COMPONENT_TYPE_SHORT: {
+          int16_t v;
+          std::memcpy(&v, p, 2);
+          x = v;
+          break;
+        }
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: {
+          uint16_t v;
+          std::memcpy(&v, p, 2);
+          x = v;
+          break;
+        }
+        default: {
+          uint32_t v;
+          std::memcpy(&v, p, 4);
+          x = v;
+        }
+      }
+      mn[k] = std::min(mn[k], x), mx[k] = std::max(mx[k], x);
+    }
+  lo = ojson::array(), hi = ojson::array();
+  for (int k = 0; k < nc; ++k) lo.push_back(mn[k]), hi.push_back(mx[k]);
+}
+
 void drop_forbidden_strides(const AssetDocument& doc, Out& out) {
   ojson& j = out.json;
   if (!j.contains("bufferViews") || !j.contains("accessors")) return;
@@ -463,6 +511,12 @@ GltfDrop copy_gltf(const AssetDocument& doc, Out& out, bool glb) {
       acc["bufferView"] = out.add_view(padded.data(), padded.size(), kArrayBuffer, stride);
     }
     acc.erase("byteOffset");
+    // The placeholder's min/max are the encoder's bounds of the values before its quantisation
+    // (glTF-Transform's Draco Duck: POSITION max 163.97 declared, 163.974 decoded); the decoded
+    // values are what the output holds, and the validator checks them against min/max.
+    if (a.count > 0 && (acc.contains("min") || acc.contains("max")))
+      decoded_bounds(bytes, a.count, component_count(a.type), a.componentType, acc["min"],
+                     acc["max"]);
   }
   for (const auto& [mi, pi] : doc.draco_primitives) {
     ojson& prim = j["meshes"][mi]["primitives"][pi];
