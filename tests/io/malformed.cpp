@@ -9,6 +9,7 @@
 #include "agmap/io/point_cloud.h"
 #include "io/broken_inputs.h"
 #include "io/fixtures.h"
+#include "support/gltf_json.h"
 #include "support/paths.h"
 
 using namespace agmap;
@@ -62,6 +63,19 @@ TEST_CASE("load_asset, load_ply: a table of malformed inputs") {
     const std::string p = triangle(tri, {}).write_gltf(dir, "missingbin");
     fs::remove(fs::path(dir) / "missingbin.bin");
     expect_error(p, "buffer 0: file 'missingbin.bin' not found");
+  }
+  // Buffers compressed with EXT_meshopt_compression, as `gltf-transform optimize` writes them: a
+  // fallback buffer with no bytes behind its byteLength. tinygltf's own message named the byte
+  // length; the error names the extension.
+  {
+    const std::string box = test::shared_data("gltf/Box/glTF-Binary/Box.glb");
+    nlohmann::ordered_json doc = test::read_gltf_json(box);
+    doc["extensionsUsed"] = {"EXT_meshopt_compression"};
+    doc["extensionsRequired"] = {"EXT_meshopt_compression"};
+    doc["buffers"].push_back({{"byteLength", 4096},
+                              {"extensions", {{"EXT_meshopt_compression", {{"fallback", true}}}}}});
+    const std::string p = test::write_glb_with_json(box, doc, dir + "/meshopt.glb");
+    expect_error(p, "requires EXT_meshopt_compression, which agmap cannot decode");
   }
   // A directory, a path that does not exist.
   expect_error(dir, "is a directory");

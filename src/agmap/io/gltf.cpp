@@ -191,6 +191,14 @@ Asset load_gltf(const std::string& path, const LoadOptions& options) {
     throw fail("not glTF: no 'asset' object");
   const auto& ver = doc->json["asset"].value("version", std::string());
   if (ver.rfind("2.", 0) != 0) throw fail("glTF version '" + ver + "' is not supported (only 2.x)");
+  // Buffers compressed with meshopt have no plain bytes for tinygltf to read (it would report a
+  // buffer's byteLength beyond the file); say what the file needs instead.
+  if (doc->json.contains("extensionsRequired") && doc->json["extensionsRequired"].is_array())
+    for (const auto& ext : doc->json["extensionsRequired"])
+      if (ext == "EXT_meshopt_compression" || ext == "KHR_meshopt_compression")
+        throw fail("requires " + ext.get<std::string>() +
+                   ", which agmap cannot decode (decode it first, for example with "
+                   "`gltf-transform copy IN OUT`)");
 
   // External buffers are looked for here so that a missing one is named plainly.
   if (doc->json.contains("buffers") && doc->json["buffers"].is_array()) {
