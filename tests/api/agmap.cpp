@@ -110,6 +110,35 @@ TEST_CASE("distance: equals the CLI's --dump-values on woody.obj, default and ts
 }
 
 TEST_CASE(
+    "distance: equals the CLI's --dump-values on spot.obj, curvature and curvature-variation") {
+  // woody (above) is planar, where both curvature speeds are 1: only a curved mesh checks that the
+  // library's curvature stage and speed are the CLI's. A library built at an older commit than the
+  // CLI differed by up to 2.2% on fandisk's f1 map (session 14).
+  const std::string obj = test::shared_data("meshes/spot/spot.obj");
+  Eigen::MatrixXd V;
+  Eigen::MatrixXi F;
+  read_obj(obj, V, F);
+  const std::string dir = test::scratch_dir("api_spot");
+  DistanceOptions f2;
+  f2.metric = "curvature-variation";
+  for (const auto& [flag, options] :
+       {std::pair<std::string, DistanceOptions>{"curvature", {}}, {"curvature-variation", f2}}) {
+    INFO(flag);
+    const test::RunResult r =
+        test::run_agmap({"bake", obj, "-o", dir + "/out.glb", "--source-vertex", "0", "--metric",
+                         flag, "--dump-values", dir + "/u.txt", "--quiet"});
+    INFO(r.err);
+    REQUIRE(r.exit_code == 0);
+    const std::vector<double> cli = read_dump(dir + "/u.txt");
+    const std::vector<double> lib = distance(V, F, {0}, options);
+    double umax = 0;
+    for (double x : cli) umax = std::max(umax, x);
+    // %.9g rounding, as above (measured 4.9e-9 relative at most, spot f1 and f2).
+    CHECK(max_abs_difference(lib, cli) <= 1e-8 * umax);
+  }
+}
+
+TEST_CASE(
     "DistanceSolver: many source sets, each equal to the one-shot map, also from two threads") {
   Eigen::MatrixXd V;
   Eigen::MatrixXi F;
