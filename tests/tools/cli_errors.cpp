@@ -1,5 +1,6 @@
 // End to end: the agmap binary on broken input and bad usage. Each broken input must give exit
 // code 1, exactly one line on stderr naming the file, no output file, and an unchanged input.
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <filesystem>
@@ -113,6 +114,12 @@ TEST_CASE("agmap: bad usage exits with 2") {
     CHECK(r.exit_code == 2);
     CHECK(!r.err.empty());
     CHECK(!fs::exists(out));
+    // One line as every agmap error has it ("agmap: bake: --metric: spherical not in {...}"),
+    // then where to look; CLI11's own messages came without the prefix.
+    CHECK(r.err.rfind(args.empty() || args[0] == "no-such-command" ? "agmap: " : "agmap: bake: ",
+                      0) == 0);
+    CHECK(std::count(r.err.begin(), r.err.end(), '\n') == 2);
+    CHECK(r.err.find("Run with --help for more information.\n") != std::string::npos);
   }
 }
 

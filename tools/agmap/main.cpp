@@ -135,7 +135,7 @@ void apply_bake_options(BakeCommand& b) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"agmap: anisotropic geodesic maps on 3D assets (glTF 2.0, OBJ)"};
+  CLI::App app{"agmap: anisotropic geodesic maps on 3D assets (glTF 2.0, OBJ, PLY)"};
   app.set_version_flag("--version", agmap::version_line());
   app.require_subcommand(1);
 
@@ -213,8 +213,12 @@ int main(int argc, char** argv) {
                            ": only one output can be '-' (stdout)");
     }
   } catch (const CLI::ParseError& e) {
-    const int code = app.exit(e);
-    return code == 0 ? 0 : 2;
+    if (e.get_exit_code() == 0) return app.exit(e);  // --help, --version
+    // CLI11's own line ("--metric: spherical not in {...}") with the prefix agmap's lines have.
+    const std::vector<CLI::App*> parsed = app.get_subcommands();
+    std::cerr << "agmap: " << (parsed.empty() ? "" : parsed[0]->get_name() + ": ") << e.what()
+              << "\nRun with --help for more information.\n";
+    return 2;
   } catch (const agmap::Error& e) {
     const std::string what = e.what();
     std::cerr << "agmap: bake: " << (what.rfind("--", 0) == 0 ? "" : "--") << what
