@@ -199,3 +199,24 @@ TEST_CASE("surface_rows: the fit's and the solver's rows of one gathering equal 
   REQUIRE(!ts.solver);
   require_same(ts.fit, ti.fit);
 }
+
+TEST_CASE("geodesic_neighbourhoods: rows join the pieces a mesh's long edges join") {
+  // Two 10 x 10 grids of spacing 1/9 joined by a strip of edges 2 long (18 spacings): every row
+  // of either grid stays within about 0.5, so the rows fell apart into the two grids, and a source
+  // on one never reached the other (the CesiumMilkTruck body's 46 vertices, main 66cd5cc). Every
+  // strip edge joins the rows of its ends, both ways: the 10 along x and the 9 quads' diagonals.
+  // Nothing else crosses.
+  const Surface s = bridged_grids(10, 2.0);
+  const Adjacency adj = vertex_adjacency(s);
+  const RowMatrixX3d normals = vertex_normals(s);
+  for (bool per_vertex : {true, false}) {
+    INFO((per_vertex ? "per-vertex h" : "global h"));
+    NeighbourhoodOptions o;
+    o.per_vertex = per_vertex;
+    const Neighbourhoods nb = geodesic_neighbourhoods(s, adj, o, &normals);
+    int across = 0;  // row entries from one grid into the other
+    for (int v = 0; v < 200; ++v)
+      for (const int* p = nb.begin(v); p != nb.end(v); ++p) across += (v < 100) != (*p < 100);
+    CHECK(across == 2 * (10 + 9));
+  }
+}

@@ -4,10 +4,12 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <limits>
+#include <queue>
 
 #include "agmap/error.h"
 #include "agmap/geometry/curvature.h"
 #include "agmap/geometry/sampled_surfaces.h"
+#include "agmap/mesh/adjacency.h"
 #include "agmap/mesh/point_neighbourhood.h"
 #include "agmap/mesh/shapes.h"
 #include "agmap/solver/ag_map.h"
@@ -218,6 +220,45 @@ TEST_CASE("ag_map ti: an unreachable component stays at infinity with label -1")
   // A source in each component reaches both.
   AGMap both = ag_map(s, f, {5, nv + 5});
   for (int v = 0; v < 2 * nv; ++v) REQUIRE(std::isfinite(both.distance[v]));
+}
+
+TEST_CASE("ag_map ti: a patch hanging on edges longer than the rows reach is reached") {
+  // Two grids joined into one flat rectangle by a strip of edges 2 long (mesh/shapes.h
+  // bridged_grids): on main 66cd5cc no row crossed the strip and the far grid stayed unreached
+  // (the CesiumMilkTruck body's 46 vertices). Now one strip edge is in the rows. The rectangle is
+  // convex, so the exact map is the straight-line distance; a TI map through the one joining edge
+  // is no shorter, and no longer than the edge-graph path (point updates along rows give that).
+  const Surface s = bridged_grids(10, 2.0);
+  const SpeedField f = euclidean_speed(s);
+  const int source = 45;  // (5/9, 4/9) on the first grid
+  for (bool global_h : {false, true}) {
+    INFO((global_h ? "global h" : "per-vertex h"));
+    SolverOptions o;
+    o.neighbourhood.per_vertex = !global_h;
+    const AGMap m = ag_map(s, f, {source}, o);
+    // Dijkstra over the mesh edges from the source
+    const Adjacency adj = vertex_adjacency(s);
+    std::vector<double> graph(size_t(s.V.rows()), std::numeric_limits<double>::infinity());
+    std::priority_queue<std::pair<double, int>, std::vector<std::pair<double, int>>, std::greater<>>
+        heap;
+    graph[size_t(source)] = 0, heap.push({0.0, source});
+    while (!heap.empty()) {
+      const auto [d, v] = heap.top();
+      heap.pop();
+      if (d > graph[size_t(v)]) continue;
+      for (const int* w = adj.begin(v); w != adj.end(v); ++w) {
+        const double dw = d + (s.V.row(*w) - s.V.row(v)).norm();
+        if (dw < graph[size_t(*w)]) graph[size_t(*w)] = dw, heap.push({dw, *w});
+      }
+    }
+    for (int v = 0; v < int(s.V.rows()); ++v) {
+      INFO("vertex " << v);
+      REQUIRE(std::isfinite(m.distance[v]));
+      const double exact = (s.V.row(v) - s.V.row(source)).norm();
+      REQUIRE(m.distance[v] >= exact - 1e-9);
+      REQUIRE(m.distance[v] <= graph[size_t(v)] + 1e-9);
+    }
+  }
 }
 
 TEST_CASE("ag_map ti: characteristic directions point toward the source on a plane") {

@@ -409,6 +409,29 @@ void gather(const Surface& surface, const Adjacency& adj, Refine refine, int sou
   scratch.touched.clear();
 }
 
+// The mesh edges between the pieces the rows (and `extra`'s pairs) fall apart into, appended to
+// `extra` both ways.
+void bridge_row_pieces(const Adjacency& adjacency, const Neighbourhoods& nb,
+                       std::vector<std::pair<int, int>>& extra) {
+  const int nv = static_cast<int>(nb.offsets.size()) - 1;
+  std::vector<int> parent(static_cast<size_t>(nv));
+  for (int v = 0; v < nv; ++v) parent[size_t(v)] = v;
+  auto find = [&](int v) {
+    while (parent[size_t(v)] != v) v = parent[size_t(v)] = parent[size_t(parent[size_t(v)])];
+    return v;
+  };
+  auto join = [&](int a, int b) {
+    a = find(a), b = find(b);
+    if (a != b) parent[size_t(std::max(a, b))] = std::min(a, b);
+  };
+  for (int v = 0; v < nv; ++v)
+    for (const int* p = nb.begin(v); p != nb.end(v); ++p) join(v, *p);
+  for (const auto& [row, w] : extra) join(row, w);
+  for (int v = 0; v < nv; ++v)
+    for (const int* w = adjacency.begin(v); w != adjacency.end(v); ++w)
+      if (find(v) != find(*w)) extra.emplace_back(v, *w);  // (and (*w, v) from *w's side)
+}
+
 // A vertex whose edges are all longer than the rows around it reach (the centre of a coarse fan on
 // a finely divided rim, like the CesiumMilkTruck's wheel hubs) is in no row but its own, and its
 // own eq. (4) ball, a few rim spacings, holds no vertex either. The march updates the rows of
@@ -418,6 +441,14 @@ void gather(const Surface& surface, const Adjacency& adj, Refine refine, int sou
 // round the rim, pi, where the geodesic crosses the fan, 2):
 //   - a vertex in no row joins the rows of its mesh neighbours;
 //   - a vertex with edges and an empty row gets its mesh neighbours as its row.
+//   - where the rows, with those repairs, still fall apart into pieces that the mesh's edges join
+//     (a detail joined to the rest of its part only by edges longer than the rows on either side
+//     reach: the CesiumMilkTruck body's 46-vertex cluster hangs on edges of 2.22 with rows of
+//     1.98, and stayed unreached from a source on the rest of its part), every mesh edge between
+//     two pieces joins the rows of its ends. Every such edge, not only enough of them to connect
+//     the pieces: through one edge the far piece was reached by a detour (11% over the straight
+//     line across a strip of such edges, tests/solver/ti.cpp), while with all of them eq. (5)
+//     has segments across.
 // Rows that grow reach their new members (radius). Only those vertices: a one-ring floor on every
 // row would let the long edges of skinny triangles widen the rows and undo the triangulation
 // invariance.
@@ -433,6 +464,7 @@ void join_coarse_fans(const Surface& surface, const Adjacency& adjacency, Neighb
     if (nb.count(v) == 0)
       for (const int* w = adjacency.begin(v); w != adjacency.end(v); ++w) extra.emplace_back(v, *w);
   }
+  bridge_row_pieces(adjacency, nb, extra);
   if (extra.empty()) return;
   std::sort(extra.begin(), extra.end());
   // An unlisted vertex next to an empty row is both a new member and a new row's.

@@ -158,4 +158,22 @@ Surface coarse_fan(int rim, double radius) {
   return s;
 }
 
+Surface bridged_grids(int n, double gap) {
+  if (n < 2 || !(gap > 0)) throw Error("bridged_grids: needs n >= 2 and a positive gap");
+  auto id = [n](int grid, int i, int j) { return grid * n * n + j * n + i; };  // i along x
+  std::vector<Eigen::Vector3d> v(size_t(2 * n * n));
+  for (int g = 0; g < 2; ++g)
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i)
+        v[size_t(id(g, i, j))] = {g * (1 + gap) + double(i) / (n - 1), double(j) / (n - 1), 0};
+  std::vector<Eigen::Vector3i> f;
+  for (int g = 0; g < 2; ++g)
+    for (int j = 0; j + 1 < n; ++j)
+      for (int i = 0; i + 1 < n; ++i)
+        quad(f, id(g, i, j), id(g, i + 1, j), id(g, i + 1, j + 1), id(g, i, j + 1), (i + j) % 2);
+  for (int j = 0; j + 1 < n; ++j)
+    quad(f, id(0, n - 1, j), id(1, 0, j), id(1, 0, j + 1), id(0, n - 1, j + 1), false);
+  return from_vectors(v, f);
+}
+
 }  // namespace agmap

@@ -19,5 +19,10 @@ Surface torus(int major_segments, int minor_segments, double R = 1.0, double r =
 // vertex k + 1 at angle 2 pi k / rim. With a fine rim the centre's edges are far longer than
 // the rim's spacing (a wheel hub's fan).
 Surface coarse_fan(int rim, double radius = 1.0);
+// Two n x n grids of [0,1]^2 in z = 0, the second shifted by 1 + gap in x, joined into one flat
+// rectangle [0, 2 + gap] x [0, 1] by a strip of n - 1 quads (two long triangles each) between the
+// first's right column and the second's left column: with a gap of many spacings no row of either
+// grid reaches across the strip (the CesiumMilkTruck body's detail hanging on long edges).
+Surface bridged_grids(int n, double gap);
 
 }  // namespace agmap
