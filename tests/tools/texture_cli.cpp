@@ -403,6 +403,24 @@ TEST_CASE("bake --texture: bad flags and failed bakes leave no file") {
       CHECK(fs::is_empty(dir));
     }
   }
+  SECTION("an atlas that cannot fit the texture says what gives it room") {
+    // The CesiumMilkTruck's body needs an atlas of 219 charts; at 64 texels with the default
+    // padding of 8 they do not fit.
+    const RunResult r =
+        run_agmap({"bake", shared_data("gltf/CesiumMilkTruck/glTF/CesiumMilkTruck.gltf"), "-o",
+                   dir + "/out.glb", "--metric", "euclidean", "--source-vertex", "0", "--texture",
+                   dir + "/t.png", "--texture-size", "64", "--quiet"});
+    CHECK(r.exit_code == 1);
+    std::vector<std::string> errors;  // the unreached warning (one source, nine parts) aside
+    for (const std::string& line : r.err_lines())
+      if (line.find("agmap: warning: ") != 0) errors.push_back(line);
+    REQUIRE(errors.size() == 1);
+    CHECK_THAT(errors[0],
+               Catch::StartsWith("agmap: " + shared_data("gltf/CesiumMilkTruck/glTF/")) &&
+                   Catch::Contains("do not fit the square") &&
+                   Catch::Contains("a larger texture size or a smaller padding makes room"));
+    CHECK(fs::is_empty(dir));
+  }
   SECTION("the glTF cannot be written after the texture was") {
     // A missing folder is made (issue 15), so the output's folder is one that cannot be: a file.
     write_text(dir + "/blocker", "");

@@ -426,7 +426,8 @@ UVAtlas uv_atlas(const Surface& surface, const UVAtlasOptions& options) {
       throw Error("uv_atlas: " + std::to_string(charts.size()) +
                   " charts do not fit the square with a margin of " +
                   std::to_string(options.margin_texels) + " texels at " +
-                  std::to_string(options.texture_size));
+                  std::to_string(options.texture_size) +
+                  " (a larger texture size or a smaller padding makes room)");
   }
   for (int it = 0; it < 30; ++it) {
     const double mid = 0.5 * (lo + hi);
