@@ -131,6 +131,36 @@ TEST_CASE(
           std::vector<std::string>{"kinds.bin", "kinds.gltf", "out.bin", "out.glb", "out.gltf"});
 }
 
+TEST_CASE("write_asset: curve_lines writes each curve set as one indexed LINES primitive") {
+  // `--curve-primitive lines`: two closed polylines of three points, which by default are two
+  // LINE_STRIPs closed by repeating their first point, become one LINES primitive: six points,
+  // six segments (each closed by the segment back to its first point).
+  const std::string dir = test::scratch_dir("io_write_curve_lines");
+  const Asset a = load_asset(test::many_kinds().write_gltf(dir, "kinds"));
+  std::vector<MeshOutputs> outs;
+  for (size_t i = 0; i < a.meshes.size(); ++i) outs.push_back(ramp(a.meshes[i], 2, true));
+  const std::string out = (fs::path(dir) / "out.glb").string();
+  WriteOptions options;
+  options.curve_lines = true;
+  write_asset(a, AssetOutputs{outs}, out, options);
+  const test::ValidatorReport r = test::validate_gltf(out);
+  INFO(r.summary());
+  REQUIRE(r.errors == 0);
+  const ojson j = read_gltf_json(out);
+  size_t curve_meshes = 0;
+  for (const ojson& mesh : j["meshes"]) {
+    if (mesh.value("name", "") != "AG_isocontours") continue;
+    ++curve_meshes;
+    REQUIRE(mesh["primitives"].size() == 1);
+    const ojson& prim = mesh["primitives"][0];
+    CHECK(prim["mode"] == 1);
+    CHECK(j["accessors"][prim["attributes"]["POSITION"].get<int>()]["count"] == 6);
+    CHECK(j["accessors"][prim["attributes"]["_AG_DISTANCE"].get<int>()]["count"] == 6);
+    CHECK(j["accessors"][prim["indices"].get<int>()]["count"] == 12);
+  }
+  CHECK(curve_meshes == a.meshes.size());
+}
+
 TEST_CASE("write_asset: Draco input is written decoded and validates") {
   const std::string dir = test::scratch_dir("io_write_draco");
   const Asset a = load_asset(test::shared_data("gltf/Box/glTF-Draco-Binary/Box_Draco.glb"));

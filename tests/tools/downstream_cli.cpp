@@ -244,8 +244,8 @@ TEST_CASE(
 }
 
 TEST_CASE(
-    "downstream: glTF-Transform optimize stops on a bake with curves, and keeps them with --join "
-    "false") {
+    "downstream: glTF-Transform optimize stops on a bake with curves, and runs with --join false "
+    "or on --curve-primitive lines") {
   // Its join merges the LINE_STRIP primitives of each curve mesh (and of sibling curve nodes)
   // with primitive restart and marks KHR_mesh_primitive_restart required; its weld then refuses
   // the file. docs/outputs.md gives --join false, which this checks keeps every curve node.
@@ -285,4 +285,37 @@ TEST_CASE(
       for (const auto& p : doc["meshes"][node["mesh"].get<int>()]["primitives"])
         after[node["name"].get<std::string>()] += p.value("mode", 4) == TINYGLTF_MODE_LINE_STRIP;
   CHECK(after == strips);
+
+  // --curve-primitive lines: one indexed LINES primitive per curve set, which join can merge
+  // without primitive restart: the plain optimize runs; with --join-named false every AG_* node
+  // keeps its own (a plain join puts sibling curve nodes into one mesh).
+  const std::string lines = dir + "/lines.glb";
+  REQUIRE(run_agmap({"bake", shared_data("gltf/Duck/glTF-Binary/Duck.glb"), "-o", lines,
+                     "--source-vertex", "0", "--metric", "euclidean", "--isocontours", "8",
+                     "--paths", "3", "--curve-primitive", "lines", "-q"})
+              .exit_code == 0);
+  for (const bool keep_named : {false, true}) {
+    INFO("--join-named false: " << keep_named);
+    const std::string optimized = dir + "/lines_optimized.glb";
+    std::vector<std::string> args = {tool("gltf-transform"), "optimize", lines, optimized};
+    if (keep_named) args.insert(args.end(), {"--join-named", "false"});
+    const RunResult o = run(args);
+    INFO(o.out << o.err);
+    REQUIRE(o.exit_code == 0);
+    CHECK(validate_gltf(optimized).errors == 0);
+    const std::string b = read_text(optimized);
+    uint32_t n = 0;
+    std::memcpy(&n, b.data() + 12, 4);
+    const nlohmann::json d = nlohmann::json::parse(b.substr(20, n));
+    std::map<std::string, std::vector<int>> modes;
+    for (const auto& node : d["nodes"])
+      if (node.contains("mesh") && node.value("name", "").rfind("AG_", 0) == 0)
+        for (const auto& p : d["meshes"][node["mesh"].get<int>()]["primitives"])
+          modes[node["name"].get<std::string>()].push_back(p.value("mode", 4));
+    if (keep_named)
+      CHECK(modes ==
+            std::map<std::string, std::vector<int>>{{"AG_isocontours", {1}}, {"AG_paths", {1}}});
+    else
+      CHECK(modes == std::map<std::string, std::vector<int>>{{"AG_isocontours", {1}}});
+  }
 }

@@ -177,6 +177,10 @@ struct WriteOptions {
   // finite), v = _AG_REACHED (1 or 0); its accessor is named "AG_map_texcoord". Tools and engines
   // that drop custom attributes (gltfpack, most engines) keep it.
   bool map_texcoord = false;
+  // Each curve set as one indexed LINES primitive, whatever its number of polylines (default: a
+  // LINE_STRIP primitive per polyline up to 32). glTF-Transform's join merges LINE_STRIP
+  // primitives with primitive restart, which its weld then refuses.
+  bool curve_lines = false;
 };
 
 // Writes `asset` with `outputs` (meshes: one per asset.meshes entry, or none; POINTS primitives'
@@ -187,11 +191,11 @@ struct WriteOptions {
 // new accessor on every triangle primitive of its mesh (values mapped from welded vertex back to
 // each input vertex); each CurveSet a child node `node_name` of every node that instances the mesh,
 // holding a new mesh of LINE_STRIP primitives (one LINES primitive when there are more than 32
-// polylines) with POSITION and _AG_DISTANCE. OBJ input is written as a new glTF (one node, one
-// primitive; positions, and normals and UVs when every face has them).
-// KHR_draco_mesh_compression input is written decoded: plain accessors, the extension dropped.
-// Atomic: temporary files in the output folder renamed into place; on failure nothing is left.
-// Refuses to overwrite any file the input was read from.
+// polylines, or with WriteOptions::curve_lines) with POSITION and _AG_DISTANCE. OBJ input is
+// written as a new glTF (one node, one primitive; positions, and normals and UVs when every face
+// has them). KHR_draco_mesh_compression input is written decoded: plain accessors, the extension
+// dropped. Atomic: temporary files in the output folder renamed into place; on failure nothing is
+// left. Refuses to overwrite any file the input was read from.
 void write_asset(const Asset& asset, const AssetOutputs& outputs, const std::string& path,
                  const WriteOptions& options = {});
 

@@ -223,7 +223,7 @@ void check_outputs(const Asset& asset, const std::vector<MeshOutputs>& outputs,
 }
 
 // A new mesh of line primitives for one curve set; returns its index, or -1 if it has no curve.
-int add_curve_mesh(Out& out, const CurveSet& cs, float missing) {
+int add_curve_mesh(Out& out, const CurveSet& cs, float missing, bool lines_only) {
   std::vector<const Polyline*> lines;
   bool with_values = true;
   for (const Polyline& pl : cs.curves)
@@ -239,7 +239,7 @@ int add_curve_mesh(Out& out, const CurveSet& cs, float missing) {
     if (with_values)
       d.push_back(std::isfinite(pl.values[i]) ? static_cast<float>(pl.values[i]) : missing);
   };
-  if (lines.size() <= kMaxLineStrips) {
+  if (!lines_only && lines.size() <= kMaxLineStrips) {
     for (const Polyline* pl : lines) {
       std::vector<float> p, d;
       for (size_t i = 0; i < pl->points.size(); ++i) push_point(*pl, i, p, d);
@@ -937,8 +937,8 @@ void add_point_attributes(const Asset& asset, const PointOutputs& po, float miss
 
 // Curves of a POINTS cloud: in its mesh's frame under the mesh's nodes, or world curves at the
 // root.
-void add_point_curves(const AssetDocument& doc, const PointCurves& pc, float missing, Out& out,
-                      const std::string& path) {
+void add_point_curves(const AssetDocument& doc, const PointCurves& pc, float missing,
+                      bool lines_only, Out& out, const std::string& path) {
   if (doc.kind != AssetDocument::Kind::gltf)
     throw Error(path + ": point-cloud curves need a glTF input");
   const int meshes = static_cast<int>(doc.model.meshes.size());
@@ -948,7 +948,7 @@ void add_point_curves(const AssetDocument& doc, const PointCurves& pc, float mis
   const ojson extras = pc.node_extras.is_null() ? ojson() : ojson::parse(pc.node_extras.dump());
   for (const CurveSet& cs : pc.curves) {
     check_curve_set(path, cs);
-    const int cm = add_curve_mesh(out, cs, missing);
+    const int cm = add_curve_mesh(out, cs, missing, lines_only);
     if (cm < 0) continue;
     if (pc.mesh >= 0)
       attach_curves(out, pc.mesh, cm, cs.node_name, extras);
@@ -1028,13 +1028,14 @@ void write_asset(const Asset& asset, const AssetOutputs& all, const std::string&
     add_mesh_attributes(doc, m, outputs[i].attributes, copies, obj_input_of, missing,
                         options.map_texcoord, out);
     for (const CurveSet& cs : outputs[i].curves) {
-      const int cm = add_curve_mesh(out, cs, missing);
+      const int cm = add_curve_mesh(out, cs, missing, options.curve_lines);
       if (cm >= 0) attach_curves(out, m.mesh, cm, cs.node_name);
     }
   }
   for (const PointOutputs& po : all.points)
     add_point_attributes(asset, po, missing, options.map_texcoord, out, path);
-  for (const PointCurves& pc : all.point_curves) add_point_curves(doc, pc, missing, out, path);
+  for (const PointCurves& pc : all.point_curves)
+    add_point_curves(doc, pc, missing, options.curve_lines, out, path);
   for (const EmbeddedTexture& et : all.textures) embed_texture(out, asset, et);
   put_extras(out.json, options);
   // A re-bake replaces agmap's earlier outputs; a decoded Draco primitive's compressed view goes.

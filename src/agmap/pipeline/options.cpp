@@ -368,6 +368,14 @@ const std::vector<Entry>& table() {
         {}},
        [](BakeSettings& s, const json& v) { s.map_texcoord = v.get<bool>(); },
        [](const BakeSettings& s) { return s.map_texcoord ? json(true) : json(); }},
+      {{"curve-primitive",
+        K::choice,
+        "How curves are written: line-strip (default: a LINE_STRIP primitive per polyline, one "
+        "LINES primitive beyond 32) or lines (one indexed LINES primitive per curve set, which "
+        "gltf-transform optimize can join)",
+        {"line-strip", "lines"}},
+       [](BakeSettings& s, const json& v) { s.curve_lines = v.get<std::string>() == "lines"; },
+       [](const BakeSettings& s) { return s.curve_lines ? json("lines") : json(); }},
   };
   return entries;
 }

@@ -185,6 +185,7 @@ void set_provenance(WriteOptions& options, const BakeSettings& settings) {
   options.extras["version"] = AGMAP_VERSION;
   options.extras["build"] = build_id();
   options.map_texcoord = settings.map_texcoord;
+  options.curve_lines = settings.curve_lines;
   options.generator = version_line();
   options.extras["fingerprint"] = bake_fingerprint(settings);
   options.extras["settings"] = portable_settings(settings);

@@ -53,6 +53,7 @@ struct BakeSettings {
   bool write_curvature = false;      // _AG_KMIN, _AG_KMAX, _AG_KDIR_MAX
   bool direction_attribute = false;  // _AG_DIRECTION
   bool map_texcoord = false;         // the map also as a TEXCOORD set (u distance, v reached)
+  bool curve_lines = false;          // --curve-primitive lines: each curve set as one indexed LINES
 
   // Curves.
   int isocontours = 0;
