@@ -167,4 +167,15 @@ TEST_CASE("inspect_json: counts of the Duck and the text form") {
   REQUIRE(jk["meshes"][0]["primitives"][1]["mode"] == "TRIANGLE_STRIP");
   REQUIRE(jk["meshes"][0]["primitives"][1]["indexed"] == false);
   REQUIRE(inspect_text(k).find("(carried through)") != std::string::npos);
+
+  // The CesiumMilkTruck's body has TEXCOORD_0 on one of its three primitives: no set on every
+  // primitive (what a texture bake uses), and the text says which set some of them have; it said
+  // "UV sets: none" alone.
+  const Asset truck =
+      load_asset(test::shared_data("gltf/CesiumMilkTruck/glTF/CesiumMilkTruck.gltf"));
+  REQUIRE(inspect_json(truck)["meshes"][0]["uv_sets"].empty());
+  const std::string tt = inspect_text(truck);
+  CHECK(tt.find("UV sets: none on every primitive (TEXCOORD_0 on 1 of 3 primitives)\n") !=
+        std::string::npos);
+  CHECK(tt.find("UV sets: TEXCOORD_0\n") != std::string::npos);  // the wheels: on every one
 }

@@ -2,6 +2,7 @@
 #include "agmap/io/inspect.h"
 
 #include <fstream>
+#include <map>
 #include <sstream>
 
 #include "agmap/io/document.h"
@@ -150,9 +151,21 @@ std::string inspect_text(const Asset& asset) {
     o << "    " << m["components"] << " component(s), " << m["boundary_loops"]
       << " boundary loop(s) (" << m["boundary_edges"] << " edges), " << m["nonmanifold_edges"]
       << " non-manifold edge(s), " << m["nonmanifold_vertices"] << " non-manifold vertex(es)\n";
+    // uv_sets are the sets on every primitive (what a texture bake can use); a set only some
+    // primitives have is named too, so that "none" does not read as "no UVs at all".
+    std::map<std::string, int> on;
+    for (const auto& p : m["primitives"])
+      for (const auto& a : p["attributes"])
+        if (a.get<std::string>().rfind("TEXCOORD_", 0) == 0) ++on[a.get<std::string>()];
     o << "    UV sets:";
     if (m["uv_sets"].empty()) o << " none";
     for (const auto& u : m["uv_sets"]) o << " TEXCOORD_" << u.get<int>();
+    std::string some;
+    for (const auto& [set, count] : on)
+      if (count < static_cast<int>(m["primitives"].size()))
+        some += (some.empty() ? "" : ", ") + set + " on " + std::to_string(count) + " of " +
+                std::to_string(m["primitives"].size()) + " primitives";
+    if (!some.empty()) o << " on every primitive (" << some << ")";
     o << "\n";
     for (const auto& p : m["primitives"])
       o << "    primitive " << p["primitive"] << ": " << p["mode"].get<std::string>() << ", "
@@ -164,7 +177,7 @@ std::string inspect_text(const Asset& asset) {
       << " points, input vertices " << p["first_input_vertex"] << " to "
       << p["first_input_vertex"].get<long long>() + p["points"].get<long long>() - 1
       << (p["normals"].get<bool>() ? ", with normals" : ", no normals")
-      << " (baked as a point cloud when the asset has no triangle mesh)\n";
+      << " (baked as a point cloud)\n";
   for (const auto& p : j["other_primitives"]) {
     if (p["mode"] == "POINTS" && !j["point_clouds"].empty()) continue;  // listed above
     o << "  mesh " << p["mesh"] << " primitive " << p["primitive"] << ": "
