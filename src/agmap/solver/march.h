@@ -600,14 +600,18 @@ struct March {
     if (own_at.empty()) own_at.assign(n, -1);
     if (own_at[x] < 0) {
       if (own_pool.size() > own_compact_at) compact_own_rows();
-      own_pool.push_back(0);
-      own_pool.insert(own_pool.end(), kChargeSlots * kChargeKey, -1.0);
-      own_at[x] = int(own_pool.size());
+      // Sized once and written in place (an insert per member was a tenth of this function).
+      const size_t at = own_pool.size();
+      own_pool.resize(at + kChargeMemo + 3 * size_t(kept_rows().count(x)));
+      double* memo = own_pool.data() + at;
+      memo[0] = 0;
+      std::fill(memo + 1, memo + kChargeMemo, -1.0);
+      own_at[x] = int(at + kChargeMemo);
       own_list.push_back(x);
-      for (const int* q = kept_rows().begin(x); q != kept_rows().end(x); ++q) {
-        double Q[2];
-        project(x, *q, Q);
-        own_pool.insert(own_pool.end(), {Q[0], Q[1], dist2(x, *q)});
+      double* out = memo + kChargeMemo;
+      for (const int* q = kept_rows().begin(x); q != kept_rows().end(x); ++q, out += 3) {
+        project(x, *q, out);
+        out[2] = dist2(x, *q);
       }
     }
     return own_pool.data() + own_at[x];

@@ -389,8 +389,10 @@ inline SegmentUpdate segment_update_curvature(const SpeedField& field, int x, co
     wa = kf.form(ua[0], ua[1]);
     wb = kf.form(ub[0], ub[1]);
   }
+  // (exp(-0) is 1 exactly: no exp where min_abs is 0, a seventh of the bunny f1's cell tops)
   auto cell_top = [&](const double* u, const double* v, double wu, double wv) {
-    return std::min(f_top, std::exp(-kf.B * kf.min_abs(u, v, wu, wv)));
+    const double m = kf.min_abs(u, v, wu, wv);
+    return m == 0 ? std::min(f_top, 1.0) : std::min(f_top, std::exp(-kf.B * m));
   };
   const double seg_top = directions ? cell_top(ub, ua, wb, wa) : f_top;
   const double seg_bound = lower_bound_on(B, d1, d2, dd, uj, uk, seg_top, 0.0, 1.0);
@@ -403,7 +405,10 @@ inline SegmentUpdate segment_update_curvature(const SpeedField& field, int x, co
   ts[n++] = 0;
   if (directions) {
     const double s = ub[0] * ua[1] - ub[1] * ua[0], dot = ub[0] * ua[0] + ub[1] * ua[1];
-    const double arc = std::atan2(s, dot);  // signed, from B's direction to A's
+    // An arc surely below kCell (tan kCell = 0.414, atan 0.4 = kCell - 0.012: far beyond
+    // atan2's rounding) is one cell, whose arc is not read: the atan2 only for the others.
+    const bool one_cell = dot > 0 && std::abs(s) < 0.4 * dot;
+    const double arc = one_cell ? 0.0 : std::atan2(s, dot);  // signed, from B's direction to A's
     const int cells = std::clamp(int(std::ceil(std::abs(arc) / kCell)), 1, kMaxCells);
     if (cells > 1) {
       const double step = arc / cells, cs = std::cos(step), sn = std::sin(step);
