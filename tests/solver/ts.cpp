@@ -94,3 +94,31 @@ TEST_CASE("ag_map ts: bad input throws agmap::Error") {
   AGMapSolver solver(s, f, ts_options());
   CHECK(solver.neighbourhoods().index.empty());
 }
+
+TEST_CASE("ag_map ts: on a thin cylinder no value is below the geodesic") {
+  // A cylinder of radius 0.05 and length 2 in 4-8 rows: its longest edge (0.25-0.5) is longer
+  // than its diameter, so the NF radius reaches the far side, whose segments projected to a
+  // vertex's tangent plane land on it. On main 69ca13e values went down to 7-15% of the geodesic
+  // (MRE 4.4-7.0%); the truck's wheels, 28% MRE against CGAL's exact geodesics. With the fold rule
+  // (segments ending across 90 degrees skipped, x's point update in their place) none is below;
+  // MRE measured 1.11-1.71%. Exact on the polygonal cylinder: unrolled, the straight line over
+  // the perimeter's share of the polygon.
+  for (int segments : {8, 12, 16})
+    for (int rows : {4, 8}) {
+      INFO(segments << " segments, " << rows << " rows");
+      const double R = 0.05;
+      const Surface s = cylinder(segments, rows, R, 2.0);
+      const AGMap m = ag_map(s, euclidean_speed(s), {0}, ts_options());
+      const double side = 2 * R * std::sin(M_PI / segments), th0 = std::atan2(s.V(0, 1), s.V(0, 0));
+      double sum = 0;
+      for (int v = 1; v < s.V.rows(); ++v) {
+        double dth = std::abs(std::atan2(s.V(v, 1), s.V(v, 0)) - th0);
+        dth = std::min(dth, 2 * M_PI - dth);
+        const double exact = std::hypot(s.V(v, 2) - s.V(0, 2), dth / (2 * M_PI / segments) * side);
+        INFO("vertex " << v);
+        REQUIRE(m.distance[v] >= exact * (1 - 1e-9));
+        sum += (m.distance[v] - exact) / exact;
+      }
+      CHECK(sum / double(s.V.rows() - 1) < 0.025);
+    }
+}

@@ -112,11 +112,12 @@ struct SolverTuning {
   // fast direction on a cylinder, and the charge came out low (march.h toward_in_frame says
   // why; false: the projection, as before session 11).
   bool transport_directions = true;
-  // ti on meshes, every speed: eq. (5) skips a segment one of whose ends has a normal more than
-  // 90 degrees from x's: x's tangent plane is no chart of the surface there (march.h improve_from
-  // says why; false: every segment, as before session 10). On the curvature speeds first; on the
-  // euclidean maps too since they came nearer exact geodesics with it (tools/bench/README.md,
-  // "Folded segments skipped").
+  // ti and ts on meshes, every speed: eq. (5) skips a segment one of whose ends has a normal more
+  // than 90 degrees from x's: x's tangent plane is no chart of the surface there (march.h
+  // improve_from says why; false: every segment, as before session 10, and for ts before session
+  // 14). On the curvature speeds first; on the euclidean maps too since they came nearer exact
+  // geodesics with it (tools/bench/README.md, "Folded segments skipped"; ts: "The TS march across
+  // folds").
   bool skip_folded_segments = true;
   // ti, gamma > 1: a new candidate of x*'s segments beyond x*'s update region (a member of the
   // ends' rows) gets their eq. (5) updates only where the near front's walk would have taken it,

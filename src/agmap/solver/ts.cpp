@@ -1,7 +1,9 @@
 // The triangulation-specific march: Sethian and Vladimirsky's ordered upwind method on the mesh's
 // own edges, the paper's baseline (Section 6.1). AF is the set of mesh edges between accepted
 // vertices, Considered the non-accepted mesh neighbours of accepted vertices, and NF(x) the new
-// AF edges within h * gamma of x, h the longest mesh edge.
+// AF edges within h * gamma of x, h the longest mesh edge. Segments ending across a fold from the
+// updated vertex are skipped as in the TI march (SolverTuning::skip_folded_segments): with h the
+// longest edge the radius reaches the far side of any part thinner than that edge.
 #include <cmath>
 #include <vector>
 
@@ -60,8 +62,17 @@ struct TsMarch : March {
       if (first < 0) {
         better = improve(v, x, x);
       } else {
+        // A segment whose far end lies across a fold from v is skipped whole (improve_from), and
+        // with it the path to x itself: x's point update stands in, as in the TI march. Without
+        // it a ring vertex of a thin 8-sided cylinder, 90 degrees round from its source, took
+        // 6.8 times the geodesic (its only segment reached back to the source).
+        bool skipped = false;
         for (const int* p = adj.begin(x); p != adj.end(x); ++p)
-          if (state[*p] == kAccepted) better = improve(v, x, *p) || better;
+          if (state[*p] == kAccepted) {
+            skipped = skipped || (skip_folded && folded(v, *p));
+            better = improve(v, x, *p) || better;
+          }
+        if (skipped) better = improve(v, x, x) || better;
       }
       if (better && state[v] == kConsidered) push(v);
     }
@@ -87,6 +98,7 @@ void march_ts(const Surface& surface, const SpeedField& field, const Adjacency& 
   TsMarch m(surface, field, adjacency, h * gamma, options.detail.projection, out);
   m.prune = options.detail.prune;
   m.minimiser = options.detail.minimiser;
+  if (options.detail.skip_folded_segments && surface.F.rows() > 0) m.skip_folded_segments(surface);
   m.watch_progress(options.progress);
   m.run(sources);
   out.stats.mean_update_region = m.accepted ? double(m.region_total) / double(m.accepted) : 0.0;
