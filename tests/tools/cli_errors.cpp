@@ -145,6 +145,25 @@ TEST_CASE("agmap bake: job errors that depend on the input exit with 1") {
   }
 }
 
+TEST_CASE("agmap bake: no source option is refused before the input is read") {
+  // It was found only after the load and weld (0.2-0.7 s on the bunny, seconds at 1M vertices).
+  // A GLB cut short shows the order: the loader would name the truncation.
+  const std::string dir = scratch_dir("cli_no_source");
+  const std::string cut = dir + "/cut.glb";
+  write_text(cut, read_text(shared_data("gltf/Duck/glTF-Binary/Duck.glb")).substr(0, 1000));
+  const RunResult r = run_agmap({"bake", cut, "-o", dir + "/out.glb", "--quiet"});
+  CHECK(r.exit_code == 1);
+  CHECK(r.err_lines() ==
+        std::vector<std::string>{"agmap: " + cut +
+                                 ": no source vertex: give --source-vertex, --source-point, "
+                                 "--source-boundary, --source-attribute or --source-per-part"});
+  CHECK(!fs::exists(dir + "/out.glb"));
+  // A missing input is still named as such.
+  const RunResult missing = run_agmap({"bake", dir + "/none.glb", "-o", dir + "/out.glb"});
+  CHECK(missing.exit_code == 1);
+  CHECK(missing.err.find("no such file") != std::string::npos);
+}
+
 TEST_CASE("agmap: --version and --help succeed") {
   CHECK(run_agmap({"--version"}).exit_code == 0);
   CHECK(run_agmap({"--version"}).out.find("agmap") != std::string::npos);

@@ -76,6 +76,13 @@ void check_settings(const BakeSettings& s) {
     throw Error(s.output + ": the output would overwrite the input");
   if (!(s.sigma > 0)) throw Error(s.input + ": --sigma must be positive");
   if (s.neighbors < 3) throw Error(s.input + ": --neighbors must be at least 3");
+  // Before the load (seconds on a large mesh), and in the same words as sources.cpp's check of
+  // what the given options found; a missing input is the loader's to name.
+  if (s.source_vertex.empty() && s.source_point.empty() && !s.source_boundary &&
+      s.source_attribute.empty() && !s.source_per_part && std::filesystem::exists(s.input))
+    throw Error(s.input +
+                ": no source vertex: give --source-vertex, --source-point, --source-boundary, "
+                "--source-attribute or --source-per-part");
 }
 
 // What a bake whose every part is a cloud (a PLY, --as-points, a points-only glTF) cannot do.
