@@ -819,6 +819,9 @@ int main(int argc, char** argv) {
                      "new candidates beyond the region updated whatever their normal (ti.cpp)");
   curv_cmd->add_flag("!--no-skip-repeated-charges", curv_args.solver.detail.skip_repeated_charges,
                      "price every upwind charge, also a repeat of one already made (march.h)");
+  curv_cmd->add_option("--charge-samples", curv_args.solver.detail.charge_samples,
+                       "price the upwind charge at this many points of each segment too, and "
+                       "keep the least (0: at eq. (5)'s front point alone; march.h)");
   // The table times the serial march, so that its CPU ratios are the algorithm's cost and compare
   // across sessions (the parallel updates' spinning worker adds a quarter to a half).
   curv_args.solver.detail.parallel_updates = false;

@@ -138,6 +138,13 @@ struct SolverTuning {
   // last 8 bit for bit is settled without being priced again: it cannot lower u[x] (march.h
   // upwind_time says why), so the maps are the same either way (false: every charge priced).
   bool skip_repeated_charges = true;
+  // With upwind_node, segment updates: the charge is also priced with its front point at this
+  // many evenly spaced points of the segment (t = 0, 1 / (n - 1), ..., 1) and the least kept,
+  // instead of at eq. (5)'s front point alone, which minimises the time at x's speed, not the
+  // charge (march.h charge_along says why; 0 or 1: eq. (5)'s alone, the default). Experimental:
+  // it lowers the smooth meshes' high f1 bias against finer solves, but also the sharp ones'
+  // low one, at more CPU (tools/bench/README.md, "The f1 maps' bias (session 14)").
+  int charge_samples = 0;
   // With parallel_updates: after a region whose join waited more than stall_seconds on a
   // worker (one that lost its core mid-chunk: the machine is busy), the next 256 acceptances'
   // regions run on the calling thread alone (ti.cpp evaluate_region); the maps are the same

@@ -185,6 +185,7 @@ struct March {
       if (!(r.value < u[x])) return false;
     } else if (upwind_rows && !(r.a1 == 0 && r.a2 == 0)) {
       r.value = upwind_time(x, j, k, A, B, r, n_repeats);
+      if (charge_samples > 1 && k != j) charge_along(x, j, k, A, B, r, n_repeats);
       if (!(r.value < u[x])) return false;
     }
     u[x] = r.value;
@@ -192,6 +193,38 @@ struct March {
     for (int c = 0; c < 3; ++c)
       dir[3 * size_t(x) + c] = r.a1 * e1[3 * x + c] + r.a2 * e2[3 * x + c];
     return true;
+  }
+
+  // SolverTuning::charge_samples: the charge priced with its front point at evenly spaced t of
+  // the segment (j, k) as well, r set to the least (value, t, direction). eq. (5)'s minimiser
+  // picks the front point and direction at x's speed alone, so the upwind charge is priced at a
+  // direction chosen to be fast at x, which the nodes along the path are slower in on average:
+  // on spot f1 the charge's own least over 9 points lay at another t in 56% of the winning
+  // updates, and the maps' bias against a once-split solve fell (bunny +1.72% -> +1.39%, spot
+  // +1.08% -> +0.89%), but fandisk's low bias grew (-0.90% -> -1.02%; tools/bench/README.md,
+  // "The f1 maps' bias (session 14)"). Each sample is cut off at the least so far: u[x] is
+  // lowered to it while the sample is priced, which only prunes (upwind_time reads u[x] as a
+  // bound and returns it for a repeat), and the caller then sets u[x] to at most that least, so
+  // a repeat's record stays right. The same maps as pricing every sample in full.
+  int charge_samples = 0;
+  void charge_along(int x, int j, int k, const double A[2], const double B[2], SegmentUpdate& r,
+                    long long& n_repeats) {
+    const double t_eq5 = r.t, u_x = u[x];
+    for (int i = 0; i < charge_samples; ++i) {
+      SegmentUpdate q = r;
+      q.t = double(i) / double(charge_samples - 1);
+      if (q.t == t_eq5) continue;
+      const double p1 = B[0] + q.t * (A[0] - B[0]), p2 = B[1] + q.t * (A[1] - B[1]);
+      const double tau = std::sqrt(p1 * p1 + p2 * p2);
+      if (!(tau > 0)) continue;
+      q.a1 = p1 / tau, q.a2 = p2 / tau;
+      // eq. (5)'s time at this point: upwind_time's for a path no longer than e
+      q.value = u[k] + q.t * (u[j] - u[k]) + tau / speed(*field, x, q.a1, q.a2);
+      u[x] = std::min(u_x, r.value);
+      const double v = upwind_time(x, j, k, A, B, q, n_repeats);
+      if (v < r.value) r.value = v, r.t = q.t, r.a1 = q.a1, r.a2 = q.a2;
+    }
+    u[x] = u_x;
   }
 
   // SolverTuning::skip_folded_segments: eq. (5) measures the segment in x's tangent plane, a chart
