@@ -822,6 +822,9 @@ int main(int argc, char** argv) {
   curv_cmd->add_option("--charge-samples", curv_args.solver.detail.charge_samples,
                        "price the upwind charge at this many points of each segment too, and "
                        "keep the least (0: at eq. (5)'s front point alone; march.h)");
+  curv_cmd->add_option("--max-unpriced", curv_args.solver.detail.max_unpriced_edges,
+                       "an upwind charge whose hops stall with more than this many edges of the "
+                       "path left cannot lower u (0: off; march.h)");
   // The table times the serial march, so that its CPU ratios are the algorithm's cost and compare
   // across sessions (the parallel updates' spinning worker adds a quarter to a half).
   curv_args.solver.detail.parallel_updates = false;

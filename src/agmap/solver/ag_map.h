@@ -145,6 +145,12 @@ struct SolverTuning {
   // it lowers the smooth meshes' high f1 bias against finer solves, but also the sharp ones'
   // low one, at more CPU (tools/bench/README.md, "The f1 maps' bias (session 14)").
   int charge_samples = 0;
+  // With upwind_node: a charge whose hops stall with more than this many expected edges of the
+  // path beyond the strip's reach (priced at the slower of its ends) cannot lower u (0: off, the
+  // default). Experimental, with charge_samples: the rocker arm's low patch came from such a
+  // charge across a wall with no vertex of its own (march.h upwind_time; tools/bench/README.md,
+  // "The f1 maps' bias (session 14)").
+  double max_unpriced_edges = 0;
   // With parallel_updates: after a region whose join waited more than stall_seconds on a
   // worker (one that lost its core mid-chunk: the machine is busy), the next 256 acceptances'
   // regions run on the calling thread alone (ti.cpp evaluate_region); the maps are the same

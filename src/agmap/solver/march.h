@@ -467,6 +467,10 @@ struct March {
       if (!integrate()) return settled;
       if (last == w || s0 < sw + kMinHop * e) break;
     }
+    // SolverTuning::max_unpriced_edges: a rest that long is no estimate of the path (the rocker
+    // arm's wall between two faces, session 13), and rejecting the charge leaves x to others.
+    if (max_unpriced_edges > 0 && tau - std::max(reach, s0) > max_unpriced_edges * e)
+      return std::numeric_limits<double>::infinity();
     // Beyond the row, nothing is known of the path but its two ends: the slower of them. The
     // front point's speed alone undercut a path from a fast front across a slow band (14% low
     // on the smooth step of tests/solver/curvature_maps.cpp), the last node's alone one from a
@@ -478,6 +482,7 @@ struct March {
     }
     return interp + time;
   }
+  double max_unpriced_edges = 0;                  // SolverTuning::max_unpriced_edges
   static constexpr double kStripHalfWidth = 0.7;  // in expected edge lengths
   static constexpr int kStripNodes = 32;
   // The path beyond x's row: hops through the rows of the farthest node so far, each read as far

@@ -1208,6 +1208,7 @@ void march_ti(const Surface& surface, const SpeedField& field, const Neighbourho
   m.candidate_updates_in_walk = options.detail.candidate_updates_in_walk;
   m.skip_repeated_charges = options.detail.skip_repeated_charges;
   m.charge_samples = options.detail.charge_samples;
+  m.max_unpriced_edges = options.detail.max_unpriced_edges;
   if (m.upwind_rows) m.build_node_records();
   if (options.near_front == NearFront::local && gamma > 1 + 1e-12 &&
       !(options.detail.gamma_override > 0))
