@@ -422,13 +422,25 @@ struct March {
       nodes = 0;
       return true;
     };
+    // The front point's own vertex, when the front point is a segment end (t 0 or 1), is never a
+    // node: the path ends there, and within the row's reach its last stretch is priced like any
+    // other, at the last node's speed. As a row member that vertex lies at s = tau in exact
+    // arithmetic, so rounding decided whether s < tau took it as a node, the last stretch then
+    // the trapezoid to its speed: a 3e-10 change of the curvature moved the fandisk f1 map 0.30%
+    // MRE (one vertex 0.099 -> 0.246) and every f1 / f2 map 0.05-1.2%; now 0.0000% but on the
+    // regular torus and icosphere (0.02-0.06%). Taking it always as a node instead was as
+    // deterministic but further from finer solves on 12 of 16 maps (bunny f1 1.74 -> 2.10%); never
+    // is nearer on 11 (tools/bench/README.md, "The maps' noise floor").
+    const int front_vertex = r.t == 0 ? k : r.t == 1 ? j : -1;
     double reach2 = 0;
     for (int i = 0; i < count && nodes < kStripNodes; ++i) {
       const double* q = row + 3 * i;
       reach2 = q[2];
       if (q[2] > tau2) break;
       const double s = q[0] * r.a1 + q[1] * r.a2;
-      if (!(s > 0) || s >= tau || std::abs(q[0] * r.a2 - q[1] * r.a1) > half_width) continue;
+      if (!(s > 0) || s >= tau || std::abs(q[0] * r.a2 - q[1] * r.a1) > half_width ||
+          members[i] == front_vertex)
+        continue;
       add_node(s, members[i]);
     }
     if (!integrate()) return settled;
@@ -460,7 +472,9 @@ struct March {
         if (!(s > 0) || s >= tau || std::abs(Q[0] * r.a2 - Q[1] * r.a1) > half_width) continue;
         stretch_to(x, rq.n, len3, Q);
         s = Q[0] * r.a1 + Q[1] * r.a2;
-        if (!(s > sw) || s >= tau || std::abs(Q[0] * r.a2 - Q[1] * r.a1) > half_width) continue;
+        if (!(s > sw) || s >= tau || std::abs(Q[0] * r.a2 - Q[1] * r.a1) > half_width ||
+            q == front_vertex)
+          continue;
         add_node(s, q);
       }
       reach = std::min(tau, std::max(reach, sw + std::sqrt(wreach2)));
