@@ -48,8 +48,6 @@ int component_size(int component_type) {
   }
 }
 
-namespace {
-
 double decode_component(const unsigned char* p, int component_type, bool normalized) {
   switch (component_type) {
     case TINYGLTF_COMPONENT_TYPE_BYTE: {
@@ -82,6 +80,8 @@ double decode_component(const unsigned char* p, int component_type, bool normali
   }
   return std::numeric_limits<double>::quiet_NaN();
 }
+
+namespace {
 
 struct View {
   const unsigned char* data = nullptr;

@@ -10,6 +10,9 @@ namespace agmap {
 
 int component_count(int type);           // TINYGLTF_TYPE_* -> 1..16, 0 if unknown
 int component_size(int component_type);  // TINYGLTF_COMPONENT_TYPE_* -> bytes, 0 if unknown
+// One component as stored at p, as a double: normalized integers mapped to [0,1] or [-1,1] as
+// glTF says, other integers keep their value; NaN for an unknown component type.
+double decode_component(const unsigned char* p, int component_type, bool normalized);
 
 // The accessor's elements as doubles, count x components, row-major. Normalized integers are
 // mapped to [0,1] or [-1,1] as glTF says; other integers keep their value. Sparse substitutions

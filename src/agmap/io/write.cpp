@@ -323,14 +323,6 @@ void put_extras(ojson& json, const WriteOptions& options) {
   }
 }
 
-// glTF allows byteStride only on the buffer views of vertex attributes (3.6.2.4), yet exporters
-// put it on the views of indices, inverse bind matrices and animation samplers too: the Khronos
-// sample Fox.gltf has 127 validator errors (SKIN_IBM_ACCESSOR_WITH_BYTESTRIDE,
-// ANIMATION_SAMPLER_ACCESSOR_WITH_BYTESTRIDE), which a copy of its JSON would carry into every
-// output. Such a view loses its byteStride when it is the element size of every accessor on the
-// view, none of them a vertex attribute: the same bytes are read. An accessor on any other strided
-// view gets its elements packed into a view of its own (the old view goes in compact_gltf when
-// nothing else uses it).
 // The per-component min and max of `count` decoded elements of `nc` components each, in the
 // accessor's own component values (glTF's min/max are not normalised).
 void decoded_bounds(const std::vector<unsigned char>& bytes, size_t count, int nc,
@@ -339,45 +331,21 @@ void decoded_bounds(const std::vector<unsigned char>& bytes, size_t count, int n
   std::vector<double> mn(nc, std::numeric_limits<double>::infinity()), mx(nc, -mn[0]);
   for (size_t i = 0; i < count; ++i)
     for (int k = 0; k < nc; ++k) {
-      const unsigned char* p = &bytes[(i * nc + k) * size];
-      double x = 0;
-      switch (component_type) {
-        case TINYGLTF_COMPONENT_TYPE_FLOAT: {
-          float f;
-          std::memcpy(&f, p, 4);
-          x = f;
-          break;
-        }
-        case TINYGLTF_COMPONENT_TYPE_BYTE:
-          x = static_cast<signed char>(*p);
-          break;
-        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE:
-          x = *p;
-          break;
-        case TINYGLTF_COMPONENT_TYPE_SHORT: {
-          int16_t v;
-          std::memcpy(&v, p, 2);
-          x = v;
-          break;
-        }
-        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: {
-          uint16_t v;
-          std::memcpy(&v, p, 2);
-          x = v;
-          break;
-        }
-        default: {
-          uint32_t v;
-          std::memcpy(&v, p, 4);
-          x = v;
-        }
-      }
+      const double x = decode_component(&bytes[(i * nc + k) * size], component_type, false);
       mn[k] = std::min(mn[k], x), mx[k] = std::max(mx[k], x);
     }
   lo = ojson::array(), hi = ojson::array();
   for (int k = 0; k < nc; ++k) lo.push_back(mn[k]), hi.push_back(mx[k]);
 }
 
+// glTF allows byteStride only on the buffer views of vertex attributes (3.6.2.4), yet exporters
+// put it on the views of indices, inverse bind matrices and animation samplers too: the Khronos
+// sample Fox.gltf has 127 validator errors (SKIN_IBM_ACCESSOR_WITH_BYTESTRIDE,
+// ANIMATION_SAMPLER_ACCESSOR_WITH_BYTESTRIDE), which a copy of its JSON would carry into every
+// output. Such a view loses its byteStride when it is the element size of every accessor on the
+// view, none of them a vertex attribute: the same bytes are read. An accessor on any other strided
+// view gets its elements packed into a view of its own (the old view goes in compact_gltf when
+// nothing else uses it).
 void drop_forbidden_strides(const AssetDocument& doc, Out& out) {
   ojson& j = out.json;
   if (!j.contains("bufferViews") || !j.contains("accessors")) return;
