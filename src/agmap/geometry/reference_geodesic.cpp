@@ -14,10 +14,10 @@
 #include <CGAL/Surface_mesh_shortest_path.h>
 
 #include <limits>
-#include <numeric>
 #include <string>
 
 #include "agmap/error.h"
+#include "agmap/mesh/union_find.h"
 
 namespace agmap {
 namespace {
@@ -33,11 +33,6 @@ struct Piece {
   std::vector<VD> sources;
 };
 
-int find_root(std::vector<int>& parent, int v) {
-  while (parent[v] != v) v = parent[v] = parent[parent[v]];
-  return v;
-}
-
 // Splits the faces into connected components (through shared vertices) and builds a CGAL mesh of
 // each component that holds a source. Throws on bad sources or a face CGAL cannot add.
 std::vector<Piece> source_pieces(const Surface& s, const std::vector<int>& sources,
@@ -52,14 +47,13 @@ std::vector<Piece> source_pieces(const Surface& s, const std::vector<int>& sourc
     for (int c = 0; c < 3; ++c)
       if (s.F(f, c) < 0 || s.F(f, c) >= n)
         throw Error(std::string(who) + ": face " + std::to_string(f) + " indexes a missing vertex");
-  std::vector<int> parent(n);
-  std::iota(parent.begin(), parent.end(), 0);
+  UnionFind sets(n);
   for (int f = 0; f < s.F.rows(); ++f)
-    for (int c = 1; c < 3; ++c) parent[find_root(parent, s.F(f, c))] = find_root(parent, s.F(f, 0));
+    for (int c = 1; c < 3; ++c) sets.unite(s.F(f, c), s.F(f, 0));
   std::vector<int> piece_of_root(n, -1);
   std::vector<Piece> pieces;
   for (int v : sources) {
-    const int r = find_root(parent, v);
+    const int r = sets.find(v);
     if (piece_of_root[r] == -1) {
       piece_of_root[r] = static_cast<int>(pieces.size());
       pieces.emplace_back();
@@ -67,7 +61,7 @@ std::vector<Piece> source_pieces(const Surface& s, const std::vector<int>& sourc
   }
   std::vector<int> local(n, -1);
   for (int f = 0; f < s.F.rows(); ++f) {
-    const int p = piece_of_root[find_root(parent, s.F(f, 0))];
+    const int p = piece_of_root[sets.find(s.F(f, 0))];
     if (p == -1) continue;
     Piece& piece = pieces[p];
     VD vd[3];
@@ -85,7 +79,7 @@ std::vector<Piece> source_pieces(const Surface& s, const std::vector<int>& sourc
                   " makes the mesh non-manifold or is degenerate");
   }
   for (int v : sources) {
-    Piece& piece = pieces[piece_of_root[find_root(parent, v)]];
+    Piece& piece = pieces[piece_of_root[sets.find(v)]];
     if (local[v] == -1)
       throw Error(std::string(who) + ": source vertex " + std::to_string(v) + " is in no face");
     piece.sources.push_back(VD(local[v]));

@@ -12,6 +12,7 @@
 
 #include "agmap/error.h"
 #include "agmap/mesh/topology.h"
+#include "agmap/mesh/union_find.h"
 
 namespace agmap {
 namespace {
@@ -414,22 +415,14 @@ void gather(const Surface& surface, const Adjacency& adj, Refine refine, int sou
 void bridge_row_pieces(const Adjacency& adjacency, const Neighbourhoods& nb,
                        std::vector<std::pair<int, int>>& extra) {
   const int nv = static_cast<int>(nb.offsets.size()) - 1;
-  std::vector<int> parent(static_cast<size_t>(nv));
-  for (int v = 0; v < nv; ++v) parent[size_t(v)] = v;
-  auto find = [&](int v) {
-    while (parent[size_t(v)] != v) v = parent[size_t(v)] = parent[size_t(parent[size_t(v)])];
-    return v;
-  };
-  auto join = [&](int a, int b) {
-    a = find(a), b = find(b);
-    if (a != b) parent[size_t(std::max(a, b))] = std::min(a, b);
-  };
+  UnionFind pieces(nv);
   for (int v = 0; v < nv; ++v)
-    for (const int* p = nb.begin(v); p != nb.end(v); ++p) join(v, *p);
-  for (const auto& [row, w] : extra) join(row, w);
+    for (const int* p = nb.begin(v); p != nb.end(v); ++p) pieces.unite(v, *p);
+  for (const auto& [row, w] : extra) pieces.unite(row, w);
   for (int v = 0; v < nv; ++v)
     for (const int* w = adjacency.begin(v); w != adjacency.end(v); ++w)
-      if (find(v) != find(*w)) extra.emplace_back(v, *w);  // (and (*w, v) from *w's side)
+      if (pieces.find(v) != pieces.find(*w))
+        extra.emplace_back(v, *w);  // (and (*w, v) from *w's side)
 }
 
 // A vertex whose edges are all longer than the rows around it reach (the centre of a coarse fan on

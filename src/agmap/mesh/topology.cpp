@@ -4,27 +4,14 @@
 
 #include <algorithm>
 #include <cstdint>
-#include <numeric>
 #include <utility>
 
 #include "agmap/mesh/face_edges.h"
+#include "agmap/mesh/union_find.h"
 
 namespace agmap {
 
 namespace {
-
-struct UnionFind {
-  std::vector<int> parent;
-  explicit UnionFind(int n) : parent(n) { std::iota(parent.begin(), parent.end(), 0); }
-  int find(int x) {
-    while (parent[x] != x) x = parent[x] = parent[parent[x]];
-    return x;
-  }
-  void unite(int a, int b) {
-    a = find(a), b = find(b);
-    if (a != b) parent[std::max(a, b)] = std::min(a, b);
-  }
-};
 
 // The vertex count an index list implies (boundary_edges takes none).
 int implied_vertex_count(const RowMatrixX3i& F) { return F.size() ? F.maxCoeff() + 1 : 0; }

@@ -4,32 +4,22 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
-#include <numeric>
 
 #include "agmap/mesh/topology.h"
+#include "agmap/mesh/union_find.h"
 
 namespace agmap {
 namespace {
 
-// Union-find with path halving; the root of a set is its lowest member.
-int find_root(std::vector<int>& parent, int v) {
-  while (parent[v] != v) v = parent[v] = parent[parent[v]];
-  return v;
-}
-void join(std::vector<int>& parent, int a, int b) {
-  a = find_root(parent, a), b = find_root(parent, b);
-  if (a != b) parent[std::max(a, b)] = std::min(a, b);
-}
-
 // Part ids numbered by lowest vertex, for the vertices `member` says belong to a part.
-Parts number_parts(std::vector<int>& parent, const std::vector<char>& member) {
+Parts number_parts(UnionFind& sets, const std::vector<char>& member) {
   Parts p;
-  const int n = static_cast<int>(parent.size());
+  const int n = static_cast<int>(sets.parent.size());
   p.of_vertex.assign(n, -1);
   std::vector<int> id_of_root(n, -1);
   for (int v = 0; v < n; ++v) {
     if (!member[v]) continue;
-    const int r = find_root(parent, v);
+    const int r = sets.find(v);
     if (id_of_root[r] < 0) id_of_root[r] = p.count++;
     p.of_vertex[v] = id_of_root[r];
   }
@@ -54,24 +44,22 @@ std::string parts_phrase(const Coverage& c) {
 }  // namespace
 
 Parts mesh_parts(const RowMatrixX3i& F, int vertex_count) {
-  std::vector<int> parent(vertex_count);
-  std::iota(parent.begin(), parent.end(), 0);
+  UnionFind sets(vertex_count);
   std::vector<char> member(vertex_count, 0);
   for (Eigen::Index f = 0; f < F.rows(); ++f) {
     for (int c = 0; c < 3; ++c) member[F(f, c)] = 1;
-    join(parent, F(f, 0), F(f, 1));
-    join(parent, F(f, 0), F(f, 2));
+    sets.unite(F(f, 0), F(f, 1));
+    sets.unite(F(f, 0), F(f, 2));
   }
-  return number_parts(parent, member);
+  return number_parts(sets, member);
 }
 
 Parts cloud_parts(const Neighbourhoods& nb) {
   const int n = static_cast<int>(nb.offsets.size()) - 1;
-  std::vector<int> parent(std::max(n, 0));
-  std::iota(parent.begin(), parent.end(), 0);
+  UnionFind sets(n);
   for (int v = 0; v < n; ++v)
-    for (const int* j = nb.begin(v); j != nb.end(v); ++j) join(parent, v, *j);
-  return number_parts(parent, std::vector<char>(parent.size(), 1));
+    for (const int* j = nb.begin(v); j != nb.end(v); ++j) sets.unite(v, *j);
+  return number_parts(sets, std::vector<char>(sets.parent.size(), 1));
 }
 
 int add_part_sources(const Parts& parts, const RowMatrixX3d& V,
