@@ -69,20 +69,33 @@ fs::path uri_file(const fs::path& gltf, const std::string& uri) {
 
 // The external files a .gltf names (buffers and images that are not data: URIs), percent-decoded
 // as glTF URIs are.
-std::vector<fs::path> referenced_files(const fs::path& gltf, const std::string& text) {
-  std::vector<fs::path> out;
-  nlohmann::json doc = nlohmann::json::parse(text, nullptr, false);
-  if (doc.is_discarded() || !doc.is_object()) return out;
-  auto collect = [&](const char* key) {
-    if (!doc.contains(key) || !doc[key].is_array()) return;
-    for (const auto& item : doc[key]) {
+// A glTF document's external files (buffers and images that are not data: URIs), each with
+// the byteLength its entry declares (0 where none: images).
+std::vector<std::pair<fs::path, unsigned long long>> external_files(const fs::path& gltf,
+                                                                    const nlohmann::json& doc) {
+  std::vector<std::pair<fs::path, unsigned long long>> out;
+  if (!doc.is_object()) return out;
+  for (const char* key : {"buffers", "images"}) {
+    const auto list = doc.find(key);
+    if (list == doc.end() || !list->is_array()) continue;
+    for (const auto& item : *list) {
       if (!item.is_object() || !item.contains("uri") || !item["uri"].is_string()) continue;
       const std::string uri = item["uri"].get<std::string>();
-      if (uri.rfind("data:", 0) != 0) out.push_back(uri_file(gltf, uri));
+      if (uri.rfind("data:", 0) == 0) continue;
+      const auto length = item.find("byteLength");
+      out.emplace_back(uri_file(gltf, uri), length != item.end() && length->is_number_unsigned()
+                                                ? length->get<uint64_t>()
+                                                : 0);
     }
-  };
-  collect("buffers");
-  collect("images");
+  }
+  return out;
+}
+
+std::vector<fs::path> referenced_files(const fs::path& gltf, const std::string& text) {
+  std::vector<fs::path> out;
+  const nlohmann::json doc = nlohmann::json::parse(text, nullptr, false);
+  if (doc.is_discarded()) return out;
+  for (const auto& file : external_files(gltf, doc)) out.push_back(file.first);
   return out;
 }
 
@@ -205,20 +218,8 @@ std::string missing_output_file(const BakeSettings& s) {
   const long long glb = glb_declared_length(s.output);
   if (glb >= 0 && !file_has(s.output, static_cast<unsigned long long>(glb))) return s.output;
   // A .gltf's own files, as the loader will want them (a buffer as long as its byteLength).
-  for (const char* key : {"buffers", "images"}) {
-    const auto list = doc.find(key);
-    if (list == doc.end() || !list->is_array()) continue;
-    for (const auto& item : *list) {
-      if (!item.is_object() || !item.contains("uri") || !item["uri"].is_string()) continue;
-      const std::string uri = item["uri"].get<std::string>();
-      if (uri.rfind("data:", 0) == 0) continue;
-      const fs::path file = uri_file(s.output, uri);
-      const auto length = item.find("byteLength");
-      const unsigned long long bytes =
-          length != item.end() && length->is_number_unsigned() ? length->get<uint64_t>() : 0;
-      if (!file_has(file, bytes)) return file.string();
-    }
-  }
+  for (const auto& [file, bytes] : external_files(s.output, doc))
+    if (!file_has(file, bytes)) return file.string();
   // Every mesh's texture and preview: mesh 0 writes the path itself, mesh m its "_m" file.
   const nlohmann::json* textures = nullptr;
   if (doc.contains("asset") && doc["asset"].is_object()) {
