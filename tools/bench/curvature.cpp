@@ -106,6 +106,14 @@ std::vector<Named> surfaces(const CurvatureBenchArgs& a) {
   return out;
 }
 
+// The curvature speeds' options the bench's --anisotropy and --B ask for.
+CurvatureSpeedOptions speed_options(const CurvatureBenchArgs& a) {
+  CurvatureSpeedOptions o;
+  if (a.anisotropy > 0) o.anisotropy = a.anisotropy;
+  if (a.B >= 0) o.B = a.B;
+  return o;
+}
+
 int first_referenced_vertex(const Surface& s) {
   int best = std::numeric_limits<int>::max();
   for (int f = 0; f < s.F.rows(); ++f)
@@ -359,9 +367,7 @@ void refined_reference(const CurvatureBenchArgs& a, const std::vector<double>& r
       const Compared eu_error = compare(eu.distance, eu_ref.distance, n, source);
       const Curvature k = curvature(s);
       for (const std::string& metric : a.metrics) {
-        CurvatureSpeedOptions copt;
-        if (a.anisotropy > 0) copt.anisotropy = a.anisotropy;
-        if (a.B >= 0) copt.B = a.B;
+        const CurvatureSpeedOptions copt = speed_options(a);
         const SpeedField f =
             metric == "f2" ? curvature_variation_speed(s, k, copt) : curvature_speed(s, k, copt);
         const SpeedField f_fine = carried(f);
@@ -451,9 +457,7 @@ void noise_floor(const CurvatureBenchArgs& a, double curvature_eps, double posit
       const Curvature k = bake_curvature(s);
       const double diagonal = (s.V.colwise().maxCoeff() - s.V.colwise().minCoeff()).norm();
       for (const std::string& metric : a.metrics) {
-        CurvatureSpeedOptions copt;
-        if (a.anisotropy > 0) copt.anisotropy = a.anisotropy;
-        if (a.B >= 0) copt.B = a.B;
+        const CurvatureSpeedOptions copt = speed_options(a);
         auto map_of = [&](const Surface& surface, const Curvature& curv) {
           const SpeedField f = metric == "f2" ? curvature_variation_speed(surface, curv, copt)
                                               : curvature_speed(surface, curv, copt);
@@ -606,9 +610,7 @@ void curvature_bench(const CurvatureBenchArgs& a) {
       std::vector<SpeedField> fields;
       std::vector<double> t_speeds;
       for (const std::string& metric : a.metrics) {
-        CurvatureSpeedOptions copt;
-        if (a.anisotropy > 0) copt.anisotropy = a.anisotropy;
-        if (a.B >= 0) copt.B = a.B;
+        const CurvatureSpeedOptions copt = speed_options(a);
         const auto t0 = Clock::now();
         // The Surface overloads work in the vertex normals' frames; the (curvature, L) ones in
         // the jet fit's.
